@@ -1,0 +1,45 @@
+# ctbarig: headless multibody test rig for twist-beam rear axles.
+cmake_minimum_required(VERSION 3.18)
+project(ctbarig C CXX)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(CTBARIG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+add_compile_options(-Wall -Wextra -Werror)
+# POSIX 2008 and M_PI under strict C11.
+add_compile_definitions(_DEFAULT_SOURCE)
+if(CTBARIG_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
+pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
+
+# Everything but main.c is one library, so the tests link the same code the CLI runs.
+file(GLOB CTBARIG_C_SOURCES CONFIGURE_DEPENDS
+  src/spec/*.c src/model/*.c src/physics/*.c src/elements/*.c
+  src/sim/*.c src/scenario/*.c src/channels/*.c src/output/*.c)
+add_library(ctbacore STATIC ${CTBARIG_C_SOURCES} src/physics/bullet.cc)
+target_include_directories(ctbacore PUBLIC src)
+# Bullet's headers are only seen by the one C++ bridge file.
+set_source_files_properties(src/physics/bullet.cc PROPERTIES
+  COMPILE_OPTIONS "-Wno-unused-parameter;-Wno-deprecated-copy;-Wno-class-memaccess")
+target_link_libraries(ctbacore PUBLIC PkgConfig::BULLET PkgConfig::YAML PkgConfig::JANSSON m)
+
+add_executable(ctbarig src/main.c)
+target_link_libraries(ctbarig PRIVATE ctbacore)
+set_target_properties(ctbarig PROPERTIES LINKER_LANGUAGE CXX)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,128 @@
+/* beam.c: the Timoshenko beam element: closed-form matrices and the six compliant rows.
+ * See beam.h for the formulation. */
+#include "elements/beam.h"
+
+#include <string.h>
+
+static double shear_factor(double EI, double kGA, double L, int euler_bernoulli) {
+  if (euler_bernoulli) return 0.0;
+  return 12.0 * EI / (kGA * L * L);
+}
+
+void beam_shear_factors(const BeamProps *p, double L, double *Py, double *Pz) {
+  *Py = shear_factor(p->EIzz, p->kGAy, L, p->euler_bernoulli);
+  *Pz = shear_factor(p->EIyy, p->kGAz, L, p->euler_bernoulli);
+}
+
+void beam_tip_stiffness(const BeamProps *p, double L, double K[6][6]) {
+  double Py, Pz;
+  beam_shear_factors(p, L, &Py, &Pz);
+  memset(K, 0, sizeof(double) * 36);
+  K[0][0] = p->EA / L;
+  K[1][1] = 12.0 * p->EIzz / (L * L * L * (1.0 + Py));
+  K[1][5] = K[5][1] = -6.0 * p->EIzz / (L * L * (1.0 + Py));
+  K[2][2] = 12.0 * p->EIyy / (L * L * L * (1.0 + Pz));
+  K[2][4] = K[4][2] = 6.0 * p->EIyy / (L * L * (1.0 + Pz));
+  K[3][3] = p->GJ / L;
+  K[4][4] = (4.0 + Pz) * p->EIyy / (L * (1.0 + Pz));
+  K[5][5] = (4.0 + Py) * p->EIzz / (L * (1.0 + Py));
+}
+
+void beam_stiffness12(const BeamProps *p, double L, double K[12][12]) {
+  double Py, Pz;
+  beam_shear_factors(p, L, &Py, &Pz);
+  const double L2 = L * L, L3 = L2 * L;
+  const double ay = 12.0 * p->EIzz / (L3 * (1 + Py)), by = 6.0 * p->EIzz / (L2 * (1 + Py));
+  const double cy = (4.0 + Py) * p->EIzz / (L * (1 + Py)), dy = (2.0 - Py) * p->EIzz / (L * (1 + Py));
+  const double az = 12.0 * p->EIyy / (L3 * (1 + Pz)), bz = 6.0 * p->EIyy / (L2 * (1 + Pz));
+  const double cz = (4.0 + Pz) * p->EIyy / (L * (1 + Pz)), dz = (2.0 - Pz) * p->EIyy / (L * (1 + Pz));
+  const double ea = p->EA / L, gj = p->GJ / L;
+  memset(K, 0, sizeof(double) * 144);
+  /* axial and torsion */
+  K[0][0] = K[6][6] = ea;   K[0][6] = K[6][0] = -ea;
+  K[3][3] = K[9][9] = gj;   K[3][9] = K[9][3] = -gj;
+  /* bending in x-y: v (1, 7), theta_z (5, 11) */
+  K[1][1] = K[7][7] = ay;   K[1][7] = K[7][1] = -ay;
+  K[1][5] = K[5][1] = by;   K[1][11] = K[11][1] = by;
+  K[7][5] = K[5][7] = -by;  K[7][11] = K[11][7] = -by;
+  K[5][5] = K[11][11] = cy; K[5][11] = K[11][5] = dy;
+  /* bending in x-z: w (2, 8), theta_y (4, 10) */
+  K[2][2] = K[8][8] = az;   K[2][8] = K[8][2] = -az;
+  K[2][4] = K[4][2] = -bz;  K[2][10] = K[10][2] = -bz;
+  K[8][4] = K[4][8] = bz;   K[8][10] = K[10][8] = bz;
+  K[4][4] = K[10][10] = cz; K[4][10] = K[10][4] = dz;
+}
+
+void beam_init(BeamElement *e, const BeamProps *p, double L) {
+  const double shear_y = p->euler_bernoulli ? 0.0 : L / p->kGAy;
+  const double shear_z = p->euler_bernoulli ? 0.0 : L / p->kGAz;
+  e->L = L;
+  e->k[0] = p->EA / L;
+  e->k[1] = 1.0 / (L * L * L / (12.0 * p->EIzz) + shear_y);
+  e->k[2] = 1.0 / (L * L * L / (12.0 * p->EIyy) + shear_z);
+  e->k[3] = p->GJ / L;
+  e->k[4] = p->EIyy / L;
+  e->k[5] = p->EIzz / L;
+}
+
+/* Inverse of the left Jacobian of SO(3): d(theta)/dt = Jinv(theta) omega, omega being the
+ * relative angular velocity in the reference frame. */
+static void so3_left_jacobian_inv(const double th[3], double J[3][3]) {
+  const double a = v3_norm(th);
+  double c2;
+  if (a < 1e-4)
+    c2 = 1.0 / 12.0 + a * a / 720.0;
+  else
+    c2 = 1.0 / (a * a) - (1.0 + cos(a)) / (2.0 * a * sin(a));
+  const double S[3][3] = {{0, -th[2], th[1]}, {th[2], 0, -th[0]}, {-th[1], th[0], 0}};
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) {
+      double s2 = 0.0;
+      for (int k = 0; k < 3; k++) s2 += S[i][k] * S[k][j];
+      J[i][j] = (i == j ? 1.0 : 0.0) - 0.5 * S[i][j] + c2 * s2;
+    }
+}
+
+void beam_rows(const BeamElement *e, const Pose *Ta, const Pose *Tb, PhysRow rows[6]) {
+  Pose A, B;
+  pose_mul(&A, Ta, &e->frame_a);
+  pose_mul(&B, Tb, &e->frame_b);
+  const double half_a[3] = {0.5 * e->L, 0, 0}, half_b[3] = {-0.5 * e->L, 0, 0};
+  double Pa[3], Pb[3], d[3];
+  pose_apply(Pa, &A, half_a);
+  pose_apply(Pb, &B, half_b);
+  v3_sub(d, Pb, Pa);
+
+  double qa_inv[4], qrel[4], th[3], Jinv[3][3];
+  q_conj(qa_inv, A.q);
+  q_mul(qrel, qa_inv, B.q);
+  q_to_rotvec(th, qrel);
+  so3_left_jacobian_inv(th, Jinv);
+
+  for (int i = 0; i < 6; i++) {
+    PhysRow *r = &rows[i];
+    memset(r, 0, sizeof *r);
+    r->body_a = e->body_a;
+    r->body_b = e->body_b;
+    v3_copy(r->point, Pb);
+    r->k = e->k[i];
+    r->c = e->beta * e->k[i];
+    if (i < 3) {
+      q_axis(r->lin, A.q, i);
+      r->C = v3_dot(r->lin, d);
+    } else {
+      q_rotate(r->ang, A.q, Jinv[i - 3]);
+      r->C = th[i - 3];
+    }
+  }
+}
+
+void beam_end_load(const PhysRow rows[6], const double row_force[6], double force[3],
+                   double moment_about_mid[3]) {
+  v3_set(force, 0, 0, 0);
+  v3_set(moment_about_mid, 0, 0, 0);
+  for (int i = 0; i < 6; i++) {
+    v3_axpy(force, row_force[i], rows[i].lin);
+    v3_axpy(moment_about_mid, row_force[i], rows[i].ang);
+  }
+}

@@ -1,0 +1,61 @@
+/* beam.h: the 6-DOF Timoshenko beam element (paper Eq. (1), typo corrected), as force rows.
+ *
+ * An element joins frame a (on body a) to frame b (on body b); both frames have x along the
+ * element, and b sits at distance L along x from a when undeformed. Eq. (1) is the 6x6 tip
+ * block of the element clamped at a. The same stiffness is applied here as six *uncoupled*
+ * rows measured at the element's mid-point (its elastic centre): the relative position of the
+ * mid-point carried by b with respect to the one carried by a (3 rows, in a's axes) and the
+ * relative rotation vector of b in a (3 rows). At the elastic centre a force gives no rotation
+ * and a moment no translation, so the compliance is diagonal:
+ *   axial   EA/L                         torsion  GJ/L
+ *   shear y 1/(L^3/(12 EIzz) + L/(kGA)y) bending  EIyy/L (about y), EIzz/L (about z)
+ * which is exactly Eq. (1) for small deformation (tests/test_beam.c checks it entry by entry).
+ * The relative pose is co-rotated, so rigid motion gives no force at any rotation. */
+#ifndef CTBARIG_ELEMENTS_BEAM_H
+#define CTBARIG_ELEMENTS_BEAM_H
+
+#include "physics/physics.h"
+#include "util/vec.h"
+
+/* Section and material of one element, SI. */
+typedef struct {
+  double EA;        /* N */
+  double GJ;        /* N m^2, torsion */
+  double EIyy;      /* N m^2, bending about local y (deflection along z) */
+  double EIzz;      /* N m^2, bending about local z (deflection along y) */
+  double kGAy;      /* N, shear stiffness for shear along y (kappa_y G A) */
+  double kGAz;      /* N, shear stiffness along z */
+  int euler_bernoulli; /* 1: no shear deformation (P = 0) */
+} BeamProps;
+
+typedef struct {
+  int body_a, body_b;   /* physics body ids */
+  Pose frame_a, frame_b; /* element end frames in body coordinates */
+  double L;             /* m */
+  double k[6];          /* row stiffness: N/m (x, y, z), N m/rad (about x, y, z) */
+  double beta;          /* stiffness-proportional damping, s (row damping c = beta k) */
+} BeamElement;
+
+/* Shear factors P_y = 12 EIzz / (kGAy L^2), P_z = 12 EIyy / (kGAz L^2); zero for EB. */
+void beam_shear_factors(const BeamProps *p, double L, double *Py, double *Pz);
+
+/* Eq. (1), corrected: the 6x6 tip stiffness of the element clamped at a, in the order
+ * (dx, dy, dz, theta_x, theta_y, theta_z). */
+void beam_tip_stiffness(const BeamProps *p, double L, double K[6][6]);
+
+/* The closed-form 12x12 element stiffness (Przemieniecki) in element axes, dofs ordered
+ * (u_a, theta_a, u_b, theta_b), each 3 components. */
+void beam_stiffness12(const BeamProps *p, double L, double K[12][12]);
+
+/* Fills e->L and e->k from the section; frames, bodies and beta are left to the caller. */
+void beam_init(BeamElement *e, const BeamProps *p, double L);
+
+/* The six rows of the element for world poses Ta, Tb of bodies a and b. */
+void beam_rows(const BeamElement *e, const Pose *Ta, const Pose *Tb, PhysRow rows[6]);
+
+/* Internal force and moment the element exerts on body b, given the six row forces:
+ * force (N, world) acting at the mid-point and moment (N m, world). */
+void beam_end_load(const PhysRow rows[6], const double row_force[6], double force[3],
+                   double moment_about_mid[3]);
+
+#endif

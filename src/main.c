@@ -1,0 +1,243 @@
+/* main.c: the ctbarig command line.
+ *
+ *   ctbarig run RIG.yaml [--out DIR] [--set path=value ...] [--quiet]
+ *   ctbarig check RIG.yaml [--set path=value ...]
+ *
+ * The flow of a run is the flow of the data: rig file -> Spec (+ --set) -> Model ->
+ * SimData + scenario -> Channels/KPIs -> DIR/{channels.csv, summary.json, run.log}.
+ * Input errors print one line "FILE:LINE:COL: what is wrong" and exit 2 without output. */
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "channels/channels.h"
+#include "model/model.h"
+#include "output/output.h"
+#include "scenario/scenario.h"
+#include "sim/sim.h"
+#include "spec/spec.h"
+
+#define EXIT_INPUT 2    /* the rig file or the command line is wrong */
+#define EXIT_RUN 3      /* the simulation failed or did not settle */
+
+static const char *const USAGE =
+    "usage: ctbarig COMMAND [options]\n"
+    "\n"
+    "Headless multibody test rig for twist-beam rear axles (coupled torsion beam axles).\n"
+    "\n"
+    "commands:\n"
+    "  run RIG.yaml     run the rig's test and write its outputs (see 'ctbarig run --help')\n"
+    "  check RIG.yaml   validate the rig file (and --set overrides) without running it\n"
+    "  help             this text\n"
+    "\n"
+    "Rig files are YAML in mm, N, N mm, deg, kg, s and MPa; see README.md for every key.\n"
+    "Exit status: 0 success, 1 usage error, 2 invalid rig file, 3 run failed or did not settle.\n";
+
+static const char *const RUN_USAGE =
+    "usage: ctbarig run RIG.yaml [--out DIR] [--set PATH=VALUE ...] [--quiet]\n"
+    "       ctbarig check RIG.yaml [--set PATH=VALUE ...]\n"
+    "\n"
+    "options:\n"
+    "  --out DIR          output directory (default: out/RIGNAME). Written as DIR.partial and\n"
+    "                     renamed to DIR when the run ends; DIR/summary.json 'status' says\n"
+    "                     ok, not_settled or failed.\n"
+    "  --set PATH=VALUE   override a value of the rig file before validation; repeatable.\n"
+    "                     PATH is dotted: map keys, list indexes from 0, or the 'name' of a\n"
+    "                     list item, e.g. --set model.beams.beam.elements=16\n"
+    "                     --set model.beams.0.to=[500,0,0] --set test.step=0.0005\n"
+    "                     Every part of PATH but the last must exist.\n"
+    "  --quiet            no progress line\n"
+    "\n"
+    "outputs in DIR:\n"
+    "  channels.csv       one column per channel, header 'name [unit]'\n"
+    "  summary.json       rig, status, kpi (name -> number), units, solver settings, settle\n"
+    "                     test, steps, wall time\n"
+    "  run.log            what the run did\n";
+
+typedef struct {
+  const char *command;
+  const char *rig;
+  const char *out;
+  const char **sets;
+  int nset;
+  int quiet;
+} Args;
+
+static int usage_error(const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  fprintf(stderr, "ctbarig: ");
+  vfprintf(stderr, fmt, ap);
+  fprintf(stderr, "\n(see 'ctbarig --help')\n");
+  va_end(ap);
+  return 1;
+}
+
+static int parse_args(int argc, char **argv, Args *a) {
+  memset(a, 0, sizeof *a);
+  a->sets = calloc((size_t)argc, sizeof *a->sets);
+  if (argc < 2) return usage_error("no command given");
+  a->command = argv[1];
+  for (int i = 2; i < argc; i++) {
+    const char *arg = argv[i];
+    if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
+      fputs(RUN_USAGE, stdout);
+      exit(0);
+    } else if (strcmp(arg, "--out") == 0 || strcmp(arg, "--set") == 0) {
+      if (i + 1 >= argc) return usage_error("%s needs a value", arg);
+      if (arg[2] == 'o') a->out = argv[++i];
+      else a->sets[a->nset++] = argv[++i];
+    } else if (strncmp(arg, "--out=", 6) == 0) {
+      a->out = arg + 6;
+    } else if (strncmp(arg, "--set=", 6) == 0) {
+      a->sets[a->nset++] = arg + 6;
+    } else if (strcmp(arg, "--quiet") == 0) {
+      a->quiet = 1;
+    } else if (arg[0] == '-') {
+      return usage_error("unknown option '%s'", arg);
+    } else if (!a->rig) {
+      a->rig = arg;
+    } else {
+      return usage_error("more than one rig file ('%s' and '%s')", a->rig, arg);
+    }
+  }
+  if (!a->rig) return usage_error("%s needs a rig file", a->command);
+  return 0;
+}
+
+/* Rig file + overrides -> Model, or NULL after printing the one-line error. */
+static Model *load_model(const Args *a) {
+  SpecError err;
+  Spec *spec = spec_load(a->rig, &err);
+  if (!spec) {
+    fprintf(stderr, "%s\n", err.msg);
+    return NULL;
+  }
+  for (int i = 0; i < a->nset; i++)
+    if (spec_set(spec, a->sets[i], &err)) {
+      fprintf(stderr, "%s\n", err.msg);
+      spec_free(spec);
+      return NULL;
+    }
+  Model *m = model_compile(spec, &err);
+  if (!m) fprintf(stderr, "%s\n", err.msg);
+  spec_free(spec);
+  return m;
+}
+
+/* Progress: a live line on a terminal, a line every few seconds otherwise. */
+typedef struct {
+  int tty;
+  int shown;
+  time_t last_line;
+} Progress;
+
+static void progress(void *user, double t, double t_end, const char *what) {
+  Progress *p = user;
+  if (p->tty) {
+    fprintf(stderr, "\rctbarig: %s  t = %.4f s of at most %.4g s   ", what, t, t_end);
+    p->shown = 1;
+  } else {
+    time_t now = time(NULL);
+    if (now - p->last_line >= 5) {
+      fprintf(stderr, "ctbarig: %s  t = %.4f s of at most %.4g s\n", what, t, t_end);
+      p->last_line = now;
+    }
+  }
+}
+
+static void log_model(FILE *log, const Model *m) {
+  fprintf(log, "rig %s (%s)\n", m->rig, m->file);
+  fprintf(log, "model: %d bodies, %d beam elements, %d loads\n", m->nbody, m->nelem, m->nload);
+  for (int b = 0; b < m->nbeam; b++) {
+    const ModelBeam *beam = &m->beam[b];
+    fprintf(log,
+            "beam %s: L = %.6g mm, %d elements, %s, EA = %.6g N, GJ = %.6g N m^2, EIyy = %.6g N m^2, "
+            "EIzz = %.6g N m^2, kGA = %.6g / %.6g N\n",
+            beam->name, beam->length * 1e3, beam->elements,
+            beam->theory_eb ? "Euler-Bernoulli" : "Timoshenko", beam->props.EA, beam->props.GJ,
+            beam->props.EIyy, beam->props.EIzz, beam->props.kGAy, beam->props.kGAz);
+  }
+  fprintf(log, "test: static_load, %s solver, step %.6g s, ramp %.6g s, max %.6g s\n",
+          m->test.solver == SOLVER_EXPLICIT ? "explicit" : "implicit", m->test.step, m->test.ramp,
+          m->test.max_time);
+}
+
+static int command_run(const Args *a, Model *m) {
+  char out[900], partial[1024], err[1024] = "";
+  if (a->out) snprintf(out, sizeof out, "%s", a->out);
+  else snprintf(out, sizeof out, "out/%s", m->rig);
+  if (output_begin(out, partial, sizeof partial, err, sizeof err)) {
+    fprintf(stderr, "ctbarig: %s\n", err);
+    return EXIT_RUN;
+  }
+  char path[1100];
+  snprintf(path, sizeof path, "%s/run.log", partial);
+  FILE *log = fopen(path, "w");
+  if (!log) {
+    fprintf(stderr, "ctbarig: %s: cannot write\n", path);
+    return EXIT_RUN;
+  }
+  log_model(log, m);
+
+  Channels ch;
+  KpiSet kpi = {0};
+  ScenarioResult result = {0};
+  channels_init(&ch);
+  Progress prog = {isatty(STDERR_FILENO) && !a->quiet, 0, time(NULL)};
+  ScenarioHooks hooks = {a->quiet ? NULL : progress, &prog, log};
+  SimData *d = sim_create(m, err, sizeof err);
+  int failed = !d || scenario_run(m, d, &hooks, &ch, &kpi, &result, err, sizeof err);
+  if (prog.shown) fprintf(stderr, "\r%70s\r", "");
+
+  RunInfo info = {failed ? "failed" : result.settled ? "ok" : "not_settled",
+                  failed ? err : result.settled ? "" : "the run did not settle within test.max_time",
+                  &result, d ? d->steps : 0, d ? d->t : 0.0, d ? phys_last_row_count(d->world) : 0};
+  if (failed) fprintf(log, "FAILED: %s\n", err);
+  char werr[1024];
+  snprintf(path, sizeof path, "%s/channels.csv", partial);
+  int wrote = output_csv(path, &ch, werr, sizeof werr) == 0;
+  snprintf(path, sizeof path, "%s/summary.json", partial);
+  wrote = wrote && output_summary(path, m, &ch, &kpi, &info, werr, sizeof werr) == 0;
+  fclose(log);
+  wrote = wrote && output_commit(out, partial, werr, sizeof werr) == 0;
+  sim_free(d);
+  channels_free(&ch);
+  if (!wrote) {
+    fprintf(stderr, "ctbarig: %s\n", werr);
+    return EXIT_RUN;
+  }
+
+  printf("%s: %s", m->rig, info.status);
+  for (int i = 0; i < kpi.n; i++) printf("  %s = %.6g", kpi.kpi[i].name, kpi.kpi[i].value);
+  printf("\noutputs in %s/ (channels.csv, summary.json, run.log)\n", out);
+  if (failed) fprintf(stderr, "ctbarig: run failed: %s\n", err);
+  else if (!result.settled) fprintf(stderr, "ctbarig: %s\n", info.message);
+  return (failed || !result.settled) ? EXIT_RUN : 0;
+}
+
+int main(int argc, char **argv) {
+  if (argc >= 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
+                    strcmp(argv[1], "help") == 0)) {
+    fputs(USAGE, stdout);
+    return 0;
+  }
+  Args a;
+  int rc = parse_args(argc, argv, &a);
+  if (rc == 0 && strcmp(a.command, "run") && strcmp(a.command, "check"))
+    rc = usage_error("unknown command '%s'", a.command);
+  if (rc) {
+    free(a.sets);
+    return rc;
+  }
+  Model *m = load_model(&a);
+  if (!m) rc = EXIT_INPUT;
+  else if (strcmp(a.command, "check") == 0) printf("%s: ok (%d bodies, %d beam elements)\n", a.rig, m->nbody, m->nelem);
+  else rc = command_run(&a, m);
+  model_free(m);
+  free(a.sets);
+  return rc;
+}

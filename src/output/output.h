@@ -1,0 +1,36 @@
+/* output.h: what a run leaves on disk. A run writes into DIR.partial and renames it to DIR
+ * when it is finished, so a directory named DIR always holds a complete run whose
+ * summary.json says whether it passed. */
+#ifndef CTBARIG_OUTPUT_H
+#define CTBARIG_OUTPUT_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "channels/channels.h"
+#include "model/model.h"
+#include "scenario/scenario.h"
+
+/* channels.csv: one column per channel, header "name [unit]", values in file units. */
+int output_csv(const char *path, const Channels *ch, char *err, size_t errlen);
+
+typedef struct {
+  const char *status;   /* "ok", "not_settled", "failed" */
+  const char *message;  /* "" or what went wrong */
+  const ScenarioResult *result;
+  long steps;
+  double sim_time;      /* s */
+  int rows;             /* constraint rows per step */
+} RunInfo;
+
+/* summary.json: rig, status, kpi, units, solver settings, settle test, wall time. */
+int output_summary(const char *path, const Model *m, const Channels *ch, const KpiSet *kpi,
+                   const RunInfo *info, char *err, size_t errlen);
+
+/* Creates DIR.partial (removing a stale one) and writes its path into partial. */
+int output_begin(const char *dir, char *partial, size_t len, char *err, size_t errlen);
+/* Replaces DIR by DIR.partial. An existing DIR is removed only if it holds a previous run
+ * (a summary.json) or is empty. */
+int output_commit(const char *dir, const char *partial, char *err, size_t errlen);
+
+#endif

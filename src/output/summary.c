@@ -1,0 +1,69 @@
+/* summary.json, written with jansson: the record of a run that compare and CI read back. */
+#include <jansson.h>
+#include <math.h>
+
+#include "output/output.h"
+
+static json_t *number(double v) { return isfinite(v) ? json_real(v) : json_null(); }
+
+static json_t *solver_json(const Model *m, const RunInfo *info) {
+  json_t *s = json_object();
+  const int expl = m->test.solver == SOLVER_EXPLICIT;
+  json_object_set_new(s, "method", json_string(expl ? "explicit" : "implicit"));
+  json_object_set_new(s, "step_s", json_real(m->test.step));
+  json_object_set_new(s, "rows_per_step", json_integer(info->rows));
+  json_object_set_new(s, "bodies", json_integer(m->nbody));
+  json_object_set_new(s, "beam_elements", json_integer(m->nelem));
+  json_object_set_new(s, "linear_solver",
+                      json_string(expl ? "none (forces applied with addBaseForce)"
+                                       : "btMultiBodyMLCPConstraintSolver + btDantzigSolver, per-row CFM"));
+  json_object_set_new(s, "engine", json_string("Bullet Featherstone btMultiBody, double precision"));
+  return s;
+}
+
+static json_t *settle_json(const Model *m, const RunInfo *info) {
+  json_t *s = json_object();
+  const ScenarioResult *r = info->result;
+  json_object_set_new(s, "settled", json_boolean(r && r->settled));
+  json_object_set_new(s, "time_s", r && r->settled ? json_real(r->settle_time) : json_null());
+  json_object_set_new(s, "velocity_residual_mm_s", number(r ? r->velocity_residual * 1e3 : NAN));
+  json_object_set_new(s, "force_residual", number(r ? r->force_residual : NAN));
+  json_object_set_new(s, "velocity_tolerance_mm_s", json_real(m->test.settle_velocity * 1e3));
+  json_object_set_new(s, "force_tolerance", json_real(m->test.settle_force));
+  json_object_set_new(s, "steps_required", json_integer(m->test.settle_steps));
+  return s;
+}
+
+int output_summary(const char *path, const Model *m, const Channels *ch, const KpiSet *kpi,
+                   const RunInfo *info, char *err, size_t errlen) {
+  json_t *root = json_object();
+  json_object_set_new(root, "rig", json_string(m->rig));
+  json_object_set_new(root, "file", json_string(m->file));
+  json_object_set_new(root, "status", json_string(info->status));
+  json_object_set_new(root, "message", json_string(info->message ? info->message : ""));
+  json_t *k = json_object(), *ku = json_object(), *cu = json_object();
+  for (int i = 0; kpi && i < kpi->n; i++) {
+    json_object_set_new(k, kpi->kpi[i].name, number(kpi->kpi[i].value));
+    json_object_set_new(ku, kpi->kpi[i].name, json_string(kpi->kpi[i].unit));
+  }
+  for (int c = 0; ch && c < ch->nchan; c++)
+    json_object_set_new(cu, ch->def[c].name, json_string(ch->def[c].unit));
+  json_t *units = json_object();
+  json_object_set_new(units, "kpi", ku);
+  json_object_set_new(units, "channels", cu);
+  json_object_set_new(units, "files", json_string("mm, N, N mm, deg, kg, s, MPa"));
+  json_object_set_new(root, "kpi", k);
+  json_object_set_new(root, "units", units);
+  json_object_set_new(root, "solver", solver_json(m, info));
+  json_object_set_new(root, "settle", settle_json(m, info));
+  json_object_set_new(root, "steps", json_integer(info->steps));
+  json_object_set_new(root, "simulated_time_s", json_real(info->sim_time));
+  json_object_set_new(root, "wall_time_s", number(info->result ? info->result->wall_time : NAN));
+  int rc = json_dump_file(root, path, JSON_INDENT(2) | JSON_REAL_PRECISION(10));
+  json_decref(root);
+  if (rc != 0) {
+    snprintf(err, errlen, "%s: cannot write", path);
+    return -1;
+  }
+  return 0;
+}

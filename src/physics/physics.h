@@ -1,0 +1,74 @@
+/* physics.h: the C interface to the Bullet Featherstone world (implemented in bullet.cc).
+ *
+ * No Bullet type crosses this header. Bodies are integer ids; every body is a Featherstone
+ * multibody base (a free 6-DOF body, or a fixed one welded to the ground). Elements do not
+ * live here: each step the caller hands over force *rows* (PhysRow), one scalar constraint
+ * each, that the bridge turns into compliant constraint rows of a custom
+ * btMultiBodyConstraint and solves with a direct (MLCP/Dantzig) solver. A compliant row with
+ * stiffness k and damping c is an implicit spring-damper on its constraint value C:
+ *     f = -k (C + h dC/dt) - c dC/dt     (dC/dt at the end of the step),
+ * so any stiffness is stable. At rest the row force is exactly -k C. */
+#ifndef CTBARIG_PHYSICS_H
+#define CTBARIG_PHYSICS_H
+
+#include <stddef.h>
+
+#include "util/vec.h"
+
+typedef struct PhysWorld PhysWorld;
+
+/* One scalar constraint row between two bodies. Its rate is
+ *   dC/dt = lin . (v_b(point) - v_a(point)) + ang . (w_b - w_a)
+ * where v_x(point) is the velocity of the material point of body x at `point` (world). The
+ * row's force f (N or N m, see phys_row_forces) acts on body b as f*lin at `point` plus the
+ * torque f*ang, and on body a as the opposite. */
+typedef struct {
+  int body_a, body_b; /* body ids; body_a may be fixed */
+  double point[3];    /* m, world */
+  double lin[3];      /* world direction of the linear part (zero for a pure angular row) */
+  double ang[3];      /* world direction of the angular part */
+  double C;           /* constraint value now: m or rad */
+  double k;           /* stiffness: N/m or N m/rad, > 0 */
+  double c;           /* damping: N s/m or N m s/rad, >= 0 */
+} PhysRow;
+
+typedef struct {
+  double step;      /* s */
+  double gravity[3]; /* m/s^2 */
+  int explicit_forces; /* 1: rows are applied as explicit forces (addBaseForce), for the bench */
+} PhysSettings;
+
+/* Creates an empty world. NULL only if out of memory. */
+PhysWorld *phys_create(const PhysSettings *settings);
+void phys_destroy(PhysWorld *w);
+
+/* Adds a body with its frame at `pose` (world) and principal inertia in body axes. A fixed
+ * body ignores mass and inertia. Returns the body id (0, 1, ...). */
+int phys_add_body(PhysWorld *w, double mass, const double inertia[3], const Pose *pose, int fixed);
+
+/* Declares a group of `nrows` rows between two bodies (a beam element has 6). Returns the
+ * group id. All groups must be declared before the first step. */
+int phys_add_row_group(PhysWorld *w, int body_a, int body_b, int nrows);
+
+/* Sets the rows of a group for the coming step (copies them). */
+void phys_set_rows(PhysWorld *w, int group, const PhysRow *rows);
+
+/* External force and torque (world, N and N m) at the body frame origin for the coming step. */
+void phys_set_external(PhysWorld *w, int body, const double force[3], const double torque[3]);
+
+/* Advances one step. Returns 0, or -1 with a message in err (solver fallback to iterative,
+ * non-finite state). */
+int phys_step(PhysWorld *w, char *err, size_t errlen);
+
+int phys_body_count(const PhysWorld *w);
+void phys_get_pose(const PhysWorld *w, int body, Pose *pose);
+/* Linear velocity of the body frame origin and angular velocity, world. */
+void phys_get_velocity(const PhysWorld *w, int body, double v[3], double omega[3]);
+
+/* Forces of a group's rows in the last step (N or N m), nrows of them. */
+void phys_row_forces(const PhysWorld *w, int group, double *force);
+
+/* Dense solver statistics of the last step, for logs and benchmarks. */
+int phys_last_row_count(const PhysWorld *w);
+
+#endif

@@ -1,0 +1,34 @@
+/* scenario.h: rig drivers. A driver moves loads or actuators over time, steps the
+ * simulation, records channels and decides when a quasi-static point has settled. */
+#ifndef CTBARIG_SCENARIO_H
+#define CTBARIG_SCENARIO_H
+
+#include <stdio.h>
+
+#include "channels/channels.h"
+#include "model/model.h"
+#include "sim/sim.h"
+
+typedef struct {
+  int settled;            /* 1: the convergence test passed */
+  double settle_time;     /* s, simulated time when it passed */
+  double velocity_residual; /* m/s, fastest node at the end */
+  double force_residual;  /* -, |loads + reactions| relative to the loads, at the end */
+  double wall_time;       /* s */
+} ScenarioResult;
+
+/* Called about every `progress_period` seconds of wall time with the fraction done. */
+typedef void (*ScenarioProgress)(void *user, double t, double t_end, const char *what);
+
+typedef struct {
+  ScenarioProgress progress;
+  void *user;
+  FILE *log;              /* may be NULL */
+} ScenarioHooks;
+
+/* Runs the model's test. Fills channels and KPIs. 0 when the run completed (settled or not,
+ * see result), -1 with err on a simulation failure. */
+int scenario_run(const Model *m, SimData *d, const ScenarioHooks *hooks, Channels *ch,
+                 KpiSet *kpi, ScenarioResult *result, char *err, size_t errlen);
+
+#endif

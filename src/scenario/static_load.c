@@ -1,0 +1,169 @@
+/* static_load.c: the quasi-static load rig. Loads are ramped with a smoothstep over
+ * test.ramp, then held until every node is slower than settle.velocity and the loads and
+ * support reactions balance to settle.force (relative) for settle.steps steps in a row.
+ * Channels: the probe node's displacement and rotation, the load factor, the reactions and
+ * the residuals. KPI: the probe's displacement along its load (or rotation about it). */
+#include <math.h>
+#include <string.h>
+#include <time.h>
+
+#include "scenario/scenario.h"
+
+#define RAD2DEG (180.0 / M_PI)
+
+enum { C_TIME, C_LOAD, C_DX, C_DY, C_DZ, C_DISP, C_RX, C_RY, C_RZ, C_ROT, C_FX, C_FY, C_FZ,
+       C_SPEED, C_RESIDUAL, C_COUNT };
+
+static void add_channels(Channels *ch) {
+  static const struct { const char *name, *unit; double scale; } defs[C_COUNT] = {
+      {"time", "s", 1.0},          {"load_factor", "-", 1.0},   {"tip_dx", "mm", 1e3},
+      {"tip_dy", "mm", 1e3},       {"tip_dz", "mm", 1e3},       {"tip_displacement", "mm", 1e3},
+      {"tip_rx", "deg", RAD2DEG},  {"tip_ry", "deg", RAD2DEG},  {"tip_rz", "deg", RAD2DEG},
+      {"tip_rotation", "deg", RAD2DEG}, {"reaction_fx", "N", 1.0}, {"reaction_fy", "N", 1.0},
+      {"reaction_fz", "N", 1.0},   {"max_speed", "mm/s", 1e3},  {"residual", "-", 1.0}};
+  for (int i = 0; i < C_COUNT; i++) channels_add(ch, defs[i].name, defs[i].unit, defs[i].scale);
+}
+
+static double smoothstep(double x) {
+  if (x >= 1.0) return 1.0;
+  if (x <= 0.0) return 0.0;
+  return x * x * (3.0 - 2.0 * x);
+}
+
+static double load_factor(const ModelTest *t, double time) {
+  return t->ramp > 0.0 ? smoothstep(time / t->ramp) : 1.0;
+}
+
+/* External loads (scaled) and weights for the coming step. */
+static void apply_loads(const Model *m, SimData *d, double s) {
+  for (int i = 0; i < m->nbody; i++) {
+    for (int k = 0; k < 3; k++) {
+      d->ext[i][k] = m->body[i].fixed ? 0.0 : m->body[i].mass * m->test.gravity[k];
+      d->ext[i][3 + k] = 0.0;
+    }
+  }
+  for (int l = 0; l < m->nload; l++) {
+    const ModelLoad *ld = &m->load[l];
+    for (int k = 0; k < 3; k++) {
+      d->ext[ld->body][k] += s * ld->force[k];
+      d->ext[ld->body][3 + k] += s * ld->moment[k];
+    }
+  }
+}
+
+/* Equilibrium of the whole structure: external loads plus support reactions, force and
+ * moment about the origin, each relative to the size of the loads. */
+static double residual(const Model *m, const SimData *d, double reaction[3]) {
+  double F[3] = {0, 0, 0}, M[3] = {0, 0, 0}, scale_f = 0.0, scale_m = 0.0;
+  for (int i = 0; i < m->nbody; i++) {
+    double rf[3];
+    v3_cross(rf, d->pose[i].p, d->ext[i]);
+    v3_add(F, F, d->ext[i]);
+    v3_add(M, M, rf);
+    v3_add(M, M, d->ext[i] + 3);
+    scale_f += v3_norm(d->ext[i]);
+    scale_m += v3_norm(rf) + v3_norm(d->ext[i] + 3);
+  }
+  v3_set(reaction, 0, 0, 0);
+  for (int e = 0; e < m->nelem; e++) {
+    const int ends[2] = {m->elem[e].body_a, m->elem[e].body_b};
+    for (int s = 0; s < 2; s++) {
+      if (!m->body[ends[s]].fixed) continue;
+      double f[3], mo[3], rf[3];
+      /* The element pulls on the support; the support pushes back on the structure. */
+      sim_element_load_on(m, d, e, ends[s], f, mo);
+      v3_scale(f, f, -1.0);
+      v3_scale(mo, mo, -1.0);
+      v3_cross(rf, d->pose[ends[s]].p, f);
+      v3_add(F, F, f);
+      v3_add(M, M, rf);
+      v3_add(M, M, mo);
+      v3_add(reaction, reaction, f);
+    }
+  }
+  double res = 0.0;
+  if (scale_f > 0.0) res = fmax(res, v3_norm(F) / scale_f);
+  if (scale_m > 0.0) res = fmax(res, v3_norm(M) / scale_m);
+  return res;
+}
+
+static double max_speed(const Model *m, const SimData *d) {
+  double v = 0.0;
+  for (int i = 0; i < m->nbody; i++)
+    if (!m->body[i].fixed) v = fmax(v, v3_norm(d->vel[i]));
+  return v;
+}
+
+static void record(const Model *m, const SimData *d, Channels *ch, double s, double speed,
+                   double res, const double reaction[3]) {
+  double *row = channels_append(ch);
+  if (!row) return;
+  const int p = m->test.probe_body;
+  double dp[3], qinv[4], qrel[4], rot[3];
+  v3_sub(dp, d->pose[p].p, m->body[p].pose0.p);
+  q_conj(qinv, m->body[p].pose0.q);
+  q_mul(qrel, d->pose[p].q, qinv); /* rotation from the initial pose, world axes */
+  q_to_rotvec(rot, qrel);
+  row[C_TIME] = d->t;
+  row[C_LOAD] = s;
+  for (int k = 0; k < 3; k++) {
+    row[C_DX + k] = dp[k];
+    row[C_RX + k] = rot[k];
+    row[C_FX + k] = reaction[k];
+  }
+  row[C_DISP] = v3_dot(dp, m->test.probe_dir);
+  row[C_ROT] = v3_dot(rot, m->test.probe_dir);
+  row[C_SPEED] = speed;
+  row[C_RESIDUAL] = res;
+}
+
+static double wall_clock(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int scenario_run(const Model *m, SimData *d, const ScenarioHooks *hooks, Channels *ch,
+                 KpiSet *kpi, ScenarioResult *result, char *err, size_t errlen) {
+  const ModelTest *t = &m->test;
+  memset(result, 0, sizeof *result);
+  add_channels(ch);
+  const double start = wall_clock();
+  double last_report = start, speed = 0.0, res = 1.0, reaction[3] = {0, 0, 0};
+  int calm = 0;
+  const long max_steps = (long)ceil(t->max_time / t->step - 1e-9);
+  while (d->steps < max_steps) {
+    const double s = load_factor(t, d->t + t->step);
+    apply_loads(m, d, s);
+    if (sim_step(m, d, err, errlen)) return -1;
+    speed = max_speed(m, d);
+    res = residual(m, d, reaction);
+    record(m, d, ch, s, speed, res, reaction);
+    const int loaded = d->t >= t->ramp;
+    calm = (loaded && speed < t->settle_velocity && res < t->settle_force) ? calm + 1 : 0;
+    if (calm >= t->settle_steps) {
+      result->settled = 1;
+      result->settle_time = d->t;
+      break;
+    }
+    const double now = wall_clock();
+    if (hooks && hooks->progress && now - last_report > 0.5) {
+      hooks->progress(hooks->user, d->t, t->max_time, "settling");
+      last_report = now;
+    }
+  }
+  result->velocity_residual = speed;
+  result->force_residual = res;
+  result->wall_time = wall_clock() - start;
+
+  const double *last = ch->data + (ch->rows - 1) * (size_t)ch->nchan;
+  if (t->probe_is_rotation)
+    kpi_set(kpi, "tip_rotation_deg", "deg", last[C_ROT] * RAD2DEG);
+  else
+    kpi_set(kpi, "tip_displacement_mm", "mm", last[C_DISP] * 1e3);
+  if (result->settled) kpi_set(kpi, "settle_time_s", "s", result->settle_time);
+  if (hooks && hooks->log)
+    fprintf(hooks->log, "static_load: %s after %ld steps (%.6g s), max speed %.3g mm/s, residual %.3g\n",
+            result->settled ? "settled" : "NOT settled", d->steps, d->t, speed * 1e3, res);
+  return 0;
+}

@@ -1,0 +1,2 @@
+model:
+  beams: [1, 2
