@@ -234,8 +234,13 @@ static void expand_beam(Model *m, ModelBeam *b, const double p0[3], const double
   const double Le = b->length / n;
   const SectionProps *s = &b->section;
   const double half_mass = 0.5 * b->density * s->A * Le;
+  /* Rotary inertia per element end: the section's own (rho I L/2, Timoshenko) plus the HRZ
+   * lumped share of the element's bending inertia, rho A L^3 / 78 (Hinton, Rock and
+   * Zienkiewicz 1976: the consistent diagonal scaled to the lumped translational mass). */
+  const double hrz = b->density * s->A * Le * Le * Le / 78.0;
   const double half_rot[3] = {0.5 * b->density * Le * (s->Iyy + s->Izz),
-                              0.5 * b->density * Le * s->Iyy, 0.5 * b->density * Le * s->Izz};
+                              0.5 * b->density * Le * s->Iyy + hrz,
+                              0.5 * b->density * Le * s->Izz + hrz};
   b->first_body = m->nbody;
   for (int i = 0; i <= n; i++) {
     ModelBody *body = &m->body[m->nbody++];

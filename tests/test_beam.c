@@ -1,0 +1,196 @@
+/* test_beam.c: the Timoshenko element against its closed form.
+ *  - Eq. (1) corrected, entry by entry, and symmetric;
+ *  - the 12x12 stiffness the six rows produce (J^T diag(k) J, J by finite differences of the
+ *    row values) equals Przemieniecki's closed form, so the mid-point rows are Eq. (1);
+ *  - rigid translation and large rigid rotation give zero row values (no force);
+ *  - the closed form has rigid modes in its null space (the paper's typo would not). */
+#include "check.h"
+#include "elements/beam.h"
+
+static BeamProps bar(int euler_bernoulli) {
+  /* Solid steel 6 x 110 mm (Table 1): E = 210 GPa, nu = 0.3, kappa = 5/6. */
+  const double E = 210e9, G = E / 2.6, A = 6e-3 * 0.11, kappa = 5.0 / 6.0;
+  BeamProps p = {E * A, G * 0.006 * 0.006 * 0.006 * 0.11 * 0.3, E * 0.006 * 0.11 * 0.11 * 0.11 / 12.0,
+                 E * 0.11 * 0.006 * 0.006 * 0.006 / 12.0, kappa * G * A, kappa * G * A, euler_bernoulli};
+  return p;
+}
+
+/* Pose perturbed by a small displacement dq = (du, dtheta) (world). */
+static Pose perturb(const Pose *T, const double dq[6]) {
+  Pose r = *T;
+  double dr[4];
+  for (int k = 0; k < 3; k++) r.p[k] += dq[k];
+  q_from_rotvec(dr, dq + 3);
+  q_mul(r.q, dr, T->q);
+  q_normalize(r.q);
+  return r;
+}
+
+/* 12x12 stiffness of the rows at poses (Ta, Tb): K = J^T diag(k) J, J = dC/dq (central). */
+static void row_stiffness12(const BeamElement *e, const Pose *Ta, const Pose *Tb, double K[12][12]) {
+  double J[6][12];
+  const double h = 1e-7;
+  for (int j = 0; j < 12; j++) {
+    double dq[6] = {0};
+    PhysRow plus[6], minus[6];
+    dq[j % 6] = h;
+    Pose a1 = j < 6 ? perturb(Ta, dq) : *Ta, b1 = j < 6 ? *Tb : perturb(Tb, dq);
+    beam_rows(e, &a1, &b1, plus);
+    dq[j % 6] = -h;
+    Pose a2 = j < 6 ? perturb(Ta, dq) : *Ta, b2 = j < 6 ? *Tb : perturb(Tb, dq);
+    beam_rows(e, &a2, &b2, minus);
+    for (int i = 0; i < 6; i++) J[i][j] = (plus[i].C - minus[i].C) / (2 * h);
+  }
+  for (int r = 0; r < 12; r++)
+    for (int c = 0; c < 12; c++) {
+      double s = 0;
+      for (int i = 0; i < 6; i++) s += J[i][r] * e->k[i] * J[i][c];
+      K[r][c] = s;
+    }
+}
+
+static void test_tip_stiffness_closed_form(void) {
+  for (int eb = 0; eb <= 1; eb++) {
+    const BeamProps p = bar(eb);
+    const double L = 0.5;
+    double K[6][6];
+    beam_tip_stiffness(&p, L, K);
+    const double Py = eb ? 0 : 12 * p.EIzz / (p.kGAy * L * L), Pz = eb ? 0 : 12 * p.EIyy / (p.kGAz * L * L);
+    CHECK_REL(K[0][0], p.EA / L, 1e-14);
+    CHECK_REL(K[1][1], 12 * p.EIzz / (L * L * L * (1 + Py)), 1e-14);
+    CHECK_REL(K[2][2], 12 * p.EIyy / (L * L * L * (1 + Pz)), 1e-14);
+    CHECK_REL(K[3][3], p.GJ / L, 1e-14);
+    CHECK_REL(K[4][4], (4 + Pz) * p.EIyy / (L * (1 + Pz)), 1e-14);
+    CHECK_REL(K[5][5], (4 + Py) * p.EIzz / (L * (1 + Py)), 1e-14);
+    CHECK_REL(K[1][5], -6 * p.EIzz / (L * L * (1 + Py)), 1e-14);
+    CHECK_REL(K[2][4], 6 * p.EIyy / (L * L * (1 + Pz)), 1e-14);
+    int sym = 1, zeros = 1;
+    for (int i = 0; i < 6; i++)
+      for (int j = 0; j < 6; j++) {
+        sym &= K[i][j] == K[j][i];
+        const int coupled = (i == j) || (i == 1 && j == 5) || (i == 5 && j == 1) || (i == 2 && j == 4) ||
+                            (i == 4 && j == 2);
+        if (!coupled) zeros &= K[i][j] == 0.0;
+      }
+    CHECK(sym);
+    CHECK(zeros);
+    /* One element clamped at a: tip deflection under P is P L^3/(3 EI) + P L/(kGA), exactly. */
+    const double P = 1200.0;
+    const double det = K[2][2] * K[4][4] - K[2][4] * K[4][2];
+    const double w = P * K[4][4] / det; /* solve [K22 K24; K42 K44] (w, ty) = (P, 0) */
+    const double want = P * L * L * L / (3 * p.EIyy) + (eb ? 0.0 : P * L / p.kGAz);
+    CHECK_REL(w, want, 1e-12);
+  }
+}
+
+static void test_rows_equal_closed_form_12(void) {
+  for (int eb = 0; eb <= 1; eb++) {
+    const BeamProps p = bar(eb);
+    const double L = 0.25;
+    BeamElement e = {0};
+    beam_init(&e, &p, L);
+    pose_identity(&e.frame_a);
+    pose_identity(&e.frame_b);
+    Pose Ta, Tb;
+    pose_identity(&Ta);
+    pose_identity(&Tb);
+    Tb.p[0] = L;
+    double Kr[12][12], Kc[12][12];
+    row_stiffness12(&e, &Ta, &Tb, Kr);
+    beam_stiffness12(&p, L, Kc);
+    double scale = 0;
+    for (int i = 0; i < 12; i++) scale = fmax(scale, fabs(Kc[i][i]));
+    int sym = 1;
+    for (int i = 0; i < 12; i++)
+      for (int j = 0; j < 12; j++) {
+        sym &= Kc[i][j] == Kc[j][i];
+        /* finite differences: agree to 1e-6 of the largest entry of each row/column pair */
+        const double tol = 1e-6 * sqrt(fabs(Kc[i][i] * Kc[j][j])) + 1e-9 * scale;
+        CHECK_NEAR(Kr[i][j], Kc[i][j], tol);
+      }
+    CHECK(sym);
+  }
+}
+
+/* K times a rigid-body mode of the two nodes must vanish (fails with the paper's typo). */
+static void test_closed_form_rigid_modes(void) {
+  const BeamProps p = bar(0);
+  const double L = 0.3;
+  double K[12][12];
+  beam_stiffness12(&p, L, K);
+  for (int mode = 0; mode < 6; mode++) {
+    double u[12] = {0};
+    if (mode < 3) {
+      u[mode] = u[6 + mode] = 1.0; /* translation */
+    } else {
+      const int ax = mode - 3;   /* rotation about axis ax through node a */
+      u[3 + ax] = u[9 + ax] = 1.0;
+      const double r[3] = {L, 0, 0}, w[3] = {ax == 0, ax == 1, ax == 2};
+      double v[3];
+      v3_cross(v, w, r);
+      for (int k = 0; k < 3; k++) u[6 + k] = v[k];
+    }
+    double fmax_ = 0;
+    for (int i = 0; i < 12; i++) {
+      double f = 0;
+      for (int j = 0; j < 12; j++) f += K[i][j] * u[j];
+      fmax_ = fmax(fmax_, fabs(f));
+    }
+    CHECK_NEAR(fmax_, 0.0, 1e-9 * K[5][5]);
+  }
+}
+
+static void test_rigid_motion_no_force(void) {
+  const BeamProps p = bar(0);
+  const double L = 0.2;
+  BeamElement e = {0};
+  beam_init(&e, &p, L);
+  /* Element frames rotated in their bodies, to exercise frame composition. */
+  const double ra[3] = {0.3, -0.2, 0.1}, rb[3] = {-0.1, 0.4, 0.2};
+  q_from_rotvec(e.frame_a.q, ra);
+  q_from_rotvec(e.frame_b.q, rb);
+  v3_set(e.frame_a.p, 0.01, 0.02, -0.03);
+  v3_set(e.frame_b.p, -0.02, 0.01, 0.05);
+  /* Undeformed: world frame A = I at origin, B = A translated by L along x. */
+  Pose A, B, Ta, Tb, inv;
+  pose_identity(&A);
+  B = A;
+  B.p[0] = L;
+  /* Body poses so that Ta * frame_a = A and Tb * frame_b = B. */
+  q_conj(inv.q, e.frame_a.q);
+  q_rotate(inv.p, inv.q, e.frame_a.p);
+  v3_scale(inv.p, inv.p, -1.0);
+  pose_mul(&Ta, &A, &inv);
+  q_conj(inv.q, e.frame_b.q);
+  q_rotate(inv.p, inv.q, e.frame_b.p);
+  v3_scale(inv.p, inv.p, -1.0);
+  pose_mul(&Tb, &B, &inv);
+  PhysRow rows[6];
+  beam_rows(&e, &Ta, &Tb, rows);
+  for (int i = 0; i < 6; i++) CHECK_NEAR(rows[i].C, 0.0, 1e-12);
+  /* Rigid motion: 75 deg about an oblique axis plus a 2 m translation. */
+  const double axis[3] = {0.48, -0.6, 0.64}, angle = 75.0 * M_PI / 180.0;
+  double rv[3];
+  v3_scale(rv, axis, angle);
+  Pose R;
+  q_from_rotvec(R.q, rv);
+  v3_set(R.p, 2.0, -1.0, 0.5);
+  Pose Ta2, Tb2;
+  pose_mul(&Ta2, &R, &Ta);
+  pose_mul(&Tb2, &R, &Tb);
+  beam_rows(&e, &Ta2, &Tb2, rows);
+  for (int i = 0; i < 6; i++) CHECK_NEAR(rows[i].C, 0.0, 1e-12);
+  /* Sanity: a real deformation does give row values (a 1 mm transverse offset of b). */
+  Tb2.p[2] += 1e-3;
+  beam_rows(&e, &Ta2, &Tb2, rows);
+  const double c[3] = {rows[0].C, rows[1].C, rows[2].C};
+  CHECK_NEAR(v3_norm(c), 1e-3, 1e-12);
+}
+
+int main(void) {
+  test_tip_stiffness_closed_form();
+  test_rows_equal_closed_form_12();
+  test_closed_form_rigid_modes();
+  test_rigid_motion_no_force();
+  return check_report("test_beam");
+}
