@@ -7,6 +7,7 @@
  * materials, sections, beams, supports, test. */
 #include "model/model.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -409,8 +410,8 @@ static int compile_loads(Compiler *c, const SpecNode *test) {
 }
 
 static int compile_test(Compiler *c, const SpecNode *root) {
-  static const char *const keys[] = {"type", "solver", "step", "ramp", "max_time", "settle",
-                                     "gravity", "loads", NULL};
+  static const char *const keys[] = {"type", "solver", "step", "output_step", "ramp", "max_time",
+                                     "settle", "gravity", "loads", NULL};
   static const char *const settle_keys[] = {"velocity", "force", "steps", NULL};
   static const char *const types[] = {"static_load", NULL};
   static const char *const solvers[] = {"implicit", "explicit", NULL};
@@ -429,6 +430,11 @@ static int compile_test(Compiler *c, const SpecNode *root) {
     return -1;
   if (t->max_time <= t->ramp) return fail_at(c, test, "max_time", "max_time must be longer than ramp");
   if (t->step > t->max_time) return fail_at(c, test, "step", "step is longer than max_time");
+  double output_step = t->step;
+  if (read_positive(c, test, "output_step", 0, 0, &output_step) < 0) return -1;
+  t->record_every = (int)floor(output_step / t->step + 1e-6);
+  if (t->record_every < 1 || fabs(t->record_every * t->step - output_step) > 1e-9 * output_step)
+    return fail_at(c, test, "output_step", "output_step must be a whole multiple of step");
   const SpecNode *settle = spec_get(test, "settle");
   if (!settle) return spec_fail(c->err, c->spec, test, "missing required key 'settle'");
   if (spec_check_keys(c->spec, settle, "test.settle", settle_keys, c->err) ||

@@ -48,6 +48,7 @@ typedef struct {
   TestType type;
   SolverMethod solver;
   double step;          /* s */
+  int record_every;     /* channels are recorded every this many steps (and at the end) */
   double ramp;          /* s, load ramp duration (smoothstep) */
   double max_time;      /* s, give up if not settled by then */
   double settle_velocity; /* m/s: every node slower than this ... */

@@ -138,9 +138,10 @@ int scenario_run(const Model *m, SimData *d, const ScenarioHooks *hooks, Channel
     if (sim_step(m, d, err, errlen)) return -1;
     speed = max_speed(m, d);
     res = residual(m, d, reaction);
-    record(m, d, ch, s, speed, res, reaction);
     const int loaded = d->t >= t->ramp;
     calm = (loaded && speed < t->settle_velocity && res < t->settle_force) ? calm + 1 : 0;
+    const int done = calm >= t->settle_steps || d->steps == max_steps;
+    if (done || d->steps % t->record_every == 0) record(m, d, ch, s, speed, res, reaction);
     if (calm >= t->settle_steps) {
       result->settled = 1;
       result->settle_time = d->t;

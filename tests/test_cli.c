@@ -1,0 +1,247 @@
+/* test_cli.c: the ctbarig command line, run as a user runs it.
+ *  - every class of bad input is one line "FILE:LINE:COL: message" on stderr, exit 2, and no
+ *    output directory (not even DIR.partial);
+ *  - --set overrides change the result, and --set on a missing path is an error;
+ *  - a good run writes channels.csv, summary.json and run.log, and the same rig gives the
+ *    same bytes twice;
+ *  - --help documents the commands. */
+#include <stdlib.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "check.h"
+
+#define RIG CTBARIG_SOURCE_DIR "/rigs/cantilever_table1.yaml"
+
+static char tmpdir[256];
+
+static char *read_file(const char *path) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  fseek(f, 0, SEEK_END);
+  long n = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char *buf = malloc((size_t)n + 1);
+  size_t got = fread(buf, 1, (size_t)n, f);
+  buf[got] = '\0';
+  fclose(f);
+  return buf;
+}
+
+static void write_file(const char *path, const char *text) {
+  FILE *f = fopen(path, "wb");
+  fputs(text, f);
+  fclose(f);
+}
+
+static int exists(const char *path) {
+  struct stat st;
+  return stat(path, &st) == 0;
+}
+
+/* Runs ctbarig with args; returns the exit code, stderr in *err (malloc'd). */
+static int ctbarig(const char *args, char **out, char **err) {
+  char cmd[4096], outp[300], errp[300];
+  snprintf(outp, sizeof outp, "%s/stdout", tmpdir);
+  snprintf(errp, sizeof errp, "%s/stderr", tmpdir);
+  snprintf(cmd, sizeof cmd, "%s %s >%s 2>%s", CTBARIG_BINARY, args, outp, errp);
+  int status = system(cmd);
+  if (out) *out = read_file(outp);
+  if (err) *err = read_file(errp);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/* Line number (1-based) of the first line of `text` containing `needle`. */
+static int line_of(const char *text, const char *needle) {
+  const char *p = strstr(text, needle);
+  if (!p) return -1;
+  int line = 1;
+  for (const char *q = text; q < p; q++) line += *q == '\n';
+  return line;
+}
+
+/* The rig with the first occurrence of `from` replaced by `to`. */
+static char *edited_rig(const char *from, const char *to) {
+  char *rig = read_file(RIG);
+  char *p = strstr(rig, from);
+  if (!p) {
+    fprintf(stderr, "test bug: '%s' not in the rig\n", from);
+    return rig;
+  }
+  size_t n = strlen(rig) - strlen(from) + strlen(to) + 1;
+  char *res = malloc(n);
+  snprintf(res, n, "%.*s%s%s", (int)(p - rig), rig, to, p + strlen(from));
+  free(rig);
+  return res;
+}
+
+typedef struct {
+  const char *from, *to;  /* edit of the shipped rig */
+  const char *at;         /* text on the line where the error must point ("" = line 1) */
+  int col;                /* expected column, 0 = do not check */
+  const char *message;    /* expected part of the message */
+  int col_line;           /* expected line when `at` is NULL */
+} BadCase;
+
+static void check_rejected(const char *rigpath, const char *text, const BadCase *c) {
+  char args[1024], outdir[300], partial[320], prefix[400];
+  snprintf(outdir, sizeof outdir, "%s/out", tmpdir);
+  snprintf(partial, sizeof partial, "%s.partial", outdir);
+  snprintf(args, sizeof args, "run %s --quiet --out %s", rigpath, outdir);
+  char *err = NULL;
+  const int rc = ctbarig(args, NULL, &err);
+  const int line = c->at ? (c->at[0] ? line_of(text, c->at) : 1) : c->col_line;
+  if (c->col)
+    snprintf(prefix, sizeof prefix, "%s:%d:%d: ", rigpath, line, c->col);
+  else
+    snprintf(prefix, sizeof prefix, "%s:%d:", rigpath, line);
+  CHECK(rc == 2);
+  CHECK_STR_CONTAINS(err, prefix);
+  CHECK(err && strncmp(err, prefix, strlen(prefix)) == 0);
+  CHECK_STR_CONTAINS(err, c->message);
+  CHECK(err && strchr(err, '\n') == err + strlen(err) - 1); /* exactly one line */
+  CHECK(!exists(outdir) && !exists(partial));
+  if (rc != 2 || !err || !strstr(err, c->message)) fprintf(stderr, "  case '%s' -> '%s': got: %s\n", c->from, c->to, err ? err : "");
+  free(err);
+}
+
+static void test_rejections(void) {
+  static const BadCase cases[] = {
+      {"elements: 1", "elemnts: 1", "elemnts: 1", 7, "unknown key 'elemnts' in beam (did you mean 'elements'?)", 0},
+      {"      nu: 0.3\n", "", "- name: steel", 0, "missing required key 'nu'", 0},
+      {"E: 210000", "E: [210000]", "E: [210000]", 10, "expected a number", 0},
+      {"E: 210000", "E: .nan", "E: .nan", 10, "not a finite number", 0},
+      {"E: 210000", "E: 1e999", "E: 1e999", 10, "not a finite number", 0},
+      {"E: 210000", "E: 0", "E: 0", 10, "E must be > 0", 0},
+      {"E: 210000", "E: -210000", "E: -210000", 10, "E must be > 0", 0},
+      {"nu: 0.3", "nu: 0.5", "nu: 0.5", 11, "nu must lie in (-1, 0.5)", 0},
+      {"nu: 0.3", "nu: -1.2", "nu: -1.2", 11, "nu must lie in (-1, 0.5)", 0},
+      {"density: 7.85e-6", "density: -7.85e-6", "density: -7.85e-6", 16, "density must be >= 0", 0},
+      {"density: 7.85e-6", "density: 7850", "density: 7850", 16, "not physical in kg/mm^3", 0},
+      {"to: [1000, 0, 0]", "to: [0, 0, 0]", "to: [0, 0, 0]", 11, "zero-length beam", 0},
+      {"elements: 1", "elements: 0", "elements: 0", 17, "elements must be 1 to", 0},
+      {"elements: 1", "elements: 2.5", "elements: 2.5", 17, "expected a whole number", 0},
+      {"step: 0.001", "step: 0", "step: 0", 9, "step must be > 0", 0},
+      {"step: 0.001", "step: -0.001", "step: -0.001", 9, "step must be > 0", 0},
+      {"theory: timoshenko", "theory: timoshenkoo", "theory: timoshenkoo", 15, "is not a valid theory", 0},
+      {"z_axis: [0, 0, 1]", "z_axis: [1, 0, 0]", "z_axis: [1, 0, 0]", 15, "not parallel", 0},
+      {"z_axis: [0, 0, 1]", "z_axis: [0, 1]", "z_axis: [0, 1]", 15, "expected 3 numbers", 0},
+      {"section: bar_6x110", "section: bar", "section: bar", 16, "no section named 'bar'", 0},
+      {"node: beam.end", "node: beam.tip", "node: beam.tip", 13, "no node 'beam.tip'", 0},
+      {"width: 6 ", "width: 0 ", "width: 0 ", 14, "width must be > 0", 0},
+  };
+  char path[300];
+  snprintf(path, sizeof path, "%s/bad.yaml", tmpdir);
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    char *text = edited_rig(cases[i].from, cases[i].to);
+    write_file(path, text);
+    check_rejected(path, text, &cases[i]);
+    free(text);
+  }
+  /* Not YAML, and empty. */
+  /* libyaml notices the unclosed flow sequence at the end of the input (line 4). */
+  static const BadCase not_yaml = {"", "", NULL, 1, "YAML syntax error: did not find expected ',' or ']'", 4};
+  const char *broken = "rig: x\nmodel:\n  - [unclosed\n";
+  write_file(path, broken);
+  check_rejected(path, broken, &not_yaml);
+  static const BadCase empty = {"", "", "", 1, "empty rig file", 0};
+  write_file(path, "# nothing but a comment\n");
+  check_rejected(path, "", &empty);
+  static const BadCase not_map = {"", "", "", 1, "map", 0};
+  write_file(path, "- just\n- a list\n");
+  check_rejected(path, "", &not_map);
+}
+
+static void test_set_errors(void) {
+  char *err = NULL;
+  int rc = ctbarig("check " RIG " --set model.nothere.x=1", NULL, &err);
+  CHECK(rc == 2);
+  CHECK_STR_CONTAINS(err, "--set model.nothere.x=1: ");
+  CHECK_STR_CONTAINS(err, "no key 'nothere'");
+  free(err);
+  rc = ctbarig("check " RIG " --set test.stepp=0.002", NULL, &err);
+  CHECK(rc == 2);
+  CHECK_STR_CONTAINS(err, "unknown key 'stepp' in test (did you mean 'step'?)");
+  free(err);
+  rc = ctbarig("check " RIG " --set model.beams.7.elements=2", NULL, &err);
+  CHECK(rc == 2);
+  free(err);
+  rc = ctbarig("check " RIG " --set model.beams.beam.elements=0", NULL, &err);
+  CHECK(rc == 2);
+  CHECK_STR_CONTAINS(err, "--set model.beams.beam.elements=0: elements must be 1 to");
+  free(err);
+  rc = ctbarig("check " RIG " --set model.beams.beam.elements=16", NULL, &err);
+  CHECK(rc == 0);
+  free(err);
+}
+
+static void test_run_outputs(void) {
+  char args[600], path[400];
+  char *out = NULL, *csv1, *csv2, *sum1, *sum2;
+  snprintf(args, sizeof args, "run " RIG " --quiet --out %s/run1 --set model.beams.beam.elements=4", tmpdir);
+  CHECK(ctbarig(args, &out, NULL) == 0);
+  CHECK_STR_CONTAINS(out, "tip_displacement_mm = 2.889");
+  free(out);
+  snprintf(args, sizeof args, "run " RIG " --quiet --out %s/run2 --set model.beams.beam.elements=4", tmpdir);
+  CHECK(ctbarig(args, NULL, NULL) == 0);
+  snprintf(path, sizeof path, "%s/run1/channels.csv", tmpdir);
+  csv1 = read_file(path);
+  snprintf(path, sizeof path, "%s/run2/channels.csv", tmpdir);
+  csv2 = read_file(path);
+  CHECK(csv1 && csv2 && strcmp(csv1, csv2) == 0); /* deterministic to the byte */
+  CHECK_STR_CONTAINS(csv1, "time [s],load_factor [-],tip_dx [mm]");
+  snprintf(path, sizeof path, "%s/run1/summary.json", tmpdir);
+  sum1 = read_file(path);
+  snprintf(path, sizeof path, "%s/run2/summary.json", tmpdir);
+  sum2 = read_file(path);
+  CHECK_STR_CONTAINS(sum1, "\"status\": \"ok\"");
+  CHECK_STR_CONTAINS(sum1, "\"tip_displacement_mm\": 2.889");
+  CHECK_STR_CONTAINS(sum1, "\"step_s\": 0.001");
+  CHECK_STR_CONTAINS(sum1, "\"wall_time_s\"");
+  /* Same bytes apart from the wall time line. */
+  char *w1 = strstr(sum1, "\"wall_time_s\""), *w2 = strstr(sum2, "\"wall_time_s\"");
+  CHECK(w1 && w2 && (w1 - sum1) == (w2 - sum2) && strncmp(sum1, sum2, (size_t)(w1 - sum1)) == 0);
+  snprintf(path, sizeof path, "%s/run1/run.log", tmpdir);
+  CHECK(exists(path));
+  snprintf(path, sizeof path, "%s/run1.partial", tmpdir);
+  CHECK(!exists(path));
+  free(csv1);
+  free(csv2);
+  free(sum1);
+  free(sum2);
+  /* A run that does not settle says so and exits 3. */
+  snprintf(args, sizeof args, "run " RIG " --quiet --out %s/run3 --set test.max_time=0.06", tmpdir);
+  CHECK(ctbarig(args, NULL, NULL) == 3);
+  snprintf(path, sizeof path, "%s/run3/summary.json", tmpdir);
+  sum1 = read_file(path);
+  CHECK_STR_CONTAINS(sum1, "\"status\": \"not_settled\"");
+  free(sum1);
+}
+
+static void test_help(void) {
+  char *out = NULL;
+  CHECK(ctbarig("--help", &out, NULL) == 0);
+  CHECK_STR_CONTAINS(out, "run RIG.yaml");
+  CHECK_STR_CONTAINS(out, "check RIG.yaml");
+  free(out);
+  CHECK(ctbarig("run --help", &out, NULL) == 0);
+  CHECK_STR_CONTAINS(out, "--set PATH=VALUE");
+  CHECK_STR_CONTAINS(out, "--out DIR");
+  free(out);
+  CHECK(ctbarig("frobnicate x.yaml", NULL, NULL) == 1);
+  CHECK(ctbarig("run", NULL, NULL) == 1);
+  CHECK(ctbarig("run " RIG " --bogus", NULL, NULL) == 1);
+}
+
+int main(void) {
+  snprintf(tmpdir, sizeof tmpdir, "/tmp/ctbarig_test_cli_XXXXXX");
+  if (!mkdtemp(tmpdir)) return 1;
+  test_rejections();
+  test_set_errors();
+  test_run_outputs();
+  test_help();
+  char cmd[400];
+  snprintf(cmd, sizeof cmd, "rm -rf %s", tmpdir);
+  if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", tmpdir);
+  return check_report("test_cli");
+}
