@@ -216,6 +216,19 @@ static void test_run_outputs(void) {
   sum1 = read_file(path);
   CHECK_STR_CONTAINS(sum1, "\"status\": \"not_settled\"");
   free(sum1);
+  /* Explicit forces at a step far too large diverge: the run stops with status failed. */
+  char *err = NULL;
+  snprintf(args, sizeof args,
+           "run " RIG " --quiet --out %s/run4 --set test.solver=explicit --set test.step=1e-4 "
+           "--set model.beams.beam.elements=4", tmpdir);
+  CHECK(ctbarig(args, NULL, &err) == 3);
+  CHECK_STR_CONTAINS(err, "run failed: the simulation diverged");
+  free(err);
+  snprintf(path, sizeof path, "%s/run4/summary.json", tmpdir);
+  sum1 = read_file(path);
+  CHECK_STR_CONTAINS(sum1, "\"status\": \"failed\"");
+  CHECK_STR_CONTAINS(sum1, "diverged");
+  free(sum1);
 }
 
 static void test_help(void) {

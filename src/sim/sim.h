@@ -25,13 +25,15 @@ typedef struct {
   int *group;          /* nelem: physics row group of each element */
   PhysRow *rows;       /* 6 * nelem: element rows of the last step */
   double *row_force;   /* 6 * nelem: row forces of the last step (N, N m) */
+  double diverged_at;  /* m: a body this far from its start means the run has diverged */
 } SimData;
 
 /* Builds the physics world of the model. NULL with err on failure. */
 SimData *sim_create(const Model *m, char *err, size_t errlen);
 void sim_free(SimData *d);
 
-/* One step of the model's time step. 0, or -1 with err (solver failure, non-finite state). */
+/* One step of the model's time step. 0, or -1 with err (solver failure, non-finite or
+ * diverged state). */
 int sim_step(const Model *m, SimData *d, char *err, size_t errlen);
 
 /* Force and moment (about the body origin) that element e exerts on body `body`

@@ -1,6 +1,7 @@
 /* step.c: SimData and the staged step (see sim.h). */
 #include "sim/sim.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -29,6 +30,10 @@ SimData *sim_create(const Model *m, char *err, size_t errlen) {
   }
   for (int e = 0; e < m->nelem; e++)
     d->group[e] = phys_add_row_group(d->world, m->elem[e].body_a, m->elem[e].body_b, 6);
+  double extent = 0.1;
+  for (int i = 0; i < m->nbody; i++)
+    for (int j = 0; j < i; j++) extent = fmax(extent, v3_dist(m->body[i].pose0.p, m->body[j].pose0.p));
+  d->diverged_at = 100.0 * extent;
   return d;
 oom:
   snprintf(err, errlen, "out of memory building the physics world");
@@ -69,21 +74,28 @@ static int sim_integrate(const Model *m, SimData *d, char *err, size_t errlen) {
   return 0;
 }
 
-/* Stage 4: state and row forces back from the world. */
-static void sim_sense(const Model *m, SimData *d) {
+/* Stage 4: state and row forces back from the world; a body far from the model has
+ * diverged (Bullet keeps such states finite, so the finiteness test alone misses it). */
+static int sim_sense(const Model *m, SimData *d, char *err, size_t errlen) {
   for (int i = 0; i < m->nbody; i++) {
     phys_get_pose(d->world, i, &d->pose[i]);
     phys_get_velocity(d->world, i, d->vel[i], d->vel[i] + 3);
+    const double moved = v3_dist(d->pose[i].p, m->body[i].pose0.p);
+    if (!(moved < d->diverged_at)) {
+      snprintf(err, errlen, "the simulation diverged at t = %.6g s: %s moved %.3g m (step too large?)",
+               d->t, m->body[i].name, moved);
+      return -1;
+    }
   }
   for (int e = 0; e < m->nelem; e++) phys_row_forces(d->world, d->group[e], &d->row_force[6 * e]);
+  return 0;
 }
 
 int sim_step(const Model *m, SimData *d, char *err, size_t errlen) {
   sim_elements(m, d);
   sim_actuate(m, d);
   if (sim_integrate(m, d, err, errlen)) return -1;
-  sim_sense(m, d);
-  return 0;
+  return sim_sense(m, d, err, errlen);
 }
 
 void sim_element_load_on(const Model *m, const SimData *d, int e, int body, double force[3],
