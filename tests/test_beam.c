@@ -151,6 +151,10 @@ static void test_rigid_motion_no_force(void) {
   q_from_rotvec(e.frame_b.q, rb);
   v3_set(e.frame_a.p, 0.01, 0.02, -0.03);
   v3_set(e.frame_b.p, -0.02, 0.01, 0.05);
+  e.centroid[0] = 0.012;
+  e.centroid[1] = -0.02;
+  e.shear_centre[0] = -0.01;
+  e.shear_centre[1] = 0.035;
   /* Undeformed: world frame A = I at origin, B = A translated by L along x. */
   Pose A, B, Ta, Tb, inv;
   pose_identity(&A);
@@ -187,10 +191,73 @@ static void test_rigid_motion_no_force(void) {
   CHECK_NEAR(v3_norm(c), 1e-3, 1e-12);
 }
 
+/* Tip block of the rows (node a fixed) by finite differences, solved for a tip load. */
+static void tip_response(const BeamElement *e, const double f[6], double u[6]) {
+  Pose Ta, Tb;
+  pose_identity(&Ta);
+  pose_identity(&Tb);
+  Tb.p[0] = e->L;
+  double K[12][12], A[6][7];
+  row_stiffness12(e, &Ta, &Tb, K);
+  for (int i = 0; i < 6; i++) {
+    for (int j = 0; j < 6; j++) A[i][j] = K[6 + i][6 + j];
+    A[i][6] = f[i];
+  }
+  for (int c = 0; c < 6; c++) { /* Gauss-Jordan with partial pivoting */
+    int p = c;
+    for (int r = c + 1; r < 6; r++)
+      if (fabs(A[r][c]) > fabs(A[p][c])) p = r;
+    for (int k = 0; k < 7; k++) {
+      double t = A[c][k];
+      A[c][k] = A[p][k];
+      A[p][k] = t;
+    }
+    for (int r = 0; r < 6; r++) {
+      if (r == c) continue;
+      const double m = A[r][c] / A[c][c];
+      for (int k = c; k < 7; k++) A[r][k] -= m * A[c][k];
+    }
+  }
+  for (int i = 0; i < 6; i++) u[i] = A[i][6] / A[i][i];
+}
+
+/* Offsets: a transverse force through the shear centre bends without twist; through the
+ * centroid it also twists by F e L / GJ; an axial force on the centroid line does not bend. */
+static void test_offsets(void) {
+  const BeamProps p = bar(0);
+  const double L = 0.4, F = 100.0, ys = -0.03, zs = 0.01, yc = 0.02, zc = -0.005;
+  BeamElement e = {0};
+  beam_init(&e, &p, L);
+  pose_identity(&e.frame_a);
+  pose_identity(&e.frame_b);
+  e.centroid[0] = yc;
+  e.centroid[1] = zc;
+  e.shear_centre[0] = ys;
+  e.shear_centre[1] = zs;
+  double u[6];
+  /* F along z at (L, ys, zs): moment about the node = r x F = (ys F, 0, 0) */
+  const double at_sc[6] = {0, 0, F, ys * F, 0, 0};
+  tip_response(&e, at_sc, u);
+  CHECK_NEAR(u[3], 0.0, 1e-12);
+  CHECK_REL(u[2], F * L * L * L / (3 * p.EIyy) + F * L / p.kGAz, 1e-6);
+  /* the same force at the centroid: extra torque (yc - ys) F */
+  const double at_c[6] = {0, 0, F, yc * F, 0, 0};
+  tip_response(&e, at_c, u);
+  CHECK_REL(u[3], (yc - ys) * F * L / p.GJ, 1e-6);
+  /* axial force on the centroid line: moments (zc F, -yc F) about the node; pure stretch */
+  const double axial[6] = {F, 0, 0, 0, zc * F, -yc * F};
+  tip_response(&e, axial, u);
+  CHECK_REL(u[0], F * L / p.EA, 1e-6);
+  /* a wrong centroid line would rotate the tip by about yc F L / EIzz = 1.9e-3 rad */
+  CHECK_NEAR(u[4], 0.0, 1e-9);
+  CHECK_NEAR(u[5], 0.0, 1e-9);
+}
+
 int main(void) {
   test_tip_stiffness_closed_form();
   test_rows_equal_closed_form_12();
   test_closed_form_rigid_modes();
   test_rigid_motion_no_force();
+  test_offsets();
   return check_report("test_beam");
 }

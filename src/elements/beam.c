@@ -63,6 +63,8 @@ void beam_init(BeamElement *e, const BeamProps *p, double L) {
   e->k[3] = p->GJ / L;
   e->k[4] = p->EIyy / L;
   e->k[5] = p->EIzz / L;
+  e->centroid[0] = e->centroid[1] = 0.0;
+  e->shear_centre[0] = e->shear_centre[1] = 0.0;
 }
 
 /* Inverse of the left Jacobian of SO(3): d(theta)/dt = Jinv(theta) omega, omega being the
@@ -83,15 +85,23 @@ static void so3_left_jacobian_inv(const double th[3], double J[3][3]) {
     }
 }
 
+/* Mid-points of the line at section offset (y, z), carried by a (at +L/2) and by b (at -L/2). */
+static void mid_points(const BeamElement *e, const Pose *A, const Pose *B, const double off[2],
+                       double Pa[3], double Pb[3]) {
+  const double ha[3] = {0.5 * e->L, off[0], off[1]}, hb[3] = {-0.5 * e->L, off[0], off[1]};
+  pose_apply(Pa, A, ha);
+  pose_apply(Pb, B, hb);
+}
+
 void beam_rows(const BeamElement *e, const Pose *Ta, const Pose *Tb, PhysRow rows[6]) {
   Pose A, B;
   pose_mul(&A, Ta, &e->frame_a);
   pose_mul(&B, Tb, &e->frame_b);
-  const double half_a[3] = {0.5 * e->L, 0, 0}, half_b[3] = {-0.5 * e->L, 0, 0};
-  double Pa[3], Pb[3], d[3];
-  pose_apply(Pa, &A, half_a);
-  pose_apply(Pb, &B, half_b);
-  v3_sub(d, Pb, Pa);
+  double Pca[3], Pcb[3], Psa[3], Psb[3], dc[3], ds[3];
+  mid_points(e, &A, &B, e->centroid, Pca, Pcb);
+  mid_points(e, &A, &B, e->shear_centre, Psa, Psb);
+  v3_sub(dc, Pcb, Pca);
+  v3_sub(ds, Psb, Psa);
 
   double qa_inv[4], qrel[4], th[3], Jinv[3][3];
   q_conj(qa_inv, A.q);
@@ -104,25 +114,32 @@ void beam_rows(const BeamElement *e, const Pose *Ta, const Pose *Tb, PhysRow row
     memset(r, 0, sizeof *r);
     r->body_a = e->body_a;
     r->body_b = e->body_b;
-    v3_copy(r->point, Pb);
     r->k = e->k[i];
     r->c = e->beta * e->k[i];
     if (i < 3) {
+      /* axial on the centroid line, shear on the shear-centre line */
       q_axis(r->lin, A.q, i);
-      r->C = v3_dot(r->lin, d);
+      v3_copy(r->point, i == 0 ? Pcb : Psb);
+      r->C = v3_dot(r->lin, i == 0 ? dc : ds);
     } else {
+      v3_copy(r->point, Psb);
       q_rotate(r->ang, A.q, Jinv[i - 3]);
       r->C = th[i - 3];
     }
   }
 }
 
-void beam_end_load(const PhysRow rows[6], const double row_force[6], double force[3],
-                   double moment_about_mid[3]) {
+void beam_end_load(const PhysRow rows[6], const double row_force[6], const double about[3],
+                   double force[3], double moment[3]) {
   v3_set(force, 0, 0, 0);
-  v3_set(moment_about_mid, 0, 0, 0);
+  v3_set(moment, 0, 0, 0);
   for (int i = 0; i < 6; i++) {
-    v3_axpy(force, row_force[i], rows[i].lin);
-    v3_axpy(moment_about_mid, row_force[i], rows[i].ang);
+    double f[3], r[3], rf[3];
+    v3_scale(f, rows[i].lin, row_force[i]);
+    v3_add(force, force, f);
+    v3_sub(r, rows[i].point, about);
+    v3_cross(rf, r, f);
+    v3_add(moment, moment, rf);
+    v3_axpy(moment, row_force[i], rows[i].ang);
   }
 }

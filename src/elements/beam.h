@@ -30,10 +30,15 @@ typedef struct {
 
 typedef struct {
   int body_a, body_b;   /* physics body ids */
-  Pose frame_a, frame_b; /* element end frames in body coordinates */
+  Pose frame_a, frame_b; /* element end frames in body coordinates (x along the element, y and z
+                          * the section's principal axes) */
   double L;             /* m */
   double k[6];          /* row stiffness: N/m (x, y, z), N m/rad (about x, y, z) */
   double beta;          /* stiffness-proportional damping, s (row damping c = beta k) */
+  double centroid[2];   /* m, (y, z) of the centroid in the element frame: the axial row acts
+                         * on the centroid line */
+  double shear_centre[2]; /* m, (y, z) of the shear centre: the shear rows act on the shear
+                           * centre line, so a transverse force off it twists the element */
 } BeamElement;
 
 /* Shear factors P_y = 12 EIzz / (kGAy L^2), P_z = 12 EIyy / (kGAz L^2); zero for EB. */
@@ -47,15 +52,16 @@ void beam_tip_stiffness(const BeamProps *p, double L, double K[6][6]);
  * (u_a, theta_a, u_b, theta_b), each 3 components. */
 void beam_stiffness12(const BeamProps *p, double L, double K[12][12]);
 
-/* Fills e->L and e->k from the section; frames, bodies and beta are left to the caller. */
+/* Fills e->L and e->k from the section and zeroes the offsets; frames, bodies and beta are
+ * left to the caller. */
 void beam_init(BeamElement *e, const BeamProps *p, double L);
 
 /* The six rows of the element for world poses Ta, Tb of bodies a and b. */
 void beam_rows(const BeamElement *e, const Pose *Ta, const Pose *Tb, PhysRow rows[6]);
 
-/* Internal force and moment the element exerts on body b, given the six row forces:
- * force (N, world) acting at the mid-point and moment (N m, world). */
-void beam_end_load(const PhysRow rows[6], const double row_force[6], double force[3],
-                   double moment_about_mid[3]);
+/* Force (N) and moment about the world point `about` (N m) that the element exerts on body b,
+ * from its six rows and their forces; body a gets the opposite. */
+void beam_end_load(const PhysRow rows[6], const double row_force[6], const double about[3],
+                   double force[3], double moment[3]);
 
 #endif

@@ -100,14 +100,9 @@ int sim_step(const Model *m, SimData *d, char *err, size_t errlen) {
 
 void sim_element_load_on(const Model *m, const SimData *d, int e, int body, double force[3],
                          double moment[3]) {
-  const PhysRow *rows = &d->rows[6 * e];
-  double f[3], mm[3], r[3], rf[3];
-  beam_end_load(rows, &d->row_force[6 * e], f, mm); /* on body b, at the row point */
-  const double sign = body == m->elem[e].body_b ? 1.0 : -1.0;
-  v3_sub(r, rows[0].point, d->pose[body].p);
-  v3_cross(rf, r, f);
-  for (int k = 0; k < 3; k++) {
-    force[k] = sign * f[k];
-    moment[k] = sign * (mm[k] + rf[k]);
+  beam_end_load(&d->rows[6 * e], &d->row_force[6 * e], d->pose[body].p, force, moment);
+  if (body != m->elem[e].body_b) {
+    v3_scale(force, force, -1.0);
+    v3_scale(moment, moment, -1.0);
   }
 }
