@@ -5,94 +5,15 @@
  * beam into node bodies and Timoshenko elements. Every rejection names the file, line and
  * column of the offending value. The order of the stages is the order of the file:
  * materials, sections, beams, supports, test. */
-#include "model/model.h"
+#include "model/compile.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#define MM 1e-3             /* mm -> m */
-#define MPA 1e6             /* MPa -> Pa */
-#define KG_PER_MM3 1e9      /* kg/mm^3 -> kg/m^3 */
 #define MAX_DENSITY 1e-4    /* kg/mm^3: ten times osmium; beyond that the unit is wrong */
 #define MAX_ELEMENTS 10000
-
-typedef struct {
-  const char *name;
-  const SpecNode *node;
-  double E, nu, density; /* Pa, -, kg/m^3 */
-} Material;
-
-typedef struct {
-  const char *name;
-  const SpecNode *node;
-  SectionProps props;   /* shear factors 0 = Cowper's for the material's nu */
-} Section;
-
-typedef struct {
-  const Spec *spec;
-  SpecError *err;
-  Model *m;
-  int nmat, nsec;
-  Material *mat;
-  Section *sec;
-} Compiler;
-
-/* --- small checks ------------------------------------------------------------------ */
-
-static int fail_at(Compiler *c, const SpecNode *map, const char *key, const char *msg) {
-  const SpecNode *n = key ? spec_get(map, key) : map;
-  return spec_fail(c->err, c->spec, n ? n : map, "%s", msg);
-}
-
-/* Reads a number that must be > 0 (or >= 0 when allow_zero). */
-static int read_positive(Compiler *c, const SpecNode *map, const char *key, int required,
-                         int allow_zero, double *out) {
-  int rc = spec_number(c->spec, map, key, required, out, c->err);
-  if (rc != 0) return rc;
-  if (*out < 0.0 || (!allow_zero && *out == 0.0)) {
-    char msg[160];
-    snprintf(msg, sizeof msg, "%s must be %s 0, got %g", key, allow_zero ? ">=" : ">", *out);
-    return fail_at(c, map, key, msg);
-  }
-  return 0;
-}
-
-static const SpecNode *require_seq(Compiler *c, const SpecNode *map, const char *key,
-                                   int required) {
-  const SpecNode *n = spec_get(map, key);
-  if (!n) {
-    if (required) spec_fail(c->err, c->spec, map, "missing required key '%s'", key);
-    return NULL;
-  }
-  if (n->kind != SPEC_SEQ) {
-    spec_fail(c->err, c->spec, n, "expected a list for '%s'", key);
-    return NULL;
-  }
-  if (n->n == 0 && required) {
-    spec_fail(c->err, c->spec, n, "'%s' is empty", key);
-    return NULL;
-  }
-  return n;
-}
-
-/* The item's `name`, unique within its list. */
-static int read_name(Compiler *c, const SpecNode *item, const SpecNode *list, int index,
-                     const char **out) {
-  if (spec_string(c->spec, item, "name", 1, out, c->err)) return -1;
-  if (strlen(*out) >= MODEL_NAME - 8 || strchr(*out, '.'))
-    return fail_at(c, item, "name", "names must be shorter than 56 characters, without '.'");
-  for (int j = 0; j < index; j++) {
-    const SpecNode *other = spec_get(list->items[j], "name");
-    if (other && other->kind == SPEC_SCALAR && strcmp(other->text, *out) == 0) {
-      char msg[160];
-      snprintf(msg, sizeof msg, "duplicate name '%s' (first at line %d)", *out, other->line);
-      return fail_at(c, item, "name", msg);
-    }
-  }
-  return 0;
-}
 
 /* --- materials and sections --------------------------------------------------------- */
 
@@ -100,19 +21,19 @@ static int compile_material(Compiler *c, const SpecNode *item, Material *mat) {
   static const char *const keys[] = {"name", "E", "nu", "density", NULL};
   if (spec_check_keys(c->spec, item, "material", keys, c->err)) return -1;
   double E, nu, rho;
-  if (read_positive(c, item, "E", 1, 0, &E)) return -1;
+  if (compile_positive(c, item, "E", 1, 0, &E)) return -1;
   if (spec_number(c->spec, item, "nu", 1, &nu, c->err)) return -1;
   if (!(nu > -1.0 && nu < 0.5)) {
     char msg[128];
     snprintf(msg, sizeof msg, "nu must lie in (-1, 0.5), got %g", nu);
-    return fail_at(c, item, "nu", msg);
+    return compile_fail_at(c, item, "nu", msg);
   }
   if (spec_number(c->spec, item, "density", 1, &rho, c->err)) return -1;
-  if (rho < 0.0) return fail_at(c, item, "density", "density must be >= 0 (kg/mm^3)");
+  if (rho < 0.0) return compile_fail_at(c, item, "density", "density must be >= 0 (kg/mm^3)");
   if (rho > MAX_DENSITY) {
     char msg[160];
     snprintf(msg, sizeof msg, "density %g is not physical in kg/mm^3 (steel is 7.85e-6)", rho);
-    return fail_at(c, item, "density", msg);
+    return compile_fail_at(c, item, "density", msg);
   }
   mat->node = item;
   mat->E = E * MPA;
@@ -133,23 +54,23 @@ static int compile_section(Compiler *c, const SpecNode *item, Section *sec) {
   double a, b;
   switch ((SectionShape)shape) {
     case SECTION_RECTANGLE:
-      if (read_positive(c, item, "width", 1, 0, &a) || read_positive(c, item, "height", 1, 0, &b))
+      if (compile_positive(c, item, "width", 1, 0, &a) || compile_positive(c, item, "height", 1, 0, &b))
         return -1;
       section_rectangle(s, a * MM, b * MM);
       break;
     case SECTION_CIRCLE:
-      if (read_positive(c, item, "diameter", 1, 0, &a)) return -1;
+      if (compile_positive(c, item, "diameter", 1, 0, &a)) return -1;
       section_circle(s, a * MM);
       break;
     case SECTION_TUBE:
-      if (read_positive(c, item, "diameter", 1, 0, &a) || read_positive(c, item, "wall", 1, 0, &b))
+      if (compile_positive(c, item, "diameter", 1, 0, &a) || compile_positive(c, item, "wall", 1, 0, &b))
         return -1;
-      if (2.0 * b > a) return fail_at(c, item, "wall", "wall thicker than the tube's radius");
+      if (2.0 * b > a) return compile_fail_at(c, item, "wall", "wall thicker than the tube's radius");
       section_tube(s, a * MM, b * MM);
       break;
     case SECTION_GENERAL:
-      if (read_positive(c, item, "area", 1, 0, &s->A) || read_positive(c, item, "Iyy", 1, 0, &s->Iyy) ||
-          read_positive(c, item, "Izz", 1, 0, &s->Izz) || read_positive(c, item, "J", 1, 0, &s->J))
+      if (compile_positive(c, item, "area", 1, 0, &s->A) || compile_positive(c, item, "Iyy", 1, 0, &s->Iyy) ||
+          compile_positive(c, item, "Izz", 1, 0, &s->Izz) || compile_positive(c, item, "J", 1, 0, &s->J))
         return -1;
       s->shape = SECTION_GENERAL;
       s->A *= MM * MM;
@@ -168,34 +89,34 @@ static int compile_section(Compiler *c, const SpecNode *item, Section *sec) {
     if (!used && spec_get(item, dims[k])) {
       char msg[128];
       snprintf(msg, sizeof msg, "'%s' does not apply to a %s section", dims[k], shapes[shape]);
-      return fail_at(c, item, dims[k], msg);
+      return compile_fail_at(c, item, dims[k], msg);
     }
   }
   double kappa = 0.0;
   int rc = spec_number(c->spec, item, "shear_factor", shape == SECTION_GENERAL, &kappa, c->err);
   if (rc < 0) return -1;
   if (rc == 0 && !(kappa > 0.0 && kappa <= 1.0))
-    return fail_at(c, item, "shear_factor", "shear_factor must lie in (0, 1]");
+    return compile_fail_at(c, item, "shear_factor", "shear_factor must lie in (0, 1]");
   s->kappa_y = s->kappa_z = kappa; /* 0: Cowper's value for the beam's material */
   sec->node = item;
   return 0;
 }
 
 static int compile_library(Compiler *c, const SpecNode *model) {
-  const SpecNode *mats = require_seq(c, model, "materials", 1);
+  const SpecNode *mats = compile_seq(c, model, "materials", 1);
   if (!mats) return -1;
   c->nmat = mats->n;
   c->mat = calloc((size_t)mats->n, sizeof *c->mat);
   for (int i = 0; i < mats->n; i++)
-    if (read_name(c, mats->items[i], mats, i, &c->mat[i].name) ||
+    if (compile_name(c, mats->items[i], mats, i, &c->mat[i].name) ||
         compile_material(c, mats->items[i], &c->mat[i]))
       return -1;
-  const SpecNode *secs = require_seq(c, model, "sections", 1);
+  const SpecNode *secs = compile_seq(c, model, "sections", 1);
   if (!secs) return -1;
   c->nsec = secs->n;
   c->sec = calloc((size_t)secs->n, sizeof *c->sec);
   for (int i = 0; i < secs->n; i++)
-    if (read_name(c, secs->items[i], secs, i, &c->sec[i].name) ||
+    if (compile_name(c, secs->items[i], secs, i, &c->sec[i].name) ||
         compile_section(c, secs->items[i], &c->sec[i]))
       return -1;
   return 0;
@@ -214,7 +135,7 @@ static int lookup(Compiler *c, const SpecNode *item, const char *key, int is_sec
     }
   char msg[200];
   snprintf(msg, sizeof msg, "no %s named '%s'", key, name);
-  return fail_at(c, item, key, msg);
+  return compile_fail_at(c, item, key, msg);
 }
 
 /* Appends bodies and elements of one beam of `n` elements from p0 to p1. */
@@ -281,24 +202,24 @@ static int compile_beam(Compiler *c, const SpecNode *item, ModelBeam *b, double 
       spec_enum(c->spec, item, "theory", 1, theories, &theory, c->err) < 0)
     return -1;
   *beta = 0.0;
-  if (read_positive(c, item, "damping", 0, 1, beta) < 0) return -1;
+  if (compile_positive(c, item, "damping", 0, 1, beta) < 0) return -1;
   v3_scale(p0, p0, MM);
   v3_scale(p1, p1, MM);
   double axis[3], cross[3];
   v3_sub(axis, p1, p0);
   const double L = v3_norm(axis);
-  if (L < 1e-9) return fail_at(c, item, "to", "zero-length beam: 'from' and 'to' coincide");
+  if (L < 1e-9) return compile_fail_at(c, item, "to", "zero-length beam: 'from' and 'to' coincide");
   v3_cross(cross, axis, z);
   if (v3_norm(z) == 0.0 || v3_norm(cross) < 1e-6 * L * v3_norm(z))
-    return fail_at(c, item, "z_axis", "z_axis must be non-zero and not parallel to the beam");
+    return compile_fail_at(c, item, "z_axis", "z_axis must be non-zero and not parallel to the beam");
   if (b->elements < 1 || b->elements > MAX_ELEMENTS) {
     char msg[128];
     snprintf(msg, sizeof msg, "elements must be 1 to %d, got %d", MAX_ELEMENTS, b->elements);
-    return fail_at(c, item, "elements", msg);
+    return compile_fail_at(c, item, "elements", msg);
   }
   const Material *mat = &c->mat[im];
   if (mat->density <= 0.0)
-    return fail_at(c, mat->node, "density", "density must be > 0: beam nodes need mass");
+    return compile_fail_at(c, mat->node, "density", "density must be > 0: beam nodes need mass");
   b->section = c->sec[is].props;
   SectionProps *s = &b->section;
   if (s->kappa_y == 0.0) {
@@ -322,7 +243,7 @@ static int compile_beam(Compiler *c, const SpecNode *item, ModelBeam *b, double 
 }
 
 static int compile_beams(Compiler *c, const SpecNode *model) {
-  const SpecNode *beams = require_seq(c, model, "beams", 1);
+  const SpecNode *beams = compile_seq(c, model, "beams", 1);
   if (!beams) return -1;
   Model *m = c->m;
   m->beam = calloc((size_t)beams->n, sizeof *m->beam);
@@ -332,7 +253,7 @@ static int compile_beams(Compiler *c, const SpecNode *model) {
   for (int i = 0; i < beams->n && rc == 0; i++) {
     ModelBeam *b = &m->beam[i];
     const char *name;
-    rc = read_name(c, beams->items[i], beams, i, &name) ||
+    rc = compile_name(c, beams->items[i], beams, i, &name) ||
          compile_beam(c, beams->items[i], b, &beta[i], geo[i][0], geo[i][1], geo[i][2]);
     if (rc == 0) {
       snprintf(b->name, sizeof b->name, "%s", name);
@@ -351,103 +272,20 @@ static int compile_beams(Compiler *c, const SpecNode *model) {
   return rc ? -1 : 0;
 }
 
-/* A node reference: "beam.start", "beam.end" or "beam.node3". */
-static int read_node(Compiler *c, const SpecNode *item, const char *key, int *body) {
-  const char *ref;
-  if (spec_string(c->spec, item, key, 1, &ref, c->err)) return -1;
-  *body = model_find_body(c->m, ref);
-  if (*body >= 0) return 0;
-  char msg[200];
-  snprintf(msg, sizeof msg, "no node '%s' (use BEAM.start, BEAM.end or BEAM.nodeN)", ref);
-  return fail_at(c, item, key, msg);
-}
-
 static int compile_supports(Compiler *c, const SpecNode *model) {
   static const char *const keys[] = {"type", "node", NULL};
   static const char *const types[] = {"clamp", NULL};
-  const SpecNode *list = require_seq(c, model, "supports", 1);
+  const SpecNode *list = compile_seq(c, model, "supports", 1);
   if (!list) return -1;
   for (int i = 0; i < list->n; i++) {
     const SpecNode *item = list->items[i];
     int type, body;
     if (spec_check_keys(c->spec, item, "support", keys, c->err) ||
-        spec_enum(c->spec, item, "type", 1, types, &type, c->err) || read_node(c, item, "node", &body))
+        spec_enum(c->spec, item, "type", 1, types, &type, c->err) || compile_node(c, item, "node", &body))
       return -1;
     c->m->body[body].fixed = 1;
   }
   return 0;
-}
-
-/* --- test ---------------------------------------------------------------------------- */
-
-static int compile_loads(Compiler *c, const SpecNode *test) {
-  static const char *const keys[] = {"node", "force", "moment", NULL};
-  const SpecNode *list = require_seq(c, test, "loads", 1);
-  if (!list) return -1;
-  Model *m = c->m;
-  m->load = calloc((size_t)list->n, sizeof *m->load);
-  m->nload = list->n;
-  for (int i = 0; i < list->n; i++) {
-    const SpecNode *item = list->items[i];
-    ModelLoad *l = &m->load[i];
-    if (spec_check_keys(c->spec, item, "load", keys, c->err) || read_node(c, item, "node", &l->body))
-      return -1;
-    if (spec_vector(c->spec, item, "force", 0, 3, l->force, c->err) < 0 ||
-        spec_vector(c->spec, item, "moment", 0, 3, l->moment, c->err) < 0)
-      return -1;
-    v3_scale(l->moment, l->moment, MM); /* N mm -> N m */
-    if (v3_norm(l->force) == 0.0 && v3_norm(l->moment) == 0.0)
-      return spec_fail(c->err, c->spec, item, "a load needs a non-zero 'force' (N) or 'moment' (N mm)");
-    if (m->body[l->body].fixed)
-      return fail_at(c, item, "node", "the load acts on a clamped node");
-  }
-  ModelLoad *first = &m->load[0];
-  m->test.probe_body = first->body;
-  m->test.probe_is_rotation = v3_norm(first->force) == 0.0;
-  const double *dir = m->test.probe_is_rotation ? first->moment : first->force;
-  v3_scale(m->test.probe_dir, dir, 1.0 / v3_norm(dir));
-  return 0;
-}
-
-static int compile_test(Compiler *c, const SpecNode *root) {
-  static const char *const keys[] = {"type", "solver", "step", "output_step", "ramp", "max_time",
-                                     "settle", "gravity", "loads", NULL};
-  static const char *const settle_keys[] = {"velocity", "force", "steps", NULL};
-  static const char *const types[] = {"static_load", NULL};
-  static const char *const solvers[] = {"implicit", "explicit", NULL};
-  const SpecNode *test = spec_get(root, "test");
-  if (!test) return spec_fail(c->err, c->spec, root, "missing required key 'test'");
-  if (spec_check_keys(c->spec, test, "test", keys, c->err)) return -1;
-  ModelTest *t = &c->m->test;
-  int type, solver = 0;
-  if (spec_enum(c->spec, test, "type", 1, types, &type, c->err) ||
-      spec_enum(c->spec, test, "solver", 0, solvers, &solver, c->err) < 0)
-    return -1;
-  t->type = (TestType)type;
-  t->solver = (SolverMethod)solver;
-  if (read_positive(c, test, "step", 1, 0, &t->step) || read_positive(c, test, "ramp", 1, 1, &t->ramp) ||
-      read_positive(c, test, "max_time", 1, 0, &t->max_time))
-    return -1;
-  if (t->max_time <= t->ramp) return fail_at(c, test, "max_time", "max_time must be longer than ramp");
-  if (t->step > t->max_time) return fail_at(c, test, "step", "step is longer than max_time");
-  double output_step = t->step;
-  if (read_positive(c, test, "output_step", 0, 0, &output_step) < 0) return -1;
-  t->record_every = (int)floor(output_step / t->step + 1e-6);
-  if (t->record_every < 1 || fabs(t->record_every * t->step - output_step) > 1e-9 * output_step)
-    return fail_at(c, test, "output_step", "output_step must be a whole multiple of step");
-  const SpecNode *settle = spec_get(test, "settle");
-  if (!settle) return spec_fail(c->err, c->spec, test, "missing required key 'settle'");
-  if (spec_check_keys(c->spec, settle, "test.settle", settle_keys, c->err) ||
-      read_positive(c, settle, "velocity", 1, 0, &t->settle_velocity) ||
-      read_positive(c, settle, "force", 1, 0, &t->settle_force))
-    return -1;
-  t->settle_velocity *= MM;
-  t->settle_steps = 10;
-  if (spec_int(c->spec, settle, "steps", 0, &t->settle_steps, c->err) < 0) return -1;
-  if (t->settle_steps < 1) return fail_at(c, settle, "steps", "steps must be >= 1");
-  if (spec_vector(c->spec, test, "gravity", 0, 3, t->gravity, c->err) < 0) return -1;
-  v3_scale(t->gravity, t->gravity, MM);
-  return compile_loads(c, test);
 }
 
 /* --- entry points ----------------------------------------------------------------------- */
@@ -462,7 +300,7 @@ Model *model_compile(const Spec *spec, SpecError *err) {
   int rc = spec_check_keys(spec, root, "the rig file", root_keys, err) ||
            spec_string(spec, root, "rig", 1, &rig, err) ||
            spec_string(spec, root, "description", 0, &description, err) < 0;
-  if (rc == 0 && strlen(rig) >= MODEL_NAME) rc = fail_at(&c, root, "rig", "rig name too long");
+  if (rc == 0 && strlen(rig) >= MODEL_NAME) rc = compile_fail_at(&c, root, "rig", "rig name too long");
   const SpecNode *model = rc ? NULL : spec_get(root, "model");
   if (rc == 0 && !model) rc = spec_fail(err, spec, root, "missing required key 'model'");
   if (rc == 0)

@@ -1,0 +1,78 @@
+/* compile_test.c: the `test:` block of a rig file -> ModelTest and loads. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "model/compile.h"
+
+static int compile_loads(Compiler *c, const SpecNode *test) {
+  static const char *const keys[] = {"node", "force", "moment", NULL};
+  const SpecNode *list = compile_seq(c, test, "loads", 1);
+  if (!list) return -1;
+  Model *m = c->m;
+  m->load = calloc((size_t)list->n, sizeof *m->load);
+  m->nload = list->n;
+  for (int i = 0; i < list->n; i++) {
+    const SpecNode *item = list->items[i];
+    ModelLoad *l = &m->load[i];
+    if (spec_check_keys(c->spec, item, "load", keys, c->err) || compile_node(c, item, "node", &l->body))
+      return -1;
+    if (spec_vector(c->spec, item, "force", 0, 3, l->force, c->err) < 0 ||
+        spec_vector(c->spec, item, "moment", 0, 3, l->moment, c->err) < 0)
+      return -1;
+    v3_scale(l->moment, l->moment, MM); /* N mm -> N m */
+    if (v3_norm(l->force) == 0.0 && v3_norm(l->moment) == 0.0)
+      return spec_fail(c->err, c->spec, item, "a load needs a non-zero 'force' (N) or 'moment' (N mm)");
+    if (m->body[l->body].fixed)
+      return compile_fail_at(c, item, "node", "the load acts on a clamped node");
+  }
+  ModelLoad *first = &m->load[0];
+  m->test.probe_body = first->body;
+  m->test.probe_is_rotation = v3_norm(first->force) == 0.0;
+  const double *dir = m->test.probe_is_rotation ? first->moment : first->force;
+  v3_scale(m->test.probe_dir, dir, 1.0 / v3_norm(dir));
+  return 0;
+}
+
+int compile_test(Compiler *c, const SpecNode *root) {
+  static const char *const keys[] = {"type", "solver", "step", "output_step", "ramp", "max_time",
+                                     "settle", "gravity", "loads", NULL};
+  static const char *const settle_keys[] = {"velocity", "force", "steps", NULL};
+  static const char *const types[] = {"static_load", NULL};
+  static const char *const solvers[] = {"implicit", "explicit", NULL};
+  const SpecNode *test = spec_get(root, "test");
+  if (!test) return spec_fail(c->err, c->spec, root, "missing required key 'test'");
+  if (spec_check_keys(c->spec, test, "test", keys, c->err)) return -1;
+  ModelTest *t = &c->m->test;
+  int type, solver = 0;
+  if (spec_enum(c->spec, test, "type", 1, types, &type, c->err) ||
+      spec_enum(c->spec, test, "solver", 0, solvers, &solver, c->err) < 0)
+    return -1;
+  t->type = (TestType)type;
+  t->solver = (SolverMethod)solver;
+  if (compile_positive(c, test, "step", 1, 0, &t->step) || compile_positive(c, test, "ramp", 1, 1, &t->ramp) ||
+      compile_positive(c, test, "max_time", 1, 0, &t->max_time))
+    return -1;
+  if (t->max_time <= t->ramp) return compile_fail_at(c, test, "max_time", "max_time must be longer than ramp");
+  if (t->step > t->max_time) return compile_fail_at(c, test, "step", "step is longer than max_time");
+  double output_step = t->step;
+  if (compile_positive(c, test, "output_step", 0, 0, &output_step) < 0) return -1;
+  t->record_every = (int)floor(output_step / t->step + 1e-6);
+  if (t->record_every < 1 || fabs(t->record_every * t->step - output_step) > 1e-9 * output_step)
+    return compile_fail_at(c, test, "output_step", "output_step must be a whole multiple of step");
+  const SpecNode *settle = spec_get(test, "settle");
+  if (!settle) return spec_fail(c->err, c->spec, test, "missing required key 'settle'");
+  if (spec_check_keys(c->spec, settle, "test.settle", settle_keys, c->err) ||
+      compile_positive(c, settle, "velocity", 1, 0, &t->settle_velocity) ||
+      compile_positive(c, settle, "force", 1, 0, &t->settle_force))
+    return -1;
+  t->settle_velocity *= MM;
+  t->settle_steps = 10;
+  if (spec_int(c->spec, settle, "steps", 0, &t->settle_steps, c->err) < 0) return -1;
+  if (t->settle_steps < 1) return compile_fail_at(c, settle, "steps", "steps must be >= 1");
+  if (spec_vector(c->spec, test, "gravity", 0, 3, t->gravity, c->err) < 0) return -1;
+  v3_scale(t->gravity, t->gravity, MM);
+  return compile_loads(c, test);
+}
+
