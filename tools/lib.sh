@@ -31,6 +31,7 @@ CTBARIG_PACKAGES=(
   libbullet-dev
   libyaml-dev
   libjansson-dev
+  liblapacke-dev
   libpng-dev
   calculix-ccx
   # Add later dependencies here, one per line, and nowhere else (rendering, meshes, plots):

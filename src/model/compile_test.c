@@ -35,21 +35,15 @@ static int compile_loads(Compiler *c, const SpecNode *test) {
   return 0;
 }
 
-int compile_test(Compiler *c, const SpecNode *root) {
+static int compile_static_load(Compiler *c, const SpecNode *test) {
   static const char *const keys[] = {"type", "solver", "step", "output_step", "ramp", "max_time",
                                      "settle", "gravity", "loads", NULL};
   static const char *const settle_keys[] = {"velocity", "force", "steps", NULL};
-  static const char *const types[] = {"static_load", NULL};
   static const char *const solvers[] = {"implicit", "explicit", NULL};
-  const SpecNode *test = spec_get(root, "test");
-  if (!test) return spec_fail(c->err, c->spec, root, "missing required key 'test'");
   if (spec_check_keys(c->spec, test, "test", keys, c->err)) return -1;
   ModelTest *t = &c->m->test;
-  int type, solver = 0;
-  if (spec_enum(c->spec, test, "type", 1, types, &type, c->err) ||
-      spec_enum(c->spec, test, "solver", 0, solvers, &solver, c->err) < 0)
-    return -1;
-  t->type = (TestType)type;
+  int solver = 0;
+  if (spec_enum(c->spec, test, "solver", 0, solvers, &solver, c->err) < 0) return -1;
   t->solver = (SolverMethod)solver;
   if (compile_positive(c, test, "step", 1, 0, &t->step) || compile_positive(c, test, "ramp", 1, 1, &t->ramp) ||
       compile_positive(c, test, "max_time", 1, 0, &t->max_time))
@@ -76,3 +70,27 @@ int compile_test(Compiler *c, const SpecNode *root) {
   return compile_loads(c, test);
 }
 
+static int compile_modes(Compiler *c, const SpecNode *test) {
+  static const char *const keys[] = {"type", "count", NULL};
+  if (spec_check_keys(c->spec, test, "test", keys, c->err)) return -1;
+  ModelTest *t = &c->m->test;
+  if (spec_int(c->spec, test, "count", 1, &t->modes, c->err)) return -1;
+  if (t->modes < 1 || t->modes > 50) return compile_fail_at(c, test, "count", "count must be 1 to 50");
+  int supported = 0;
+  for (int i = 0; i < c->m->nbody; i++) supported |= c->m->body[i].fixed;
+  if (!supported)
+    return spec_fail(c->err, c->spec, test, "modes needs at least one support (free-free modes are not supported)");
+  t->step = 1e-3; /* the world is built but never stepped */
+  t->record_every = 1;
+  return 0;
+}
+
+int compile_test(Compiler *c, const SpecNode *root) {
+  static const char *const types[] = {"static_load", "modes", NULL};
+  const SpecNode *test = spec_get(root, "test");
+  if (!test) return spec_fail(c->err, c->spec, root, "missing required key 'test'");
+  int type;
+  if (spec_enum(c->spec, test, "type", 1, types, &type, c->err)) return -1;
+  c->m->test.type = (TestType)type;
+  return type == TEST_MODES ? compile_modes(c, test) : compile_static_load(c, test);
+}

@@ -41,7 +41,7 @@ typedef struct {
   double moment[3]; /* N m, world */
 } ModelLoad;
 
-typedef enum { TEST_STATIC_LOAD } TestType;
+typedef enum { TEST_STATIC_LOAD, TEST_MODES } TestType;
 typedef enum { SOLVER_IMPLICIT, SOLVER_EXPLICIT } SolverMethod;
 
 typedef struct {
@@ -58,6 +58,7 @@ typedef struct {
   int probe_body;       /* body whose displacement is the KPI (the first load's body) */
   double probe_dir[3];  /* unit direction of the first load's force (or moment) */
   int probe_is_rotation; /* 1 when the first load is a pure moment */
+  int modes;            /* TEST_MODES: how many natural frequencies */
 } ModelTest;
 
 typedef struct {

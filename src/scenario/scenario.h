@@ -31,4 +31,18 @@ typedef struct {
 int scenario_run(const Model *m, SimData *d, const ScenarioHooks *hooks, Channels *ch,
                  KpiSet *kpi, ScenarioResult *result, char *err, size_t errlen);
 
+/* The drivers scenario_run dispatches to, one per test type. */
+int scenario_static_load(const Model *m, SimData *d, const ScenarioHooks *hooks, Channels *ch,
+                         KpiSet *kpi, ScenarioResult *result, char *err, size_t errlen);
+int scenario_modes(const Model *m, SimData *d, const ScenarioHooks *hooks, Channels *ch,
+                   KpiSet *kpi, ScenarioResult *result, char *err, size_t errlen);
+
+/* Natural frequencies (Hz) of the model linearised about its initial pose: K from the
+ * element rows (J^T diag(k) J, J by central differences), M lumped; free bodies only.
+ * Fills hz[0..count-1] in ascending order and, when share is not NULL, the kinetic-energy
+ * share of each mode in the six body-frame directions (tx, ty, tz, rx, ry, rz) of its nodes.
+ * 0, or -1 with err. */
+int scenario_linear_modes(const Model *m, int count, double *hz, double (*share)[6], char *err,
+                          size_t errlen);
+
 #endif

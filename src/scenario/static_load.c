@@ -123,8 +123,8 @@ static double wall_clock(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-int scenario_run(const Model *m, SimData *d, const ScenarioHooks *hooks, Channels *ch,
-                 KpiSet *kpi, ScenarioResult *result, char *err, size_t errlen) {
+int scenario_static_load(const Model *m, SimData *d, const ScenarioHooks *hooks, Channels *ch,
+                         KpiSet *kpi, ScenarioResult *result, char *err, size_t errlen) {
   const ModelTest *t = &m->test;
   memset(result, 0, sizeof *result);
   add_channels(ch);
@@ -159,7 +159,7 @@ int scenario_run(const Model *m, SimData *d, const ScenarioHooks *hooks, Channel
 
   const double *last = ch->data + (ch->rows - 1) * (size_t)ch->nchan;
   if (t->probe_is_rotation)
-    kpi_set(kpi, "tip_rotation_deg", "deg", last[C_ROT] * RAD2DEG);
+    kpi_set(kpi, "twist_angle_deg", "deg", last[C_ROT] * RAD2DEG);
   else
     kpi_set(kpi, "tip_displacement_mm", "mm", last[C_DISP] * 1e3);
   if (result->settled) kpi_set(kpi, "settle_time_s", "s", result->settle_time);

@@ -1,0 +1,750 @@
+/* ccx.c: the CalculiX (ccx 2.20) cross-check of a torsion beam, written from plain geometry.
+ *
+ * The beam is meshed as S8R shells on the profile midlines: a structured grid of axial
+ * divisions x divisions per profile segment, on a "half grid" of rows and columns where every
+ * even/even point is an element corner and every even/odd or odd/even point a mid-side node
+ * (odd/odd points are not nodes: S8R is serendipity). The s = 0 row is clamped (dofs 1-6,
+ * which makes ccx tie each expanded shell node rigidly); the s = L row is made rigid by a
+ * spider of stiff, massless B32 beams from one hub node to every node of that row, and the
+ * load goes on the hub as *CLOAD. DESIGN.md ("CalculiX facts") says why not *RIGID BODY or
+ * *COUPLING. The .dat is read back: displacements of node sets, eigenfrequencies.
+ *
+ * Everything is printed with %.10g from values computed in a fixed order, so one job always
+ * gives the same deck bytes. */
+#include "output/ccx.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#define CCX_MAX_NODES 4000000L /* guard against absurd mesh sizes */
+#define CCX_SPOKE_SHARE 0.7    /* spokes with |cos(spoke, ex)| below this use ex as 1-direction */
+
+/* ---------------------------------------------------------------- small vector helpers */
+
+static double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+static double norm3(const double a[3]) { return sqrt(dot3(a, a)); }
+static double nz(double v) { return v == 0.0 ? 0.0 : v; } /* never print "-0" */
+static double lerp(double a, double b, double v) { return a + v * (b - a); }
+
+static int finite3(const double a[3]) { return isfinite(a[0]) && isfinite(a[1]) && isfinite(a[2]); }
+
+/* ---------------------------------------------------------------- validation */
+
+static int nseg_of(const CcxStation *st) { return st->closed ? st->n : st->n - 1; }
+
+static int check_station(const CcxStation *st, int k, char *err, size_t errlen) {
+  if (st->n < 2 || st->n > CCX_MAX_POINTS) {
+    snprintf(err, errlen, "ccx: station %d: %d profile points (need 2..%d)", k, st->n, CCX_MAX_POINTS);
+    return -1;
+  }
+  if (st->closed && st->n < 3) {
+    snprintf(err, errlen, "ccx: station %d: a closed profile needs at least 3 points, has %d", k, st->n);
+    return -1;
+  }
+  if (!isfinite(st->s)) {
+    snprintf(err, errlen, "ccx: station %d: s is not finite", k);
+    return -1;
+  }
+  for (int i = 0; i < st->n; i++)
+    if (!isfinite(st->y[i]) || !isfinite(st->z[i])) {
+      snprintf(err, errlen, "ccx: station %d: point %d is not finite", k, i);
+      return -1;
+    }
+  for (int i = 0; i < nseg_of(st); i++) {
+    const int j = (i + 1) % st->n;
+    if (!(st->t[i] > 0.0) || !isfinite(st->t[i])) {
+      snprintf(err, errlen, "ccx: station %d: thickness of segment %d is %g (must be > 0)", k, i, st->t[i]);
+      return -1;
+    }
+    if (hypot(st->y[j] - st->y[i], st->z[j] - st->z[i]) <= 1e-9) {
+      snprintf(err, errlen, "ccx: station %d: segment %d (points %d-%d) has zero length", k, i, i, j);
+      return -1;
+    }
+  }
+  return 0;
+}
+
+static int check_frame(const CcxBeamJob *job, char *err, size_t errlen) {
+  const double *e[3] = {job->ex, job->ey, job->ez};
+  if (!finite3(job->origin) || !finite3(job->hub) || !finite3(job->force) || !finite3(job->moment)) {
+    snprintf(err, errlen, "ccx: origin, hub, force and moment must be finite");
+    return -1;
+  }
+  for (int a = 0; a < 3; a++)
+    for (int b = a; b < 3; b++) {
+      const double d = dot3(e[a], e[b]) - (a == b ? 1.0 : 0.0);
+      if (!(fabs(d) <= 1e-6)) {
+        snprintf(err, errlen, "ccx: beam frame ex, ey, ez is not orthonormal (e%c . e%c off by %.3g)",
+                 "xyz"[a], "xyz"[b], d);
+        return -1;
+      }
+    }
+  return 0;
+}
+
+static int check_job(const CcxBeamJob *job, char *err, size_t errlen) {
+  if (!job || !job->station || job->nstation < 2) {
+    snprintf(err, errlen, "ccx: a beam needs at least 2 stations, got %d", job && job->station ? job->nstation : 0);
+    return -1;
+  }
+  if (check_frame(job, err, errlen)) return -1;
+  const CcxStation *st = job->station;
+  if (!(fabs(st[0].s) <= 1e-9)) {
+    snprintf(err, errlen, "ccx: the first station must be at s = 0, is at %g m", st[0].s);
+    return -1;
+  }
+  for (int k = 0; k < job->nstation; k++) {
+    if (check_station(&st[k], k, err, errlen)) return -1;
+    if (k == 0) continue;
+    if (st[k].n != st[0].n || !st[k].closed != !st[0].closed) {
+      snprintf(err, errlen,
+               "ccx: station %d has a different profile topology (%d points, %s) than station 0 "
+               "(%d points, %s); interpolation needs the same",
+               k, st[k].n, st[k].closed ? "closed" : "open", st[0].n, st[0].closed ? "closed" : "open");
+      return -1;
+    }
+    if (!(st[k].s > st[k - 1].s)) {
+      snprintf(err, errlen, "ccx: station s must be strictly increasing: station %d at %g m, station %d at %g m",
+               k - 1, st[k - 1].s, k, st[k].s);
+      return -1;
+    }
+  }
+  if (!(job->mesh_size > 0.0) || !isfinite(job->mesh_size)) {
+    snprintf(err, errlen, "ccx: mesh_size must be > 0, is %g m", job->mesh_size);
+    return -1;
+  }
+  if (!(job->E > 0.0) || !isfinite(job->E) || !(job->nu > -1.0 && job->nu < 0.5)) {
+    snprintf(err, errlen, "ccx: material needs E > 0 and -1 < nu < 0.5 (E = %g Pa, nu = %g)", job->E, job->nu);
+    return -1;
+  }
+  if (job->nmodes < 0) {
+    snprintf(err, errlen, "ccx: nmodes must be >= 0, is %d", job->nmodes);
+    return -1;
+  }
+  if (!(job->density >= 0.0) || !isfinite(job->density) || (job->nmodes > 0 && !(job->density > 0.0))) {
+    snprintf(err, errlen, "ccx: density must be %s, is %g kg/m^3", job->nmodes > 0 ? "> 0 for a frequency analysis" : ">= 0",
+             job->density);
+    return -1;
+  }
+  if (!(job->spoke_stiffness_factor >= 0.0) || !isfinite(job->spoke_stiffness_factor)) {
+    snprintf(err, errlen, "ccx: spoke_stiffness_factor must be > 0 (or 0 for the default), is %g",
+             job->spoke_stiffness_factor);
+    return -1;
+  }
+  return 0;
+}
+
+/* ---------------------------------------------------------------- mesh */
+
+typedef struct {
+  const CcxBeamJob *job;
+  int nseg, closed;
+  int np;         /* profile elements */
+  int na;         /* axial elements */
+  int nc, nr;     /* half-grid columns, rows */
+  int *segdiv;    /* [nseg] profile elements per segment */
+  int *col_seg;   /* [nc] segment of a half-grid column */
+  double *col_u;  /* [nc] parameter 0..1 along that segment */
+  int *row_int;   /* [nr] station interval of a half-grid row */
+  double *row_v;  /* [nr] parameter 0..1 in that interval */
+  int *id;        /* [nr * nc] node id, 0 where no node */
+  int nshell;     /* shell nodes */
+  double tmax;    /* largest sheet thickness */
+} Mesh;
+
+static void mesh_free(Mesh *m) {
+  free(m->segdiv);
+  free(m->col_seg);
+  free(m->col_u);
+  free(m->row_int);
+  free(m->row_v);
+  free(m->id);
+}
+
+static int divisions(double len, double h) {
+  const double d = ceil(len / h - 1e-9);
+  return d < 1.0 ? 1 : (int)d;
+}
+
+static int mesh_build(Mesh *m, const CcxBeamJob *job, char *err, size_t errlen) {
+  const CcxStation *st = job->station;
+  memset(m, 0, sizeof *m);
+  m->job = job;
+  m->closed = st[0].closed != 0;
+  m->nseg = nseg_of(&st[0]);
+  m->segdiv = calloc((size_t)m->nseg, sizeof *m->segdiv);
+  if (!m->segdiv) goto oom;
+  /* Profile divisions from the longest instance of each segment along the beam. */
+  for (int i = 0; i < m->nseg; i++) {
+    const int j = (i + 1) % st[0].n;
+    double len = 0.0;
+    for (int k = 0; k < job->nstation; k++) {
+      const double l = hypot(st[k].y[j] - st[k].y[i], st[k].z[j] - st[k].z[i]);
+      if (l > len) len = l;
+      if (st[k].t[i] > m->tmax) m->tmax = st[k].t[i];
+    }
+    const double dv = ceil(len / job->mesh_size - 1e-9);
+    if (dv > 1e6) {
+      snprintf(err, errlen, "ccx: mesh_size %g m is too small for the profile", job->mesh_size);
+      return -1;
+    }
+    m->segdiv[i] = divisions(len, job->mesh_size);
+    m->np += m->segdiv[i];
+  }
+  double na = 0.0;
+  for (int k = 0; k + 1 < job->nstation; k++) na += ceil((st[k + 1].s - st[k].s) / job->mesh_size - 1e-9);
+  m->nc = m->closed ? 2 * m->np : 2 * m->np + 1;
+  if (na * 2.0 * (double)m->nc > (double)CCX_MAX_NODES) {
+    snprintf(err, errlen, "ccx: mesh_size %g m gives more than %ld nodes", job->mesh_size, CCX_MAX_NODES);
+    return -1;
+  }
+  m->na = 0;
+  for (int k = 0; k + 1 < job->nstation; k++) m->na += divisions(st[k + 1].s - st[k].s, job->mesh_size);
+  m->nr = 2 * m->na + 1;
+  m->col_seg = malloc((size_t)m->nc * sizeof *m->col_seg);
+  m->col_u = malloc((size_t)m->nc * sizeof *m->col_u);
+  m->row_int = malloc((size_t)m->nr * sizeof *m->row_int);
+  m->row_v = malloc((size_t)m->nr * sizeof *m->row_v);
+  m->id = calloc((size_t)m->nr * (size_t)m->nc, sizeof *m->id);
+  if (!m->col_seg || !m->col_u || !m->row_int || !m->row_v || !m->id) goto oom;
+  int c = 0;
+  for (int i = 0; i < m->nseg; i++)
+    for (int h = 0; h < 2 * m->segdiv[i]; h++, c++) {
+      m->col_seg[c] = i;
+      m->col_u[c] = (double)h / (2.0 * m->segdiv[i]);
+    }
+  if (!m->closed) { /* last column: end of the last segment */
+    m->col_seg[c] = m->nseg - 1;
+    m->col_u[c] = 1.0;
+  }
+  int r = 0;
+  for (int k = 0; k + 1 < job->nstation; k++) {
+    const int nd = 2 * divisions(st[k + 1].s - st[k].s, job->mesh_size);
+    for (int h = 0; h < nd; h++, r++) {
+      m->row_int[r] = k;
+      m->row_v[r] = (double)h / nd;
+    }
+  }
+  m->row_int[r] = job->nstation - 2;
+  m->row_v[r] = 1.0;
+  int next = 1;
+  for (r = 0; r < m->nr; r++)
+    for (c = 0; c < m->nc; c++)
+      if (!(r % 2 && c % 2)) m->id[r * m->nc + c] = next++;
+  m->nshell = next - 1;
+  return 0;
+oom:
+  snprintf(err, errlen, "ccx: out of memory");
+  return -1;
+}
+
+/* Node id of half-grid point (r, c); columns wrap for a closed profile. */
+static int node_at(const Mesh *m, int r, int c) {
+  if (m->closed) c %= m->nc;
+  return m->id[r * m->nc + c];
+}
+
+/* World position of half-grid point (r, c). */
+static void point_at(const Mesh *m, int r, int c, double x[3]) {
+  const CcxBeamJob *job = m->job;
+  const CcxStation *a = &job->station[m->row_int[r]], *b = a + 1;
+  const double v = m->row_v[r];
+  const int i = m->col_seg[c], j = (i + 1) % a->n;
+  const double u = m->col_u[c];
+  const double s = lerp(a->s, b->s, v);
+  const double yi = lerp(a->y[i], b->y[i], v), zi = lerp(a->z[i], b->z[i], v);
+  const double yj = lerp(a->y[j], b->y[j], v), zj = lerp(a->z[j], b->z[j], v);
+  const double y = lerp(yi, yj, u), z = lerp(zi, zj, u);
+  for (int k = 0; k < 3; k++) x[k] = job->origin[k] + s * job->ex[k] + y * job->ey[k] + z * job->ez[k];
+}
+
+/* Thickness of shell element (axial a, profile b): segment thickness interpolated at mid-length. */
+static double thickness_at(const Mesh *m, int a, int b) {
+  const int r = 2 * a + 1, i = m->col_seg[2 * b + 1];
+  const CcxStation *s0 = &m->job->station[m->row_int[r]];
+  return lerp(s0->t[i], s0[1].t[i], m->row_v[r]);
+}
+
+/* ---------------------------------------------------------------- deck writing */
+
+static void write_list(FILE *f, const int *ids, int n) {
+  for (int i = 0; i < n; i++) fprintf(f, "%d%s", ids[i], (i % 10 == 9 || i == n - 1) ? "\n" : ", ");
+}
+
+static void write_nodes(FILE *f, const Mesh *m) {
+  fprintf(f, "*NODE, NSET=NSHELL\n");
+  for (int r = 0; r < m->nr; r++)
+    for (int c = 0; c < m->nc; c++) {
+      const int id = m->id[r * m->nc + c];
+      double x[3];
+      if (!id) continue;
+      point_at(m, r, c, x);
+      fprintf(f, "%d, %.10g, %.10g, %.10g\n", id, nz(x[0]), nz(x[1]), nz(x[2]));
+    }
+}
+
+static void write_shells(FILE *f, const Mesh *m) {
+  fprintf(f, "*ELEMENT, TYPE=S8R, ELSET=ESHELL\n");
+  int e = 1;
+  for (int a = 0; a < m->na; a++)
+    for (int b = 0; b < m->np; b++, e++) {
+      const int r = 2 * a, c = 2 * b;
+      fprintf(f, "%d, %d, %d, %d, %d, %d, %d, %d, %d\n", e, node_at(m, r, c), node_at(m, r, c + 2),
+              node_at(m, r + 2, c + 2), node_at(m, r + 2, c), node_at(m, r, c + 1), node_at(m, r + 1, c + 2),
+              node_at(m, r + 2, c + 1), node_at(m, r + 1, c));
+    }
+}
+
+static int cmp_double(const void *pa, const void *pb) {
+  const double a = *(const double *)pa, b = *(const double *)pb;
+  return (a > b) - (a < b);
+}
+
+/* One *SHELL SECTION per distinct element thickness (sorted), each on its own element set. */
+static int write_shell_sections(FILE *f, const Mesh *m, char *err, size_t errlen) {
+  const int ne = m->na * m->np;
+  double *t = malloc((size_t)ne * sizeof *t), *u = malloc((size_t)ne * sizeof *u);
+  int *list = malloc((size_t)ne * sizeof *list);
+  if (!t || !u || !list) {
+    free(t), free(u), free(list);
+    snprintf(err, errlen, "ccx: out of memory");
+    return -1;
+  }
+  for (int a = 0; a < m->na; a++)
+    for (int b = 0; b < m->np; b++) t[a * m->np + b] = thickness_at(m, a, b);
+  memcpy(u, t, (size_t)ne * sizeof *u);
+  qsort(u, (size_t)ne, sizeof *u, cmp_double);
+  int nu = 0;
+  for (int i = 0; i < ne; i++)
+    if (!nu || u[i] != u[nu - 1]) u[nu++] = u[i];
+  for (int g = 0; g < nu; g++) {
+    int n = 0;
+    for (int e = 0; e < ne; e++)
+      if (t[e] == u[g]) list[n++] = e + 1;
+    fprintf(f, "*ELSET, ELSET=ET%d\n", g + 1);
+    write_list(f, list, n);
+  }
+  for (int g = 0; g < nu; g++)
+    fprintf(f, "*SHELL SECTION, ELSET=ET%d, MATERIAL=SHEET\n%.10g\n", g + 1, u[g]);
+  free(t), free(u), free(list);
+  return 0;
+}
+
+/* Spider: one B32 (hub, mid, end node) per node of the last row. Two section groups by the
+ * 1-direction (ex, or ey for spokes nearly along ex). */
+static int write_spider(FILE *f, const Mesh *m, int hub, CcxMeshInfo *info, char *err, size_t errlen) {
+  const CcxBeamJob *job = m->job;
+  const int r = m->nr - 1;
+  int *grp = malloc((size_t)m->nc * sizeof *grp);
+  if (!grp) {
+    snprintf(err, errlen, "ccx: out of memory");
+    return -1;
+  }
+  fprintf(f, "*NODE, NSET=NSPOKE\n");
+  int mid = hub + 1;
+  for (int c = 0; c < m->nc; c++, mid++) {
+    double x[3], d[3];
+    point_at(m, r, c, x);
+    for (int k = 0; k < 3; k++) d[k] = x[k] - job->hub[k];
+    const double len = norm3(d);
+    if (!(len > 1e-6 * job->mesh_size)) {
+      free(grp);
+      snprintf(err, errlen, "ccx: the hub coincides with end-section node %d; move the hub off the profile",
+               node_at(m, r, c));
+      return -1;
+    }
+    grp[c] = fabs(dot3(d, job->ex)) / len < CCX_SPOKE_SHARE ? 0 : 1;
+    fprintf(f, "%d, %.10g, %.10g, %.10g\n", mid, nz(0.5 * (x[0] + job->hub[0])), nz(0.5 * (x[1] + job->hub[1])),
+            nz(0.5 * (x[2] + job->hub[2])));
+  }
+  const int e0 = m->na * m->np + 1;
+  int count[2] = {0, 0};
+  for (int g = 0; g < 2; g++) {
+    for (int c = 0; c < m->nc; c++) count[g] += grp[c] == g;
+    if (!count[g]) continue;
+    fprintf(f, "*ELEMENT, TYPE=B32, ELSET=ESPOKE%d\n", g + 1);
+    for (int c = 0; c < m->nc; c++)
+      if (grp[c] == g) fprintf(f, "%d, %d, %d, %d\n", e0 + c, hub, hub + 1 + c, node_at(m, r, c));
+  }
+  free(grp);
+  for (int g = 0; g < 2; g++) {
+    const double *n1 = g == 0 ? job->ex : job->ey;
+    if (!count[g]) continue;
+    fprintf(f, "*BEAM SECTION, ELSET=ESPOKE%d, MATERIAL=SPOKE, SECTION=CIRC\n%.10g\n%.10g, %.10g, %.10g\n", g + 1,
+            m->tmax, nz(n1[0]), nz(n1[1]), nz(n1[2]));
+  }
+  if (info) {
+    info->nodes = m->nshell + 1 + m->nc;
+    info->elements = m->na * m->np + m->nc;
+  }
+  return 0;
+}
+
+/* The two end-section nodes farthest apart normal to ex (first pair found wins). */
+static void pick_probes(const Mesh *m, CcxMeshInfo *info) {
+  const CcxBeamJob *job = m->job;
+  const int r = m->nr - 1;
+  double best = -1.0;
+  for (int a = 0; a < m->nc; a++)
+    for (int b = a + 1; b < m->nc; b++) {
+      double xa[3], xb[3], d[3];
+      point_at(m, r, a, xa);
+      point_at(m, r, b, xb);
+      for (int k = 0; k < 3; k++) d[k] = xb[k] - xa[k];
+      const double dx = dot3(d, job->ex), d2 = dot3(d, d) - dx * dx;
+      if (d2 > best) {
+        best = d2;
+        info->probe_nodes[0] = node_at(m, r, a);
+        info->probe_nodes[1] = node_at(m, r, b);
+        memcpy(info->probe_xyz[0], xa, sizeof xa);
+        memcpy(info->probe_xyz[1], xb, sizeof xb);
+      }
+    }
+}
+
+static void write_row_set(FILE *f, const Mesh *m, const char *name, int r) {
+  fprintf(f, "*NSET, NSET=%s\n", name);
+  int n = 0;
+  for (int c = 0; c < m->nc; c++, n++) fprintf(f, "%d%s", node_at(m, r, c), (n % 10 == 9 || c == m->nc - 1) ? "\n" : ", ");
+}
+
+static void write_materials(FILE *f, const CcxBeamJob *job) {
+  const double fac = job->spoke_stiffness_factor > 0.0 ? job->spoke_stiffness_factor : CCX_SPOKE_FACTOR_DEFAULT;
+  fprintf(f, "*MATERIAL, NAME=SHEET\n*ELASTIC\n%.10g, %.10g\n", job->E, job->nu);
+  if (job->density > 0.0) fprintf(f, "*DENSITY\n%.10g\n", job->density);
+  fprintf(f, "** spokes: modulus = %.10g x E, massless\n", fac);
+  fprintf(f, "*MATERIAL, NAME=SPOKE\n*ELASTIC\n%.10g, %.10g\n", fac * job->E, job->nu);
+  if (job->nmodes > 0) fprintf(f, "*DENSITY\n0\n");
+}
+
+static void write_step(FILE *f, const CcxBeamJob *job, int hub) {
+  fprintf(f, "*STEP\n");
+  if (job->nmodes > 0) {
+    fprintf(f, "*FREQUENCY\n%d\n", job->nmodes);
+  } else {
+    fprintf(f, "*STATIC\n*CLOAD\n");
+    for (int k = 0; k < 3; k++)
+      if (job->force[k] != 0.0) fprintf(f, "%d, %d, %.10g\n", hub, k + 1, job->force[k]);
+    for (int k = 0; k < 3; k++)
+      if (job->moment[k] != 0.0) fprintf(f, "%d, %d, %.10g\n", hub, k + 4, job->moment[k]);
+    fprintf(f, "*NODE PRINT, NSET=NOUT\nU\n");
+  }
+  fprintf(f, "*END STEP\n");
+}
+
+int ccx_write_beam(FILE *f, const CcxBeamJob *job, CcxMeshInfo *info, char *err, size_t errlen) {
+  Mesh m;
+  CcxMeshInfo local;
+  if (!info) info = &local;
+  memset(info, 0, sizeof *info);
+  if (check_job(job, err, errlen)) return -1;
+  if (mesh_build(&m, job, err, errlen)) {
+    mesh_free(&m);
+    return -1;
+  }
+  const int hub = m.nshell + 1;
+  info->hub_node = hub;
+  info->axial_divisions = m.na;
+  info->profile_divisions = m.np;
+  pick_probes(&m, info);
+  fprintf(f, "*HEADING\nctbarig torsion beam, S8R shell cross-check\n");
+  fprintf(f, "** %d axial x %d profile S8R elements, spider of %d B32 spokes to hub node %d\n", m.na, m.np, m.nc,
+          hub);
+  write_nodes(f, &m);
+  fprintf(f, "*NODE, NSET=NHUB\n%d, %.10g, %.10g, %.10g\n", hub, nz(job->hub[0]), nz(job->hub[1]), nz(job->hub[2]));
+  write_shells(f, &m);
+  int rc = write_spider(f, &m, hub, info, err, errlen);
+  if (!rc) {
+    write_row_set(f, &m, "NCLAMP", 0);
+    write_row_set(f, &m, "NEND", m.nr - 1);
+    fprintf(f, "*NSET, NSET=NOUT\nNHUB, NSHELL\n");
+    write_materials(f, job);
+    rc = write_shell_sections(f, &m, err, errlen);
+  }
+  if (!rc) {
+    fprintf(f, "*BOUNDARY\nNCLAMP, 1, 6\n");
+    write_step(f, job, hub);
+  }
+  mesh_free(&m);
+  if (!rc && ferror(f)) {
+    snprintf(err, errlen, "ccx: write failed");
+    rc = -1;
+  }
+  return rc;
+}
+
+int ccx_write_beam_file(const char *dir, const char *job, const CcxBeamJob *bj, CcxMeshInfo *info, char *err,
+                        size_t errlen) {
+  char path[4096];
+  snprintf(path, sizeof path, "%s/%s.inp", dir, job);
+  FILE *f = fopen(path, "w");
+  if (!f) {
+    snprintf(err, errlen, "%s: cannot write: %s", path, strerror(errno));
+    return -1;
+  }
+  int rc = ccx_write_beam(f, bj, info, err, errlen);
+  if (fclose(f) != 0 && !rc) {
+    snprintf(err, errlen, "%s: write failed: %s", path, strerror(errno));
+    rc = -1;
+  }
+  return rc;
+}
+
+/* ---------------------------------------------------------------- running ccx */
+
+/* Full path of an executable: as given if it has a '/', else searched in PATH. */
+static int find_exe(const char *name, char *out, size_t len) {
+  if (strchr(name, '/')) {
+    snprintf(out, len, "%s", name);
+    return access(out, X_OK) == 0 ? 0 : -1;
+  }
+  const char *p = getenv("PATH");
+  if (!p) p = "/usr/bin:/bin";
+  while (*p) {
+    const char *q = strchr(p, ':');
+    const size_t n = q ? (size_t)(q - p) : strlen(p);
+    snprintf(out, len, "%.*s/%s", (int)n, n ? p : ".", name);
+    struct stat sb;
+    if (stat(out, &sb) == 0 && S_ISREG(sb.st_mode) && access(out, X_OK) == 0) return 0;
+    p += n;
+    if (*p == ':') p++;
+  }
+  return -1;
+}
+
+/* Looks through the log for failure markers; 0 if it shows a finished, clean job. */
+static int check_log(const char *log, char *err, size_t errlen) {
+  FILE *f = fopen(log, "r");
+  if (!f) {
+    snprintf(err, errlen, "%s: cannot read: %s", log, strerror(errno));
+    return -1;
+  }
+  char line[1024];
+  int finished = 0, rc = 0;
+  while (fgets(line, sizeof line, f)) {
+    line[strcspn(line, "\r\n")] = 0;
+    if (strstr(line, "*ERROR") || strstr(line, "no convergence") || strstr(line, "too many cutbacks")) {
+      snprintf(err, errlen, "ccx failed (%s): %s", log, line);
+      rc = -1;
+      break;
+    }
+    if (strstr(line, "Job finished")) finished = 1;
+  }
+  fclose(f);
+  if (!rc && !finished) {
+    snprintf(err, errlen, "ccx did not finish (no \"Job finished\" in %s)", log);
+    rc = -1;
+  }
+  return rc;
+}
+
+int ccx_run(const char *dir, const char *job, char *err, size_t errlen) {
+  char exe[4096], inp[4096], log[4096];
+  const char *name = getenv("CTBARIG_CCX");
+  if (!name || !*name) name = "ccx";
+  if (find_exe(name, exe, sizeof exe)) {
+    snprintf(err, errlen, "ccx: cannot find the CalculiX solver \"%s\" (install calculix-ccx or set CTBARIG_CCX)",
+             name);
+    return -1;
+  }
+  snprintf(inp, sizeof inp, "%s/%s.inp", dir, job);
+  snprintf(log, sizeof log, "%s/%s.log", dir, job);
+  if (access(inp, R_OK)) {
+    snprintf(err, errlen, "%s: cannot read: %s", inp, strerror(errno));
+    return -1;
+  }
+  fflush(NULL);
+  const pid_t pid = fork();
+  if (pid < 0) {
+    snprintf(err, errlen, "ccx: fork failed: %s", strerror(errno));
+    return -1;
+  }
+  if (pid == 0) {
+    const int fd = chdir(dir) == 0 ? open(log, O_WRONLY | O_CREAT | O_TRUNC, 0644) : -1;
+    if (fd < 0) _exit(126);
+    dup2(fd, 1);
+    dup2(fd, 2);
+    close(fd);
+    setenv("OMP_NUM_THREADS", "1", 1);
+    setenv("CCX_NPROC_STIFFNESS", "1", 1);
+    setenv("CCX_NPROC_EQUATION_SOLVER", "1", 1);
+    setenv("CCX_NPROC_RESULTS", "1", 1);
+    execl(exe, "ccx", "-i", job, (char *)NULL);
+    _exit(127);
+  }
+  int status;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) {
+      snprintf(err, errlen, "ccx: waitpid failed: %s", strerror(errno));
+      return -1;
+    }
+  if (!WIFEXITED(status)) {
+    snprintf(err, errlen, "ccx killed by signal %d (see %s)", WIFSIGNALED(status) ? WTERMSIG(status) : -1, log);
+    return -1;
+  }
+  if (WEXITSTATUS(status) != 0) {
+    if (check_log(log, err, errlen) == 0 || WEXITSTATUS(status) >= 126)
+      snprintf(err, errlen, "ccx exited with status %d (see %s)", WEXITSTATUS(status), log);
+    return -1;
+  }
+  return check_log(log, err, errlen);
+}
+
+/* ---------------------------------------------------------------- reading the .dat */
+
+/* A Fortran E-format number; ccx drops the 'E' of three-digit exponents ("0.1234567-100"). */
+static int parse_num(const char **p, double *v) {
+  char *end;
+  *v = strtod(*p, &end);
+  if (end == *p) return -1;
+  if ((*end == '-' || *end == '+') && end[1] >= '0' && end[1] <= '9') {
+    char *e2;
+    const long ex = strtol(end, &e2, 10);
+    *v *= pow(10.0, (double)ex);
+    end = e2;
+  }
+  *p = end;
+  return 0;
+}
+
+/* "id v1 v2 ... vn" with nv numbers; 0 if the line is such a row. */
+static int parse_row(const char *line, long *id, int nv, double *v) {
+  char *end;
+  *id = strtol(line, &end, 10);
+  if (end == line) return -1;
+  const char *p = end;
+  for (int i = 0; i < nv; i++)
+    if (parse_num(&p, &v[i])) return -1;
+  while (*p == ' ' || *p == '\t' || *p == '\r' || *p == '\n') p++;
+  return *p ? -1 : 0;
+}
+
+typedef struct {
+  int node, index;
+} NodeKey;
+
+static int cmp_key(const void *pa, const void *pb) {
+  const NodeKey *a = pa, *b = pb;
+  return (a->node > b->node) - (a->node < b->node);
+}
+
+int ccx_read_displacements(const char *dat_path, int n, const int *nodes, double (*u)[3], char *err,
+                           size_t errlen) {
+  if (n <= 0) return 0;
+  FILE *f = fopen(dat_path, "r");
+  if (!f) {
+    snprintf(err, errlen, "%s: cannot read: %s", dat_path, strerror(errno));
+    return -1;
+  }
+  NodeKey *key = malloc((size_t)n * sizeof *key);
+  unsigned char *seen = calloc((size_t)n, 1);
+  if (!key || !seen) {
+    free(key), free(seen), fclose(f);
+    snprintf(err, errlen, "ccx: out of memory");
+    return -1;
+  }
+  for (int i = 0; i < n; i++) key[i] = (NodeKey){nodes[i], i};
+  qsort(key, (size_t)n, sizeof *key, cmp_key);
+  char line[1024];
+  int blocks = 0, in_block = 0;
+  while (fgets(line, sizeof line, f)) {
+    if (strstr(line, "displacements (vx,vy,vz)")) {
+      blocks++;
+      in_block = 1;
+      memset(seen, 0, (size_t)n);
+      continue;
+    }
+    if (!in_block) continue;
+    long id;
+    double v[3];
+    if (parse_row(line, &id, 3, v)) {
+      if (strspn(line, " \t\r\n") != strlen(line)) in_block = 0; /* another block starts */
+      continue;
+    }
+    const NodeKey probe = {(int)id, 0};
+    const NodeKey *k = bsearch(&probe, key, (size_t)n, sizeof *key, cmp_key);
+    for (; k && k > key && k[-1].node == probe.node; k--) {
+    }
+    for (; k && k < key + n && k->node == probe.node; k++) {
+      memcpy(u[k->index], v, sizeof v);
+      seen[k->index] = 1;
+    }
+  }
+  fclose(f);
+  int rc = 0;
+  if (!blocks) {
+    snprintf(err, errlen, "%s: no displacement output (*NODE PRINT U) found", dat_path);
+    rc = -1;
+  }
+  for (int i = 0; i < n && !rc; i++)
+    if (!seen[i]) {
+      snprintf(err, errlen, "%s: node %d is not in the last displacement block", dat_path, nodes[i]);
+      rc = -1;
+    }
+  free(key), free(seen);
+  return rc;
+}
+
+int ccx_read_frequencies(const char *dat_path, int n, double *hz, char *err, size_t errlen) {
+  FILE *f = fopen(dat_path, "r");
+  if (!f) {
+    snprintf(err, errlen, "%s: cannot read: %s", dat_path, strerror(errno));
+    return -1;
+  }
+  char line[1024];
+  int state = 0, got = 0; /* state 1: inside an eigenvalue table */
+  while (fgets(line, sizeof line, f)) {
+    if (strstr(line, "E I G E N V A L U E   O U T P U T")) {
+      state = 1;
+      got = 0;
+      continue;
+    }
+    if (state != 1) continue;
+    long mode;
+    double v[4];
+    if (parse_row(line, &mode, 4, v)) {
+      if (got > 0 && strspn(line, " \t\r\n") != strlen(line)) state = 0; /* table ended */
+      continue;
+    }
+    if (mode == got + 1 && got < n) hz[got] = v[2];
+    if (mode == got + 1) got++;
+  }
+  fclose(f);
+  if (got < n) {
+    snprintf(err, errlen, "%s: %d eigenfrequencies found, %d wanted", dat_path, got, n);
+    return -1;
+  }
+  return 0;
+}
+
+int ccx_read_beam_result(const char *dat_path, const CcxBeamJob *job, const CcxMeshInfo *info, double hub_u[3],
+                         double *twist, char *err, size_t errlen) {
+  const int nodes[3] = {info->hub_node, info->probe_nodes[0], info->probe_nodes[1]};
+  double u[3][3];
+  if (ccx_read_displacements(dat_path, 3, nodes, u, err, errlen)) return -1;
+  if (hub_u) memcpy(hub_u, u[0], sizeof u[0]);
+  if (twist) {
+    double d[3], du[3], c[3];
+    for (int k = 0; k < 3; k++) {
+      d[k] = info->probe_xyz[1][k] - info->probe_xyz[0][k];
+      du[k] = u[2][k] - u[1][k];
+    }
+    c[0] = d[1] * du[2] - d[2] * du[1];
+    c[1] = d[2] * du[0] - d[0] * du[2];
+    c[2] = d[0] * du[1] - d[1] * du[0];
+    const double dx = dot3(d, job->ex), dperp2 = dot3(d, d) - dx * dx;
+    if (!(dperp2 > 0.0)) {
+      snprintf(err, errlen, "ccx: probe nodes %d and %d do not span the section", nodes[1], nodes[2]);
+      return -1;
+    }
+    *twist = dot3(c, job->ex) / dperp2;
+  }
+  return 0;
+}

@@ -1,0 +1,91 @@
+/* ccx.h: the CalculiX cross-check of a torsion beam. The same beam the Timoshenko elements
+ * model is written as an S8R shell model on the profile midlines (clamped at s = 0, loaded
+ * through a rigid spider of B32 beams at s = L), run with `ccx`, and read back from the .dat.
+ * Plain geometry in, plain numbers out: no dependency on the model layer.
+ *
+ * Conventions (all SI): a profile point (y, z) of a station at axial position s is the world
+ * point origin + s ex + y ey + z ez. Between consecutive stations every profile point and every
+ * segment thickness is interpolated linearly in s. Node ids are 1-based ccx node numbers. */
+#ifndef CTBARIG_OUTPUT_CCX_H
+#define CTBARIG_OUTPUT_CCX_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#define CCX_MAX_POINTS 64
+/* Spoke factor used when CcxBeamJob.spoke_stiffness_factor is 0. */
+#define CCX_SPOKE_FACTOR_DEFAULT 1000.0
+
+typedef struct {
+  double s;                      /* m, axial position from the start end (s of first station = 0) */
+  int n;                         /* midline points of the profile, >= 2 (>= 3 if closed) */
+  double y[CCX_MAX_POINTS], z[CCX_MAX_POINTS]; /* m, profile midline in the beam's section plane */
+  double t[CCX_MAX_POINTS];      /* m, thickness of segment i (point i -> i+1; closed: n segments) */
+  int closed;                    /* 1: segment n-1 joins point n-1 back to point 0 */
+} CcxStation;
+
+typedef struct {
+  double origin[3];              /* world position of the beam axis at s = 0, m */
+  double ex[3], ey[3], ez[3];    /* orthonormal beam frame in world: axis along ex; profile (y, z)
+                                    coordinates are along ey, ez */
+  int nstation;                  /* >= 2, strictly increasing s; between consecutive stations the
+                                    profile is interpolated point by point (same n and closed) */
+  const CcxStation *station;
+  double E, nu, density;         /* Pa, -, kg/m^3 (density > 0 required when nmodes > 0) */
+  double mesh_size;              /* target element edge length, m (axial and along the profile) */
+  double hub[3];                 /* world point of the loaded end's reference node (on the s = L
+                                    end; must not coincide with a node of that end section), m */
+  double force[3], moment[3];    /* N, N m at the hub, world (static analysis) */
+  int nmodes;                    /* 0: one static step; > 0: *FREQUENCY with this many modes, no load */
+  double spoke_stiffness_factor; /* f: every spoke is a massless solid circular B32 beam of radius
+                                    t_max (largest sheet thickness of the job) and modulus f E, so
+                                    EA = f E pi t_max^2, EI = f E pi t_max^4 / 4, GJ = f G pi t_max^4/2.
+                                    0 means CCX_SPOKE_FACTOR_DEFAULT; results change < 0.05 % for
+                                    f = 1e3 -> 1e4 (tests/test_ccx.c) */
+} CcxBeamJob;
+
+typedef struct {
+  int nodes, elements;           /* counts of the written mesh (shell + hub + spokes) */
+  int hub_node;                  /* node id of the hub */
+  int probe_nodes[2];            /* two nodes on the loaded end section, far apart, for the twist */
+  double probe_xyz[2][3];        /* their undeformed world positions, m */
+  int axial_divisions;           /* S8R elements along the beam */
+  int profile_divisions;         /* S8R elements around the profile */
+} CcxMeshInfo;
+
+/* Writes the deck: S8R shells on the profile midlines (structured mesh: axial divisions x
+ * divisions per profile segment, each sized from mesh_size; thickness per element, interpolated
+ * at the element's mid-length, grouped into one *SHELL SECTION per distinct value), the s = 0
+ * end clamped (all its nodes, dofs 1-6), the s = L end made rigid by a spider of stiff B32
+ * beams from the hub node to every node of that end section, the load as *CLOAD on the hub
+ * (dofs 1-3 forces, 4-6 moments, world axes) and *NODE PRINT U for the node set NOUT (the hub
+ * and every shell node); for nmodes > 0 a *FREQUENCY step instead (eigenvalues go to the .dat).
+ * The same job always gives the same bytes. info may be NULL. 0, or -1 with a message. */
+int ccx_write_beam(FILE *f, const CcxBeamJob *job, CcxMeshInfo *info, char *err, size_t errlen);
+
+/* ccx_write_beam into dir/job.inp. */
+int ccx_write_beam_file(const char *dir, const char *job, const CcxBeamJob *bj, CcxMeshInfo *info,
+                        char *err, size_t errlen);
+
+/* Runs `ccx -i JOB` in dir (JOB without .inp) with OMP_NUM_THREADS=1 (deterministic);
+ * stdout/stderr go to dir/JOB.log. The executable is $CTBARIG_CCX if set, else `ccx` from PATH.
+ * Fails with a message if ccx is missing, exits non-zero, or the log shows an *ERROR, no
+ * convergence, or no "Job finished". 0 or -1. */
+int ccx_run(const char *dir, const char *job, char *err, size_t errlen);
+
+/* Reads the displacements (m, world) of the listed nodes from the .dat file: the last
+ * "displacements (vx,vy,vz)" block (last increment of the last step). 0 or -1. */
+int ccx_read_displacements(const char *dat_path, int n, const int *nodes, double (*u)[3], char *err,
+                           size_t errlen);
+
+/* Reads the first n eigenfrequencies (Hz, the "CYCLES/TIME" column) from the .dat file. 0 or -1. */
+int ccx_read_frequencies(const char *dat_path, int n, double *hz, char *err, size_t errlen);
+
+/* Convenience for callers: the hub displacement (m, world) and the twist angle (rad) about ex
+ * of the loaded end, right-handed about ex, from the two probe nodes (small rotation:
+ * theta = ex . (d x du) / |d_perp|^2, d = probe 1 - probe 0 undeformed, d_perp its part normal
+ * to ex). Either output may be NULL. 0 or -1. */
+int ccx_read_beam_result(const char *dat_path, const CcxBeamJob *job, const CcxMeshInfo *info,
+                         double hub_u[3], double *twist, char *err, size_t errlen);
+
+#endif
