@@ -12,6 +12,7 @@
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
+#include <math.h>
 
 #include "channels/channels.h"
 #include "model/model.h"
@@ -31,6 +32,7 @@ static const char *const USAGE =
     "commands:\n"
     "  run RIG.yaml     run the rig's test and write its outputs (see 'ctbarig run --help')\n"
     "  check RIG.yaml   validate the rig file (and --set overrides) without running it\n"
+    "  section RIG.yaml print the properties of every profile and of every torsion-beam element\n"
     "  help             this text\n"
     "\n"
     "Rig files are YAML in mm, N, N mm, deg, kg, s and MPa; see README.md for every key.\n"
@@ -166,6 +168,42 @@ static void log_model(FILE *log, const Model *m) {
           m->test.max_time);
 }
 
+/* `ctbarig section`: what the section calculator made of the profiles and beams. */
+static int command_section(const Model *m) {
+  for (int i = 0; i < m->nprofile; i++) {
+    ProfileProps pp;
+    char msg[256];
+    if (profile_props(&m->profile[i].profile, &pp, msg, sizeof msg)) {
+      fprintf(stderr, "ctbarig: profile %s: %s\n", m->profile[i].name, msg);
+      return EXIT_INPUT;
+    }
+    profile_print(stdout, m->profile[i].name, &m->profile[i].profile, &pp);
+    printf("\n");
+  }
+  for (int b = 0; b < m->nbeam; b++) {
+    const ModelBeam *beam = &m->beam[b];
+    printf("beam %s: L = %.6g mm, %d elements, %s%s\n", beam->name, beam->length * 1e3, beam->elements,
+           beam->theory_eb ? "Euler-Bernoulli" : "Timoshenko",
+           beam->thin_walled ? (beam->warping_restrained ? ", warping restrained at both ends" : ", warping free") : "");
+    if (beam->thin_walled)
+      printf("  torsion stiffness of the whole beam: %.6g N m/deg with warping as modelled, %.6g N m/deg "
+             "St-Venant only (x %.4f)\n",
+             beam->torsion_Nm_rad * M_PI / 180, beam->torsion_free_Nm_rad * M_PI / 180,
+             beam->torsion_Nm_rad / beam->torsion_free_Nm_rad);
+    printf("  %4s %10s %12s %12s %12s %12s %12s %10s %10s %10s %10s\n", "elem", "L [mm]", "EA [N]",
+           "GJ [N m2]", "EIyy [N m2]", "EIzz [N m2]", "kGAz [N]", "yc [mm]", "zc [mm]", "ys [mm]", "zs [mm]");
+    for (int e = beam->first_elem; e < beam->first_elem + beam->elements; e++) {
+      const BeamElement *el = &m->elem[e];
+      const double L = el->L;
+      printf("  %4d %10.4g %12.6g %12.6g %12.6g %12.6g %12.6g %10.4g %10.4g %10.4g %10.4g\n",
+             e - beam->first_elem, L * 1e3, el->k[0] * L, el->k[3] * L, el->k[4] * L, el->k[5] * L,
+             1.0 / (1.0 / el->k[2] - L * L * L / (12.0 * el->k[4] * L)) * L, el->centroid[0] * 1e3,
+             el->centroid[1] * 1e3, el->shear_centre[0] * 1e3, el->shear_centre[1] * 1e3);
+    }
+  }
+  return 0;
+}
+
 static int command_run(const Args *a, Model *m) {
   char out[900], partial[1024], err[1024] = "";
   if (a->out) snprintf(out, sizeof out, "%s", a->out);
@@ -227,7 +265,7 @@ int main(int argc, char **argv) {
   }
   Args a;
   int rc = parse_args(argc, argv, &a);
-  if (rc == 0 && strcmp(a.command, "run") && strcmp(a.command, "check"))
+  if (rc == 0 && strcmp(a.command, "run") && strcmp(a.command, "check") && strcmp(a.command, "section"))
     rc = usage_error("unknown command '%s'", a.command);
   if (rc) {
     free(a.sets);
@@ -236,6 +274,7 @@ int main(int argc, char **argv) {
   Model *m = load_model(&a);
   if (!m) rc = EXIT_INPUT;
   else if (strcmp(a.command, "check") == 0) printf("%s: ok (%d bodies, %d beam elements)\n", a.rig, m->nbody, m->nelem);
+  else if (strcmp(a.command, "section") == 0) rc = command_section(m);
   else rc = command_run(&a, m);
   model_free(m);
   free(a.sets);

@@ -555,7 +555,36 @@ static void test_fail_and_distance(void) {
   CHECK(spec_edit_distance("flaw", "lawn") == 2);
 }
 
+/* !include: the included tree replaces the node, keeps its own file and lines, and --set
+ * reaches into it. */
+static void test_include(void) {
+  SpecError err;
+  Spec *s = spec_load("tests/data/spec/include_main.yaml", &err);
+  CHECK(s != NULL);
+  if (!s) return;
+  const SpecNode *model = spec_get(spec_root(s), "model");
+  CHECK(model && model->kind == SPEC_MAP);
+  const SpecNode *mats = spec_get(model, "materials");
+  CHECK(mats && mats->kind == SPEC_SEQ && mats->n == 1);
+  double E = 0;
+  const SpecNode *m0 = mats->items[0];
+  CHECK(spec_number(s, m0, "E", 1, &E, &err) == 0 && E == -5);
+  const SpecNode *e = spec_get(m0, "E");
+  spec_fail(&err, s, e, "E must be > 0");
+  CHECK_STR_CONTAINS(err.msg, "tests/data/spec/include_part.yaml:4:8: E must be > 0");
+  CHECK(spec_set(s, "model.materials.steel.E=210000", &err) == 0);
+  CHECK(spec_number(s, spec_get(spec_get(spec_root(s), "model"), "materials")->items[0], "E", 1, &E, &err) == 0);
+  CHECK(E == 210000);
+  spec_free(s);
+  CHECK(spec_load("tests/data/spec/include_missing.yaml", &err) == NULL);
+  CHECK_STR_CONTAINS(err.msg, "tests/data/spec/include_missing.yaml:2:8: cannot read the included file "
+                              "tests/data/spec/no_such_file.yaml");
+  CHECK(spec_load_string("inline", "a: !include x.yaml\n", &err) == NULL);
+  CHECK_STR_CONTAINS(err.msg, "inline:1:4: cannot read the included file x.yaml");
+}
+
 int main(void) {
+  test_include();
   test_file_positions();
   test_file_errors();
   test_load_errors();

@@ -111,8 +111,8 @@ static int compile_library(Compiler *c, const SpecNode *model) {
     if (compile_name(c, mats->items[i], mats, i, &c->mat[i].name) ||
         compile_material(c, mats->items[i], &c->mat[i]))
       return -1;
-  const SpecNode *secs = compile_seq(c, model, "sections", 1);
-  if (!secs) return -1;
+  const SpecNode *secs = compile_seq(c, model, "sections", 0);
+  if (!secs) return spec_get(model, "sections") ? -1 : 0;
   c->nsec = secs->n;
   c->sec = calloc((size_t)secs->n, sizeof *c->sec);
   for (int i = 0; i < secs->n; i++)
@@ -124,7 +124,7 @@ static int compile_library(Compiler *c, const SpecNode *model) {
 
 /* --- beams ------------------------------------------------------------------------- */
 
-static int lookup(Compiler *c, const SpecNode *item, const char *key, int is_section, int *out) {
+int compile_lookup(Compiler *c, const SpecNode *item, const char *key, int is_section, int *out) {
   const char *name;
   if (spec_string(c->spec, item, key, 1, &name, c->err)) return -1;
   int n = is_section ? c->nsec : c->nmat;
@@ -138,88 +138,25 @@ static int lookup(Compiler *c, const SpecNode *item, const char *key, int is_sec
   return compile_fail_at(c, item, key, msg);
 }
 
-/* Appends bodies and elements of one beam of `n` elements from p0 to p1. */
-static void expand_beam(Model *m, ModelBeam *b, const double p0[3], const double p1[3],
-                        const double zdir[3], double beta) {
-  double ex[3], ey[3], ez[3];
-  v3_sub(ex, p1, p0);
-  b->length = v3_norm(ex);
-  v3_scale(ex, ex, 1.0 / b->length);
-  v3_copy(ez, zdir);
-  v3_axpy(ez, -v3_dot(ez, ex), ex);
-  v3_scale(ez, ez, 1.0 / v3_norm(ez));
-  v3_cross(ey, ez, ex);
-  Pose frame;
-  q_from_axes(frame.q, ex, ey, ez);
-
-  const int n = b->elements;
-  const double Le = b->length / n;
-  const SectionProps *s = &b->section;
-  const double half_mass = 0.5 * b->density * s->A * Le;
-  /* Rotary inertia per element end: the section's own (rho I L/2, Timoshenko) plus the HRZ
-   * lumped share of the element's bending inertia, rho A L^3 / 78 (Hinton, Rock and
-   * Zienkiewicz 1976: the consistent diagonal scaled to the lumped translational mass). */
-  const double hrz = b->density * s->A * Le * Le * Le / 78.0;
-  const double half_rot[3] = {0.5 * b->density * Le * (s->Iyy + s->Izz),
-                              0.5 * b->density * Le * s->Iyy + hrz,
-                              0.5 * b->density * Le * s->Izz + hrz};
-  b->first_body = m->nbody;
-  for (int i = 0; i <= n; i++) {
-    ModelBody *body = &m->body[m->nbody++];
-    memset(body, 0, sizeof *body);
-    snprintf(body->name, sizeof body->name, "%s.node%d", b->name, i);
-    const double share = (i == 0 || i == n) ? 1.0 : 2.0;
-    body->mass = share * half_mass;
-    for (int k = 0; k < 3; k++) body->inertia[k] = share * half_rot[k];
-    body->pose0 = frame;
-    for (int k = 0; k < 3; k++) body->pose0.p[k] = p0[k] + (p1[k] - p0[k]) * i / n;
-  }
-  b->first_elem = m->nelem;
-  for (int i = 0; i < n; i++) {
-    BeamElement *e = &m->elem[m->nelem++];
-    memset(e, 0, sizeof *e);
-    beam_init(e, &b->props, Le);
-    e->body_a = b->first_body + i;
-    e->body_b = b->first_body + i + 1;
-    pose_identity(&e->frame_a);
-    pose_identity(&e->frame_b);
-    e->beta = beta;
-  }
-}
-
-static int compile_beam(Compiler *c, const SpecNode *item, ModelBeam *b, double *beta,
-                        double p0[3], double p1[3], double z[3]) {
+static int compile_beam(Compiler *c, const SpecNode *item, ModelBeam *b) {
   static const char *const keys[] = {"name", "from", "to", "z_axis", "section", "material",
                                      "elements", "theory", "damping", NULL};
   static const char *const theories[] = {"timoshenko", "euler_bernoulli", NULL};
   if (spec_check_keys(c->spec, item, "beam", keys, c->err)) return -1;
   int is, im, theory = 0;
-  if (spec_vector(c->spec, item, "from", 1, 3, p0, c->err) ||
-      spec_vector(c->spec, item, "to", 1, 3, p1, c->err) ||
-      spec_vector(c->spec, item, "z_axis", 1, 3, z, c->err) || lookup(c, item, "section", 1, &is) ||
-      lookup(c, item, "material", 0, &im) ||
+  double beta = 0.0;
+  if (compile_axis(c, item, b) || compile_lookup(c, item, "section", 1, &is) || compile_lookup(c, item, "material", 0, &im) ||
       spec_int(c->spec, item, "elements", 1, &b->elements, c->err) ||
-      spec_enum(c->spec, item, "theory", 1, theories, &theory, c->err) < 0)
+      spec_enum(c->spec, item, "theory", 1, theories, &theory, c->err) < 0 ||
+      compile_positive(c, item, "damping", 0, 1, &beta) < 0)
     return -1;
-  *beta = 0.0;
-  if (compile_positive(c, item, "damping", 0, 1, beta) < 0) return -1;
-  v3_scale(p0, p0, MM);
-  v3_scale(p1, p1, MM);
-  double axis[3], cross[3];
-  v3_sub(axis, p1, p0);
-  const double L = v3_norm(axis);
-  if (L < 1e-9) return compile_fail_at(c, item, "to", "zero-length beam: 'from' and 'to' coincide");
-  v3_cross(cross, axis, z);
-  if (v3_norm(z) == 0.0 || v3_norm(cross) < 1e-6 * L * v3_norm(z))
-    return compile_fail_at(c, item, "z_axis", "z_axis must be non-zero and not parallel to the beam");
   if (b->elements < 1 || b->elements > MAX_ELEMENTS) {
     char msg[128];
     snprintf(msg, sizeof msg, "elements must be 1 to %d, got %d", MAX_ELEMENTS, b->elements);
     return compile_fail_at(c, item, "elements", msg);
   }
   const Material *mat = &c->mat[im];
-  if (mat->density <= 0.0)
-    return compile_fail_at(c, mat->node, "density", "density must be > 0: beam nodes need mass");
+  if (compile_beam_material(c, b, mat)) return -1;
   b->section = c->sec[is].props;
   SectionProps *s = &b->section;
   if (s->kappa_y == 0.0) {
@@ -228,9 +165,6 @@ static int compile_beam(Compiler *c, const SpecNode *item, ModelBeam *b, double 
                                           : section_cowper_rectangle(mat->nu);
     s->kappa_y = s->kappa_z = k;
   }
-  b->E = mat->E;
-  b->G = mat->E / (2.0 * (1.0 + mat->nu));
-  b->density = mat->density;
   b->theory_eb = theory == 1;
   b->props.EA = b->E * s->A;
   b->props.GJ = b->G * s->J;
@@ -239,37 +173,40 @@ static int compile_beam(Compiler *c, const SpecNode *item, ModelBeam *b, double 
   b->props.kGAy = s->kappa_y * b->G * s->A;
   b->props.kGAz = s->kappa_z * b->G * s->A;
   b->props.euler_bernoulli = b->theory_eb;
+
+  /* Expand: equal elements, nodes on the axis. */
+  const int n = b->elements;
+  const double Le = b->length / n;
+  compile_beam_nodes(c, b, n, NULL);
+  for (int i = 0; i < n; i++) {
+    BeamElement *e = compile_push_element(c);
+    beam_init(e, &b->props, Le);
+    e->body_a = b->first_body + i;
+    e->body_b = b->first_body + i + 1;
+    pose_identity(&e->frame_a);
+    pose_identity(&e->frame_b);
+    e->beta = beta;
+    compile_lump(c, e, b->density, s->A, s->Iyy, s->Izz, 0.0, 0.0);
+  }
   return 0;
 }
 
 static int compile_beams(Compiler *c, const SpecNode *model) {
-  const SpecNode *beams = compile_seq(c, model, "beams", 1);
-  if (!beams) return -1;
-  Model *m = c->m;
-  m->beam = calloc((size_t)beams->n, sizeof *m->beam);
-  double (*geo)[3][3] = calloc((size_t)beams->n, sizeof *geo);
-  double *beta = calloc((size_t)beams->n, sizeof *beta);
-  int nbody = 0, nelem = 0, rc = 0;
-  for (int i = 0; i < beams->n && rc == 0; i++) {
-    ModelBeam *b = &m->beam[i];
+  const SpecNode *beams = compile_seq(c, model, "beams", 0);
+  if (!beams) return spec_get(model, "beams") ? -1 : 0;
+  for (int i = 0; i < beams->n; i++) {
+    ModelBeam *b = compile_push_beam(c);
     const char *name;
-    rc = compile_name(c, beams->items[i], beams, i, &name) ||
-         compile_beam(c, beams->items[i], b, &beta[i], geo[i][0], geo[i][1], geo[i][2]);
-    if (rc == 0) {
-      snprintf(b->name, sizeof b->name, "%s", name);
-      nbody += b->elements + 1;
-      nelem += b->elements;
-    }
+    if (compile_name(c, beams->items[i], beams, i, &name)) return -1;
+    snprintf(b->name, sizeof b->name, "%s", name);
+    if (compile_beam(c, beams->items[i], b)) return -1;
   }
-  if (rc == 0) {
-    m->nbeam = beams->n;
-    m->body = calloc((size_t)nbody, sizeof *m->body);
-    m->elem = calloc((size_t)nelem, sizeof *m->elem);
-    for (int i = 0; i < beams->n; i++) expand_beam(m, &m->beam[i], geo[i][0], geo[i][1], geo[i][2], beta[i]);
-  }
-  free(geo);
-  free(beta);
-  return rc ? -1 : 0;
+  return 0;
+}
+
+static int compile_no_beams(Compiler *c, const SpecNode *model) {
+  if (c->m->nbeam > 0) return 0;
+  return spec_fail(c->err, c->spec, model, "the model has no 'beams' and no 'torsion_beams'");
 }
 
 static int compile_supports(Compiler *c, const SpecNode *model) {
@@ -292,8 +229,9 @@ static int compile_supports(Compiler *c, const SpecNode *model) {
 
 Model *model_compile(const Spec *spec, SpecError *err) {
   static const char *const root_keys[] = {"rig", "description", "model", "test", NULL};
-  static const char *const model_keys[] = {"materials", "sections", "beams", "supports", NULL};
-  Compiler c = {spec, err, calloc(1, sizeof(Model)), 0, 0, NULL, NULL};
+  static const char *const model_keys[] = {"materials", "sections", "profiles", "beams",
+                                           "torsion_beams", "supports", NULL};
+  Compiler c = {spec, err, calloc(1, sizeof(Model)), 0, 0, NULL, NULL, 0, 0, 0};
   Model *m = c.m;
   const SpecNode *root = spec_root(spec);
   const char *rig, *description;
@@ -305,7 +243,8 @@ Model *model_compile(const Spec *spec, SpecError *err) {
   if (rc == 0 && !model) rc = spec_fail(err, spec, root, "missing required key 'model'");
   if (rc == 0)
     rc = spec_check_keys(spec, model, "model", model_keys, err) || compile_library(&c, model) ||
-         compile_beams(&c, model) || compile_supports(&c, model) || compile_test(&c, root);
+         compile_profiles(&c, model) || compile_beams(&c, model) || compile_torsion_beams(&c, model) ||
+         compile_no_beams(&c, model) || compile_supports(&c, model) || compile_test(&c, root);
   free(c.mat);
   free(c.sec);
   if (rc) {
@@ -320,7 +259,9 @@ Model *model_compile(const Spec *spec, SpecError *err) {
 void model_free(Model *m) {
   if (!m) return;
   free(m->body);
+  for (int b = 0; m->beam && b < m->nbeam; b++) free(m->beam[b].region);
   free(m->beam);
+  free(m->profile);
   free(m->elem);
   free(m->load);
   free(m);

@@ -9,6 +9,7 @@
 #define MM 1e-3             /* mm -> m */
 #define MPA 1e6             /* MPa -> Pa */
 #define KG_PER_MM3 1e9      /* kg/mm^3 -> kg/m^3 */
+#define DEG (M_PI / 180.0)  /* deg -> rad */
 
 typedef struct {
   const char *name;
@@ -29,6 +30,7 @@ typedef struct {
   int nmat, nsec;
   Material *mat;
   Section *sec;
+  int beam_cap, body_cap, elem_cap; /* allocated lengths of m->beam, m->body, m->elem */
 } Compiler;
 
 /* Fails at map[key] (or at map when key is NULL or absent) with msg; returns -1. */
@@ -43,6 +45,25 @@ int compile_name(Compiler *c, const SpecNode *item, const SpecNode *list, int in
 /* A node reference "BEAM.start", "BEAM.end" or "BEAM.nodeN" -> body id. */
 int compile_node(Compiler *c, const SpecNode *item, const char *key, int *body);
 
+/* item[key] names a section (is_section) or a material: its index into c->sec / c->mat. */
+int compile_lookup(Compiler *c, const SpecNode *item, const char *key, int is_section, int *out);
+/* Appends a zeroed beam / element to the model (the arrays grow). */
+ModelBeam *compile_push_beam(Compiler *c);
+BeamElement *compile_push_element(Compiler *c);
+/* from, to, z_axis of a beam item -> b->frame and b->length. */
+int compile_axis(Compiler *c, const SpecNode *item, ModelBeam *b);
+/* Material constants into b; a beam needs density > 0. */
+int compile_beam_material(Compiler *c, ModelBeam *b, const Material *mat);
+/* elements + 1 node bodies along b's axis at s[i] (m; NULL: equally spaced), massless until
+ * compile_lump. */
+void compile_beam_nodes(Compiler *c, ModelBeam *b, int elements, const double *s);
+/* Adds element e's lumped mass and rotary inertia to its two nodes (section properties in
+ * the nodes' axes, SI; (yc, zc) the centroid's offset from the axis). */
+void compile_lump(Compiler *c, const BeamElement *e, double rho, double A, double Iyy, double Izz,
+                  double yc, double zc);
+
+int compile_profiles(Compiler *c, const SpecNode *model);
+int compile_torsion_beams(Compiler *c, const SpecNode *model);
 int compile_test(Compiler *c, const SpecNode *root);
 
 #endif

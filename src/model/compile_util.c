@@ -1,5 +1,6 @@
 /* compile_util.c: checked readers shared by the stages of the rig compiler. */
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "model/compile.h"
@@ -68,3 +69,98 @@ int compile_node(Compiler *c, const SpecNode *item, const char *key, int *body) 
   return compile_fail_at(c, item, key, msg);
 }
 
+
+/* --- growing the model ------------------------------------------------------------------ */
+
+static void *grow(void *array, int count, int *cap, size_t size) {
+  if (count < *cap) return array;
+  int n = *cap ? 2 * *cap : 16;
+  void *p = realloc(array, (size_t)n * size);
+  if (!p) {
+    fprintf(stderr, "ctbarig: out of memory\n");
+    exit(1);
+  }
+  memset((char *)p + (size_t)*cap * size, 0, (size_t)(n - *cap) * size);
+  *cap = n;
+  return p;
+}
+
+ModelBeam *compile_push_beam(Compiler *c) {
+  c->m->beam = grow(c->m->beam, c->m->nbeam, &c->beam_cap, sizeof *c->m->beam);
+  return &c->m->beam[c->m->nbeam++];
+}
+
+BeamElement *compile_push_element(Compiler *c) {
+  c->m->elem = grow(c->m->elem, c->m->nelem, &c->elem_cap, sizeof *c->m->elem);
+  return &c->m->elem[c->m->nelem++];
+}
+
+static ModelBody *push_body(Compiler *c) {
+  c->m->body = grow(c->m->body, c->m->nbody, &c->body_cap, sizeof *c->m->body);
+  return &c->m->body[c->m->nbody++];
+}
+
+/* --- beams ------------------------------------------------------------------------------- */
+
+int compile_axis(Compiler *c, const SpecNode *item, ModelBeam *b) {
+  double p0[3], p1[3], z[3], ex[3], ey[3], ez[3], cross[3];
+  if (spec_vector(c->spec, item, "from", 1, 3, p0, c->err) || spec_vector(c->spec, item, "to", 1, 3, p1, c->err) ||
+      spec_vector(c->spec, item, "z_axis", 1, 3, z, c->err))
+    return -1;
+  v3_scale(p0, p0, MM);
+  v3_scale(p1, p1, MM);
+  v3_sub(ex, p1, p0);
+  b->length = v3_norm(ex);
+  if (b->length < 1e-9) return compile_fail_at(c, item, "to", "zero-length beam: 'from' and 'to' coincide");
+  v3_cross(cross, ex, z);
+  if (v3_norm(z) == 0.0 || v3_norm(cross) < 1e-6 * b->length * v3_norm(z))
+    return compile_fail_at(c, item, "z_axis", "z_axis must be non-zero and not parallel to the beam");
+  v3_scale(ex, ex, 1.0 / b->length);
+  v3_copy(ez, z);
+  v3_axpy(ez, -v3_dot(ez, ex), ex);
+  v3_scale(ez, ez, 1.0 / v3_norm(ez));
+  v3_cross(ey, ez, ex);
+  q_from_axes(b->frame.q, ex, ey, ez);
+  v3_copy(b->frame.p, p0);
+  return 0;
+}
+
+int compile_beam_material(Compiler *c, ModelBeam *b, const Material *mat) {
+  if (mat->density <= 0.0)
+    return compile_fail_at(c, mat->node, "density", "density must be > 0: beam nodes need mass");
+  b->E = mat->E;
+  b->nu = mat->nu;
+  b->G = mat->E / (2.0 * (1.0 + mat->nu));
+  b->density = mat->density;
+  return 0;
+}
+
+void compile_beam_nodes(Compiler *c, ModelBeam *b, int elements, const double *s) {
+  b->elements = elements;
+  b->first_body = c->m->nbody;
+  b->first_elem = c->m->nelem;
+  for (int i = 0; i <= elements; i++) {
+    ModelBody *body = push_body(c);
+    snprintf(body->name, sizeof body->name, "%s.node%d", b->name, i);
+    body->pose0 = b->frame;
+    const double x[3] = {s ? s[i] : b->length * i / elements, 0, 0};
+    pose_apply(body->pose0.p, &b->frame, x);
+  }
+}
+
+void compile_lump(Compiler *c, const BeamElement *e, double rho, double A, double Iyy, double Izz,
+                  double yc, double zc) {
+  /* Per element end: half the mass; rotary inertia of the section about the node (its own,
+   * rho I L/2, with the centroid's offset) plus the HRZ lumped share of the element's bending
+   * inertia, rho A L^3 / 78 (Hinton, Rock and Zienkiewicz 1976: the consistent diagonal scaled
+   * to the lumped translational mass). Products of inertia are left out. */
+  const double L = e->L, half = 0.5 * rho * L, hrz = rho * A * L * L * L / 78.0;
+  const double add[4] = {half * A, half * (Iyy + Izz + A * (yc * yc + zc * zc)),
+                         half * (Iyy + A * zc * zc) + hrz, half * (Izz + A * yc * yc) + hrz};
+  const int ends[2] = {e->body_a, e->body_b};
+  for (int s = 0; s < 2; s++) {
+    ModelBody *b = &c->m->body[ends[s]];
+    b->mass += add[0];
+    for (int k = 0; k < 3; k++) b->inertia[k] += add[1 + k];
+  }
+}

@@ -8,6 +8,7 @@
 #define CTBARIG_MODEL_H
 
 #include "elements/beam.h"
+#include "model/profile.h"
 #include "model/section.h"
 #include "spec/spec.h"
 #include "util/vec.h"
@@ -22,9 +23,36 @@ typedef struct {
   int fixed;             /* welded to the ground */
 } ModelBody;
 
-/* A beam as the user wrote it, before it was split into elements. */
+#define MODEL_MAX_STATIONS 8
+
 typedef struct {
   char name[MODEL_NAME];
+  Profile profile;       /* m, placed in the section plane */
+} ModelProfile;
+
+/* A region of a thin-walled beam: its profile is interpolated linearly between `nstation`
+ * profiles spread evenly from s0 to s1 (one profile: constant). */
+typedef struct {
+  int transition;        /* 0 constant, 1 transition */
+  double s0, s1;         /* m, from the beam's start */
+  int elements;
+  int nstation;
+  Profile station[MODEL_MAX_STATIONS];
+} ModelRegion;
+
+/* A beam as the user wrote it, before it was split into elements. A thin-walled beam (a
+ * torsion beam) has regions of profiles; a uniform beam one solid section. */
+typedef struct {
+  char name[MODEL_NAME];
+  int thin_walled;
+  Pose frame;      /* origin at `from`, x along the beam, z the section's z */
+  int nregion;
+  ModelRegion *region;
+  int warping_restrained; /* thin-walled: both ends welded, warping restrained */
+  int shear_centre_offset; /* thin-walled: honour the shear-centre offset (else at the centroid) */
+  double nu;
+  double torsion_free_Nm_rad;   /* thin-walled: T / twist of the whole beam, St-Venant only */
+  double torsion_Nm_rad;        /* the same with warping as modelled */
   int first_body;  /* node bodies first_body .. first_body + elements */
   int first_elem;  /* elements first_elem .. first_elem + elements - 1 */
   int elements;
@@ -66,6 +94,8 @@ typedef struct {
   char file[512];        /* rig file path */
   int nbody;
   ModelBody *body;
+  int nprofile;
+  ModelProfile *profile;
   int nbeam;
   ModelBeam *beam;
   int nelem;
@@ -78,6 +108,9 @@ typedef struct {
 /* Compiles a rig. NULL with err filled ("FILE:LINE:COL: ...") on any invalid input. */
 Model *model_compile(const Spec *spec, SpecError *err);
 void model_free(Model *m);
+
+/* The profile of a thin-walled beam at axial position s (m). */
+void model_profile_at(const ModelBeam *b, double s, Profile *out);
 
 /* Body id by name ("beam.end"), or -1. */
 int model_find_body(const Model *m, const char *name);

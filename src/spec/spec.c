@@ -30,7 +30,11 @@ struct Spec {
   SpecNode *root;  /* always a map */
   char **origins;  /* the --set texts that nodes point at */
   int norigins;
+  char **includes; /* the included files' paths that nodes point at */
+  int nincludes;
 };
+
+#define SPEC_MAX_INCLUDE_DEPTH 8
 
 /* ---- small helpers ------------------------------------------------------------------------ */
 
@@ -130,7 +134,7 @@ static int fail_at(SpecError *err, const char *file, const char *origin, int lin
 }
 
 int spec_fail(SpecError *err, const Spec *s, const SpecNode *node, const char *fmt, ...) {
-  const char *file = s && s->file ? s->file : "(rig file)";
+  const char *file = node && node->file ? node->file : s && s->file ? s->file : "(rig file)";
   va_list ap;
   va_start(ap, fmt);
   if (node)
@@ -233,7 +237,14 @@ typedef struct {
   const char *buf;    /* the text being parsed (for reader error offsets) */
   size_t len;
   SpecError *err;
+  const char *node_file; /* NULL in the rig file itself; the included file's path otherwise */
+  char ***includes;   /* where included paths are kept (NULL: !include not allowed here) */
+  int *nincludes;
+  int include_depth;
 } Conv;
+
+static int read_file(const char *path, char **buf, size_t *len);
+static int conv_parse(const Conv *c, SpecNode **out);
 
 static int conv_fail(const Conv *c, const yaml_mark_t *mark, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
@@ -323,6 +334,7 @@ static SpecNode *conv_new(const Conv *c, SpecKind kind, const yaml_mark_t *mark)
     return NULL;
   node->kind = kind;
   node->origin = c->origin;
+  node->file = c->node_file;
   node->line = c->origin ? c->line : (int)mark->line + 1;
   node->col = c->origin ? c->col : (int)mark->column + 1;
   return node;
@@ -405,6 +417,41 @@ static int conv_map(const Conv *c, yaml_document_t *doc, yaml_node_t *yn, int de
   return 0;
 }
 
+/* `!include PATH`: the tree of another YAML file, PATH relative to the including file. */
+static int conv_include(const Conv *c, yaml_node_t *yn, SpecNode **out) {
+  if (!c->includes)
+    return conv_fail(c, &yn->start_mark, "!include is not allowed here");
+  if (yn->type != YAML_SCALAR_NODE)
+    return conv_fail(c, &yn->start_mark, "!include takes a file name");
+  if (c->include_depth >= SPEC_MAX_INCLUDE_DEPTH)
+    return conv_fail(c, &yn->start_mark, "!include nested more than %d deep (a cycle?)",
+                     SPEC_MAX_INCLUDE_DEPTH);
+  const char *name = (const char *)yn->data.scalar.value;
+  const char *slash = strrchr(c->file, '/');
+  size_t dir = (name[0] != '/' && slash) ? (size_t)(slash - c->file + 1) : 0;
+  char *path = malloc(dir + strlen(name) + 1);
+  char **grown = realloc(*c->includes, (size_t)(*c->nincludes + 1) * sizeof *grown);
+  if (!path || !grown) {
+    free(path);
+    return conv_fail(c, &yn->start_mark, "out of memory");
+  }
+  memcpy(path, c->file, dir);
+  strcpy(path + dir, name);
+  *c->includes = grown;
+  (*c->includes)[(*c->nincludes)++] = path; /* owned by the Spec from here on */
+  char *buf;
+  size_t len;
+  errno = 0;
+  if (read_file(path, &buf, &len))
+    return conv_fail(c, &yn->start_mark, "cannot read the included file %s: %s", path, strerror(errno));
+  Conv n = {path, NULL, 0, 0, buf, len, c->err, path, c->includes, c->nincludes, c->include_depth + 1};
+  int rc = conv_parse(&n, out);
+  free(buf);
+  if (rc == 0 && !*out)
+    rc = conv_fail(c, &yn->start_mark, "the included file %s is empty", path);
+  return rc;
+}
+
 /* Copies the libyaml node `yn` into a new SpecNode tree at *out. -1 (and *out NULL) on error. */
 static int conv_node(const Conv *c, yaml_document_t *doc, yaml_node_t *yn, int depth,
                      SpecNode **out) {
@@ -418,6 +465,8 @@ static int conv_node(const Conv *c, yaml_document_t *doc, yaml_node_t *yn, int d
     return conv_fail(c, NULL, "malformed YAML document");
   if (depth > SPEC_MAX_DEPTH)
     return conv_fail(c, &yn->start_mark, "nested more than %d levels deep", SPEC_MAX_DEPTH);
+  if (yn->tag && strcmp((const char *)yn->tag, "!include") == 0)
+    return conv_include(c, yn, out);
   SpecNode *node = conv_new(c, kinds[yn->type], &yn->start_mark);
   if (!node)
     return conv_fail(c, &yn->start_mark, "out of memory");
@@ -462,14 +511,25 @@ static int conv_parse(const Conv *c, SpecNode **out) {
 
 /* ---- loading ------------------------------------------------------------------------------ */
 
+static void free_paths(char **paths, int n) {
+  for (int i = 0; i < n; i++)
+    free(paths[i]);
+  free(paths);
+}
+
 static Spec *load_buffer(const char *name, const char *buf, size_t len, SpecError *err) {
-  Conv c = {name, NULL, 0, 0, buf, len, err};
+  char **includes = NULL;
+  int nincludes = 0;
+  Conv c = {name, NULL, 0, 0, buf, len, err, NULL, &includes, &nincludes, 0};
   SpecNode *root;
   char what[SPEC_QUOTE_MAX + 32];
-  if (conv_parse(&c, &root))
+  if (conv_parse(&c, &root)) {
+    free_paths(includes, nincludes);
     return NULL;
+  }
   if (!root || (root->kind == SPEC_SCALAR && !root->quoted && !root->text[0])) {
     node_free(root);
+    free_paths(includes, nincludes);
     fail_at(err, name, NULL, 1, 1, "empty rig file");
     return NULL;
   }
@@ -478,6 +538,7 @@ static Spec *load_buffer(const char *name, const char *buf, size_t len, SpecErro
             "expected a map of keys at the top of the rig file, got %s",
             describe(root, what, sizeof what));
     node_free(root);
+    free_paths(includes, nincludes);
     return NULL;
   }
   Spec *s = calloc(1, sizeof *s);
@@ -486,10 +547,13 @@ static Spec *load_buffer(const char *name, const char *buf, size_t len, SpecErro
   if (!s || !s->file) {
     free(s);
     node_free(root);
+    free_paths(includes, nincludes);
     fail_at(err, name, NULL, 0, 0, "out of memory");
     return NULL;
   }
   s->root = root;
+  s->includes = includes;
+  s->nincludes = nincludes;
   return s;
 }
 
@@ -561,6 +625,7 @@ void spec_free(Spec *s) {
   for (int i = 0; i < s->norigins; i++)
     free(s->origins[i]);
   free(s->origins);
+  free_paths(s->includes, s->nincludes);
   free(s->file);
   free(s);
 }
@@ -945,7 +1010,7 @@ static int set_resolve(const Spec *s, const char *asg, size_t path_len, SetTarge
 /* Parses the value text as YAML into a tree whose nodes all carry `origin` and line:col. */
 static int set_value(const Spec *s, const char *origin, const char *value, int line, int col,
                      SpecNode **out, SpecError *err) {
-  Conv c = {s->file, origin, line, col, value, strlen(value), err};
+  Conv c = {s->file, origin, line, col, value, strlen(value), err, NULL, NULL, NULL, 0};
   if (conv_parse(&c, out))
     return -1;
   if (!*out) { /* "key=" with nothing after: an empty value, like "key:" in the file */

@@ -17,6 +17,7 @@ struct SpecNode {
   SpecKind kind;
   int line, col;        /* 1-based position in the rig file */
   const char *origin;   /* NULL: from the rig file; else the "--set a.b=v" text that made it */
+  const char *file;     /* NULL: from the rig file itself; else the file it was included from */
   char *text;           /* SPEC_SCALAR: the scalar text as written */
   int quoted;           /* SPEC_SCALAR: written with quotes (always a string) */
   int n;                /* SPEC_MAP: number of pairs; SPEC_SEQ: number of items */
@@ -32,7 +33,9 @@ typedef struct {
 } SpecError;
 
 /* Reads and parses a rig file. NULL on error (not found, not YAML, empty, root not a map,
- * duplicate key, anchors/aliases or tags that we do not support...), with err filled. */
+ * duplicate key, anchors/aliases...), with err filled. A scalar tagged `!include`, e.g.
+ * `model: !include ctba_reference.model.yaml`, is replaced by the tree of that YAML file
+ * (path relative to the including file); its nodes report their own file in messages. */
 Spec *spec_load(const char *path, SpecError *err);
 /* The same from a memory buffer; `name` is used as FILE in messages. */
 Spec *spec_load_string(const char *name, const char *yaml, SpecError *err);

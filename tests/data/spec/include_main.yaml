@@ -1,0 +1,2 @@
+rig: inc
+model: !include include_part.yaml

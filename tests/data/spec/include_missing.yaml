@@ -1,0 +1,2 @@
+rig: inc
+model: !include no_such_file.yaml

@@ -1,0 +1,4 @@
+# included by include_main.yaml
+materials:
+  - name: steel
+    E: -5
