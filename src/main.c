@@ -6,16 +6,19 @@
  * The flow of a run is the flow of the data: rig file -> Spec (+ --set) -> Model ->
  * SimData + scenario -> Channels/KPIs -> DIR/{channels.csv, summary.json, run.log}.
  * Input errors print one line "FILE:LINE:COL: what is wrong" and exit 2 without output. */
+#include <errno.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <math.h>
 
 #include "channels/channels.h"
 #include "model/model.h"
+#include "output/export_ccx.h"
 #include "output/output.h"
 #include "scenario/scenario.h"
 #include "sim/sim.h"
@@ -33,6 +36,11 @@ static const char *const USAGE =
     "  run RIG.yaml     run the rig's test and write its outputs (see 'ctbarig run --help')\n"
     "  check RIG.yaml   validate the rig file (and --set overrides) without running it\n"
     "  section RIG.yaml print the properties of every profile and of every torsion-beam element\n"
+    "  export-ccx RIG.yaml DIR [--mesh-size MM] [--modes N] [--run]\n"
+    "                   write the rig's torsion beam as a CalculiX shell model (S8R on the\n"
+    "                   profile midlines, the same clamp and load) to DIR/RIG.inp; --modes N\n"
+    "                   writes a *FREQUENCY step instead; --run runs ccx and prints its result\n"
+    "                   beside ctbarig's\n"
     "  help             this text\n"
     "\n"
     "Rig files are YAML in mm, N, N mm, deg, kg, s and MPa; see README.md for every key.\n"
@@ -66,6 +74,10 @@ typedef struct {
   const char **sets;
   int nset;
   int quiet;
+  const char *dir;    /* export-ccx: the output directory */
+  double mesh_size;   /* export-ccx: mm */
+  int modes;          /* export-ccx: > 0 writes a *FREQUENCY step */
+  int run_ccx;        /* export-ccx: run ccx and compare */
 } Args;
 
 static int usage_error(const char *fmt, ...) {
@@ -98,15 +110,28 @@ static int parse_args(int argc, char **argv, Args *a) {
       a->sets[a->nset++] = arg + 6;
     } else if (strcmp(arg, "--quiet") == 0) {
       a->quiet = 1;
+    } else if (strcmp(arg, "--run") == 0) {
+      a->run_ccx = 1;
+    } else if (strcmp(arg, "--mesh-size") == 0 || strcmp(arg, "--modes") == 0) {
+      char *end;
+      if (i + 1 >= argc) return usage_error("%s needs a value", arg);
+      const double v = strtod(argv[++i], &end);
+      if (*end || !(v > 0) || v > 1e6) return usage_error("%s needs a positive number, got '%s'", arg, argv[i]);
+      if (arg[2] == 'm' && arg[3] == 'e') a->mesh_size = v;
+      else a->modes = (int)v;
     } else if (arg[0] == '-') {
       return usage_error("unknown option '%s'", arg);
     } else if (!a->rig) {
       a->rig = arg;
+    } else if (!a->dir && strcmp(a->command, "export-ccx") == 0) {
+      a->dir = arg;
     } else {
       return usage_error("more than one rig file ('%s' and '%s')", a->rig, arg);
     }
   }
   if (!a->rig) return usage_error("%s needs a rig file", a->command);
+  if (strcmp(a->command, "export-ccx") == 0 && !a->dir) return usage_error("export-ccx needs an output directory");
+  if (!a->mesh_size) a->mesh_size = 10.0;
   return 0;
 }
 
@@ -204,6 +229,71 @@ static int command_section(const Model *m) {
   return 0;
 }
 
+/* Runs the model's test in memory: its KPIs (no output directory). */
+static int run_quietly(const Model *m, KpiSet *kpi, char *err, size_t errlen) {
+  Channels ch;
+  ScenarioResult result;
+  channels_init(&ch);
+  SimData *d = sim_create(m, err, errlen);
+  int rc = !d || scenario_run(m, d, NULL, &ch, kpi, &result, err, errlen) || !result.settled ? -1 : 0;
+  if (rc == 0 || !*err) snprintf(err, errlen, "did not settle");
+  sim_free(d);
+  channels_free(&ch);
+  return rc;
+}
+
+/* `ctbarig export-ccx`: the deck, its mesh facts, and with --run the FE result. */
+static int command_export_ccx(const Args *a, const Model *m) {
+  CcxExport x;
+  CcxMeshInfo info;
+  char err[1024], job[MODEL_NAME + 16];
+  if (export_ccx_job(m, a->modes, a->mesh_size * 1e-3, &x, err, sizeof err)) {
+    fprintf(stderr, "ctbarig: %s\n", err);
+    return EXIT_INPUT;
+  }
+  snprintf(job, sizeof job, "%s%s", m->rig, a->modes ? "_modes" : "");
+  if (mkdir(a->dir, 0777) != 0 && errno != EEXIST) {
+    fprintf(stderr, "ctbarig: %s: cannot create: %s\n", a->dir, strerror(errno));
+    return EXIT_RUN;
+  }
+  if (ccx_write_beam_file(a->dir, job, &x.job, &info, err, sizeof err)) {
+    fprintf(stderr, "ctbarig: %s\n", err);
+    return EXIT_RUN;
+  }
+  printf("%s/%s.inp: %d nodes, %d elements (%d x %d S8R shells, mesh size %g mm), hub node %d\n", a->dir, job,
+         info.nodes, info.elements, info.axial_divisions, info.profile_divisions, a->mesh_size, info.hub_node);
+  if (!a->run_ccx) return 0;
+  char dat[1200];
+  snprintf(dat, sizeof dat, "%s/%s.dat", a->dir, job);
+  if (ccx_run(a->dir, job, err, sizeof err)) {
+    fprintf(stderr, "ctbarig: %s\n", err);
+    return EXIT_RUN;
+  }
+  if (a->modes) {
+    double fe[50], hz[50];
+    const int n = a->modes > 50 ? 50 : a->modes;
+    if (ccx_read_frequencies(dat, n, fe, err, sizeof err) || scenario_linear_modes(m, n, hz, NULL, err, sizeof err)) {
+      fprintf(stderr, "ctbarig: %s\n", err);
+      return EXIT_RUN;
+    }
+    printf("%4s %14s %14s %9s\n", "mode", "ctbarig [Hz]", "CalculiX [Hz]", "diff");
+    for (int k = 0; k < n; k++) printf("%4d %14.5g %14.5g %+8.2f%%\n", k + 1, hz[k], fe[k], 100 * (hz[k] / fe[k] - 1));
+    return 0;
+  }
+  double fe;
+  KpiSet kpi = {0};
+  if (export_ccx_result(&x, &info, dat, &fe, err, sizeof err) || run_quietly(m, &kpi, err, sizeof err)) {
+    fprintf(stderr, "ctbarig: %s\n", err);
+    return EXIT_RUN;
+  }
+  const char *name = x.load_is_moment ? "twist_angle_deg" : "tip_displacement_mm";
+  const double scale = x.load_is_moment ? 180.0 / M_PI : 1e3;
+  const Kpi *k = kpi_find(&kpi, name);
+  printf("%s: ctbarig %.6g, CalculiX %.6g, diff %+.2f%%\n", name, k->value, fe * scale,
+         100 * (k->value / (fe * scale) - 1));
+  return 0;
+}
+
 static int command_run(const Args *a, Model *m) {
   char out[900], partial[1024], err[1024] = "";
   if (a->out) snprintf(out, sizeof out, "%s", a->out);
@@ -265,7 +355,8 @@ int main(int argc, char **argv) {
   }
   Args a;
   int rc = parse_args(argc, argv, &a);
-  if (rc == 0 && strcmp(a.command, "run") && strcmp(a.command, "check") && strcmp(a.command, "section"))
+  if (rc == 0 && strcmp(a.command, "run") && strcmp(a.command, "check") && strcmp(a.command, "section") &&
+      strcmp(a.command, "export-ccx"))
     rc = usage_error("unknown command '%s'", a.command);
   if (rc) {
     free(a.sets);
@@ -275,6 +366,7 @@ int main(int argc, char **argv) {
   if (!m) rc = EXIT_INPUT;
   else if (strcmp(a.command, "check") == 0) printf("%s: ok (%d bodies, %d beam elements)\n", a.rig, m->nbody, m->nelem);
   else if (strcmp(a.command, "section") == 0) rc = command_section(m);
+  else if (strcmp(a.command, "export-ccx") == 0) rc = command_export_ccx(&a, m);
   else rc = command_run(&a, m);
   model_free(m);
   free(a.sets);

@@ -367,6 +367,37 @@ static double warping_constant(const Profile *p, double ys, double zs, double ps
   return Cw;
 }
 
+/* Open sections: Cw^2 / int S_w^2 / t ds, with S_w the running integral of omega_n t from the
+ * first free edge (it returns to zero at the other). On a segment S_w is quadratic in the
+ * local coordinate, so 3-point Gauss integrates S_w^2 exactly. */
+static double warping_shear_constant(const Profile *p, double ys, double zs, double Cw) {
+  const int ns = seg_count(p);
+  double w0 = 0.0, A = 0.0, Sw = 0.0;
+  for (int k = 0; k < ns; k++) {
+    const Seg s = seg_at(p, k);
+    const double w1 = w0 + ((s.y0 - ys) * s.cz - (s.z0 - zs) * s.cy) * s.L;
+    A += s.L * s.t;
+    Sw += s.L * s.t * 0.5 * (w0 + w1);
+    w0 = w1;
+  }
+  static const double gx[3] = {-0.7745966692414834, 0.0, 0.7745966692414834};
+  static const double gw[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
+  double S0 = 0.0, energy = 0.0;
+  w0 = -Sw / A;
+  for (int k = 0; k < ns; k++) {
+    const Seg s = seg_at(p, k);
+    const double w1 = w0 + ((s.y0 - ys) * s.cz - (s.z0 - zs) * s.cy) * s.L;
+    for (int g = 0; g < 3; g++) {
+      const double x = 0.5 * s.L * (1.0 + gx[g]);
+      const double S = S0 + s.t * (w0 * x + (w1 - w0) * x * x / (2.0 * s.L));
+      energy += 0.5 * s.L * gw[g] * S * S / s.t;
+    }
+    S0 += s.t * 0.5 * (w0 + w1) * s.L;
+    w0 = w1;
+  }
+  return energy > 0.0 ? Cw * Cw / energy : 0.0;
+}
+
 /* ---- public -------------------------------------------------------------------------- */
 
 int profile_props(const Profile *p, ProfileProps *out, char *msg, size_t len) {
@@ -385,6 +416,7 @@ int profile_props(const Profile *p, ProfileProps *out, char *msg, size_t len) {
   } else {
     shear_centre_open(p, &mid, &out->ys, &out->zs);
     out->Cw = warping_constant(p, out->ys, out->zs, 0.0);
+    out->Kw = warping_shear_constant(p, out->ys, out->zs, out->Cw);
   }
   out->kappa_y = 1.0 / (out->A * shear_flow(p, &mid, 1.0, 0.0).energy);
   out->kappa_z = 1.0 / (out->A * shear_flow(p, &mid, 0.0, 1.0).energy);
@@ -488,6 +520,7 @@ void profile_print(FILE *f, const char *name, const Profile *p, const ProfilePro
   fprintf(f, "  ys      = %.6g mm\n", pp->ys * mm);
   fprintf(f, "  zs      = %.6g mm\n", pp->zs * mm);
   fprintf(f, "  Cw      = %.6g mm^6\n", pp->Cw * mm6);
+  if (!p->closed) fprintf(f, "  Kw      = %.6g mm^4 (warping shear)\n", pp->Kw * mm4);
   fprintf(f, "  kappa_y = %.6g\n", pp->kappa_y);
   fprintf(f, "  kappa_z = %.6g\n", pp->kappa_z);
   fprintf(f, "  Am      = %.6g mm^2\n", pp->Am * mm2);

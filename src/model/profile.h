@@ -59,6 +59,10 @@ typedef struct {
                              is carried by through-thickness shear and counted as a solid
                              rectangle, 5/6 (exact for one segment). */
   double Am;              /* m^2, closed: area enclosed by the midline (> 0); open: 0 */
+  double Kw;              /* m^4, open sections: the warping shear constant Cw^2 / int S_w^2/t ds,
+                             S_w(s) = int_0^s omega_n t ds the sectorial first moment: the shear
+                             stiffness G Kw of the secondary (warping) shear flow, by the energy
+                             method like a shear area. 0 for closed sections (not modelled). */
 } ProfileProps;
 
 /* Validates, in this order: n in range (2..PROFILE_MAX_POINTS, closed >= 3), finite coordinates,

@@ -127,37 +127,63 @@ static int props_at(const ModelBeam *b, double s, ProfileProps *pp, char *msg, s
   return profile_props(&p, pp, msg, len);
 }
 
-/* Twist rate per unit end torque on the grid s_i = i h, i = 0..n (see the top of the file). */
+/* Twist rate per unit end torque on the grid s_i = i h, i = 0..n (see the top of the file):
+ * finite volumes for the warping amplitude psi,
+ *   w_i c_i GJ_i psi_i - (F_{i+1/2} - F_{i-1/2}) = w_i c_i,   F_{i+1/2} = E Cw_{i+1/2} (psi_{i+1} - psi_i) / h,
+ * c = G Kw / (GJ + G Kw), w_i the node's share of the grid, psi = 0 at welded ends; then
+ * phi = (1 + G Kw psi) / (GJ + G Kw). */
 static int twist_rate(const ModelBeam *b, int n, double h, double *phi, char *msg, size_t len) {
   double *gj = calloc((size_t)n + 1, sizeof *gj), *ecw = calloc((size_t)n + 1, sizeof *ecw);
-  double *cp = calloc((size_t)n + 1, sizeof *cp), *dp = calloc((size_t)n + 1, sizeof *dp);
+  double *gkw = calloc((size_t)n + 1, sizeof *gkw), *lo = calloc((size_t)n + 1, sizeof *lo);
+  double *di = calloc((size_t)n + 1, sizeof *di), *up = calloc((size_t)n + 1, sizeof *up);
+  double *rhs = calloc((size_t)n + 1, sizeof *rhs);
   int rc = 0;
   for (int i = 0; i <= n && rc == 0; i++) {
     ProfileProps pp;
     rc = props_at(b, i * h, &pp, msg, len);
     gj[i] = b->G * pp.J;
     ecw[i] = b->warping_restrained ? b->E * pp.Cw : 0.0;
+    gkw[i] = pp.Kw > 0.0 && b->warping_shear ? b->G * pp.Kw : 1e6 * gj[i]; /* no Kw: Vlasov */
+  }
+  for (int i = 0; rc == 0 && i <= n; i++) {
+    const double w = (i == 0 || i == n) ? 0.5 * h : h, c = gkw[i] / (gj[i] + gkw[i]);
+    di[i] = w * c * gj[i];
+    rhs[i] = w * c;
+    if (i > 0) {
+      lo[i] = -0.5 * (ecw[i - 1] + ecw[i]) / h;
+      di[i] -= lo[i];
+    }
+    if (i < n) {
+      up[i] = -0.5 * (ecw[i] + ecw[i + 1]) / h;
+      di[i] -= up[i];
+    }
+  }
+  if (rc == 0 && b->warping_restrained) { /* psi = 0 at the welded ends */
+    di[0] = di[n] = 1.0;
+    up[0] = lo[n] = 0.0;
+    rhs[0] = rhs[n] = 0.0;
   }
   if (rc == 0) {
-    /* Thomas algorithm on rows 1..n-1; phi_0 = phi_n = 0 (restrained) or phi = 1/GJ (free). */
-    for (int i = 1; i < n; i++) {
-      const double wl = 0.5 * (ecw[i - 1] + ecw[i]) / (h * h), wr = 0.5 * (ecw[i] + ecw[i + 1]) / (h * h);
-      const double a = -wl, bb = gj[i] + wl + wr, cc = -wr;
-      const double den = bb - a * (i > 1 ? cp[i - 1] : 0.0);
-      cp[i] = cc / den;
-      dp[i] = (1.0 - a * (i > 1 ? dp[i - 1] : 0.0)) / den;
+    for (int i = 1; i <= n; i++) { /* Thomas algorithm */
+      const double m = lo[i] / di[i - 1];
+      di[i] -= m * up[i - 1];
+      rhs[i] -= m * rhs[i - 1];
     }
-    phi[0] = phi[n] = 0.0;
-    for (int i = n - 1; i >= 1; i--) phi[i] = dp[i] - cp[i] * (i < n - 1 ? phi[i + 1] : 0.0);
-    if (!b->warping_restrained) {
-      phi[0] = 1.0 / gj[0];
-      phi[n] = 1.0 / gj[n];
+    double psi = rhs[n] / di[n];
+    phi[n] = (1.0 + gkw[n] * psi) / (gj[n] + gkw[n]);
+    for (int i = n - 1; i >= 0; i--) {
+      const double next = psi;
+      psi = (rhs[i] - up[i] * next) / di[i];
+      phi[i] = (1.0 + gkw[i] * psi) / (gj[i] + gkw[i]);
     }
   }
   free(gj);
   free(ecw);
-  free(cp);
-  free(dp);
+  free(gkw);
+  free(lo);
+  free(di);
+  free(up);
+  free(rhs);
   return rc;
 }
 
@@ -248,6 +274,7 @@ static int compile_torsion_beam(Compiler *c, const SpecNode *item, ModelBeam *b)
   int im, theory = 0, warping = 0;
   double beta = 0.0;
   b->shear_centre_offset = 1;
+  b->warping_shear = getenv("CTBARIG_NO_WSHEAR") ? 0 : 1;
   if (compile_axis(c, item, b) || compile_lookup(c, item, "material", 0, &im) ||
       spec_enum(c->spec, item, "theory", 0, theories, &theory, c->err) < 0 ||
       spec_enum(c->spec, item, "warping", 0, warpings, &warping, c->err) < 0 ||

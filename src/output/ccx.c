@@ -25,6 +25,7 @@
 
 #define CCX_MAX_NODES 4000000L /* guard against absurd mesh sizes */
 #define CCX_SPOKE_SHARE 0.7    /* spokes with |cos(spoke, ex)| below this use ex as 1-direction */
+#define CCX_HUB_MERGE 1e-3     /* a hub this close (x mesh_size) to an end-section node is that node */
 
 /* ---------------------------------------------------------------- small vector helpers */
 
@@ -337,9 +338,23 @@ static int write_shell_sections(FILE *f, const Mesh *m, char *err, size_t errlen
   return 0;
 }
 
-/* Spider: one B32 (hub, mid, end node) per node of the last row. Two section groups by the
- * 1-direction (ex, or ey for spokes nearly along ex). */
-static int write_spider(FILE *f, const Mesh *m, int hub, CcxMeshInfo *info, char *err, size_t errlen) {
+/* Column of the end-section node the hub sits on (within CCX_HUB_MERGE x mesh_size), or -1. */
+static int hub_column(const Mesh *m) {
+  const CcxBeamJob *job = m->job;
+  for (int c = 0; c < m->nc; c++) {
+    double x[3], d[3];
+    point_at(m, m->nr - 1, c, x);
+    for (int k = 0; k < 3; k++) d[k] = x[k] - job->hub[k];
+    if (norm3(d) < CCX_HUB_MERGE * job->mesh_size) return c;
+  }
+  return -1;
+}
+
+/* Spider: one B32 (hub, mid, end node) per node of the last row except the one the hub may
+ * be merged with. Mid nodes are numbered from first_mid on. Two section groups by the
+ * 1-direction: ex, or ey for spokes nearly along ex. */
+static int write_spider(FILE *f, const Mesh *m, int hub, int skip, int first_mid, CcxMeshInfo *info, char *err,
+                        size_t errlen) {
   const CcxBeamJob *job = m->job;
   const int r = m->nr - 1;
   int *grp = malloc((size_t)m->nc * sizeof *grp);
@@ -348,20 +363,16 @@ static int write_spider(FILE *f, const Mesh *m, int hub, CcxMeshInfo *info, char
     return -1;
   }
   fprintf(f, "*NODE, NSET=NSPOKE\n");
-  int mid = hub + 1;
-  for (int c = 0; c < m->nc; c++, mid++) {
+  int mid = first_mid;
+  for (int c = 0; c < m->nc; c++) {
     double x[3], d[3];
+    grp[c] = -1;
+    if (c == skip) continue;
     point_at(m, r, c, x);
     for (int k = 0; k < 3; k++) d[k] = x[k] - job->hub[k];
     const double len = norm3(d);
-    if (!(len > 1e-6 * job->mesh_size)) {
-      free(grp);
-      snprintf(err, errlen, "ccx: the hub coincides with end-section node %d; move the hub off the profile",
-               node_at(m, r, c));
-      return -1;
-    }
     grp[c] = fabs(dot3(d, job->ex)) / len < CCX_SPOKE_SHARE ? 0 : 1;
-    fprintf(f, "%d, %.10g, %.10g, %.10g\n", mid, nz(0.5 * (x[0] + job->hub[0])), nz(0.5 * (x[1] + job->hub[1])),
+    fprintf(f, "%d, %.10g, %.10g, %.10g\n", mid++, nz(0.5 * (x[0] + job->hub[0])), nz(0.5 * (x[1] + job->hub[1])),
             nz(0.5 * (x[2] + job->hub[2])));
   }
   const int e0 = m->na * m->np + 1;
@@ -370,8 +381,10 @@ static int write_spider(FILE *f, const Mesh *m, int hub, CcxMeshInfo *info, char
     for (int c = 0; c < m->nc; c++) count[g] += grp[c] == g;
     if (!count[g]) continue;
     fprintf(f, "*ELEMENT, TYPE=B32, ELSET=ESPOKE%d\n", g + 1);
-    for (int c = 0; c < m->nc; c++)
-      if (grp[c] == g) fprintf(f, "%d, %d, %d, %d\n", e0 + c, hub, hub + 1 + c, node_at(m, r, c));
+    for (int c = 0, k = 0; c < m->nc; c++) {
+      if (grp[c] == g) fprintf(f, "%d, %d, %d, %d\n", e0 + k, hub, first_mid + k, node_at(m, r, c));
+      k += grp[c] >= 0;
+    }
   }
   free(grp);
   for (int g = 0; g < 2; g++) {
@@ -380,10 +393,8 @@ static int write_spider(FILE *f, const Mesh *m, int hub, CcxMeshInfo *info, char
     fprintf(f, "*BEAM SECTION, ELSET=ESPOKE%d, MATERIAL=SPOKE, SECTION=CIRC\n%.10g\n%.10g, %.10g, %.10g\n", g + 1,
             m->tmax, nz(n1[0]), nz(n1[1]), nz(n1[2]));
   }
-  if (info) {
-    info->nodes = m->nshell + 1 + m->nc;
-    info->elements = m->na * m->np + m->nc;
-  }
+  info->nodes = mid - 1;
+  info->elements = m->na * m->np + count[0] + count[1];
   return 0;
 }
 
@@ -449,18 +460,21 @@ int ccx_write_beam(FILE *f, const CcxBeamJob *job, CcxMeshInfo *info, char *err,
     mesh_free(&m);
     return -1;
   }
-  const int hub = m.nshell + 1;
+  const int skip = hub_column(&m), hub = skip >= 0 ? node_at(&m, m.nr - 1, skip) : m.nshell + 1;
   info->hub_node = hub;
   info->axial_divisions = m.na;
   info->profile_divisions = m.np;
   pick_probes(&m, info);
   fprintf(f, "*HEADING\nctbarig torsion beam, S8R shell cross-check\n");
-  fprintf(f, "** %d axial x %d profile S8R elements, spider of %d B32 spokes to hub node %d\n", m.na, m.np, m.nc,
-          hub);
+  fprintf(f, "** %d axial x %d profile S8R elements, spider of %d B32 spokes to hub node %d\n", m.na, m.np,
+          m.nc - (skip >= 0), hub);
   write_nodes(f, &m);
-  fprintf(f, "*NODE, NSET=NHUB\n%d, %.10g, %.10g, %.10g\n", hub, nz(job->hub[0]), nz(job->hub[1]), nz(job->hub[2]));
+  if (skip < 0)
+    fprintf(f, "*NODE, NSET=NHUB\n%d, %.10g, %.10g, %.10g\n", hub, nz(job->hub[0]), nz(job->hub[1]), nz(job->hub[2]));
+  else
+    fprintf(f, "** the hub is end-section node %d\n*NSET, NSET=NHUB\n%d\n", hub, hub);
   write_shells(f, &m);
-  int rc = write_spider(f, &m, hub, info, err, errlen);
+  int rc = write_spider(f, &m, hub, skip, m.nshell + (skip < 0 ? 2 : 1), info, err, errlen);
   if (!rc) {
     write_row_set(f, &m, "NCLAMP", 0);
     write_row_set(f, &m, "NEND", m.nr - 1);
@@ -589,9 +603,18 @@ int ccx_run(const char *dir, const char *job, char *err, size_t errlen) {
     snprintf(err, errlen, "ccx killed by signal %d (see %s)", WIFSIGNALED(status) ? WTERMSIG(status) : -1, log);
     return -1;
   }
-  if (WEXITSTATUS(status) != 0) {
-    if (check_log(log, err, errlen) == 0 || WEXITSTATUS(status) >= 126)
-      snprintf(err, errlen, "ccx exited with status %d (see %s)", WEXITSTATUS(status), log);
+  const int code = WEXITSTATUS(status);
+  if (code == 126 || code == 127) {
+    snprintf(err, errlen, "ccx: cannot %s (%s)", code == 126 ? "enter the job directory or write its log" : "execute",
+             code == 126 ? dir : exe);
+    return -1;
+  }
+  if (code != 0) {
+    char why[1024];
+    if (check_log(log, why, sizeof why) && strstr(why, "*ERROR"))
+      snprintf(err, errlen, "%s (exit status %d)", why, code);
+    else
+      snprintf(err, errlen, "ccx exited with status %d (see %s)", code, log);
     return -1;
   }
   return check_log(log, err, errlen);

@@ -14,7 +14,7 @@
 
 #define CCX_MAX_POINTS 64
 /* Spoke factor used when CcxBeamJob.spoke_stiffness_factor is 0. */
-#define CCX_SPOKE_FACTOR_DEFAULT 1000.0
+#define CCX_SPOKE_FACTOR_DEFAULT 1e4
 
 typedef struct {
   double s;                      /* m, axial position from the start end (s of first station = 0) */
@@ -34,14 +34,16 @@ typedef struct {
   double E, nu, density;         /* Pa, -, kg/m^3 (density > 0 required when nmodes > 0) */
   double mesh_size;              /* target element edge length, m (axial and along the profile) */
   double hub[3];                 /* world point of the loaded end's reference node (on the s = L
-                                    end; must not coincide with a node of that end section), m */
+                                    end), m; within mesh_size/1000 of a node of that end section
+                                    (e.g. a V's apex) the hub IS that node (no spoke to it) */
   double force[3], moment[3];    /* N, N m at the hub, world (static analysis) */
   int nmodes;                    /* 0: one static step; > 0: *FREQUENCY with this many modes, no load */
   double spoke_stiffness_factor; /* f: every spoke is a massless solid circular B32 beam of radius
                                     t_max (largest sheet thickness of the job) and modulus f E, so
                                     EA = f E pi t_max^2, EI = f E pi t_max^4 / 4, GJ = f G pi t_max^4/2.
-                                    0 means CCX_SPOKE_FACTOR_DEFAULT; results change < 0.05 % for
-                                    f = 1e3 -> 1e4 (tests/test_ccx.c) */
+                                    0 means CCX_SPOKE_FACTOR_DEFAULT (1e4); 1e4 -> 1e5 changes the
+                                    tube results by < 0.015 % (tests/test_ccx.c); much above 1e5
+                                    the solve starts to lose digits */
 } CcxBeamJob;
 
 typedef struct {

@@ -1,0 +1,91 @@
+/* export_ccx.c: Model -> CcxBeamJob. The stations are the regions' own profiles at their
+ * positions, so the shell model interpolates exactly what the beam elements sample. */
+#include "output/export_ccx.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+static void add_station(CcxExport *x, double s, const Profile *p) {
+  CcxBeamJob *j = &x->job;
+  if (j->nstation > 0 && fabs(x->station[j->nstation - 1].s - s) < 1e-12) return; /* shared by two regions */
+  CcxStation *st = &x->station[j->nstation++];
+  memset(st, 0, sizeof *st);
+  st->s = s;
+  st->n = p->n;
+  st->closed = p->closed;
+  for (int i = 0; i < p->n; i++) {
+    st->y[i] = p->y[i];
+    st->z[i] = p->z[i];
+    st->t[i] = p->t[i];
+  }
+}
+
+int export_ccx_job(const Model *m, int nmodes, double mesh_size, CcxExport *x, char *err, size_t errlen) {
+  memset(x, 0, sizeof *x);
+  x->beam = -1;
+  for (int b = 0; b < m->nbeam && x->beam < 0; b++)
+    if (m->beam[b].thin_walled) x->beam = b;
+  if (x->beam < 0) {
+    snprintf(err, errlen, "the model has no torsion beam to export");
+    return -1;
+  }
+  const ModelBeam *b = &m->beam[x->beam];
+  const int start = b->first_body, end = b->first_body + b->elements;
+  for (int i = 0; i < m->nbody; i++)
+    if (m->body[i].fixed != (i == start)) {
+      snprintf(err, errlen, "export-ccx needs exactly one support, a clamp at %s.start", b->name);
+      return -1;
+    }
+  CcxBeamJob *j = &x->job;
+  for (int r = 0; r < b->nregion; r++) {
+    const ModelRegion *g = &b->region[r];
+    if (g->nstation == 1) {
+      add_station(x, g->s0, &g->station[0]);
+      add_station(x, g->s1, &g->station[0]);
+    } else {
+      for (int k = 0; k < g->nstation; k++)
+        add_station(x, g->s0 + (g->s1 - g->s0) * k / (g->nstation - 1), &g->station[k]);
+    }
+  }
+  j->station = x->station;
+  v3_copy(j->origin, b->frame.p);
+  q_axis(j->ex, b->frame.q, 0);
+  q_axis(j->ey, b->frame.q, 1);
+  q_axis(j->ez, b->frame.q, 2);
+  j->E = b->E;
+  j->nu = b->nu;
+  j->density = b->density;
+  j->mesh_size = mesh_size;
+  v3_copy(j->hub, m->body[end].pose0.p);
+  j->nmodes = nmodes;
+  if (nmodes > 0) return 0;
+  if (m->test.type != TEST_STATIC_LOAD || m->nload == 0) {
+    snprintf(err, errlen, "export-ccx: a static test needs loads (or use --modes N)");
+    return -1;
+  }
+  for (int l = 0; l < m->nload; l++) {
+    if (m->load[l].body != end) {
+      snprintf(err, errlen, "export-ccx: every load must act on %s.end", b->name);
+      return -1;
+    }
+    v3_add(j->force, j->force, m->load[l].force);
+    v3_add(j->moment, j->moment, m->load[l].moment);
+  }
+  x->load_is_moment = m->test.probe_is_rotation;
+  v3_copy(x->load_dir, m->test.probe_dir);
+  return 0;
+}
+
+int export_ccx_result(const CcxExport *x, const CcxMeshInfo *info, const char *dat_path, double *value,
+                      char *err, size_t errlen) {
+  double u[3], twist;
+  if (ccx_read_beam_result(dat_path, &x->job, info, u, &twist, err, errlen)) return -1;
+  if (x->load_is_moment) {
+    /* twist is about ex; the KPI is about the moment's direction */
+    *value = twist * v3_dot(x->job.ex, x->load_dir);
+  } else {
+    *value = v3_dot(u, x->load_dir);
+  }
+  return 0;
+}

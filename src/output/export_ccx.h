@@ -1,0 +1,30 @@
+/* export_ccx.h: the model's torsion beam as a CalculiX job (see ccx.h), for `ctbarig
+ * export-ccx` and for the tests that compare ctbarig with CalculiX. */
+#ifndef CTBARIG_OUTPUT_EXPORT_CCX_H
+#define CTBARIG_OUTPUT_EXPORT_CCX_H
+
+#include <stddef.h>
+
+#include "model/model.h"
+#include "output/ccx.h"
+
+typedef struct {
+  CcxBeamJob job;
+  CcxStation station[4 * MODEL_MAX_STATIONS + 2];
+  int beam;           /* model beam index */
+  double load_dir[3]; /* unit: direction of the static load's force (or moment) */
+  int load_is_moment;
+} CcxExport;
+
+/* The first thin-walled beam of the model as a shell job: stations from its regions, its
+ * start clamped (the model must clamp BEAM.start and nothing else), the test's loads on
+ * BEAM.end at the hub (the end node), or nmodes > 0 for a *FREQUENCY step. mesh_size in m.
+ * 0, or -1 with a message. */
+int export_ccx_job(const Model *m, int nmodes, double mesh_size, CcxExport *x, char *err, size_t errlen);
+
+/* The FE values matching the model's KPI: displacement along the load (m) or twist about the
+ * moment (rad), read from a finished run. */
+int export_ccx_result(const CcxExport *x, const CcxMeshInfo *info, const char *dat_path, double *value,
+                      char *err, size_t errlen);
+
+#endif
