@@ -5,12 +5,18 @@
  * element with the section of its mid-station:
  *  - its frame turned to the section's principal axes;
  *  - the axial row on the centroid line, the shear rows on the shear-centre line;
- *  - the torsion stiffness of Vlasov's restrained torsion: the ends are welded, so warping is
- *    restrained there. Along the beam the twist rate phi = theta' under an end torque T solves
- *        GJ(s) phi - (E Cw(s) phi')' = T,   phi(0) = phi(L) = 0,
- *    (finite differences on a 1 mm grid); element e then gets GJ_e = T L_e / (integral of phi
- *    over e), which gives the exact twist of every element for end torques. With
- *    `warping: free` the same formula with Cw = 0 is the harmonic mean of GJ over the element. */
+ *  - the torsion stiffness of restrained torsion: the ends are welded, so warping is
+ *    restrained there. Along the beam, under an end torque T, the warping amplitude psi and
+ *    the twist rate phi = theta' solve (Vlasov, with the shear deformation of the warping
+ *    torsion, G Kw, see profile.h)
+ *        GJ phi + G Kw (phi - psi) = T,   (E Cw psi')' + G Kw (phi - psi) = 0,
+ *        psi(0) = psi(L) = 0,
+ *    by finite volumes on a 1 mm grid (G Kw -> infinity is Vlasov's GJ phi - (E Cw phi')' = T);
+ *    element e then gets GJ_e = T L_e / (integral of phi over e), which gives the exact twist
+ *    of every element for end torques. With `warping: free` (Cw = 0) that is the harmonic
+ *    mean of GJ over the element. This is an equivalent stiffness, exact for the static
+ *    end-torque case; within an element the warping stiffness of a mode shape is not
+ *    modelled. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -274,7 +280,7 @@ static int compile_torsion_beam(Compiler *c, const SpecNode *item, ModelBeam *b)
   int im, theory = 0, warping = 0;
   double beta = 0.0;
   b->shear_centre_offset = 1;
-  b->warping_shear = getenv("CTBARIG_NO_WSHEAR") ? 0 : 1;
+  b->warping_shear = 1;
   if (compile_axis(c, item, b) || compile_lookup(c, item, "material", 0, &im) ||
       spec_enum(c->spec, item, "theory", 0, theories, &theory, c->err) < 0 ||
       spec_enum(c->spec, item, "warping", 0, warpings, &warping, c->err) < 0 ||
