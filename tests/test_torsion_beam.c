@@ -1,0 +1,243 @@
+/* test_torsion_beam.c: the torsion beam template and its CalculiX cross-check.
+ *  - the reference beam expands into the paper's 5 + 1 + 5 elements, and its lumped mass is
+ *    the steel of its profiles (integrated here from the channel geometry, independently);
+ *  - a vertical force through the centroid of a sideways channel twists it by
+ *    F e L / (G J), e the centroid-to-shear-centre distance (closed form for a channel);
+ *  - bad profiles and regions are rejected with FILE:LINE:COL;
+ *  - ctbarig against a CalculiX S8R shell model written from the same rig data: the static
+ *    bending test of the reference beam within the paper's own error (3.7 %), the shell mesh
+ *    converged, and static torsion of a uniform open section within the paper's 4.4 %. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+#include "check.h"
+#include "model/model.h"
+#include "output/export_ccx.h"
+#include "scenario/scenario.h"
+#include "sim/sim.h"
+#include "spec/spec.h"
+
+#define RIGS CTBARIG_SOURCE_DIR "/rigs/"
+
+static Model *compile(const char *rig, const char *const *sets, int nset) {
+  SpecError err;
+  Spec *spec = spec_load(rig, &err);
+  if (!spec) {
+    fprintf(stderr, "%s\n", err.msg);
+    return NULL;
+  }
+  for (int i = 0; i < nset; i++)
+    if (spec_set(spec, sets[i], &err)) fprintf(stderr, "%s\n", err.msg);
+  Model *m = model_compile(spec, &err);
+  if (!m) fprintf(stderr, "%s\n", err.msg);
+  spec_free(spec);
+  return m;
+}
+
+/* The rig's test in memory; the KPI `name`, NAN on failure. */
+static double run_kpi(const Model *m, const char *name) {
+  char err[512];
+  Channels ch;
+  KpiSet kpi = {0};
+  ScenarioResult res;
+  channels_init(&ch);
+  SimData *d = sim_create(m, err, sizeof err);
+  double v = NAN;
+  if (d && scenario_run(m, d, NULL, &ch, &kpi, &res, err, sizeof err) == 0 && res.settled) v = kpi_find(&kpi, name)->value;
+  sim_free(d);
+  channels_free(&ch);
+  return v;
+}
+
+/* Midline length of the rig file's flared channel (web, flange legs at `flare` deg). */
+static double channel_length(double web, double flange) { return web + 2.0 * flange; }
+
+static void test_template(void) {
+  Model *m = compile(RIGS "torsion_beam_bending.yaml", NULL, 0);
+  CHECK(m != NULL);
+  if (!m) return;
+  CHECK(m->nbeam == 1 && m->beam[0].thin_walled && m->nelem == 11 && m->nbody == 12);
+  const double want_L[11] = {50, 50, 50, 50, 50, 600, 50, 50, 50, 50, 50};
+  for (int e = 0; e < 11; e++) CHECK_NEAR(m->elem[e].L * 1e3, want_L[e], 1e-9);
+  /* Mass: rho t times the midline area. Along a transition the web goes linearly from 100 to
+   * 30 mm, the legs (80 mm, their length does not change under the flare interpolation to
+   * first order; integrate exactly below) from flare 8 to 25 deg. */
+  const double rho = 7850.0, t = 0.006;
+  double area = 0.6 * channel_length(0.030, 0.080); /* the constant region */
+  const int N = 2000;
+  for (int i = 0; i < N; i++) { /* one transition, midpoint rule on the interpolated points */
+    const double u = (i + 0.5) / N, deg = M_PI / 180.0;
+    const double web = 0.100 + u * (0.030 - 0.100);
+    /* leg end points interpolated between the two profiles, as the model does */
+    const double y0 = 0.050 + 0.080 * sin(8 * deg), z0 = 0.080 * cos(8 * deg);
+    const double y1 = 0.015 + 0.080 * sin(25 * deg), z1 = 0.080 * cos(25 * deg);
+    const double ty = y0 + u * (y1 - y0), tz = z0 + u * (z1 - z0);
+    area += 2.0 * (0.25 / N) * (web + 2.0 * hypot(ty - web / 2, tz));
+  }
+  double mass = 0;
+  for (int b = 0; b < m->nbody; b++) mass += m->body[b].mass;
+  printf("reference torsion beam: %.6f kg (geometry %.6f kg)\n", mass, rho * t * area);
+  CHECK_REL(mass, rho * t * area, 2e-3); /* elements sample the section at mid-station */
+  model_free(m);
+}
+
+static void test_offset_twist(void) {
+  /* Uniform channel, web h = 60 mm vertical, flanges b = 40 mm, t = 4 mm, 1000 mm long,
+   * warping free, the centroid on the beam axis; 200 N down at the tip, on the axis. */
+  const double h = 0.060, b = 0.040, t = 0.004, L = 1.0, F = 200.0, G = 210e9 / 2.6;
+  const double yc = b * b / (h + 2 * b), ys = 3 * b * b / (h + 6 * b), J = (h + 2 * b) * t * t * t / 3;
+  char offset[128];
+  snprintf(offset, sizeof offset, "model.profiles=[{name: c, shape: channel, web: 60, flange: 40, thickness: 4, "
+                                  "rotate: 90, offset: [%.9g, 0]}]", yc * 1e3);
+  const char *sets[] = {offset,
+                        "model.torsion_beams.tb.to=[0, -450, 0]",
+                        "model.torsion_beams.tb.regions=[{type: constant, length: 1000, elements: 4, stations: [c]}]",
+                        "model.torsion_beams.tb.warping=free",
+                        "test.loads=[{node: tb.end, force: [0, 0, -200]}]"};
+  Model *m = compile(RIGS "torsion_beam_bending.yaml", sets, 5);
+  CHECK(m != NULL);
+  if (!m) return;
+  /* the compiled element sees the centroid on the axis and the shear centre e behind it */
+  CHECK_NEAR(m->elem[0].centroid[0], 0.0, 1e-9);
+  CHECK_REL(fabs(m->elem[0].shear_centre[0]), yc + ys, 1e-6);
+  char err[512];
+  Channels ch;
+  KpiSet kpi = {0};
+  ScenarioResult res;
+  channels_init(&ch);
+  SimData *d = sim_create(m, err, sizeof err);
+  CHECK(d && scenario_run(m, d, NULL, &ch, &kpi, &res, err, sizeof err) == 0 && res.settled);
+  const double *last = ch.data + (ch.rows - 1) * (size_t)ch.nchan;
+  /* tip rotation about the beam axis (world -y): rotation vector y component, negated */
+  const double twist = -last[channels_find(&ch, "tip_ry")];
+  const double want = F * (yc + ys) * L / (G * J);
+  printf("channel loaded through its centroid: twist %.6f rad (F e L / GJ = %.6f rad)\n", twist, want);
+  CHECK_REL(fabs(twist), want, 1e-2);
+  sim_free(d);
+  channels_free(&ch);
+  model_free(m);
+}
+
+typedef struct {
+  const char *yaml_profile; /* the profiles list */
+  const char *regions;
+  int line, col;
+  const char *message;
+} BadProfile;
+
+static void test_bad_profiles(void) {
+  static const char *const head =
+      "rig: bad\n"
+      "model:\n"
+      "  materials: [{name: steel, E: 210000, nu: 0.3, density: 7.85e-6}]\n";
+  static const char *const tail =
+      "  torsion_beams:\n"
+      "    - name: tb\n"
+      "      from: [0, 0, 0]\n"
+      "      to: [0, -300, 0]\n"
+      "      z_axis: [0, 0, 1]\n"
+      "      material: steel\n"
+      "%s"
+      "  supports: [{type: clamp, node: tb.start}]\n"
+      "test: {type: modes, count: 1}\n";
+  static const char *const ok_regions =
+      "      regions: [{type: constant, length: 300, stations: [p]}]\n";
+  static const BadProfile cases[] = {
+      /* a bow tie: segment 2 crosses segment 0 */
+      {"  profiles:\n    - name: p\n      shape: polyline\n      thickness: 2\n"
+       "      points: [[0, 0], [40, 40], [40, 0], [0, 40]]\n",
+       NULL, 8, 34, "bad profile: segment 2 intersects segment 0"},
+      {"  profiles:\n    - {name: p, shape: channel, web: 60, flange: 40, thickness: 0}\n", NULL, 5, 65,
+       "thickness must be > 0"},
+      {"  profiles:\n    - {name: p, shape: channel, web: 60, flange: 40, thickness: -3}\n", NULL, 5, 65,
+       "thickness must be > 0"},
+      {"  profiles:\n    - name: p\n      shape: polyline\n      thickness: [4, 8]\n"
+       "      points: [[0, 0], [40, 0], [40, 5]]\n",
+       NULL, 8, 24, "segment 1: thickness 0.008 m exceeds its length 0.005 m"},
+      {"  profiles:\n    - {name: p, shape: channel, web: 60, flange: 40, thickness: 4}\n",
+       "      regions: [{type: transition, length: 300, stations: []}]\n", 12, 59,
+       "a transition region with no stations"},
+      {"  profiles:\n    - {name: p, shape: channel, web: 60, flange: 40, thickness: 4}\n",
+       "      regions: [{type: transition, length: 300, stations: [p]}]\n", 12, 59,
+       "a transition region needs at least 2 stations"},
+      {"  profiles:\n    - {name: p, shape: channel, web: 60, flange: 40, thickness: 4}\n",
+       "      regions: [{type: constant, length: 250, stations: [p]}]\n", 12, 16,
+       "the region lengths add up to 250 mm"},
+  };
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    char yaml[2048], body[1024], where[64];
+    snprintf(body, sizeof body, tail, cases[i].regions ? cases[i].regions : ok_regions);
+    snprintf(yaml, sizeof yaml, "%s%s%s", head, cases[i].yaml_profile, body);
+    SpecError err;
+    Spec *spec = spec_load_string("bad.yaml", yaml, &err);
+    CHECK(spec != NULL);
+    if (!spec) continue;
+    Model *m = model_compile(spec, &err);
+    CHECK(m == NULL);
+    snprintf(where, sizeof where, "bad.yaml:%d:%d: ", cases[i].line, cases[i].col);
+    CHECK(strncmp(err.msg, where, strlen(where)) == 0);
+    CHECK_STR_CONTAINS(err.msg, cases[i].message);
+    if (strncmp(err.msg, where, strlen(where)) != 0) fprintf(stderr, "  case %zu: %s\n", i, err.msg);
+    model_free(m);
+    spec_free(spec);
+  }
+}
+
+/* ctbarig's KPI and CalculiX's for one rig; returns CalculiX's in KPI units. */
+static double ccx_kpi(const Model *m, double mesh, const char *dir, const char *job, int *ok) {
+  CcxExport x;
+  CcxMeshInfo info;
+  char err[1024], dat[600];
+  double fe = NAN;
+  *ok = export_ccx_job(m, 0, mesh, &x, err, sizeof err) == 0 &&
+        ccx_write_beam_file(dir, job, &x.job, &info, err, sizeof err) == 0 &&
+        ccx_run(dir, job, err, sizeof err) == 0;
+  snprintf(dat, sizeof dat, "%s/%s.dat", dir, job);
+  if (*ok) *ok = export_ccx_result(&x, &info, dat, &fe, err, sizeof err) == 0;
+  if (!*ok) fprintf(stderr, "ccx: %s\n", err);
+  return fe * (x.load_is_moment ? 180.0 / M_PI : 1e3);
+}
+
+static void test_against_calculix(void) {
+  char dir[] = "/tmp/ctbarig_test_tb_XXXXXX";
+  if (!mkdtemp(dir)) return;
+  int ok;
+  Model *m = compile(RIGS "torsion_beam_bending.yaml", NULL, 0);
+  CHECK(m != NULL);
+  if (!m) return;
+  const double ours = run_kpi(m, "tip_displacement_mm");
+  const double fe10 = ccx_kpi(m, 0.010, dir, "bend10", &ok);
+  CHECK(ok);
+  const double fe20 = ccx_kpi(m, 0.020, dir, "bend20", &ok);
+  CHECK(ok);
+  printf("bending, 200 N: ctbarig %.5f mm, CalculiX %.5f mm (20 mm mesh %.5f, %+.3f %%), %+.2f %%\n", ours,
+         fe10, fe20, 100 * (fe20 / fe10 - 1), 100 * (ours / fe10 - 1));
+  CHECK_REL(ours, fe10, 0.037);   /* the paper's own error */
+  CHECK_REL(fe20, fe10, 0.005);   /* the shell model is converged */
+  model_free(m);
+
+  /* Torsion of a uniform open section (the reference beam's centre profile all along). */
+  const char *sets[] = {"model.torsion_beams.tb.regions=[{type: constant, length: 1100, elements: 11, stations: [centre]}]"};
+  m = compile(RIGS "torsion_beam_torsion.yaml", sets, 1);
+  CHECK(m != NULL);
+  if (!m) return;
+  const double twist = run_kpi(m, "twist_angle_deg");
+  const double fe = ccx_kpi(m, 0.010, dir, "torsion", &ok);
+  CHECK(ok);
+  printf("torsion of the uniform centre profile, 200 N m: ctbarig %.5f deg, CalculiX %.5f deg, %+.2f %%\n",
+         twist, fe, 100 * (twist / fe - 1));
+  CHECK_REL(twist, fe, 0.044);    /* the paper's own error */
+  model_free(m);
+  char cmd[300];
+  snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+  if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);
+}
+
+int main(void) {
+  test_template();
+  test_offset_twist();
+  test_bad_profiles();
+  test_against_calculix();
+  return check_report("test_torsion_beam");
+}
