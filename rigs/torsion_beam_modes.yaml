@@ -1,8 +1,14 @@
 # The first six natural frequencies of the clamped-free reference torsion beam (a check the
 # paper did not make), from the linearised model. KPIs frequency_N_Hz.
+# The paper's 5 + 1 + 5 elements are made for static loads: with lumped masses a 600 mm
+# element carries no mass between its ends, so for modes the regions are refined here.
 rig: torsion_beam_modes
 description: Reference torsion beam, left end clamped, right end free; natural frequencies.
 model: !include models/torsion_beam.yaml
+set:
+  - model.torsion_beams.tb.regions.0.elements=10
+  - model.torsion_beams.tb.regions.1.elements=24
+  - model.torsion_beams.tb.regions.2.elements=10
 test:
   type: modes
   count: 6

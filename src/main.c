@@ -143,12 +143,13 @@ static Model *load_model(const Args *a) {
     fprintf(stderr, "%s\n", err.msg);
     return NULL;
   }
-  for (int i = 0; i < a->nset; i++)
-    if (spec_set(spec, a->sets[i], &err)) {
-      fprintf(stderr, "%s\n", err.msg);
-      spec_free(spec);
-      return NULL;
-    }
+  int rc = spec_apply_sets(spec, "set", &err);
+  for (int i = 0; rc == 0 && i < a->nset; i++) rc = spec_set(spec, a->sets[i], &err);
+  if (rc) {
+    fprintf(stderr, "%s\n", err.msg);
+    spec_free(spec);
+    return NULL;
+  }
   Model *m = model_compile(spec, &err);
   if (!m) fprintf(stderr, "%s\n", err.msg);
   spec_free(spec);
@@ -270,14 +271,36 @@ static int command_export_ccx(const Args *a, const Model *m) {
     return EXIT_RUN;
   }
   if (a->modes) {
-    double fe[50], hz[50];
+    double fe[50], hz[50], share[50][6];
     const int n = a->modes > 50 ? 50 : a->modes;
-    if (ccx_read_frequencies(dat, n, fe, err, sizeof err) || scenario_linear_modes(m, n, hz, NULL, err, sizeof err)) {
+    if (ccx_read_frequencies(dat, n, fe, err, sizeof err) || scenario_linear_modes(m, n, hz, share, err, sizeof err)) {
       fprintf(stderr, "ctbarig: %s\n", err);
       return EXIT_RUN;
     }
-    printf("%4s %14s %14s %9s\n", "mode", "ctbarig [Hz]", "CalculiX [Hz]", "diff");
-    for (int k = 0; k < n; k++) printf("%4d %14.5g %14.5g %+8.2f%%\n", k + 1, hz[k], fe[k], 100 * (hz[k] / fe[k] - 1));
+    /* Pair the modes by kind, in order: the k-th torsion mode of each, and so on. */
+    ModeKind ours[50], theirs[50];
+    for (int k = 0; k < n; k++) {
+      ours[k] = export_mode_kind_of_shares(share[k]);
+      if (export_ccx_mode_kind(&x, &info, dat, k, &theirs[k], err, sizeof err)) {
+        fprintf(stderr, "ctbarig: %s\n", err);
+        return EXIT_RUN;
+      }
+    }
+    printf("%4s %-22s %12s   %-22s %13s %8s\n", "mode", "ctbarig", "[Hz]", "CalculiX", "[Hz]", "diff");
+    int used[50] = {0};
+    for (int k = 0; k < n; k++) {
+      int j = 0;
+      while (j < n && (used[j] || theirs[j] != ours[k])) j++;
+      if (j < n) {
+        used[j] = 1;
+        printf("%4d %-22s %12.5g   %-22s %13.5g %+7.2f%%\n", k + 1, export_mode_kind_name(ours[k]), hz[k],
+               export_mode_kind_name(theirs[j]), fe[j], 100 * (hz[k] / fe[j] - 1));
+      } else {
+        printf("%4d %-22s %12.5g   %-22s\n", k + 1, export_mode_kind_name(ours[k]), hz[k], "(none of this kind)");
+      }
+    }
+    for (int j = 0; j < n; j++)
+      if (!used[j]) printf("     CalculiX mode %d unmatched: %s, %.5g Hz\n", j + 1, export_mode_kind_name(theirs[j]), fe[j]);
     return 0;
   }
   double fe;

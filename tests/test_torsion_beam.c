@@ -27,6 +27,7 @@ static Model *compile(const char *rig, const char *const *sets, int nset) {
     fprintf(stderr, "%s\n", err.msg);
     return NULL;
   }
+  if (spec_apply_sets(spec, "set", &err)) fprintf(stderr, "%s\n", err.msg);
   for (int i = 0; i < nset; i++)
     if (spec_set(spec, sets[i], &err)) fprintf(stderr, "%s\n", err.msg);
   Model *m = model_compile(spec, &err);
@@ -234,10 +235,53 @@ static void test_against_calculix(void) {
   if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);
 }
 
+/* Modes of the refined reference beam against CalculiX *FREQUENCY on the same shell model,
+ * paired by kind; the vertical bending modes within the aim of 3 %. (The lateral bending and
+ * torsion modes are coupled through the shear-centre offset and are not yet within 3 %: see
+ * the README.) */
+static void test_modes_against_calculix(void) {
+  char dir[] = "/tmp/ctbarig_test_tbm_XXXXXX", err[1024], dat[600];
+  if (!mkdtemp(dir)) return;
+  Model *m = compile(RIGS "torsion_beam_modes.yaml", NULL, 0);
+  CHECK(m != NULL);
+  if (!m) return;
+  enum { N = 6 };
+  double hz[N], share[N][6], fe[N];
+  CcxExport x;
+  CcxMeshInfo info;
+  int ok = scenario_linear_modes(m, N, hz, share, err, sizeof err) == 0 &&
+           export_ccx_job(m, N, 0.010, &x, err, sizeof err) == 0 &&
+           ccx_write_beam_file(dir, "modes", &x.job, &info, err, sizeof err) == 0 &&
+           ccx_run(dir, "modes", err, sizeof err) == 0;
+  snprintf(dat, sizeof dat, "%s/modes.dat", dir);
+  ok = ok && ccx_read_frequencies(dat, N, fe, err, sizeof err) == 0;
+  CHECK(ok);
+  if (!ok) fprintf(stderr, "%s\n", err);
+  int vertical = 0, j = 0;
+  for (int k = 0; ok && k < N; k++) {
+    if (export_mode_kind_of_shares(share[k]) != MODE_VERTICAL) continue;
+    ModeKind kind = MODE_AXIAL;
+    while (j < N && export_ccx_mode_kind(&x, &info, dat, j, &kind, err, sizeof err) == 0 && kind != MODE_VERTICAL) j++;
+    CHECK(j < N);
+    if (j >= N) break;
+    printf("vertical bending mode: ctbarig %.4f Hz, CalculiX %.4f Hz (its mode %d), %+.2f %%\n", hz[k], fe[j],
+           j + 1, 100 * (hz[k] / fe[j] - 1));
+    CHECK_REL(hz[k], fe[j], 0.03);
+    vertical++;
+    j++;
+  }
+  CHECK(vertical == 2); /* the first six hold two vertical bending modes */
+  model_free(m);
+  char cmd[300];
+  snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+  if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);
+}
+
 int main(void) {
   test_template();
   test_offset_twist();
   test_bad_profiles();
   test_against_calculix();
+  test_modes_against_calculix();
   return check_report("test_torsion_beam");
 }

@@ -228,7 +228,7 @@ static int compile_supports(Compiler *c, const SpecNode *model) {
 /* --- entry points ----------------------------------------------------------------------- */
 
 Model *model_compile(const Spec *spec, SpecError *err) {
-  static const char *const root_keys[] = {"rig", "description", "model", "test", NULL};
+  static const char *const root_keys[] = {"rig", "description", "model", "set", "test", NULL};
   static const char *const model_keys[] = {"materials", "sections", "profiles", "beams",
                                            "torsion_beams", "supports", NULL};
   Compiler c = {spec, err, calloc(1, sizeof(Model)), 0, 0, NULL, NULL, 0, 0, 0};

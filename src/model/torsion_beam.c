@@ -273,7 +273,7 @@ static int expand(Compiler *c, const SpecNode *item, ModelBeam *b, double beta) 
 
 static int compile_torsion_beam(Compiler *c, const SpecNode *item, ModelBeam *b) {
   static const char *const keys[] = {"name", "from", "to", "z_axis", "material", "theory", "damping",
-                                     "warping", "shear_centre_offset", "regions", NULL};
+                                     "warping", "warping_shear", "shear_centre_offset", "regions", NULL};
   static const char *const theories[] = {"timoshenko", "euler_bernoulli", NULL};
   static const char *const warpings[] = {"restrained", "free", NULL};
   if (spec_check_keys(c->spec, item, "torsion beam", keys, c->err)) return -1;
@@ -281,6 +281,7 @@ static int compile_torsion_beam(Compiler *c, const SpecNode *item, ModelBeam *b)
   double beta = 0.0;
   b->shear_centre_offset = 1;
   b->warping_shear = 1;
+  if (spec_bool(c->spec, item, "warping_shear", 0, &b->warping_shear, c->err) < 0) return -1;
   if (compile_axis(c, item, b) || compile_lookup(c, item, "material", 0, &im) ||
       spec_enum(c->spec, item, "theory", 0, theories, &theory, c->err) < 0 ||
       spec_enum(c->spec, item, "warping", 0, warpings, &warping, c->err) < 0 ||

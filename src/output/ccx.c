@@ -438,7 +438,8 @@ static void write_materials(FILE *f, const CcxBeamJob *job) {
 static void write_step(FILE *f, const CcxBeamJob *job, int hub) {
   fprintf(f, "*STEP\n");
   if (job->nmodes > 0) {
-    fprintf(f, "*FREQUENCY\n%d\n", job->nmodes);
+    /* the mode shapes at the hub and the probes, to tell bending from torsion */
+    fprintf(f, "*FREQUENCY\n%d\n*NODE PRINT, NSET=NPROBE\nU\n", job->nmodes);
   } else {
     fprintf(f, "*STATIC\n*CLOAD\n");
     for (int k = 0; k < 3; k++)
@@ -479,6 +480,7 @@ int ccx_write_beam(FILE *f, const CcxBeamJob *job, CcxMeshInfo *info, char *err,
     write_row_set(f, &m, "NCLAMP", 0);
     write_row_set(f, &m, "NEND", m.nr - 1);
     fprintf(f, "*NSET, NSET=NOUT\nNHUB, NSHELL\n");
+    fprintf(f, "*NSET, NSET=NPROBE\nNHUB, %d, %d\n", info->probe_nodes[0], info->probe_nodes[1]);
     write_materials(f, job);
     rc = write_shell_sections(f, &m, err, errlen);
   }
@@ -660,6 +662,11 @@ static int cmp_key(const void *pa, const void *pb) {
 
 int ccx_read_displacements(const char *dat_path, int n, const int *nodes, double (*u)[3], char *err,
                            size_t errlen) {
+  return ccx_read_displacement_block(dat_path, -1, n, nodes, u, err, errlen);
+}
+
+int ccx_read_displacement_block(const char *dat_path, int which, int n, const int *nodes, double (*u)[3],
+                                char *err, size_t errlen) {
   if (n <= 0) return 0;
   FILE *f = fopen(dat_path, "r");
   if (!f) {
@@ -679,6 +686,7 @@ int ccx_read_displacements(const char *dat_path, int n, const int *nodes, double
   int blocks = 0, in_block = 0;
   while (fgets(line, sizeof line, f)) {
     if (strstr(line, "displacements (vx,vy,vz)")) {
+      if (which >= 0 && blocks > which) break; /* block `which` is complete */
       blocks++;
       in_block = 1;
       memset(seen, 0, (size_t)n);
@@ -702,8 +710,8 @@ int ccx_read_displacements(const char *dat_path, int n, const int *nodes, double
   }
   fclose(f);
   int rc = 0;
-  if (!blocks) {
-    snprintf(err, errlen, "%s: no displacement output (*NODE PRINT U) found", dat_path);
+  if (!blocks || (which >= 0 && blocks <= which)) {
+    snprintf(err, errlen, "%s: no displacement output (*NODE PRINT U) block %d found", dat_path, which);
     rc = -1;
   }
   for (int i = 0; i < n && !rc; i++)

@@ -80,6 +80,11 @@ int ccx_run(const char *dir, const char *job, char *err, size_t errlen);
 int ccx_read_displacements(const char *dat_path, int n, const int *nodes, double (*u)[3], char *err,
                            size_t errlen);
 
+/* The same from displacement block `which` (0-based; -1 the last): with *FREQUENCY, block k is
+ * the shape of mode k + 1 at the hub and the probes (set NPROBE). 0 or -1. */
+int ccx_read_displacement_block(const char *dat_path, int which, int n, const int *nodes, double (*u)[3],
+                                char *err, size_t errlen);
+
 /* Reads the first n eigenfrequencies (Hz, the "CYCLES/TIME" column) from the .dat file. 0 or -1. */
 int ccx_read_frequencies(const char *dat_path, int n, double *hz, char *err, size_t errlen);
 

@@ -89,3 +89,36 @@ int export_ccx_result(const CcxExport *x, const CcxMeshInfo *info, const char *d
   }
   return 0;
 }
+
+const char *export_mode_kind_name(ModeKind k) {
+  static const char *const names[] = {"axial", "lateral (y) bending", "vertical (z) bending", "torsion"};
+  return names[k];
+}
+
+static ModeKind largest(const double w[4]) {
+  int best = 0;
+  for (int k = 1; k < 4; k++)
+    if (w[k] > w[best]) best = k;
+  return (ModeKind)best;
+}
+
+ModeKind export_mode_kind_of_shares(const double share[6]) {
+  const double w[4] = {share[0], share[1] + share[5], share[2] + share[4], share[3]};
+  return largest(w);
+}
+
+int export_ccx_mode_kind(const CcxExport *x, const CcxMeshInfo *info, const char *dat_path, int mode,
+                         ModeKind *kind, char *err, size_t errlen) {
+  const int nodes[3] = {info->hub_node, info->probe_nodes[0], info->probe_nodes[1]};
+  double u[3][3], d[3], du[3], c[3];
+  if (ccx_read_displacement_block(dat_path, mode, 3, nodes, u, err, errlen)) return -1;
+  v3_sub(d, info->probe_xyz[1], info->probe_xyz[0]);
+  v3_sub(du, u[2], u[1]);
+  v3_axpy(d, -v3_dot(d, x->job.ex), x->job.ex);
+  v3_cross(c, d, du);
+  const double r = 0.5 * v3_norm(d), twist = v3_dot(c, x->job.ex) / v3_dot(d, d);
+  const double w[4] = {fabs(v3_dot(u[0], x->job.ex)), fabs(v3_dot(u[0], x->job.ey)),
+                       fabs(v3_dot(u[0], x->job.ez)), fabs(twist) * r};
+  *kind = largest(w);
+  return 0;
+}

@@ -27,4 +27,15 @@ int export_ccx_job(const Model *m, int nmodes, double mesh_size, CcxExport *x, c
 int export_ccx_result(const CcxExport *x, const CcxMeshInfo *info, const char *dat_path, double *value,
                       char *err, size_t errlen);
 
+/* What a mode mostly is, in the beam's axes. */
+typedef enum { MODE_AXIAL, MODE_LATERAL, MODE_VERTICAL, MODE_TORSION } ModeKind;
+const char *export_mode_kind_name(ModeKind k);
+/* ctbarig's: from the kinetic-energy shares of scenario_linear_modes (tx, ty, tz, rx, ry, rz;
+ * a rotation about y goes with bending along z, about z with bending along y). */
+ModeKind export_mode_kind_of_shares(const double share[6]);
+/* CalculiX's: from the free end's motion in mode `mode` (0-based): the hub's translation along
+ * ex, ey, ez and the end's twist times the probes' half distance. 0 or -1. */
+int export_ccx_mode_kind(const CcxExport *x, const CcxMeshInfo *info, const char *dat_path, int mode,
+                         ModeKind *kind, char *err, size_t errlen);
+
 #endif

@@ -1086,3 +1086,21 @@ int spec_set(Spec *s, const char *assignment, SpecError *err) {
   s->origins[s->norigins++] = origin;
   return 0;
 }
+
+int spec_apply_sets(Spec *s, const char *key, SpecError *err) {
+  const SpecNode *list = spec_get(s->root, key);
+  if (!list) return 0;
+  if (list->kind != SPEC_SEQ)
+    return spec_fail(err, s, list, "expected a list of \"path=value\" strings for '%s'", key);
+  for (int i = 0; i < list->n; i++) {
+    const SpecNode *item = list->items[i];
+    if (item->kind != SPEC_SCALAR) return spec_fail(err, s, item, "expected a \"path=value\" string");
+    char *text = dup_str(item->text);
+    SpecError inner;
+    const int rc = text ? spec_set(s, text, &inner) : -1;
+    if (rc) spec_fail(err, s, item, "%s", text ? inner.msg : "out of memory");
+    free(text);
+    if (rc) return -1;
+  }
+  return 0;
+}

@@ -52,6 +52,11 @@ const char *spec_file(const Spec *s);
  * "--set model.beams.0.elemnts=4: no key 'elemnts' in model.beams.0 ...". */
 int spec_set(Spec *s, const char *assignment, SpecError *err);
 
+/* Applies the overrides listed under the root key `key` (a list of "path=value" strings, like
+ * --set, e.g. to refine an included model), in order, then removes nothing: the compiler
+ * accepts the key. A failing override is reported at its list item. 0 or -1. */
+int spec_apply_sets(Spec *s, const char *key, SpecError *err);
+
 /* Map lookup; NULL if `map` is not a map or has no such key. */
 const SpecNode *spec_get(const SpecNode *map, const char *key);
 
