@@ -613,9 +613,9 @@ static void test_print(void) {
   fclose(f);
   CHECK_STR_CONTAINS(buf, "section u120: open, 4 points");
   CHECK_STR_CONTAINS(buf, "A       = 960 mm^2");
-  CHECK_STR_CONTAINS(buf, "zs      = -22.5 mm"); /* 3 * 60^2 / (120 + 6 * 60) */
+  CHECK_STR_CONTAINS(buf, "ys, zs  = 0, -22.5 mm (shear centre)"); /* 3 * 60^2 / (120 + 6 * 60) */
   CHECK_STR_CONTAINS(buf, " mm^6");
-  CHECK_STR_CONTAINS(buf, "alpha   = 90 deg");
+  CHECK_STR_CONTAINS(buf, "alpha = 90 deg");
 }
 
 int main(void) {

@@ -503,25 +503,26 @@ int profile_interpolate(const Profile *a, const Profile *b, double s, Profile *o
   return 0;
 }
 
+/* Round-off (below 1e-9 of the section's size) printed as 0. */
+static double clean(double v, double scale) { return fabs(v) < 1e-9 * scale ? 0.0 : v; }
+
 void profile_print(FILE *f, const char *name, const Profile *p, const ProfileProps *pp) {
   const double mm = 1e3, mm2 = 1e6, mm4 = 1e12, mm6 = 1e18;
+  const double L = pp->length, I = pp->I1;
   fprintf(f, "section %s: %s, %d points\n", name ? name : "profile", p->closed ? "closed" : "open", p->n);
   fprintf(f, "  length  = %.6g mm\n", pp->length * mm);
   fprintf(f, "  A       = %.6g mm^2\n", pp->A * mm2);
-  fprintf(f, "  yc      = %.6g mm\n", pp->yc * mm);
-  fprintf(f, "  zc      = %.6g mm\n", pp->zc * mm);
+  fprintf(f, "  yc, zc  = %.6g, %.6g mm (centroid)\n", clean(pp->yc, L) * mm, clean(pp->zc, L) * mm);
   fprintf(f, "  Iyy     = %.6g mm^4\n", pp->Iyy * mm4);
   fprintf(f, "  Izz     = %.6g mm^4\n", pp->Izz * mm4);
-  fprintf(f, "  Iyz     = %.6g mm^4\n", pp->Iyz * mm4);
-  fprintf(f, "  I1      = %.6g mm^4\n", pp->I1 * mm4);
-  fprintf(f, "  I2      = %.6g mm^4\n", pp->I2 * mm4);
-  fprintf(f, "  alpha   = %.6g deg\n", pp->alpha * 180.0 / M_PI);
-  fprintf(f, "  J       = %.6g mm^4\n", pp->J * mm4);
-  fprintf(f, "  ys      = %.6g mm\n", pp->ys * mm);
-  fprintf(f, "  zs      = %.6g mm\n", pp->zs * mm);
-  fprintf(f, "  Cw      = %.6g mm^6\n", pp->Cw * mm6);
+  fprintf(f, "  Iyz     = %.6g mm^4\n", clean(pp->Iyz, I) * mm4);
+  fprintf(f, "  I1, I2  = %.6g, %.6g mm^4 (principal; I1 about the axis at alpha = %.6g deg from y)\n",
+          pp->I1 * mm4, pp->I2 * mm4, pp->alpha * 180.0 / M_PI);
+  fprintf(f, "  J       = %.6g mm^4 (St-Venant)\n", pp->J * mm4);
+  fprintf(f, "  ys, zs  = %.6g, %.6g mm (shear centre)\n", clean(pp->ys, L) * mm, clean(pp->zs, L) * mm);
+  fprintf(f, "  Cw      = %.6g mm^6 (warping, about the shear centre)\n", clean(pp->Cw, I * L * L) * mm6);
   if (!p->closed) fprintf(f, "  Kw      = %.6g mm^4 (warping shear)\n", pp->Kw * mm4);
-  fprintf(f, "  kappa_y = %.6g\n", pp->kappa_y);
-  fprintf(f, "  kappa_z = %.6g\n", pp->kappa_z);
-  fprintf(f, "  Am      = %.6g mm^2\n", pp->Am * mm2);
+  fprintf(f, "  kappa_y = %.6g (shear factor, shear along y)\n", pp->kappa_y);
+  fprintf(f, "  kappa_z = %.6g (shear factor, shear along z)\n", pp->kappa_z);
+  if (p->closed) fprintf(f, "  Am      = %.6g mm^2 (enclosed by the midline)\n", pp->Am * mm2);
 }
