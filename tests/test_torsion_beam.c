@@ -36,17 +36,23 @@ static Model *compile(const char *rig, const char *const *sets, int nset) {
   return m;
 }
 
-/* The rig's test in memory; the KPI `name`, NAN on failure. */
-static double run_kpi(const Model *m, const char *name) {
+/* The rig's test in memory into ch and kpi; 1 when it ran and settled. */
+static int run(const Model *m, Channels *ch, KpiSet *kpi) {
   char err[512];
+  ScenarioResult res;
+  channels_init(ch);
+  SimData *d = sim_create(m, err, sizeof err);
+  const int ok = d && scenario_run(m, d, NULL, ch, kpi, &res, err, sizeof err) == 0 && res.settled;
+  if (!ok) fprintf(stderr, "run failed: %s\n", err);
+  sim_free(d);
+  return ok;
+}
+
+/* The rig's KPI `name`, NAN on failure. */
+static double run_kpi(const Model *m, const char *name) {
   Channels ch;
   KpiSet kpi = {0};
-  ScenarioResult res;
-  channels_init(&ch);
-  SimData *d = sim_create(m, err, sizeof err);
-  double v = NAN;
-  if (d && scenario_run(m, d, NULL, &ch, &kpi, &res, err, sizeof err) == 0 && res.settled) v = kpi_find(&kpi, name)->value;
-  sim_free(d);
+  const double v = run(m, &ch, &kpi) ? kpi_find(&kpi, name)->value : NAN;
   channels_free(&ch);
   return v;
 }
@@ -102,20 +108,15 @@ static void test_offset_twist(void) {
   /* the compiled element sees the centroid on the axis and the shear centre e behind it */
   CHECK_NEAR(m->elem[0].centroid[0], 0.0, 1e-9);
   CHECK_REL(fabs(m->elem[0].shear_centre[0]), yc + ys, 1e-6);
-  char err[512];
   Channels ch;
   KpiSet kpi = {0};
-  ScenarioResult res;
-  channels_init(&ch);
-  SimData *d = sim_create(m, err, sizeof err);
-  CHECK(d && scenario_run(m, d, NULL, &ch, &kpi, &res, err, sizeof err) == 0 && res.settled);
+  CHECK(run(m, &ch, &kpi));
   const double *last = ch.data + (ch.rows - 1) * (size_t)ch.nchan;
   /* tip rotation about the beam axis (world -y): rotation vector y component, negated */
   const double twist = -last[channels_find(&ch, "tip_ry")];
   const double want = F * (yc + ys) * L / (G * J);
   printf("channel loaded through its centroid: twist %.6f rad (F e L / GJ = %.6f rad)\n", twist, want);
   CHECK_REL(fabs(twist), want, 1e-2);
-  sim_free(d);
   channels_free(&ch);
   model_free(m);
 }

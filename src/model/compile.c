@@ -83,15 +83,9 @@ static int compile_section(Compiler *c, const SpecNode *item, Section *sec) {
   static const char *const dims[] = {"width", "height", "diameter", "wall", "area", "Iyy", "Izz", "J"};
   static const char *const uses[][4] = {{"width", "height"}, {"diameter"}, {"diameter", "wall"},
                                         {"area", "Iyy", "Izz", "J"}};
-  for (size_t k = 0; k < sizeof dims / sizeof dims[0]; k++) {
-    int used = 0;
-    for (int u = 0; u < 4 && uses[shape][u]; u++) used |= strcmp(uses[shape][u], dims[k]) == 0;
-    if (!used && spec_get(item, dims[k])) {
-      char msg[128];
-      snprintf(msg, sizeof msg, "'%s' does not apply to a %s section", dims[k], shapes[shape]);
-      return compile_fail_at(c, item, dims[k], msg);
-    }
-  }
+  char kind[64];
+  snprintf(kind, sizeof kind, "a %s section", shapes[shape]);
+  if (compile_foreign_keys(c, item, dims, sizeof dims / sizeof dims[0], uses[shape], 4, kind)) return -1;
   double kappa = 0.0;
   int rc = spec_number(c->spec, item, "shear_factor", shape == SECTION_GENERAL, &kappa, c->err);
   if (rc < 0) return -1;

@@ -45,6 +45,10 @@ int compile_name(Compiler *c, const SpecNode *item, const SpecNode *list, int in
 /* A node reference "BEAM.start", "BEAM.end" or "BEAM.nodeN" -> body id. */
 int compile_node(Compiler *c, const SpecNode *item, const char *key, int *body);
 
+/* Keys of `dims` (ndims of them) present in item but not in `used` (nused, NULL-padded) belong
+ * to another shape: an error "'web' does not apply to <kind>". */
+int compile_foreign_keys(Compiler *c, const SpecNode *item, const char *const *dims, size_t ndims,
+                         const char *const *used, size_t nused, const char *kind);
 /* item[key] names a section (is_section) or a material: its index into c->sec / c->mat. */
 int compile_lookup(Compiler *c, const SpecNode *item, const char *key, int is_section, int *out);
 /* Appends a zeroed beam / element to the model (the arrays grow). */

@@ -140,15 +140,9 @@ static int compile_profile(Compiler *c, const SpecNode *item, Profile *p) {
   if (spec_check_keys(c->spec, item, "profile", keys, c->err) ||
       spec_enum(c->spec, item, "shape", 1, shapes, &shape, c->err))
     return -1;
-  for (size_t k = 0; k < sizeof dims / sizeof dims[0]; k++) {
-    int ok = 0;
-    for (int u = 0; u < 5 && used[shape][u]; u++) ok |= strcmp(used[shape][u], dims[k]) == 0;
-    if (!ok && spec_get(item, dims[k])) {
-      char msg[128];
-      snprintf(msg, sizeof msg, "'%s' does not apply to a %s profile", dims[k], shapes[shape]);
-      return compile_fail_at(c, item, dims[k], msg);
-    }
-  }
+  char kind[64];
+  snprintf(kind, sizeof kind, "a %s profile", shapes[shape]);
+  if (compile_foreign_keys(c, item, dims, sizeof dims / sizeof dims[0], used[shape], 5, kind)) return -1;
   memset(p, 0, sizeof *p);
   if (read_shape(c, item, (Shape)shape, p) || place(c, item, p)) return -1;
   char msg[256];

@@ -70,6 +70,20 @@ int compile_node(Compiler *c, const SpecNode *item, const char *key, int *body) 
 }
 
 
+int compile_foreign_keys(Compiler *c, const SpecNode *item, const char *const *dims, size_t ndims,
+                         const char *const *used, size_t nused, const char *kind) {
+  for (size_t k = 0; k < ndims; k++) {
+    int ok = 0;
+    for (size_t u = 0; u < nused && used[u]; u++) ok |= strcmp(used[u], dims[k]) == 0;
+    if (!ok && spec_get(item, dims[k])) {
+      char msg[160];
+      snprintf(msg, sizeof msg, "'%s' does not apply to %s", dims[k], kind);
+      return compile_fail_at(c, item, dims[k], msg);
+    }
+  }
+  return 0;
+}
+
 /* --- growing the model ------------------------------------------------------------------ */
 
 static void *grow(void *array, int count, int *cap, size_t size) {
