@@ -277,30 +277,19 @@ static int command_export_ccx(const Args *a, const Model *m) {
       fprintf(stderr, "ctbarig: %s\n", err);
       return EXIT_RUN;
     }
-    /* Pair the modes by kind, in order: the k-th torsion mode of each, and so on. */
-    ModeKind ours[50], theirs[50];
+    /* Side by side in order, with what each mode mostly is (ctbarig: kinetic-energy shares;
+     * CalculiX: the free end's motion). */
+    printf("%4s %12s %-22s %13s %-22s %8s\n", "mode", "ctbarig [Hz]", "", "CalculiX [Hz]", "", "diff");
     for (int k = 0; k < n; k++) {
-      ours[k] = export_mode_kind_of_shares(share[k]);
-      if (export_ccx_mode_kind(&x, &info, dat, k, &theirs[k], err, sizeof err)) {
+      ModeKind theirs;
+      if (export_ccx_mode_kind(&x, &info, dat, k, &theirs, err, sizeof err)) {
         fprintf(stderr, "ctbarig: %s\n", err);
         return EXIT_RUN;
       }
+      const ModeKind ours = export_mode_kind_of_shares(share[k]);
+      printf("%4d %12.5g %-22s %13.5g %-22s %+7.2f%%%s\n", k + 1, hz[k], export_mode_kind_name(ours), fe[k],
+             export_mode_kind_name(theirs), 100 * (hz[k] / fe[k] - 1), ours == theirs ? "" : "  (kinds differ)");
     }
-    printf("%4s %-22s %12s   %-22s %13s %8s\n", "mode", "ctbarig", "[Hz]", "CalculiX", "[Hz]", "diff");
-    int used[50] = {0};
-    for (int k = 0; k < n; k++) {
-      int j = 0;
-      while (j < n && (used[j] || theirs[j] != ours[k])) j++;
-      if (j < n) {
-        used[j] = 1;
-        printf("%4d %-22s %12.5g   %-22s %13.5g %+7.2f%%\n", k + 1, export_mode_kind_name(ours[k]), hz[k],
-               export_mode_kind_name(theirs[j]), fe[j], 100 * (hz[k] / fe[j] - 1));
-      } else {
-        printf("%4d %-22s %12.5g   %-22s\n", k + 1, export_mode_kind_name(ours[k]), hz[k], "(none of this kind)");
-      }
-    }
-    for (int j = 0; j < n; j++)
-      if (!used[j]) printf("     CalculiX mode %d unmatched: %s, %.5g Hz\n", j + 1, export_mode_kind_name(theirs[j]), fe[j]);
     return 0;
   }
   double fe;

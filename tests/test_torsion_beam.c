@@ -236,40 +236,73 @@ static void test_against_calculix(void) {
   if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);
 }
 
-/* Modes of the refined reference beam against CalculiX *FREQUENCY on the same shell model,
- * paired by kind; the vertical bending modes within the aim of 3 %. (The lateral bending and
- * torsion modes are coupled through the shear-centre offset and are not yet within 3 %: see
- * the README.) */
-static void test_modes_against_calculix(void) {
-  char dir[] = "/tmp/ctbarig_test_tbm_XXXXXX", err[1024], dat[600];
-  if (!mkdtemp(dir)) return;
-  Model *m = compile(RIGS "torsion_beam_modes.yaml", NULL, 0);
-  CHECK(m != NULL);
-  if (!m) return;
-  enum { N = 6 };
+/* ctbarig's and CalculiX's first N modes of a modes rig; 1 on success. */
+enum { N = 6 };
+typedef struct {
   double hz[N], share[N][6], fe[N];
+  ModeKind ours[N], theirs[N];
+} Modes;
+
+static int modes_both(const Model *m, const char *dir, Modes *r) {
+  char err[1024], dat[600];
   CcxExport x;
   CcxMeshInfo info;
-  int ok = scenario_linear_modes(m, N, hz, share, err, sizeof err) == 0 &&
+  int ok = scenario_linear_modes(m, N, r->hz, r->share, err, sizeof err) == 0 &&
            export_ccx_job(m, N, 0.010, &x, err, sizeof err) == 0 &&
            ccx_write_beam_file(dir, "modes", &x.job, &info, err, sizeof err) == 0 &&
            ccx_run(dir, "modes", err, sizeof err) == 0;
   snprintf(dat, sizeof dat, "%s/modes.dat", dir);
-  ok = ok && ccx_read_frequencies(dat, N, fe, err, sizeof err) == 0;
-  CHECK(ok);
-  if (!ok) fprintf(stderr, "%s\n", err);
-  int vertical = 0, j = 0;
+  ok = ok && ccx_read_frequencies(dat, N, r->fe, err, sizeof err) == 0;
   for (int k = 0; ok && k < N; k++) {
-    if (export_mode_kind_of_shares(share[k]) != MODE_VERTICAL) continue;
-    ModeKind kind = MODE_AXIAL;
-    while (j < N && export_ccx_mode_kind(&x, &info, dat, j, &kind, err, sizeof err) == 0 && kind != MODE_VERTICAL) j++;
-    CHECK(j < N);
-    if (j >= N) break;
-    printf("vertical bending mode: ctbarig %.4f Hz, CalculiX %.4f Hz (its mode %d), %+.2f %%\n", hz[k], fe[j],
-           j + 1, 100 * (hz[k] / fe[j] - 1));
-    CHECK_REL(hz[k], fe[j], 0.03);
-    vertical++;
-    j++;
+    r->ours[k] = export_mode_kind_of_shares(r->share[k]);
+    ok = export_ccx_mode_kind(&x, &info, dat, k, &r->theirs[k], err, sizeof err) == 0;
+  }
+  if (!ok) fprintf(stderr, "modes: %s\n", err);
+  return ok;
+}
+
+/* Modes against CalculiX *FREQUENCY on the same shell model.
+ *  - uniform open section (the centre profile all along, 44 elements): the first four modes,
+ *    lateral bending + torsion coupled through the shear-centre offset, vertical bending and
+ *    torsion, of the same kind and within the aim of 3 %: this needs the warping degree of
+ *    freedom and the mass at the centroid of the modal model;
+ *  - the reference beam: its two vertical bending modes within 3 % (the modes that involve
+ *    torsion are off as its static torsion is: see the README). */
+static void test_modes_against_calculix(void) {
+  char dir[] = "/tmp/ctbarig_test_tbm_XXXXXX";
+  if (!mkdtemp(dir)) return;
+  Modes r;
+  const char *uniform[] = {"model.torsion_beams.tb.regions=[{type: constant, length: 1100, elements: 44, stations: [centre]}]"};
+  Model *m = compile(RIGS "torsion_beam_modes.yaml", uniform, 1);
+  CHECK(m != NULL);
+  if (m && modes_both(m, dir, &r)) {
+    for (int k = 0; k < 4; k++) {
+      printf("uniform beam mode %d (%s): ctbarig %.4f Hz, CalculiX %.4f Hz (%s), %+.2f %%\n", k + 1,
+             export_mode_kind_name(r.ours[k]), r.hz[k], r.fe[k], export_mode_kind_name(r.theirs[k]),
+             100 * (r.hz[k] / r.fe[k] - 1));
+      CHECK(r.ours[k] == r.theirs[k]);
+      CHECK_REL(r.hz[k], r.fe[k], 0.03);
+    }
+  } else {
+    CHECK(0);
+  }
+  model_free(m);
+
+  m = compile(RIGS "torsion_beam_modes.yaml", NULL, 0);
+  CHECK(m != NULL);
+  int vertical = 0;
+  if (m && modes_both(m, dir, &r)) {
+    for (int k = 0, j = 0; k < N; k++) {
+      if (r.ours[k] != MODE_VERTICAL) continue;
+      while (j < N && r.theirs[j] != MODE_VERTICAL) j++;
+      CHECK(j < N);
+      if (j >= N) break;
+      printf("reference beam, vertical bending: ctbarig %.4f Hz, CalculiX %.4f Hz (its mode %d), %+.2f %%\n",
+             r.hz[k], r.fe[j], j + 1, 100 * (r.hz[k] / r.fe[j] - 1));
+      CHECK_REL(r.hz[k], r.fe[j], 0.03);
+      vertical++;
+      j++;
+    }
   }
   CHECK(vertical == 2); /* the first six hold two vertical bending modes */
   model_free(m);

@@ -39,6 +39,10 @@ typedef struct {
                          * on the centroid line */
   double shear_centre[2]; /* m, (y, z) of the shear centre: the shear rows act on the shear
                            * centre line, so a transverse force off it twists the element */
+  /* Thin-walled elements with restrained warping (zero otherwise): the St-Venant stiffness GJ
+   * (N m^2; k[3] holds the equivalent restrained-torsion stiffness instead), E Cw (N m^4),
+   * G Kw (N m^2) and rho Cw (kg m), for the modal analysis with a warping degree of freedom. */
+  double warping_GJ, warping_ECw, warping_GKw, warping_rhoCw;
 } BeamElement;
 
 /* Shear factors P_y = 12 EIzz / (kGAy L^2), P_z = 12 EIyy / (kGAz L^2); zero for EB. */

@@ -174,6 +174,11 @@ void compile_lump(Compiler *c, const BeamElement *e, double rho, double A, doubl
   const int ends[2] = {e->body_a, e->body_b};
   for (int s = 0; s < 2; s++) {
     ModelBody *b = &c->m->body[ends[s]];
+    /* the mass-weighted centroid, in the node's axes */
+    const double c_old[3] = {b->com[0], b->com[1], b->com[2]}, total = b->mass + add[0];
+    b->com[0] = (c_old[0] * b->mass) / total;
+    b->com[1] = (c_old[1] * b->mass + yc * add[0]) / total;
+    b->com[2] = (c_old[2] * b->mass + zc * add[0]) / total;
     b->mass += add[0];
     for (int k = 0; k < 3; k++) b->inertia[k] += add[1 + k];
   }

@@ -18,7 +18,10 @@
 typedef struct {
   char name[MODEL_NAME + 16]; /* "beam.node3" */
   double mass;           /* kg */
-  double inertia[3];     /* kg m^2, principal, body axes */
+  double inertia[3];     /* kg m^2, principal, body axes, about the body origin */
+  double com[3];         /* m, body axes: where the lumped mass really sits (a thin-walled
+                          * beam's centroid is off its axis); the time-domain bodies carry
+                          * their mass at the origin, the modal analysis uses this */
   Pose pose0;            /* initial pose, world (m) */
   int fixed;             /* welded to the ground */
 } ModelBody;

@@ -250,6 +250,12 @@ static int expand(Compiler *c, const SpecNode *item, ModelBeam *b, double beta) 
     bp.GJ = L / integrate(phi, ngrid, h, s[e], s[e + 1]);
     BeamElement *el = compile_push_element(c);
     beam_init(el, &bp, L);
+    if (b->warping_restrained) {
+      el->warping_GJ = b->G * pp.J;
+      el->warping_ECw = b->E * pp.Cw;
+      el->warping_GKw = pp.Kw > 0.0 && b->warping_shear ? b->G * pp.Kw : 1e6 * b->G * pp.J;
+      el->warping_rhoCw = b->density * pp.Cw;
+    }
     el->body_a = b->first_body + e;
     el->body_b = b->first_body + e + 1;
     const double rv[3] = {turn, 0, 0};

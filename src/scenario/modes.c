@@ -5,7 +5,14 @@
  * the simulation uses; the geometric term sum k C d2C/dq2 vanishes. Generalised coordinates
  * are, per free body, a translation and a rotation in its body axes, in which the lumped mass
  * matrix is diagonal (m, m, m, Ixx, Iyy, Izz). K phi = w^2 M phi is solved with LAPACK
- * (dsygv). Fixed bodies carry no coordinates. */
+ * (dsygv). Fixed bodies carry no coordinates.
+ *
+ * Thin-walled elements with restrained warping get what the time-domain model replaces by an
+ * equivalent torsion stiffness: a warping degree of freedom psi at every interior node (the
+ * beam's welded ends keep psi = 0) and per element the energy
+ *   1/2 GJ/L dtheta^2 + 1/2 E Cw/L dpsi^2 + 1/2 G Kw/L (dtheta - L (psi_a + psi_b)/2)^2
+ * (the torsion analogue of a Timoshenko beam: theta ~ deflection, psi ~ rotation), with the
+ * warping inertia rho Cw. So the warping stiffness of a mode shape is in the modes. */
 #include <lapacke.h>
 #include <math.h>
 #include <stdio.h>
@@ -37,6 +44,19 @@ static void element_rows(const Model *m, int e, int moved, const double dq[6], P
   beam_rows(el, &a, &b, rows);
 }
 
+/* Warping coordinate of each body: -1 unless it is free and joins two warping elements. */
+static int *warping_dofs(const Model *m, int *n) {
+  int *count = calloc((size_t)m->nbody, sizeof *count), *w = malloc((size_t)m->nbody * sizeof *w);
+  for (int e = 0; e < m->nelem; e++)
+    if (m->elem[e].warping_ECw > 0.0) {
+      count[m->elem[e].body_a]++;
+      count[m->elem[e].body_b]++;
+    }
+  for (int i = 0; i < m->nbody; i++) w[i] = (!m->body[i].fixed && count[i] >= 2) ? (*n)++ : -1;
+  free(count);
+  return w;
+}
+
 int scenario_linear_modes(const Model *m, int count, double *hz, double (*share)[6], char *err,
                           size_t errlen) {
   int *dof0 = malloc((size_t)m->nbody * sizeof *dof0), n = 0;
@@ -44,18 +64,24 @@ int scenario_linear_modes(const Model *m, int count, double *hz, double (*share)
     dof0[i] = m->body[i].fixed ? -1 : n;
     if (!m->body[i].fixed) n += 6;
   }
+  int *wdof = warping_dofs(m, &n); /* after the body coordinates */
   if (count > n) {
     snprintf(err, errlen, "%d modes asked for, but the model has only %d degrees of freedom", count, n);
     free(dof0);
+    free(wdof);
     return -1;
   }
   double *K = calloc((size_t)n * n, sizeof *K), *M = calloc((size_t)n * n, sizeof *M);
   double *w = calloc((size_t)n, sizeof *w);
-  /* Each element couples only its two bodies: assemble its 12 columns of J, row by row. */
+  /* Each element couples only its two bodies: assemble its 12 (+2 warping) columns of J. */
   for (int e = 0; e < m->nelem; e++) {
-    const int ends[2] = {m->elem[e].body_a, m->elem[e].body_b};
-    double J[6][12] = {{0}};
+    const BeamElement *el = &m->elem[e];
+    const int ends[2] = {el->body_a, el->body_b};
+    int col[14];
+    double J[8][14] = {{0}}, k[8];
     for (int s = 0; s < 2; s++) {
+      for (int j = 0; j < 6; j++) col[6 * s + j] = dof0[ends[s]] < 0 ? -1 : dof0[ends[s]] + j;
+      col[12 + s] = wdof[ends[s]];
       if (dof0[ends[s]] < 0) continue;
       for (int j = 0; j < 6; j++) {
         double dq[6] = {0};
@@ -67,22 +93,41 @@ int scenario_linear_modes(const Model *m, int count, double *hz, double (*share)
         for (int r = 0; r < 6; r++) J[r][6 * s + j] = (plus[r].C - minus[r].C) / (2 * FD_STEP);
       }
     }
-    for (int r = 0; r < 6; r++)
-      for (int a = 0; a < 12; a++) {
-        const int ia = dof0[ends[a / 6]];
-        if (ia < 0 || J[r][a] == 0.0) continue;
-        for (int b = 0; b < 12; b++) {
-          const int ib = dof0[ends[b / 6]];
-          if (ib < 0) continue;
-          K[(size_t)(ia + a % 6) * n + ib + b % 6] += J[r][a] * m->elem[e].k[r] * J[r][b];
-        }
+    for (int r = 0; r < 6; r++) k[r] = el->k[r];
+    int rows = 6;
+    if (el->warping_ECw > 0.0) { /* St-Venant on the twist row, plus the two warping rows */
+      k[3] = el->warping_GJ / el->L;
+      for (int c = 0; c < 14; c++) J[7][c] = J[3][c];
+      J[6][12] = -1.0;
+      J[6][13] = 1.0;
+      J[7][12] = J[7][13] = -0.5 * el->L;
+      k[6] = el->warping_ECw / el->L;
+      k[7] = el->warping_GKw / el->L;
+      rows = 8;
+    }
+    for (int r = 0; r < rows; r++)
+      for (int a = 0; a < 14; a++) {
+        if (col[a] < 0 || J[r][a] == 0.0) continue;
+        for (int b = 0; b < 14; b++)
+          if (col[b] >= 0) K[(size_t)col[a] * n + col[b]] += J[r][a] * k[r] * J[r][b];
       }
+    for (int s = 0; s < 2; s++) /* warping inertia */
+      if (wdof[ends[s]] >= 0) M[(size_t)wdof[ends[s]] * n + wdof[ends[s]]] += 0.5 * el->warping_rhoCw * el->L;
   }
   for (int i = 0; i < m->nbody; i++) {
     if (dof0[i] < 0) continue;
     const double diag[6] = {m->body[i].mass, m->body[i].mass, m->body[i].mass,
                             m->body[i].inertia[0], m->body[i].inertia[1], m->body[i].inertia[2]};
-    for (int k = 0; k < 6; k++) M[(size_t)(dof0[i] + k) * n + dof0[i] + k] = diag[k];
+    const size_t o = (size_t)dof0[i];
+    for (int k = 0; k < 6; k++) M[(o + k) * n + o + k] = diag[k];
+    /* the mass off the origin couples translation and rotation: M_v,w = -m [c]x */
+    const double *c = m->body[i].com, mc = m->body[i].mass;
+    const double S[3][3] = {{0, -c[2], c[1]}, {c[2], 0, -c[0]}, {-c[1], c[0], 0}};
+    for (int r = 0; r < 3; r++)
+      for (int q = 0; q < 3; q++) {
+        M[(o + r) * n + o + 3 + q] = -mc * S[r][q];
+        M[(o + 3 + q) * n + o + r] = -mc * S[r][q];
+      }
   }
   const lapack_int info = LAPACKE_dsygv(LAPACK_ROW_MAJOR, 1, share ? 'V' : 'N', 'U', n, K, n, M, n, w);
   int rc = 0;
@@ -93,7 +138,8 @@ int scenario_linear_modes(const Model *m, int count, double *hz, double (*share)
   for (int k = 0; rc == 0 && k < count; k++) {
     hz[k] = sqrt(fmax(w[k], 0.0)) / (2.0 * M_PI);
     if (!share) continue;
-    /* Eigenvectors are M-normalised, in the columns of K: energy share phi_i^2 M_ii. */
+    /* Eigenvectors are M-normalised, in the columns of K: energy share phi_i^2 M_ii (the
+     * warping inertia is left out of the shares). */
     double sum[6] = {0};
     for (int i = 0; i < m->nbody; i++) {
       if (dof0[i] < 0) continue;
@@ -108,6 +154,7 @@ int scenario_linear_modes(const Model *m, int count, double *hz, double (*share)
     for (int d = 0; d < 6; d++) share[k][d] = total > 0 ? sum[d] / total : 0.0;
   }
   free(dof0);
+  free(wdof);
   free(K);
   free(M);
   free(w);
