@@ -38,6 +38,7 @@ test:
   max_time: 2.0           # s
   settle:
     velocity: 1.0e-4      # mm/s, every node slower than this
+    angular_velocity: 1.0e-4  # deg/s, and turning slower than this
     force: 1.0e-6         # |loads + reactions| / |loads|
     steps: 10             # for this many steps in a row
   loads:

@@ -9,7 +9,7 @@ test:
   step: 0.001           # s
   ramp: 0.05            # s
   max_time: 3.0         # s
-  settle: {velocity: 1.0e-4, force: 1.0e-6}   # mm/s, relative
+  settle: {velocity: 1.0e-4, angular_velocity: 1.0e-4, force: 1.0e-6}   # mm/s, deg/s, relative
   loads:
     - node: tb.end
       force: [0, 0, -200]   # N

@@ -8,7 +8,7 @@ test:
   step: 0.001           # s
   ramp: 0.05            # s
   max_time: 3.0         # s
-  settle: {velocity: 1.0e-4, force: 1.0e-6}
+  settle: {velocity: 1.0e-4, angular_velocity: 1.0e-4, force: 1.0e-6}
   loads:
     - node: tb.end
       moment: [0, -200000, 0]   # N mm, about the beam axis (-y)

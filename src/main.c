@@ -95,6 +95,7 @@ static int parse_args(int argc, char **argv, Args *a) {
   a->sets = calloc((size_t)argc, sizeof *a->sets);
   if (argc < 2) return usage_error("no command given");
   a->command = argv[1];
+  const int export = strcmp(a->command, "export-ccx") == 0;
   for (int i = 2; i < argc; i++) {
     const char *arg = argv[i];
     if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
@@ -110,20 +111,24 @@ static int parse_args(int argc, char **argv, Args *a) {
       a->sets[a->nset++] = arg + 6;
     } else if (strcmp(arg, "--quiet") == 0) {
       a->quiet = 1;
+    } else if (!export && (strcmp(arg, "--run") == 0 || strcmp(arg, "--mesh-size") == 0 || strcmp(arg, "--modes") == 0)) {
+      return usage_error("%s is an option of export-ccx", arg);
     } else if (strcmp(arg, "--run") == 0) {
       a->run_ccx = 1;
     } else if (strcmp(arg, "--mesh-size") == 0 || strcmp(arg, "--modes") == 0) {
       char *end;
       if (i + 1 >= argc) return usage_error("%s needs a value", arg);
       const double v = strtod(argv[++i], &end);
-      if (*end || !(v > 0) || v > 1e6) return usage_error("%s needs a positive number, got '%s'", arg, argv[i]);
-      if (arg[2] == 'm' && arg[3] == 'e') a->mesh_size = v;
-      else a->modes = (int)v;
+      const int modes = arg[3] == 'o';
+      if (*end || !(v > 0) || v > 1e4 || (modes && (v != floor(v) || v > 50)))
+        return usage_error("%s needs %s, got '%s'", arg, modes ? "a whole number from 1 to 50" : "a size in mm", argv[i]);
+      if (modes) a->modes = (int)v;
+      else a->mesh_size = v;
     } else if (arg[0] == '-') {
       return usage_error("unknown option '%s'", arg);
     } else if (!a->rig) {
       a->rig = arg;
-    } else if (!a->dir && strcmp(a->command, "export-ccx") == 0) {
+    } else if (!a->dir && export) {
       a->dir = arg;
     } else {
       return usage_error("more than one rig file ('%s' and '%s')", a->rig, arg);
@@ -182,16 +187,28 @@ static void log_model(FILE *log, const Model *m) {
   fprintf(log, "model: %d bodies, %d beam elements, %d loads\n", m->nbody, m->nelem, m->nload);
   for (int b = 0; b < m->nbeam; b++) {
     const ModelBeam *beam = &m->beam[b];
+    const char *theory = beam->theory_eb ? "Euler-Bernoulli" : "Timoshenko";
+    if (beam->thin_walled) {
+      fprintf(log,
+              "torsion beam %s: L = %.6g mm, %d regions, %d elements, %s, warping %s, torsion stiffness "
+              "%.6g N m/deg (St-Venant only %.6g); per element: ctbarig section\n",
+              beam->name, beam->length * 1e3, beam->nregion, beam->elements, theory,
+              beam->warping_restrained ? "restrained at both ends" : "free", beam->torsion_Nm_rad * M_PI / 180,
+              beam->torsion_free_Nm_rad * M_PI / 180);
+      continue;
+    }
     fprintf(log,
             "beam %s: L = %.6g mm, %d elements, %s, EA = %.6g N, GJ = %.6g N m^2, EIyy = %.6g N m^2, "
             "EIzz = %.6g N m^2, kGA = %.6g / %.6g N\n",
-            beam->name, beam->length * 1e3, beam->elements,
-            beam->theory_eb ? "Euler-Bernoulli" : "Timoshenko", beam->props.EA, beam->props.GJ,
+            beam->name, beam->length * 1e3, beam->elements, theory, beam->props.EA, beam->props.GJ,
             beam->props.EIyy, beam->props.EIzz, beam->props.kGAy, beam->props.kGAz);
   }
-  fprintf(log, "test: static_load, %s solver, step %.6g s, ramp %.6g s, max %.6g s\n",
-          m->test.solver == SOLVER_EXPLICIT ? "explicit" : "implicit", m->test.step, m->test.ramp,
-          m->test.max_time);
+  if (m->test.type == TEST_MODES)
+    fprintf(log, "test: modes, the first %d natural frequencies of the linearised model\n", m->test.modes);
+  else
+    fprintf(log, "test: static_load, %s solver, step %.6g s, ramp %.6g s, max %.6g s\n",
+            m->test.solver == SOLVER_EXPLICIT ? "explicit" : "implicit", m->test.step, m->test.ramp,
+            m->test.max_time);
 }
 
 /* `ctbarig section`: what the section calculator made of the profiles and beams. */
@@ -217,13 +234,13 @@ static int command_section(const Model *m) {
              beam->torsion_Nm_rad * M_PI / 180, beam->torsion_free_Nm_rad * M_PI / 180,
              beam->torsion_Nm_rad / beam->torsion_free_Nm_rad);
     printf("  %4s %10s %12s %12s %12s %12s %12s %10s %10s %10s %10s\n", "elem", "L [mm]", "EA [N]",
-           "GJ [N m2]", "EIyy [N m2]", "EIzz [N m2]", "kGAz [N]", "yc [mm]", "zc [mm]", "ys [mm]", "zs [mm]");
+           "GJeq [N m2]", "EIyy [N m2]", "EIzz [N m2]", "kz [N/mm]", "yc [mm]", "zc [mm]", "ys [mm]", "zs [mm]");
     for (int e = beam->first_elem; e < beam->first_elem + beam->elements; e++) {
       const BeamElement *el = &m->elem[e];
       const double L = el->L;
       printf("  %4d %10.4g %12.6g %12.6g %12.6g %12.6g %12.6g %10.4g %10.4g %10.4g %10.4g\n",
              e - beam->first_elem, L * 1e3, el->k[0] * L, el->k[3] * L, el->k[4] * L, el->k[5] * L,
-             1.0 / (1.0 / el->k[2] - L * L * L / (12.0 * el->k[4] * L)) * L, el->centroid[0] * 1e3,
+             el->k[2] * 1e-3, el->centroid[0] * 1e3,
              el->centroid[1] * 1e3, el->shear_centre[0] * 1e3, el->shear_centre[1] * 1e3);
     }
   }
@@ -236,8 +253,9 @@ static int run_quietly(const Model *m, KpiSet *kpi, char *err, size_t errlen) {
   ScenarioResult result;
   channels_init(&ch);
   SimData *d = sim_create(m, err, errlen);
+  err[0] = '\0';
   int rc = !d || scenario_run(m, d, NULL, &ch, kpi, &result, err, errlen) || !result.settled ? -1 : 0;
-  if (rc == 0 || !*err) snprintf(err, errlen, "did not settle");
+  if (rc != 0 && !*err) snprintf(err, errlen, "the run did not settle");
   sim_free(d);
   channels_free(&ch);
   return rc;

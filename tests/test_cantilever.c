@@ -78,7 +78,40 @@ static void test_step_halving(void) {
   CHECK_REL(b, a, 5e-4);
 }
 
+/* A pure end torque: the settle test must wait for the nodes to stop turning (their origins
+ * hardly move), so the force residual is switched off here. Closed form T L / (G J), J from
+ * Roark's series for the 6 x 110 rectangle. */
+static void test_torque_settles(void) {
+  const char *sets[] = {"test.loads=[{node: beam.end, moment: [20000, 0, 0]}]", "test.settle.force=1e9",
+                        "model.beams.beam.elements=4"};
+  SpecError err;
+  Spec *spec = spec_load(RIG, &err);
+  for (int i = 0; spec && i < 3; i++) spec_set(spec, sets[i], &err);
+  Model *m = spec ? model_compile(spec, &err) : NULL;
+  spec_free(spec);
+  CHECK(m != NULL);
+  if (!m) return;
+  char e[256];
+  SimData *d = sim_create(m, e, sizeof e);
+  Channels ch;
+  KpiSet kpi = {0};
+  ScenarioResult res;
+  channels_init(&ch);
+  CHECK(d && scenario_run(m, d, NULL, &ch, &kpi, &res, e, sizeof e) == 0 && res.settled);
+  const double a = 0.055, b = 0.003, G = 210e9 / 2.6;
+  const double J = a * b * b * b * (16.0 / 3 - 3.36 * b / a * (1 - pow(b / a, 4) / 12));
+  const double want = 20.0 * 1.0 / (G * J) * 180.0 / M_PI;
+  const Kpi *k = kpi_find(&kpi, "twist_angle_deg");
+  printf("end torque 20 N m: %.6f deg (T L / GJ = %.6f deg), settled at %.3f s\n", k ? k->value : NAN, want,
+         res.settle_time);
+  CHECK(k && fabs(k->value / want - 1) < 1e-3);
+  sim_free(d);
+  channels_free(&ch);
+  model_free(m);
+}
+
 int main(void) {
+  test_torque_settles();
   test_table1();
   test_step_halving();
   return check_report("test_cantilever");

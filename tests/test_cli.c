@@ -231,6 +231,60 @@ static void test_run_outputs(void) {
   free(sum1);
 }
 
+/* What the review found: each used to crash, run on, or point nowhere. */
+static void test_review_fixes(void) {
+  char args[1200], path[400], *out = NULL, *err = NULL;
+  /* a rig name is a directory name */
+  CHECK(ctbarig("check " RIG " --set rig=../../escaped", NULL, &err) == 2);
+  CHECK_STR_CONTAINS(err, "the rig name names the output directory");
+  free(err);
+  /* absurd step counts are rejected, not cast */
+  CHECK(ctbarig("check " RIG " --set test.max_time=1e30 --set test.step=1e-10", NULL, &err) == 2);
+  CHECK_STR_CONTAINS(err, "more than 1e+09");
+  free(err);
+  /* export-ccx options belong to export-ccx */
+  CHECK(ctbarig("run " RIG " --modes 3", NULL, &err) == 1);
+  CHECK_STR_CONTAINS(err, "--modes is an option of export-ccx");
+  free(err);
+  /* a rig's own set: list: errors point at its entry, and it cannot override itself */
+  snprintf(path, sizeof path, "%s/set.yaml", tmpdir);
+  char *rig = read_file(RIG), text[8192];
+  snprintf(text, sizeof text, "%sset:\n  - model.materials.steel.E=-5\n", rig);
+  write_file(path, text);
+  snprintf(args, sizeof args, "check %s", path);
+  CHECK(ctbarig(args, NULL, &err) == 2);
+  char want[500];
+  snprintf(want, sizeof want, "%s:%d:5: E must be > 0", path, line_of(text, "  - model.materials.steel.E=-5") );
+  CHECK_STR_CONTAINS(err, want);
+  free(err);
+  snprintf(text, sizeof text, "%sset:\n  - set=[]\n", rig);
+  write_file(path, text);
+  CHECK(ctbarig(args, NULL, &err) == 2);
+  CHECK_STR_CONTAINS(err, "'set' cannot override itself");
+  free(err);
+  free(rig);
+  /* 50 modes give 50 KPIs */
+  snprintf(args, sizeof args,
+           "run " RIG " --quiet --out %s/modes --set 'test={type: modes, count: 50}' "
+           "--set model.beams.beam.elements=16", tmpdir);
+  CHECK(ctbarig(args, NULL, NULL) == 0);
+  snprintf(path, sizeof path, "%s/modes/summary.json", tmpdir);
+  out = read_file(path);
+  CHECK_STR_CONTAINS(out, "\"frequency_50_Hz\"");
+  CHECK_STR_CONTAINS(out, "\"settle\": null");
+  free(out);
+  /* export-ccx --run into a directory given relative to the working directory */
+  snprintf(args, sizeof args,
+           "export-ccx " CTBARIG_SOURCE_DIR "/rigs/torsion_beam_bending.yaml rel --mesh-size 40 --run");
+  char cmd[1600];
+  snprintf(cmd, sizeof cmd, "cd %s && %s %s > out.txt 2> err.txt", tmpdir, CTBARIG_BINARY, args);
+  CHECK(system(cmd) == 0);
+  snprintf(path, sizeof path, "%s/out.txt", tmpdir);
+  out = read_file(path);
+  CHECK_STR_CONTAINS(out, "tip_displacement_mm: ctbarig 0.5836");
+  free(out);
+}
+
 static void test_help(void) {
   char *out = NULL;
   CHECK(ctbarig("--help", &out, NULL) == 0);
@@ -253,6 +307,7 @@ int main(void) {
   test_set_errors();
   test_run_outputs();
   test_help();
+  test_review_fixes();
   char cmd[400];
   snprintf(cmd, sizeof cmd, "rm -rf %s", tmpdir);
   if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", tmpdir);

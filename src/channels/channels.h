@@ -9,7 +9,7 @@
 #include <stddef.h>
 
 #define CHANNELS_MAX 64
-#define KPI_MAX 32
+#define KPI_MAX 64 /* modes: up to 50 frequencies */
 
 typedef struct {
   char name[48];

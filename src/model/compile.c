@@ -13,7 +13,7 @@
 #include <string.h>
 
 #define MAX_DENSITY 1e-4    /* kg/mm^3: ten times osmium; beyond that the unit is wrong */
-#define MAX_ELEMENTS 10000
+#define MAX_ELEMENTS 400 /* the dense direct solve of 6 rows per element */
 
 /* --- materials and sections --------------------------------------------------------- */
 
@@ -155,7 +155,7 @@ static int compile_beam(Compiler *c, const SpecNode *item, ModelBeam *b) {
   SectionProps *s = &b->section;
   if (s->kappa_y == 0.0) {
     double k = s->shape == SECTION_CIRCLE ? section_cowper_circle(mat->nu)
-             : s->shape == SECTION_TUBE   ? section_cowper_thin_tube(mat->nu)
+             : s->shape == SECTION_TUBE   ? section_cowper_tube(mat->nu, s->inner_ratio)
                                           : section_cowper_rectangle(mat->nu);
     s->kappa_y = s->kappa_z = k;
   }
@@ -199,8 +199,11 @@ static int compile_beams(Compiler *c, const SpecNode *model) {
 }
 
 static int compile_no_beams(Compiler *c, const SpecNode *model) {
-  if (c->m->nbeam > 0) return 0;
-  return spec_fail(c->err, c->spec, model, "the model has no 'beams' and no 'torsion_beams'");
+  if (c->m->nbeam == 0) return spec_fail(c->err, c->spec, model, "the model has no 'beams' and no 'torsion_beams'");
+  if (c->m->nelem > MAX_ELEMENTS)
+    return spec_fail(c->err, c->spec, model, "%d beam elements in all; the dense direct solver takes at most %d",
+                     c->m->nelem, MAX_ELEMENTS);
+  return 0;
 }
 
 static int compile_supports(Compiler *c, const SpecNode *model) {
@@ -233,6 +236,8 @@ Model *model_compile(const Spec *spec, SpecError *err) {
            spec_string(spec, root, "rig", 1, &rig, err) ||
            spec_string(spec, root, "description", 0, &description, err) < 0;
   if (rc == 0 && strlen(rig) >= MODEL_NAME) rc = compile_fail_at(&c, root, "rig", "rig name too long");
+  if (rc == 0 && (rig[0] == '.' || rig[0] == '\0' || strchr(rig, '/') || strchr(rig, '\\')))
+    rc = compile_fail_at(&c, root, "rig", "the rig name names the output directory: no '/', no leading '.'");
   const SpecNode *model = rc ? NULL : spec_get(root, "model");
   if (rc == 0 && !model) rc = spec_fail(err, spec, root, "missing required key 'model'");
   if (rc == 0)

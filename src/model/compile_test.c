@@ -6,6 +6,8 @@
 
 #include "model/compile.h"
 
+#define MAX_STEPS 1e9 /* a run longer than this is a mistake in step or max_time */
+
 static int compile_loads(Compiler *c, const SpecNode *test) {
   static const char *const keys[] = {"node", "force", "moment", NULL};
   const SpecNode *list = compile_seq(c, test, "loads", 1);
@@ -38,7 +40,7 @@ static int compile_loads(Compiler *c, const SpecNode *test) {
 static int compile_static_load(Compiler *c, const SpecNode *test) {
   static const char *const keys[] = {"type", "solver", "step", "output_step", "ramp", "max_time",
                                      "settle", "gravity", "loads", NULL};
-  static const char *const settle_keys[] = {"velocity", "force", "steps", NULL};
+  static const char *const settle_keys[] = {"velocity", "angular_velocity", "force", "steps", NULL};
   static const char *const solvers[] = {"implicit", "explicit", NULL};
   if (spec_check_keys(c->spec, test, "test", keys, c->err)) return -1;
   ModelTest *t = &c->m->test;
@@ -50,8 +52,14 @@ static int compile_static_load(Compiler *c, const SpecNode *test) {
     return -1;
   if (t->max_time <= t->ramp) return compile_fail_at(c, test, "max_time", "max_time must be longer than ramp");
   if (t->step > t->max_time) return compile_fail_at(c, test, "step", "step is longer than max_time");
+  if (t->max_time / t->step > MAX_STEPS) {
+    char msg[160];
+    snprintf(msg, sizeof msg, "max_time / step is %.3g steps, more than %.0e", t->max_time / t->step, MAX_STEPS);
+    return compile_fail_at(c, test, "max_time", msg);
+  }
   double output_step = t->step;
   if (compile_positive(c, test, "output_step", 0, 0, &output_step) < 0) return -1;
+  if (output_step > t->max_time) return compile_fail_at(c, test, "output_step", "output_step is longer than max_time");
   t->record_every = (int)floor(output_step / t->step + 1e-6);
   if (t->record_every < 1 || fabs(t->record_every * t->step - output_step) > 1e-9 * output_step)
     return compile_fail_at(c, test, "output_step", "output_step must be a whole multiple of step");
@@ -59,9 +67,11 @@ static int compile_static_load(Compiler *c, const SpecNode *test) {
   if (!settle) return spec_fail(c->err, c->spec, test, "missing required key 'settle'");
   if (spec_check_keys(c->spec, settle, "test.settle", settle_keys, c->err) ||
       compile_positive(c, settle, "velocity", 1, 0, &t->settle_velocity) ||
+      compile_positive(c, settle, "angular_velocity", 1, 0, &t->settle_angular) ||
       compile_positive(c, settle, "force", 1, 0, &t->settle_force))
     return -1;
   t->settle_velocity *= MM;
+  t->settle_angular *= DEG;
   t->settle_steps = 10;
   if (spec_int(c->spec, settle, "steps", 0, &t->settle_steps, c->err) < 0) return -1;
   if (t->settle_steps < 1) return compile_fail_at(c, settle, "steps", "steps must be >= 1");

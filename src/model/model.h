@@ -84,6 +84,7 @@ typedef struct {
   double ramp;          /* s, load ramp duration (smoothstep) */
   double max_time;      /* s, give up if not settled by then */
   double settle_velocity; /* m/s: every node slower than this ... */
+  double settle_angular;  /* rad/s: ... and turning slower than this ... */
   double settle_force;  /* ... and |sum of loads + reactions| / |loads| below this */
   int settle_steps;     /* ... for this many consecutive steps */
   double gravity[3];    /* m/s^2 */

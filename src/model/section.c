@@ -31,8 +31,13 @@ void section_tube(SectionProps *s, double d, double t) {
   s->Iyy = s->Izz = M_PI * (pow(ro, 4) - pow(ri, 4)) / 4.0;
   s->J = 2.0 * s->Iyy;
   s->kappa_y = s->kappa_z = 0.0;
+  s->inner_ratio = ri / ro;
 }
 
 double section_cowper_rectangle(double nu) { return 10.0 * (1.0 + nu) / (12.0 + 11.0 * nu); }
 double section_cowper_circle(double nu) { return 6.0 * (1.0 + nu) / (7.0 + 6.0 * nu); }
 double section_cowper_thin_tube(double nu) { return 2.0 * (1.0 + nu) / (4.0 + 3.0 * nu); }
+double section_cowper_tube(double nu, double m) {
+  const double a = (1.0 + m * m) * (1.0 + m * m);
+  return 6.0 * (1.0 + nu) * a / ((7.0 + 6.0 * nu) * a + (20.0 + 12.0 * nu) * m * m);
+}

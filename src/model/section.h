@@ -11,6 +11,7 @@ typedef struct {
   double Izz;    /* m^4, about local z */
   double J;      /* m^4, St-Venant torsion constant */
   double kappa_y, kappa_z; /* shear correction factors for shear along y and z */
+  double inner_ratio;      /* tube: inner / outer radius */
 } SectionProps;
 
 /* Solid rectangle: width along local y, height along local z (m). */
@@ -24,5 +25,7 @@ void section_tube(SectionProps *s, double d, double t);
 double section_cowper_rectangle(double nu);
 double section_cowper_circle(double nu);
 double section_cowper_thin_tube(double nu);
+/* Hollow circle, m = inner / outer radius (m = 0: solid, m -> 1: thin tube). */
+double section_cowper_tube(double nu, double m);
 
 #endif

@@ -583,8 +583,9 @@ int ccx_run(const char *dir, const char *job, char *err, size_t errlen) {
     return -1;
   }
   if (pid == 0) {
-    const int fd = chdir(dir) == 0 ? open(log, O_WRONLY | O_CREAT | O_TRUNC, 0644) : -1;
-    if (fd < 0) _exit(126);
+    /* open the log before chdir: its path is relative to where we were */
+    const int fd = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd < 0 || chdir(dir) != 0) _exit(126);
     dup2(fd, 1);
     dup2(fd, 2);
     close(fd);

@@ -6,9 +6,10 @@
 #include <stdio.h>
 #include <string.h>
 
-static void add_station(CcxExport *x, double s, const Profile *p) {
+static int add_station(CcxExport *x, double s, const Profile *p) {
   CcxBeamJob *j = &x->job;
-  if (j->nstation > 0 && fabs(x->station[j->nstation - 1].s - s) < 1e-12) return; /* shared by two regions */
+  if (j->nstation > 0 && fabs(x->station[j->nstation - 1].s - s) < 1e-12) return 0; /* shared by two regions */
+  if (j->nstation >= CCX_EXPORT_STATIONS) return -1;
   CcxStation *st = &x->station[j->nstation++];
   memset(st, 0, sizeof *st);
   st->s = s;
@@ -19,6 +20,7 @@ static void add_station(CcxExport *x, double s, const Profile *p) {
     st->z[i] = p->z[i];
     st->t[i] = p->t[i];
   }
+  return 0;
 }
 
 int export_ccx_job(const Model *m, int nmodes, double mesh_size, CcxExport *x, char *err, size_t errlen) {
@@ -38,15 +40,19 @@ int export_ccx_job(const Model *m, int nmodes, double mesh_size, CcxExport *x, c
       return -1;
     }
   CcxBeamJob *j = &x->job;
+  int full = 0;
   for (int r = 0; r < b->nregion; r++) {
     const ModelRegion *g = &b->region[r];
     if (g->nstation == 1) {
-      add_station(x, g->s0, &g->station[0]);
-      add_station(x, g->s1, &g->station[0]);
+      full |= add_station(x, g->s0, &g->station[0]) || add_station(x, g->s1, &g->station[0]);
     } else {
       for (int k = 0; k < g->nstation; k++)
-        add_station(x, g->s0 + (g->s1 - g->s0) * k / (g->nstation - 1), &g->station[k]);
+        full |= add_station(x, g->s0 + (g->s1 - g->s0) * k / (g->nstation - 1), &g->station[k]);
     }
+  }
+  if (full) {
+    snprintf(err, errlen, "export-ccx: %s has more than %d stations", b->name, CCX_EXPORT_STATIONS);
+    return -1;
   }
   j->station = x->station;
   v3_copy(j->origin, b->frame.p);

@@ -8,9 +8,11 @@
 #include "model/model.h"
 #include "output/ccx.h"
 
+#define CCX_EXPORT_STATIONS 64 /* stations of one exported beam */
+
 typedef struct {
   CcxBeamJob job;
-  CcxStation station[4 * MODEL_MAX_STATIONS + 2];
+  CcxStation station[CCX_EXPORT_STATIONS];
   int beam;           /* model beam index */
   double load_dir[3]; /* unit: direction of the static load's force (or moment) */
   int load_is_moment;

@@ -27,8 +27,10 @@ static json_t *settle_json(const Model *m, const RunInfo *info) {
   json_object_set_new(s, "settled", json_boolean(r && r->settled));
   json_object_set_new(s, "time_s", r && r->settled ? json_real(r->settle_time) : json_null());
   json_object_set_new(s, "velocity_residual_mm_s", number(r ? r->velocity_residual * 1e3 : NAN));
+  json_object_set_new(s, "angular_velocity_residual_deg_s", number(r ? r->angular_residual * 180.0 / M_PI : NAN));
   json_object_set_new(s, "force_residual", number(r ? r->force_residual : NAN));
   json_object_set_new(s, "velocity_tolerance_mm_s", json_real(m->test.settle_velocity * 1e3));
+  json_object_set_new(s, "angular_velocity_tolerance_deg_s", json_real(m->test.settle_angular * 180.0 / M_PI));
   json_object_set_new(s, "force_tolerance", json_real(m->test.settle_force));
   json_object_set_new(s, "steps_required", json_integer(m->test.settle_steps));
   return s;
@@ -55,7 +57,7 @@ int output_summary(const char *path, const Model *m, const Channels *ch, const K
   json_object_set_new(root, "kpi", k);
   json_object_set_new(root, "units", units);
   json_object_set_new(root, "solver", solver_json(m, info));
-  json_object_set_new(root, "settle", settle_json(m, info));
+  json_object_set_new(root, "settle", m->test.type == TEST_MODES ? json_null() : settle_json(m, info));
   json_object_set_new(root, "steps", json_integer(info->steps));
   json_object_set_new(root, "simulated_time_s", json_real(info->sim_time));
   json_object_set_new(root, "wall_time_s", number(info->result ? info->result->wall_time : NAN));

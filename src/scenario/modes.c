@@ -73,6 +73,11 @@ int scenario_linear_modes(const Model *m, int count, double *hz, double (*share)
   }
   double *K = calloc((size_t)n * n, sizeof *K), *M = calloc((size_t)n * n, sizeof *M);
   double *w = calloc((size_t)n, sizeof *w);
+  if (!K || !M || !w) {
+    snprintf(err, errlen, "out of memory for the %d x %d modal matrices", n, n);
+    free(dof0), free(wdof), free(K), free(M), free(w);
+    return -1;
+  }
   /* Each element couples only its two bodies: assemble its 12 (+2 warping) columns of J. */
   for (int e = 0; e < m->nelem; e++) {
     const BeamElement *el = &m->elem[e];

@@ -13,6 +13,7 @@ typedef struct {
   int settled;            /* 1: the convergence test passed */
   double settle_time;     /* s, simulated time when it passed */
   double velocity_residual; /* m/s, fastest node at the end */
+  double angular_residual;  /* rad/s, fastest turning node at the end */
   double force_residual;  /* -, |loads + reactions| relative to the loads, at the end */
   double wall_time;       /* s */
 } ScenarioResult;

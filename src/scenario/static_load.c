@@ -87,10 +87,15 @@ static double residual(const Model *m, const SimData *d, double reaction[3]) {
   return res;
 }
 
-static double max_speed(const Model *m, const SimData *d) {
+/* The fastest free node: linear (m/s) and angular (rad/s) speed. */
+static double max_speed(const Model *m, const SimData *d, double *angular) {
   double v = 0.0;
+  *angular = 0.0;
   for (int i = 0; i < m->nbody; i++)
-    if (!m->body[i].fixed) v = fmax(v, v3_norm(d->vel[i]));
+    if (!m->body[i].fixed) {
+      v = fmax(v, v3_norm(d->vel[i]));
+      *angular = fmax(*angular, v3_norm(d->vel[i] + 3));
+    }
   return v;
 }
 
@@ -129,17 +134,17 @@ int scenario_static_load(const Model *m, SimData *d, const ScenarioHooks *hooks,
   memset(result, 0, sizeof *result);
   add_channels(ch);
   const double start = wall_clock();
-  double last_report = start, speed = 0.0, res = 1.0, reaction[3] = {0, 0, 0};
+  double last_report = start, speed = 0.0, turning = 0.0, res = 1.0, reaction[3] = {0, 0, 0};
   int calm = 0;
   const long max_steps = (long)ceil(t->max_time / t->step - 1e-9);
   while (d->steps < max_steps) {
     const double s = load_factor(t, d->t + t->step);
     apply_loads(m, d, s);
     if (sim_step(m, d, err, errlen)) return -1;
-    speed = max_speed(m, d);
+    speed = max_speed(m, d, &turning);
     res = residual(m, d, reaction);
     const int loaded = d->t >= t->ramp;
-    calm = (loaded && speed < t->settle_velocity && res < t->settle_force) ? calm + 1 : 0;
+    calm = (loaded && speed < t->settle_velocity && turning < t->settle_angular && res < t->settle_force) ? calm + 1 : 0;
     const int done = calm >= t->settle_steps || d->steps == max_steps;
     if (done || d->steps % t->record_every == 0) record(m, d, ch, s, speed, res, reaction);
     if (calm >= t->settle_steps) {
@@ -154,9 +159,14 @@ int scenario_static_load(const Model *m, SimData *d, const ScenarioHooks *hooks,
     }
   }
   result->velocity_residual = speed;
+  result->angular_residual = turning;
   result->force_residual = res;
   result->wall_time = wall_clock() - start;
 
+  if (ch->rows == 0) {
+    snprintf(err, errlen, "static_load: no step was recorded");
+    return -1;
+  }
   const double *last = ch->data + (ch->rows - 1) * (size_t)ch->nchan;
   if (t->probe_is_rotation)
     kpi_set(kpi, "twist_angle_deg", "deg", last[C_ROT] * RAD2DEG);

@@ -1087,20 +1087,44 @@ int spec_set(Spec *s, const char *assignment, SpecError *err) {
   return 0;
 }
 
+/* Gives the nodes that override `origin` made the position of the `set:` item that made them,
+ * so their errors point into the rig file like any other value. */
+static void retag(SpecNode *node, const char *origin, const SpecNode *item) {
+  if (!node) return;
+  if (node->origin == origin) {
+    node->origin = NULL;
+    node->file = item->file;
+    node->line = item->line;
+    node->col = item->col;
+  }
+  for (int i = 0; i < node->n; i++) {
+    if (node->kind == SPEC_MAP) retag(node->keys[i], origin, item);
+    retag(node->items[i], origin, item);
+  }
+}
+
 int spec_apply_sets(Spec *s, const char *key, SpecError *err) {
   const SpecNode *list = spec_get(s->root, key);
   if (!list) return 0;
   if (list->kind != SPEC_SEQ)
     return spec_fail(err, s, list, "expected a list of \"path=value\" strings for '%s'", key);
-  for (int i = 0; i < list->n; i++) {
+  const size_t klen = strlen(key);
+  for (int i = 0; i < list->n; i++) { /* check all first: applying one may not touch the list */
     const SpecNode *item = list->items[i];
     if (item->kind != SPEC_SCALAR) return spec_fail(err, s, item, "expected a \"path=value\" string");
-    char *text = dup_str(item->text);
+    if (strncmp(item->text, key, klen) == 0 && (item->text[klen] == '.' || item->text[klen] == '='))
+      return spec_fail(err, s, item, "'%s' cannot override itself", key);
+  }
+  for (int i = 0; i < list->n; i++) {
+    const SpecNode *item = list->items[i];
     SpecError inner;
-    const int rc = text ? spec_set(s, text, &inner) : -1;
-    if (rc) spec_fail(err, s, item, "%s", text ? inner.msg : "out of memory");
-    free(text);
-    if (rc) return -1;
+    if (spec_set(s, item->text, &inner)) {
+      /* the message starts "--set TEXT: "; say where the entry is instead */
+      const size_t prefix = strlen("--set ") + strlen(item->text) + 2;
+      const char *msg = strncmp(inner.msg, "--set ", 6) == 0 && strlen(inner.msg) >= prefix ? inner.msg + prefix : inner.msg;
+      return spec_fail(err, s, item, "set '%s': %s", item->text, msg);
+    }
+    retag(s->root, s->origins[s->norigins - 1], item);
   }
   return 0;
 }
