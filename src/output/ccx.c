@@ -758,9 +758,14 @@ int ccx_read_frequencies(const char *dat_path, int n, double *hz, char *err, siz
 
 int ccx_read_beam_result(const char *dat_path, const CcxBeamJob *job, const CcxMeshInfo *info, double hub_u[3],
                          double *twist, char *err, size_t errlen) {
+  return ccx_read_beam_block(dat_path, -1, job, info, hub_u, twist, err, errlen);
+}
+
+int ccx_read_beam_block(const char *dat_path, int which, const CcxBeamJob *job, const CcxMeshInfo *info,
+                        double hub_u[3], double *twist, char *err, size_t errlen) {
   const int nodes[3] = {info->hub_node, info->probe_nodes[0], info->probe_nodes[1]};
   double u[3][3];
-  if (ccx_read_displacements(dat_path, 3, nodes, u, err, errlen)) return -1;
+  if (ccx_read_displacement_block(dat_path, which, 3, nodes, u, err, errlen)) return -1;
   if (hub_u) memcpy(hub_u, u[0], sizeof u[0]);
   if (twist) {
     double d[3], du[3], c[3];

@@ -95,4 +95,9 @@ int ccx_read_frequencies(const char *dat_path, int n, double *hz, char *err, siz
 int ccx_read_beam_result(const char *dat_path, const CcxBeamJob *job, const CcxMeshInfo *info,
                          double hub_u[3], double *twist, char *err, size_t errlen);
 
+/* The same from displacement block `which` (0-based, -1 the last): with *FREQUENCY, the shape
+ * of mode which + 1 at the free end. */
+int ccx_read_beam_block(const char *dat_path, int which, const CcxBeamJob *job, const CcxMeshInfo *info,
+                        double hub_u[3], double *twist, char *err, size_t errlen);
+
 #endif

@@ -115,16 +115,12 @@ ModeKind export_mode_kind_of_shares(const double share[6]) {
 
 int export_ccx_mode_kind(const CcxExport *x, const CcxMeshInfo *info, const char *dat_path, int mode,
                          ModeKind *kind, char *err, size_t errlen) {
-  const int nodes[3] = {info->hub_node, info->probe_nodes[0], info->probe_nodes[1]};
-  double u[3][3], d[3], du[3], c[3];
-  if (ccx_read_displacement_block(dat_path, mode, 3, nodes, u, err, errlen)) return -1;
+  double u[3], twist, d[3];
+  if (ccx_read_beam_block(dat_path, mode, &x->job, info, u, &twist, err, errlen)) return -1;
   v3_sub(d, info->probe_xyz[1], info->probe_xyz[0]);
-  v3_sub(du, u[2], u[1]);
   v3_axpy(d, -v3_dot(d, x->job.ex), x->job.ex);
-  v3_cross(c, d, du);
-  const double r = 0.5 * v3_norm(d), twist = v3_dot(c, x->job.ex) / v3_dot(d, d);
-  const double w[4] = {fabs(v3_dot(u[0], x->job.ex)), fabs(v3_dot(u[0], x->job.ey)),
-                       fabs(v3_dot(u[0], x->job.ez)), fabs(twist) * r};
+  const double w[4] = {fabs(v3_dot(u, x->job.ex)), fabs(v3_dot(u, x->job.ey)), fabs(v3_dot(u, x->job.ez)),
+                       fabs(twist) * 0.5 * v3_norm(d)};
   *kind = largest(w);
   return 0;
 }
