@@ -252,8 +252,8 @@ static int run_quietly(const Model *m, KpiSet *kpi, char *err, size_t errlen) {
   Channels ch;
   ScenarioResult result;
   channels_init(&ch);
-  SimData *d = sim_create(m, err, errlen);
   err[0] = '\0';
+  SimData *d = sim_create(m, err, errlen);
   int rc = !d || scenario_run(m, d, NULL, &ch, kpi, &result, err, errlen) || !result.settled ? -1 : 0;
   if (rc != 0 && !*err) snprintf(err, errlen, "the run did not settle");
   sim_free(d);
@@ -319,6 +319,10 @@ static int command_export_ccx(const Args *a, const Model *m) {
   const char *name = x.load_is_moment ? "twist_angle_deg" : "tip_displacement_mm";
   const double scale = x.load_is_moment ? 180.0 / M_PI : 1e3;
   const Kpi *k = kpi_find(&kpi, name);
+  if (!k) {
+    fprintf(stderr, "ctbarig: the run has no KPI %s\n", name);
+    return EXIT_RUN;
+  }
   printf("%s: ctbarig %.6g, CalculiX %.6g, diff %+.2f%%\n", name, k->value, fe * scale,
          100 * (k->value / (fe * scale) - 1));
   return 0;
