@@ -6,7 +6,11 @@
  *  - DirectSolver, a btMultiBodyMLCPConstraintSolver whose MLCP matrix A = J M^-1 J^T + CFM
  *    carries each row's own CFM on the diagonal (the stock class adds only the global CFM) and
  *    the cross terms of rows whose two ends lie on the same multibody (the stock class drops
- *    them). The Dantzig solver then factors A directly; a fallback to PGS is an error.
+ *    them). A is assembled only where two rows share a multibody, and solved by
+ *    BilateralSolver: every row here is bilateral, so A is symmetric positive definite and a
+ *    Cholesky factorisation (LAPACK; banded when the rows' order makes A banded, as along a
+ *    beam) solves it directly. Rows with limits go to Dantzig. A failed factorisation counts
+ *    as a solver fallback, which stops the run.
  *  - An explicit mode that applies the same rows as forces with addBaseForce/addBaseTorque,
  *    for the benchmark that shows why the implicit rows are needed. */
 #include <cmath>
@@ -22,6 +26,9 @@
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <BulletDynamics/Featherstone/btMultiBodyMLCPConstraintSolver.h>
 #include <BulletDynamics/MLCPSolvers/btDantzigSolver.h>
+#include <lapacke.h>
+#include <algorithm>
+#include <map>
 
 extern "C" {
 #include "physics/physics.h"
@@ -36,9 +43,9 @@ btVector3 to_bt(const double v[3]) { return btVector3(v[0], v[1], v[2]); }
 /* A group of compliant rows between two multibody bases. */
 class RowConstraint : public btMultiBodyConstraint {
  public:
-  RowConstraint(btMultiBody *a, btMultiBody *b, int nrows)
+  RowConstraint(btMultiBody *a, btMultiBody *b, int nrows, int group)
       : btMultiBodyConstraint(a, b, -1, -1, nrows, false, MULTIBODY_CONSTRAINT_FIXED),
-        rows(nrows), impulse(nrows, 0.0) {
+        rows(nrows), impulse(nrows, 0.0), id(group) {
     setMaxAppliedImpulse(BT_INFINITY);
     finalizeMultiDof();
   }
@@ -73,6 +80,7 @@ class RowConstraint : public btMultiBodyConstraint {
 
   std::vector<PhysRow> rows;
   std::vector<double> impulse; /* N s, written by DirectSolver after each solve */
+  int id;                      /* creation order: rows are solved in this order */
 
  private:
   static int island(const btMultiBody *mb) {
@@ -81,11 +89,70 @@ class RowConstraint : public btMultiBodyConstraint {
   }
 };
 
+/* Direct solve of the MLCP A x = b when every row is bilateral (lo = -inf, hi = +inf): LAPACK
+ * Cholesky, banded (dpbsv) when A's bandwidth is small, dense (dposv) otherwise. Anything else
+ * goes to Dantzig. */
+class BilateralSolver : public btMLCPSolverInterface {
+ public:
+  int last_bandwidth = 0;
+  std::vector<int> order; /* order[k]: the row solved k-th (rows in model order keep A banded) */
+
+  bool solveMLCP(const btMatrixXu &A, const btVectorXu &b, btVectorXu &x, const btVectorXu &lo,
+                 const btVectorXu &hi, const btAlignedObjectArray<int> &dep, int iterations,
+                 bool sparsity) override {
+    const int n = b.rows();
+    for (int i = 0; i < n; i++)
+      if (lo[i] != -BT_INFINITY || hi[i] != BT_INFINITY || dep[i] >= 0)
+        return dantzig.solveMLCP(A, b, x, lo, hi, dep, iterations, sparsity);
+    const btScalar *A0 = A.getBufferPointer(); /* row major, n x n, in the solver's order */
+    if ((int)order.size() != n) {
+      order.resize(n);
+      for (int i = 0; i < n; i++) order[i] = i;
+    }
+    /* a(i, j) = A(order[i], order[j]) */
+    auto a = [&](int i, int j) { return A0[(size_t)order[i] * n + order[j]]; };
+    int kd = 0;
+    for (int i = 0; i < n; i++)
+      for (int j = n - 1; j > i + kd; j--)
+        if (a(i, j) != 0.0) {
+          kd = j - i;
+          break;
+        }
+    last_bandwidth = kd;
+    rhs.resize(n);
+    for (int i = 0; i < n; i++) rhs[i] = b[order[i]];
+    lapack_int info;
+    if (4 * kd < n) { /* column-major upper band storage: ab[kd + i - j + j ldab] = A(i, j) */
+      const int ld = kd + 1;
+      work.assign((size_t)ld * n, 0.0);
+      for (int j = 0; j < n; j++)
+        for (int i = j - kd < 0 ? 0 : j - kd; i <= j; i++) work[(size_t)(kd + i - j) + (size_t)j * ld] = a(i, j);
+      info = LAPACKE_dpbsv_work(LAPACK_COL_MAJOR, 'U', n, kd, 1, work.data(), ld, rhs.data(), n);
+    } else {
+      work.resize((size_t)n * n);
+      for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++) work[(size_t)j * n + i] = a(i, j); /* column major */
+      info = LAPACKE_dposv_work(LAPACK_COL_MAJOR, 'U', n, 1, work.data(), n, rhs.data(), n);
+    }
+    if (info != 0) return false;
+    for (int i = 0; i < n; i++) {
+      if (!std::isfinite(rhs[i])) return false;
+      x[order[i]] = rhs[i];
+    }
+    return true;
+  }
+
+ private:
+  btDantzigSolver dantzig;
+  std::vector<double> work, rhs;
+};
+
 /* Direct MLCP solve of all multibody rows with per-row CFM and same-body cross terms. */
 class DirectSolver : public btMultiBodyMLCPConstraintSolver {
  public:
-  explicit DirectSolver(btMLCPSolverInterface *s) : btMultiBodyMLCPConstraintSolver(s) {}
+  explicit DirectSolver(BilateralSolver *s) : btMultiBodyMLCPConstraintSolver(s), bilateral(s) {}
   int last_rows = 0;
+  BilateralSolver *bilateral;
 
  protected:
   void createMLCPFast(const btContactSolverInfo &info) override {
@@ -106,26 +173,8 @@ class DirectSolver : public btMultiBodyMLCPConstraintSolver {
   }
 
  private:
-  /* J_i M^-1 J_j^T summed over every pair of row ends that lie on the same multibody. */
-  double coupling(const btMultiBodySolverConstraint &ci, const btMultiBodySolverConstraint &cj) const {
-    const btMultiBody *bi[2] = {ci.m_multiBodyA, ci.m_multiBodyB};
-    const int di[2] = {ci.m_jacAindex, ci.m_jacBindex};
-    const btMultiBody *bj[2] = {cj.m_multiBodyA, cj.m_multiBodyB};
-    const int jj[2] = {cj.m_jacAindex, cj.m_jacBindex};
-    double sum = 0.0;
-    for (int s = 0; s < 2; s++) {
-      if (!bi[s]) continue;
-      const btScalar *delta = &m_data.m_deltaVelocitiesUnitImpulse[di[s]];
-      const int ndof = bi[s]->getNumDofs() + 6;
-      for (int t = 0; t < 2; t++) {
-        if (bj[t] != bi[s]) continue;
-        const btScalar *jac = &m_data.m_jacobians[jj[t]];
-        for (int k = 0; k < ndof; k++) sum += delta[k] * jac[k];
-      }
-    }
-    return sum;
-  }
-
+  /* A = J M^-1 J^T + diag(CFM), assembled per multibody: only rows that share one couple, and
+   * a row whose two ends lie on the same multibody couples with itself through both. */
   void buildMultiBodyMLCP() {
     const int n = m_multiBodyAllConstraintPtrArray.size();
     last_rows = n;
@@ -135,20 +184,54 @@ class DirectSolver : public btMultiBodyMLCPConstraintSolver {
     m_multiBodyHi.resize(n);
     m_multiBodyX.resize(n);
     m_multiBodyA.resize(n, n);
+    m_multiBodyA.setZero();
+    ends.clear();
     for (int i = 0; i < n; i++) {
       const btMultiBodySolverConstraint &c = *m_multiBodyAllConstraintPtrArray[i];
       m_multiBodyB[i] = btFuzzyZero(c.m_jacDiagABInv) ? 0.0 : c.m_rhs / c.m_jacDiagABInv;
       m_multiBodyLo[i] = c.m_lowerLimit;
       m_multiBodyHi[i] = c.m_upperLimit;
       m_multiBodyX[i] = 0.0;
-      m_multiBodyA.setElem(i, i, coupling(c, c) + c.m_cfm);
-      for (int j = i + 1; j < n; j++) {
-        const double a = coupling(c, *m_multiBodyAllConstraintPtrArray[j]);
-        m_multiBodyA.setElem(i, j, a);
-        m_multiBodyA.setElem(j, i, a);
+      if (c.m_multiBodyA) ends[c.m_multiBodyA].push_back({i, c.m_jacAindex});
+      if (c.m_multiBodyB) ends[c.m_multiBodyB].push_back({i, c.m_jacBindex});
+    }
+    btScalar *A = m_multiBodyA.getBufferPointerWritable();
+    for (const auto &body : ends) {
+      const int ndof = body.first->getNumDofs() + 6;
+      const std::vector<End> &list = body.second;
+      for (const End &ei : list) {
+        const btScalar *delta = &m_data.m_deltaVelocitiesUnitImpulse[ei.jac];
+        for (const End &ej : list) {
+          if (ej.row < ei.row) continue; /* upper triangle, mirrored below */
+          const btScalar *jac = &m_data.m_jacobians[ej.jac];
+          double sum = 0.0;
+          for (int k = 0; k < ndof; k++) sum += delta[k] * jac[k];
+          A[(size_t)ei.row * n + ej.row] += sum;
+          if (ej.row != ei.row) A[(size_t)ej.row * n + ei.row] += sum;
+        }
       }
     }
+    for (int i = 0; i < n; i++) A[(size_t)i * n + i] += m_multiBodyAllConstraintPtrArray[i]->m_cfm;
+    /* Solve the rows in the order the model made them (a beam's elements one after the other),
+     * whatever order the islands gave: that keeps A banded. */
+    std::vector<int> &order = bilateral->order;
+    keys.resize(n);
+    order.resize(n);
+    for (int i = 0; i < n; i++) {
+      const btMultiBodySolverConstraint &c = *m_multiBodyAllConstraintPtrArray[i];
+      const RowConstraint *rc = dynamic_cast<const RowConstraint *>(c.m_orgConstraint);
+      keys[i] = rc ? (long)rc->id * 64 + c.m_orgDofIndex : (1L << 40) + i;
+      order[i] = i;
+    }
+    std::sort(order.begin(), order.end(), [this](int a, int b) { return keys[a] < keys[b]; });
   }
+
+  std::vector<long> keys; /* model order of each row */
+
+  struct End {
+    int row, jac; /* row index; where its Jacobian on this multibody starts */
+  };
+  std::map<const btMultiBody *, std::vector<End>> ends;
 };
 
 struct Body {
@@ -165,8 +248,8 @@ struct PhysWorld {
   btDefaultCollisionConfiguration config;
   btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
-  btDantzigSolver dantzig;
-  DirectSolver solver{&dantzig};
+  BilateralSolver direct;
+  DirectSolver solver{&direct};
   btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
   btSphereShape marker{0.001};
   std::vector<Body> bodies;
@@ -253,7 +336,7 @@ int phys_add_body(PhysWorld *w, double mass, const double inertia[3], const Pose
 }
 
 int phys_add_row_group(PhysWorld *w, int body_a, int body_b, int nrows) {
-  RowConstraint *rc = new RowConstraint(w->bodies[body_a].mb, w->bodies[body_b].mb, nrows);
+  RowConstraint *rc = new RowConstraint(w->bodies[body_a].mb, w->bodies[body_b].mb, nrows, (int)w->groups.size());
   for (PhysRow &r : rc->rows) {
     std::memset(&r, 0, sizeof r);
     r.body_a = body_a;
@@ -287,8 +370,8 @@ int phys_step(PhysWorld *w, char *err, size_t errlen) {
   const int fallbacks = w->solver.getNumFallbacks();
   w->world.stepSimulation(w->settings.step, 0, w->settings.step);
   if (w->solver.getNumFallbacks() != fallbacks) {
-    std::snprintf(err, errlen, "the direct constraint solver failed (Dantzig fell back to PGS) with %d rows",
-                  w->solver.last_rows);
+    std::snprintf(err, errlen, "the direct constraint solver failed (the factorisation of the %d-row system "
+                  "failed and Bullet fell back to PGS)", w->solver.last_rows);
     return -1;
   }
   for (size_t i = 0; i < w->bodies.size(); i++) {
