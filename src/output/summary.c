@@ -16,7 +16,8 @@ static json_t *solver_json(const Model *m, const RunInfo *info) {
   json_object_set_new(s, "beam_elements", json_integer(m->nelem));
   json_object_set_new(s, "linear_solver",
                       json_string(expl ? "none (forces applied with addBaseForce)"
-                                       : "btMultiBodyMLCPConstraintSolver + btDantzigSolver, per-row CFM"));
+                                       : "btMultiBodyMLCPConstraintSolver, per-row CFM; LAPACK Cholesky "
+                                         "(banded), Dantzig for rows with limits"));
   json_object_set_new(s, "engine", json_string("Bullet Featherstone btMultiBody, double precision"));
   return s;
 }
