@@ -4,7 +4,7 @@
  * multibody base (a free 6-DOF body, or a fixed one welded to the ground). Elements do not
  * live here: each step the caller hands over force *rows* (PhysRow), one scalar constraint
  * each, that the bridge turns into compliant constraint rows of a custom
- * btMultiBodyConstraint and solves with a direct (MLCP/Dantzig) solver. A compliant row with
+ * btMultiBodyConstraint and solves with a direct solver (Cholesky of the MLCP matrix). A compliant row with
  * stiffness k and damping c is an implicit spring-damper on its constraint value C:
  *     f = -k (C + h dC/dt) - c dC/dt     (dC/dt at the end of the step),
  * so any stiffness is stable. At rest the row force is exactly -k C. */
