@@ -125,13 +125,16 @@ int scenario_linear_modes(const Model *m, int count, double *hz, double (*share)
                             m->body[i].inertia[0], m->body[i].inertia[1], m->body[i].inertia[2]};
     const size_t o = (size_t)dof0[i];
     for (int k = 0; k < 6; k++) M[(o + k) * n + o + k] = diag[k];
-    /* the mass off the origin couples translation and rotation: M_v,w = -m [c]x */
+    /* the mass off the origin couples translation and rotation, M_v,w = -m [c]x, and adds the
+     * products of inertia -m c_i c_j of the parallel-axis theorem (its diagonal terms are in the
+     * lumped inertia already), so M is the rigid body's */
     const double *c = m->body[i].com, mc = m->body[i].mass;
     const double S[3][3] = {{0, -c[2], c[1]}, {c[2], 0, -c[0]}, {-c[1], c[0], 0}};
     for (int r = 0; r < 3; r++)
       for (int q = 0; q < 3; q++) {
         M[(o + r) * n + o + 3 + q] = -mc * S[r][q];
         M[(o + 3 + q) * n + o + r] = -mc * S[r][q];
+        if (r != q) M[(o + 3 + r) * n + o + 3 + q] = -mc * c[r] * c[q];
       }
   }
   const lapack_int info = LAPACKE_dsygv(LAPACK_ROW_MAJOR, 1, share ? 'V' : 'N', 'U', n, K, n, M, n, w);
