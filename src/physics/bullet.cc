@@ -89,81 +89,36 @@ class RowConstraint : public btMultiBodyConstraint {
   }
 };
 
-/* Direct solve of the MLCP A x = b when every row is bilateral (lo = -inf, hi = +inf): LAPACK
- * Cholesky, banded (dpbsv) when A's bandwidth is small, dense (dposv) otherwise. Anything else
- * goes to Dantzig. */
-class BilateralSolver : public btMLCPSolverInterface {
- public:
-  int last_bandwidth = 0;
-  std::vector<int> order; /* order[k]: the row solved k-th (rows in model order keep A banded) */
-
-  bool solveMLCP(const btMatrixXu &A, const btVectorXu &b, btVectorXu &x, const btVectorXu &lo,
-                 const btVectorXu &hi, const btAlignedObjectArray<int> &dep, int iterations,
-                 bool sparsity) override {
-    const int n = b.rows();
-    for (int i = 0; i < n; i++)
-      if (lo[i] != -BT_INFINITY || hi[i] != BT_INFINITY || dep[i] >= 0)
-        return dantzig.solveMLCP(A, b, x, lo, hi, dep, iterations, sparsity);
-    const btScalar *A0 = A.getBufferPointer(); /* row major, n x n, in the solver's order */
-    if ((int)order.size() != n) {
-      order.resize(n);
-      for (int i = 0; i < n; i++) order[i] = i;
-    }
-    /* a(i, j) = A(order[i], order[j]) */
-    auto a = [&](int i, int j) { return A0[(size_t)order[i] * n + order[j]]; };
-    int kd = 0;
-    for (int i = 0; i < n; i++)
-      for (int j = n - 1; j > i + kd; j--)
-        if (a(i, j) != 0.0) {
-          kd = j - i;
-          break;
-        }
-    last_bandwidth = kd;
-    rhs.resize(n);
-    for (int i = 0; i < n; i++) rhs[i] = b[order[i]];
-    lapack_int info;
-    if (4 * kd < n) { /* column-major upper band storage: ab[kd + i - j + j ldab] = A(i, j) */
-      const int ld = kd + 1;
-      work.assign((size_t)ld * n, 0.0);
-      for (int j = 0; j < n; j++)
-        for (int i = j - kd < 0 ? 0 : j - kd; i <= j; i++) work[(size_t)(kd + i - j) + (size_t)j * ld] = a(i, j);
-      info = LAPACKE_dpbsv_work(LAPACK_COL_MAJOR, 'U', n, kd, 1, work.data(), ld, rhs.data(), n);
-    } else {
-      work.resize((size_t)n * n);
-      for (int i = 0; i < n; i++)
-        for (int j = 0; j < n; j++) work[(size_t)j * n + i] = a(i, j); /* column major */
-      info = LAPACKE_dposv_work(LAPACK_COL_MAJOR, 'U', n, 1, work.data(), n, rhs.data(), n);
-    }
-    if (info != 0) return false;
-    for (int i = 0; i < n; i++) {
-      if (!std::isfinite(rhs[i])) return false;
-      x[order[i]] = rhs[i];
-    }
-    return true;
-  }
-
- private:
-  btDantzigSolver dantzig;
-  std::vector<double> work, rhs;
-};
-
-/* Direct MLCP solve of all multibody rows with per-row CFM and same-body cross terms. */
+/* Direct MLCP solve of all multibody rows with per-row CFM and same-body cross terms.
+ *
+ * A = J M^-1 J^T + diag(CFM) couples only rows that share a multibody; a row whose two ends lie
+ * on the same multibody couples with itself through both. When every row is bilateral
+ * (lo = -inf, hi = +inf), A is symmetric positive definite: it is assembled straight into
+ * LAPACK's band storage, in the order the model made the rows (a beam's elements one after the
+ * other, whatever order Bullet's islands gave), and factorised by Cholesky (dpbsv; dense dposv
+ * when the band is wide). Otherwise the dense A goes to Dantzig. */
 class DirectSolver : public btMultiBodyMLCPConstraintSolver {
  public:
-  explicit DirectSolver(BilateralSolver *s) : btMultiBodyMLCPConstraintSolver(s), bilateral(s) {}
+  DirectSolver() : btMultiBodyMLCPConstraintSolver(&dantzig) {}
   int last_rows = 0;
-  BilateralSolver *bilateral;
+  int last_bandwidth = 0;
 
  protected:
   void createMLCPFast(const btContactSolverInfo &info) override {
     createMLCPFastRigidBody(info);
-    buildMultiBodyMLCP();
+    const int n = m_multiBodyAllConstraintPtrArray.size();
+    last_rows = n;
+    if (n == 0) return;
+    collect(n);
+    if (bilateral) build_band(n);
+    else build_dense(n);
   }
 
   bool solveMLCP(const btContactSolverInfo &info) override {
-    bool ok = btMultiBodyMLCPConstraintSolver::solveMLCP(info);
+    const int n = m_multiBodyAllConstraintPtrArray.size();
+    bool ok = (n > 0 && bilateral) ? solve_band(n) : btMultiBodyMLCPConstraintSolver::solveMLCP(info);
     if (!ok) return false;
-    for (int i = 0; i < m_multiBodyAllConstraintPtrArray.size(); i++) {
+    for (int i = 0; i < n; i++) {
       const btMultiBodySolverConstraint &c = *m_multiBodyAllConstraintPtrArray[i];
       if (!std::isfinite(m_multiBodyX[i])) return false;
       RowConstraint *rc = dynamic_cast<RowConstraint *>(c.m_orgConstraint);
@@ -173,65 +128,99 @@ class DirectSolver : public btMultiBodyMLCPConstraintSolver {
   }
 
  private:
-  /* A = J M^-1 J^T + diag(CFM), assembled per multibody: only rows that share one couple, and
-   * a row whose two ends lie on the same multibody couples with itself through both. */
-  void buildMultiBodyMLCP() {
-    const int n = m_multiBodyAllConstraintPtrArray.size();
-    last_rows = n;
-    if (n == 0) return;
+  struct End {
+    int row, jac; /* row index; where its Jacobian on this multibody starts */
+  };
+
+  /* Right-hand side, limits, the rows' ends per multibody and the model order. */
+  void collect(int n) {
     m_multiBodyB.resize(n);
     m_multiBodyLo.resize(n);
     m_multiBodyHi.resize(n);
     m_multiBodyX.resize(n);
-    m_multiBodyA.resize(n, n);
-    m_multiBodyA.setZero();
     ends.clear();
+    keys.resize(n);
+    order.resize(n);
+    pos.resize(n);
+    bilateral = true;
     for (int i = 0; i < n; i++) {
       const btMultiBodySolverConstraint &c = *m_multiBodyAllConstraintPtrArray[i];
       m_multiBodyB[i] = btFuzzyZero(c.m_jacDiagABInv) ? 0.0 : c.m_rhs / c.m_jacDiagABInv;
       m_multiBodyLo[i] = c.m_lowerLimit;
       m_multiBodyHi[i] = c.m_upperLimit;
       m_multiBodyX[i] = 0.0;
+      bilateral = bilateral && c.m_lowerLimit == -BT_INFINITY && c.m_upperLimit == BT_INFINITY &&
+                  m_multiBodyLimitDependencies[i] < 0;
       if (c.m_multiBodyA) ends[c.m_multiBodyA].push_back({i, c.m_jacAindex});
       if (c.m_multiBodyB) ends[c.m_multiBodyB].push_back({i, c.m_jacBindex});
+      const RowConstraint *rc = dynamic_cast<const RowConstraint *>(c.m_orgConstraint);
+      keys[i] = rc ? (long)rc->id * 64 + c.m_orgDofIndex : (1L << 40) + i;
+      order[i] = i;
     }
-    btScalar *A = m_multiBodyA.getBufferPointerWritable();
+    std::sort(order.begin(), order.end(), [this](int a, int b) { return keys[a] < keys[b]; });
+    for (int k = 0; k < n; k++) pos[order[k]] = k;
+  }
+
+  /* Calls f(i, j, value) for every coupling J_i M^-1 J_j^T with i <= j (model order). */
+  template <class F>
+  void couplings(F f) const {
     for (const auto &body : ends) {
       const int ndof = body.first->getNumDofs() + 6;
       const std::vector<End> &list = body.second;
       for (const End &ei : list) {
         const btScalar *delta = &m_data.m_deltaVelocitiesUnitImpulse[ei.jac];
         for (const End &ej : list) {
-          if (ej.row < ei.row) continue; /* upper triangle, mirrored below */
+          if (pos[ej.row] < pos[ei.row]) continue; /* the pair's other order gives the same value */
           const btScalar *jac = &m_data.m_jacobians[ej.jac];
           double sum = 0.0;
           for (int k = 0; k < ndof; k++) sum += delta[k] * jac[k];
-          A[(size_t)ei.row * n + ej.row] += sum;
-          if (ej.row != ei.row) A[(size_t)ej.row * n + ei.row] += sum;
+          f(pos[ei.row], pos[ej.row], sum);
         }
       }
     }
-    for (int i = 0; i < n; i++) A[(size_t)i * n + i] += m_multiBodyAllConstraintPtrArray[i]->m_cfm;
-    /* Solve the rows in the order the model made them (a beam's elements one after the other),
-     * whatever order the islands gave: that keeps A banded. */
-    std::vector<int> &order = bilateral->order;
-    keys.resize(n);
-    order.resize(n);
-    for (int i = 0; i < n; i++) {
-      const btMultiBodySolverConstraint &c = *m_multiBodyAllConstraintPtrArray[i];
-      const RowConstraint *rc = dynamic_cast<const RowConstraint *>(c.m_orgConstraint);
-      keys[i] = rc ? (long)rc->id * 64 + c.m_orgDofIndex : (1L << 40) + i;
-      order[i] = i;
-    }
-    std::sort(order.begin(), order.end(), [this](int a, int b) { return keys[a] < keys[b]; });
   }
 
-  std::vector<long> keys; /* model order of each row */
+  void build_band(int n) {
+    int kd = 0;
+    couplings([&](int i, int j, double) { kd = std::max(kd, j - i); });
+    last_bandwidth = kd;
+    dense = 4 * kd >= n;
+    const int ld = dense ? n : kd + 1;
+    band.assign((size_t)ld * n, 0.0);
+    /* column major: dense A(i, j) at i + j n; band (upper) at kd + i - j + j (kd + 1) */
+    auto at = [&](int i, int j) -> double & { return dense ? band[(size_t)i + (size_t)j * n] : band[(size_t)(kd + i - j) + (size_t)j * ld]; };
+    couplings([&](int i, int j, double v) { at(i, j) += v; });
+    for (int i = 0; i < n; i++) at(pos[i], pos[i]) += m_multiBodyAllConstraintPtrArray[i]->m_cfm;
+  }
 
-  struct End {
-    int row, jac; /* row index; where its Jacobian on this multibody starts */
-  };
+  bool solve_band(int n) {
+    rhs.resize(n);
+    for (int k = 0; k < n; k++) rhs[k] = m_multiBodyB[order[k]];
+    const int kd = last_bandwidth;
+    const lapack_int info = dense ? LAPACKE_dposv_work(LAPACK_COL_MAJOR, 'U', n, 1, band.data(), n, rhs.data(), n)
+                                  : LAPACKE_dpbsv_work(LAPACK_COL_MAJOR, 'U', n, kd, 1, band.data(), kd + 1, rhs.data(), n);
+    if (info != 0) return false;
+    for (int k = 0; k < n; k++) m_multiBodyX[order[k]] = rhs[k];
+    return true;
+  }
+
+  void build_dense(int n) {
+    m_multiBodyA.resize(n, n);
+    m_multiBodyA.setZero();
+    btScalar *A = m_multiBodyA.getBufferPointerWritable();
+    couplings([&](int i, int j, double v) {
+      A[(size_t)order[i] * n + order[j]] += v;
+      if (i != j) A[(size_t)order[j] * n + order[i]] += v;
+    });
+    for (int i = 0; i < n; i++) A[(size_t)i * n + i] += m_multiBodyAllConstraintPtrArray[i]->m_cfm;
+  }
+
+  btDantzigSolver dantzig;
   std::map<const btMultiBody *, std::vector<End>> ends;
+  std::vector<long> keys; /* model order of each row */
+  std::vector<int> order, pos; /* order[k]: the row solved k-th; pos[row] = k */
+  std::vector<double> band, rhs;
+  bool bilateral = true, dense = false;
 };
 
 struct Body {
@@ -248,8 +237,7 @@ struct PhysWorld {
   btDefaultCollisionConfiguration config;
   btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
-  BilateralSolver direct;
-  DirectSolver solver{&direct};
+  DirectSolver solver;
   btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
   btSphereShape marker{0.001};
   std::vector<Body> bodies;
