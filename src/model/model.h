@@ -19,9 +19,11 @@ typedef struct {
   char name[MODEL_NAME + 16]; /* "beam.node3" */
   double mass;           /* kg */
   double inertia[3];     /* kg m^2, principal, body axes, about the body origin */
-  double com[3];         /* m, body axes: where the lumped mass really sits (a thin-walled
-                          * beam's centroid is off its axis); the time-domain bodies carry
-                          * their mass at the origin, the modal analysis uses this */
+  double com[3];         /* m, body axes: centre of mass (compile-time only; after compiling
+                          * the body frame sits at the centre of mass and this is zero) */
+  double anchor[3];      /* m, body axes: the node's point on its beam's axis, where loads act
+                          * and what probes measure (a thin-walled beam's nodes sit at their
+                          * sections' centroid, off the axis; zero for other bodies) */
   Pose pose0;            /* initial pose, world (m) */
   int fixed;             /* welded to the ground */
 } ModelBody;

@@ -209,6 +209,28 @@ static double integrate(const double *phi, int n, double h, double s0, double s1
   return sum;
 }
 
+/* Puts every node body of the beam at its centre of mass (its sections' centroids lie off the
+ * axis): the body moves by com, its inertia goes to the centre of mass, and the elements'
+ * frames and the node's anchor (loads, probes) stay on the axis. */
+static void centre_nodes(Compiler *c, const ModelBeam *b) {
+  Model *m = c->m;
+  for (int i = b->first_body; i <= b->first_body + b->elements; i++) {
+    ModelBody *body = &m->body[i];
+    const double *cm = body->com, c2 = v3_dot(cm, cm);
+    if (c2 == 0.0) continue;
+    double shift[3];
+    q_rotate(shift, body->pose0.q, cm);
+    v3_add(body->pose0.p, body->pose0.p, shift);
+    for (int k = 0; k < 3; k++) body->inertia[k] -= body->mass * (c2 - cm[k] * cm[k]);
+    v3_scale(body->anchor, cm, -1.0);
+    for (int e = b->first_elem; e < b->first_elem + b->elements; e++) {
+      if (m->elem[e].body_a == i) v3_copy(m->elem[e].frame_a.p, body->anchor);
+      if (m->elem[e].body_b == i) v3_copy(m->elem[e].frame_b.p, body->anchor);
+    }
+    v3_set(body->com, 0, 0, 0);
+  }
+}
+
 static int expand(Compiler *c, const SpecNode *item, ModelBeam *b, double beta) {
   int n = 0;
   for (int r = 0; r < b->nregion; r++) n += b->region[r].elements;
@@ -270,6 +292,7 @@ static int expand(Compiler *c, const SpecNode *item, ModelBeam *b, double beta) 
     el->shear_centre[1] = -st * ys + ct * zs;
     compile_lump(c, el, b->density, pp.A, pp.Iyy, pp.Izz, pp.yc, pp.zc);
   }
+  if (rc == 0) centre_nodes(c, b);
   free(s);
   free(phi);
   free(phi_free);

@@ -63,7 +63,7 @@ int export_ccx_job(const Model *m, int nmodes, double mesh_size, CcxExport *x, c
   j->nu = b->nu;
   j->density = b->density;
   j->mesh_size = mesh_size;
-  v3_copy(j->hub, m->body[end].pose0.p);
+  pose_apply(j->hub, &m->body[end].pose0, m->body[end].anchor); /* on the axis */
   j->nmodes = nmodes;
   if (nmodes > 0) return 0;
   if (m->test.type != TEST_STATIC_LOAD || m->nload == 0) {

@@ -42,11 +42,14 @@ static void apply_loads(const Model *m, SimData *d, double s) {
       d->ext[i][3 + k] = 0.0;
     }
   }
-  for (int l = 0; l < m->nload; l++) {
+  for (int l = 0; l < m->nload; l++) { /* at the node's anchor: a moment about the body origin */
     const ModelLoad *ld = &m->load[l];
+    double r[3], rf[3];
+    q_rotate(r, d->pose[ld->body].q, m->body[ld->body].anchor);
+    v3_cross(rf, r, ld->force);
     for (int k = 0; k < 3; k++) {
       d->ext[ld->body][k] += s * ld->force[k];
-      d->ext[ld->body][3 + k] += s * ld->moment[k];
+      d->ext[ld->body][3 + k] += s * (ld->moment[k] + rf[k]);
     }
   }
 }
@@ -104,8 +107,10 @@ static void record(const Model *m, const SimData *d, Channels *ch, double s, dou
   double *row = channels_append(ch);
   if (!row) return;
   const int p = m->test.probe_body;
-  double dp[3], qinv[4], qrel[4], rot[3];
-  v3_sub(dp, d->pose[p].p, m->body[p].pose0.p);
+  double dp[3], qinv[4], qrel[4], rot[3], now[3], then[3];
+  pose_apply(now, &d->pose[p], m->body[p].anchor); /* the probe is the node's anchor */
+  pose_apply(then, &m->body[p].pose0, m->body[p].anchor);
+  v3_sub(dp, now, then);
   q_conj(qinv, m->body[p].pose0.q);
   q_mul(qrel, d->pose[p].q, qinv); /* rotation from the initial pose, world axes */
   q_to_rotvec(rot, qrel);
