@@ -135,31 +135,25 @@ int compile_lookup(Compiler *c, const SpecNode *item, const char *key, int is_se
 static int compile_beam(Compiler *c, const SpecNode *item, ModelBeam *b) {
   static const char *const keys[] = {"name", "from", "to", "z_axis", "section", "material",
                                      "elements", "theory", "damping", NULL};
-  static const char *const theories[] = {"timoshenko", "euler_bernoulli", NULL};
   if (spec_check_keys(c->spec, item, "beam", keys, c->err)) return -1;
-  int is, im, theory = 0;
-  double beta = 0.0;
-  if (compile_axis(c, item, b) || compile_lookup(c, item, "section", 1, &is) || compile_lookup(c, item, "material", 0, &im) ||
-      spec_int(c->spec, item, "elements", 1, &b->elements, c->err) ||
-      spec_enum(c->spec, item, "theory", 1, theories, &theory, c->err) < 0 ||
-      compile_positive(c, item, "damping", 0, 1, &beta) < 0)
+  int is;
+  double beta;
+  if (compile_beam_common(c, item, b, &beta) || compile_lookup(c, item, "section", 1, &is) ||
+      spec_int(c->spec, item, "elements", 1, &b->elements, c->err))
     return -1;
   if (b->elements < 1 || b->elements > MAX_ELEMENTS) {
     char msg[128];
     snprintf(msg, sizeof msg, "elements must be 1 to %d, got %d", MAX_ELEMENTS, b->elements);
     return compile_fail_at(c, item, "elements", msg);
   }
-  const Material *mat = &c->mat[im];
-  if (compile_beam_material(c, b, mat)) return -1;
   b->section = c->sec[is].props;
   SectionProps *s = &b->section;
   if (s->kappa_y == 0.0) {
-    double k = s->shape == SECTION_CIRCLE ? section_cowper_circle(mat->nu)
-             : s->shape == SECTION_TUBE   ? section_cowper_tube(mat->nu, s->inner_ratio)
-                                          : section_cowper_rectangle(mat->nu);
+    double k = s->shape == SECTION_CIRCLE ? section_cowper_circle(b->nu)
+             : s->shape == SECTION_TUBE   ? section_cowper_tube(b->nu, s->inner_ratio)
+                                          : section_cowper_rectangle(b->nu);
     s->kappa_y = s->kappa_z = k;
   }
-  b->theory_eb = theory == 1;
   b->props.EA = b->E * s->A;
   b->props.GJ = b->G * s->J;
   b->props.EIyy = b->E * s->Iyy;

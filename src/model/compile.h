@@ -56,6 +56,9 @@ ModelBeam *compile_push_beam(Compiler *c);
 BeamElement *compile_push_element(Compiler *c);
 /* from, to, z_axis of a beam item -> b->frame and b->length. */
 int compile_axis(Compiler *c, const SpecNode *item, ModelBeam *b);
+/* What every beam item has: from, to, z_axis, material, theory (optional, default
+ * timoshenko) and damping (optional, s, default 0) into b and *beta. */
+int compile_beam_common(Compiler *c, const SpecNode *item, ModelBeam *b, double *beta);
 /* Material constants into b; a beam needs density > 0. */
 int compile_beam_material(Compiler *c, ModelBeam *b, const Material *mat);
 /* elements + 1 node bodies along b's axis at s[i] (m; NULL: equally spaced), massless until

@@ -139,6 +139,18 @@ int compile_axis(Compiler *c, const SpecNode *item, ModelBeam *b) {
   return 0;
 }
 
+int compile_beam_common(Compiler *c, const SpecNode *item, ModelBeam *b, double *beta) {
+  static const char *const theories[] = {"timoshenko", "euler_bernoulli", NULL};
+  int im, theory = 0;
+  *beta = 0.0;
+  if (compile_axis(c, item, b) || compile_lookup(c, item, "material", 0, &im) ||
+      spec_enum(c->spec, item, "theory", 0, theories, &theory, c->err) < 0 ||
+      compile_positive(c, item, "damping", 0, 1, beta) < 0 || compile_beam_material(c, b, &c->mat[im]))
+    return -1;
+  b->theory_eb = theory == 1;
+  return 0;
+}
+
 int compile_beam_material(Compiler *c, ModelBeam *b, const Material *mat) {
   if (mat->density <= 0.0)
     return compile_fail_at(c, mat->node, "density", "density must be > 0: beam nodes need mass");

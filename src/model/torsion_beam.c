@@ -303,23 +303,19 @@ static int expand(Compiler *c, const SpecNode *item, ModelBeam *b, double beta) 
 static int compile_torsion_beam(Compiler *c, const SpecNode *item, ModelBeam *b) {
   static const char *const keys[] = {"name", "from", "to", "z_axis", "material", "theory", "damping",
                                      "warping", "warping_shear", "shear_centre_offset", "regions", NULL};
-  static const char *const theories[] = {"timoshenko", "euler_bernoulli", NULL};
   static const char *const warpings[] = {"restrained", "free", NULL};
   if (spec_check_keys(c->spec, item, "torsion beam", keys, c->err)) return -1;
-  int im, theory = 0, warping = 0;
-  double beta = 0.0;
+  int warping = 0;
+  double beta;
   b->shear_centre_offset = 1;
   b->warping_shear = 1;
-  if (spec_bool(c->spec, item, "warping_shear", 0, &b->warping_shear, c->err) < 0) return -1;
-  if (compile_axis(c, item, b) || compile_lookup(c, item, "material", 0, &im) ||
-      spec_enum(c->spec, item, "theory", 0, theories, &theory, c->err) < 0 ||
+  if (compile_beam_common(c, item, b, &beta) ||
       spec_enum(c->spec, item, "warping", 0, warpings, &warping, c->err) < 0 ||
+      spec_bool(c->spec, item, "warping_shear", 0, &b->warping_shear, c->err) < 0 ||
       spec_bool(c->spec, item, "shear_centre_offset", 0, &b->shear_centre_offset, c->err) < 0 ||
-      compile_positive(c, item, "damping", 0, 1, &beta) < 0 || compile_beam_material(c, b, &c->mat[im]) ||
       compile_regions(c, item, b))
     return -1;
   b->thin_walled = 1;
-  b->theory_eb = theory == 1;
   b->warping_restrained = warping == 0;
   return expand(c, item, b, beta);
 }
