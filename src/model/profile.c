@@ -343,26 +343,29 @@ static void shear_centre_closed(const Profile *p, const Mid *mid, double *ys, do
   *zs = mid->zc - fy.moment;
 }
 
-/* int omega_n^2 t ds about the pole (ys, zs), d omega = (h - psi/t) ds; psi = 2 Am / oint ds/t
- * (signed Am) for a closed cell, 0 for an open section (plain sectorial coordinate). */
-static double warping_constant(const Profile *p, double ys, double zs, double psi) {
+/* The warping function at the vertices (omega[k] at the start of segment k, omega[ns] at the
+ * end of the last), d omega = (h - psi/t) ds about the pole (ys, zs), normalised to
+ * int omega t ds = 0. psi: 2 Am / oint ds/t for a closed cell (signed Am), 0 when open. */
+static void warping_function(const Profile *p, double ys, double zs, double psi, double *omega) {
   const int ns = seg_count(p);
-  double w0 = 0.0, A = 0.0, Sw = 0.0;
+  double A = 0.0, Sw = 0.0;
+  omega[0] = 0.0;
   for (int k = 0; k < ns; k++) {
     const Seg s = seg_at(p, k);
-    const double w1 = w0 + ((s.y0 - ys) * s.cz - (s.z0 - zs) * s.cy - psi / s.t) * s.L;
+    omega[k + 1] = omega[k] + ((s.y0 - ys) * s.cz - (s.z0 - zs) * s.cy - psi / s.t) * s.L;
     A += s.L * s.t;
-    Sw += s.L * s.t * 0.5 * (w0 + w1);
-    w0 = w1;
+    Sw += s.L * s.t * 0.5 * (omega[k] + omega[k + 1]);
   }
-  const double mean = Sw / A;
-  double Cw = 0.0;
-  w0 = -mean;
-  for (int k = 0; k < ns; k++) {
+  for (int k = 0; k <= ns; k++) omega[k] -= Sw / A;
+}
+
+/* int omega_n^2 t ds about the pole (ys, zs) (see warping_function). */
+static double warping_constant(const Profile *p, double ys, double zs, double psi) {
+  double w[PROFILE_MAX_POINTS + 1], Cw = 0.0;
+  warping_function(p, ys, zs, psi, w);
+  for (int k = 0; k < seg_count(p); k++) {
     const Seg s = seg_at(p, k);
-    const double w1 = w0 + ((s.y0 - ys) * s.cz - (s.z0 - zs) * s.cy - psi / s.t) * s.L;
-    Cw += s.t * lin_lin(s.L, w0, w1, w0, w1);
-    w0 = w1;
+    Cw += s.t * lin_lin(s.L, w[k], w[k + 1], w[k], w[k + 1]);
   }
   return Cw;
 }
@@ -371,29 +374,18 @@ static double warping_constant(const Profile *p, double ys, double zs, double ps
  * first free edge (it returns to zero at the other). On a segment S_w is quadratic in the
  * local coordinate, so 3-point Gauss integrates S_w^2 exactly. */
 static double warping_shear_constant(const Profile *p, double ys, double zs, double Cw) {
-  const int ns = seg_count(p);
-  double w0 = 0.0, A = 0.0, Sw = 0.0;
-  for (int k = 0; k < ns; k++) {
-    const Seg s = seg_at(p, k);
-    const double w1 = w0 + ((s.y0 - ys) * s.cz - (s.z0 - zs) * s.cy) * s.L;
-    A += s.L * s.t;
-    Sw += s.L * s.t * 0.5 * (w0 + w1);
-    w0 = w1;
-  }
   static const double gx[3] = {-0.7745966692414834, 0.0, 0.7745966692414834};
   static const double gw[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
-  double S0 = 0.0, energy = 0.0;
-  w0 = -Sw / A;
-  for (int k = 0; k < ns; k++) {
+  double w[PROFILE_MAX_POINTS + 1], S0 = 0.0, energy = 0.0;
+  warping_function(p, ys, zs, 0.0, w);
+  for (int k = 0; k < seg_count(p); k++) {
     const Seg s = seg_at(p, k);
-    const double w1 = w0 + ((s.y0 - ys) * s.cz - (s.z0 - zs) * s.cy) * s.L;
     for (int g = 0; g < 3; g++) {
       const double x = 0.5 * s.L * (1.0 + gx[g]);
-      const double S = S0 + s.t * (w0 * x + (w1 - w0) * x * x / (2.0 * s.L));
+      const double S = S0 + s.t * (w[k] * x + (w[k + 1] - w[k]) * x * x / (2.0 * s.L));
       energy += 0.5 * s.L * gw[g] * S * S / s.t;
     }
-    S0 += s.t * 0.5 * (w0 + w1) * s.L;
-    w0 = w1;
+    S0 += s.t * 0.5 * (w[k] + w[k + 1]) * s.L;
   }
   return energy > 0.0 ? Cw * Cw / energy : 0.0;
 }

@@ -127,6 +127,12 @@ static int compile_regions(Compiler *c, const SpecNode *item, ModelBeam *b) {
 
 /* --- expansion ------------------------------------------------------------------------------ */
 
+/* G Kw of the warping torsion's shear deformation; without it (closed sections, or
+ * warping_shear: false), a stiffness that makes it Vlasov's rigid-shear warping. */
+static double warping_shear_stiffness(const ModelBeam *b, const ProfileProps *pp) {
+  return pp->Kw > 0.0 && b->warping_shear ? b->G * pp->Kw : 1e6 * b->G * pp->J;
+}
+
 static int props_at(const ModelBeam *b, double s, ProfileProps *pp, char *msg, size_t len) {
   Profile p;
   model_profile_at(b, s, &p);
@@ -149,7 +155,7 @@ static int twist_rate(const ModelBeam *b, int n, double h, double *phi, char *ms
     rc = props_at(b, i * h, &pp, msg, len);
     gj[i] = b->G * pp.J;
     ecw[i] = b->warping_restrained ? b->E * pp.Cw : 0.0;
-    gkw[i] = pp.Kw > 0.0 && b->warping_shear ? b->G * pp.Kw : 1e6 * gj[i]; /* no Kw: Vlasov */
+    gkw[i] = warping_shear_stiffness(b, &pp);
   }
   for (int i = 0; rc == 0 && i <= n; i++) {
     const double w = (i == 0 || i == n) ? 0.5 * h : h, c = gkw[i] / (gj[i] + gkw[i]);
@@ -275,7 +281,7 @@ static int expand(Compiler *c, const SpecNode *item, ModelBeam *b, double beta) 
     if (b->warping_restrained) {
       el->warping_GJ = b->G * pp.J;
       el->warping_ECw = b->E * pp.Cw;
-      el->warping_GKw = pp.Kw > 0.0 && b->warping_shear ? b->G * pp.Kw : 1e6 * b->G * pp.J;
+      el->warping_GKw = warping_shear_stiffness(b, &pp);
       el->warping_rhoCw = b->density * pp.Cw;
     }
     el->body_a = b->first_body + e;
