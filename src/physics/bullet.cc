@@ -373,8 +373,6 @@ int phys_step(PhysWorld *w, char *err, size_t errlen) {
   return 0;
 }
 
-int phys_body_count(const PhysWorld *w) { return (int)w->bodies.size(); }
-
 void phys_get_pose(const PhysWorld *w, int body, Pose *pose) {
   const btMultiBody *mb = w->bodies[body].mb;
   const btVector3 p = mb->getBasePos();

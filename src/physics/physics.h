@@ -60,7 +60,6 @@ void phys_set_external(PhysWorld *w, int body, const double force[3], const doub
  * non-finite state). */
 int phys_step(PhysWorld *w, char *err, size_t errlen);
 
-int phys_body_count(const PhysWorld *w);
 void phys_get_pose(const PhysWorld *w, int body, Pose *pose);
 /* Linear velocity of the body frame origin and angular velocity, world. */
 void phys_get_velocity(const PhysWorld *w, int body, double v[3], double omega[3]);
