@@ -41,6 +41,18 @@ static void tube_station(CcxStation *st, double s, double a, double c, double t)
   }
 }
 
+/* An open profile of n points (y, z), uniform wall t, at station s. */
+static void open_station(CcxStation *st, double s, int n, const double *y, const double *z, double t) {
+  memset(st, 0, sizeof *st);
+  st->s = s;
+  st->n = n;
+  for (int i = 0; i < n; i++) {
+    st->y[i] = y[i];
+    st->z[i] = z[i];
+    st->t[i] = t;
+  }
+}
+
 static CcxBeamJob base_job(const CcxStation *st, int nst, double L, double mesh) {
   CcxBeamJob j;
   memset(&j, 0, sizeof j);
@@ -233,18 +245,8 @@ static void test_hub_offset(void) {
 static void test_channel(void) {
   const double L = 1.0, h = 0.08, b = 0.04, t = 0.004, T = 20.0;
   CcxStation st[2];
-  for (int k = 0; k < 2; k++) {
-    CcxStation *x = &st[k];
-    memset(x, 0, sizeof *x);
-    x->s = k * L;
-    x->n = 4;
-    const double y[4] = {b, 0.0, 0.0, b}, z[4] = {h / 2, h / 2, -h / 2, -h / 2};
-    for (int i = 0; i < 4; i++) {
-      x->y[i] = y[i];
-      x->z[i] = z[i];
-      x->t[i] = t;
-    }
-  }
+  const double y[4] = {b, 0.0, 0.0, b}, z[4] = {h / 2, h / 2, -h / 2, -h / 2};
+  for (int k = 0; k < 2; k++) open_station(&st[k], k * L, 4, y, z, t);
   CcxBeamJob job = base_job(st, 2, L, 0.02);
   job.hub[1] = -3.0 * b * b / (h + 6.0 * b); /* the shear centre */
   job.moment[0] = T;
@@ -270,18 +272,8 @@ static void test_channel(void) {
 static void test_vee(void) {
   const double L = 1.0, leg = 0.06, t = 0.004, T = 20.0, q = leg * sqrt(0.5);
   CcxStation st[2];
-  for (int k = 0; k < 2; k++) {
-    CcxStation *x = &st[k];
-    memset(x, 0, sizeof *x);
-    x->s = k * L;
-    x->n = 3;
-    const double y[3] = {-q, 0.0, q}, z[3] = {q, 0.0, q};
-    for (int i = 0; i < 3; i++) {
-      x->y[i] = y[i];
-      x->z[i] = z[i];
-      x->t[i] = t;
-    }
-  }
+  const double y[3] = {-q, 0.0, q}, z[3] = {q, 0.0, q};
+  for (int k = 0; k < 2; k++) open_station(&st[k], k * L, 3, y, z, t);
   CcxBeamJob job = base_job(st, 2, L, 0.02); /* hub at (L, 0, 0): the apex */
   job.moment[0] = T;
   double u[3], tw;
