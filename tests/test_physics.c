@@ -3,7 +3,12 @@
  *  - a chain of 0.05 kg nodes on beam elements of 1e8 to 1e11 N/m (mass ratio 1e4 to the
  *    clamp-side node) is stable at h = 1e-3 s and gives the series-spring static answer;
  *  - explicit forces (addBaseForce) give the same static answer at a small step;
- *  - at rest a row's force is exactly -k C. */
+ *  - at rest a row's force is exactly -k C;
+ *  - a welded body is a fixed link: it moves with its root, carries its mass (momentum of
+ *    the pair), takes rows and external forces, and rows between two parts of one multibody
+ *    are internal;
+ *  - a row's bias is a force: implicit with a stiffness, a plain force without. */
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -131,8 +136,128 @@ static void test_stiff_chain(void) {
   CHECK_NEAR(vlate, 0.0, 1e-9);
 }
 
+/* Six rows of stiffness k holding `body` at its start, world axes, at its origin. */
+static void hold_rows(PhysWorld *w, int ground, int body, const Pose *start, double k, PhysRow r[6]) {
+  Pose p;
+  phys_get_pose(w, body, &p);
+  double qi[4], qr[4], rv[3];
+  q_conj(qi, start->q);
+  q_mul(qr, p.q, qi);
+  q_to_rotvec(rv, qr);
+  for (int i = 0; i < 6; i++) {
+    memset(&r[i], 0, sizeof r[i]);
+    r[i].body_a = ground;
+    r[i].body_b = body;
+    v3_copy(r[i].point, p.p);
+    r[i].k = k;
+    r[i].c = 1e-3 * k;
+    if (i < 3) {
+      r[i].lin[i] = 1.0;
+      r[i].C = p.p[i] - start->p[i];
+    } else {
+      r[i].ang[i - 3] = 1.0;
+      r[i].C = rv[i - 3];
+    }
+  }
+}
+
+/* Root P (2 kg) at the origin, Q (1 kg) welded at x = 0.3 m, turned 90 deg about z. */
+static PhysWorld *welded_pair(int *ground, int *P, int *Q, Pose *pq) {
+  PhysSettings s = {1e-3, {0, 0, 0}, 0};
+  PhysWorld *w = phys_create(&s);
+  Pose p0;
+  pose_identity(&p0);
+  pose_identity(pq);
+  pq->p[0] = 0.3;
+  const double z[3] = {0, 0, M_PI / 2};
+  q_from_rotvec(pq->q, z);
+  const double I[3] = {0.01, 0.02, 0.03};
+  *ground = phys_add_body(w, 0, I, &p0, 1);
+  *P = phys_add_body(w, 2.0, I, &p0, 0);
+  *Q = phys_add_body(w, 1.0, I, pq, 0);
+  CHECK(phys_weld(w, *Q, *P) == 0);
+  CHECK(phys_weld(w, *P, *Q) == -1); /* a loop */
+  return w;
+}
+
+static void test_weld_momentum(void) {
+  int G, P, Q;
+  Pose pq;
+  PhysWorld *w = welded_pair(&G, &P, &Q, &pq);
+  const double F[3] = {0, 0, 30}, T0[3] = {0, 0, 0};
+  phys_set_external(w, Q, F, T0);
+  char err[256];
+  CHECK(phys_step(w, err, sizeof err) == 0);
+  double vp[3], op[3], vq[3], oq[3];
+  phys_get_velocity(w, P, vp, op);
+  phys_get_velocity(w, Q, vq, oq);
+  /* the pair's momentum is F h whatever it turns; both parts turn together */
+  CHECK_REL((2.0 * vp[2] + 1.0 * vq[2]), 30.0 * 1e-3, 1e-6);
+  CHECK_NEAR(v3_dist(op, oq), 0.0, 1e-15);
+  CHECK(op[1] < 0.0); /* an upward force at +x turns it about -y */
+  Pose a, b;
+  phys_get_pose(w, P, &a);
+  phys_get_pose(w, Q, &b);
+  double rel[3];
+  v3_sub(rel, b.p, a.p);
+  CHECK_NEAR(v3_norm(rel), 0.3, 1e-12); /* rigid */
+  phys_destroy(w);
+}
+
+/* The pair held at one part, loaded at the other, settles to the lever-arm answer; also with
+ * an internal row between the two parts and a bias row. */
+static void test_weld_statics(int hold_link) {
+  int G, P, Q;
+  Pose pq, p0;
+  PhysWorld *w = welded_pair(&G, &P, &Q, &pq);
+  pose_identity(&p0);
+  const int held = hold_link ? Q : P, loaded = hold_link ? P : Q;
+  const Pose start = hold_link ? pq : p0;
+  const int g = phys_add_row_group(w, G, held, 6);
+  const int internal = phys_add_row_group(w, P, Q, 1);
+  const int pull = phys_add_row_group(w, G, held, 1);
+  const double k = 1e6, F[3] = {0, 0, -100}, T0[3] = {0, 0, 0};
+  char err[256] = "";
+  int ok = 1;
+  for (int it = 0; it < 3000 && ok; it++) {
+    PhysRow r[6], ri, rp;
+    hold_rows(w, G, held, &start, k, r);
+    phys_set_rows(w, g, r);
+    memset(&ri, 0, sizeof ri);
+    ri.body_a = P, ri.body_b = Q, ri.lin[1] = 1.0, ri.C = 0.01, ri.k = 1e5, ri.c = 10;
+    v3_copy(ri.point, pq.p);
+    phys_set_rows(w, internal, &ri);
+    memset(&rp, 0, sizeof rp); /* a plain 20 N up at the held point: k = c = 0 */
+    rp.body_a = G, rp.body_b = held, rp.lin[2] = 1.0, rp.bias = 20.0;
+    v3_copy(rp.point, r[0].point);
+    phys_set_rows(w, pull, &rp);
+    phys_set_external(w, loaded, F, T0);
+    ok = phys_step(w, err, sizeof err) == 0;
+  }
+  CHECK(ok);
+  double rf[6], fi, fp;
+  phys_row_forces(w, g, rf);
+  phys_row_forces(w, internal, &fi);
+  phys_row_forces(w, pull, &fp);
+  const double arm = hold_link ? -0.3 : 0.3; /* x of the loaded part from the held one */
+  CHECK_REL(rf[2], 80.0, 1e-6);   /* 100 N down minus the 20 N pull */
+  CHECK_REL(rf[4], -(arm * 100.0), 1e-6); /* F's moment about y at the held point is 100 N x arm; the rows oppose it */
+  CHECK_NEAR(rf[0], 0.0, 1e-6);
+  CHECK_REL(fi, -1e5 * 0.01, 1e-9); /* internal: exactly -k C, and nothing moves for it */
+  CHECK_REL(fp, 20.0, 1e-12);
+  Pose ph;
+  phys_get_pose(w, held, &ph);
+  CHECK_REL(ph.p[2] - start.p[2], -80.0 / k, 1e-5);
+  printf("welded pair held at %s: row forces z %.9g N, about y %.9g N m, internal %.9g N\n",
+         hold_link ? "the link" : "the base", rf[2], rf[4], fi);
+  phys_destroy(w);
+}
+
 int main(void) {
   test_single_stiff_row();
   test_stiff_chain();
+  test_weld_momentum();
+  test_weld_statics(0);
+  test_weld_statics(1);
   return check_report("test_physics");
 }

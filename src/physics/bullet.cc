@@ -1,5 +1,10 @@
 /* bullet.cc: the one C++ file. It owns the btMultiBodyDynamicsWorld behind physics.h.
  *
+ * Bodies are declared first and built into multibodies at the first row group or step: a
+ * body that is not welded is the base of its own btMultiBody (free or fixed), and the bodies
+ * welded to it (directly or through other welded bodies) are its fixed links, parents before
+ * children. A link's pose is its root's pose times the fixed relative pose it had when built.
+ *
  * What it adds to stock Bullet 3.24 (see DESIGN.md, "Physics facts"):
  *  - RowConstraint, a btMultiBodyConstraint whose rows are the caller's PhysRows turned into
  *    compliant rows: ERP = h k / (h k + c), CFM = 1 / (h (h k + c)).
@@ -43,16 +48,16 @@ btVector3 to_bt(const double v[3]) { return btVector3(v[0], v[1], v[2]); }
 /* A group of compliant rows between two multibody bases. */
 class RowConstraint : public btMultiBodyConstraint {
  public:
-  RowConstraint(btMultiBody *a, btMultiBody *b, int nrows, int group)
-      : btMultiBodyConstraint(a, b, -1, -1, nrows, false, MULTIBODY_CONSTRAINT_FIXED),
+  RowConstraint(btMultiBody *a, int link_a, btMultiBody *b, int link_b, int nrows, int group)
+      : btMultiBodyConstraint(a, b, link_a, link_b, nrows, false, MULTIBODY_CONSTRAINT_FIXED),
         rows(nrows), impulse(nrows, 0.0), id(group) {
     setMaxAppliedImpulse(BT_INFINITY);
     finalizeMultiDof();
   }
 
   void finalizeMultiDof() override { allocateJacobiansMultiDof(); m_numDofsFinalized = m_jacSizeBoth; }
-  int getIslandIdA() const override { return island(m_bodyA); }
-  int getIslandIdB() const override { return island(m_bodyB); }
+  int getIslandIdA() const override { return island(m_bodyA, m_linkA); }
+  int getIslandIdB() const override { return island(m_bodyB, m_linkB); }
   void debugDraw(btIDebugDraw *) override {}
 
   void createConstraintRows(btMultiBodyConstraintArray &out, btMultiBodyJacobianData &data,
@@ -60,6 +65,11 @@ class RowConstraint : public btMultiBodyConstraint {
     const btScalar h = info.m_timeStep;
     for (int i = 0; i < m_numRows; i++) {
       const PhysRow &r = rows[i];
+      const btScalar hk_c = h * r.k + r.c;
+      if (!(hk_c > 0.0)) { /* no stiffness, no damping: the bias is a plain force */
+        impulse[i] = r.bias * h;
+        continue;
+      }
       btMultiBodySolverConstraint &c = out.expandNonInitializing();
       c.m_orgConstraint = this;
       c.m_orgDofIndex = i;
@@ -69,10 +79,9 @@ class RowConstraint : public btMultiBodyConstraint {
       const bool angular = lin.length2() == 0.0;
       const btScalar rel_vel = fillMultiBodyConstraint(c, data, 0, 0, ang, lin, p, p, 0.0, info,
                                                        -BT_INFINITY, BT_INFINITY, angular);
-      const btScalar hk_c = h * r.k + r.c;
-      const btScalar erp = h * r.k / hk_c;
-      /* Velocity target of the row: -ERP C / h - J v*, scaled as Bullet scales rhs. */
-      c.m_rhs = (-erp * r.C / h - rel_vel) * c.m_jacDiagABInv;
+      /* Velocity target of the row, (bias - k C) / (h k + c) - J v*, scaled as Bullet
+       * scales rhs (for bias = 0 this is -ERP C / h with ERP = h k / (h k + c)). */
+      c.m_rhs = ((r.bias - r.k * r.C) / hk_c - rel_vel) * c.m_jacDiagABInv;
       c.m_cfm = 1.0 / (h * hk_c); /* raw CFM; only DirectSolver reads it */
       c.m_rhsPenetration = 0.0;
     }
@@ -83,8 +92,8 @@ class RowConstraint : public btMultiBodyConstraint {
   int id;                      /* creation order: rows are solved in this order */
 
  private:
-  static int island(const btMultiBody *mb) {
-    const btMultiBodyLinkCollider *col = mb->getBaseCollider();
+  static int island(const btMultiBody *mb, int link) {
+    const btMultiBodyLinkCollider *col = link < 0 ? mb->getBaseCollider() : mb->getLink(link).m_collider;
     return col ? col->getIslandTag() : -1;
   }
 };
@@ -224,10 +233,20 @@ class DirectSolver : public btMultiBodyMLCPConstraintSolver {
 };
 
 struct Body {
-  btMultiBody *mb;
-  btMultiBodyLinkCollider *collider;
+  /* as declared */
+  double mass;
+  btVector3 inertia;
+  btTransform pose0; /* world, at build */
   bool fixed;
-  btVector3 force, torque;
+  int weld; /* the body it is welded to, or -1 */
+  /* as built */
+  int root = -1;      /* the body that is the base of this body's multibody */
+  int link = -1;      /* link index in that multibody, -1 for the base */
+  btQuaternion in_root_q{0, 0, 0, 1}; /* pose in the root's frame (identity for the root) */
+  btVector3 in_root_p{0, 0, 0};
+  btMultiBody *mb = nullptr;
+  btMultiBodyLinkCollider *collider = nullptr;
+  btVector3 force{0, 0, 0}, torque{0, 0, 0};
 };
 
 }  // namespace
@@ -241,8 +260,92 @@ struct PhysWorld {
   btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
   btSphereShape marker{0.001};
   std::vector<Body> bodies;
+  std::vector<btMultiBody *> multibodies;
   std::vector<RowConstraint *> groups;
+  bool built = false;
 };
+
+/* World pose of body i, composed with quaternions (no matrix round trip). */
+static void body_pose(const PhysWorld *w, int i, btQuaternion &q, btVector3 &p) {
+  const Body &b = w->bodies[i];
+  const btQuaternion qr = b.mb->getWorldToBaseRot().inverse();
+  q = qr * b.in_root_q;
+  p = b.mb->getBasePos() + quatRotate(qr, b.in_root_p);
+}
+
+static btVector3 body_origin(const PhysWorld *w, int i) {
+  btQuaternion q;
+  btVector3 p;
+  body_pose(w, i, q, p);
+  return p;
+}
+
+static void body_velocity(const PhysWorld *w, int i, btVector3 &v, btVector3 &omega) {
+  const Body &b = w->bodies[i];
+  const btMultiBody *mb = b.mb;
+  omega = mb->getBaseOmega();
+  v = mb->getBaseVel();
+  if (b.link >= 0) v += omega.cross(body_origin(w, i) - mb->getBasePos());
+}
+
+static btMultiBodyLinkCollider *make_collider(PhysWorld *w, btMultiBody *mb, int link, const btTransform &tr) {
+  btMultiBodyLinkCollider *col = new btMultiBodyLinkCollider(mb, link);
+  col->setCollisionShape(&w->marker);
+  col->setWorldTransform(tr);
+  col->setActivationState(DISABLE_DEACTIVATION);
+  w->world.addCollisionObject(col, 0, 0); /* no contacts: group and mask 0 */
+  return col;
+}
+
+/* One multibody: the root as its base, the bodies welded to it as fixed links. */
+static void build_multibody(PhysWorld *w, int root) {
+  std::vector<int> members{root}; /* breadth first: parents before children */
+  for (size_t k = 0; k < members.size(); k++)
+    for (size_t j = 0; j < w->bodies.size(); j++)
+      if (w->bodies[j].weld == members[k]) members.push_back((int)j);
+  Body &r = w->bodies[root];
+  const int nlinks = (int)members.size() - 1;
+  btMultiBody *mb = new btMultiBody(nlinks, r.fixed ? 0.0 : r.mass, r.fixed ? btVector3(0, 0, 0) : r.inertia, r.fixed, false);
+  mb->setBasePos(r.pose0.getOrigin());
+  mb->setWorldToBaseRot(r.pose0.getRotation().inverse());
+  for (int k = 1; k <= nlinks; k++) {
+    Body &b = w->bodies[members[k]];
+    const Body &parent = w->bodies[b.weld];
+    b.link = k - 1;
+    b.root = root;
+    const btTransform in_root = r.pose0.inverse() * b.pose0;
+    b.in_root_q = r.pose0.getRotation().inverse() * b.pose0.getRotation();
+    b.in_root_p = in_root.getOrigin();
+    const btTransform rel = parent.pose0.inverse() * b.pose0; /* this body in its parent's frame */
+    mb->setupFixed(b.link, b.mass, b.inertia, parent.link, rel.getRotation().inverse(), rel.getOrigin(),
+                   btVector3(0, 0, 0));
+  }
+  r.root = root;
+  r.link = -1;
+  mb->setLinearDamping(0.0);
+  mb->setAngularDamping(0.0);
+  mb->setMaxCoordinateVelocity(1e30);
+  mb->setCanSleep(false);
+  mb->setHasSelfCollision(false);
+  mb->finalizeMultiDof();
+  w->world.addMultiBody(mb, 0, 0);
+  for (int body : members) {
+    Body &b = w->bodies[body];
+    b.mb = mb;
+    b.collider = make_collider(w, mb, b.link, b.pose0);
+
+    if (b.link < 0) mb->setBaseCollider(b.collider);
+    else mb->getLink(b.link).m_collider = b.collider;
+  }
+  w->multibodies.push_back(mb);
+}
+
+static void build(PhysWorld *w) {
+  if (w->built) return;
+  w->built = true;
+  for (size_t i = 0; i < w->bodies.size(); i++)
+    if (w->bodies[i].weld < 0) build_multibody(w, (int)i);
+}
 
 static void apply_explicit_rows(PhysWorld *w) {
   for (RowConstraint *rc : w->groups) {
@@ -250,16 +353,35 @@ static void apply_explicit_rows(PhysWorld *w) {
       const PhysRow &r = rc->rows[i];
       Body &a = w->bodies[r.body_a], &b = w->bodies[r.body_b];
       const btVector3 p = to_bt(r.point), lin = to_bt(r.lin), ang = to_bt(r.ang);
-      const btVector3 ra = p - a.mb->getBasePos(), rb = p - b.mb->getBasePos();
-      const btVector3 va = a.mb->getBaseVel() + a.mb->getBaseOmega().cross(ra);
-      const btVector3 vb = b.mb->getBaseVel() + b.mb->getBaseOmega().cross(rb);
-      const double rate = lin.dot(vb - va) + ang.dot(b.mb->getBaseOmega() - a.mb->getBaseOmega());
-      const double f = -r.k * r.C - r.c * rate;
+      const btVector3 ra = p - body_origin(w, r.body_a), rb = p - body_origin(w, r.body_b);
+      btVector3 va, oa, vb, ob;
+      body_velocity(w, r.body_a, va, oa);
+      body_velocity(w, r.body_b, vb, ob);
+      const double rate = lin.dot(vb + ob.cross(rb) - va - oa.cross(ra)) + ang.dot(ob - oa);
+      const double f = r.bias - r.k * r.C - r.c * rate;
       rc->impulse[i] = f * w->settings.step;
       b.force += f * lin;
       b.torque += rb.cross(f * lin) + f * ang;
       a.force -= f * lin;
       a.torque -= ra.cross(f * lin) + f * ang;
+    }
+  }
+}
+
+/* Rows the implicit solve leaves out (no stiffness and no damping) act as plain forces. */
+static void apply_bias_rows(PhysWorld *w) {
+  const double h = w->settings.step;
+  for (RowConstraint *rc : w->groups) {
+    for (size_t i = 0; i < rc->rows.size(); i++) {
+      const PhysRow &r = rc->rows[i];
+      if (h * r.k + r.c > 0.0 || r.bias == 0.0) continue;
+      Body &a = w->bodies[r.body_a], &b = w->bodies[r.body_b];
+      const btVector3 p = to_bt(r.point), lin = to_bt(r.lin), ang = to_bt(r.ang);
+      const btVector3 ra = p - body_origin(w, r.body_a), rb = p - body_origin(w, r.body_b);
+      b.force += r.bias * lin;
+      b.torque += rb.cross(r.bias * lin) + r.bias * ang;
+      a.force -= r.bias * lin;
+      a.torque -= ra.cross(r.bias * lin) + r.bias * ang;
     }
   }
 }
@@ -286,45 +408,42 @@ void phys_destroy(PhysWorld *w) {
     delete rc;
   }
   for (Body &b : w->bodies) {
+    if (!b.collider) continue;
     w->world.removeCollisionObject(b.collider);
-    w->world.removeMultiBody(b.mb);
     delete b.collider;
-    delete b.mb;
+  }
+  for (btMultiBody *mb : w->multibodies) {
+    w->world.removeMultiBody(mb);
+    delete mb;
   }
   delete w;
 }
 
 int phys_add_body(PhysWorld *w, double mass, const double inertia[3], const Pose *pose, int fixed) {
-  const btVector3 I = fixed ? btVector3(0, 0, 0) : to_bt(inertia);
-  btMultiBody *mb = new btMultiBody(0, fixed ? 0.0 : mass, I, fixed != 0, false);
-  mb->setBasePos(to_bt(pose->p));
-  const btQuaternion q(pose->q[0], pose->q[1], pose->q[2], pose->q[3]);
-  mb->setWorldToBaseRot(q.inverse());
-  mb->setLinearDamping(0.0);
-  mb->setAngularDamping(0.0);
-  mb->setMaxCoordinateVelocity(1e30);
-  mb->setCanSleep(false);
-  mb->setHasSelfCollision(false);
-  mb->finalizeMultiDof();
-
-  btMultiBodyLinkCollider *col = new btMultiBodyLinkCollider(mb, -1);
-  col->setCollisionShape(&w->marker);
-  btTransform tr;
-  tr.setIdentity();
-  tr.setOrigin(mb->getBasePos());
-  tr.setRotation(q);
-  col->setWorldTransform(tr);
-  col->setActivationState(DISABLE_DEACTIVATION);
-  mb->setBaseCollider(col);
-  w->world.addMultiBody(mb, 0, 0);
-  w->world.addCollisionObject(col, 0, 0); /* no contacts: group and mask 0 */
-
-  w->bodies.push_back(Body{mb, col, fixed != 0, btVector3(0, 0, 0), btVector3(0, 0, 0)});
+  Body b;
+  b.mass = mass;
+  b.inertia = to_bt(inertia);
+  b.pose0 = btTransform(btQuaternion(pose->q[0], pose->q[1], pose->q[2], pose->q[3]), to_bt(pose->p));
+  b.fixed = fixed != 0;
+  b.weld = -1;
+  w->bodies.push_back(b);
   return (int)w->bodies.size() - 1;
 }
 
+int phys_weld(PhysWorld *w, int body, int to) {
+  if (w->built || body == to || body < 0 || to < 0 || (size_t)body >= w->bodies.size() ||
+      (size_t)to >= w->bodies.size() || w->bodies[body].weld >= 0)
+    return -1;
+  for (int r = to; r >= 0; r = w->bodies[r].weld)
+    if (r == body) return -1; /* a loop of welds */
+  w->bodies[body].weld = to;
+  return 0;
+}
+
 int phys_add_row_group(PhysWorld *w, int body_a, int body_b, int nrows) {
-  RowConstraint *rc = new RowConstraint(w->bodies[body_a].mb, w->bodies[body_b].mb, nrows, (int)w->groups.size());
+  build(w);
+  const Body &a = w->bodies[body_a], &b = w->bodies[body_b];
+  RowConstraint *rc = new RowConstraint(a.mb, a.link, b.mb, b.link, nrows, (int)w->groups.size());
   for (PhysRow &r : rc->rows) {
     std::memset(&r, 0, sizeof r);
     r.body_a = body_a;
@@ -347,11 +466,19 @@ void phys_set_external(PhysWorld *w, int body, const double force[3], const doub
 }
 
 int phys_step(PhysWorld *w, char *err, size_t errlen) {
+  build(w);
   if (w->settings.explicit_forces) apply_explicit_rows(w);
+  else apply_bias_rows(w);
   for (Body &b : w->bodies) {
-    if (b.fixed) continue;
-    b.mb->addBaseForce(b.force);
-    b.mb->addBaseTorque(b.torque);
+    if (!w->bodies[b.root].fixed) {
+      if (b.link < 0) {
+        b.mb->addBaseForce(b.force);
+        b.mb->addBaseTorque(b.torque);
+      } else {
+        b.mb->addLinkForce(b.link, b.force);
+        b.mb->addLinkTorque(b.link, b.torque);
+      }
+    }
     b.force.setZero();
     b.torque.setZero();
   }
@@ -362,28 +489,30 @@ int phys_step(PhysWorld *w, char *err, size_t errlen) {
                   "failed and Bullet fell back to PGS)", w->solver.last_rows);
     return -1;
   }
-  for (size_t i = 0; i < w->bodies.size(); i++) {
-    const btMultiBody *mb = w->bodies[i].mb;
+  for (size_t i = 0; i < w->multibodies.size(); i++) {
+    const btMultiBody *mb = w->multibodies[i];
     const btVector3 p = mb->getBasePos(), v = mb->getBaseVel(), o = mb->getBaseOmega();
     if (!std::isfinite(p.x() + p.y() + p.z() + v.x() + v.y() + v.z() + o.x() + o.y() + o.z())) {
-      std::snprintf(err, errlen, "the state of body %zu is not finite", i);
+      std::snprintf(err, errlen, "the state of multibody %zu is not finite", i);
       return -1;
     }
   }
   return 0;
 }
 
-void phys_get_pose(const PhysWorld *w, int body, Pose *pose) {
-  const btMultiBody *mb = w->bodies[body].mb;
-  const btVector3 p = mb->getBasePos();
-  const btQuaternion q = mb->getWorldToBaseRot().inverse();
+void phys_get_pose(PhysWorld *w, int body, Pose *pose) {
+  build(w);
+  btQuaternion q;
+  btVector3 p;
+  body_pose(w, body, q, p);
   pose->p[0] = p.x(); pose->p[1] = p.y(); pose->p[2] = p.z();
   pose->q[0] = q.x(); pose->q[1] = q.y(); pose->q[2] = q.z(); pose->q[3] = q.w();
 }
 
-void phys_get_velocity(const PhysWorld *w, int body, double v[3], double omega[3]) {
-  const btMultiBody *mb = w->bodies[body].mb;
-  const btVector3 a = mb->getBaseVel(), o = mb->getBaseOmega();
+void phys_get_velocity(PhysWorld *w, int body, double v[3], double omega[3]) {
+  build(w);
+  btVector3 a, o;
+  body_velocity(w, body, a, o);
   v[0] = a.x(); v[1] = a.y(); v[2] = a.z();
   omega[0] = o.x(); omega[1] = o.y(); omega[2] = o.z();
 }

@@ -1,7 +1,8 @@
 /* physics.h: the C interface to the Bullet Featherstone world (implemented in bullet.cc).
  *
- * No Bullet type crosses this header. Bodies are integer ids; every body is a Featherstone
- * multibody base (a free 6-DOF body, or a fixed one welded to the ground). Elements do not
+ * No Bullet type crosses this header. Bodies are integer ids; a body is a Featherstone
+ * multibody base (a free 6-DOF body, or a fixed one welded to the ground) or, when welded
+ * to another body (phys_weld), a fixed link of that body's multibody. Elements do not
  * live here: each step the caller hands over force *rows* (PhysRow), one scalar constraint
  * each, that the bridge turns into compliant constraint rows of a custom
  * btMultiBodyConstraint and solves with a direct solver (Cholesky of the MLCP matrix). A compliant row with
@@ -30,6 +31,11 @@ typedef struct {
   double C;           /* constraint value now: m or rad */
   double k;           /* stiffness: N/m or N m/rad, > 0 */
   double c;           /* damping: N s/m or N m s/rad, >= 0 */
+  double bias;        /* N or N m: a force the row adds, so that
+                       *   f = bias - k (C + h dC/dt) - c dC/dt.
+                       * A nonlinear element linearised about its current state sets C = 0,
+                       * bias = its force now, k and c its tangents. A row with k = c = 0 is
+                       * a plain force (bias), applied outside the implicit solve. */
 } PhysRow;
 
 typedef struct {
@@ -46,6 +52,11 @@ void phys_destroy(PhysWorld *w);
  * body ignores mass and inertia. Returns the body id (0, 1, ...). */
 int phys_add_body(PhysWorld *w, double mass, const double inertia[3], const Pose *pose, int fixed);
 
+/* Welds `body` to `to`: it becomes a fixed link of the multibody `to` belongs to, keeping
+ * its pose relative to `to` (a welded part). Only before the first row group or step; -1 on
+ * a bad id, a second weld of the same body or a loop. A body welded to a fixed one is fixed. */
+int phys_weld(PhysWorld *w, int body, int to);
+
 /* Declares a group of `nrows` rows between two bodies (a beam element has 6). Returns the
  * group id. All groups must be declared before the first step. */
 int phys_add_row_group(PhysWorld *w, int body_a, int body_b, int nrows);
@@ -60,9 +71,9 @@ void phys_set_external(PhysWorld *w, int body, const double force[3], const doub
  * non-finite state). */
 int phys_step(PhysWorld *w, char *err, size_t errlen);
 
-void phys_get_pose(const PhysWorld *w, int body, Pose *pose);
+void phys_get_pose(PhysWorld *w, int body, Pose *pose);
 /* Linear velocity of the body frame origin and angular velocity, world. */
-void phys_get_velocity(const PhysWorld *w, int body, double v[3], double omega[3]);
+void phys_get_velocity(PhysWorld *w, int body, double v[3], double omega[3]);
 
 /* Forces of a group's rows in the last step (N or N m), nrows of them. */
 void phys_row_forces(const PhysWorld *w, int group, double *force);
