@@ -2,6 +2,8 @@
  * See beam.h for the formulation. */
 #include "elements/beam.h"
 
+#include "util/so3.h"
+
 #include <string.h>
 
 static double shear_factor(double EI, double kGA, double L, int euler_bernoulli) {
@@ -67,24 +69,6 @@ void beam_init(BeamElement *e, const BeamProps *p, double L) {
   e->shear_centre[0] = e->shear_centre[1] = 0.0;
 }
 
-/* Inverse of the left Jacobian of SO(3): d(theta)/dt = Jinv(theta) omega, omega being the
- * relative angular velocity in the reference frame. */
-static void so3_left_jacobian_inv(const double th[3], double J[3][3]) {
-  const double a = v3_norm(th);
-  double c2;
-  if (a < 1e-4)
-    c2 = 1.0 / 12.0 + a * a / 720.0;
-  else
-    c2 = 1.0 / (a * a) - (1.0 + cos(a)) / (2.0 * a * sin(a));
-  const double S[3][3] = {{0, -th[2], th[1]}, {th[2], 0, -th[0]}, {-th[1], th[0], 0}};
-  for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++) {
-      double s2 = 0.0;
-      for (int k = 0; k < 3; k++) s2 += S[i][k] * S[k][j];
-      J[i][j] = (i == j ? 1.0 : 0.0) - 0.5 * S[i][j] + c2 * s2;
-    }
-}
-
 /* Mid-points of the line at section offset (y, z), carried by a (at +L/2) and by b (at -L/2). */
 static void mid_points(const BeamElement *e, const Pose *A, const Pose *B, const double off[2],
                        double Pa[3], double Pb[3]) {
@@ -103,10 +87,8 @@ void beam_rows(const BeamElement *e, const Pose *Ta, const Pose *Tb, PhysRow row
   v3_sub(dc, Pcb, Pca);
   v3_sub(ds, Psb, Psa);
 
-  double qa_inv[4], qrel[4], th[3], Jinv[3][3];
-  q_conj(qa_inv, A.q);
-  q_mul(qrel, qa_inv, B.q);
-  q_to_rotvec(th, qrel);
+  double th[3], Jinv[3][3];
+  so3_relative_rotvec(A.q, B.q, th);
   so3_left_jacobian_inv(th, Jinv);
 
   for (int i = 0; i < 6; i++) {
