@@ -184,7 +184,15 @@ static void progress(void *user, double t, double t_end, const char *what) {
 
 static void log_model(FILE *log, const Model *m) {
   fprintf(log, "rig %s (%s)\n", m->rig, m->file);
-  fprintf(log, "model: %d bodies, %d beam elements, %d loads\n", m->nbody, m->nelem, m->nload);
+  fprintf(log, "model: %d bodies, %d beam elements, %d force elements, %d loads\n", m->nbody, m->nelem, m->nforce,
+          m->nload);
+  for (int f = 0; f < m->nforce; f++) {
+    static const char *const kinds[] = {"bush", "spring", "damper", "bump stop"};
+    const ModelForce *fe = &m->force[f];
+    fprintf(log, "  %s %s: %s -> %s\n", kinds[fe->type], fe->name, m->body[fe->body_a].name, m->body[fe->body_b].name);
+  }
+  for (int i = 0; i < m->nbody; i++)
+    if (m->body[i].weld >= 0) fprintf(log, "  %s welded to %s\n", m->body[i].name, m->body[m->body[i].weld].name);
   for (int b = 0; b < m->nbeam; b++) {
     const ModelBeam *beam = &m->beam[b];
     const char *theory = beam->theory_eb ? "Euler-Bernoulli" : "Timoshenko";
@@ -205,6 +213,12 @@ static void log_model(FILE *log, const Model *m) {
   }
   if (m->test.type == TEST_MODES)
     fprintf(log, "test: modes, the first %d natural frequencies of the linearised model\n", m->test.modes);
+  else if (m->test.type == TEST_WHEEL_TRAVEL)
+    fprintf(log, "test: wheel_travel, %s, %s input, amplitude %.6g mm, period %.6g s, %s, step %.6g s\n",
+            m->test.travel == TRAVEL_OPPOSITE ? "opposite" : "parallel",
+            m->test.input == INPUT_SINE ? "sine" : m->test.input == INPUT_RAMP ? "ramp" : "table",
+            m->test.amplitude * 1e3, m->test.period,
+            m->test.dynamic ? "dynamic" : "quasi-static", m->test.step);
   else
     fprintf(log, "test: static_load, %s solver, step %.6g s, ramp %.6g s, max %.6g s\n",
             m->test.solver == SOLVER_EXPLICIT ? "explicit" : "implicit", m->test.step, m->test.ramp,

@@ -8,23 +8,7 @@ materials:
     E: 210000           # MPa
     nu: 0.3
     density: 7.85e-6    # kg/mm^3
-profiles:
-  - name: centre        # 190 mm developed length: soft in torsion, the middle of the beam
-    shape: channel
-    web: 30             # mm, midline
-    flange: 80
-    flare: 25           # deg, legs leaning outwards
-    thickness: 6
-    rotate: 180         # opening downwards
-    offset: [0, 35]     # mm: the web 35 mm above the beam axis
-  - name: end           # 260 mm developed length, where the beam is welded to the arms
-    shape: channel
-    web: 100
-    flange: 80
-    flare: 8
-    thickness: 6
-    rotate: 180
-    offset: [0, 35]
+profiles: !include torsion_beam_profiles.yaml
 torsion_beams:
   - name: tb
     from: [0, 550, 0]   # mm, left end

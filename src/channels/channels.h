@@ -8,7 +8,7 @@
 
 #include <stddef.h>
 
-#define CHANNELS_MAX 64
+#define CHANNELS_MAX 128
 #define KPI_MAX 64 /* modes: up to 50 frequencies */
 
 typedef struct {

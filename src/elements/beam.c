@@ -110,18 +110,3 @@ void beam_rows(const BeamElement *e, const Pose *Ta, const Pose *Tb, PhysRow row
     }
   }
 }
-
-void beam_end_load(const PhysRow rows[6], const double row_force[6], const double about[3],
-                   double force[3], double moment[3]) {
-  v3_set(force, 0, 0, 0);
-  v3_set(moment, 0, 0, 0);
-  for (int i = 0; i < 6; i++) {
-    double f[3], r[3], rf[3];
-    v3_scale(f, rows[i].lin, row_force[i]);
-    v3_add(force, force, f);
-    v3_sub(r, rows[i].point, about);
-    v3_cross(rf, r, f);
-    v3_add(moment, moment, rf);
-    v3_axpy(moment, row_force[i], rows[i].ang);
-  }
-}

@@ -63,9 +63,4 @@ void beam_init(BeamElement *e, const BeamProps *p, double L);
 /* The six rows of the element for world poses Ta, Tb of bodies a and b. */
 void beam_rows(const BeamElement *e, const Pose *Ta, const Pose *Tb, PhysRow rows[6]);
 
-/* Force (N) and moment about the world point `about` (N m) that the element exerts on body b,
- * from its six rows and their forces; body a gets the opposite. */
-void beam_end_load(const PhysRow rows[6], const double row_force[6], const double about[3],
-                   double force[3], double moment[3]);
-
 #endif

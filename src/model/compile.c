@@ -138,7 +138,7 @@ static int compile_beam(Compiler *c, const SpecNode *item, ModelBeam *b) {
   if (spec_check_keys(c->spec, item, "beam", keys, c->err)) return -1;
   int is;
   double beta;
-  if (compile_beam_common(c, item, b, &beta) || compile_lookup(c, item, "section", 1, &is) ||
+  if (compile_beam_common(c, item, NULL, b, &beta) || compile_lookup(c, item, "section", 1, &is) ||
       spec_int(c->spec, item, "elements", 1, &b->elements, c->err))
     return -1;
   if (b->elements < 1 || b->elements > MAX_ELEMENTS) {
@@ -203,8 +203,8 @@ static int compile_no_beams(Compiler *c, const SpecNode *model) {
 static int compile_supports(Compiler *c, const SpecNode *model) {
   static const char *const keys[] = {"type", "node", NULL};
   static const char *const types[] = {"clamp", NULL};
-  const SpecNode *list = compile_seq(c, model, "supports", 1);
-  if (!list) return -1;
+  const SpecNode *list = compile_seq(c, model, "supports", 0);
+  if (!list) return spec_get(model, "supports") ? -1 : 0;
   for (int i = 0; i < list->n; i++) {
     const SpecNode *item = list->items[i];
     int type, body;
@@ -221,8 +221,8 @@ static int compile_supports(Compiler *c, const SpecNode *model) {
 Model *model_compile(const Spec *spec, SpecError *err) {
   static const char *const root_keys[] = {"rig", "description", "model", "set", "test", NULL};
   static const char *const model_keys[] = {"materials", "sections", "profiles", "beams",
-                                           "torsion_beams", "supports", NULL};
-  Compiler c = {spec, err, calloc(1, sizeof(Model)), 0, 0, NULL, NULL, 0, 0, 0};
+                                           "torsion_beams", "supports", "ctba", NULL};
+  Compiler c = {spec, err, calloc(1, sizeof(Model)), 0, 0, NULL, NULL, 0, 0, 0, 0, 0};
   Model *m = c.m;
   const SpecNode *root = spec_root(spec);
   const char *rig, *description;
@@ -237,7 +237,7 @@ Model *model_compile(const Spec *spec, SpecError *err) {
   if (rc == 0)
     rc = spec_check_keys(spec, model, "model", model_keys, err) || compile_library(&c, model) ||
          compile_profiles(&c, model) || compile_beams(&c, model) || compile_torsion_beams(&c, model) ||
-         compile_no_beams(&c, model) || compile_supports(&c, model) || compile_test(&c, root);
+         compile_ctba(&c, model) || compile_no_beams(&c, model) || compile_supports(&c, model) || compile_test(&c, root);
   free(c.mat);
   free(c.sec);
   if (rc) {
@@ -257,6 +257,8 @@ void model_free(Model *m) {
   free(m->profile);
   free(m->elem);
   free(m->load);
+  free(m->force);
+  free(m->point);
   free(m);
 }
 
@@ -274,3 +276,16 @@ int model_find_body(const Model *m, const char *name) {
   }
   return -1;
 }
+
+int model_find_point(const Model *m, const char *name) {
+  for (int i = 0; i < m->npoint; i++)
+    if (strcmp(m->point[i].name, name) == 0) return i;
+  return -1;
+}
+
+int model_root(const Model *m, int b) {
+  while (m->body[b].weld >= 0) b = m->body[b].weld;
+  return b;
+}
+
+int model_force_rows(const ModelForce *f) { return f->type == FORCE_BUSH ? 6 : 1; }

@@ -30,7 +30,7 @@ typedef struct {
   int nmat, nsec;
   Material *mat;
   Section *sec;
-  int beam_cap, body_cap, elem_cap; /* allocated lengths of m->beam, m->body, m->elem */
+  int beam_cap, body_cap, elem_cap, force_cap, point_cap; /* allocated lengths of the model's arrays */
 } Compiler;
 
 /* Fails at map[key] (or at map when key is NULL or absent) with msg; returns -1. */
@@ -54,11 +54,17 @@ int compile_lookup(Compiler *c, const SpecNode *item, const char *key, int is_se
 /* Appends a zeroed beam / element to the model (the arrays grow). */
 ModelBeam *compile_push_beam(Compiler *c);
 BeamElement *compile_push_element(Compiler *c);
-/* from, to, z_axis of a beam item -> b->frame and b->length. */
-int compile_axis(Compiler *c, const SpecNode *item, ModelBeam *b);
-/* What every beam item has: from, to, z_axis, material, theory (optional, default
- * timoshenko) and damping (optional, s, default 0) into b and *beta. */
-int compile_beam_common(Compiler *c, const SpecNode *item, ModelBeam *b, double *beta);
+/* Appends a body (weld -1, identity pose), a force element (zeroed) or a named point (world
+ * position, stored in the body's coordinates; returns its id). */
+ModelBody *compile_push_body(Compiler *c);
+ModelForce *compile_push_force(Compiler *c);
+int compile_push_point(Compiler *c, const char *name, int body, const double world[3]);
+/* from, to (or `ends`, 6 numbers in m, when a template places the beam), z_axis of a beam
+ * item -> b->frame and b->length. */
+int compile_axis(Compiler *c, const SpecNode *item, const double *ends, ModelBeam *b);
+/* What every beam item has: from and to (unless `ends`), z_axis, material, theory
+ * (optional, default timoshenko) and damping (optional, s, default 0) into b and *beta. */
+int compile_beam_common(Compiler *c, const SpecNode *item, const double *ends, ModelBeam *b, double *beta);
 /* Material constants into b; a beam needs density > 0. */
 int compile_beam_material(Compiler *c, ModelBeam *b, const Material *mat);
 /* elements + 1 node bodies along b's axis at s[i] (m; NULL: equally spaced), massless until
@@ -71,6 +77,16 @@ void compile_lump(Compiler *c, const BeamElement *e, double rho, double A, doubl
 
 int compile_profiles(Compiler *c, const SpecNode *model);
 int compile_torsion_beams(Compiler *c, const SpecNode *model);
+/* One torsion beam from its item; `ends` (m) as in compile_axis. */
+int compile_torsion_beam(Compiler *c, const SpecNode *item, const double *ends, ModelBeam *b);
+/* A law at map[key]: a number (a coefficient, y_scale / x_scale SI per file unit) or a table
+ * [[x, y], ...] (x_scale, y_scale SI per file unit). */
+int compile_law(Compiler *c, const SpecNode *map, const char *key, double x_scale, double y_scale, Law *law);
+/* A table [[x, y], ...] at node: >= 2 rows, x strictly increasing, all finite. */
+int compile_table_node(Compiler *c, const SpecNode *node, double x_scale, double y_scale, Table *t);
+/* Three laws [x, y, z] at map[key], each a number or a table. */
+int compile_law3(Compiler *c, const SpecNode *map, const char *key, double x_scale, double y_scale, Law law[3]);
+int compile_ctba(Compiler *c, const SpecNode *model);
 int compile_test(Compiler *c, const SpecNode *root);
 
 #endif

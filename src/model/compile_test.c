@@ -95,12 +95,111 @@ static int compile_modes(Compiler *c, const SpecNode *test) {
   return 0;
 }
 
+/* Settling of a quasi-static point: every free body slower than velocity (mm/s) and
+ * angular_velocity (deg/s) for `steps` steps in a row, within max_time (s). */
+static int compile_point_settle(Compiler *c, const SpecNode *test, ModelTest *t) {
+  static const char *const keys[] = {"velocity", "angular_velocity", "steps", "max_time", NULL};
+  const SpecNode *settle = spec_get(test, "settle");
+  if (!settle) return spec_fail(c->err, c->spec, test, "missing required key 'settle'");
+  if (spec_check_keys(c->spec, settle, "test.settle", keys, c->err) ||
+      compile_positive(c, settle, "velocity", 1, 0, &t->settle_velocity) ||
+      compile_positive(c, settle, "angular_velocity", 1, 0, &t->settle_angular) ||
+      compile_positive(c, settle, "max_time", 1, 0, &t->settle_time))
+    return -1;
+  t->settle_velocity *= MM;
+  t->settle_angular *= DEG;
+  t->settle_steps = 5;
+  if (spec_int(c->spec, settle, "steps", 0, &t->settle_steps, c->err) < 0) return -1;
+  if (t->settle_steps < 1) return compile_fail_at(c, settle, "steps", "steps must be >= 1");
+  return 0;
+}
+
+static int compile_wheel_travel(Compiler *c, const SpecNode *test) {
+  static const char *const keys[] = {"type", "travel", "amplitude", "input", "table", "points", "period",
+                                     "frequency", "output_step", "step", "settle", "gravity",
+                                     "actuator_stiffness", NULL};
+  static const char *const travels[] = {"opposite", "parallel", NULL};
+  static const char *const inputs[] = {"sine", "ramp", "table", NULL};
+  Model *m = c->m;
+  ModelTest *t = &m->test;
+  if (spec_check_keys(c->spec, test, "test", keys, c->err)) return -1;
+  if (m->nwheel != 2)
+    return spec_fail(c->err, c->spec, test, "wheel_travel needs a model with two wheels (a 'ctba')");
+  int travel, input = 0;
+  if (spec_enum(c->spec, test, "travel", 1, travels, &travel, c->err) ||
+      spec_enum(c->spec, test, "input", 0, inputs, &input, c->err) < 0 ||
+      compile_positive(c, test, "step", 1, 0, &t->step))
+    return -1;
+  t->travel = (TravelMode)travel;
+  t->input = (InputShape)input;
+  const SpecNode *table = spec_get(test, "table");
+  if (t->input == INPUT_TABLE) {
+    if (!table) return spec_fail(c->err, c->spec, test, "input: table needs a 'table' of [time s, travel mm] rows");
+    if (spec_get(test, "amplitude")) return compile_fail_at(c, test, "amplitude", "'amplitude' does not apply to input: table");
+    if (compile_table_node(c, table, 1.0, MM, &t->input_table)) return -1;
+    if (t->input_table.x[0] != 0.0) return spec_fail(c->err, c->spec, table, "the input table must start at time 0");
+    t->period = t->input_table.x[t->input_table.n - 1];
+    for (int i = 0; i < t->input_table.n; i++) t->amplitude = fmax(t->amplitude, fabs(t->input_table.y[i]));
+  } else {
+    if (table) return compile_fail_at(c, test, "table", "'table' applies to input: table only");
+    if (compile_positive(c, test, "amplitude", 1, 0, &t->amplitude)) return -1;
+    t->amplitude *= MM;
+  }
+  double frequency = 0.0;
+  const int has_f = compile_positive(c, test, "frequency", 0, 0, &frequency);
+  if (has_f < 0) return -1;
+  t->dynamic = has_f == 0;
+  if (t->dynamic) {
+    if (spec_get(test, "period")) return compile_fail_at(c, test, "period", "give 'frequency' (dynamic) or 'period' (quasi-static), not both");
+    if (spec_get(test, "points")) return compile_fail_at(c, test, "points", "'points' applies to the quasi-static test (no 'frequency')");
+    if (t->input == INPUT_TABLE) return compile_fail_at(c, test, "frequency", "a table input runs at its own times: no 'frequency'");
+    t->period = 1.0 / frequency;
+  } else if (t->input != INPUT_TABLE) {
+    if (compile_positive(c, test, "period", 1, 0, &t->period)) return -1;
+  } else if (spec_get(test, "period")) {
+    return compile_fail_at(c, test, "period", "a table input's period is its last time");
+  }
+  t->points = 41;
+  if (!t->dynamic && spec_int(c->spec, test, "points", 0, &t->points, c->err) < 0) return -1;
+  if (t->points < 3 || t->points > 10001) return compile_fail_at(c, test, "points", "points must be 3 to 10001");
+  if (t->step > t->period / 4) return compile_fail_at(c, test, "step", "step is longer than a quarter of the period");
+  double output_step = t->step;
+  if (compile_positive(c, test, "output_step", 0, 0, &output_step) < 0) return -1;
+  if (!t->dynamic && spec_get(test, "output_step"))
+    return compile_fail_at(c, test, "output_step", "the quasi-static test records its points; output_step applies with 'frequency'");
+  t->record_every = (int)floor(output_step / t->step + 1e-6);
+  if (t->record_every < 1 || fabs(t->record_every * t->step - output_step) > 1e-9 * output_step)
+    return compile_fail_at(c, test, "output_step", "output_step must be a whole multiple of step");
+  if (compile_point_settle(c, test, t)) return -1;
+  if ((t->settle_time + t->period) / t->step > MAX_STEPS)
+    return compile_fail_at(c, test, "step", "the run would take more than 1e9 steps");
+  double k = 1e6; /* N/mm: 5 um under 5 kN; the channels use the actual heights */
+  if (compile_positive(c, test, "actuator_stiffness", 0, 0, &k) < 0) return -1;
+  t->actuator_k = k / MM;
+  if (spec_vector(c->spec, test, "gravity", 0, 3, t->gravity, c->err) < 0) return -1;
+  v3_scale(t->gravity, t->gravity, MM);
+  m->nactuator = 2;
+  for (int a = 0; a < 2; a++) {
+    m->actuator[a].point = m->wheel[a].centre;
+    m->actuator[a].k = t->actuator_k;
+  }
+  return 0;
+}
+
 int compile_test(Compiler *c, const SpecNode *root) {
-  static const char *const types[] = {"static_load", "modes", NULL};
+  static const char *const types[] = {"static_load", "modes", "wheel_travel", NULL};
   const SpecNode *test = spec_get(root, "test");
   if (!test) return spec_fail(c->err, c->spec, root, "missing required key 'test'");
   int type;
   if (spec_enum(c->spec, test, "type", 1, types, &type, c->err)) return -1;
   c->m->test.type = (TestType)type;
-  return type == TEST_MODES ? compile_modes(c, test) : compile_static_load(c, test);
+  switch (c->m->test.type) {
+    case TEST_MODES:
+      return compile_modes(c, test);
+    case TEST_WHEEL_TRAVEL:
+      return compile_wheel_travel(c, test);
+    case TEST_STATIC_LOAD:
+      break;
+  }
+  return compile_static_load(c, test);
 }

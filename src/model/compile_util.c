@@ -109,23 +109,51 @@ BeamElement *compile_push_element(Compiler *c) {
   return &c->m->elem[c->m->nelem++];
 }
 
-static ModelBody *push_body(Compiler *c) {
+ModelBody *compile_push_body(Compiler *c) {
   c->m->body = grow(c->m->body, c->m->nbody, &c->body_cap, sizeof *c->m->body);
-  return &c->m->body[c->m->nbody++];
+  ModelBody *b = &c->m->body[c->m->nbody++];
+  b->weld = -1;
+  pose_identity(&b->pose0);
+  return b;
+}
+
+ModelForce *compile_push_force(Compiler *c) {
+  c->m->force = grow(c->m->force, c->m->nforce, &c->force_cap, sizeof *c->m->force);
+  return &c->m->force[c->m->nforce++];
+}
+
+int compile_push_point(Compiler *c, const char *name, int body, const double world[3]) {
+  c->m->point = grow(c->m->point, c->m->npoint, &c->point_cap, sizeof *c->m->point);
+  ModelPoint *p = &c->m->point[c->m->npoint];
+  snprintf(p->name, sizeof p->name, "%s", name);
+  p->body = body;
+  v3_copy(p->world0, world);
+  double q_inv[4], d[3];
+  const Pose *T = &c->m->body[body].pose0;
+  v3_sub(d, world, T->p);
+  q_conj(q_inv, T->q);
+  q_rotate(p->p, q_inv, d);
+  return c->m->npoint++;
 }
 
 /* --- beams ------------------------------------------------------------------------------- */
 
-int compile_axis(Compiler *c, const SpecNode *item, ModelBeam *b) {
+int compile_axis(Compiler *c, const SpecNode *item, const double *ends, ModelBeam *b) {
   double p0[3], p1[3], z[3], ex[3], ey[3], ez[3], cross[3];
-  if (spec_vector(c->spec, item, "from", 1, 3, p0, c->err) || spec_vector(c->spec, item, "to", 1, 3, p1, c->err) ||
-      spec_vector(c->spec, item, "z_axis", 1, 3, z, c->err))
-    return -1;
-  v3_scale(p0, p0, MM);
-  v3_scale(p1, p1, MM);
+  if (ends) {
+    v3_copy(p0, ends);
+    v3_copy(p1, ends + 3);
+  } else {
+    if (spec_vector(c->spec, item, "from", 1, 3, p0, c->err) || spec_vector(c->spec, item, "to", 1, 3, p1, c->err))
+      return -1;
+    v3_scale(p0, p0, MM);
+    v3_scale(p1, p1, MM);
+  }
+  if (spec_vector(c->spec, item, "z_axis", 1, 3, z, c->err)) return -1;
   v3_sub(ex, p1, p0);
   b->length = v3_norm(ex);
-  if (b->length < 1e-9) return compile_fail_at(c, item, "to", "zero-length beam: 'from' and 'to' coincide");
+  if (b->length < 1e-9)
+    return compile_fail_at(c, item, ends ? NULL : "to", "zero-length beam: its two ends coincide");
   v3_cross(cross, ex, z);
   if (v3_norm(z) == 0.0 || v3_norm(cross) < 1e-6 * b->length * v3_norm(z))
     return compile_fail_at(c, item, "z_axis", "z_axis must be non-zero and not parallel to the beam");
@@ -139,11 +167,11 @@ int compile_axis(Compiler *c, const SpecNode *item, ModelBeam *b) {
   return 0;
 }
 
-int compile_beam_common(Compiler *c, const SpecNode *item, ModelBeam *b, double *beta) {
+int compile_beam_common(Compiler *c, const SpecNode *item, const double *ends, ModelBeam *b, double *beta) {
   static const char *const theories[] = {"timoshenko", "euler_bernoulli", NULL};
   int im, theory = 0;
   *beta = 0.0;
-  if (compile_axis(c, item, b) || compile_lookup(c, item, "material", 0, &im) ||
+  if (compile_axis(c, item, ends, b) || compile_lookup(c, item, "material", 0, &im) ||
       spec_enum(c->spec, item, "theory", 0, theories, &theory, c->err) < 0 ||
       compile_positive(c, item, "damping", 0, 1, beta) < 0 || compile_beam_material(c, b, &c->mat[im]))
     return -1;
@@ -166,7 +194,7 @@ void compile_beam_nodes(Compiler *c, ModelBeam *b, int elements, const double *s
   b->first_body = c->m->nbody;
   b->first_elem = c->m->nelem;
   for (int i = 0; i <= elements; i++) {
-    ModelBody *body = push_body(c);
+    ModelBody *body = compile_push_body(c);
     snprintf(body->name, sizeof body->name, "%s.node%d", b->name, i);
     body->pose0 = b->frame;
     const double x[3] = {s ? s[i] : b->length * i / elements, 0, 0};

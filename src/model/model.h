@@ -8,6 +8,10 @@
 #define CTBARIG_MODEL_H
 
 #include "elements/beam.h"
+#include "elements/bumpstop.h"
+#include "elements/bush.h"
+#include "elements/damper.h"
+#include "elements/spring.h"
 #include "model/profile.h"
 #include "model/section.h"
 #include "spec/spec.h"
@@ -26,7 +30,48 @@ typedef struct {
                           * sections' centroid, off the axis; zero for other bodies) */
   Pose pose0;            /* initial pose, world (m) */
   int fixed;             /* welded to the ground */
+  int weld;              /* the body this one is welded to (a fixed link of that body's
+                          * Featherstone multibody), or -1: the base of its own */
 } ModelBody;
+
+/* A force element between two bodies (spring, damper, bump stop: one row along their line;
+ * bush: six rows). Only the member of its type is used. */
+typedef enum { FORCE_BUSH, FORCE_SPRING, FORCE_DAMPER, FORCE_BUMPSTOP } ForceType;
+
+typedef struct {
+  char name[MODEL_NAME + 16]; /* "axle.spring_L" */
+  ForceType type;
+  int body_a, body_b;
+  Bush bush;
+  Spring spring;
+  Damper damper;
+  BumpStop bumpstop;
+} ModelForce;
+
+/* A named point on a body (a template's hardpoints), for channels, actuators and frames. */
+typedef struct {
+  char name[MODEL_NAME + 32]; /* "axle.wheel_centre_L" */
+  int body;
+  double p[3];           /* m, body coordinates */
+  double world0[3];      /* m, world, at the design position */
+} ModelPoint;
+
+/* A wheel as K&C rigs see it: its centre (where the rig's pad acts), its spin axis and the
+ * pivot bush of its trailing arm. wheel[0] is the left (y > 0), wheel[1] the right. */
+typedef struct {
+  int centre;            /* point id of the wheel centre */
+  double spin_axis[3];   /* unit, outward, in the centre's body coordinates */
+  int pivot;             /* force id of the arm's pivot bush, or -1 */
+  int pivot_point;       /* point id of the pivot, or -1 */
+} ModelWheel;
+
+/* An actuator of the rig: one row holding the height (world z) of a point at the
+ * scenario's target, stiff enough that its compliance does not matter (the channels use the
+ * point's actual height). */
+typedef struct {
+  int point;
+  double k;              /* N/m */
+} ModelActuator;
 
 #define MODEL_MAX_STATIONS 8
 
@@ -75,7 +120,9 @@ typedef struct {
   double moment[3]; /* N m, world */
 } ModelLoad;
 
-typedef enum { TEST_STATIC_LOAD, TEST_MODES } TestType;
+typedef enum { TEST_STATIC_LOAD, TEST_MODES, TEST_WHEEL_TRAVEL } TestType;
+typedef enum { TRAVEL_OPPOSITE, TRAVEL_PARALLEL } TravelMode;
+typedef enum { INPUT_SINE, INPUT_RAMP, INPUT_TABLE } InputShape;
 typedef enum { SOLVER_IMPLICIT, SOLVER_EXPLICIT } SolverMethod;
 
 typedef struct {
@@ -94,6 +141,19 @@ typedef struct {
   double probe_dir[3];  /* unit direction of the first load's force (or moment) */
   int probe_is_rotation; /* 1 when the first load is a pure moment */
   int modes;            /* TEST_MODES: how many natural frequencies */
+  /* TEST_WHEEL_TRAVEL: the wheel centres' heights follow `input` (opposite: left +u, right
+   * -u; parallel: both +u). Quasi-static: `points` equilibria, the input moving between them
+   * in period / (points - 1) and held until settled (at most settle_time each). Dynamic:
+   * the input in real time over `period`, recorded every record_every steps. */
+  TravelMode travel;
+  InputShape input;
+  double amplitude;     /* m */
+  Table input_table;    /* INPUT_TABLE: time (s, from 0 to period) -> travel (m) */
+  int points;
+  double period;        /* s */
+  int dynamic;
+  double settle_time;   /* s, per quasi-static point */
+  double actuator_k;    /* N/m */
 } ModelTest;
 
 typedef struct {
@@ -109,6 +169,14 @@ typedef struct {
   BeamElement *elem;     /* body ids in elements are model body ids */
   int nload;
   ModelLoad *load;
+  int nforce;
+  ModelForce *force;
+  int npoint;
+  ModelPoint *point;
+  int nwheel;            /* 0, or 2 (left, right) when a template made wheels */
+  ModelWheel wheel[2];
+  int nactuator;
+  ModelActuator actuator[2];
   ModelTest test;
 } Model;
 
@@ -121,5 +189,14 @@ void model_profile_at(const ModelBeam *b, double s, Profile *out);
 
 /* Body id by name ("beam.end"), or -1. */
 int model_find_body(const Model *m, const char *name);
+
+/* Point id by name ("axle.wheel_centre_L"), or -1. */
+int model_find_point(const Model *m, const char *name);
+
+/* The body at the base of b's multibody (b itself unless welded). */
+int model_root(const Model *m, int b);
+
+/* Number of rows of force element f (6 for a bush, 1 otherwise). */
+int model_force_rows(const ModelForce *f);
 
 #endif

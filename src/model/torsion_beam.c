@@ -306,16 +306,18 @@ static int expand(Compiler *c, const SpecNode *item, ModelBeam *b, double beta) 
   return 0;
 }
 
-static int compile_torsion_beam(Compiler *c, const SpecNode *item, ModelBeam *b) {
+int compile_torsion_beam(Compiler *c, const SpecNode *item, const double *ends, ModelBeam *b) {
   static const char *const keys[] = {"name", "from", "to", "z_axis", "material", "theory", "damping",
                                      "warping", "warping_shear", "shear_centre_offset", "regions", NULL};
+  static const char *const placed_keys[] = {"z_axis", "material", "theory", "damping", "warping",
+                                            "warping_shear", "shear_centre_offset", "regions", NULL};
   static const char *const warpings[] = {"restrained", "free", NULL};
-  if (spec_check_keys(c->spec, item, "torsion beam", keys, c->err)) return -1;
+  if (spec_check_keys(c->spec, item, "torsion beam", ends ? placed_keys : keys, c->err)) return -1;
   int warping = 0;
   double beta;
   b->shear_centre_offset = 1;
   b->warping_shear = 1;
-  if (compile_beam_common(c, item, b, &beta) ||
+  if (compile_beam_common(c, item, ends, b, &beta) ||
       spec_enum(c->spec, item, "warping", 0, warpings, &warping, c->err) < 0 ||
       spec_bool(c->spec, item, "warping_shear", 0, &b->warping_shear, c->err) < 0 ||
       spec_bool(c->spec, item, "shear_centre_offset", 0, &b->shear_centre_offset, c->err) < 0 ||
@@ -338,7 +340,7 @@ int compile_torsion_beams(Compiler *c, const SpecNode *model) {
       if (strcmp(c->m->beam[j].name, name) == 0)
         return compile_fail_at(c, list->items[i], "name", "a beam of this name exists already");
     snprintf(b->name, sizeof b->name, "%s", name);
-    if (compile_torsion_beam(c, list->items[i], b)) return -1;
+    if (compile_torsion_beam(c, list->items[i], NULL, b)) return -1;
   }
   return 0;
 }

@@ -14,6 +14,7 @@ static json_t *solver_json(const Model *m, const RunInfo *info) {
   json_object_set_new(s, "rows_per_step", json_integer(info->rows));
   json_object_set_new(s, "bodies", json_integer(m->nbody));
   json_object_set_new(s, "beam_elements", json_integer(m->nelem));
+  json_object_set_new(s, "force_elements", json_integer(m->nforce));
   json_object_set_new(s, "linear_solver",
                       json_string(expl ? "none (forces applied with addBaseForce)"
                                        : "btMultiBodyMLCPConstraintSolver, per-row CFM; LAPACK Cholesky "
@@ -35,6 +36,25 @@ static json_t *settle_json(const Model *m, const RunInfo *info) {
   json_object_set_new(s, "force_tolerance", json_real(m->test.settle_force));
   json_object_set_new(s, "steps_required", json_integer(m->test.settle_steps));
   return s;
+}
+
+/* The wheel-centre compliance, in file units: rows x, y, z (mm) and rx, ry, rz (deg) of the
+ * left then the right centre; columns Fx, Fy, Fz (N) and Mx, My, Mz (N m) at them. */
+static json_t *compliance_json(const ScenarioResult *r) {
+  json_t *c = json_object(), *rows = json_array();
+  for (int i = 0; i < 12; i++) {
+    json_t *row = json_array();
+    for (int j = 0; j < 12; j++) {
+      const double to = (i % 6) < 3 ? 1e3 : 180.0 / M_PI; /* m -> mm, rad -> deg */
+      json_array_append_new(row, number(r->compliance[i][j] * to));
+    }
+    json_array_append_new(rows, row);
+  }
+  json_object_set_new(c, "rows", json_string("x, y, z [mm], rx, ry, rz [deg] of the left, then the right wheel centre"));
+  json_object_set_new(c, "columns", json_string("Fx, Fy, Fz [N], Mx, My, Mz [N m] at the left, then the right wheel centre"));
+  json_object_set_new(c, "axes", json_string("world (ISO 8855), at the design position, actuators removed"));
+  json_object_set_new(c, "matrix", rows);
+  return c;
 }
 
 int output_summary(const char *path, const Model *m, const Channels *ch, const KpiSet *kpi,
@@ -59,6 +79,10 @@ int output_summary(const char *path, const Model *m, const Channels *ch, const K
   json_object_set_new(root, "units", units);
   json_object_set_new(root, "solver", solver_json(m, info));
   json_object_set_new(root, "settle", m->test.type == TEST_MODES ? json_null() : settle_json(m, info));
+  if (info->result && info->result->has_compliance)
+    json_object_set_new(root, "wheel_centre_compliance", compliance_json(info->result));
+  if (info->result && m->test.type == TEST_WHEEL_TRAVEL)
+    json_object_set_new(root, "quasi_static_points", json_integer(info->result->points));
   json_object_set_new(root, "steps", json_integer(info->steps));
   json_object_set_new(root, "simulated_time_s", json_real(info->sim_time));
   json_object_set_new(root, "wall_time_s", number(info->result ? info->result->wall_time : NAN));

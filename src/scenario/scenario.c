@@ -6,6 +6,8 @@ int scenario_run(const Model *m, SimData *d, const ScenarioHooks *hooks, Channel
   switch (m->test.type) {
     case TEST_MODES:
       return scenario_modes(m, d, hooks, ch, kpi, result, err, errlen);
+    case TEST_WHEEL_TRAVEL:
+      return scenario_wheel_travel(m, d, hooks, ch, kpi, result, err, errlen);
     case TEST_STATIC_LOAD:
       break;
   }

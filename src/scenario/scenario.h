@@ -16,6 +16,9 @@ typedef struct {
   double angular_residual;  /* rad/s, fastest turning node at the end */
   double force_residual;  /* -, |loads + reactions| relative to the loads, at the end */
   double wall_time;       /* s */
+  int points;             /* quasi-static points recorded (wheel travel) */
+  int has_compliance;     /* wheel travel: the wheel-centre compliance at the design position */
+  double compliance[12][12]; /* see scenario_wheel_compliance */
 } ScenarioResult;
 
 /* Called about every `progress_period` seconds of wall time with the fraction done. */
@@ -37,6 +40,15 @@ int scenario_static_load(const Model *m, SimData *d, const ScenarioHooks *hooks,
                          KpiSet *kpi, ScenarioResult *result, char *err, size_t errlen);
 int scenario_modes(const Model *m, SimData *d, const ScenarioHooks *hooks, Channels *ch,
                    KpiSet *kpi, ScenarioResult *result, char *err, size_t errlen);
+int scenario_wheel_travel(const Model *m, SimData *d, const ScenarioHooks *hooks, Channels *ch,
+                          KpiSet *kpi, ScenarioResult *result, char *err, size_t errlen);
+
+/* The 12 x 12 compliance of the two wheel centres (rows: x, y, z displacement and x, y, z
+ * rotation of the left, then the right centre, world axes, m and rad; columns: force x, y, z
+ * and moment x, y, z at the left, then the right centre, N and N m) of the model linearised
+ * about the poses `pose` without its actuators: K by central differences of the static row
+ * forces (so preloads give their geometric stiffness), C = G^T K^-1 G. 0, or -1 with err. */
+int scenario_wheel_compliance(const Model *m, const Pose *pose, double C[12][12], char *err, size_t errlen);
 
 /* Natural frequencies (Hz) of the model linearised about its initial pose: K from the
  * element rows (J^T diag(k) J, J by central differences), M lumped; free bodies only.

@@ -6,7 +6,11 @@
  *   sim_actuate    rows and external loads to the world   (physics/)
  *   sim_integrate  Bullet step: direct solve + integrate  (physics/)
  *   sim_sense      poses, velocities and row forces back  (physics/)
- * A scenario (src/scenario/) sets SimData.ext before each step and reads the rest after. */
+ * A scenario (src/scenario/) sets SimData.ext and the actuator targets before each step and
+ * reads the rest after.
+ *
+ * Rows come in groups, in this order: one per beam element (6 rows), one per force element
+ * (6 for a bush, 1 for a spring, damper or bump stop), one per actuator (1 row). */
 #ifndef CTBARIG_SIM_H
 #define CTBARIG_SIM_H
 
@@ -15,6 +19,14 @@
 #include "model/model.h"
 #include "physics/physics.h"
 
+/* What a force element did in the last step (the member of its type). */
+typedef struct {
+  BushOut bush;
+  SpringOut spring;
+  DamperOut damper;
+  BumpStopOut bumpstop;
+} ForceOut;
+
 typedef struct {
   double t;            /* s, simulated time */
   long steps;
@@ -22,11 +34,23 @@ typedef struct {
   Pose *pose;          /* nbody: body poses, world */
   double (*vel)[6];    /* nbody: linear (m/s) and angular (rad/s) velocity, world */
   double (*ext)[6];    /* nbody: external force (N) and torque (N m) for the coming step */
-  int *group;          /* nelem: physics row group of each element */
-  PhysRow *rows;       /* 6 * nelem: element rows of the last step */
-  double *row_force;   /* 6 * nelem: row forces of the last step (N, N m) */
+  double target[2];    /* m: world height each actuator holds its point at */
+  int ngroup;
+  int *group;          /* ngroup: physics row group ids */
+  int *row0;           /* ngroup + 1: first row of each group in rows (row0[ngroup] = total) */
+  PhysRow *rows;       /* rows of the last step */
+  double *row_force;   /* their forces (N, N m) */
+  ForceOut *fout;      /* nforce */
   double diverged_at;  /* m: a body this far from its start means the run has diverged */
 } SimData;
+
+/* Group index of beam element e, force element f, actuator a. */
+static inline int sim_group_elem(const Model *m, int e) { (void)m; return e; }
+static inline int sim_group_force(const Model *m, int f) { return m->nelem + f; }
+static inline int sim_group_actuator(const Model *m, int a) { return m->nelem + m->nforce + a; }
+
+/* Fills row0[0 .. ngroup] (first row of each group, then the total) and returns ngroup. */
+int sim_layout(const Model *m, int *row0);
 
 /* Builds the physics world of the model. NULL with err on failure. */
 SimData *sim_create(const Model *m, char *err, size_t errlen);
@@ -36,9 +60,21 @@ void sim_free(SimData *d);
  * diverged state). */
 int sim_step(const Model *m, SimData *d, char *err, size_t errlen);
 
+/* Every row of the model for the given poses and velocities (the first stage of the step,
+ * also used to linearise the model): rows[row0[g] ..] per group, fout (may be NULL) per
+ * force element. Actuator rows are included when `target` is not NULL. */
+void sim_rows(const Model *m, const Pose *pose, const double (*vel)[6], const double *target,
+              const int *row0, PhysRow *rows, ForceOut *fout);
+
 /* Force and moment (about the body origin) that element e exerts on body `body`
  * (one of its two ends), world, from the last step. */
 void sim_element_load_on(const Model *m, const SimData *d, int e, int body, double force[3],
                          double moment[3]);
+
+/* Force (N, world) and moment (N m, about `about`) that group g exerts on its body b. */
+void sim_group_load_on_b(const SimData *d, int g, const double about[3], double force[3], double moment[3]);
+
+/* World position of point id p now. */
+void sim_point(const Model *m, const SimData *d, int p, double out[3]);
 
 #endif

@@ -6,6 +6,36 @@
 #include <stdlib.h>
 #include <string.h>
 
+static int group_rows(const Model *m, int g) {
+  if (g < m->nelem) return 6;
+  if (g < m->nelem + m->nforce) return model_force_rows(&m->force[g - m->nelem]);
+  return 1;
+}
+
+static void group_bodies(const Model *m, int g, int *a, int *b) {
+  if (g < m->nelem) {
+    *a = m->elem[g].body_a, *b = m->elem[g].body_b;
+  } else if (g < m->nelem + m->nforce) {
+    *a = m->force[g - m->nelem].body_a, *b = m->force[g - m->nelem].body_b;
+  } else { /* an actuator: the ground (any fixed body) against its point's body */
+    const ModelActuator *act = &m->actuator[g - m->nelem - m->nforce];
+    *b = m->point[act->point].body;
+    *a = 0;
+    for (int i = 0; i < m->nbody; i++)
+      if (m->body[i].fixed && m->body[i].weld < 0) {
+        *a = i;
+        break;
+      }
+  }
+}
+
+int sim_layout(const Model *m, int *row0) {
+  const int n = m->nelem + m->nforce + m->nactuator;
+  row0[0] = 0;
+  for (int g = 0; g < n; g++) row0[g + 1] = row0[g] + group_rows(m, g);
+  return n;
+}
+
 SimData *sim_create(const Model *m, char *err, size_t errlen) {
   SimData *d = calloc(1, sizeof *d);
   if (!d) goto oom;
@@ -15,21 +45,36 @@ SimData *sim_create(const Model *m, char *err, size_t errlen) {
   v3_copy(ps.gravity, m->test.gravity);
   ps.explicit_forces = m->test.solver == SOLVER_EXPLICIT;
   d->world = phys_create(&ps);
+  d->ngroup = m->nelem + m->nforce + m->nactuator;
   d->pose = calloc((size_t)m->nbody, sizeof *d->pose);
   d->vel = calloc((size_t)m->nbody, sizeof *d->vel);
   d->ext = calloc((size_t)m->nbody, sizeof *d->ext);
-  d->group = calloc((size_t)m->nelem + 1, sizeof *d->group);
-  d->rows = calloc(6 * (size_t)m->nelem + 1, sizeof *d->rows);
-  d->row_force = calloc(6 * (size_t)m->nelem + 1, sizeof *d->row_force);
-  if (!d->world || !d->pose || !d->vel || !d->ext || !d->group || !d->rows || !d->row_force) goto oom;
+  d->group = calloc((size_t)d->ngroup + 1, sizeof *d->group);
+  d->row0 = calloc((size_t)d->ngroup + 1, sizeof *d->row0);
+  d->fout = calloc((size_t)m->nforce + 1, sizeof *d->fout);
+  if (!d->world || !d->pose || !d->vel || !d->ext || !d->group || !d->row0 || !d->fout) goto oom;
+  sim_layout(m, d->row0);
+  d->rows = calloc((size_t)d->row0[d->ngroup] + 1, sizeof *d->rows);
+  d->row_force = calloc((size_t)d->row0[d->ngroup] + 1, sizeof *d->row_force);
+  if (!d->rows || !d->row_force) goto oom;
   for (int i = 0; i < m->nbody; i++) {
     const ModelBody *b = &m->body[i];
     int id = phys_add_body(d->world, b->mass, b->inertia, &b->pose0, b->fixed);
     if (id != i) goto oom;
     d->pose[i] = b->pose0;
   }
-  for (int e = 0; e < m->nelem; e++)
-    d->group[e] = phys_add_row_group(d->world, m->elem[e].body_a, m->elem[e].body_b, 6);
+  for (int i = 0; i < m->nbody; i++)
+    if (m->body[i].weld >= 0 && phys_weld(d->world, i, m->body[i].weld)) {
+      snprintf(err, errlen, "cannot weld %s to %s", m->body[i].name, m->body[m->body[i].weld].name);
+      sim_free(d);
+      return NULL;
+    }
+  for (int g = 0; g < d->ngroup; g++) {
+    int a, b;
+    group_bodies(m, g, &a, &b);
+    d->group[g] = phys_add_row_group(d->world, a, b, group_rows(m, g));
+  }
+  for (int a = 0; a < m->nactuator; a++) d->target[a] = m->point[m->actuator[a].point].world0[2];
   double extent = 0.1;
   for (int i = 0; i < m->nbody; i++)
     for (int j = 0; j < i; j++) extent = fmax(extent, v3_dist(m->body[i].pose0.p, m->body[j].pose0.p));
@@ -48,22 +93,66 @@ void sim_free(SimData *d) {
   free(d->vel);
   free(d->ext);
   free(d->group);
+  free(d->row0);
   free(d->rows);
   free(d->row_force);
+  free(d->fout);
   free(d);
+}
+
+static void actuator_row(const Model *m, int a, const Pose *pose, double target, PhysRow *r) {
+  const ModelActuator *act = &m->actuator[a];
+  const ModelPoint *p = &m->point[act->point];
+  int ga, gb;
+  group_bodies(m, sim_group_actuator(m, a), &ga, &gb);
+  memset(r, 0, sizeof *r);
+  r->body_a = ga;
+  r->body_b = gb;
+  pose_apply(r->point, &pose[p->body], p->p);
+  r->lin[2] = 1.0;
+  r->C = r->point[2] - target;
+  r->k = act->k;
+}
+
+void sim_rows(const Model *m, const Pose *pose, const double (*vel)[6], const double *target,
+              const int *row0, PhysRow *rows, ForceOut *fout) {
+  for (int e = 0; e < m->nelem; e++) {
+    const BeamElement *el = &m->elem[e];
+    beam_rows(el, &pose[el->body_a], &pose[el->body_b], &rows[row0[sim_group_elem(m, e)]]);
+  }
+  for (int f = 0; f < m->nforce; f++) {
+    const ModelForce *mf = &m->force[f];
+    const int a = mf->body_a, b = mf->body_b;
+    PhysRow *r = &rows[row0[sim_group_force(m, f)]];
+    ForceOut tmp, *o = fout ? &fout[f] : &tmp;
+    switch (mf->type) {
+      case FORCE_BUSH:
+        bush_rows(&mf->bush, &pose[a], &pose[b], r, &o->bush);
+        break;
+      case FORCE_SPRING:
+        spring_row(&mf->spring, &pose[a], &pose[b], vel[a], vel[b], r, &o->spring);
+        break;
+      case FORCE_DAMPER:
+        damper_row(&mf->damper, &pose[a], &pose[b], vel[a], vel[b], r, &o->damper);
+        break;
+      case FORCE_BUMPSTOP:
+        bumpstop_row(&mf->bumpstop, &pose[a], &pose[b], vel[a], vel[b], r, &o->bumpstop);
+        break;
+    }
+  }
+  if (target)
+    for (int a = 0; a < m->nactuator; a++)
+      actuator_row(m, a, pose, target[a], &rows[row0[sim_group_actuator(m, a)]]);
 }
 
 /* Stage 1: every element's rows from the current poses. */
 static void sim_elements(const Model *m, SimData *d) {
-  for (int e = 0; e < m->nelem; e++) {
-    const BeamElement *el = &m->elem[e];
-    beam_rows(el, &d->pose[el->body_a], &d->pose[el->body_b], &d->rows[6 * e]);
-  }
+  sim_rows(m, d->pose, (const double(*)[6])d->vel, d->target, d->row0, d->rows, d->fout);
 }
 
 /* Stage 2: rows and external loads into the world. */
 static void sim_actuate(const Model *m, SimData *d) {
-  for (int e = 0; e < m->nelem; e++) phys_set_rows(d->world, d->group[e], &d->rows[6 * e]);
+  for (int g = 0; g < d->ngroup; g++) phys_set_rows(d->world, d->group[g], &d->rows[d->row0[g]]);
   for (int i = 0; i < m->nbody; i++) phys_set_external(d->world, i, d->ext[i], d->ext[i] + 3);
 }
 
@@ -87,7 +176,7 @@ static int sim_sense(const Model *m, SimData *d, char *err, size_t errlen) {
       return -1;
     }
   }
-  for (int e = 0; e < m->nelem; e++) phys_row_forces(d->world, d->group[e], &d->row_force[6 * e]);
+  for (int g = 0; g < d->ngroup; g++) phys_row_forces(d->world, d->group[g], &d->row_force[d->row0[g]]);
   return 0;
 }
 
@@ -98,11 +187,30 @@ int sim_step(const Model *m, SimData *d, char *err, size_t errlen) {
   return sim_sense(m, d, err, errlen);
 }
 
+void sim_group_load_on_b(const SimData *d, int g, const double about[3], double force[3], double moment[3]) {
+  v3_set(force, 0, 0, 0);
+  v3_set(moment, 0, 0, 0);
+  for (int i = d->row0[g]; i < d->row0[g + 1]; i++) {
+    const PhysRow *r = &d->rows[i];
+    double f[3], arm[3], rf[3];
+    v3_scale(f, r->lin, d->row_force[i]);
+    v3_add(force, force, f);
+    v3_sub(arm, r->point, about);
+    v3_cross(rf, arm, f);
+    v3_add(moment, moment, rf);
+    v3_axpy(moment, d->row_force[i], r->ang);
+  }
+}
+
 void sim_element_load_on(const Model *m, const SimData *d, int e, int body, double force[3],
                          double moment[3]) {
-  beam_end_load(&d->rows[6 * e], &d->row_force[6 * e], d->pose[body].p, force, moment);
+  sim_group_load_on_b(d, sim_group_elem(m, e), d->pose[body].p, force, moment);
   if (body != m->elem[e].body_b) {
     v3_scale(force, force, -1.0);
     v3_scale(moment, moment, -1.0);
   }
+}
+
+void sim_point(const Model *m, const SimData *d, int p, double out[3]) {
+  pose_apply(out, &d->pose[m->point[p].body], m->point[p].p);
 }

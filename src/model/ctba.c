@@ -1,0 +1,333 @@
+/* ctba.c: the twist-beam axle template (paper Table 3): hardpoints -> generic bodies, welds,
+ * force elements, points and wheels. Nothing after the compiler knows it was a CTBA.
+ *
+ * Per side (L: y > 0 as written; R: mirrored in y unless `right_hardpoints` says otherwise):
+ *   trailing_arm   a free body, the base of its multibody
+ *   knuckle        welded to the arm (the spindle: wheel centre, spin axis)
+ *   spring_seat    welded to the arm
+ *   pivot_bush     ground -> arm at trailing_arm_mount, six directions in the bush axes
+ *   spring         ground (spring_upper) -> spring seat (spring_lower)
+ *   damper         ground (damper_upper) -> arm (damper_lower)
+ *   bump_stop      along the damper's line, with a clearance from its design length
+ * and the torsion beam from torsion_beam_mount L to R, its end nodes welded to the arms. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "model/compile.h"
+
+#define NHP 7
+static const char *const hp_names[NHP] = {"wheel_centre", "trailing_arm_mount", "torsion_beam_mount",
+                                          "spring_lower", "spring_upper", "damper_lower", "damper_upper"};
+enum { WC, TAM, TBM, SPL, SPU, DPL, DPU };
+static const char *const side_tag[2] = {"L", "R"};
+
+typedef struct {
+  double hp[2][NHP][3];          /* m, world */
+  const SpecNode *hp_node[2][NHP];
+  const char *name;
+  int ground;
+  int arm[2], knuckle[2], seat[2];
+} Ctba;
+
+static void mirror(double r[3], const double p[3]) { v3_set(r, p[0], -p[1], p[2]); }
+
+static int read_hardpoints(Compiler *c, const SpecNode *item, Ctba *t) {
+  const SpecNode *left = spec_get(item, "hardpoints");
+  if (!left) return spec_fail(c->err, c->spec, item, "missing required key 'hardpoints'");
+  const SpecNode *right = spec_get(item, "right_hardpoints");
+  if (spec_check_keys(c->spec, left, "ctba.hardpoints", hp_names, c->err) ||
+      (right && spec_check_keys(c->spec, right, "ctba.right_hardpoints", hp_names, c->err)))
+    return -1;
+  for (int k = 0; k < NHP; k++) {
+    double p[3];
+    if (spec_vector(c->spec, left, hp_names[k], 1, 3, p, c->err)) return -1;
+    v3_scale(t->hp[0][k], p, MM);
+    t->hp_node[0][k] = spec_get(left, hp_names[k]);
+    const int given = right ? spec_vector(c->spec, right, hp_names[k], 0, 3, p, c->err) : 1;
+    if (given < 0) return -1;
+    if (given == 0) {
+      v3_scale(t->hp[1][k], p, MM);
+      t->hp_node[1][k] = spec_get(right, hp_names[k]);
+    } else {
+      mirror(t->hp[1][k], t->hp[0][k]);
+      t->hp_node[1][k] = t->hp_node[0][k];
+    }
+  }
+  /* what makes a geometry impossible, at the point that makes it so */
+  for (int s = 0; s < 2; s++) {
+    for (int k = 0; k < NHP; k++) {
+      const double y = t->hp[s][k][1];
+      if (s == 0 ? !(y > 0.0) : !(y < 0.0))
+        return spec_fail(c->err, c->spec, t->hp_node[s][k], "%s (%s side) must lie at y %s 0: left is +y (ISO 8855)",
+                         hp_names[k], s ? "right" : "left", s ? "<" : ">");
+      for (int j = 0; j < k; j++)
+        if (v3_dist(t->hp[s][k], t->hp[s][j]) < 1e-3) {
+          if (k == TAM && j == WC)
+            return spec_fail(c->err, c->spec, t->hp_node[s][k],
+                             "a trailing arm of zero length: trailing_arm_mount coincides with wheel_centre");
+          return spec_fail(c->err, c->spec, t->hp_node[s][k], "%s coincides with %s (less than 1 mm apart)",
+                           hp_names[k], hp_names[j]);
+        }
+    }
+    if (!(t->hp[s][SPU][2] > t->hp[s][SPL][2]))
+      return spec_fail(c->err, c->spec, t->hp_node[s][SPU],
+                       "spring_upper (on the body) must lie above spring_lower (on the arm's spring seat)");
+    if (!(t->hp[s][DPU][2] > t->hp[s][DPL][2]))
+      return spec_fail(c->err, c->spec, t->hp_node[s][DPU],
+                       "damper_upper (on the body) must lie above damper_lower (on the arm)");
+  }
+  return 0;
+}
+
+/* A rigid part: mass (kg), inertia (kg mm^2, principal, world axes at the centre of mass) and
+ * an optional centre of mass (mm, left side; default `com_default`). Returns the body id. */
+static int make_part(Compiler *c, const Ctba *t, const SpecNode *parts, const char *part, int side,
+                     const double com_default[3], int *body) {
+  const SpecNode *p = spec_get(parts, part);
+  if (!p) return spec_fail(c->err, c->spec, parts, "missing required key '%s'", part);
+  static const char *const keys[] = {"mass", "inertia", "com", NULL};
+  double mass, I[3], com[3];
+  if (spec_check_keys(c->spec, p, part, keys, c->err) || compile_positive(c, p, "mass", 1, 0, &mass) ||
+      spec_vector(c->spec, p, "inertia", 1, 3, I, c->err))
+    return -1;
+  for (int k = 0; k < 3; k++)
+    if (!(I[k] > 0.0)) return compile_fail_at(c, p, "inertia", "inertia must be three values > 0 (kg mm^2)");
+  if (!(I[0] + I[1] >= I[2] && I[1] + I[2] >= I[0] && I[0] + I[2] >= I[1]))
+    return compile_fail_at(c, p, "inertia", "these principal inertias violate the triangle inequality");
+  const int rc = spec_vector(c->spec, p, "com", 0, 3, com, c->err);
+  if (rc < 0) return -1;
+  if (rc == 0) {
+    v3_scale(com, com, MM);
+    if (side) mirror(com, com);
+  } else {
+    v3_copy(com, com_default);
+  }
+  ModelBody *b = compile_push_body(c);
+  snprintf(b->name, sizeof b->name, "%s.%s_%s", t->name, part, side_tag[side]);
+  b->mass = mass;
+  for (int k = 0; k < 3; k++) b->inertia[k] = I[k] * MM * MM;
+  v3_copy(b->pose0.p, com);
+  *body = c->m->nbody - 1;
+  return 0;
+}
+
+static int point(Compiler *c, const Ctba *t, int side, int hp, int body) {
+  char name[MODEL_NAME + 32];
+  snprintf(name, sizeof name, "%s.%s_%s", t->name, hp_names[hp], side_tag[side]);
+  return compile_push_point(c, name, body, t->hp[side][hp]);
+}
+
+static ModelForce *push_force(Compiler *c, const Ctba *t, const char *what, int side, ForceType type, int a, int b) {
+  ModelForce *f = compile_push_force(c);
+  snprintf(f->name, sizeof f->name, "%s.%s_%s", t->name, what, side_tag[side]);
+  f->type = type;
+  f->body_a = a;
+  f->body_b = b;
+  return f;
+}
+
+/* A body-frame point of `body` for the world point p. */
+static void local(const Compiler *c, int body, const double p[3], double out[3]) {
+  const Pose *T = &c->m->body[body].pose0;
+  double d[3], qi[4];
+  v3_sub(d, p, T->p);
+  q_conj(qi, T->q);
+  q_rotate(out, qi, d);
+}
+
+static void line_ends(const Compiler *c, LineEnds *e, int a, const double pa[3], int b, const double pb[3]) {
+  e->body_a = a;
+  e->body_b = b;
+  local(c, a, pa, e->pa);
+  local(c, b, pb, e->pb);
+}
+
+/* y(x) -> -y(-x): a law seen in the mirror (odd directions of a mirrored bush). */
+static void law_mirror(Law *l) {
+  if (!l->tabular) return;
+  Table m = l->table;
+  for (int i = 0; i < m.n; i++) {
+    l->table.x[i] = -m.x[m.n - 1 - i];
+    l->table.y[i] = -m.y[m.n - 1 - i];
+  }
+}
+
+static int make_bush(Compiler *c, const Ctba *t, const SpecNode *item, int side) {
+  const SpecNode *n = spec_get(item, "pivot_bush");
+  if (!n) return spec_fail(c->err, c->spec, item, "missing required key 'pivot_bush'");
+  static const char *const keys[] = {"x_axis", "z_axis", "stiffness", "rotational_stiffness", "damping",
+                                     "rotational_damping", NULL};
+  if (spec_check_keys(c->spec, n, "pivot_bush", keys, c->err)) return -1;
+  ModelForce *f = push_force(c, t, "pivot_bush", side, FORCE_BUSH, t->ground, t->arm[side]);
+  Bush *b = &f->bush;
+  b->body_a = t->ground;
+  b->body_b = t->arm[side];
+  double ex[3] = {1, 0, 0}, ez[3] = {0, 0, 1}, ey[3], c3[3] = {0, 0, 0}, r3[3] = {0, 0, 0};
+  if (spec_vector(c->spec, n, "x_axis", 0, 3, ex, c->err) < 0 || spec_vector(c->spec, n, "z_axis", 0, 3, ez, c->err) < 0 ||
+      compile_law3(c, n, "stiffness", MM, 1.0, b->law) ||
+      compile_law3(c, n, "rotational_stiffness", DEG, MM, b->law + 3) ||
+      spec_vector(c->spec, n, "damping", 0, 3, c3, c->err) < 0 ||
+      spec_vector(c->spec, n, "rotational_damping", 0, 3, r3, c->err) < 0)
+    return -1;
+  for (int k = 0; k < 3; k++) {
+    if (c3[k] < 0.0 || r3[k] < 0.0) return compile_fail_at(c, n, c3[k] < 0.0 ? "damping" : "rotational_damping", "damping must be >= 0");
+    b->c[k] = c3[k] / MM;           /* N s/mm -> N s/m */
+    b->c[3 + k] = r3[k] * MM / DEG; /* N mm s/deg -> N m s/rad */
+  }
+  if (v3_norm(ex) == 0.0) return compile_fail_at(c, n, "x_axis", "x_axis must be non-zero");
+  v3_scale(ex, ex, 1.0 / v3_norm(ex));
+  v3_axpy(ez, -v3_dot(ez, ex), ex);
+  if (v3_norm(ez) < 1e-6) return compile_fail_at(c, n, "z_axis", "z_axis must be non-zero and not parallel to x_axis");
+  v3_scale(ez, ez, 1.0 / v3_norm(ez));
+  if (side) { /* the mirror image, made right-handed again by reversing y */
+    mirror(ex, ex);
+    mirror(ez, ez);
+    law_mirror(&b->law[1]);
+    law_mirror(&b->law[3]);
+    law_mirror(&b->law[5]);
+  }
+  v3_cross(ey, ez, ex);
+  Pose frame;
+  q_from_axes(frame.q, ex, ey, ez);
+  v3_copy(frame.p, t->hp[side][TAM]);
+  /* frame_a in ground coordinates (the ground sits at the origin, unrotated), frame_b in the arm's */
+  b->frame_a = frame;
+  const Pose *arm = &c->m->body[t->arm[side]].pose0;
+  Pose arm_inv;
+  q_conj(arm_inv.q, arm->q);
+  double d[3];
+  v3_scale(d, arm->p, -1.0);
+  q_rotate(arm_inv.p, arm_inv.q, d);
+  pose_mul(&b->frame_b, &arm_inv, &frame);
+  return 0;
+}
+
+static int make_spring(Compiler *c, const Ctba *t, const SpecNode *item, int side) {
+  const SpecNode *n = spec_get(item, "spring");
+  if (!n) return spec_fail(c->err, c->spec, item, "missing required key 'spring'");
+  static const char *const keys[] = {"stiffness", "preload", "free_length", NULL};
+  if (spec_check_keys(c->spec, n, "spring", keys, c->err)) return -1;
+  ModelForce *f = push_force(c, t, "spring", side, FORCE_SPRING, t->ground, t->seat[side]);
+  Spring *s = &f->spring;
+  line_ends(c, &s->ends, t->ground, t->hp[side][SPU], t->seat[side], t->hp[side][SPL]);
+  if (compile_law(c, n, "stiffness", MM, 1.0, &s->law)) return -1;
+  const double L = v3_dist(t->hp[side][SPU], t->hp[side][SPL]);
+  double preload, free_length;
+  const int has_p = spec_number(c->spec, n, "preload", 0, &preload, c->err);
+  const int has_f = compile_positive(c, n, "free_length", 0, 0, &free_length);
+  if (has_p < 0 || has_f < 0) return -1;
+  if ((has_p == 0) == (has_f == 0))
+    return spec_fail(c->err, c->spec, n, "give the spring either 'preload' (N at the design length) or 'free_length' (mm)");
+  if (has_f == 0) {
+    s->free_length = free_length * MM;
+    return 0;
+  }
+  if (preload < 0.0) return compile_fail_at(c, n, "preload", "preload must be >= 0 (N, compression)");
+  double x;
+  if (!s->law.tabular) {
+    if (s->law.k <= 0.0) return compile_fail_at(c, n, "stiffness", "a preloaded spring needs a stiffness > 0");
+    x = preload / s->law.k;
+  } else if (table_invert(&s->law.table, preload, &x)) {
+    return compile_fail_at(c, n, "stiffness", "to turn a preload into a free length, the spring's force must increase along its table");
+  }
+  s->free_length = L + x;
+  return 0;
+}
+
+static int make_damper_and_stop(Compiler *c, const Ctba *t, const SpecNode *item, int side) {
+  const SpecNode *n = spec_get(item, "damper");
+  if (!n) return spec_fail(c->err, c->spec, item, "missing required key 'damper'");
+  static const char *const dkeys[] = {"force_velocity", NULL};
+  if (spec_check_keys(c->spec, n, "damper", dkeys, c->err)) return -1;
+  const SpecNode *tab = spec_get(n, "force_velocity");
+  if (!tab) return spec_fail(c->err, c->spec, n, "missing required key 'force_velocity'");
+  ModelForce *f = push_force(c, t, "damper", side, FORCE_DAMPER, t->ground, t->arm[side]);
+  line_ends(c, &f->damper.ends, t->ground, t->hp[side][DPU], t->arm[side], t->hp[side][DPL]);
+  if (compile_table_node(c, tab, MM, 1.0, &f->damper.force_velocity)) return -1;
+
+  const SpecNode *b = spec_get(item, "bump_stop");
+  if (!b) return spec_fail(c->err, c->spec, item, "missing required key 'bump_stop'");
+  static const char *const bkeys[] = {"clearance", "force_displacement", NULL};
+  if (spec_check_keys(c->spec, b, "bump_stop", bkeys, c->err)) return -1;
+  ModelForce *s = push_force(c, t, "bump_stop", side, FORCE_BUMPSTOP, t->ground, t->arm[side]);
+  BumpStop *bs = &s->bumpstop;
+  line_ends(c, &bs->ends, t->ground, t->hp[side][DPU], t->arm[side], t->hp[side][DPL]);
+  bs->design_length = v3_dist(t->hp[side][DPU], t->hp[side][DPL]);
+  const SpecNode *fd = spec_get(b, "force_displacement");
+  if (!fd) return spec_fail(c->err, c->spec, b, "missing required key 'force_displacement'");
+  if (compile_positive(c, b, "clearance", 1, 1, &bs->clearance) || compile_table_node(c, fd, MM, 1.0, &bs->force_displacement))
+    return -1;
+  bs->clearance *= MM;
+  if (bs->clearance >= bs->design_length)
+    return compile_fail_at(c, b, "clearance", "the clearance is longer than the damper line it sits on");
+  return 0;
+}
+
+/* The torsion beam between the mounts; its end nodes are welded to the arms. */
+static int make_beam(Compiler *c, const Ctba *t, const SpecNode *item) {
+  const SpecNode *n = spec_get(item, "torsion_beam");
+  if (!n) return spec_fail(c->err, c->spec, item, "missing required key 'torsion_beam'");
+  if (c->m->nprofile == 0) return spec_fail(c->err, c->spec, n, "the torsion beam needs 'profiles'");
+  ModelBeam *b = compile_push_beam(c);
+  snprintf(b->name, sizeof b->name, "%s.beam", t->name);
+  double ends[6];
+  v3_copy(ends, t->hp[0][TBM]);
+  v3_copy(ends + 3, t->hp[1][TBM]);
+  if (compile_torsion_beam(c, n, ends, b)) return -1;
+  c->m->body[b->first_body].weld = t->arm[0];
+  c->m->body[b->first_body + b->elements].weld = t->arm[1];
+  return 0;
+}
+
+static int make_side(Compiler *c, Ctba *t, const SpecNode *item, int side) {
+  const SpecNode *parts = spec_get(item, "parts");
+  if (!parts) return spec_fail(c->err, c->spec, item, "missing required key 'parts'");
+  static const char *const part_keys[] = {"trailing_arm", "knuckle", "spring_seat", NULL};
+  if (spec_check_keys(c->spec, parts, "ctba.parts", part_keys, c->err)) return -1;
+  const double (*hp)[3] = t->hp[side];
+  double mid[3];
+  v3_add(mid, hp[TAM], hp[WC]);
+  v3_scale(mid, mid, 0.5);
+  if (make_part(c, t, parts, "trailing_arm", side, mid, &t->arm[side]) ||
+      make_part(c, t, parts, "knuckle", side, hp[WC], &t->knuckle[side]) ||
+      make_part(c, t, parts, "spring_seat", side, hp[SPL], &t->seat[side]))
+    return -1;
+  c->m->body[t->knuckle[side]].weld = t->arm[side];
+  c->m->body[t->seat[side]].weld = t->arm[side];
+  const int pc = point(c, t, side, WC, t->knuckle[side]);
+  const int pp = point(c, t, side, TAM, t->arm[side]);
+  point(c, t, side, TBM, t->arm[side]);
+  point(c, t, side, SPL, t->seat[side]);
+  point(c, t, side, SPU, t->ground);
+  point(c, t, side, DPL, t->arm[side]);
+  point(c, t, side, DPU, t->ground);
+  ModelWheel *w = &c->m->wheel[side];
+  w->centre = pc;
+  w->pivot_point = pp;
+  v3_set(w->spin_axis, 0, side ? -1.0 : 1.0, 0); /* the knuckle is unrotated: world axes */
+  w->pivot = c->m->nforce;
+  return make_bush(c, t, item, side) || make_spring(c, t, item, side) || make_damper_and_stop(c, t, item, side);
+}
+
+int compile_ctba(Compiler *c, const SpecNode *model) {
+  const SpecNode *item = spec_get(model, "ctba");
+  if (!item) return 0;
+  static const char *const keys[] = {"name", "hardpoints", "right_hardpoints", "parts", "torsion_beam",
+                                     "pivot_bush", "spring", "damper", "bump_stop", NULL};
+  Ctba t;
+  memset(&t, 0, sizeof t);
+  if (spec_check_keys(c->spec, item, "ctba", keys, c->err) || spec_string(c->spec, item, "name", 1, &t.name, c->err))
+    return -1;
+  if (strlen(t.name) >= 24 || strchr(t.name, '.') || !t.name[0])
+    return compile_fail_at(c, item, "name", "the axle's name must be 1 to 23 characters, without '.'");
+  if (read_hardpoints(c, item, &t)) return -1;
+  ModelBody *g = compile_push_body(c);
+  snprintf(g->name, sizeof g->name, "ground");
+  g->fixed = 1;
+  t.ground = c->m->nbody - 1;
+  for (int s = 0; s < 2; s++)
+    if (make_side(c, &t, item, s)) return -1;
+  c->m->nwheel = 2;
+  return make_beam(c, &t, item);
+}

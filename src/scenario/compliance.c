@@ -1,0 +1,182 @@
+/* compliance.c: the 12 x 12 wheel-centre compliance matrix of the linearised model.
+ *
+ * Generalised coordinates: per free multibody (a body that is not welded, and not fixed),
+ * a translation and a rotation in its body axes; welded bodies move with their root. The
+ * static force of every element row is f = bias - k C (velocities zero), so the generalised
+ * forces Q(q) follow from the same sim_rows() the simulation steps with, and K = -dQ/dq by
+ * central differences includes the geometric stiffness of preloaded springs and of the
+ * deformed beam. The actuators are left out: the wheel centres are free, held only by the
+ * axle's own elements. Unit loads at the wheel centres give the columns of G, and
+ * C = G^T K^-1 G. Roll rate from it (DESIGN.md): K_roll = T^2 / (C33 - C39 - C93 + C99). */
+#include <lapacke.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "scenario/scenario.h"
+
+#define FD_STEP 1e-7 /* m and rad */
+
+typedef struct {
+  const Model *m;
+  const Pose *pose0;
+  int n;          /* coordinates */
+  int *dof;       /* nbody: first coordinate of the body's root, -1 when fixed */
+  int *row0, ngroup, nrows;
+  PhysRow *rows;
+  Pose *pose;     /* scratch */
+  double (*vel)[6];
+} Lin;
+
+static Pose perturbed(const Pose *T, const double dq[6]) {
+  Pose r = *T;
+  double dp[3], dr[4];
+  q_rotate(dp, T->q, dq);
+  v3_add(r.p, r.p, dp);
+  q_from_rotvec(dr, dq + 3);
+  q_mul(r.q, T->q, dr);
+  q_normalize(r.q);
+  return r;
+}
+
+/* Poses with the coordinates q applied: roots perturbed, welded bodies carried along. */
+static void apply(Lin *L, const double *q) {
+  const Model *m = L->m;
+  for (int i = 0; i < m->nbody; i++) {
+    const int r = model_root(m, i);
+    if (L->dof[i] < 0 || !q) {
+      L->pose[i] = L->pose0[i];
+      continue;
+    }
+    const Pose moved = perturbed(&L->pose0[r], q + L->dof[i]);
+    if (r == i) {
+      L->pose[i] = moved;
+      continue;
+    }
+    Pose rinv, rel; /* the body in its root's frame, then in the moved root */
+    q_conj(rinv.q, L->pose0[r].q);
+    double d[3];
+    v3_scale(d, L->pose0[r].p, -1.0);
+    q_rotate(rinv.p, rinv.q, d);
+    pose_mul(&rel, &rinv, &L->pose0[i]);
+    pose_mul(&L->pose[i], &moved, &rel);
+  }
+}
+
+/* Adds a world force at `point` and a torque on body b to the generalised forces. */
+static void add_load(const Lin *L, double *Q, int b, const double point[3], const double F[3], const double T[3]) {
+  const int k = L->dof[b];
+  if (k < 0) return;
+  const Pose *R = &L->pose[model_root(L->m, b)];
+  double arm[3], tau[3], local[3];
+  v3_sub(arm, point, R->p);
+  v3_cross(tau, arm, F);
+  v3_add(tau, tau, T);
+  q_rotate_inv(local, R->q, F);
+  for (int j = 0; j < 3; j++) Q[k + j] += local[j];
+  q_rotate_inv(local, R->q, tau);
+  for (int j = 0; j < 3; j++) Q[k + 3 + j] += local[j];
+}
+
+/* Generalised static forces of all element rows (no actuators) at coordinates q. */
+static void forces(Lin *L, const double *q, double *Q) {
+  apply(L, q);
+  sim_rows(L->m, L->pose, (const double(*)[6])L->vel, NULL, L->row0, L->rows, NULL);
+  memset(Q, 0, (size_t)L->n * sizeof *Q);
+  const int last = L->row0[L->m->nelem + L->m->nforce];
+  for (int i = 0; i < last; i++) {
+    const PhysRow *r = &L->rows[i];
+    const double f = r->bias - r->k * r->C;
+    double F[3], T[3], mF[3], mT[3];
+    v3_scale(F, r->lin, f);
+    v3_scale(T, r->ang, f);
+    v3_scale(mF, F, -1.0);
+    v3_scale(mT, T, -1.0);
+    add_load(L, Q, r->body_b, r->point, F, T);
+    add_load(L, Q, r->body_a, r->point, mF, mT);
+  }
+}
+
+int scenario_wheel_compliance(const Model *m, const Pose *pose, double C[12][12], char *err, size_t errlen) {
+  if (m->nwheel != 2) {
+    snprintf(err, errlen, "the compliance matrix needs two wheels");
+    return -1;
+  }
+  err[0] = '\0';
+  Lin L;
+  memset(&L, 0, sizeof L);
+  L.m = m;
+  L.pose0 = pose;
+  L.dof = malloc((size_t)m->nbody * sizeof *L.dof);
+  L.row0 = malloc(((size_t)m->nelem + m->nforce + m->nactuator + 1) * sizeof *L.row0);
+  L.pose = malloc((size_t)m->nbody * sizeof *L.pose);
+  L.vel = calloc((size_t)m->nbody, sizeof *L.vel);
+  int rc = -1;
+  double *K = NULL, *Qp = NULL, *Qm = NULL, *q = NULL, *G = NULL;
+  if (!L.dof || !L.row0 || !L.pose || !L.vel) goto done;
+  for (int i = 0; i < m->nbody; i++) L.dof[i] = -1;
+  for (int i = 0; i < m->nbody; i++)
+    if (m->body[i].weld < 0 && !m->body[i].fixed) {
+      L.dof[i] = L.n;
+      L.n += 6;
+    }
+  for (int i = 0; i < m->nbody; i++) L.dof[i] = L.dof[model_root(m, i)];
+  L.ngroup = sim_layout(m, L.row0);
+  L.nrows = L.row0[L.ngroup];
+  L.rows = calloc((size_t)L.nrows + 1, sizeof *L.rows);
+  const size_t n = (size_t)L.n;
+  K = calloc(n * n, sizeof *K);
+  Qp = malloc(n * sizeof *Qp);
+  Qm = malloc(n * sizeof *Qm);
+  q = calloc(n, sizeof *q);
+  G = calloc(n * 12, sizeof *G);
+  if (!L.rows || !K || !Qp || !Qm || !q || !G || n == 0) goto done;
+  for (size_t j = 0; j < n; j++) { /* column j of K = -(Q(+h e_j) - Q(-h e_j)) / 2h */
+    q[j] = FD_STEP;
+    forces(&L, q, Qp);
+    q[j] = -FD_STEP;
+    forces(&L, q, Qm);
+    q[j] = 0.0;
+    for (size_t i = 0; i < n; i++) K[i + j * n] = -(Qp[i] - Qm[i]) / (2.0 * FD_STEP);
+  }
+  apply(&L, NULL);
+  for (int w = 0; w < 2; w++) { /* unit loads at the wheel centres: columns of G */
+    const ModelPoint *p = &m->point[m->wheel[w].centre];
+    double at[3];
+    pose_apply(at, &pose[p->body], p->p);
+    for (int k = 0; k < 6; k++) {
+      double F[3] = {0, 0, 0}, T[3] = {0, 0, 0};
+      if (k < 3) F[k] = 1.0;
+      else T[k - 3] = 1.0;
+      add_load(&L, G + (size_t)(6 * w + k) * n, p->body, at, F, T);
+    }
+  }
+  double *X = malloc(n * 12 * sizeof *X);
+  lapack_int *piv = malloc(n * sizeof *piv);
+  if (!X || !piv) {
+    free(X), free(piv);
+    goto done;
+  }
+  memcpy(X, G, n * 12 * sizeof *X);
+  const lapack_int info = LAPACKE_dgesv(LAPACK_COL_MAJOR, (lapack_int)n, 12, K, (lapack_int)n, piv, X, (lapack_int)n);
+  if (info != 0) {
+    snprintf(err, errlen, "the model without its actuators is not held: its stiffness matrix is singular "
+             "(LAPACK dgesv info %d); is every part supported by a bush or a spring?", (int)info);
+    free(X), free(piv);
+    goto done;
+  }
+  for (int a = 0; a < 12; a++)
+    for (int b = 0; b < 12; b++) {
+      double s = 0.0;
+      for (size_t i = 0; i < n; i++) s += G[i + (size_t)a * n] * X[i + (size_t)b * n];
+      C[a][b] = s;
+    }
+  free(X), free(piv);
+  rc = 0;
+done:
+  if (rc && !err[0]) snprintf(err, errlen, "out of memory for the compliance matrix");
+  free(L.dof), free(L.row0), free(L.pose), free(L.vel), free(L.rows);
+  free(K), free(Qp), free(Qm), free(q), free(G);
+  return rc;
+}
