@@ -6,7 +6,11 @@
  * forces Q(q) follow from the same sim_rows() the simulation steps with, and K = -dQ/dq by
  * central differences includes the geometric stiffness of preloaded springs and of the
  * deformed beam. The actuators are left out: the wheel centres are free, held only by the
- * axle's own elements. Unit loads at the wheel centres give the columns of G, and
+ * axle's own elements, but the loads they carried stay on as dead loads (vertical, at the
+ * wheel centres), like gravity (at each body's centre of mass): a constant force at a point
+ * that turns with its body adds second-order work, and without it K would not be the
+ * tangent of the state the rig held (with a 3 kN spring preload the roll rate came out 1.4 %
+ * stiffer than the rig's small-amplitude fit). Unit loads at the wheel centres give the columns of G, and
  * C = G^T K^-1 G. Roll rate from it (DESIGN.md): K_roll = T^2 / (C33 - C39 - C93 + C99). */
 #include <lapacke.h>
 #include <math.h>
@@ -21,6 +25,7 @@
 typedef struct {
   const Model *m;
   const Pose *pose0;
+  const double *wheel_load; /* N, upward, at the wheel centres */
   int n;          /* coordinates */
   int *dof;       /* nbody: first coordinate of the body's root, -1 when fixed */
   int *row0, ngroup, nrows;
@@ -79,11 +84,24 @@ static void add_load(const Lin *L, double *Q, int b, const double point[3], cons
   for (int j = 0; j < 3; j++) Q[k + 3 + j] += local[j];
 }
 
-/* Generalised static forces of all element rows (no actuators) at coordinates q. */
+/* Generalised static forces of all element rows (no actuators) and the dead loads at q. */
 static void forces(Lin *L, const double *q, double *Q) {
   apply(L, q);
   sim_rows(L->m, L->pose, (const double(*)[6])L->vel, NULL, L->row0, L->rows, NULL);
   memset(Q, 0, (size_t)L->n * sizeof *Q);
+  const double zero[3] = {0, 0, 0};
+  for (int i = 0; i < L->m->nbody; i++) {
+    double W[3];
+    v3_scale(W, L->m->test.gravity, L->m->body[i].mass);
+    add_load(L, Q, i, L->pose[i].p, W, zero);
+  }
+  for (int w = 0; w < 2; w++) {
+    const ModelPoint *p = &L->m->point[L->m->wheel[w].centre];
+    double at[3];
+    const double F[3] = {0, 0, L->wheel_load[w]};
+    pose_apply(at, &L->pose[p->body], p->p);
+    add_load(L, Q, p->body, at, F, zero);
+  }
   const int last = L->row0[L->m->nelem + L->m->nforce];
   for (int i = 0; i < last; i++) {
     const PhysRow *r = &L->rows[i];
@@ -98,7 +116,8 @@ static void forces(Lin *L, const double *q, double *Q) {
   }
 }
 
-int scenario_wheel_compliance(const Model *m, const Pose *pose, double C[12][12], char *err, size_t errlen) {
+int scenario_wheel_compliance(const Model *m, const Pose *pose, const double wheel_load[2], double C[12][12],
+                              char *err, size_t errlen) {
   if (m->nwheel != 2) {
     snprintf(err, errlen, "the compliance matrix needs two wheels");
     return -1;
@@ -108,6 +127,7 @@ int scenario_wheel_compliance(const Model *m, const Pose *pose, double C[12][12]
   memset(&L, 0, sizeof L);
   L.m = m;
   L.pose0 = pose;
+  L.wheel_load = wheel_load;
   L.dof = malloc((size_t)m->nbody * sizeof *L.dof);
   L.row0 = malloc(((size_t)m->nelem + m->nforce + m->nactuator + 1) * sizeof *L.row0);
   L.pose = malloc((size_t)m->nbody * sizeof *L.pose);

@@ -46,9 +46,11 @@ int scenario_wheel_travel(const Model *m, SimData *d, const ScenarioHooks *hooks
 /* The 12 x 12 compliance of the two wheel centres (rows: x, y, z displacement and x, y, z
  * rotation of the left, then the right centre, world axes, m and rad; columns: force x, y, z
  * and moment x, y, z at the left, then the right centre, N and N m) of the model linearised
- * about the poses `pose` without its actuators: K by central differences of the static row
- * forces (so preloads give their geometric stiffness), C = G^T K^-1 G. 0, or -1 with err. */
-int scenario_wheel_compliance(const Model *m, const Pose *pose, double C[12][12], char *err, size_t errlen);
+ * about the poses `pose` without its actuators, whose loads (wheel_load, N upward) stay on as
+ * dead loads with gravity: K by central differences of the static forces (so preloads give
+ * their geometric stiffness), C = G^T K^-1 G. 0, or -1 with err. */
+int scenario_wheel_compliance(const Model *m, const Pose *pose, const double wheel_load[2], double C[12][12],
+                              char *err, size_t errlen);
 
 /* Natural frequencies (Hz) of the model linearised about its initial pose: K from the
  * element rows (J^T diag(k) J, J by central differences), M lumped; free bodies only.

@@ -297,7 +297,8 @@ static void kpis(const Model *m, const Channels *ch, const Layout *lay, const Sc
     const double (*C)[12] = res->compliance, T = lay->track;
     const double den = C[2][2] - C[2][8] - C[8][2] + C[8][8]; /* m/N */
     kpi_set(kpi, "roll_rate_compliance_Nm_per_deg", "N m/deg", T * T / den / RAD2DEG);
-    kpi_set(kpi, "wheel_rate_compliance_N_per_mm", "N/mm", 1e-3 / (0.5 * (C[2][2] + C[2][8])));
+    /* parallel: equal forces F at both centres lift each by (C33 + C39) F */
+    kpi_set(kpi, "wheel_rate_compliance_N_per_mm", "N/mm", 1e-3 / (C[2][2] + C[2][8]));
   }
 }
 
@@ -345,6 +346,13 @@ static int hold(Run *r, double u, double *held, char *err, size_t errlen) {
   return 0;
 }
 
+/* The compliance at the state the actuators hold now, their forces kept as dead loads. */
+static int compliance(Run *r, ScenarioResult *res, char *err, size_t errlen) {
+  double load[2];
+  for (int a = 0; a < 2; a++) load[a] = r->d->row_force[r->d->row0[sim_group_actuator(r->m, a)]];
+  return scenario_wheel_compliance(r->m, r->d->pose, load, res->compliance, err, errlen);
+}
+
 static int quasi_static(Run *r, const Layout *lay, Channels *ch, ScenarioResult *res, char *err, size_t errlen) {
   const ModelTest *t = &r->m->test;
   const long move_steps = (long)fmax(1.0, floor(t->period / (t->points - 1) / t->step + 0.5));
@@ -352,7 +360,7 @@ static int quasi_static(Run *r, const Layout *lay, Channels *ch, ScenarioResult 
   int ok = hold(r, 0.0, &held, err, errlen); /* the design position */
   if (ok < 0) return -1;
   res->settled = ok;
-  if (ok && scenario_wheel_compliance(r->m, r->d->pose, res->compliance, err, errlen) == 0)
+  if (ok && compliance(r, res, err, errlen) == 0)
     res->has_compliance = 1;
   else if (ok)
     return -1;
@@ -380,7 +388,7 @@ static int dynamic(Run *r, const Layout *lay, Channels *ch, ScenarioResult *res,
   if (ok < 0) return -1;
   res->settled = ok;
   if (!ok) return 0;
-  if (scenario_wheel_compliance(r->m, r->d->pose, res->compliance, err, errlen)) return -1;
+  if (compliance(r, res, err, errlen)) return -1;
   res->has_compliance = 1;
   const double t0 = r->d->t;
   const long steps = (long)floor(t->period / t->step + 0.5);
