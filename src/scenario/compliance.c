@@ -179,10 +179,18 @@ int scenario_wheel_compliance(const Model *m, const Pose *pose, const double whe
     goto done;
   }
   memcpy(X, G, n * 12 * sizeof *X);
-  const lapack_int info = LAPACKE_dgesv(LAPACK_COL_MAJOR, (lapack_int)n, 12, K, (lapack_int)n, piv, X, (lapack_int)n);
+  double norm1 = 0.0, rcond = 0.0;
+  for (size_t j = 0; j < n; j++) {
+    double col = 0.0;
+    for (size_t i = 0; i < n; i++) col += fabs(K[i + j * n]);
+    norm1 = fmax(norm1, col);
+  }
+  lapack_int info = LAPACKE_dgesv(LAPACK_COL_MAJOR, (lapack_int)n, 12, K, (lapack_int)n, piv, X, (lapack_int)n);
+  if (info == 0) info = LAPACKE_dgecon(LAPACK_COL_MAJOR, '1', (lapack_int)n, K, (lapack_int)n, norm1, &rcond);
+  if (info == 0 && rcond < 1e-14) info = -1000; /* a mechanism: some motion costs no energy */
   if (info != 0) {
     snprintf(err, errlen, "the model without its actuators is not held: its stiffness matrix is singular "
-             "(LAPACK dgesv info %d); is every part supported by a bush or a spring?", (int)info);
+             "(LAPACK info %d, reciprocal condition %.3g); is every part supported by a bush or a spring?", (int)info, rcond);
     free(X), free(piv);
     goto done;
   }

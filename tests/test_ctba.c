@@ -1,0 +1,239 @@
+/* test_ctba.c: the CTBA template on the K&C rig.
+ *  - a simplified CTBA (pivots, beam ends, wheel centres and springs in one plane per side,
+ *    spherical pivots, no preload) against the hand calculation of its roll stiffness,
+ *    K = G J T^2 / (L_b x_p^2) + k_s d_s^2 T^2 / (2 x_p^2), and roll camber -(x_p - x_b) / x_p;
+ *  - the reference CTBA, opposite travel: zero travel gives zero roll torque; left and right
+ *    mirror each other; the compliance-matrix roll rate equals the fitted roll stiffness
+ *    (within 0.1 % at +-2 mm, within 1 % at +-50 mm); the KPIs change less than 0.1 % when the
+ *    input period doubles (quasi-static); parallel travel: wheel rate against the compliance;
+ *  - the bump stop stays out of contact inside its clearance and engages beyond it;
+ *  - bad hardpoints and tables are rejected with FILE:LINE:COL, in the file they are in. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "check.h"
+#include "rig_run.h"
+
+#define RIGS CTBARIG_SOURCE_DIR "/rigs/"
+#define OPPOSITE RIGS "ctba_opposite_wheel_travel.yaml"
+#define PARALLEL RIGS "ctba_parallel_wheel_travel.yaml"
+
+static const double RAD = 180.0 / M_PI;
+
+typedef struct {
+  Channels ch;
+  KpiSet kpi;
+  ScenarioResult res;
+  int ok;
+} Run;
+
+static Run run(const char *rig, const char *const *sets, int nset) {
+  Run r;
+  memset(&r, 0, sizeof r);
+  Model *m = rig_compile(rig, sets, nset);
+  r.ok = m && rig_run(m, &r.ch, &r.kpi, &r.res);
+  model_free(m);
+  return r;
+}
+
+static void test_simple_hand_calculation(void) {
+  Run r = run(CTBARIG_SOURCE_DIR "/tests/data/ctba/simple.yaml", NULL, 0);
+  CHECK(r.ok);
+  /* the beam: a 48-sided regular polygon tube of midline diameter 57 mm, 3 mm wall (Bredt) */
+  const double n = 48, rad = 28.5e-3, t = 3e-3, G = 210e9 / 2.6;
+  const double A = 0.5 * n * rad * rad * sin(2 * M_PI / n), s = 2 * n * rad * sin(M_PI / n);
+  const double J = 4 * A * A / (s / t), Lb = 1.1, xp = 0.45, xb = 0.15, T = 1.1, ks = 25e3, ds = 0.53;
+  const double K = (G * J * T * T / (Lb * xp * xp) + ks * ds * ds * T * T / (2 * xp * xp)) / RAD; /* N m/deg */
+  const double fitted = rig_kpi(&r.kpi, "roll_stiffness_Nm_per_deg");
+  const double compliance = rig_kpi(&r.kpi, "roll_rate_compliance_Nm_per_deg");
+  printf("simplified CTBA: roll stiffness %.6g N m/deg fitted, %.6g from the compliance, %.6g by hand; "
+         "roll camber %.6g deg/deg (hand %.6g)\n",
+         fitted, compliance, K, rig_kpi(&r.kpi, "roll_camber_deg_per_deg"), -(xp - xb) / xp);
+  CHECK_REL(fitted, K, 2e-3);
+  CHECK_REL(compliance, K, 2e-3);
+  CHECK_REL(rig_kpi(&r.kpi, "roll_camber_deg_per_deg"), -(xp - xb) / xp, 2e-3);
+  channels_free(&r.ch);
+}
+
+/* The reference CTBA, opposite travel, its 41 points: rows k and k + 20 have the input u and -u. */
+static void test_opposite(void) {
+  Run r = run(OPPOSITE, NULL, 0);
+  CHECK(r.ok);
+  CHECK(r.ch.rows == 41);
+  const double K = rig_kpi(&r.kpi, "roll_stiffness_Nm_per_deg");
+  const double Kc = rig_kpi(&r.kpi, "roll_rate_compliance_Nm_per_deg");
+  const double p2p = rig_kpi(&r.kpi, "trailing_arm_axial_force_p2p_N");
+  const double p2pR = rig_kpi(&r.kpi, "trailing_arm_axial_force_p2p_R_N");
+  printf("reference CTBA +-50 mm: roll stiffness %.6g N m/deg, compliance %.6g (%+.3f %%), trailing-arm "
+         "force p2p %.6g / %.6g N\n", K, Kc, 100 * (Kc / K - 1), p2p, p2pR);
+  CHECK_REL(Kc, K, 1e-2);
+  CHECK(K > 500 && K < 2000); /* a compact-car axle with its springs */
+  /* zero travel: zero roll torque (against 3.9 kN m at 50 mm) */
+  double peak = 0.0, worst_zero = 0.0;
+  for (size_t k = 0; k < r.ch.rows; k++) {
+    const double M = rig_channel(&r.ch, k, "roll_torque");
+    peak = fmax(peak, fabs(M));
+    if (fabs(rig_channel(&r.ch, k, "travel_input")) < 1e-12) worst_zero = fmax(worst_zero, fabs(M));
+  }
+  printf("roll torque at zero travel: %.3g N m (peak %.6g N m)\n", worst_zero, peak);
+  CHECK(peak > 3000.0);
+  CHECK(worst_zero < 1e-5 * peak);
+  /* mirror: the left wheel at +u is the right wheel at -u (the 11-element beam's element frames
+   * break the symmetry slightly: 0.17 % of the trailing-arm force's range here, 0.02 % with 26) */
+  double d_force = 0, d_toe = 0, d_camber = 0, d_spring = 0, toe_range = 0;
+  for (size_t k = 0; k < 20; k++) {
+    d_force = fmax(d_force, fabs(rig_channel(&r.ch, k, "trailing_arm_axial_force_L") -
+                                 rig_channel(&r.ch, k + 20, "trailing_arm_axial_force_R")));
+    d_toe = fmax(d_toe, fabs(rig_channel(&r.ch, k, "toe_L") - rig_channel(&r.ch, k + 20, "toe_R")));
+    d_camber = fmax(d_camber, fabs(rig_channel(&r.ch, k, "camber_L") - rig_channel(&r.ch, k + 20, "camber_R")));
+    d_spring = fmax(d_spring, fabs(rig_channel(&r.ch, k, "spring_L_force") - rig_channel(&r.ch, k + 20, "spring_R_force")));
+    toe_range = fmax(toe_range, fabs(rig_channel(&r.ch, k, "toe_L")));
+  }
+  printf("mirror: trailing-arm force %.3g N, toe %.3g deg (of %.3g), camber %.3g deg, spring %.3g N apart\n", d_force,
+         d_toe * RAD, toe_range * RAD, d_camber * RAD, d_spring);
+  CHECK(d_force < 2.5e-3 * p2p);
+  CHECK_REL(p2pR, p2p, 2.5e-3);
+  CHECK(d_toe < 2e-3 * toe_range);
+  CHECK(d_camber < 1e-4 / RAD);
+  CHECK(d_spring < 0.05);
+  /* quasi-static: the same with the input twice as slow */
+  const char *slow[] = {"test.period=2.0"};
+  Run s = run(OPPOSITE, slow, 1);
+  CHECK(s.ok);
+  const char *kpis[] = {"roll_stiffness_Nm_per_deg", "trailing_arm_axial_force_p2p_N", "roll_steer_deg_per_deg",
+                        "roll_camber_deg_per_deg", "roll_rate_compliance_Nm_per_deg"};
+  for (size_t i = 0; i < sizeof kpis / sizeof kpis[0]; i++) {
+    printf("  period 1 s -> 2 s: %s %.7g -> %.7g\n", kpis[i], rig_kpi(&r.kpi, kpis[i]), rig_kpi(&s.kpi, kpis[i]));
+    CHECK_REL(rig_kpi(&s.kpi, kpis[i]), rig_kpi(&r.kpi, kpis[i]), 1e-3);
+  }
+  channels_free(&r.ch);
+  channels_free(&s.ch);
+}
+
+/* Small travel: the fitted rates are the tangent the compliance matrix linearises. */
+static void test_compliance_small_travel(void) {
+  const char *sets[] = {"test.amplitude=2", "test.settle.velocity=0.001", "test.settle.angular_velocity=0.001"};
+  Run o = run(OPPOSITE, sets, 3), p = run(PARALLEL, sets, 3);
+  CHECK(o.ok && p.ok);
+  const double K = rig_kpi(&o.kpi, "roll_stiffness_Nm_per_deg"), Kc = rig_kpi(&o.kpi, "roll_rate_compliance_Nm_per_deg");
+  const double k = rig_kpi(&p.kpi, "wheel_rate_N_per_mm"), kc = rig_kpi(&p.kpi, "wheel_rate_compliance_N_per_mm");
+  printf("+-2 mm: roll stiffness %.6g vs compliance %.6g N m/deg; wheel rate %.6g vs %.6g N/mm\n", K, Kc, k, kc);
+  CHECK_REL(Kc, K, 1e-3);
+  CHECK_REL(kc, k, 1e-3);
+  channels_free(&o.ch);
+  channels_free(&p.ch);
+}
+
+/* Parallel travel to +80 mm: the bump stop (60 mm clearance on the damper line) is silent
+ * until the line has shortened by 60 mm, then pushes. */
+static void test_bump_stop_clearance(void) {
+  const char *sets[] = {"test.amplitude=80", "test.points=33"};
+  Run r = run(PARALLEL, sets, 2);
+  CHECK(r.ok);
+  const double design = rig_channel(&r.ch, 0, "damper_L_length");
+  int silent = 0, engaged = 0, wrong = 0;
+  for (size_t k = 0; k < r.ch.rows; k++) {
+    const double shortening = design - rig_channel(&r.ch, k, "damper_L_length");
+    const double F = rig_channel(&r.ch, k, "bump_stop_L_force");
+    if (shortening < 0.060) silent++, wrong += F != 0.0;
+    else engaged++, wrong += !(F > 0.0);
+  }
+  printf("bump stop: %d points inside the clearance (force 0), %d beyond it (force > 0), %d wrong\n", silent, engaged,
+         wrong);
+  CHECK(silent > 10 && engaged > 2 && wrong == 0);
+  channels_free(&r.ch);
+}
+
+/* --- rejections ---------------------------------------------------------------------- */
+
+static char tmp[128];
+
+static char *slurp(const char *path) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  fseek(f, 0, SEEK_END);
+  const long n = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char *b = malloc((size_t)n + 1);
+  b[fread(b, 1, (size_t)n, f)] = '\0';
+  fclose(f);
+  return b;
+}
+
+static void spit(const char *path, const char *text) {
+  FILE *f = fopen(path, "wb");
+  fputs(text, f);
+  fclose(f);
+}
+
+/* ctba_reference.yaml with `from` replaced by `to`, checked through the opposite-travel rig:
+ * exit 2, one line naming ctba_reference.yaml at the edited line, and `msg` in it. */
+static void rejects_at(const char *from, const char *to, const char *at_line, const char *msg) {
+  char *ref = slurp(RIGS "ctba_reference.yaml");
+  char *at = strstr(ref, from);
+  if (!at) {
+    fprintf(stderr, "test bug: '%s' not in ctba_reference.yaml\n", from);
+    CHECK(0);
+    free(ref);
+    return;
+  }
+  int line = 1;
+  const char *mark = at_line ? strstr(ref, at_line) : at;
+  for (const char *q = ref; q < mark; q++) line += *q == '\n';
+  char path[400], cmd[1200], want[64];
+  const size_t n = strlen(ref) + strlen(to) + 1;
+  char *edited = malloc(n);
+  snprintf(edited, n, "%.*s%s%s", (int)(at - ref), ref, to, at + strlen(from));
+  snprintf(path, sizeof path, "%s/ctba_reference.yaml", tmp);
+  spit(path, edited);
+  snprintf(cmd, sizeof cmd, "%s check %s/rig.yaml > %s/out 2> %s/err", CTBARIG_BINARY, tmp, tmp, tmp);
+  const int status = system(cmd);
+  snprintf(path, sizeof path, "%s/err", tmp);
+  char *err = slurp(path);
+  snprintf(want, sizeof want, "ctba_reference.yaml:%d:", line);
+  const int ok = WIFEXITED(status) && WEXITSTATUS(status) == 2 && err && strstr(err, want) && strstr(err, msg) &&
+                 strchr(err, '\n') == err + strlen(err) - 1;
+  if (!ok) fprintf(stderr, "edit '%s' -> '%s': want '%s' and '%s', got: %s", from, to, want, msg, err ? err : "");
+  CHECK(ok);
+  free(err);
+  free(edited);
+  free(ref);
+}
+
+static void rejects(const char *from, const char *to, const char *msg) { rejects_at(from, to, NULL, msg); }
+
+static void test_rejections(void) {
+  snprintf(tmp, sizeof tmp, "/tmp/ctbarig_test_ctba_%d", (int)getpid());
+  char cmd[2000];
+  snprintf(cmd, sizeof cmd, "mkdir -p %s/models && cp %s %s/rig.yaml && cp %smodels/torsion_beam_profiles.yaml %s/models/",
+           tmp, OPPOSITE, tmp, RIGS, tmp);
+  CHECK(system(cmd) == 0);
+  rejects("spring_upper:       [-80, 580, 230]", "spring_upper:       [-80, 580, -40]", "coincides with spring_lower");
+  rejects("trailing_arm_mount: [450, 650, 40]", "trailing_arm_mount: [0, 750, 0]", "a trailing arm of zero length");
+  rejects("spring_upper:       [-80, 580, 230]", "spring_upper:       [-80, 580, -140]", "must lie above spring_lower");
+  rejects("damper_upper:       [-90, 640, 330]", "damper_upper:       [-90, -640, 330]", "must lie at y > 0");
+  rejects("[300, 1000]", "[-300, 1000]", "table x values must increase");
+  rejects("force_displacement: [[0, 0], [10, 300], [20, 1000], [30, 3000]]", "force_displacement: [[0, 0]]",
+          "at least two rows");
+  rejects("[1000, 2000]", "[1000, .nan]", "finite");
+  rejects("stiffness: [600, 2500, 2500]", "stiffness: [600, [[0, 0], [1, 2], [1, 3]], 2500]", "table x values must increase");
+  rejects("stiffness: 25       # N/mm", "stiffness: -25      # N/mm", "stiffness must be >= 0");
+  rejects_at("preload: 3000", "free_length: 300\n    preload: 3000", "stiffness: 25", "either 'preload'");
+  rejects("trailing_arm: {mass: 5.0,", "trailing_arm: {mass: 0,", "mass must be > 0");
+  snprintf(cmd, sizeof cmd, "rm -rf %s", tmp);
+  CHECK(system(cmd) == 0);
+}
+
+int main(void) {
+  test_simple_hand_calculation();
+  test_opposite();
+  test_compliance_small_travel();
+  test_bump_stop_clearance();
+  test_rejections();
+  return check_report("test_ctba");
+}
