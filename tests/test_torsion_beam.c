@@ -231,6 +231,19 @@ static void test_against_calculix(void) {
          twist, fe, 100 * (twist / fe - 1));
   CHECK_REL(twist, fe, 0.044);    /* the paper's own error */
   model_free(m);
+
+  /* Torsion of the reference beam (250 mm transitions): the taper terms of the warping
+   * strain; without them -15.5 %. */
+  m = compile(RIGS "torsion_beam_torsion.yaml", NULL, 0);
+  CHECK(m != NULL);
+  if (!m) return;
+  const double twist_ref = run_kpi(m, "twist_angle_deg");
+  const double fe_ref = ccx_kpi(m, 0.010, dir, "torsion_ref", &ok);
+  CHECK(ok);
+  printf("torsion of the reference beam, 200 N m: ctbarig %.5f deg, CalculiX %.5f deg, %+.2f %%\n", twist_ref,
+         fe_ref, 100 * (twist_ref / fe_ref - 1));
+  CHECK_REL(twist_ref, fe_ref, 0.044); /* the paper's own error */
+  model_free(m);
   char cmd[300];
   snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
   if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);

@@ -415,6 +415,11 @@ int profile_props(const Profile *p, ProfileProps *out, char *msg, size_t len) {
   return 0;
 }
 
+void profile_warping_function(const Profile *p, const ProfileProps *pp, double *omega) {
+  const double psi = p->closed ? 2.0 * signed_area(p) / oint_ds_over_t(p) : 0.0;
+  warping_function(p, pp->ys, pp->zs, psi, omega);
+}
+
 static void set_points(Profile *p, int n, const double *yz, double t, int closed) {
   memset(p, 0, sizeof *p);
   p->n = n;

@@ -77,6 +77,12 @@ int profile_check(const Profile *p, int *bad, char *msg, size_t len);
 /* Computes all properties; calls profile_check first (its message on failure, *out zeroed). */
 int profile_props(const Profile *p, ProfileProps *out, char *msg, size_t len);
 
+/* The warping function omega_n of Cw at the vertices, about the shear centre pp->ys, pp->zs
+ * (pp from profile_props of the same profile), normalised to int omega_n t ds = 0:
+ * omega[k] at the start of segment k, omega[nseg] at the end of the last (open; closed: the
+ * closed-section function of Cw, omega[n] back at point 0). omega needs nseg + 1 entries. */
+void profile_warping_function(const Profile *p, const ProfileProps *pp, double *omega);
+
 /* Shape generators. All dimensions are MIDLINE dimensions (m), uniform thickness t; angles rad.
  * Each sets *p completely. Dimensions are not checked here: profile_check does it. */
 

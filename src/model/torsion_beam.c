@@ -11,7 +11,9 @@
  *    torsion, G Kw, see profile.h)
  *        GJ phi + G Kw (phi - psi) = T,   (E Cw psi')' + G Kw (phi - psi) = 0,
  *        psi(0) = psi(L) = 0,
- *    by finite volumes on a 1 mm grid (G Kw -> infinity is Vlasov's GJ phi - (E Cw phi')' = T);
+ *    plus, where the profile changes along the beam, the taper terms of the warping strain
+ *    (taper_terms below: the fibres of the tapered walls), by linear finite elements on a
+ *    1 mm grid (G Kw -> infinity is Vlasov's GJ phi - (E Cw phi')' = T);
  *    element e then gets GJ_e = T L_e / (integral of phi over e), which gives the exact twist
  *    of every element for end torques. With `warping: free` (Cw = 0) that is the harmonic
  *    mean of GJ over the element. This is an equivalent stiffness, exact for the static
@@ -139,63 +141,191 @@ static int props_at(const ModelBeam *b, double s, ProfileProps *pp, char *msg, s
   return profile_props(&p, pp, msg, len);
 }
 
-/* Twist rate per unit end torque on the grid s_i = i h, i = 0..n (see the top of the file):
- * finite volumes for the warping amplitude psi,
- *   w_i c_i GJ_i psi_i - (F_{i+1/2} - F_{i-1/2}) = w_i c_i,   F_{i+1/2} = E Cw_{i+1/2} (psi_{i+1} - psi_i) / h,
- * c = G Kw / (GJ + G Kw), w_i the node's share of the grid, psi = 0 at welded ends; then
- * phi = (1 + G Kw psi) / (GJ + G Kw). */
+/* The taper terms of the section at s (open sections; see the top of the file). Along the
+ * wall the Vlasov displacement u = -psi omega(x, P) of a tapered beam strains the fibres by
+ *   e = -psi' omega - psi g + phi f   (plus terms in 1, y, z, taken by extension and bending),
+ *   g = d omega/dx|xi - (P_x . t) rho,   f = (P_x . n) (P - S) . t,
+ * P(x, xi) the midline point (each vertex moves linearly between the stations), t and n the
+ * wall's unit tangent and normal in the section, rho = d omega/ds, S the shear centre: g is
+ * the change of the warping function along the wall's fibre (d omega/dx|xi at a fixed point
+ * of the interpolation, less the slide of that point along the wall), f the stretch of a
+ * fibre that is inclined to the axis (P_x . n) when the section turns about S (a pretwisted
+ * or fanning wall). With g, f made orthogonal to 1, y, z (weight t ds), the energy per length
+ * is E int e^2 t ds: E (Cw psi'^2 + 2 Hg psi psi' + Dgg psi^2 - 2 Hf psi' phi - 2 Dgf psi phi
+ * + Dff phi^2), Hg = int omega g t ds, Hf = int omega f t ds, Dgg = int g^2 t ds, ... Every
+ * integral is 3-point Gauss on the segments (exact to degree 5; the integrands are
+ * quadratic), d/dx by a central difference of the interpolated profile. */
+typedef struct {
+  double gj, ecw, gkw;     /* N m^2, N m^4, N m^2 */
+  double ehg, ehf;         /* E Hg, E Hf, N m^3 */
+  double edgg, edgf, edff; /* N m^2 */
+} Warping;
+
+#define TAPER_SAMPLES (3 * PROFILE_MAX_POINTS)
+
+static int taper_terms(const ModelBeam *b, double s, const Profile *p, const ProfileProps *pp, Warping *w,
+                       char *msg, size_t len) {
+  static const double gx[3] = {0.1127016653792583, 0.5, 0.8872983346207417};
+  static const double gw[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
+  const double ds = 1e-3 * GRID_STEP;
+  Profile pm, pq;
+  ProfileProps ppm, ppq;
+  double om[PROFILE_MAX_POINTS + 1], omm[PROFILE_MAX_POINTS + 1], omq[PROFILE_MAX_POINTS + 1];
+  model_profile_at(b, s - ds, &pm);
+  model_profile_at(b, s + ds, &pq);
+  if (profile_props(&pm, &ppm, msg, len) || profile_props(&pq, &ppq, msg, len)) return -1;
+  profile_warping_function(p, pp, om);
+  profile_warping_function(&pm, &ppm, omm);
+  profile_warping_function(&pq, &ppq, omq);
+  /* samples: weight, basis 1, y, z (about the centroid), omega, g, f */
+  double v[7][TAPER_SAMPLES];
+  int ns = 0;
+  for (int k = 0; k < p->n - 1; k++) {
+    const double y0 = p->y[k], z0 = p->z[k], y1 = p->y[k + 1], z1 = p->z[k + 1];
+    const double L = hypot(y1 - y0, z1 - z0), ty = (y1 - y0) / L, tz = (z1 - z0) / L;
+    const double rho = (om[k + 1] - om[k]) / L;
+    for (int q = 0; q < 3; q++, ns++) {
+      const double u = gx[q], y = y0 + u * (y1 - y0), z = z0 + u * (z1 - z0);
+      const double py = ((1 - u) * (pq.y[k] - pm.y[k]) + u * (pq.y[k + 1] - pm.y[k + 1])) / (2 * ds);
+      const double pz = ((1 - u) * (pq.z[k] - pm.z[k]) + u * (pq.z[k + 1] - pm.z[k + 1])) / (2 * ds);
+      const double ox = ((1 - u) * (omq[k] - omm[k]) + u * (omq[k + 1] - omm[k + 1])) / (2 * ds);
+      v[0][ns] = p->t[k] * L * gw[q];
+      v[1][ns] = 1.0;
+      v[2][ns] = y - pp->yc;
+      v[3][ns] = z - pp->zc;
+      v[4][ns] = om[k] + u * (om[k + 1] - om[k]);
+      v[5][ns] = ox - (py * ty + pz * tz) * rho;
+      v[6][ns] = (-py * tz + pz * ty) * ((y - pp->ys) * ty + (z - pp->zs) * tz);
+    }
+  }
+  /* Gram-Schmidt: 1, y, z orthonormal (a straight section drops one), then omega, g, f
+   * made orthogonal to them */
+  for (int i = 1; i <= 6; i++) {
+    for (int j = 1; j < i && j <= 3; j++) {
+      double d = 0.0;
+      for (int n = 0; n < ns; n++) d += v[0][n] * v[i][n] * v[j][n];
+      for (int n = 0; n < ns; n++) v[i][n] -= d * v[j][n];
+    }
+    if (i <= 3) {
+      double nn = 0.0, scale = 0.0;
+      for (int n = 0; n < ns; n++) nn += v[0][n] * v[i][n] * v[i][n];
+      for (int n = 0; n < ns; n++) scale += v[0][n] * (i == 1 ? 1.0 : v[2][n] * v[2][n] + v[3][n] * v[3][n]);
+      const double f = nn > 1e-20 * scale ? 1.0 / sqrt(nn) : 0.0;
+      for (int n = 0; n < ns; n++) v[i][n] *= f;
+    }
+  }
+  double I[3][3] = {{0}};
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++)
+      for (int n = 0; n < ns; n++) I[i][j] += v[0][n] * v[4 + i][n] * v[4 + j][n];
+  w->ehg = b->E * I[0][1];
+  w->ehf = b->E * I[0][2];
+  w->edgg = b->E * I[1][1];
+  w->edgf = b->E * I[1][2];
+  w->edff = b->E * I[2][2];
+  return 0;
+}
+
+static int warping_at(const ModelBeam *b, double s, Warping *w, char *msg, size_t len) {
+  Profile p;
+  ProfileProps pp;
+  memset(w, 0, sizeof *w);
+  model_profile_at(b, s, &p);
+  if (profile_props(&p, &pp, msg, len)) return -1;
+  w->gj = b->G * pp.J;
+  if (!b->warping_restrained) return 0;
+  w->ecw = b->E * pp.Cw;
+  w->gkw = warping_shear_stiffness(b, &pp);
+  return b->warping_taper && !p.closed ? taper_terms(b, s, &p, &pp, w, msg, len) : 0;
+}
+
+/* Banded Cholesky in place: a[i][k] = A(i, i - k), k = 0..BAND; then solves A x = r. */
+#define BAND 3
+static int band_solve(double (*a)[BAND + 1], double *r, int n) {
+  for (int i = 0; i < n; i++) {
+    for (int k = BAND; k >= 0; k--) {
+      const int j = i - k; /* L(i, j) */
+      if (j < 0) continue;
+      double sum = a[i][k];
+      for (int m = 1; m <= BAND - k && j - m >= 0; m++) sum -= a[i][k + m] * a[j][m];
+      if (k == 0) {
+        if (!(sum > 0.0)) return -1;
+        a[i][0] = sqrt(sum);
+      } else {
+        a[i][k] = sum / a[j][0];
+      }
+    }
+  }
+  for (int i = 0; i < n; i++) {
+    for (int k = 1; k <= BAND && i - k >= 0; k++) r[i] -= a[i][k] * r[i - k];
+    r[i] /= a[i][0];
+  }
+  for (int i = n - 1; i >= 0; i--) {
+    for (int k = 1; k <= BAND && i + k < n; k++) r[i] -= a[i + k][k] * r[i + k];
+    r[i] /= a[i][0];
+  }
+  return 0;
+}
+
+/* Twist rate phi per unit end torque at the grid nodes s_i = i h, i = 0..n: linear finite
+ * elements for the warping amplitude psi and the twist rate phi (unknowns psi_0, phi_0,
+ * psi_1, ...; two-point Gauss, the coefficients of each interval at its middle) minimising
+ *   1/2 int [GJ phi^2 + G Kw (phi - psi)^2 + E Cw psi'^2 + taper terms] ds - int phi ds,
+ * with psi = 0 at welded ends; without restraint phi = 1 / GJ. */
 static int twist_rate(const ModelBeam *b, int n, double h, double *phi, char *msg, size_t len) {
-  double *gj = calloc((size_t)n + 1, sizeof *gj), *ecw = calloc((size_t)n + 1, sizeof *ecw);
-  double *gkw = calloc((size_t)n + 1, sizeof *gkw), *lo = calloc((size_t)n + 1, sizeof *lo);
-  double *di = calloc((size_t)n + 1, sizeof *di), *up = calloc((size_t)n + 1, sizeof *up);
-  double *rhs = calloc((size_t)n + 1, sizeof *rhs);
-  int rc = 0;
-  for (int i = 0; i <= n && rc == 0; i++) {
-    ProfileProps pp;
-    rc = props_at(b, i * h, &pp, msg, len);
-    gj[i] = b->G * pp.J;
-    ecw[i] = b->warping_restrained ? b->E * pp.Cw : 0.0;
-    gkw[i] = warping_shear_stiffness(b, &pp);
-  }
-  for (int i = 0; rc == 0 && i <= n; i++) {
-    const double w = (i == 0 || i == n) ? 0.5 * h : h, c = gkw[i] / (gj[i] + gkw[i]);
-    di[i] = w * c * gj[i];
-    rhs[i] = w * c;
-    if (i > 0) {
-      lo[i] = -0.5 * (ecw[i - 1] + ecw[i]) / h;
-      di[i] -= lo[i];
+  if (!b->warping_restrained) {
+    for (int i = 0; i <= n; i++) {
+      Warping w;
+      if (warping_at(b, i * h, &w, msg, len)) return -1;
+      phi[i] = 1.0 / w.gj;
     }
-    if (i < n) {
-      up[i] = -0.5 * (ecw[i] + ecw[i + 1]) / h;
-      di[i] -= up[i];
+    return 0;
+  }
+  const int nu = 2 * (n + 1);
+  double (*a)[BAND + 1] = calloc((size_t)nu, sizeof *a), *r = calloc((size_t)nu, sizeof *r);
+  int rc = a && r ? 0 : -1;
+  if (rc) snprintf(msg, len, "out of memory");
+  for (int e = 0; rc == 0 && e < n; e++) {
+    Warping w;
+    if ((rc = warping_at(b, (e + 0.5) * h, &w, msg, len))) break;
+    /* density in (psi, psi', phi) */
+    const double Q[3][3] = {{w.edgg + w.gkw, w.ehg, -w.edgf - w.gkw},
+                            {w.ehg, w.ecw, -w.ehf},
+                            {-w.edgf - w.gkw, -w.ehf, w.gj + w.edff + w.gkw}};
+    static const double gp[2] = {0.2113248654051871, 0.7886751345948129};
+    double k[4][4] = {{0}};
+    for (int g = 0; g < 2; g++) {
+      const double x = gp[g];
+      /* rows: psi, psi', phi; columns: psi_a, phi_a, psi_b, phi_b */
+      const double B[3][4] = {{1 - x, 0, x, 0}, {-1 / h, 0, 1 / h, 0}, {0, 1 - x, 0, x}};
+      for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++)
+          for (int p = 0; p < 3; p++)
+            for (int q = 0; q < 3; q++) k[i][j] += 0.5 * h * B[p][i] * Q[p][q] * B[q][j];
+    }
+    for (int i = 0; i < 4; i++)
+      for (int j = 0; j <= i; j++) a[2 * e + i][i - j] += k[i][j];
+    r[2 * e + 1] += 0.5 * h;
+    r[2 * e + 3] += 0.5 * h;
+  }
+  if (rc == 0) { /* psi = 0 at the welded ends */
+    for (int end = 0; end < 2; end++) {
+      const int i = end ? 2 * n : 0;
+      for (int k = 1; k <= BAND; k++) {
+        if (i - k >= 0) a[i][k] = 0.0;
+        if (i + k < nu) a[i + k][k] = 0.0;
+      }
+      a[i][0] = 1.0;
+      r[i] = 0.0;
+    }
+    if (band_solve(a, r, nu)) {
+      snprintf(msg, len, "the restrained-warping torsion is not positive definite");
+      rc = -1;
     }
   }
-  if (rc == 0 && b->warping_restrained) { /* psi = 0 at the welded ends */
-    di[0] = di[n] = 1.0;
-    up[0] = lo[n] = 0.0;
-    rhs[0] = rhs[n] = 0.0;
-  }
-  if (rc == 0) {
-    for (int i = 1; i <= n; i++) { /* Thomas algorithm */
-      const double m = lo[i] / di[i - 1];
-      di[i] -= m * up[i - 1];
-      rhs[i] -= m * rhs[i - 1];
-    }
-    double psi = rhs[n] / di[n];
-    phi[n] = (1.0 + gkw[n] * psi) / (gj[n] + gkw[n]);
-    for (int i = n - 1; i >= 0; i--) {
-      const double next = psi;
-      psi = (rhs[i] - up[i] * next) / di[i];
-      phi[i] = (1.0 + gkw[i] * psi) / (gj[i] + gkw[i]);
-    }
-  }
-  free(gj);
-  free(ecw);
-  free(gkw);
-  free(lo);
-  free(di);
-  free(up);
-  free(rhs);
+  for (int i = 0; rc == 0 && i <= n; i++) phi[i] = r[2 * i + 1];
+  free(a);
+  free(r);
   return rc;
 }
 
@@ -308,18 +438,20 @@ static int expand(Compiler *c, const SpecNode *item, ModelBeam *b, double beta) 
 
 int compile_torsion_beam(Compiler *c, const SpecNode *item, const double *ends, ModelBeam *b) {
   static const char *const keys[] = {"name", "from", "to", "z_axis", "material", "theory", "damping",
-                                     "warping", "warping_shear", "shear_centre_offset", "regions", NULL};
+                                     "warping", "warping_shear", "warping_taper", "shear_centre_offset", "regions", NULL};
   static const char *const placed_keys[] = {"z_axis", "material", "theory", "damping", "warping",
-                                            "warping_shear", "shear_centre_offset", "regions", NULL};
+                                            "warping_shear", "warping_taper", "shear_centre_offset", "regions", NULL};
   static const char *const warpings[] = {"restrained", "free", NULL};
   if (spec_check_keys(c->spec, item, "torsion beam", ends ? placed_keys : keys, c->err)) return -1;
   int warping = 0;
   double beta;
   b->shear_centre_offset = 1;
   b->warping_shear = 1;
+  b->warping_taper = 1;
   if (compile_beam_common(c, item, ends, b, &beta) ||
       spec_enum(c->spec, item, "warping", 0, warpings, &warping, c->err) < 0 ||
       spec_bool(c->spec, item, "warping_shear", 0, &b->warping_shear, c->err) < 0 ||
+      spec_bool(c->spec, item, "warping_taper", 0, &b->warping_taper, c->err) < 0 ||
       spec_bool(c->spec, item, "shear_centre_offset", 0, &b->shear_centre_offset, c->err) < 0 ||
       compile_regions(c, item, b))
     return -1;
