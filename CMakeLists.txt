@@ -44,3 +44,8 @@ set_target_properties(ctbarig PROPERTIES LINKER_LANGUAGE CXX)
 
 enable_testing()
 add_subdirectory(tests)
+
+# The per-step benchmark tools/bench runs (not a test).
+add_executable(bench_step tools/bench_step.c)
+target_link_libraries(bench_step PRIVATE ctbacore)
+set_target_properties(bench_step PROPERTIES LINKER_LANGUAGE CXX)

@@ -89,7 +89,7 @@ class RowConstraint : public btMultiBodyConstraint {
 
   std::vector<PhysRow> rows;
   std::vector<double> impulse; /* N s, written by DirectSolver after each solve */
-  int id;                      /* creation order: rows are solved in this order */
+  int id;                      /* solve order (see order_groups): rows are solved in this order */
 
  private:
   static int island(const btMultiBody *mb, int link) {
@@ -130,8 +130,8 @@ class DirectSolver : public btMultiBodyMLCPConstraintSolver {
     for (int i = 0; i < n; i++) {
       const btMultiBodySolverConstraint &c = *m_multiBodyAllConstraintPtrArray[i];
       if (!std::isfinite(m_multiBodyX[i])) return false;
-      RowConstraint *rc = dynamic_cast<RowConstraint *>(c.m_orgConstraint);
-      if (rc) rc->impulse[c.m_orgDofIndex] = m_multiBodyX[i];
+      /* every multibody constraint in this world is a RowConstraint */
+      static_cast<RowConstraint *>(c.m_orgConstraint)->impulse[c.m_orgDofIndex] = m_multiBodyX[i];
     }
     return true;
   }
@@ -141,13 +141,15 @@ class DirectSolver : public btMultiBodyMLCPConstraintSolver {
     int row, jac; /* row index; where its Jacobian on this multibody starts */
   };
 
+  static bool movable(const btMultiBody *mb) { return !mb->hasFixedBase() || mb->getNumDofs() > 0; }
+
   /* Right-hand side, limits, the rows' ends per multibody and the model order. */
   void collect(int n) {
     m_multiBodyB.resize(n);
     m_multiBodyLo.resize(n);
     m_multiBodyHi.resize(n);
     m_multiBodyX.resize(n);
-    ends.clear();
+    for (auto &e : ends) e.second.clear(); /* keep the allocations */
     keys.resize(n);
     order.resize(n);
     pos.resize(n);
@@ -160,45 +162,50 @@ class DirectSolver : public btMultiBodyMLCPConstraintSolver {
       m_multiBodyX[i] = 0.0;
       bilateral = bilateral && c.m_lowerLimit == -BT_INFINITY && c.m_upperLimit == BT_INFINITY &&
                   m_multiBodyLimitDependencies[i] < 0;
-      if (c.m_multiBodyA) ends[c.m_multiBodyA].push_back({i, c.m_jacAindex});
-      if (c.m_multiBodyB) ends[c.m_multiBodyB].push_back({i, c.m_jacBindex});
-      const RowConstraint *rc = dynamic_cast<const RowConstraint *>(c.m_orgConstraint);
-      keys[i] = rc ? (long)rc->id * 64 + c.m_orgDofIndex : (1L << 40) + i;
+      /* a fixed multibody without joints does not move: no coupling through it */
+      if (c.m_multiBodyA && movable(c.m_multiBodyA)) ends[c.m_multiBodyA].push_back({i, c.m_jacAindex});
+      if (c.m_multiBodyB && movable(c.m_multiBodyB)) ends[c.m_multiBodyB].push_back({i, c.m_jacBindex});
+      const RowConstraint *rc = static_cast<const RowConstraint *>(c.m_orgConstraint);
+      keys[i] = (long)rc->id * 64 + c.m_orgDofIndex;
       order[i] = i;
     }
     std::sort(order.begin(), order.end(), [this](int a, int b) { return keys[a] < keys[b]; });
     for (int k = 0; k < n; k++) pos[order[k]] = k;
   }
 
-  /* Calls f(i, j, value) for every coupling J_i M^-1 J_j^T with i <= j (model order). */
-  template <class F>
-  void couplings(F f) const {
+  /* Every coupling J_i M^-1 J_j^T with i <= j (model order) into pairs, and the band. */
+  void couplings() {
+    pairs.clear();
+    kd_now = 0;
     for (const auto &body : ends) {
       const int ndof = body.first->getNumDofs() + 6;
       const std::vector<End> &list = body.second;
       for (const End &ei : list) {
         const btScalar *delta = &m_data.m_deltaVelocitiesUnitImpulse[ei.jac];
+        const int pi = pos[ei.row];
         for (const End &ej : list) {
-          if (pos[ej.row] < pos[ei.row]) continue; /* the pair's other order gives the same value */
+          const int pj = pos[ej.row];
+          if (pj < pi) continue; /* the pair's other order gives the same value */
           const btScalar *jac = &m_data.m_jacobians[ej.jac];
           double sum = 0.0;
           for (int k = 0; k < ndof; k++) sum += delta[k] * jac[k];
-          f(pos[ei.row], pos[ej.row], sum);
+          pairs.push_back({pi, pj, sum});
+          kd_now = std::max(kd_now, pj - pi);
         }
       }
     }
   }
 
   void build_band(int n) {
-    int kd = 0;
-    couplings([&](int i, int j, double) { kd = std::max(kd, j - i); });
+    couplings();
+    const int kd = kd_now;
     last_bandwidth = kd;
     dense = 4 * kd >= n;
     const int ld = dense ? n : kd + 1;
     band.assign((size_t)ld * n, 0.0);
     /* column major: dense A(i, j) at i + j n; band (upper) at kd + i - j + j (kd + 1) */
     auto at = [&](int i, int j) -> double & { return dense ? band[(size_t)i + (size_t)j * n] : band[(size_t)(kd + i - j) + (size_t)j * ld]; };
-    couplings([&](int i, int j, double v) { at(i, j) += v; });
+    for (const Pair &p : pairs) at(p.i, p.j) += p.v;
     for (int i = 0; i < n; i++) at(pos[i], pos[i]) += m_multiBodyAllConstraintPtrArray[i]->m_cfm;
   }
 
@@ -217,18 +224,25 @@ class DirectSolver : public btMultiBodyMLCPConstraintSolver {
     m_multiBodyA.resize(n, n);
     m_multiBodyA.setZero();
     btScalar *A = m_multiBodyA.getBufferPointerWritable();
-    couplings([&](int i, int j, double v) {
-      A[(size_t)order[i] * n + order[j]] += v;
-      if (i != j) A[(size_t)order[j] * n + order[i]] += v;
-    });
+    couplings();
+    for (const Pair &p : pairs) {
+      A[(size_t)order[p.i] * n + order[p.j]] += p.v;
+      if (p.i != p.j) A[(size_t)order[p.j] * n + order[p.i]] += p.v;
+    }
     for (int i = 0; i < n; i++) A[(size_t)i * n + i] += m_multiBodyAllConstraintPtrArray[i]->m_cfm;
   }
 
+  struct Pair {
+    int i, j; /* model-order positions, i <= j */
+    double v;
+  };
   btDantzigSolver dantzig;
   std::map<const btMultiBody *, std::vector<End>> ends;
   std::vector<long> keys; /* model order of each row */
   std::vector<int> order, pos; /* order[k]: the row solved k-th; pos[row] = k */
   std::vector<double> band, rhs;
+  std::vector<Pair> pairs;
+  int kd_now = 0;
   bool bilateral = true, dense = false;
 };
 
@@ -263,7 +277,49 @@ struct PhysWorld {
   std::vector<btMultiBody *> multibodies;
   std::vector<RowConstraint *> groups;
   bool built = false;
+  bool ordered = false;
 };
+
+/* The order the direct solve takes the row groups in: reverse Cuthill-McKee on the graph of
+ * groups that share a movable multibody, so that A is banded whatever order the model made
+ * them in (a CTBA's arm couples its bush, spring, actuator and the beam's end element). */
+static void order_groups(PhysWorld *w) {
+  const int n = (int)w->groups.size();
+  std::map<const btMultiBody *, std::vector<int>> on;
+  for (int g = 0; g < n; g++) {
+    RowConstraint *rc = w->groups[g];
+    const btMultiBody *ends[2] = {rc->getMultiBodyA(), rc->getMultiBodyB()};
+    for (int k = 0; k < 2; k++)
+      if (ends[k] && (!ends[k]->hasFixedBase() || ends[k]->getNumDofs() > 0) && (k == 0 || ends[1] != ends[0]))
+        on[ends[k]].push_back(g);
+  }
+  std::vector<std::vector<int>> adj(n);
+  for (const auto &mb : on)
+    for (int a : mb.second)
+      for (int b : mb.second)
+        if (a != b) adj[a].push_back(b);
+  for (auto &list : adj) {
+    std::sort(list.begin(), list.end());
+    list.erase(std::unique(list.begin(), list.end()), list.end());
+  }
+  std::vector<int> order, seen(n, 0);
+  for (int start = 0; (int)order.size() < n;) {
+    int best = -1; /* an unvisited group of least degree starts the next component */
+    for (int g = 0; g < n; g++)
+      if (!seen[g] && (best < 0 || adj[g].size() < adj[best].size())) best = g;
+    start = best;
+    seen[start] = 1;
+    for (size_t head = order.size(), k = (order.push_back(start), head); k < order.size(); k++) {
+      std::vector<int> next;
+      for (int b : adj[order[k]])
+        if (!seen[b]) next.push_back(b), seen[b] = 1;
+      std::stable_sort(next.begin(), next.end(), [&](int a, int b) { return adj[a].size() < adj[b].size(); });
+      order.insert(order.end(), next.begin(), next.end());
+    }
+  }
+  for (int k = 0; k < n; k++) w->groups[order[n - 1 - k]]->id = k;
+  w->ordered = true;
+}
 
 /* World pose of body i, composed with quaternions (no matrix round trip). */
 static void body_pose(const PhysWorld *w, int i, btQuaternion &q, btVector3 &p) {
@@ -451,6 +507,7 @@ int phys_add_row_group(PhysWorld *w, int body_a, int body_b, int nrows) {
     r.k = 1.0;
   }
   w->groups.push_back(rc);
+  w->ordered = false;
   if (!w->settings.explicit_forces) w->world.addMultiBodyConstraint(rc);
   return (int)w->groups.size() - 1;
 }
@@ -467,6 +524,7 @@ void phys_set_external(PhysWorld *w, int body, const double force[3], const doub
 
 int phys_step(PhysWorld *w, char *err, size_t errlen) {
   build(w);
+  if (!w->ordered) order_groups(w);
   if (w->settings.explicit_forces) apply_explicit_rows(w);
   else apply_bias_rows(w);
   for (Body &b : w->bodies) {

@@ -1,0 +1,126 @@
+/* bench_step.c: per-step cost of a rig against the same bodies in Bullet with no elements
+ * (built as build/bench_step; tools/bench runs it; a benchmark, never a test).
+ *
+ *   bench_step RIG.yaml [REPEAT]
+ * prints, as medians over REPEAT runs: the wall time of the rig's whole test and its
+ * real-time factor (simulated / wall time), the cost per step of the full model (elements,
+ * actuators, direct solve) held at its start, and the cost per step of a world with the same
+ * bodies and welds and no rows at all. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+
+#include "model/model.h"
+#include "physics/physics.h"
+#include "scenario/scenario.h"
+#include "sim/sim.h"
+#include "spec/spec.h"
+
+#define STEPS 2000
+
+static double now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int cmp(const void *a, const void *b) {
+  const double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+static double median(double *v, int n) {
+  qsort(v, (size_t)n, sizeof *v, cmp);
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/* The whole test: wall time (s), simulated time (s), steps. */
+static int run_test(const Model *m, double *wall, double *sim, long *steps) {
+  char err[512] = "";
+  Channels ch;
+  KpiSet kpi = {0};
+  ScenarioResult res;
+  channels_init(&ch);
+  SimData *d = sim_create(m, err, sizeof err);
+  const double t0 = now();
+  const int rc = d ? scenario_run(m, d, NULL, &ch, &kpi, &res, err, sizeof err) : -1;
+  *wall = now() - t0;
+  *sim = d ? d->t : 0.0;
+  *steps = d ? d->steps : 0;
+  if (rc) fprintf(stderr, "bench_step: %s\n", err);
+  channels_free(&ch);
+  sim_free(d);
+  return rc;
+}
+
+/* Seconds per step of the full model held at its start (gravity on). */
+static double full_step(const Model *m) {
+  char err[512] = "";
+  SimData *d = sim_create(m, err, sizeof err);
+  if (!d) return -1.0;
+  for (int i = 0; i < m->nbody; i++)
+    for (int k = 0; k < 3; k++) d->ext[i][k] = m->body[i].fixed ? 0.0 : m->body[i].mass * m->test.gravity[k];
+  for (int s = 0; s < 100; s++) sim_step(m, d, err, sizeof err);
+  const double t0 = now();
+  for (int s = 0; s < STEPS; s++)
+    if (sim_step(m, d, err, sizeof err)) break;
+  const double dt = (now() - t0) / STEPS;
+  sim_free(d);
+  return dt;
+}
+
+/* Seconds per step of the same bodies and welds with no rows. */
+static double bare_step(const Model *m) {
+  PhysSettings ps = {m->test.step, {m->test.gravity[0], m->test.gravity[1], m->test.gravity[2]}, 0};
+  PhysWorld *w = phys_create(&ps);
+  for (int i = 0; i < m->nbody; i++) phys_add_body(w, m->body[i].mass, m->body[i].inertia, &m->body[i].pose0, m->body[i].fixed);
+  for (int i = 0; i < m->nbody; i++)
+    if (m->body[i].weld >= 0) phys_weld(w, i, m->body[i].weld);
+  char err[256];
+  for (int s = 0; s < 100; s++) phys_step(w, err, sizeof err);
+  const double t0 = now();
+  for (int s = 0; s < STEPS; s++) phys_step(w, err, sizeof err);
+  const double dt = (now() - t0) / STEPS;
+  phys_destroy(w);
+  return dt;
+}
+
+int main(int argc, char **argv) {
+  if (argc < 2) {
+    fprintf(stderr, "usage: bench_step RIG.yaml [REPEAT]\n");
+    return 1;
+  }
+  const int repeat = argc > 2 ? atoi(argv[2]) : 7;
+  SpecError err;
+  Spec *spec = spec_load(argv[1], &err);
+  if (!spec || spec_apply_sets(spec, "set", &err)) {
+    fprintf(stderr, "%s\n", err.msg);
+    return 2;
+  }
+  Model *m = model_compile(spec, &err);
+  spec_free(spec);
+  if (!m) {
+    fprintf(stderr, "%s\n", err.msg);
+    return 2;
+  }
+  double walls[64], fulls[64], bares[64], sim = 0.0;
+  long steps = 0;
+  const int n = repeat < 1 ? 1 : repeat > 64 ? 64 : repeat;
+  for (int i = 0; i < n; i++) {
+    if (run_test(m, &walls[i], &sim, &steps)) return 3;
+    fulls[i] = full_step(m);
+    bares[i] = bare_step(m);
+  }
+  const double wall = median(walls, n), full = median(fulls, n), bare = median(bares, n);
+  int rows = 0;
+  for (int e = 0; e < m->nelem; e++) rows += 6;
+  for (int f = 0; f < m->nforce; f++) rows += model_force_rows(&m->force[f]);
+  rows += m->nactuator;
+  printf("%s: %d bodies, %d rows; medians over %d runs\n", m->rig, m->nbody, rows, n);
+  printf("  whole test: %.4f s wall for %ld steps (%.4g s simulated), real-time factor %.1f\n", wall, steps, sim,
+         sim / wall);
+  printf("  per step:   %.1f us with the elements, %.1f us for the bare bodies, ratio %.2f\n", 1e6 * full, 1e6 * bare,
+         full / bare);
+  model_free(m);
+  return 0;
+}
