@@ -7,6 +7,8 @@
  *    (within 0.1 % at +-2 mm, within 1 % at +-50 mm); the KPIs change less than 0.1 % when the
  *    input period doubles (quasi-static); parallel travel: wheel rate against the compliance;
  *  - the bump stop stays out of contact inside its clearance and engages beyond it;
+ *  - a static-load case on the wheel pads (1000 N lateral at each wheel centre) settles with
+ *    the loads, the weights and the support reactions in equilibrium;
  *  - bad hardpoints and tables are rejected with FILE:LINE:COL, in the file they are in. */
 #include <math.h>
 #include <stdio.h>
@@ -149,6 +151,25 @@ static void test_bump_stop_clearance(void) {
   channels_free(&r.ch);
 }
 
+static void test_lateral_load(void) {
+  Run r = run(RIGS "ctba_lateral_load.yaml", NULL, 0);
+  CHECK(r.ok);
+  const size_t last = r.ch.rows - 1;
+  double mass = 0.0; /* the axle's weight from its parts and the beam */
+  Model *m = rig_compile(RIGS "ctba_lateral_load.yaml", NULL, 0);
+  for (int i = 0; m && i < m->nbody; i++) mass += m->body[model_root(m, i)].fixed ? 0.0 : m->body[i].mass;
+  model_free(m);
+  const double fy = rig_channel(&r.ch, last, "reaction_fy"), fz = rig_channel(&r.ch, last, "reaction_fz");
+  printf("lateral load: reactions %.6g N lateral (loads 2000 N), %.6g N vertical (weight %.6g N); "
+         "left centre moved %.5g mm, toe %.4g / %.4g deg\n", fy, fz, mass * 9.81,
+         rig_kpi(&r.kpi, "tip_displacement_mm"), rig_channel(&r.ch, last, "toe_L") * RAD,
+         rig_channel(&r.ch, last, "toe_R") * RAD);
+  CHECK_REL(fy, -2000.0, 1e-6);
+  CHECK_REL(fz, mass * 9.81, 1e-6);
+  CHECK(rig_kpi(&r.kpi, "tip_displacement_mm") > 0.1);
+  channels_free(&r.ch);
+}
+
 /* --- rejections ---------------------------------------------------------------------- */
 
 static char tmp[128];
@@ -234,6 +255,7 @@ int main(void) {
   test_opposite();
   test_compliance_small_travel();
   test_bump_stop_clearance();
+  test_lateral_load();
   test_rejections();
   return check_report("test_ctba");
 }

@@ -8,8 +8,32 @@
 
 #define MAX_STEPS 1e9 /* a run longer than this is a mistake in step or max_time */
 
+/* A load's `node` (a beam node: it acts at the node's anchor on the axis) or `point` (a
+ * template's hardpoint, e.g. axle.wheel_centre_L). */
+static int compile_load_at(Compiler *c, const SpecNode *item, ModelLoad *l) {
+  const int has_node = spec_get(item, "node") != NULL, has_point = spec_get(item, "point") != NULL;
+  if (has_node == has_point)
+    return spec_fail(c->err, c->spec, item, "a load needs either 'node' (BEAM.start, BEAM.end, BEAM.nodeN) or 'point'");
+  if (has_node) {
+    if (compile_node(c, item, "node", &l->body)) return -1;
+    v3_copy(l->at, c->m->body[l->body].anchor);
+    return 0;
+  }
+  const char *name;
+  if (spec_string(c->spec, item, "point", 1, &name, c->err)) return -1;
+  const int p = model_find_point(c->m, name);
+  if (p < 0) {
+    char msg[200];
+    snprintf(msg, sizeof msg, "no point '%s' (a template's hardpoint, e.g. axle.wheel_centre_L)", name);
+    return compile_fail_at(c, item, "point", msg);
+  }
+  l->body = c->m->point[p].body;
+  v3_copy(l->at, c->m->point[p].p);
+  return 0;
+}
+
 static int compile_loads(Compiler *c, const SpecNode *test) {
-  static const char *const keys[] = {"node", "force", "moment", NULL};
+  static const char *const keys[] = {"node", "point", "force", "moment", NULL};
   const SpecNode *list = compile_seq(c, test, "loads", 1);
   if (!list) return -1;
   Model *m = c->m;
@@ -18,19 +42,19 @@ static int compile_loads(Compiler *c, const SpecNode *test) {
   for (int i = 0; i < list->n; i++) {
     const SpecNode *item = list->items[i];
     ModelLoad *l = &m->load[i];
-    if (spec_check_keys(c->spec, item, "load", keys, c->err) || compile_node(c, item, "node", &l->body))
-      return -1;
+    if (spec_check_keys(c->spec, item, "load", keys, c->err) || compile_load_at(c, item, l)) return -1;
     if (spec_vector(c->spec, item, "force", 0, 3, l->force, c->err) < 0 ||
         spec_vector(c->spec, item, "moment", 0, 3, l->moment, c->err) < 0)
       return -1;
     v3_scale(l->moment, l->moment, MM); /* N mm -> N m */
     if (v3_norm(l->force) == 0.0 && v3_norm(l->moment) == 0.0)
       return spec_fail(c->err, c->spec, item, "a load needs a non-zero 'force' (N) or 'moment' (N mm)");
-    if (m->body[l->body].fixed)
-      return compile_fail_at(c, item, "node", "the load acts on a clamped node");
+    if (m->body[model_root(m, l->body)].fixed)
+      return compile_fail_at(c, item, spec_get(item, "node") ? "node" : "point", "the load acts on a clamped or fixed body");
   }
   ModelLoad *first = &m->load[0];
   m->test.probe_body = first->body;
+  v3_copy(m->test.probe_at, first->at);
   m->test.probe_is_rotation = v3_norm(first->force) == 0.0;
   const double *dir = m->test.probe_is_rotation ? first->moment : first->force;
   v3_scale(m->test.probe_dir, dir, 1.0 / v3_norm(dir));
@@ -77,6 +101,13 @@ static int compile_static_load(Compiler *c, const SpecNode *test) {
   if (t->settle_steps < 1) return compile_fail_at(c, settle, "steps", "steps must be >= 1");
   if (spec_vector(c->spec, test, "gravity", 0, 3, t->gravity, c->err) < 0) return -1;
   v3_scale(t->gravity, t->gravity, MM);
+  if (c->m->nwheel == 2) { /* a K&C rig's pads hold the wheel centres at their design height */
+    c->m->nactuator = 2;
+    for (int a = 0; a < 2; a++) {
+      c->m->actuator[a].point = c->m->wheel[a].centre;
+      c->m->actuator[a].k = 1e9;
+    }
+  }
   return compile_loads(c, test);
 }
 

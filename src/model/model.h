@@ -117,7 +117,8 @@ typedef struct {
 
 typedef struct {
   int body;
-  double force[3];  /* N, world, at the body frame origin, full value (ramped by the rig) */
+  double at[3];     /* m, body coordinates: where the load acts (the node's anchor, or a point) */
+  double force[3];  /* N, world, at `at`, full value (ramped by the rig) */
   double moment[3]; /* N m, world */
 } ModelLoad;
 
@@ -139,6 +140,7 @@ typedef struct {
   int settle_steps;     /* ... for this many consecutive steps */
   double gravity[3];    /* m/s^2 */
   int probe_body;       /* body whose displacement is the KPI (the first load's body) */
+  double probe_at[3];   /* m, body coordinates: the point it is measured at (the first load's) */
   double probe_dir[3];  /* unit direction of the first load's force (or moment) */
   int probe_is_rotation; /* 1 when the first load is a pure moment */
   int modes;            /* TEST_MODES: how many natural frequencies */

@@ -7,6 +7,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "channels/wheel_channels.h"
 #include "scenario/scenario.h"
 
 #define RAD2DEG (180.0 / M_PI)
@@ -38,14 +39,14 @@ static double load_factor(const ModelTest *t, double time) {
 static void apply_loads(const Model *m, SimData *d, double s) {
   for (int i = 0; i < m->nbody; i++) {
     for (int k = 0; k < 3; k++) {
-      d->ext[i][k] = m->body[i].fixed ? 0.0 : m->body[i].mass * m->test.gravity[k];
+      d->ext[i][k] = m->body[model_root(m, i)].fixed ? 0.0 : m->body[i].mass * m->test.gravity[k];
       d->ext[i][3 + k] = 0.0;
     }
   }
-  for (int l = 0; l < m->nload; l++) { /* at the node's anchor: a moment about the body origin */
+  for (int l = 0; l < m->nload; l++) { /* at its point: a moment about the body origin */
     const ModelLoad *ld = &m->load[l];
     double r[3], rf[3];
-    q_rotate(r, d->pose[ld->body].q, m->body[ld->body].anchor);
+    q_rotate(r, d->pose[ld->body].q, ld->at);
     v3_cross(rf, r, ld->force);
     for (int k = 0; k < 3; k++) {
       d->ext[ld->body][k] += s * ld->force[k];
@@ -68,21 +69,20 @@ static double residual(const Model *m, const SimData *d, double reaction[3]) {
     scale_m += v3_norm(rf) + v3_norm(d->ext[i] + 3);
   }
   v3_set(reaction, 0, 0, 0);
-  for (int e = 0; e < m->nelem; e++) {
-    const int ends[2] = {m->elem[e].body_a, m->elem[e].body_b};
-    for (int s = 0; s < 2; s++) {
-      if (!m->body[ends[s]].fixed) continue;
-      double f[3], mo[3], rf[3];
-      /* The element pulls on the support; the support pushes back on the structure. */
-      sim_element_load_on(m, d, e, ends[s], f, mo);
+  const double origin[3] = {0, 0, 0};
+  for (int g = 0; g < d->ngroup; g++) { /* every row group between a support and the structure */
+    const PhysRow *r = &d->rows[d->row0[g]];
+    const int a_fixed = m->body[model_root(m, r->body_a)].fixed, b_fixed = m->body[model_root(m, r->body_b)].fixed;
+    if (a_fixed == b_fixed) continue;
+    double f[3], mo[3];
+    sim_group_load_on_b(d, g, origin, f, mo);
+    if (b_fixed) { /* the group pulls on the support; the support pushes back on the structure */
       v3_scale(f, f, -1.0);
       v3_scale(mo, mo, -1.0);
-      v3_cross(rf, d->pose[ends[s]].p, f);
-      v3_add(F, F, f);
-      v3_add(M, M, rf);
-      v3_add(M, M, mo);
-      v3_add(reaction, reaction, f);
     }
+    v3_add(F, F, f);
+    v3_add(M, M, mo);
+    v3_add(reaction, reaction, f);
   }
   double res = 0.0;
   if (scale_f > 0.0) res = fmax(res, v3_norm(F) / scale_f);
@@ -95,21 +95,22 @@ static double max_speed(const Model *m, const SimData *d, double *angular) {
   double v = 0.0;
   *angular = 0.0;
   for (int i = 0; i < m->nbody; i++)
-    if (!m->body[i].fixed) {
+    if (!m->body[model_root(m, i)].fixed) {
       v = fmax(v, v3_norm(d->vel[i]));
       *angular = fmax(*angular, v3_norm(d->vel[i] + 3));
     }
   return v;
 }
 
-static void record(const Model *m, const SimData *d, Channels *ch, double s, double speed,
-                   double res, const double reaction[3]) {
+static void record(const Model *m, const SimData *d, const WheelChannels *wc, Channels *ch, double s,
+                   double speed, double res, const double reaction[3]) {
   double *row = channels_append(ch);
   if (!row) return;
+  if (m->nwheel == 2) wheel_channels_fill(m, d, wc, row);
   const int p = m->test.probe_body;
   double dp[3], qinv[4], qrel[4], rot[3], now[3], then[3];
-  pose_apply(now, &d->pose[p], m->body[p].anchor); /* the probe is the node's anchor */
-  pose_apply(then, &m->body[p].pose0, m->body[p].anchor);
+  pose_apply(now, &d->pose[p], m->test.probe_at); /* the probe is the first load's point */
+  pose_apply(then, &m->body[p].pose0, m->test.probe_at);
   v3_sub(dp, now, then);
   q_conj(qinv, m->body[p].pose0.q);
   q_mul(qrel, d->pose[p].q, qinv); /* rotation from the initial pose, world axes */
@@ -138,6 +139,11 @@ int scenario_static_load(const Model *m, SimData *d, const ScenarioHooks *hooks,
   const ModelTest *t = &m->test;
   memset(result, 0, sizeof *result);
   add_channels(ch);
+  WheelChannels wc = {0, 0, 0, 0.0}; /* a model with wheels (a CTBA on its pads): what the K&C rig measures */
+  if (m->nwheel == 2 && wheel_channels_add(m, ch, &wc)) {
+    snprintf(err, errlen, "static_load: more than %d channels", CHANNELS_MAX);
+    return -1;
+  }
   const double start = wall_clock();
   double last_report = start, speed = 0.0, turning = 0.0, res = 1.0, reaction[3] = {0, 0, 0};
   int calm = 0;
@@ -151,7 +157,7 @@ int scenario_static_load(const Model *m, SimData *d, const ScenarioHooks *hooks,
     const int loaded = d->t >= t->ramp;
     calm = (loaded && speed < t->settle_velocity && turning < t->settle_angular && res < t->settle_force) ? calm + 1 : 0;
     const int done = calm >= t->settle_steps || d->steps == max_steps;
-    if (done || d->steps % t->record_every == 0) record(m, d, ch, s, speed, res, reaction);
+    if (done || d->steps % t->record_every == 0) record(m, d, &wc, ch, s, speed, res, reaction);
     if (calm >= t->settle_steps) {
       result->settled = 1;
       result->settle_time = d->t;

@@ -66,11 +66,6 @@ int sim_step(const Model *m, SimData *d, char *err, size_t errlen);
 void sim_rows(const Model *m, const Pose *pose, const double (*vel)[6], const double *target,
               const int *row0, PhysRow *rows, ForceOut *fout);
 
-/* Force and moment (about the body origin) that element e exerts on body `body`
- * (one of its two ends), world, from the last step. */
-void sim_element_load_on(const Model *m, const SimData *d, int e, int body, double force[3],
-                         double moment[3]);
-
 /* Force (N, world) and moment (N m, about `about`) that group g exerts on its body b. */
 void sim_group_load_on_b(const SimData *d, int g, const double about[3], double force[3], double moment[3]);
 

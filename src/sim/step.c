@@ -42,7 +42,8 @@ SimData *sim_create(const Model *m, char *err, size_t errlen) {
   PhysSettings ps;
   memset(&ps, 0, sizeof ps);
   ps.step = m->test.step;
-  v3_copy(ps.gravity, m->test.gravity);
+  /* no world gravity: the scenarios apply the weights as external loads (SimData.ext), so
+   * that equilibrium checks and reactions see them once */
   ps.explicit_forces = m->test.solver == SOLVER_EXPLICIT;
   d->world = phys_create(&ps);
   d->ngroup = m->nelem + m->nforce + m->nactuator;
@@ -199,15 +200,6 @@ void sim_group_load_on_b(const SimData *d, int g, const double about[3], double 
     v3_cross(rf, arm, f);
     v3_add(moment, moment, rf);
     v3_axpy(moment, d->row_force[i], r->ang);
-  }
-}
-
-void sim_element_load_on(const Model *m, const SimData *d, int e, int body, double force[3],
-                         double moment[3]) {
-  sim_group_load_on_b(d, sim_group_elem(m, e), d->pose[body].p, force, moment);
-  if (body != m->elem[e].body_b) {
-    v3_scale(force, force, -1.0);
-    v3_scale(moment, moment, -1.0);
   }
 }
 
