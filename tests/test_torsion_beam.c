@@ -279,8 +279,12 @@ static int modes_both(const Model *m, const char *dir, Modes *r) {
  *    lateral bending + torsion coupled through the shear-centre offset, vertical bending and
  *    torsion, of the same kind and within the aim of 3 %: this needs the warping degree of
  *    freedom and the mass at the centroid of the modal model;
- *  - the reference beam: its two vertical bending modes within 3 % (the modes that involve
- *    torsion are off as its static torsion is: see the README). */
+ *  - the reference beam: its two vertical bending modes within 3 %, and, with the taper terms
+ *    of the warping strain in the modal model (their parts in 1, y, z on the axial and bending
+ *    rows: they couple the lateral bending to the torsion), modes 1 to 4 and 6 in order within
+ *    3 % (mode 5, lateral bending, is -4.6 %; modes 3 and 4, lateral bending + torsion about
+ *    evenly, are named differently by the energy shares and by CalculiX's free end, so only
+ *    their frequencies are compared). */
 static void test_modes_against_calculix(void) {
   char dir[] = "/tmp/ctbarig_test_tbm_XXXXXX";
   if (!mkdtemp(dir)) return;
@@ -318,6 +322,16 @@ static void test_modes_against_calculix(void) {
     }
   }
   CHECK(vertical == 2); /* the first six hold two vertical bending modes */
+  if (m && vertical == 2) {
+    static const int agree[] = {0, 1, 2, 3, 5};
+    for (size_t i = 0; i < sizeof agree / sizeof agree[0]; i++) {
+      const int k = agree[i];
+      printf("reference beam mode %d (%s): ctbarig %.4f Hz, CalculiX %.4f Hz (%s), %+.2f %%\n", k + 1,
+             export_mode_kind_name(r.ours[k]), r.hz[k], r.fe[k], export_mode_kind_name(r.theirs[k]),
+             100 * (r.hz[k] / r.fe[k] - 1));
+      CHECK_REL(r.hz[k], r.fe[k], 0.03);
+    }
+  }
   model_free(m);
   char cmd[300];
   snprintf(cmd, sizeof cmd, "rm -rf %s", dir);

@@ -41,8 +41,16 @@ typedef struct {
                            * centre line, so a transverse force off it twists the element */
   /* Thin-walled elements with restrained warping (zero otherwise): the St-Venant stiffness GJ
    * (N m^2; k[3] holds the equivalent restrained-torsion stiffness instead), E Cw (N m^4),
-   * G Kw (N m^2) and rho Cw (kg m), for the modal analysis with a warping degree of freedom. */
+   * G Kw (N m^2) and rho Cw (kg m), for the modal analysis with a warping degree of freedom;
+   * and where the profile changes along the beam, the taper terms of the warping strain
+   * (torsion_beam.c), at the mid-station: E Hg, E Hf (N m^3), E Dgg, E Dgf, E Dff (N m^2) of
+   * the energy per length E (2 Hg psi psi' + Dgg psi^2 - 2 Hf psi' phi - 2 Dgf psi phi
+   * + Dff phi^2) (the taper strain made orthogonal to 1, y, z), and its parts in 1, y, z as
+   * offsets of the axial row and of the bending rows about y and z: per unit warping psi
+   * (m^2, m, m) and per unit twist rate phi (m^2, m, m). */
   double warping_GJ, warping_ECw, warping_GKw, warping_rhoCw;
+  double warping_EHg, warping_EHf, warping_EDgg, warping_EDgf, warping_EDff;
+  double warping_rows_psi[3], warping_rows_phi[3];
 } BeamElement;
 
 /* Shear factors P_y = 12 EIzz / (kGAy L^2), P_z = 12 EIyy / (kGAz L^2); zero for EB. */

@@ -152,13 +152,18 @@ static int props_at(const ModelBeam *b, double s, ProfileProps *pp, char *msg, s
  * fibre that is inclined to the axis (P_x . n) when the section turns about S (a pretwisted
  * or fanning wall). With g, f made orthogonal to 1, y, z (weight t ds), the energy per length
  * is E int e^2 t ds: E (Cw psi'^2 + 2 Hg psi psi' + Dgg psi^2 - 2 Hf psi' phi - 2 Dgf psi phi
- * + Dff phi^2), Hg = int omega g t ds, Hf = int omega f t ds, Dgg = int g^2 t ds, ... Every
+ * + Dff phi^2), Hg = int omega g t ds, Hf = int omega f t ds, Dgg = int g^2 t ds, ...
+ * The parts of g, f in 1, y, z (mg, mf) are left to extension and bending here, which is exact
+ * when those are free (end torques: the twist is right, the lateral bending a torque brings
+ * with it is not in the time-domain model); the modal analysis puts them on the axial and
+ * bending rows (BeamElement warping_rows_*), where they couple lateral bending to torsion. Every
  * integral is 3-point Gauss on the segments (exact to degree 5; the integrands are
  * quadratic), d/dx by a central difference of the interpolated profile. */
 typedef struct {
   double gj, ecw, gkw;     /* N m^2, N m^4, N m^2 */
   double ehg, ehf;         /* E Hg, E Hf, N m^3 */
   double edgg, edgf, edff; /* N m^2 */
+  double mg[3], mf[3];     /* int g {1, y - yc, z - zc} t ds, the same of f (the parts in 1, y, z) */
 } Warping;
 
 #define TAPER_SAMPLES (3 * PROFILE_MAX_POINTS)
@@ -198,6 +203,12 @@ static int taper_terms(const ModelBeam *b, double s, const Profile *p, const Pro
       v[6][ns] = (-py * tz + pz * ty) * ((y - pp->ys) * ty + (z - pp->zs) * tz);
     }
   }
+  for (int n = 0; n < ns; n++)
+    for (int j = 0; j < 3; j++) {
+      const double basis = j == 0 ? 1.0 : v[1 + j][n];
+      w->mg[j] += v[0][n] * v[5][n] * basis;
+      w->mf[j] += v[0][n] * v[6][n] * basis;
+    }
   /* Gram-Schmidt: 1, y, z orthonormal (a straight section drops one), then omega, g, f
    * made orthogonal to them */
   for (int i = 1; i <= 6; i++) {
@@ -408,11 +419,30 @@ static int expand(Compiler *c, const SpecNode *item, ModelBeam *b, double beta) 
     bp.GJ = L / integrate(phi, ngrid, h, s[e], s[e + 1]);
     BeamElement *el = compile_push_element(c);
     beam_init(el, &bp, L);
-    if (b->warping_restrained) {
-      el->warping_GJ = b->G * pp.J;
-      el->warping_ECw = b->E * pp.Cw;
-      el->warping_GKw = warping_shear_stiffness(b, &pp);
+    if (b->warping_restrained) { /* at the mid-station, as the static model's grid */
+      Warping w;
+      if ((rc = warping_at(b, 0.5 * (s[e] + s[e + 1]), &w, msg, sizeof msg))) break;
+      el->warping_GJ = w.gj;
+      el->warping_ECw = w.ecw;
+      el->warping_GKw = w.gkw;
       el->warping_rhoCw = b->density * pp.Cw;
+      el->warping_EHg = w.ehg;
+      el->warping_EHf = w.ehf;
+      el->warping_EDgg = w.edgg;
+      el->warping_EDgf = w.edgf;
+      el->warping_EDff = w.edff;
+      /* the parts of the taper strain -psi g + phi f in 1, y', z' (element axes: y' = ct y
+       * + st z): a + b y' + c z' adds L a to the axial row, L c to the rotation about y
+       * (strain z' theta_y') and -L b to the rotation about z (strain -y' theta_z') */
+      const double my = ct * w.mg[1] + st * w.mg[2], mz = -st * w.mg[1] + ct * w.mg[2];
+      const double fy = ct * w.mf[1] + st * w.mf[2], fz = -st * w.mf[1] + ct * w.mf[2];
+      const double tiny = 1e-12 * (Iy + Iz); /* a straight section has no bending one way */
+      el->warping_rows_psi[0] = -L * w.mg[0] / pp.A;
+      el->warping_rows_phi[0] = L * w.mf[0] / pp.A;
+      el->warping_rows_psi[1] = Iy > tiny ? -L * mz / Iy : 0.0;
+      el->warping_rows_phi[1] = Iy > tiny ? L * fz / Iy : 0.0;
+      el->warping_rows_psi[2] = Iz > tiny ? L * my / Iz : 0.0;
+      el->warping_rows_phi[2] = Iz > tiny ? -L * fy / Iz : 0.0;
     }
     el->body_a = b->first_body + e;
     el->body_b = b->first_body + e + 1;

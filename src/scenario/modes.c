@@ -12,7 +12,15 @@
  * beam's welded ends keep psi = 0) and per element the energy
  *   1/2 GJ/L dtheta^2 + 1/2 E Cw/L dpsi^2 + 1/2 G Kw/L (dtheta - L (psi_a + psi_b)/2)^2
  * (the torsion analogue of a Timoshenko beam: theta ~ deflection, psi ~ rotation), with the
- * warping inertia rho Cw. So the warping stiffness of a mode shape is in the modes. */
+ * warping inertia rho Cw. So the warping stiffness of a mode shape is in the modes. Where the
+ * profile changes along the beam, the taper terms of the warping strain (torsion_beam.c) join
+ * that energy: per element, with psi_m = (psi_a + psi_b)/2, psi' = dpsi/L, phi = dtheta/L,
+ *   L/2 [E (2 Hg psi_m psi' + Dgg psi_m^2 - 2 Hf psi' phi - 2 Dgf psi_m phi + Dff phi^2)]
+ * (with psi^2 integrated exactly along the element, L^2/12 psi'^2 more)
+ * (the same as the static model's, so an end torque on this K twists the beam as the static
+ * model does), and their parts in 1, y, z shift the axial and bending rows by psi_m and phi:
+ * the strain -psi g + phi f of a tapered wall bends the beam, so lateral bending and torsion
+ * couple beyond the shear-centre offset. */
 #include <lapacke.h>
 #include <math.h>
 #include <stdio.h>
@@ -83,7 +91,7 @@ int scenario_linear_modes(const Model *m, int count, double *hz, double (*share)
     const BeamElement *el = &m->elem[e];
     const int ends[2] = {el->body_a, el->body_b};
     int col[14];
-    double J[8][14] = {{0}}, k[8];
+    double J[6][14] = {{0}}, k[6];
     for (int s = 0; s < 2; s++) {
       for (int j = 0; j < 6; j++) col[6 * s + j] = dof0[ends[s]] < 0 ? -1 : dof0[ends[s]] + j;
       col[12 + s] = wdof[ends[s]];
@@ -99,23 +107,56 @@ int scenario_linear_modes(const Model *m, int count, double *hz, double (*share)
       }
     }
     for (int r = 0; r < 6; r++) k[r] = el->k[r];
-    int rows = 6;
-    if (el->warping_ECw > 0.0) { /* St-Venant on the twist row, plus the two warping rows */
-      k[3] = el->warping_GJ / el->L;
-      for (int c = 0; c < 14; c++) J[7][c] = J[3][c];
-      J[6][12] = -1.0;
-      J[6][13] = 1.0;
-      J[7][12] = J[7][13] = -0.5 * el->L;
-      k[6] = el->warping_ECw / el->L;
-      k[7] = el->warping_GKw / el->L;
-      rows = 8;
+    const int warping = el->warping_ECw > 0.0;
+    double j3[14] = {0}, taper_psi2 = 0.0;
+    if (warping) { /* St-Venant and the warping in the block below; the taper strain's parts in
+                    * 1, y, z on the axial and bending rows */
+      static const int rows[3] = {0, 4, 5};
+      k[3] = 0.0;
+      for (int c = 0; c < 14; c++) j3[c] = J[3][c];
+      for (int i = 0; i < 3; i++) {
+        const int r = rows[i];
+        J[r][12] += 0.5 * el->warping_rows_psi[i];
+        J[r][13] += 0.5 * el->warping_rows_psi[i];
+        for (int c = 0; c < 14; c++) J[r][c] += el->warping_rows_phi[i] * j3[c] / el->L;
+        taper_psi2 += k[r] * el->warping_rows_psi[i] * el->warping_rows_psi[i] / el->L;
+      }
     }
-    for (int r = 0; r < rows; r++)
+    for (int r = 0; r < 6; r++)
       for (int a = 0; a < 14; a++) {
         if (col[a] < 0 || J[r][a] == 0.0) continue;
         for (int b = 0; b < 14; b++)
           if (col[b] >= 0) K[(size_t)col[a] * n + col[b]] += J[r][a] * k[r] * J[r][b];
       }
+    if (warping) {
+      /* the element's warping at its middle, its warping rate and its twist rate:
+       * q = (psi_m, psi', phi) = ((psi_a + psi_b)/2, (psi_b - psi_a)/L, dtheta/L) */
+      double B[3][14] = {{0}};
+      B[0][12] = B[0][13] = 0.5;
+      B[1][12] = -1.0 / el->L;
+      B[1][13] = 1.0 / el->L;
+      for (int c = 0; c < 14; c++) B[2][c] = j3[c] / el->L;
+      /* the density in q, at the middle; exact for the linear psi but for its square, where
+       * psi^2 integrates to L (psi_m^2 + L^2 psi'^2 / 12): the taper's psi^2 (E int g^2 t ds,
+       * its parts in 1, y, z included) gets that L^2/12 on psi'^2, G Kw is left at the
+       * middle (reduced, as a Timoshenko beam's shear) */
+      const double gkw = el->warping_GKw, dgg = el->warping_EDgg, dgf = el->warping_EDgf;
+      const double Q[3][3] = {{dgg + gkw, el->warping_EHg, -dgf - gkw},
+                              {el->warping_EHg, el->warping_ECw + (dgg + taper_psi2) * el->L * el->L / 12.0, -el->warping_EHf},
+                              {-dgf - gkw, -el->warping_EHf, el->warping_GJ + el->warping_EDff + gkw}};
+      double QB[3][14];
+      for (int p = 0; p < 3; p++)
+        for (int c = 0; c < 14; c++) QB[p][c] = Q[p][0] * B[0][c] + Q[p][1] * B[1][c] + Q[p][2] * B[2][c];
+      for (int a = 0; a < 14; a++) {
+        if (col[a] < 0) continue;
+        for (int b = 0; b < 14; b++) {
+          if (col[b] < 0) continue;
+          double sum = 0.0;
+          for (int p = 0; p < 3; p++) sum += B[p][a] * QB[p][b];
+          K[(size_t)col[a] * n + col[b]] += el->L * sum;
+        }
+      }
+    }
     for (int s = 0; s < 2; s++) /* warping inertia */
       if (wdof[ends[s]] >= 0) M[(size_t)wdof[ends[s]] * n + wdof[ends[s]]] += 0.5 * el->warping_rhoCw * el->L;
   }
