@@ -17,8 +17,9 @@
 #include "model/compile.h"
 
 #define NHP 7
-static const char *const hp_names[NHP] = {"wheel_centre", "trailing_arm_mount", "torsion_beam_mount",
-                                          "spring_lower", "spring_upper", "damper_lower", "damper_upper"};
+static const char *const hp_names[NHP + 1] = {"wheel_centre", "trailing_arm_mount", "torsion_beam_mount",
+                                              "spring_lower", "spring_upper", "damper_lower", "damper_upper",
+                                              NULL}; /* NULL-terminated for spec_check_keys */
 enum { WC, TAM, TBM, SPL, SPU, DPL, DPU };
 static const char *const side_tag[2] = {"L", "R"};
 
