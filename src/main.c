@@ -369,10 +369,20 @@ static int command_run(const Args *a, Model *m) {
   int failed = !d || scenario_run(m, d, &hooks, &ch, &kpi, &result, err, sizeof err);
   if (prog.shown) fprintf(stderr, "\r%70s\r", "");
 
-  RunInfo info = {failed ? "failed" : result.settled ? "ok" : "not_settled",
-                  failed ? err : result.settled ? "" : "the run did not settle within test.max_time",
-                  &result, d ? d->steps : 0, d ? d->t : 0.0, d ? phys_last_row_count(d->world) : 0};
+  const char *unsettled = m->test.type == TEST_WHEEL_TRAVEL ? "a point did not settle within test.settle.max_time"
+                                                             : "the run did not settle within test.max_time";
+  RunInfo info = {failed ? "failed" : result.settled ? "ok" : "not_settled", failed ? err : result.settled ? "" : unsettled,
+                  &result, d ? d->steps : 0, d ? d->t : 0.0, d ? phys_last_row_count(d->world) : 0,
+                  d ? d->extrapolated : NULL};
   if (failed) fprintf(log, "FAILED: %s\n", err);
+  for (int f = 0; d && f < m->nforce; f++)
+    if (d->extrapolated[f] > 0) {
+      fprintf(log, "warning: %s: its table was extrapolated (linearly, with the end segment's slope) in %ld steps\n",
+              m->force[f].name, d->extrapolated[f]);
+      if (!a->quiet)
+        fprintf(stderr, "ctbarig: warning: %s: table extrapolated beyond its rows in %ld of %ld steps\n",
+                m->force[f].name, d->extrapolated[f], d->steps);
+    }
   char werr[1024];
   snprintf(path, sizeof path, "%s/channels.csv", partial);
   int wrote = output_csv(path, &ch, werr, sizeof werr) == 0;

@@ -34,6 +34,26 @@ typedef struct {
   int ok;
 } Run;
 
+static char tmp[128];
+
+static char *slurp(const char *path) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  fseek(f, 0, SEEK_END);
+  const long n = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char *b = malloc((size_t)n + 1);
+  b[fread(b, 1, (size_t)n, f)] = '\0';
+  fclose(f);
+  return b;
+}
+
+static void spit(const char *path, const char *text) {
+  FILE *f = fopen(path, "wb");
+  fputs(text, f);
+  fclose(f);
+}
+
 static Run run(const char *rig, const char *const *sets, int nset) {
   Run r;
   memset(&r, 0, sizeof r);
@@ -170,27 +190,52 @@ static void test_lateral_load(void) {
   channels_free(&r.ch);
 }
 
+/* Beyond the bump stop's last row (30 mm into it) the run says the table was extrapolated:
+ * in summary.json and on stderr. */
+static void test_extrapolation_reported(void) {
+  char cmd[1200];
+  snprintf(cmd, sizeof cmd, "%s run %s --out %s/x80 --set test.amplitude=80 > %s/x80.out 2> %s/x80.err", CTBARIG_BINARY,
+           PARALLEL, tmp, tmp, tmp);
+  const int status = system(cmd);
+  char path[300];
+  snprintf(path, sizeof path, "%s/x80/summary.json", tmp);
+  char *summary = slurp(path);
+  snprintf(path, sizeof path, "%s/x80.err", tmp);
+  char *err = slurp(path);
+  CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  CHECK(summary && strstr(summary, "\"table_extrapolated_steps\": {\n    \"axle.bump_stop_L\""));
+  CHECK(err && strstr(err, "warning: axle.bump_stop_L: table extrapolated beyond its rows"));
+  free(summary);
+  free(err);
+}
+
+/* The input shapes: a table that is the ramp's triangle gives the ramp's points exactly; the
+ * dynamic run at 0.5 Hz fits nearly the quasi-static roll stiffness (the dampers' force is
+ * out of phase with the roll angle over a full cycle). */
+static void test_inputs(void) {
+  const char *ramp[] = {"test.input=ramp", "test.period=4.0"};
+  char table[300], dyn[300];
+  snprintf(table, sizeof table, "%s/table.yaml", tmp);
+  snprintf(dyn, sizeof dyn, "%s/dynamic.yaml", tmp);
+  spit(table, "rig: t\nmodel: !include " RIGS "ctba_reference.yaml\ntest:\n  type: wheel_travel\n  travel: opposite\n"
+              "  input: table\n  table: [[0, 0], [1, 50], [3, -50], [4, 0]]\n  step: 0.002\n  gravity: [0, 0, -9810]\n"
+              "  settle: {velocity: 0.03, angular_velocity: 0.03, max_time: 2.0}\n");
+  spit(dyn, "rig: d\nmodel: !include " RIGS "ctba_reference.yaml\ntest:\n  type: wheel_travel\n  travel: opposite\n"
+            "  amplitude: 50\n  frequency: 0.5\n  output_step: 0.01\n  step: 0.002\n  gravity: [0, 0, -9810]\n"
+            "  settle: {velocity: 0.03, angular_velocity: 0.03, max_time: 2.0}\n");
+  Run q = run(OPPOSITE, NULL, 0), r = run(OPPOSITE, ramp, 2), t = run(table, NULL, 0), d = run(dyn, NULL, 0);
+  CHECK(q.ok && r.ok && t.ok && d.ok);
+  const char *K = "roll_stiffness_Nm_per_deg";
+  printf("inputs: roll stiffness sine %.6g, ramp %.6g, table %.6g, dynamic 0.5 Hz %.6g N m/deg (%zu rows)\n",
+         rig_kpi(&q.kpi, K), rig_kpi(&r.kpi, K), rig_kpi(&t.kpi, K), rig_kpi(&d.kpi, K), d.ch.rows);
+  CHECK_REL(rig_kpi(&t.kpi, K), rig_kpi(&r.kpi, K), 1e-9);
+  CHECK_REL(rig_kpi(&r.kpi, K), rig_kpi(&q.kpi, K), 5e-3); /* other points on the same curve */
+  CHECK_REL(rig_kpi(&d.kpi, K), rig_kpi(&q.kpi, K), 2e-2);
+  CHECK(d.ch.rows == 200); /* 2 s at 0.01 s */
+  channels_free(&q.ch), channels_free(&r.ch), channels_free(&t.ch), channels_free(&d.ch);
+}
+
 /* --- rejections ---------------------------------------------------------------------- */
-
-static char tmp[128];
-
-static char *slurp(const char *path) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  const long n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char *b = malloc((size_t)n + 1);
-  b[fread(b, 1, (size_t)n, f)] = '\0';
-  fclose(f);
-  return b;
-}
-
-static void spit(const char *path, const char *text) {
-  FILE *f = fopen(path, "wb");
-  fputs(text, f);
-  fclose(f);
-}
 
 /* ctba_reference.yaml with `from` replaced by `to`, checked through the opposite-travel rig:
  * exit 2, one line naming ctba_reference.yaml at the edited line, and `msg` in it. */
@@ -229,7 +274,6 @@ static void rejects_at(const char *from, const char *to, const char *at_line, co
 static void rejects(const char *from, const char *to, const char *msg) { rejects_at(from, to, NULL, msg); }
 
 static void test_rejections(void) {
-  snprintf(tmp, sizeof tmp, "/tmp/ctbarig_test_ctba_%d", (int)getpid());
   char cmd[2000];
   snprintf(cmd, sizeof cmd, "mkdir -p %s/models && cp %s %s/rig.yaml && cp %smodels/torsion_beam_profiles.yaml %s/models/",
            tmp, OPPOSITE, tmp, RIGS, tmp);
@@ -246,16 +290,22 @@ static void test_rejections(void) {
   rejects("stiffness: 25       # N/mm", "stiffness: -25      # N/mm", "stiffness must be >= 0");
   rejects_at("preload: 3000", "free_length: 300\n    preload: 3000", "stiffness: 25", "either 'preload'");
   rejects("trailing_arm: {mass: 5.0,", "trailing_arm: {mass: 0,", "mass must be > 0");
-  snprintf(cmd, sizeof cmd, "rm -rf %s", tmp);
-  CHECK(system(cmd) == 0);
 }
 
 int main(void) {
+  snprintf(tmp, sizeof tmp, "/tmp/ctbarig_test_ctba_%d", (int)getpid());
+  char cmd[300];
+  snprintf(cmd, sizeof cmd, "mkdir -p %s", tmp);
+  CHECK(system(cmd) == 0);
   test_simple_hand_calculation();
   test_opposite();
   test_compliance_small_travel();
   test_bump_stop_clearance();
   test_lateral_load();
+  test_inputs();
+  test_extrapolation_reported();
   test_rejections();
+  snprintf(cmd, sizeof cmd, "rm -rf %s", tmp);
+  CHECK(system(cmd) == 0);
   return check_report("test_ctba");
 }

@@ -21,6 +21,7 @@ typedef struct {
   long steps;
   double sim_time;      /* s */
   int rows;             /* constraint rows per step */
+  const long *extrapolated; /* nforce or NULL: steps with a force element's table extrapolated */
 } RunInfo;
 
 /* summary.json: rig, status, kpi, units, solver settings, settle test, wall time. */

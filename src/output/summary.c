@@ -79,6 +79,10 @@ int output_summary(const char *path, const Model *m, const Channels *ch, const K
   json_object_set_new(root, "units", units);
   json_object_set_new(root, "solver", solver_json(m, info));
   json_object_set_new(root, "settle", m->test.type == TEST_MODES ? json_null() : settle_json(m, info));
+  json_t *ex = json_object(); /* tables run past their rows (extrapolated linearly) */
+  for (int f = 0; info->extrapolated && f < m->nforce; f++)
+    if (info->extrapolated[f] > 0) json_object_set_new(ex, m->force[f].name, json_integer(info->extrapolated[f]));
+  json_object_set_new(root, "table_extrapolated_steps", ex);
   if (info->result && info->result->has_compliance)
     json_object_set_new(root, "wheel_centre_compliance", compliance_json(info->result));
   if (info->result && m->test.type == TEST_WHEEL_TRAVEL)

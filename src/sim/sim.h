@@ -41,6 +41,7 @@ typedef struct {
   PhysRow *rows;       /* rows of the last step */
   double *row_force;   /* their forces (N, N m) */
   ForceOut *fout;      /* nforce */
+  long *extrapolated;  /* nforce: steps in which the element's table was extrapolated */
   double diverged_at;  /* m: a body this far from its start means the run has diverged */
 } SimData;
 

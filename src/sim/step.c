@@ -53,7 +53,8 @@ SimData *sim_create(const Model *m, char *err, size_t errlen) {
   d->group = calloc((size_t)d->ngroup + 1, sizeof *d->group);
   d->row0 = calloc((size_t)d->ngroup + 1, sizeof *d->row0);
   d->fout = calloc((size_t)m->nforce + 1, sizeof *d->fout);
-  if (!d->world || !d->pose || !d->vel || !d->ext || !d->group || !d->row0 || !d->fout) goto oom;
+  d->extrapolated = calloc((size_t)m->nforce + 1, sizeof *d->extrapolated);
+  if (!d->world || !d->pose || !d->vel || !d->ext || !d->group || !d->row0 || !d->fout || !d->extrapolated) goto oom;
   sim_layout(m, d->row0);
   d->rows = calloc((size_t)d->row0[d->ngroup] + 1, sizeof *d->rows);
   d->row_force = calloc((size_t)d->row0[d->ngroup] + 1, sizeof *d->row_force);
@@ -98,6 +99,7 @@ void sim_free(SimData *d) {
   free(d->rows);
   free(d->row_force);
   free(d->fout);
+  free(d->extrapolated);
   free(d);
 }
 
@@ -146,9 +148,20 @@ void sim_rows(const Model *m, const Pose *pose, const double (*vel)[6], const do
       actuator_row(m, a, pose, target[a], &rows[row0[sim_group_actuator(m, a)]]);
 }
 
-/* Stage 1: every element's rows from the current poses. */
+static int extrapolated(const ModelForce *f, const ForceOut *o) {
+  switch (f->type) {
+    case FORCE_BUSH: return o->bush.extrapolated;
+    case FORCE_SPRING: return o->spring.extrapolated;
+    case FORCE_DAMPER: return o->damper.extrapolated;
+    case FORCE_BUMPSTOP: return o->bumpstop.extrapolated;
+  }
+  return 0;
+}
+
+/* Stage 1: every element's rows from the current poses (and which tables ran out). */
 static void sim_elements(const Model *m, SimData *d) {
   sim_rows(m, d->pose, (const double(*)[6])d->vel, d->target, d->row0, d->rows, d->fout);
+  for (int f = 0; f < m->nforce; f++) d->extrapolated[f] += extrapolated(&m->force[f], &d->fout[f]);
 }
 
 /* Stage 2: rows and external loads into the world. */
