@@ -117,8 +117,11 @@ static int compile_modes(Compiler *c, const SpecNode *test) {
   ModelTest *t = &c->m->test;
   if (spec_int(c->spec, test, "count", 1, &t->modes, c->err)) return -1;
   if (t->modes < 1 || t->modes > 50) return compile_fail_at(c, test, "count", "count must be 1 to 50");
-  int supported = 0;
-  for (int i = 0; i < c->m->nbody; i++) supported |= c->m->body[i].fixed;
+  int supported = 0, welded = 0;
+  for (int i = 0; i < c->m->nbody; i++) supported |= c->m->body[i].fixed, welded |= c->m->body[i].weld >= 0;
+  if (welded || c->m->nforce > 0)
+    return spec_fail(c->err, c->spec, test, "modes are computed for beams and their supports only (no welded parts or "
+                     "force elements, e.g. a ctba, yet)");
   if (!supported)
     return spec_fail(c->err, c->spec, test, "modes needs at least one support (free-free modes are not supported)");
   t->step = 1e-3; /* the world is built but never stepped */
