@@ -19,6 +19,7 @@
 #include "channels/channels.h"
 #include "model/model.h"
 #include "output/export_ccx.h"
+#include "output/export_ccx_ctba.h"
 #include "output/output.h"
 #include "scenario/scenario.h"
 #include "sim/sim.h"
@@ -275,8 +276,65 @@ static int run_quietly(const Model *m, KpiSet *kpi, char *err, size_t errlen) {
   return rc;
 }
 
+/* `ctbarig export-ccx` for a CTBA on the wheel travel rig: the whole-axle deck, and with --run
+ * the rig's KPIs from CalculiX beside ctbarig's. */
+static int command_export_ctba(const Args *a, const Model *m) {
+  static CcxCtbaExport x; /* large: stations and steps */
+  CcxCtbaInfo info;
+  char err[1024];
+  if (a->modes) {
+    fprintf(stderr, "ctbarig: --modes applies to a torsion beam rig, not to the whole-axle deck\n");
+    return EXIT_INPUT;
+  }
+  if (export_ccx_ctba_job(m, a->mesh_size * 1e-3, &x, err, sizeof err)) {
+    fprintf(stderr, "ctbarig: %s\n", err);
+    return EXIT_INPUT;
+  }
+  if (mkdir(a->dir, 0777) != 0 && errno != EEXIST) {
+    fprintf(stderr, "ctbarig: %s: cannot create: %s\n", a->dir, strerror(errno));
+    return EXIT_RUN;
+  }
+  if (ccx_write_ctba_file(a->dir, m->rig, &x.job, &info, err, sizeof err)) {
+    fprintf(stderr, "ctbarig: %s\n", err);
+    return EXIT_RUN;
+  }
+  printf("%s/%s.inp: whole axle, %d nodes, %d elements (torsion beam %d x %d S8R shells, mesh size %g mm), "
+         "%d linear steps for the rig's %d points%s\n",
+         a->dir, m->rig, info.nodes, info.elements, info.shell.axial_divisions, info.shell.profile_divisions,
+         a->mesh_size, x.job.nstep, m->test.points, x.bush_tangent ? "; bush tables as their tangent at 0" : "");
+  if (x.preloaded || x.gravity)
+    printf("note: the deck is linear and has no %s%s%s; compare with --set test.gravity=[0,0,0] "
+           "--set model.ctba.spring.preload=0 at a small test.amplitude\n",
+           x.preloaded ? "spring preload" : "", x.preloaded && x.gravity ? " and no " : "", x.gravity ? "gravity" : "");
+  if (!a->run_ccx) return 0;
+  char dat[1200];
+  snprintf(dat, sizeof dat, "%s/%s.dat", a->dir, m->rig);
+  CcxCtbaKpis fe;
+  KpiSet kpi = {0};
+  if (ccx_run(a->dir, m->rig, err, sizeof err) || export_ccx_ctba_result(&x, &info, dat, NULL, &fe, err, sizeof err) ||
+      run_quietly(m, &kpi, err, sizeof err)) {
+    fprintf(stderr, "ctbarig: %s\n", err);
+    return EXIT_RUN;
+  }
+  const int opp = m->test.travel == TRAVEL_OPPOSITE;
+  const struct { const char *name; double value; } rows[] = {
+      {opp ? "roll_stiffness_Nm_per_deg" : "wheel_rate_N_per_mm", opp ? fe.roll_stiffness : fe.wheel_rate},
+      {"trailing_arm_axial_force_p2p_N", fe.axial_force_p2p[0]},
+      {"trailing_arm_axial_force_p2p_R_N", fe.axial_force_p2p[1]},
+      {opp ? "roll_steer_deg_per_deg" : "ride_steer_deg_per_mm", opp ? fe.roll_steer : fe.ride_steer},
+      {opp ? "roll_camber_deg_per_deg" : "ride_camber_deg_per_mm", opp ? fe.roll_camber : fe.ride_camber}};
+  printf("%-34s %14s %14s %9s\n", "KPI", "ctbarig", "CalculiX", "diff");
+  for (size_t i = 0; i < sizeof rows / sizeof rows[0]; i++) {
+    const Kpi *k = kpi_find(&kpi, rows[i].name);
+    if (!k) continue;
+    printf("%-34s %14.6g %14.6g %+8.2f%%\n", rows[i].name, k->value, rows[i].value, 100 * (k->value / rows[i].value - 1));
+  }
+  return 0;
+}
+
 /* `ctbarig export-ccx`: the deck, its mesh facts, and with --run the FE result. */
 static int command_export_ccx(const Args *a, const Model *m) {
+  if (m->nwheel == 2 && m->test.type == TEST_WHEEL_TRAVEL) return command_export_ctba(a, m);
   CcxExport x;
   CcxMeshInfo info;
   char err[1024], job[MODEL_NAME + 16];

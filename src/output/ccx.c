@@ -18,6 +18,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/stat.h>
 #include <sys/types.h>
 #include <sys/wait.h>
@@ -338,49 +339,51 @@ static int write_shell_sections(FILE *f, const Mesh *m, char *err, size_t errlen
   return 0;
 }
 
-/* Column of the end-section node the hub sits on (within CCX_HUB_MERGE x mesh_size), or -1. */
-static int hub_column(const Mesh *m) {
+/* Column of the node of half-grid row r the hub at hubx sits on (within CCX_HUB_MERGE x
+ * mesh_size), or -1. */
+static int hub_column(const Mesh *m, int r, const double hubx[3]) {
   const CcxBeamJob *job = m->job;
   for (int c = 0; c < m->nc; c++) {
     double x[3], d[3];
-    point_at(m, m->nr - 1, c, x);
-    for (int k = 0; k < 3; k++) d[k] = x[k] - job->hub[k];
+    point_at(m, r, c, x);
+    for (int k = 0; k < 3; k++) d[k] = x[k] - hubx[k];
     if (norm3(d) < CCX_HUB_MERGE * job->mesh_size) return c;
   }
   return -1;
 }
 
-/* Spider: one B32 (hub, mid, end node) per node of the last row except the one the hub may
- * be merged with. Mid nodes are numbered from first_mid on. Two section groups by the
- * 1-direction: ex, or ey for spokes nearly along ex. */
-static int write_spider(FILE *f, const Mesh *m, int hub, int skip, int first_mid, CcxMeshInfo *info, char *err,
-                        size_t errlen) {
+/* Spider: one B32 (hub, mid, end node) per node of half-grid row r except the one the hub
+ * may be merged with (column skip, or -1). The hub sits at hubx. Mid nodes are numbered from
+ * *next_node on, elements from *next_elem on (both advanced); the sets are NSPOKE<tag> and
+ * ESPOKE<tag>1/2. Two section groups by the 1-direction: ex, or ey for spokes nearly along ex. */
+static int write_spider(FILE *f, const Mesh *m, int r, const double hubx[3], int hub, int skip, const char *tag,
+                        int *next_node, int *next_elem, char *err, size_t errlen) {
   const CcxBeamJob *job = m->job;
-  const int r = m->nr - 1;
   int *grp = malloc((size_t)m->nc * sizeof *grp);
   if (!grp) {
     snprintf(err, errlen, "ccx: out of memory");
     return -1;
   }
-  fprintf(f, "*NODE, NSET=NSPOKE\n");
+  fprintf(f, "*NODE, NSET=NSPOKE%s\n", tag);
+  const int first_mid = *next_node;
   int mid = first_mid;
   for (int c = 0; c < m->nc; c++) {
     double x[3], d[3];
     grp[c] = -1;
     if (c == skip) continue;
     point_at(m, r, c, x);
-    for (int k = 0; k < 3; k++) d[k] = x[k] - job->hub[k];
+    for (int k = 0; k < 3; k++) d[k] = x[k] - hubx[k];
     const double len = norm3(d);
     grp[c] = fabs(dot3(d, job->ex)) / len < CCX_SPOKE_SHARE ? 0 : 1;
-    fprintf(f, "%d, %.10g, %.10g, %.10g\n", mid++, nz(0.5 * (x[0] + job->hub[0])), nz(0.5 * (x[1] + job->hub[1])),
-            nz(0.5 * (x[2] + job->hub[2])));
+    fprintf(f, "%d, %.10g, %.10g, %.10g\n", mid++, nz(0.5 * (x[0] + hubx[0])), nz(0.5 * (x[1] + hubx[1])),
+            nz(0.5 * (x[2] + hubx[2])));
   }
-  const int e0 = m->na * m->np + 1;
+  const int e0 = *next_elem;
   int count[2] = {0, 0};
   for (int g = 0; g < 2; g++) {
     for (int c = 0; c < m->nc; c++) count[g] += grp[c] == g;
     if (!count[g]) continue;
-    fprintf(f, "*ELEMENT, TYPE=B32, ELSET=ESPOKE%d\n", g + 1);
+    fprintf(f, "*ELEMENT, TYPE=B32, ELSET=ESPOKE%s%d\n", tag, g + 1);
     for (int c = 0, k = 0; c < m->nc; c++) {
       if (grp[c] == g) fprintf(f, "%d, %d, %d, %d\n", e0 + k, hub, first_mid + k, node_at(m, r, c));
       k += grp[c] >= 0;
@@ -390,11 +393,11 @@ static int write_spider(FILE *f, const Mesh *m, int hub, int skip, int first_mid
   for (int g = 0; g < 2; g++) {
     const double *n1 = g == 0 ? job->ex : job->ey;
     if (!count[g]) continue;
-    fprintf(f, "*BEAM SECTION, ELSET=ESPOKE%d, MATERIAL=SPOKE, SECTION=CIRC\n%.10g\n%.10g, %.10g, %.10g\n", g + 1,
-            m->tmax, nz(n1[0]), nz(n1[1]), nz(n1[2]));
+    fprintf(f, "*BEAM SECTION, ELSET=ESPOKE%s%d, MATERIAL=SPOKE, SECTION=CIRC\n%.10g\n%.10g, %.10g, %.10g\n", tag,
+            g + 1, m->tmax, nz(n1[0]), nz(n1[1]), nz(n1[2]));
   }
-  info->nodes = mid - 1;
-  info->elements = m->na * m->np + count[0] + count[1];
+  *next_node = mid;
+  *next_elem = e0 + count[0] + count[1];
   return 0;
 }
 
@@ -461,7 +464,7 @@ int ccx_write_beam(FILE *f, const CcxBeamJob *job, CcxMeshInfo *info, char *err,
     mesh_free(&m);
     return -1;
   }
-  const int skip = hub_column(&m), hub = skip >= 0 ? node_at(&m, m.nr - 1, skip) : m.nshell + 1;
+  const int skip = hub_column(&m, m.nr - 1, job->hub), hub = skip >= 0 ? node_at(&m, m.nr - 1, skip) : m.nshell + 1;
   info->hub_node = hub;
   info->axial_divisions = m.na;
   info->profile_divisions = m.np;
@@ -475,7 +478,10 @@ int ccx_write_beam(FILE *f, const CcxBeamJob *job, CcxMeshInfo *info, char *err,
   else
     fprintf(f, "** the hub is end-section node %d\n*NSET, NSET=NHUB\n%d\n", hub, hub);
   write_shells(f, &m);
-  int rc = write_spider(f, &m, hub, skip, m.nshell + (skip < 0 ? 2 : 1), info, err, errlen);
+  int next_node = m.nshell + (skip < 0 ? 2 : 1), next_elem = m.na * m.np + 1;
+  int rc = write_spider(f, &m, m.nr - 1, job->hub, hub, skip, "", &next_node, &next_elem, err, errlen);
+  info->nodes = next_node - 1;
+  info->elements = next_elem - 1;
   if (!rc) {
     write_row_set(f, &m, "NCLAMP", 0);
     write_row_set(f, &m, "NEND", m.nr - 1);
@@ -508,6 +514,58 @@ int ccx_write_beam_file(const char *dir, const char *job, const CcxBeamJob *bj, 
   int rc = ccx_write_beam(f, bj, info, err, errlen);
   if (fclose(f) != 0 && !rc) {
     snprintf(err, errlen, "%s: write failed: %s", path, strerror(errno));
+    rc = -1;
+  }
+  return rc;
+}
+
+int ccx_write_shell_beam(FILE *f, const CcxBeamJob *job, const double hub0[3], CcxShellParts *parts, char *err,
+                         size_t errlen) {
+  Mesh m;
+  memset(parts, 0, sizeof *parts);
+  if (check_job(job, err, errlen)) return -1;
+  if (!finite3(hub0)) {
+    snprintf(err, errlen, "ccx: the start hub must be finite");
+    return -1;
+  }
+  if (mesh_build(&m, job, err, errlen)) {
+    mesh_free(&m);
+    return -1;
+  }
+  const double *hubx[2] = {hub0, job->hub};
+  const int row[2] = {0, m.nr - 1};
+  for (int e = 0; e < 2; e++)
+    if (hub_column(&m, row[e], hubx[e]) >= 0) {
+      snprintf(err, errlen, "ccx: the hub at the %s end lies on a shell node; a whole-axle deck needs it off the sheet",
+               e ? "s = L" : "s = 0");
+      mesh_free(&m);
+      return -1;
+    }
+  parts->hub[0] = m.nshell + 1;
+  parts->hub[1] = m.nshell + 2;
+  parts->axial_divisions = m.na;
+  parts->profile_divisions = m.np;
+  parts->shell_nodes = m.nshell;
+  parts->shell_elements = m.na * m.np;
+  write_nodes(f, &m);
+  fprintf(f, "*NODE, NSET=NHUB\n");
+  for (int e = 0; e < 2; e++)
+    fprintf(f, "%d, %.10g, %.10g, %.10g\n", parts->hub[e], nz(hubx[e][0]), nz(hubx[e][1]), nz(hubx[e][2]));
+  write_shells(f, &m);
+  int next_node = m.nshell + 3, next_elem = m.na * m.np + 1;
+  static const char *const tags[2] = {"S", "E"};
+  int rc = 0;
+  for (int e = 0; e < 2 && !rc; e++)
+    rc = write_spider(f, &m, row[e], hubx[e], parts->hub[e], -1, tags[e], &next_node, &next_elem, err, errlen);
+  if (!rc) {
+    write_materials(f, job);
+    rc = write_shell_sections(f, &m, err, errlen);
+  }
+  parts->next_node = next_node;
+  parts->next_element = next_elem;
+  mesh_free(&m);
+  if (!rc && ferror(f)) {
+    snprintf(err, errlen, "ccx: write failed");
     rc = -1;
   }
   return rc;
@@ -754,6 +812,76 @@ int ccx_read_frequencies(const char *dat_path, int n, double *hz, char *err, siz
     return -1;
   }
   return 0;
+}
+
+/* A block header "<kind> ... for set NAME and time T": 1 when it is one for `set` at `time`. */
+static int block_matches(const char *line, const char *kind, const char *set, double time) {
+  if (!strstr(line, kind)) return 0;
+  const char *p = strstr(line, " for set ");
+  if (!p) return 0;
+  p += 9;
+  const size_t n = strlen(set);
+  if (strncasecmp(p, set, n) != 0 || p[n] != ' ') return 0;
+  const char *t = strstr(p + n, "time");
+  double v;
+  if (!t) return 0;
+  t += 4;
+  if (parse_num(&t, &v)) return 0;
+  return fabs(v - time) <= 1e-6 * fmax(1.0, fabs(time));
+}
+
+int ccx_read_set_block(const char *dat_path, const char *kind, const char *set, double time, int n, const int *nodes,
+                       double (*v)[3], char *err, size_t errlen) {
+  if (n <= 0) return 0;
+  FILE *f = fopen(dat_path, "r");
+  if (!f) {
+    snprintf(err, errlen, "%s: cannot read: %s", dat_path, strerror(errno));
+    return -1;
+  }
+  unsigned char *seen = calloc((size_t)n, 1);
+  if (!seen) {
+    fclose(f);
+    snprintf(err, errlen, "ccx: out of memory");
+    return -1;
+  }
+  char line[1024];
+  int found = 0, in_block = 0;
+  while (fgets(line, sizeof line, f)) {
+    if (strstr(line, " for set ")) {
+      in_block = block_matches(line, kind, set, time);
+      if (in_block) { /* the last matching block wins (the last increment at that time) */
+        found = 1;
+        memset(seen, 0, (size_t)n);
+      }
+      continue;
+    }
+    if (!in_block) continue;
+    long id;
+    double row[3];
+    if (parse_row(line, &id, 3, row)) {
+      if (strspn(line, " \t\r\n") != strlen(line)) in_block = 0;
+      continue;
+    }
+    for (int i = 0; i < n; i++)
+      if (nodes[i] == id) {
+        memcpy(v[i], row, sizeof row);
+        seen[i] = 1;
+      }
+  }
+  fclose(f);
+  int rc = 0;
+  if (!found) {
+    snprintf(err, errlen, "%s: no %s block for set %s at time %g", dat_path, kind, set, time);
+    rc = -1;
+  }
+  for (int i = 0; i < n && !rc; i++)
+    if (!seen[i]) {
+      snprintf(err, errlen, "%s: node %d is not in the %s block of set %s at time %g", dat_path, nodes[i], kind, set,
+               time);
+      rc = -1;
+    }
+  free(seen);
+  return rc;
 }
 
 int ccx_read_beam_result(const char *dat_path, const CcxBeamJob *job, const CcxMeshInfo *info, double hub_u[3],

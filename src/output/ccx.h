@@ -69,6 +69,22 @@ int ccx_write_beam(FILE *f, const CcxBeamJob *job, CcxMeshInfo *info, char *err,
 int ccx_write_beam_file(const char *dir, const char *job, const CcxBeamJob *bj, CcxMeshInfo *info,
                         char *err, size_t errlen);
 
+/* The shell beam as one part of a larger deck (ccx_ctba.c): the same S8R mesh as
+ * ccx_write_beam, but both ends made rigid by spiders (node sets NSPOKES / NSPOKEE, element
+ * sets ESPOKES1/2 / ESPOKEE1/2) to two separate hub nodes (set NHUB): hub[0] at hub0 (on the
+ * s = 0 end), hub[1] at job->hub (s = L); then the materials SHEET and SPOKE and the shell
+ * sections. No boundary conditions, no step, no load (job->force, moment and nmodes are not
+ * used). Shell elements are the set ESHELL. Neither hub may lie on a shell node. */
+typedef struct {
+  int hub[2];                    /* node ids of the hubs at s = 0 and s = L */
+  int next_node, next_element;   /* the first ids the rest of the deck may use */
+  int axial_divisions, profile_divisions;
+  int shell_nodes, shell_elements;
+} CcxShellParts;
+
+int ccx_write_shell_beam(FILE *f, const CcxBeamJob *job, const double hub0[3], CcxShellParts *parts, char *err,
+                         size_t errlen);
+
 /* Runs `ccx -i JOB` in dir (JOB without .inp) with OMP_NUM_THREADS=1 (deterministic);
  * stdout/stderr go to dir/JOB.log. The executable is $CTBARIG_CCX if set, else `ccx` from PATH.
  * Fails with a message if ccx is missing, exits non-zero, or the log shows an *ERROR, no
@@ -84,6 +100,13 @@ int ccx_read_displacements(const char *dat_path, int n, const int *nodes, double
  * the shape of mode k + 1 at the hub and the probes (set NPROBE). 0 or -1. */
 int ccx_read_displacement_block(const char *dat_path, int which, int n, const int *nodes, double (*u)[3],
                                 char *err, size_t errlen);
+
+/* The rows of the listed nodes from the block of `kind` ("displacements" for *NODE PRINT U,
+ * "forces" for RF) that ccx printed for node set `set` at total time `time` (the last such
+ * block: the last increment that ended at that time; a static step k of length 1 ends at
+ * time k). 0, or -1 with a message when the block or a node is missing. */
+int ccx_read_set_block(const char *dat_path, const char *kind, const char *set, double time, int n, const int *nodes,
+                       double (*v)[3], char *err, size_t errlen);
 
 /* Reads the first n eigenfrequencies (Hz, the "CYCLES/TIME" column) from the .dat file. 0 or -1. */
 int ccx_read_frequencies(const char *dat_path, int n, double *hz, char *err, size_t errlen);

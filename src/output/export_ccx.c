@@ -6,11 +6,10 @@
 #include <stdio.h>
 #include <string.h>
 
-static int add_station(CcxExport *x, double s, const Profile *p) {
-  CcxBeamJob *j = &x->job;
-  if (j->nstation > 0 && fabs(x->station[j->nstation - 1].s - s) < 1e-12) return 0; /* shared by two regions */
-  if (j->nstation >= CCX_EXPORT_STATIONS) return -1;
-  CcxStation *st = &x->station[j->nstation++];
+static int add_station(CcxStation *station, int max, int *n, double s, const Profile *p) {
+  if (*n > 0 && fabs(station[*n - 1].s - s) < 1e-12) return 0; /* shared by two regions */
+  if (*n >= max) return -1;
+  CcxStation *st = &station[(*n)++];
   memset(st, 0, sizeof *st);
   st->s = s;
   st->n = p->n;
@@ -19,6 +18,25 @@ static int add_station(CcxExport *x, double s, const Profile *p) {
     st->y[i] = p->y[i];
     st->z[i] = p->z[i];
     st->t[i] = p->t[i];
+  }
+  return 0;
+}
+
+int export_ccx_stations(const ModelBeam *b, CcxStation *station, int max, int *n, char *err, size_t errlen) {
+  int full = 0;
+  *n = 0;
+  for (int r = 0; r < b->nregion; r++) {
+    const ModelRegion *g = &b->region[r];
+    if (g->nstation == 1) {
+      full |= add_station(station, max, n, g->s0, &g->station[0]) || add_station(station, max, n, g->s1, &g->station[0]);
+    } else {
+      for (int k = 0; k < g->nstation; k++)
+        full |= add_station(station, max, n, g->s0 + (g->s1 - g->s0) * k / (g->nstation - 1), &g->station[k]);
+    }
+  }
+  if (full) {
+    snprintf(err, errlen, "export-ccx: %s has more than %d stations", b->name, max);
+    return -1;
   }
   return 0;
 }
@@ -40,20 +58,7 @@ int export_ccx_job(const Model *m, int nmodes, double mesh_size, CcxExport *x, c
       return -1;
     }
   CcxBeamJob *j = &x->job;
-  int full = 0;
-  for (int r = 0; r < b->nregion; r++) {
-    const ModelRegion *g = &b->region[r];
-    if (g->nstation == 1) {
-      full |= add_station(x, g->s0, &g->station[0]) || add_station(x, g->s1, &g->station[0]);
-    } else {
-      for (int k = 0; k < g->nstation; k++)
-        full |= add_station(x, g->s0 + (g->s1 - g->s0) * k / (g->nstation - 1), &g->station[k]);
-    }
-  }
-  if (full) {
-    snprintf(err, errlen, "export-ccx: %s has more than %d stations", b->name, CCX_EXPORT_STATIONS);
-    return -1;
-  }
+  if (export_ccx_stations(b, x->station, CCX_EXPORT_STATIONS, &j->nstation, err, errlen)) return -1;
   j->station = x->station;
   v3_copy(j->origin, b->frame.p);
   q_axis(j->ex, b->frame.q, 0);

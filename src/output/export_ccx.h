@@ -18,6 +18,11 @@ typedef struct {
   int load_is_moment;
 } CcxExport;
 
+/* The stations of thin-walled beam b: the regions' own profiles at their positions (a
+ * constant region at both its ends, a station shared by two regions once). At most max;
+ * 0, or -1 with a message. */
+int export_ccx_stations(const ModelBeam *b, CcxStation *station, int max, int *n, char *err, size_t errlen);
+
 /* The first thin-walled beam of the model as a shell job: stations from its regions, its
  * start clamped (the model must clamp BEAM.start and nothing else), the test's loads on
  * BEAM.end at the hub (the end node), or nmodes > 0 for a *FREQUENCY step. mesh_size in m.
