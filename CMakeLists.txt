@@ -26,17 +26,22 @@ pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
+# Plots (src/output/plot.c); the pngcairo device is in plplot-driver-cairo.
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+# Only the tests read PNG files back.
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 
 # Everything but main.c is one library, so the tests link the same code the CLI runs.
 file(GLOB CTBARIG_C_SOURCES CONFIGURE_DEPENDS
   src/spec/*.c src/model/*.c src/physics/*.c src/elements/*.c
-  src/sim/*.c src/scenario/*.c src/channels/*.c src/output/*.c)
+  src/sim/*.c src/scenario/*.c src/channels/*.c src/output/*.c src/compare/*.c)
 add_library(ctbacore STATIC ${CTBARIG_C_SOURCES} src/physics/bullet.cc)
 target_include_directories(ctbacore PUBLIC src)
 # Bullet's headers are only seen by the one C++ bridge file.
 set_source_files_properties(src/physics/bullet.cc PROPERTIES
   COMPILE_OPTIONS "-Wno-unused-parameter;-Wno-deprecated-copy;-Wno-class-memaccess")
-target_link_libraries(ctbacore PUBLIC PkgConfig::BULLET PkgConfig::YAML PkgConfig::JANSSON PkgConfig::LAPACKE m)
+target_link_libraries(ctbacore PUBLIC PkgConfig::BULLET PkgConfig::YAML PkgConfig::JANSSON PkgConfig::LAPACKE
+  PkgConfig::PLPLOT m)
 
 add_executable(ctbarig src/main.c)
 target_link_libraries(ctbarig PRIVATE ctbacore)
@@ -44,6 +49,9 @@ set_target_properties(ctbarig PROPERTIES LINKER_LANGUAGE CXX)
 
 enable_testing()
 add_subdirectory(tests)
+if(TARGET test_plot)
+  target_link_libraries(test_plot PRIVATE PkgConfig::PNG)
+endif()
 
 # The per-step benchmark tools/bench runs (not a test).
 add_executable(bench_step tools/bench_step.c)

@@ -24,6 +24,7 @@
 #include "scenario/scenario.h"
 #include "sim/sim.h"
 #include "spec/spec.h"
+#include "compare/command.h"
 
 #define EXIT_INPUT 2    /* the rig file or the command line is wrong */
 #define EXIT_RUN 3      /* the simulation failed or did not settle */
@@ -42,6 +43,9 @@ static const char *const USAGE =
     "                   profile midlines, the same clamp and load) to DIR/RIG.inp; --modes N\n"
     "                   writes a *FREQUENCY step instead; --run runs ccx and prints its result\n"
     "                   beside ctbarig's\n"
+    "  compare RESULT REFERENCE.csv --x NAME --tol NAME=TOL ...\n"
+    "                   a run (or CSV) against reference curves: max and RMS error per\n"
+    "                   channel, overlay plots, compare.json, junit.xml (see 'ctbarig compare --help')\n"
     "  help             this text\n"
     "\n"
     "Rig files are YAML in mm, N, N mm, deg, kg, s and MPa; see README.md for every key.\n"
@@ -400,6 +404,56 @@ static int command_export_ccx(const Args *a, const Model *m) {
   return 0;
 }
 
+/* The rig's compare block against the run being written in `dir` (its channels.csv; its
+ * summary.json is written after this, so the KPIs go to a scratch file for the comparison). */
+static int run_compare(const Model *m, const char *dir, const KpiSet *kpi, CmpReport *r, FILE *log, char *err,
+                       size_t errlen) {
+  const ModelCompare *k = &m->compare;
+  CmpOptions *o = calloc(1, sizeof *o);
+  char csv[4096], out[4096], kpis[4096];
+  if (!o) {
+    snprintf(err, errlen, "out of memory");
+    return -1;
+  }
+  o->x = k->x;
+  o->nmap = k->nmap;
+  for (int i = 0; i < k->nmap; i++) {
+    snprintf(o->map_ref[i], CMP_NAME, "%s", k->map_ref[i]);
+    snprintf(o->map_res[i], CMP_NAME, "%s", k->map_res[i]);
+  }
+  o->ntol = k->ntol;
+  for (int i = 0; i < k->ntol; i++) {
+    snprintf(o->tol[i].name, CMP_NAME, "%s", k->tol_name[i]);
+    o->tol[i].relative = k->tol_relative[i];
+    o->tol[i].value = k->tol_value[i];
+  }
+  snprintf(csv, sizeof csv, "%s/channels.csv", dir);
+  snprintf(out, sizeof out, "%s/compare", dir);
+  snprintf(kpis, sizeof kpis, "%s/kpi.json", dir);
+  int rc = 0;
+  if (k->summary[0]) { /* the run's KPIs as a summary the comparison can read */
+    FILE *f = fopen(kpis, "w");
+    rc = !f;
+    if (f) {
+      fprintf(f, "{\"kpi\": {");
+      for (int i = 0; i < kpi->n; i++) fprintf(f, "%s\"%s\": %.17g", i ? ", " : "", kpi->kpi[i].name, kpi->kpi[i].value);
+      fprintf(f, "}}\n");
+      rc = fclose(f) != 0;
+    }
+    o->result_summary = kpis;
+    o->reference_summary = k->summary;
+  }
+  o->out_dir = out;
+  o->title = m->rig;
+  fprintf(log, "compare against %s over %s:\n", k->reference, k->x);
+  if (rc) snprintf(err, errlen, "cannot write the scratch KPI file in the run directory");
+  else rc = cmp_check(csv, k->reference, o, r, log, err, errlen);
+  if (rc == 0) fprintf(log, "compare: %s, %d of %d checks outside their tolerance\n", r->failed ? "FAIL" : "pass", r->failed, r->n);
+  if (k->summary[0]) remove(kpis);
+  free(o);
+  return rc;
+}
+
 static int command_run(const Args *a, Model *m) {
   char out[900], partial[1024], err[1024] = "";
   if (a->out) snprintf(out, sizeof out, "%s", a->out);
@@ -431,7 +485,7 @@ static int command_run(const Args *a, Model *m) {
                                                              : "the run did not settle within test.max_time";
   RunInfo info = {failed ? "failed" : result.settled ? "ok" : "not_settled", failed ? err : result.settled ? "" : unsettled,
                   &result, d ? d->steps : 0, d ? d->t : 0.0, d ? phys_last_row_count(d->world) : 0,
-                  d ? d->extrapolated : NULL};
+                  d ? d->extrapolated : NULL, NULL};
   if (failed) fprintf(log, "FAILED: %s\n", err);
   for (int f = 0; d && f < m->nforce; f++)
     if (d->extrapolated[f] > 0) {
@@ -444,6 +498,25 @@ static int command_run(const Args *a, Model *m) {
   char werr[1024];
   snprintf(path, sizeof path, "%s/channels.csv", partial);
   int wrote = output_csv(path, &ch, werr, sizeof werr) == 0;
+  if (wrote && !failed && output_plots(partial, m, &ch, &kpi, werr, sizeof werr)) {
+    failed = 1; /* a plot the rig asked for cannot be drawn: not a good run */
+    snprintf(err, sizeof err, "%s", werr);
+    info.status = "failed", info.message = err;
+    fprintf(log, "FAILED: %s\n", err);
+  }
+  CmpReport *cmp = NULL;
+  if (wrote && !failed && m->compare.enabled) { /* the rig checks itself against its reference */
+    cmp = calloc(1, sizeof *cmp);
+    if (!cmp || run_compare(m, partial, &kpi, cmp, log, err, sizeof err)) {
+      failed = 1;
+      info.status = "failed", info.message = err;
+      fprintf(log, "FAILED: %s\n", err);
+    } else if (result.settled) {
+      info.status = cmp->failed ? "fail" : "pass";
+      if (cmp->failed) info.message = "outside the tolerance of the rig's reference (compare/compare.json)";
+    }
+    info.compare = cmp;
+  }
   snprintf(path, sizeof path, "%s/summary.json", partial);
   wrote = wrote && output_summary(path, m, &ch, &kpi, &info, werr, sizeof werr) == 0;
   fclose(log);
@@ -460,10 +533,14 @@ static int command_run(const Args *a, Model *m) {
   printf("\noutputs in %s/ (channels.csv, summary.json, run.log)\n", out);
   if (failed) fprintf(stderr, "ctbarig: run failed: %s\n", err);
   else if (!result.settled) fprintf(stderr, "ctbarig: %s\n", info.message);
-  return (failed || !result.settled) ? EXIT_RUN : 0;
+  const int compare_failed = cmp && cmp->failed;
+  if (compare_failed) fprintf(stderr, "ctbarig: %d checks outside the tolerance of the reference: %s/compare/\n", cmp->failed, out);
+  free(cmp);
+  return (failed || !result.settled || compare_failed) ? EXIT_RUN : 0;
 }
 
 int main(int argc, char **argv) {
+  if (argc >= 2 && strcmp(argv[1], "compare") == 0) return cmp_main(argc, argv);
   if (argc >= 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
                     strcmp(argv[1], "help") == 0)) {
     fputs(USAGE, stdout);

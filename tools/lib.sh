@@ -34,8 +34,10 @@ CTBARIG_PACKAGES=(
   liblapacke-dev
   libpng-dev
   calculix-ccx
-  # Add later dependencies here, one per line, and nowhere else (rendering, meshes, plots):
-  #   libassimp-dev libosmesa6-dev libplplot-dev plplot-driver-cairo
+  libplplot-dev
+  plplot-driver-cairo
+  # Add later dependencies here, one per line, and nowhere else (rendering, meshes):
+  #   libassimp-dev libosmesa6-dev
 )
 
 log() { printf '%s: %s\n' "$CTBARIG_LOG_PREFIX" "$*" >&2; }

@@ -87,6 +87,8 @@ int compile_table_node(Compiler *c, const SpecNode *node, double x_scale, double
 /* Three laws [x, y, z] at map[key], each a number or a table. */
 int compile_law3(Compiler *c, const SpecNode *map, const char *key, double x_scale, double y_scale, Law law[3]);
 int compile_ctba(Compiler *c, const SpecNode *model);
+/* The rig file's `outputs:` and `compare:` blocks (after the test: defaults depend on it). */
+int compile_outputs(Compiler *c, const SpecNode *root);
 int compile_test(Compiler *c, const SpecNode *root);
 
 #endif

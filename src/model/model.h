@@ -159,6 +159,31 @@ typedef struct {
   double actuator_k;    /* N/m */
 } ModelTest;
 
+/* The rig file's `compare:` block: the run checks itself against a reference (compare/). */
+#define MODEL_MAX_CHECKS 64
+typedef struct {
+  int enabled;
+  char reference[1024];  /* CSV path, resolved against the rig file's directory */
+  char summary[1024];    /* reference summary.json for KPI tolerances, or "" */
+  char x[64];            /* the x channel */
+  int nmap;
+  char map_ref[MODEL_MAX_CHECKS][64], map_res[MODEL_MAX_CHECKS][64]; /* the reference's name -> ours */
+  int ntol;
+  char tol_name[MODEL_MAX_CHECKS][64];
+  int tol_relative[MODEL_MAX_CHECKS];   /* a fraction of the reference's peak |y| */
+  double tol_value[MODEL_MAX_CHECKS];
+} ModelCompare;
+
+/* One plot of the rig file's `outputs: plots:` (or a default of the test type). */
+#define MODEL_MAX_PLOTS 16
+#define MODEL_MAX_PLOT_Y 6
+typedef struct {
+  char name[64];         /* file name without extension */
+  char x[64];
+  int ny;
+  char y[MODEL_MAX_PLOT_Y][64];
+} ModelPlot;
+
 typedef struct {
   char rig[MODEL_NAME];  /* rig name */
   char file[512];        /* rig file path */
@@ -181,6 +206,10 @@ typedef struct {
   int nactuator;
   ModelActuator actuator[2];
   ModelTest test;
+  int nplot;             /* the plots every run writes (the rig's, or its test type's defaults) */
+  ModelPlot plot[MODEL_MAX_PLOTS];
+  int plot_width, plot_height; /* px */
+  ModelCompare compare;
 } Model;
 
 /* Compiles a rig. NULL with err filled ("FILE:LINE:COL: ...") on any invalid input. */

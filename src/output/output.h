@@ -9,6 +9,7 @@
 
 #include "channels/channels.h"
 #include "model/model.h"
+#include "compare/compare.h"
 #include "scenario/scenario.h"
 
 /* channels.csv: one column per channel, header "name [unit]", values in file units. */
@@ -22,11 +23,15 @@ typedef struct {
   double sim_time;      /* s */
   int rows;             /* constraint rows per step */
   const long *extrapolated; /* nforce or NULL: steps with a force element's table extrapolated */
+  const CmpReport *compare; /* the rig's compare block, or NULL */
 } RunInfo;
 
 /* summary.json: rig, status, kpi, units, solver settings, settle test, wall time. */
 int output_summary(const char *path, const Model *m, const Channels *ch, const KpiSet *kpi,
                    const RunInfo *info, char *err, size_t errlen);
+
+/* DIR/plots/NAME.png and .svg for every plot of the model. 0 or -1. */
+int output_plots(const char *run_dir, const Model *m, const Channels *ch, const KpiSet *kpi, char *err, size_t errlen);
 
 /* Creates DIR.partial (removing a stale one) and writes its path into partial. */
 int output_begin(const char *dir, char *partial, size_t len, char *err, size_t errlen);

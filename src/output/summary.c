@@ -83,6 +83,15 @@ int output_summary(const char *path, const Model *m, const Channels *ch, const K
   for (int f = 0; info->extrapolated && f < m->nforce; f++)
     if (info->extrapolated[f] > 0) json_object_set_new(ex, m->force[f].name, json_integer(info->extrapolated[f]));
   json_object_set_new(root, "table_extrapolated_steps", ex);
+  if (info->compare) {
+    json_t *c = json_object();
+    json_object_set_new(c, "reference", json_string(m->compare.reference));
+    json_object_set_new(c, "status", json_string(info->compare->failed ? "fail" : "pass"));
+    json_object_set_new(c, "checks", json_integer(info->compare->n));
+    json_object_set_new(c, "failed", json_integer(info->compare->failed));
+    json_object_set_new(c, "report", json_string("compare/compare.json"));
+    json_object_set_new(root, "compare", c);
+  }
   if (info->result && info->result->has_compliance)
     json_object_set_new(root, "wheel_centre_compliance", compliance_json(info->result));
   if (info->result && m->test.type == TEST_WHEEL_TRAVEL)

@@ -1,0 +1,620 @@
+/* plot.c: engineering line plots with PLplot (pngcairo for .png, svg for .svg). See plot.h.
+ *
+ * PLplot pitfalls handled here:
+ *  - it keeps global state: every call creates its own stream (plmkstrm), ends it with plend1
+ *    (which frees the stream) and makes the caller's stream current again. plend() is never
+ *    called: it would also end the streams of anyone else in the process; the driver table
+ *    and the loaded driver modules stay loaded (reachable, not leaked) for the next call.
+ *  - an unknown device name makes plinit prompt on stdin, and a file it cannot open makes it
+ *    retry and exit(): the device is looked up with plgDevs and the file is opened once by
+ *    us before plinit, so neither can happen.
+ *  - '#' starts a PLplot text escape: user text is copied with '#' doubled; "%n" in a file
+ *    name is PLplot's family template and is refused.
+ *  - non-fatal errors (plabort) are caught with plsError. */
+#include "output/plot.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#include <plplot.h>
+
+/* Colour map 0 of the plot stream. */
+enum {
+  COL_BG = 0,      /* white */
+  COL_FG = 1,      /* black: axes, text */
+  COL_GRID = 2,    /* light grey */
+  COL_BAND = 3,    /* light blue-grey band */
+  COL_LIMIT = 4,   /* dark grey: limit lines */
+  COL_SERIES = 5,  /* first series colour */
+  NPALETTE = 7
+};
+
+/* Okabe & Ito (2008), "Color Universal Design": safe for the common colour-vision
+ * deficiencies. Yellow is left out (too light on white). */
+static const int palette[NPALETTE][3] = {
+    {0, 114, 178},   /* blue */
+    {213, 94, 0},    /* vermillion */
+    {0, 158, 115},   /* bluish green */
+    {204, 121, 167}, /* reddish purple */
+    {230, 159, 0},   /* orange */
+    {86, 180, 233},  /* sky blue */
+    {0, 0, 0},       /* black */
+};
+
+#define LINE_STYLE_SOLID 1
+#define LINE_STYLE_DASHED 3 /* PLplot's predefined 2 mm dash, 2 mm gap */
+#define MARKER "#[0x25cf]"  /* U+25CF BLACK CIRCLE, drawn as text (in DejaVu Sans) */
+
+static void seterr(char *err, size_t errlen, const char *fmt, ...) {
+  if (!err || errlen == 0)
+    return;
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(err, errlen, fmt, ap);
+  va_end(ap);
+}
+
+/* ---------------------------------------------------------------- validation */
+
+static int check_values(const double *v, int n, const char *what, char *err, size_t errlen) {
+  for (int i = 0; i < n; i++)
+    if (!isfinite(v[i])) {
+      seterr(err, errlen, "plot: %s[%d] is not finite (%g)", what, i, v[i]);
+      return -1;
+    }
+  return 0;
+}
+
+static int check_series(const PlotSeries *s, const char *what, char *err, size_t errlen) {
+  char name[96];
+  if (!s->x || !s->y) {
+    seterr(err, errlen, "plot: %s has no data (x or y is NULL)", what);
+    return -1;
+  }
+  if (s->n < 2) {
+    seterr(err, errlen, "plot: %s has %d point(s), needs at least 2", what, s->n);
+    return -1;
+  }
+  snprintf(name, sizeof name, "%s x", what);
+  if (check_values(s->x, s->n, name, err, errlen))
+    return -1;
+  snprintf(name, sizeof name, "%s y", what);
+  return check_values(s->y, s->n, name, err, errlen);
+}
+
+static int check_spec(const PlotSpec *sp, char *err, size_t errlen) {
+  if (sp->width < PLOT_MIN_SIZE || sp->width > PLOT_MAX_SIZE || sp->height < PLOT_MIN_SIZE ||
+      sp->height > PLOT_MAX_SIZE) {
+    seterr(err, errlen, "plot: size %d x %d outside %d..%d pixels", sp->width, sp->height,
+           PLOT_MIN_SIZE, PLOT_MAX_SIZE);
+    return -1;
+  }
+  if (sp->nseries < 1 || !sp->series) {
+    seterr(err, errlen, "plot: no series (nseries = %d)", sp->nseries);
+    return -1;
+  }
+  for (int i = 0; i < sp->nseries; i++) {
+    char what[64];
+    snprintf(what, sizeof what, "series %d", i);
+    if (check_series(&sp->series[i], what, err, errlen))
+      return -1;
+  }
+  if (sp->band_x || sp->band_lo || sp->band_hi) {
+    if (!sp->band_x || !sp->band_lo || !sp->band_hi) {
+      seterr(err, errlen, "plot: band needs band_x, band_lo and band_hi");
+      return -1;
+    }
+    if (sp->nband < 2) {
+      seterr(err, errlen, "plot: band has %d point(s), needs at least 2", sp->nband);
+      return -1;
+    }
+    if (check_values(sp->band_x, sp->nband, "band_x", err, errlen) ||
+        check_values(sp->band_lo, sp->nband, "band_lo", err, errlen) ||
+        check_values(sp->band_hi, sp->nband, "band_hi", err, errlen))
+      return -1;
+    for (int i = 0; i < sp->nband; i++)
+      if (sp->band_lo[i] > sp->band_hi[i]) {
+        seterr(err, errlen, "plot: band_lo[%d] = %g is above band_hi[%d] = %g", i,
+               sp->band_lo[i], i, sp->band_hi[i]);
+        return -1;
+      }
+  }
+  if (sp->lower) {
+    if (check_series(sp->lower, "lower series", err, errlen))
+      return -1;
+    if (sp->lower_limit && !(isfinite(*sp->lower_limit) && *sp->lower_limit > 0.0)) {
+      seterr(err, errlen, "plot: lower_limit must be finite and > 0 (got %g)", *sp->lower_limit);
+      return -1;
+    }
+  } else if (sp->lower_limit) {
+    seterr(err, errlen, "plot: lower_limit given without a lower series");
+    return -1;
+  }
+  return 0;
+}
+
+/* ---------------------------------------------------------------- ranges */
+
+typedef struct {
+  double lo, hi;
+} Range;
+
+static void range_add(Range *r, const double *v, int n) {
+  for (int i = 0; i < n; i++) {
+    if (v[i] < r->lo)
+      r->lo = v[i];
+    if (v[i] > r->hi)
+      r->hi = v[i];
+  }
+}
+
+/* Widens r by frac of its span on each side; a (near) zero span becomes 10 % of the value,
+ * or +-1 around zero. -1 when the span overflows. */
+static int range_finish(Range *r, double frac) {
+  double span = r->hi - r->lo;
+  double mag = fmax(fabs(r->lo), fabs(r->hi));
+  if (!isfinite(span))
+    return -1;
+  if (span <= 1e-12 * mag || span == 0.0) {
+    double mid = 0.5 * (r->lo + r->hi);
+    double half = mid != 0.0 ? 0.1 * fabs(mid) : 1.0;
+    r->lo = mid - half;
+    r->hi = mid + half;
+    return 0;
+  }
+  r->lo -= frac * span;
+  r->hi += frac * span;
+  return isfinite(r->lo) && isfinite(r->hi) ? 0 : -1;
+}
+
+/* ---------------------------------------------------------------- text */
+
+/* Copies s into a malloc'ed string with PLplot's escape character '#' doubled. */
+static char *esc_text(const char *s) {
+  if (!s)
+    s = "";
+  size_t n = 0;
+  for (const char *p = s; *p; p++)
+    n += *p == '#' ? 2 : 1;
+  char *out = malloc(n + 1);
+  if (!out)
+    return NULL;
+  char *q = out;
+  for (const char *p = s; *p; p++) {
+    *q++ = *p;
+    if (*p == '#')
+      *q++ = '#';
+  }
+  *q = '\0';
+  return out;
+}
+
+/* ---------------------------------------------------------------- legend */
+
+/* Which corner of the panel the legend covers the fewest points in: PL_POSITION_* flags. */
+static PLINT legend_corner(const PlotSeries *series, int nseries, const double *bx,
+                           const double *blo, const double *bhi, int nband, Range xr, Range yr,
+                           double wfrac, double hfrac) {
+  static const PLINT corners[4] = {
+      PL_POSITION_TOP | PL_POSITION_LEFT, PL_POSITION_TOP | PL_POSITION_RIGHT,
+      PL_POSITION_BOTTOM | PL_POSITION_LEFT, PL_POSITION_BOTTOM | PL_POSITION_RIGHT};
+  long count[4] = {0, 0, 0, 0};
+  double xs = xr.hi - xr.lo, ys = yr.hi - yr.lo;
+  if (wfrac > 0.95)
+    wfrac = 0.95;
+  if (hfrac > 0.95)
+    hfrac = 0.95;
+  /* Every point and the midpoint of every segment, in panel fractions. */
+  for (int k = 0; k < nseries + 2; k++) {
+    const double *x, *y;
+    int n;
+    if (k < nseries) {
+      x = series[k].x;
+      y = series[k].y;
+      n = series[k].n;
+    } else {
+      if (!bx)
+        break;
+      x = bx;
+      y = k == nseries ? blo : bhi;
+      n = nband;
+    }
+    for (int i = 0; i < 2 * n - 1; i++) {
+      int a = i / 2, b = (i + 1) / 2;
+      double u = (0.5 * (x[a] + x[b]) - xr.lo) / xs;
+      double v = (0.5 * (y[a] + y[b]) - yr.lo) / ys;
+      int left = u <= wfrac, right = u >= 1.0 - wfrac;
+      int top = v >= 1.0 - hfrac, bottom = v <= hfrac;
+      count[0] += top && left;
+      count[1] += top && right;
+      count[2] += bottom && left;
+      count[3] += bottom && right;
+    }
+  }
+  int best = 0;
+  for (int c = 1; c < 4; c++)
+    if (count[c] < count[best])
+      best = c;
+  return PL_POSITION_INSIDE | corners[best];
+}
+
+/* Draws the legend of the given entries (band first when band_label is set). */
+static void draw_legend(const PlotSeries *series, int nseries, int first_colour,
+                        const char *band_label, const double *bx, const double *blo,
+                        const double *bhi, int nband, Range xr, Range yr, double vp_w_px,
+                        double vp_h_px, double font_px) {
+  int n = 0, maxlen = 0;
+  int nmax = nseries + 1;
+  PLINT *opt = calloc((size_t)nmax, sizeof *opt);
+  PLINT *tcol = calloc((size_t)nmax, sizeof *tcol);
+  PLINT *bcol = calloc((size_t)nmax, sizeof *bcol);
+  PLINT *bpat = calloc((size_t)nmax, sizeof *bpat);
+  PLFLT *bscale = calloc((size_t)nmax, sizeof *bscale);
+  PLFLT *bwidth = calloc((size_t)nmax, sizeof *bwidth);
+  PLINT *lcol = calloc((size_t)nmax, sizeof *lcol);
+  PLINT *lsty = calloc((size_t)nmax, sizeof *lsty);
+  PLFLT *lwidth = calloc((size_t)nmax, sizeof *lwidth);
+  PLINT *scol = calloc((size_t)nmax, sizeof *scol);
+  PLFLT *sscale = calloc((size_t)nmax, sizeof *sscale);
+  PLINT *snum = calloc((size_t)nmax, sizeof *snum);
+  char **text = calloc((size_t)nmax, sizeof *text);
+  const char **sym = calloc((size_t)nmax, sizeof *sym);
+  if (!opt || !tcol || !bcol || !bpat || !bscale || !bwidth || !lcol || !lsty || !lwidth ||
+      !scol || !sscale || !snum || !text || !sym)
+    goto done;
+  double lw = font_px / 7.5; /* the curves' width, see plot_write */
+  if (band_label && *band_label && bx) {
+    opt[n] = PL_LEGEND_COLOR_BOX;
+    bcol[n] = COL_BAND;
+    bpat[n] = 0;
+    bscale[n] = 0.8;
+    bwidth[n] = 1.0;
+    text[n] = esc_text(band_label);
+    sym[n] = "";
+    n++;
+  }
+  for (int i = 0; i < nseries; i++) {
+    const PlotSeries *s = &series[i];
+    if (!s->label || !*s->label)
+      continue;
+    opt[n] = PL_LEGEND_LINE | (s->markers ? PL_LEGEND_SYMBOL : 0);
+    lcol[n] = scol[n] = COL_SERIES + (first_colour + i) % NPALETTE;
+    lsty[n] = s->dashed ? LINE_STYLE_DASHED : LINE_STYLE_SOLID;
+    lwidth[n] = lw;
+    sscale[n] = 0.5;
+    snum[n] = 2;
+    sym[n] = MARKER;
+    text[n] = esc_text(s->label);
+    n++;
+  }
+  for (int i = 0; i < n; i++) {
+    if (!text[i])
+      goto done;
+    tcol[i] = COL_FG;
+    int len = (int)strlen(text[i]);
+    if (len > maxlen)
+      maxlen = len;
+  }
+  if (n == 0)
+    goto done;
+  /* Approximate extent for the corner choice: sample line + text, entries 1.7 chars apart. */
+  double wfrac = ((0.55 * maxlen + 6.0) * font_px) / vp_w_px;
+  double hfrac = ((1.7 * n + 0.8) * font_px) / vp_h_px;
+  PLINT pos = legend_corner(series, nseries, bx, blo, bhi, nband, xr, yr, wfrac, hfrac);
+  PLFLT lgw, lgh;
+  plwidth(1.0);
+  pllsty(LINE_STYLE_SOLID);
+  pllegend(&lgw, &lgh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, pos, 0.015, 0.025,
+           3.2 * font_px / vp_w_px, COL_BG, COL_FG, LINE_STYLE_SOLID, 0, 0, n, opt, 1.0, 1.0,
+           1.7, 0.0, tcol, (const char *const *)text, bcol, bpat, bscale, bwidth, lcol, lsty,
+           lwidth, scol, sscale, snum, sym);
+done:
+  if (text)
+    for (int i = 0; i < nmax; i++)
+      free(text[i]);
+  free(opt);
+  free(tcol);
+  free(bcol);
+  free(bpat);
+  free(bscale);
+  free(bwidth);
+  free(lcol);
+  free(lsty);
+  free(lwidth);
+  free(scol);
+  free(sscale);
+  free(snum);
+  free(text);
+  free(sym);
+}
+
+/* ---------------------------------------------------------------- drawing */
+
+static void draw_series(const PlotSeries *s, int colour, double lw) {
+  plcol0(COL_SERIES + colour % NPALETTE);
+  plwidth(lw);
+  pllsty(s->dashed ? LINE_STYLE_DASHED : LINE_STYLE_SOLID);
+  plline(s->n, s->x, s->y);
+  pllsty(LINE_STYLE_SOLID);
+  if (s->markers) {
+    plwidth(1.0);
+    plschr(0.0, 0.5);
+    plstring(s->n, s->x, s->y, MARKER);
+    plschr(0.0, 1.0);
+  }
+}
+
+/* Grid first (behind the curves); the axes box is drawn last, over the curves. */
+static void draw_grid(void) {
+  plcol0(COL_GRID);
+  plwidth(1.0);
+  pllsty(LINE_STYLE_SOLID);
+  plbox("g", 0.0, 0, "g", 0.0, 0);
+}
+
+static void draw_axes(const char *xopt, const char *yopt) {
+  plcol0(COL_FG);
+  plwidth(1.0);
+  pllsty(LINE_STYLE_SOLID);
+  plbox(xopt, 0.0, 0, yopt, 0.0, 0);
+}
+
+static void draw_band(const PlotSpec *sp, double *px, double *py) {
+  int n = sp->nband;
+  for (int i = 0; i < n; i++) {
+    px[i] = sp->band_x[i];
+    py[i] = sp->band_hi[i];
+    px[2 * n - 1 - i] = sp->band_x[i];
+    py[2 * n - 1 - i] = sp->band_lo[i];
+  }
+  plcol0(COL_BAND);
+  plfill(2 * n, px, py);
+}
+
+/* Looks the PLplot device up without triggering plinit's interactive device prompt. */
+/* PLplot's abort messages end in a newline. */
+static void chomp(char *s) {
+  size_t n = strlen(s);
+  while (n > 0 && (s[n - 1] == '\n' || s[n - 1] == '\r'))
+    s[--n] = '\0';
+}
+
+static int device_available(const char *dev) {
+  enum { MAXDEV = 128 };
+  const char *menu[MAXDEV], *names[MAXDEV];
+  const char **pm = menu, **pn = names;
+  int ndev = MAXDEV;
+  plgDevs(&pm, &pn, &ndev);
+  for (int i = 0; i < ndev; i++)
+    if (names[i] && strcmp(names[i], dev) == 0)
+      return 1;
+  return 0;
+}
+
+int plot_write(const char *path, const PlotSpec *sp, char *err, size_t errlen) {
+  if (err && errlen)
+    err[0] = '\0';
+  if (!path || !*path) {
+    seterr(err, errlen, "plot: no output path");
+    return -1;
+  }
+  if (!sp) {
+    seterr(err, errlen, "plot: no spec");
+    return -1;
+  }
+  const char *ext = strrchr(path, '.');
+  const char *dev;
+  if (ext && strcasecmp(ext, ".png") == 0)
+    dev = "pngcairo";
+  else if (ext && strcasecmp(ext, ".svg") == 0)
+    dev = "svg";
+  else {
+    seterr(err, errlen, "plot: %s: unknown extension (use .png or .svg)", path);
+    return -1;
+  }
+  if (strstr(path, "%n")) { /* PLplot's family-file template: it would rewrite the name */
+    seterr(err, errlen, "plot: %s: \"%%n\" in a file name is not supported", path);
+    return -1;
+  }
+  if (check_spec(sp, err, errlen))
+    return -1;
+
+  /* Ranges: x over everything, y of the main panel over its series and the band, y of the
+   * lower panel over its series and the limit lines. */
+  Range xr = {INFINITY, -INFINITY}, yr = {INFINITY, -INFINITY}, lr = {INFINITY, -INFINITY};
+  for (int i = 0; i < sp->nseries; i++) {
+    range_add(&xr, sp->series[i].x, sp->series[i].n);
+    range_add(&yr, sp->series[i].y, sp->series[i].n);
+  }
+  if (sp->band_x) {
+    range_add(&xr, sp->band_x, sp->nband);
+    range_add(&yr, sp->band_lo, sp->nband);
+    range_add(&yr, sp->band_hi, sp->nband);
+  }
+  if (sp->lower) {
+    range_add(&xr, sp->lower->x, sp->lower->n);
+    range_add(&lr, sp->lower->y, sp->lower->n);
+    if (sp->lower_limit) {
+      double l = *sp->lower_limit, m[2] = {-l, l};
+      range_add(&lr, m, 2);
+    }
+  }
+  if (range_finish(&xr, 0.02) || range_finish(&yr, 0.06) ||
+      (sp->lower && range_finish(&lr, 0.08))) {
+    seterr(err, errlen, "plot: data range too large to plot");
+    return -1;
+  }
+
+  char *title = esc_text(sp->title), *subtitle = esc_text(sp->subtitle);
+  char *xlabel = esc_text(sp->xlabel), *ylabel = esc_text(sp->ylabel);
+  char *lylabel = esc_text(sp->lower_ylabel);
+  double *px = NULL, *py = NULL;
+  if (sp->band_x) {
+    px = malloc(2 * (size_t)sp->nband * sizeof *px);
+    py = malloc(2 * (size_t)sp->nband * sizeof *py);
+  }
+  int rc = -1;
+  if (!title || !subtitle || !xlabel || !ylabel || !lylabel || (sp->band_x && (!px || !py))) {
+    seterr(err, errlen, "plot: out of memory");
+    goto out_free;
+  }
+
+  PLINT prev_strm, strm;
+  plgstrm(&prev_strm);
+  /* plgDevs works on the current stream's library state only (no plinit). */
+  if (!device_available(dev)) {
+    seterr(err, errlen, "plot: PLplot device %s is not installed (%s)", dev,
+           strcmp(dev, "pngcairo") == 0 ? "Debian package plplot-driver-cairo"
+                                        : "Debian package libplplot17");
+    goto out_free;
+  }
+  /* Open the file once ourselves: PLplot exits the process when it cannot. */
+  FILE *probe = fopen(path, "wb");
+  if (!probe) {
+    seterr(err, errlen, "plot: cannot write %s", path);
+    goto out_free;
+  }
+  fclose(probe);
+
+  plmkstrm(&strm);
+  if (strm < 0) {
+    seterr(err, errlen, "plot: no free PLplot stream");
+    plsstrm(prev_strm);
+    remove(path);
+    goto out_free;
+  }
+  PLINT plerr = 0;
+  char plmsg[1024] = ""; /* filled by plabort's sprintf: longer than any PLplot message */
+  plsError(&plerr, plmsg);
+
+  /* Text and lines scale with the image (the smaller of height/720 and width/1000): 15 px
+   * text and 2 px lines at 1280 x 720, never text under 9 px. */
+  double W = sp->width, H = sp->height;
+  double font_px = 15.0 * fmin(H / 720.0, W / 1000.0);
+  if (font_px < 9.0)
+    font_px = 9.0;
+  double lw = font_px / 7.5;
+
+  plsdev(dev);
+  plsfnam(path);
+  plspage(0.0, 0.0, sp->width, sp->height, 0, 0);
+  plscmap0n(COL_SERIES + NPALETTE);
+  plscol0(COL_BG, 255, 255, 255);
+  plscol0(COL_FG, 0, 0, 0);
+  plscol0(COL_GRID, 215, 215, 215);
+  plscol0(COL_BAND, 204, 224, 242);
+  plscol0(COL_LIMIT, 90, 90, 90);
+  for (int i = 0; i < NPALETTE; i++)
+    plscol0(COL_SERIES + i, palette[i][0], palette[i][1], palette[i][2]);
+  plinit();
+  chomp(plmsg);
+  if (plerr) {
+    seterr(err, errlen, "plot: PLplot plinit failed for %s: %s", path, plmsg);
+    goto out_end;
+  }
+  pladv(0);
+  /* Character height: PLplot's mm are 72 dpi points on both devices. */
+  plschr(font_px * 25.4 / 72.0, 1.0);
+  plsfont(PL_FCI_SANS, PL_FCI_UPRIGHT, PL_FCI_MEDIUM);
+  /* Plain numbers up to 6 digits (PLplot's default switches to "x10^n" at 4). */
+  plsxax(6, 0);
+  plsyax(6, 0);
+
+  /* Layout in page fractions, margins in character heights. */
+  double cx = font_px / W, cy = font_px / H;
+  double left = 5.6 * cx, right = 1.0 - 3.2 * cx; /* right: room for an "(x10^n)" */
+  double top = 1.0 - (sp->subtitle ? 4.4 : 3.2) * cy;
+  double bottom = 4.0 * cy;
+  double main_bottom = bottom, lower_top = 0.0;
+  if (sp->lower) {
+    double plot_h = top - bottom;
+    lower_top = bottom + 0.28 * plot_h;
+    main_bottom = lower_top + 1.0 * cy;
+  }
+  double vp_w_px = (right - left) * W, vp_h_px = (top - main_bottom) * H;
+
+  /* Main panel. */
+  plvpor(left, right, main_bottom, top);
+  plwind(xr.lo, xr.hi, yr.lo, yr.hi);
+  if (sp->band_x)
+    draw_band(sp, px, py);
+  draw_grid();
+  for (int i = 0; i < sp->nseries; i++)
+    draw_series(&sp->series[i], i, lw);
+  draw_axes(sp->lower ? "bcst" : "bcnst", "bcnst");
+  plcol0(COL_FG);
+  plmtex("l", 3.6, 0.5, 0.5, ylabel);
+  if (!sp->lower)
+    plmtex("b", 2.9, 0.5, 0.5, xlabel);
+  if (sp->subtitle) {
+    plsfont(PL_FCI_SANS, PL_FCI_UPRIGHT, PL_FCI_BOLD);
+    plschr(0.0, 1.3);
+    plmtex("t", 2.1, 0.5, 0.5, title);
+    plsfont(PL_FCI_SANS, PL_FCI_UPRIGHT, PL_FCI_MEDIUM);
+    plschr(0.0, 1.0);
+    plmtex("t", 0.7, 0.5, 0.5, subtitle);
+  } else {
+    plsfont(PL_FCI_SANS, PL_FCI_UPRIGHT, PL_FCI_BOLD);
+    plschr(0.0, 1.3);
+    plmtex("t", 1.0, 0.5, 0.5, title);
+    plsfont(PL_FCI_SANS, PL_FCI_UPRIGHT, PL_FCI_MEDIUM);
+    plschr(0.0, 1.0);
+  }
+  draw_legend(sp->series, sp->nseries, 0, sp->band_label, sp->band_x, sp->band_lo, sp->band_hi,
+              sp->nband, xr, yr, vp_w_px, vp_h_px, font_px);
+
+  /* Lower panel: same x range. */
+  if (sp->lower) {
+    plvpor(left, right, bottom, lower_top);
+    plwind(xr.lo, xr.hi, lr.lo, lr.hi);
+    draw_grid();
+    if (sp->lower_limit) {
+      double l = *sp->lower_limit;
+      double lx[2] = {xr.lo, xr.hi}, ly[2] = {l, l};
+      plcol0(COL_LIMIT);
+      plwidth(0.75 * lw);
+      pllsty(LINE_STYLE_DASHED);
+      plline(2, lx, ly);
+      ly[0] = ly[1] = -l;
+      plline(2, lx, ly);
+      pllsty(LINE_STYLE_SOLID);
+    }
+    draw_series(sp->lower, sp->nseries, lw);
+    draw_axes("bcnst", "bcnst");
+    plcol0(COL_FG);
+    plmtex("l", 3.6, 0.5, 0.5, lylabel);
+    plmtex("b", 2.9, 0.5, 0.5, xlabel);
+    draw_legend(sp->lower, 1, sp->nseries, NULL, NULL, NULL, NULL, 0, xr, lr,
+                (right - left) * W, (lower_top - bottom) * H, font_px);
+  }
+  chomp(plmsg);
+  if (plerr) {
+    seterr(err, errlen, "plot: PLplot failed drawing %s: %s", path, plmsg);
+    goto out_end;
+  }
+  rc = 0;
+
+out_end:
+  plend1(); /* writes the page (pngcairo: at the end of the page), frees the stream */
+  chomp(plmsg);
+  if (rc == 0 && plerr) {
+    seterr(err, errlen, "plot: PLplot failed writing %s: %s", path, plmsg);
+    rc = -1;
+  }
+  plsstrm(prev_strm);
+  if (rc != 0)
+    remove(path);
+out_free:
+  free(title);
+  free(subtitle);
+  free(xlabel);
+  free(ylabel);
+  free(lylabel);
+  free(px);
+  free(py);
+  return rc;
+}

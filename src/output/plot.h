@@ -1,0 +1,62 @@
+/* plot.h: engineering line plots (PNG or SVG) drawn with PLplot. Plain data in: no
+ * dependency on the model, the scenario or the channels.
+ *
+ * A plot is one main panel (series over an optional light tolerance band) and an optional
+ * second panel below it that shares the x axis (e.g. the error of a curve against its
+ * reference, with optional +-limit lines). White background, black axes and text, light grey
+ * major grid, the Okabe-Ito colour-blind-safe palette for the series (in order: blue,
+ * vermillion, bluish green, reddish purple, orange, sky blue, black), 2 px lines at
+ * 1280 x 720 (text and lines scale with the image height), a legend box inside the panel in
+ * the corner that covers the fewest data points (top left on a tie), the title and a smaller
+ * subtitle above the main panel. Axis ranges cover every series and the band with a small
+ * margin; constant data get a non-zero range around the value.
+ *
+ * Deterministic: the same spec gives the same bytes (no timestamps in either format).
+ * PLplot keeps global state and is not thread-safe: call plot_write from one thread at a
+ * time. Each call works in a stream of its own (plmkstrm ... plend1) and restores the
+ * caller's current PLplot stream, so it may be called any number of times in one process. */
+#ifndef CTBARIG_PLOT_H
+#define CTBARIG_PLOT_H
+
+#include <stddef.h>
+
+typedef struct {
+  const char *label;       /* legend text (include the unit if it differs from the axis);
+                            * NULL or "": no legend entry */
+  const double *x, *y;     /* n points, already in the units of the axes */
+  int n;                   /* >= 2 */
+  int dashed;              /* 0 solid line, 1 dashed (e.g. a reference curve) */
+  int markers;             /* 1: also draw a small marker at every point */
+} PlotSeries;
+
+typedef struct {
+  const char *title;       /* e.g. the rig name; may be NULL */
+  const char *subtitle;    /* e.g. "roll_stiffness_Nm_per_deg = 983.9 N m/deg"; may be NULL */
+  const char *xlabel, *ylabel;   /* with units: "roll angle [deg]"; may be NULL */
+  int width, height;       /* pixels for png; the same nominal size for svg (its width and
+                            * height attributes are in pt, the viewBox is 0 0 width height) */
+  int nseries;             /* >= 1 */
+  const PlotSeries *series;
+  /* optional tolerance band drawn as a light filled area behind the curves (NULL: none);
+   * nband >= 2 points, band_lo[i] <= band_hi[i] */
+  const double *band_x, *band_lo, *band_hi;
+  int nband;
+  const char *band_label;  /* legend text of the band; NULL or "": no legend entry */
+  /* optional second panel below the main one (NULL: none): e.g. the error curve */
+  const PlotSeries *lower;       /* one series */
+  const char *lower_ylabel;
+  const double *lower_limit;     /* optional: one value L > 0, dashed lines at +L and -L in
+                                  * the lower panel (NULL: none) */
+} PlotSpec;
+
+/* Smallest and largest accepted width and height, in pixels. */
+#define PLOT_MIN_SIZE 200
+#define PLOT_MAX_SIZE 8192
+
+/* Writes path; the device from the extension (case-insensitive): .png (PLplot's pngcairo) or
+ * .svg (PLplot's svg). 0, or -1 with a message in err (bad size, no points, non-finite data,
+ * unknown extension, device not installed, file not writable, PLplot failure). A spec that
+ * fails validation leaves path untouched; a failure after the file was opened removes it. */
+int plot_write(const char *path, const PlotSpec *spec, char *err, size_t errlen);
+
+#endif

@@ -1,0 +1,81 @@
+/* plots.c: the plots of a run (the rig's `outputs: plots:` or its test type's defaults) as
+ * PNG and SVG in DIR/plots/, each titled with the rig name and its first KPI. */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "output/output.h"
+#include "output/plot.h"
+
+/* "roll_angle [deg]" from the channel table. */
+static void label(const Channels *ch, int c, char *out, size_t len) {
+  char name[64];
+  snprintf(name, sizeof name, "%s", ch->def[c].name);
+  for (char *p = name; *p; p++)
+    if (*p == '_') *p = ' ';
+  snprintf(out, len, "%s [%s]", name, ch->def[c].unit);
+}
+
+static int one_plot(const char *dir, const Model *m, const ModelPlot *p, const Channels *ch, const KpiSet *kpi,
+                    char *err, size_t errlen) {
+  const int cx = channels_find(ch, p->x);
+  if (cx < 0) {
+    snprintf(err, errlen, "plot '%s': no channel '%s' in this run", p->name, p->x);
+    return -1;
+  }
+  const size_t n = ch->rows;
+  double *buf = malloc((size_t)(p->ny + 1) * n * sizeof *buf);
+  if (!buf) {
+    snprintf(err, errlen, "plot '%s': out of memory", p->name);
+    return -1;
+  }
+  PlotSeries series[MODEL_MAX_PLOT_Y];
+  char labels[MODEL_MAX_PLOT_Y][96], ylabel[640] = "", xlabel[96], subtitle[160] = "";
+  for (size_t r = 0; r < n; r++) buf[r] = ch->data[r * (size_t)ch->nchan + (size_t)cx] * ch->def[cx].scale;
+  int rc = 0;
+  for (int k = 0; k < p->ny && rc == 0; k++) {
+    const int cy = channels_find(ch, p->y[k]);
+    if (cy < 0) {
+      snprintf(err, errlen, "plot '%s': no channel '%s' in this run", p->name, p->y[k]);
+      rc = -1;
+      break;
+    }
+    double *y = buf + (size_t)(k + 1) * n;
+    for (size_t r = 0; r < n; r++) y[r] = ch->data[r * (size_t)ch->nchan + (size_t)cy] * ch->def[cy].scale;
+    label(ch, cy, labels[k], sizeof labels[k]);
+    series[k] = (PlotSeries){labels[k], buf, y, (int)n, 0, n <= 200};
+    if (k == 0) snprintf(ylabel, sizeof ylabel, "%s", labels[k]);
+  }
+  if (rc == 0 && p->ny > 1) /* several curves: the plot's name and the first one's unit */
+    snprintf(ylabel, sizeof ylabel, "%s [%s]", p->name, ch->def[channels_find(ch, p->y[0])].unit);
+  label(ch, cx, xlabel, sizeof xlabel);
+  if (kpi && kpi->n > 0) snprintf(subtitle, sizeof subtitle, "%s = %.6g %s", kpi->kpi[0].name, kpi->kpi[0].value, kpi->kpi[0].unit);
+  const PlotSpec spec = {.title = m->rig, .subtitle = subtitle, .xlabel = xlabel, .ylabel = ylabel,
+                         .width = m->plot_width, .height = m->plot_height, .nseries = p->ny, .series = series};
+  char path[8192];
+  for (int fmt = 0; rc == 0 && fmt < 2; fmt++) {
+    snprintf(path, sizeof path, "%s/%s.%s", dir, p->name, fmt ? "svg" : "png");
+    rc = plot_write(path, &spec, err, errlen);
+  }
+  free(buf);
+  return rc;
+}
+
+int output_plots(const char *run_dir, const Model *m, const Channels *ch, const KpiSet *kpi, char *err, size_t errlen) {
+  if (m->nplot == 0) return 0;
+  if (ch->rows < 2) {
+    snprintf(err, errlen, "plots: the run recorded %zu rows, a plot needs two", ch->rows);
+    return -1;
+  }
+  char dir[4096];
+  snprintf(dir, sizeof dir, "%s/plots", run_dir);
+  if (mkdir(dir, 0777) && errno != EEXIST) {
+    snprintf(err, errlen, "%s: cannot create: %s", dir, strerror(errno));
+    return -1;
+  }
+  for (int i = 0; i < m->nplot; i++)
+    if (one_plot(dir, m, &m->plot[i], ch, kpi, err, errlen)) return -1;
+  return 0;
+}

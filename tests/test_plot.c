@@ -1,0 +1,446 @@
+/* test_plot.c: the PLplot plots of src/output/plot.c.
+ *  - a roll-stiffness style plot (a measured curve with markers, a dashed reference, a
+ *    tolerance band and a lower error panel with +-limit lines) as PNG and SVG;
+ *  - the PNG read back with libpng: exactly width x height, opaque white corners, pixels of
+ *    the first series' colour (blue), of the second's (vermillion), of the band and dark
+ *    pixels of the text and axes; no tIME chunk; the same spec gives the same bytes;
+ *  - the SVG: XML/SVG header, the requested size, the title text; same bytes twice;
+ *  - repeated calls in one process keep the caller's PLplot stream current;
+ *  - constant data (zero y range) plots; text with PLplot's escape character '#';
+ *  - errors: n = 1, NaN, width 0, unknown extension, band lo > hi, unwritable path; a spec
+ *    that fails validation leaves an existing file untouched.
+ * Files go into a mkdtemp() directory under /tmp that is removed at the end. With
+ * CTBARIG_PLOT_EXAMPLE=DIR set, the example PNG and SVG are also copied to DIR.
+ * Under AddressSanitizer the test re-executes itself with tests/lsan.supp (fontconfig leaks
+ * inside Pango, under PLplot's pngcairo driver; see that file). */
+#include <png.h>
+#include <plplot.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+#include "check.h"
+#include "output/plot.h"
+
+#define NP 61
+#define W 1280
+#define H 720
+
+static char tmpdir[256];
+static double ang[NP], meas[NP], ref[NP], blo[NP], bhi[NP], errpct[NP];
+
+static void make_data(void) {
+  for (int i = 0; i < NP; i++) {
+    double a = -3.0 + 6.0 * i / (NP - 1); /* roll angle [deg] */
+    ang[i] = a;
+    ref[i] = 1000.0 * a;                  /* N m */
+    meas[i] = 983.9 * a + 40.0 * sin(1.3 * a);
+    blo[i] = ref[i] - 0.05 * fabs(ref[i]) - 60.0;
+    bhi[i] = ref[i] + 0.05 * fabs(ref[i]) + 60.0;
+    errpct[i] = 100.0 * (meas[i] - ref[i]) / (fabs(ref[i]) + 500.0);
+  }
+}
+
+static PlotSeries series[2];
+static PlotSeries lower;
+static const double limit = 5.0;
+
+static PlotSpec example_spec(void) {
+  series[0] = (PlotSeries){.label = "ctbarig (measured)", .x = ang, .y = meas, .n = NP,
+                           .markers = 1};
+  series[1] = (PlotSeries){.label = "reference (# 1000 N m/deg)", .x = ang, .y = ref, .n = NP,
+                           .dashed = 1};
+  lower = (PlotSeries){.label = "error [%]", .x = ang, .y = errpct, .n = NP};
+  return (PlotSpec){.title = "roll_stiffness rig",
+                    .subtitle = "roll_stiffness_Nm_per_deg = 983.9 N m/deg",
+                    .xlabel = "roll angle [deg]",
+                    .ylabel = "roll moment [N m]",
+                    .width = W,
+                    .height = H,
+                    .nseries = 2,
+                    .series = series,
+                    .band_x = ang,
+                    .band_lo = blo,
+                    .band_hi = bhi,
+                    .nband = NP,
+                    .band_label = "tolerance band",
+                    .lower = &lower,
+                    .lower_ylabel = "error [%]",
+                    .lower_limit = &limit};
+}
+
+static char *slurp(const char *path, size_t *len) {
+  FILE *f = fopen(path, "rb");
+  if (!f)
+    return NULL;
+  fseek(f, 0, SEEK_END);
+  long n = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char *buf = malloc((size_t)n + 1);
+  if (buf && fread(buf, 1, (size_t)n, f) != (size_t)n) {
+    free(buf);
+    buf = NULL;
+  }
+  fclose(f);
+  if (buf) {
+    buf[n] = '\0';
+    *len = (size_t)n;
+  }
+  return buf;
+}
+
+static int same_bytes(const char *a, const char *b) {
+  size_t na = 0, nb = 0;
+  char *x = slurp(a, &na), *y = slurp(b, &nb);
+  int same = x && y && na == nb && memcmp(x, y, na) == 0;
+  free(x);
+  free(y);
+  return same;
+}
+
+static void path_in(char *out, size_t len, const char *name) {
+  snprintf(out, len, "%s/%s", tmpdir, name);
+}
+
+static int near_colour(const unsigned char *p, int r, int g, int b, int tol) {
+  return abs(p[0] - r) <= tol && abs(p[1] - g) <= tol && abs(p[2] - b) <= tol;
+}
+
+/* ---------------------------------------------------------------- PNG */
+
+static void check_png(const char *path) {
+  /* Raw chunks: signature, IHDR size, and no tIME (a timestamp would break determinism). */
+  size_t len = 0;
+  char *raw = slurp(path, &len);
+  CHECK(raw != NULL);
+  if (!raw)
+    return;
+  CHECK(len > 8 && memcmp(raw, "\x89PNG\r\n\x1a\n", 8) == 0);
+  int has_time = 0, chunks = 0;
+  for (size_t off = 8; off + 8 <= len; chunks++) {
+    const unsigned char *c = (const unsigned char *)raw + off;
+    uint32_t n = (uint32_t)c[0] << 24 | (uint32_t)c[1] << 16 | (uint32_t)c[2] << 8 | c[3];
+    if (memcmp(c + 4, "tIME", 4) == 0)
+      has_time = 1;
+    if (chunks == 0) {
+      CHECK(memcmp(c + 4, "IHDR", 4) == 0);
+      uint32_t w = (uint32_t)c[8] << 24 | (uint32_t)c[9] << 16 | (uint32_t)c[10] << 8 | c[11];
+      uint32_t h = (uint32_t)c[12] << 24 | (uint32_t)c[13] << 16 | (uint32_t)c[14] << 8 | c[15];
+      CHECK(w == W && h == H);
+    }
+    off += 12 + (size_t)n;
+  }
+  CHECK(!has_time);
+  CHECK(chunks >= 3);
+  free(raw);
+
+  png_image img;
+  memset(&img, 0, sizeof img);
+  img.version = PNG_IMAGE_VERSION;
+  CHECK(png_image_begin_read_from_file(&img, path) != 0);
+  if (img.warning_or_error & PNG_IMAGE_ERROR) {
+    fprintf(stderr, "libpng: %s\n", img.message);
+    return;
+  }
+  CHECK(img.width == W && img.height == H);
+  img.format = PNG_FORMAT_RGBA;
+  unsigned char *px = malloc(PNG_IMAGE_SIZE(img));
+  CHECK(px != NULL);
+  if (!px)
+    return;
+  CHECK(png_image_finish_read(&img, NULL, px, 0, NULL) != 0);
+
+  const int corners[4][2] = {{0, 0}, {W - 1, 0}, {0, H - 1}, {W - 1, H - 1}};
+  for (int c = 0; c < 4; c++) {
+    const unsigned char *p = px + 4 * ((size_t)corners[c][1] * W + (size_t)corners[c][0]);
+    CHECK(p[0] == 255 && p[1] == 255 && p[2] == 255 && p[3] == 255);
+  }
+  /* Inside the frame (away from the title and tick labels): curve colours. Whole image:
+   * dark text/axes pixels. */
+  long blue = 0, verm = 0, band = 0, dark = 0, white = 0;
+  for (int y = 0; y < H; y++)
+    for (int x = 0; x < W; x++) {
+      const unsigned char *p = px + 4 * ((size_t)y * W + (size_t)x);
+      int inside = x > W / 10 && x < W - W / 20 && y > H / 10 && y < H - H / 10;
+      if (inside && near_colour(p, 0, 114, 178, 40))
+        blue++;
+      if (inside && near_colour(p, 213, 94, 0, 40))
+        verm++;
+      if (inside && near_colour(p, 204, 224, 242, 6))
+        band++;
+      if (p[0] < 60 && p[1] < 60 && p[2] < 60)
+        dark++;
+      if (p[0] == 255 && p[1] == 255 && p[2] == 255)
+        white++;
+    }
+  printf("png %s: blue %ld, vermillion %ld, band %ld, dark %ld, white %ld of %d\n", path, blue,
+         verm, band, dark, white, W * H);
+  CHECK(blue > 800);  /* a 2 px line over ~1100 px plus 61 markers */
+  CHECK(verm > 500);  /* dashed: about half of a 2 px line */
+  CHECK(band > 5000); /* the band's area, less what the curves cover */
+  CHECK(dark > 3000);  /* frames, ticks, text */
+  CHECK(white > W * H / 2);
+  free(px);
+}
+
+/* ---------------------------------------------------------------- SVG */
+
+/* PLplot's svg driver writes every character of a text as a character reference
+ * ("&#x72;&#x6f;..."): decode the ASCII ones in place so the text can be searched. */
+static void decode_char_refs(char *s) {
+  char *out = s;
+  while (*s) {
+    unsigned v;
+    int used = 0;
+    if (s[0] == '&' && s[1] == '#' && s[2] == 'x' && sscanf(s, "&#x%x;%n", &v, &used) == 1 &&
+        used > 0 && v >= 0x20 && v < 0x7f) {
+      *out++ = (char)v;
+      s += used;
+    } else {
+      *out++ = *s++;
+    }
+  }
+  *out = '\0';
+}
+
+static void check_svg(const char *path) {
+  size_t len = 0;
+  char *s = slurp(path, &len);
+  CHECK(s != NULL);
+  if (!s)
+    return;
+  CHECK(strncmp(s, "<?xml", 5) == 0);
+  CHECK_STR_CONTAINS(s, "<svg");
+  CHECK_STR_CONTAINS(s, "width=\"1280pt\"");
+  CHECK_STR_CONTAINS(s, "height=\"720pt\"");
+  CHECK_STR_CONTAINS(s, "viewBox=\"0 0 1280 720\"");
+  /* Text is kept as text: title, subtitle, axis labels, legend (with the '#'). */
+  decode_char_refs(s);
+  CHECK(strstr(s, "roll_stiffness rig") != NULL);
+  CHECK(strstr(s, "roll_stiffness_Nm_per_deg = 983.9 N m/deg") != NULL);
+  CHECK(strstr(s, "roll angle [deg]") != NULL);
+  CHECK(strstr(s, "reference (# 1000 N m/deg)") != NULL);
+  CHECK(strstr(s, "</svg>") != NULL);
+  free(s);
+}
+
+/* ---------------------------------------------------------------- errors */
+
+static void expect_error(const char *path, const PlotSpec *sp, const char *needle) {
+  char err[256] = "";
+  int rc = plot_write(path, sp, err, sizeof err);
+  CHECK(rc == -1);
+  CHECK(err[0] != '\0');
+  CHECK_STR_CONTAINS(err, needle);
+}
+
+static void test_errors(void) {
+  char png[512];
+  path_in(png, sizeof png, "err.png");
+  PlotSpec sp = example_spec();
+
+  PlotSeries one[2] = {series[0], series[1]};
+  one[1].n = 1;
+  sp.series = one;
+  expect_error(png, &sp, "needs at least 2");
+  CHECK(access(png, F_OK) != 0); /* validation failed: no file */
+
+  double ynan[NP];
+  memcpy(ynan, meas, sizeof ynan);
+  ynan[7] = NAN;
+  one[1] = series[1];
+  one[0].y = ynan;
+  expect_error(png, &sp, "not finite");
+  one[0] = series[0];
+  one[0].y = NULL;
+  expect_error(png, &sp, "NULL");
+
+  sp = example_spec();
+  sp.width = 0;
+  expect_error(png, &sp, "size");
+  sp = example_spec();
+  sp.height = PLOT_MAX_SIZE + 1;
+  expect_error(png, &sp, "size");
+
+  sp = example_spec();
+  char jpg[512];
+  path_in(jpg, sizeof jpg, "plot.jpg");
+  expect_error(jpg, &sp, "unknown extension");
+  path_in(jpg, sizeof jpg, "plot");
+  expect_error(jpg, &sp, "unknown extension");
+  expect_error(NULL, &sp, "path");
+  path_in(jpg, sizeof jpg, "fam%n.png");
+  expect_error(jpg, &sp, "%n");
+  expect_error(png, NULL, "spec");
+
+  sp.nseries = 0;
+  expect_error(png, &sp, "no series");
+  sp = example_spec();
+  double hi2[NP];
+  memcpy(hi2, bhi, sizeof hi2);
+  hi2[3] = blo[3] - 1.0;
+  sp.band_hi = hi2;
+  expect_error(png, &sp, "band_lo[3]");
+  sp = example_spec();
+  sp.band_hi = NULL;
+  expect_error(png, &sp, "band");
+  sp = example_spec();
+  double neg = -1.0;
+  sp.lower_limit = &neg;
+  expect_error(png, &sp, "lower_limit");
+  sp = example_spec();
+  sp.lower = NULL;
+  expect_error(png, &sp, "lower_limit");
+  sp = example_spec();
+  PlotSeries lnan = lower;
+  double enan[NP];
+  memcpy(enan, errpct, sizeof enan);
+  enan[NP - 1] = INFINITY;
+  lnan.y = enan;
+  sp.lower = &lnan;
+  expect_error(png, &sp, "lower series y");
+
+  /* Unwritable: clean error, not PLplot's exit(). */
+  sp = example_spec();
+  expect_error("/nonexistent-dir/x/plot.png", &sp, "cannot write");
+
+  /* A validation error leaves an existing file as it was. */
+  char keep[512];
+  path_in(keep, sizeof keep, "keep.png");
+  FILE *f = fopen(keep, "wb");
+  CHECK(f != NULL);
+  if (f) {
+    fputs("previous", f);
+    fclose(f);
+  }
+  sp.width = 0;
+  expect_error(keep, &sp, "size");
+  size_t len = 0;
+  char *s = slurp(keep, &len);
+  CHECK(s && len == 8 && memcmp(s, "previous", 8) == 0);
+  free(s);
+}
+
+/* ---------------------------------------------------------------- misc */
+
+static void test_constant_and_plain(void) {
+  /* Constant y (zero range), no band, no lower panel, no subtitle, NULL labels. */
+  double x[3] = {0.0, 1.0, 2.0}, y[3] = {983.9, 983.9, 983.9}, z[3] = {0.0, 0.0, 0.0};
+  PlotSeries s[2] = {{.label = "constant", .x = x, .y = y, .n = 3},
+                     {.label = NULL, .x = x, .y = y, .n = 3, .markers = 1}};
+  PlotSpec sp = {.title = "constant", .xlabel = "t [s]", .ylabel = "M [N m]", .width = 640,
+                 .height = 480, .nseries = 2, .series = s};
+  char path[512], err[256] = "";
+  path_in(path, sizeof path, "constant.png");
+  CHECK(plot_write(path, &sp, err, sizeof err) == 0);
+  if (err[0])
+    fprintf(stderr, "constant: %s\n", err);
+  s[0].y = z;
+  s[1].y = z; /* constant zero */
+  path_in(path, sizeof path, "zero.svg");
+  CHECK(plot_write(path, &sp, err, sizeof err) == 0);
+  sp.title = NULL;
+  sp.xlabel = sp.ylabel = NULL;
+  path_in(path, sizeof path, "zero.PNG"); /* extension is case-insensitive */
+  CHECK(plot_write(path, &sp, err, sizeof err) == 0);
+}
+
+static void copy_file(const char *from, const char *dir, const char *name) {
+  char to[1024];
+  size_t len = 0;
+  snprintf(to, sizeof to, "%s/%s", dir, name);
+  char *s = slurp(from, &len);
+  FILE *f = s ? fopen(to, "wb") : NULL;
+  if (f) {
+    fwrite(s, 1, len, f);
+    fclose(f);
+    printf("example: %s\n", to);
+  }
+  free(s);
+}
+
+static void rm_tmpdir(void) {
+  static const char *names[] = {"a.png", "b.png", "a.svg", "b.svg", "constant.png",
+                                "zero.svg", "zero.PNG", "keep.png", "err.png", "loop.png"};
+  char p[512];
+  for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+    path_in(p, sizeof p, names[i]);
+    remove(p);
+  }
+  rmdir(tmpdir);
+}
+
+#if defined(__SANITIZE_ADDRESS__)
+/* LSan reads LSAN_OPTIONS at start-up only: set the suppressions and start again. A caller's
+ * own suppressions= is left alone. */
+static void use_lsan_suppressions(char **argv) {
+  const char *cur = getenv("LSAN_OPTIONS");
+  if (cur && strstr(cur, "suppressions="))
+    return;
+  static char opt[4096];
+  snprintf(opt, sizeof opt, "%s%ssuppressions=%s/tests/lsan.supp", cur ? cur : "",
+           cur && *cur ? ":" : "", CTBARIG_SOURCE_DIR);
+  setenv("LSAN_OPTIONS", opt, 1);
+  execv("/proc/self/exe", argv);
+  perror("test_plot: execv /proc/self/exe (running without LSan suppressions)");
+}
+#endif
+
+int main(int argc, char **argv) {
+  (void)argc;
+#if defined(__SANITIZE_ADDRESS__)
+  use_lsan_suppressions(argv);
+#else
+  (void)argv;
+#endif
+  snprintf(tmpdir, sizeof tmpdir, "/tmp/ctbarig_plot_XXXXXX");
+  if (!mkdtemp(tmpdir)) {
+    perror("mkdtemp");
+    return 1;
+  }
+  make_data();
+  PlotSpec sp = example_spec();
+  char a_png[512], b_png[512], a_svg[512], b_svg[512], err[256] = "";
+  path_in(a_png, sizeof a_png, "a.png");
+  path_in(b_png, sizeof b_png, "b.png");
+  path_in(a_svg, sizeof a_svg, "a.svg");
+  path_in(b_svg, sizeof b_svg, "b.svg");
+
+  PLINT strm_before = -1, strm_after = -2;
+  plgstrm(&strm_before);
+  int rc = plot_write(a_png, &sp, err, sizeof err);
+  CHECK(rc == 0);
+  if (rc)
+    fprintf(stderr, "plot_write: %s\n", err);
+  CHECK(plot_write(a_svg, &sp, err, sizeof err) == 0);
+  CHECK(plot_write(b_png, &sp, err, sizeof err) == 0);
+  CHECK(plot_write(b_svg, &sp, err, sizeof err) == 0);
+  plgstrm(&strm_after);
+  CHECK(strm_before == strm_after);
+
+  check_png(a_png);
+  check_svg(a_svg);
+  CHECK(same_bytes(a_png, b_png));
+  CHECK(same_bytes(a_svg, b_svg));
+
+  /* Many calls in one process (fresh stream each, nothing left behind). */
+  char loop[512];
+  path_in(loop, sizeof loop, "loop.png");
+  for (int i = 0; i < 20; i++)
+    CHECK(plot_write(loop, &sp, err, sizeof err) == 0);
+  CHECK(same_bytes(loop, a_png));
+
+  test_constant_and_plain();
+  test_errors();
+  /* Still works after the errors. */
+  CHECK(plot_write(b_png, &sp, err, sizeof err) == 0);
+  CHECK(same_bytes(a_png, b_png));
+
+  const char *keep = getenv("CTBARIG_PLOT_EXAMPLE");
+  if (keep && *keep) {
+    copy_file(a_png, keep, "plot_example.png");
+    copy_file(a_svg, keep, "plot_example.svg");
+  }
+  rm_tmpdir();
+  return check_report("test_plot");
+}
