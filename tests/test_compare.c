@@ -1,0 +1,203 @@
+/* test_compare.c: `ctbarig compare` and the rig's compare block, through the binary.
+ *  - a reference identical to the result passes; the same shifted by 5 % fails at 3 %;
+ *  - a reference from another tool (other names via --map, units in parentheses) compares;
+ *  - bad tolerances and maps, a tolerance for a missing channel, a unit mismatch and x
+ *    ranges that do not overlap are clear errors (exit 2), never a silent pass;
+ *  - the reports (compare.json, junit.xml) and overlay plots are written; every plot is a PNG
+ *    of the requested size (its IHDR) or an SVG with the size in its header;
+ *  - a rig with a compare block says pass or fail in its status. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "check.h"
+
+static char tmp[128];
+
+static char *slurp(const char *path) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  fseek(f, 0, SEEK_END);
+  const long n = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char *b = malloc((size_t)n + 1);
+  b[fread(b, 1, (size_t)n, f)] = '\0';
+  fclose(f);
+  return b;
+}
+
+static void spit(const char *path, const char *text) {
+  FILE *f = fopen(path, "wb");
+  fputs(text, f);
+  fclose(f);
+}
+
+/* ctbarig ARGS; exit status, stdout+stderr in *out. */
+static int ctbarig(const char *args, char **out) {
+  char cmd[4096], path[300];
+  snprintf(path, sizeof path, "%s/out.txt", tmp);
+  snprintf(cmd, sizeof cmd, "%s %s > %s 2>&1", CTBARIG_BINARY, args, path);
+  const int status = system(cmd);
+  if (out) *out = slurp(path);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+static int png_size(const char *path, unsigned *w, unsigned *h) {
+  FILE *f = fopen(path, "rb");
+  unsigned char b[24];
+  const int ok = f && fread(b, 1, 24, f) == 24 && memcmp(b, "\x89PNG\r\n\x1a\n", 8) == 0 && memcmp(b + 12, "IHDR", 4) == 0;
+  if (f) fclose(f);
+  if (!ok) return -1;
+  *w = (unsigned)b[16] << 24 | (unsigned)b[17] << 16 | (unsigned)b[18] << 8 | b[19];
+  *h = (unsigned)b[20] << 24 | (unsigned)b[21] << 16 | (unsigned)b[22] << 8 | b[23];
+  return 0;
+}
+
+/* A result: y = 2 x + 1 and z = x^2 over x = 0..10. */
+static void write_result(const char *path, double scale_y, double x0) {
+  FILE *f = fopen(path, "w");
+  fprintf(f, "x [mm],y [N],z [deg]\n");
+  for (int i = 0; i <= 20; i++) {
+    const double x = x0 + 0.5 * i;
+    fprintf(f, "%.10g,%.10g,%.10g\n", x, scale_y * (2 * x + 1), x * x);
+  }
+  fclose(f);
+}
+
+static void test_identical_and_shifted(void) {
+  char res[300], ref[300], shifted[300], args[1200], *out = NULL;
+  snprintf(res, sizeof res, "%s/res.csv", tmp);
+  snprintf(ref, sizeof ref, "%s/ref.csv", tmp);
+  snprintf(shifted, sizeof shifted, "%s/shifted.csv", tmp);
+  write_result(res, 1.0, 0.0);
+  write_result(ref, 1.0, 0.0);
+  write_result(shifted, 1.05, 0.0);
+  snprintf(args, sizeof args, "compare %s %s --x x --tol y=3%% --tol z=0.01 --out %s/same", res, ref, tmp);
+  CHECK(ctbarig(args, &out) == 0);
+  CHECK(out && strstr(out, "pass: 0 of 2 checks"));
+  free(out);
+  snprintf(args, sizeof args, "compare %s %s --x x --tol y=3%% --out %s/shift", res, shifted, tmp);
+  CHECK(ctbarig(args, &out) == 3);
+  CHECK(out && strstr(out, "y ") && strstr(out, "FAIL"));
+  free(out);
+  char path[400];
+  snprintf(path, sizeof path, "%s/shift/junit.xml", tmp);
+  char *junit = slurp(path);
+  CHECK(junit && strstr(junit, "failures=\"1\"") && strstr(junit, "<failure message=\"y: max error 1.05 N"));
+  free(junit);
+  snprintf(path, sizeof path, "%s/shift/compare.json", tmp);
+  char *json = slurp(path);
+  CHECK(json && strstr(json, "\"status\": \"fail\""));
+  free(json);
+  snprintf(path, sizeof path, "%s/shift/overlay_y.png", tmp);
+  unsigned w = 0, h = 0;
+  CHECK(png_size(path, &w, &h) == 0 && w == 1280 && h == 720);
+}
+
+/* Another tool's names and units in parentheses, mapped onto ours. */
+static void test_other_tool(void) {
+  char res[300], ref[300], args[1200], *out = NULL;
+  snprintf(res, sizeof res, "%s/res.csv", tmp);
+  snprintf(ref, sizeof ref, "%s/adams.csv", tmp);
+  spit(ref, "# exported by another tool\nTRAVEL (mm),FORCE (N)\n0,1\n5,11\n10,21\n");
+  snprintf(args, sizeof args, "compare %s %s --x x --map TRAVEL=x --map FORCE=y --tol y=0.001 --out %s/other", res, ref,
+           tmp);
+  CHECK(ctbarig(args, &out) == 0);
+  free(out);
+}
+
+static void expect_error(const char *args, const char *msg) {
+  char *out = NULL;
+  const int rc = ctbarig(args, &out);
+  const int ok = rc == 2 || rc == 1;
+  if (!ok || !out || !strstr(out, msg)) fprintf(stderr, "'%s': want exit 1/2 and '%s', got %d: %s\n", args, msg, rc, out ? out : "");
+  CHECK(ok && out && strstr(out, msg));
+  free(out);
+}
+
+static void test_errors(void) {
+  char res[300], far[300], unit[300], a[1200];
+  snprintf(res, sizeof res, "%s/res.csv", tmp);
+  snprintf(far, sizeof far, "%s/far.csv", tmp);
+  snprintf(unit, sizeof unit, "%s/unit.csv", tmp);
+  write_result(far, 1.0, 100.0);
+  spit(unit, "x [mm],y [kN]\n0,0.001\n10,0.021\n");
+  snprintf(a, sizeof a, "compare %s %s --x x --tol y=3%%", res, far);
+  expect_error(a, "the x ranges do not overlap");
+  snprintf(a, sizeof a, "compare %s %s --x x --tol y=abc", res, res);
+  expect_error(a, "the tolerance must be a number");
+  snprintf(a, sizeof a, "compare %s %s --x x --tol nosuch=3%%", res, res);
+  expect_error(a, "no channel 'nosuch'");
+  snprintf(a, sizeof a, "compare %s %s --x x --map FORCE", res, res);
+  expect_error(a, "want REFERENCE_NAME=OUR_NAME");
+  snprintf(a, sizeof a, "compare %s %s --x x --tol y=1%%", res, unit);
+  expect_error(a, "'y' is in N in the result but in kN in the reference");
+  snprintf(a, sizeof a, "compare %s %s --x x", res, res);
+  expect_error(a, "nothing to compare");
+  snprintf(a, sizeof a, "compare %s %s --x nox --tol y=1%%", res, res);
+  expect_error(a, "the x channel 'nox' is not in the result");
+  char bad[300];
+  snprintf(bad, sizeof bad, "%s/bad.csv", tmp);
+  spit(bad, "x,y\n0,1\n1,oops\n");
+  snprintf(a, sizeof a, "compare %s %s --x x --tol y=1%%", res, bad);
+  expect_error(a, "bad.csv:3:3: expected a finite number");
+}
+
+/* The shipped Table 1 rig with a compare block against its closed form along the load ramp
+ * (the ramp's dynamics lag it by 0.65 % of the peak at s = 0.1): pass within 1 %, and fail
+ * when the reference is 5 % off; its plots are PNG and SVG of the rig's size. */
+static void test_rig_block(void) {
+  char rig[300], ref[300], a[1500], *out = NULL;
+  snprintf(rig, sizeof rig, "%s/rig.yaml", tmp);
+  snprintf(ref, sizeof ref, "%s/tip.csv", tmp);
+  for (int pass = 1; pass >= 0; pass--) {
+    /* the closed form along the ramp: s (P L^3 / (3 E I) + P L / (kappa G A)) */
+    const double EI = 210e9 * 0.006 * 0.11 * 0.11 * 0.11 / 12.0, kGA = 5.0 / 6.0 * 210e9 / 2.6 * 0.006 * 0.11;
+    const double tip = 1e3 * (1200.0 / (3.0 * EI) + 1200.0 / kGA) * (pass ? 1.0 : 1.05);
+    FILE *f = fopen(ref, "w");
+    fprintf(f, "load_factor [-],tip_displacement [mm]\n");
+    for (int i = 0; i <= 10; i++) fprintf(f, "%g,%.6f\n", 0.1 * i, 0.1 * i * tip);
+    fclose(f);
+    char *base = slurp(CTBARIG_SOURCE_DIR "/rigs/cantilever_table1.yaml");
+    const size_t n = strlen(base) + 600;
+    char *text = malloc(n);
+    snprintf(text, n, "%s\noutputs: {width: 800, height: 600}\ncompare:\n  reference: tip.csv\n  x: load_factor\n"
+             "  tolerances: {tip_displacement: 1%%}\n", base);
+    spit(rig, text);
+    free(base), free(text);
+    snprintf(a, sizeof a, "run %s --out %s/run%d --set model.beams.beam.elements=16", rig, tmp, pass);
+    const int rc = ctbarig(a, &out);
+    if (pass && !(rc == 0 && out && strstr(out, ": pass "))) fprintf(stderr, "rig with compare: %d %s\n", rc, out ? out : "");
+    if (pass) CHECK(rc == 0 && out && strstr(out, ": pass "));
+    else CHECK(rc == 3 && out && strstr(out, ": fail "));
+    free(out);
+  }
+  char path[400];
+  unsigned w = 0, h = 0;
+  snprintf(path, sizeof path, "%s/run1/plots/displacement.png", tmp);
+  CHECK(png_size(path, &w, &h) == 0 && w == 800 && h == 600);
+  snprintf(path, sizeof path, "%s/run1/plots/displacement.svg", tmp);
+  char *svg = slurp(path);
+  CHECK(svg && strstr(svg, "<svg") && strstr(svg, "viewBox=\"0 0 800 600\""));
+  free(svg);
+  snprintf(path, sizeof path, "%s/run0/summary.json", tmp);
+  char *sum = slurp(path);
+  CHECK(sum && strstr(sum, "\"status\": \"fail\"") && strstr(sum, "\"compare\""));
+  free(sum);
+}
+
+int main(void) {
+  snprintf(tmp, sizeof tmp, "/tmp/ctbarig_test_compare_%d", (int)getpid());
+  char cmd[300];
+  snprintf(cmd, sizeof cmd, "mkdir -p %s", tmp);
+  CHECK(system(cmd) == 0);
+  test_identical_and_shifted();
+  test_other_tool();
+  test_errors();
+  test_rig_block();
+  snprintf(cmd, sizeof cmd, "rm -rf %s", tmp);
+  CHECK(system(cmd) == 0);
+  return check_report("test_compare");
+}
