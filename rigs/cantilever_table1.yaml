@@ -44,3 +44,12 @@ test:
   loads:
     - node: beam.end
       force: [0, 0, -1200]   # N
+
+# Checked against the closed form at every run (tests/reference/README.md): along the load ramp
+# within 3 % of the peak (the ramp's dynamics lag the static line by up to 2 % with 1 element),
+# the final tip displacement within 0.01 %.
+compare:
+  reference: ../tests/reference/cantilever_table1.csv
+  summary: ../tests/reference/cantilever_table1.json
+  x: load_factor
+  tolerances: {tip_displacement: 3%, tip_displacement_mm: 0.01%}

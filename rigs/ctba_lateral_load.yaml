@@ -16,3 +16,10 @@ test:
   loads:
     - {point: axle.wheel_centre_L, force: [0, 1000, 0]}   # N
     - {point: axle.wheel_centre_R, force: [0, 1000, 0]}
+
+# A regression gate: the accepted run of this model (tests/reference/README.md).
+compare:
+  reference: ../tests/reference/ctba_lateral_load.csv
+  summary: ../tests/reference/ctba_lateral_load.json
+  x: load_factor
+  tolerances: {tip_displacement: 1%, toe_L: 1%, toe_R: 1%, tip_displacement_mm: 0.1%}

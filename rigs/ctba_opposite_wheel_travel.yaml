@@ -19,3 +19,14 @@ test:
     angular_velocity: 0.03  # deg/s, ... and turning slower than this ...
     steps: 5            # ... for 5 steps in a row
     max_time: 2.0       # s per point
+
+# A regression gate: the accepted run of this model (tests/reference/README.md; the CalculiX
+# cross-check of the whole axle is tests/test_ctba_ccx.c).
+compare:
+  reference: ../tests/reference/ctba_opposite_wheel_travel.csv
+  summary: ../tests/reference/ctba_opposite_wheel_travel.json
+  x: travel_input
+  tolerances: {roll_torque: 0.5%, trailing_arm_axial_force_L: 1%, trailing_arm_axial_force_R: 1%, toe_L: 1%,
+               toe_R: 1%, camber_L: 0.5%, camber_R: 0.5%, beam_twist: 0.5%,
+               roll_stiffness_Nm_per_deg: 0.1%, trailing_arm_axial_force_p2p_N: 0.5%,
+               roll_steer_deg_per_deg: 1%, roll_camber_deg_per_deg: 0.1%, roll_rate_compliance_Nm_per_deg: 0.1%}

@@ -19,3 +19,11 @@ test:
     angular_velocity: 0.03  # deg/s, ... and turning slower than this ...
     steps: 5            # ... for 5 steps in a row
     max_time: 2.0       # s per point
+
+# A regression gate: the accepted run of this model (tests/reference/README.md).
+compare:
+  reference: ../tests/reference/ctba_parallel_wheel_travel.csv
+  summary: ../tests/reference/ctba_parallel_wheel_travel.json
+  x: travel_input
+  tolerances: {actuator_force_L: 0.5%, actuator_force_R: 0.5%, toe_L: 1%, toe_R: 1%, camber_L: 0.5%, camber_R: 0.5%,
+               trailing_arm_axial_force_L: 1%, wheel_rate_N_per_mm: 0.1%, wheel_rate_compliance_N_per_mm: 0.1%}

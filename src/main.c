@@ -58,19 +58,22 @@ static const char *const RUN_USAGE =
     "options:\n"
     "  --out DIR          output directory (default: out/RIGNAME). Written as DIR.partial and\n"
     "                     renamed to DIR when the run ends; DIR/summary.json 'status' says\n"
-    "                     ok, not_settled or failed.\n"
+    "                     ok, not_settled or failed, or pass or fail for a rig with a compare\n"
+    "                     block (its reports and overlay plots in DIR/compare/).\n"
     "  --set PATH=VALUE   override a value of the rig file before validation; repeatable.\n"
     "                     PATH is dotted: map keys, list indexes from 0, or the 'name' of a\n"
     "                     list item, e.g. --set model.beams.beam.elements=16\n"
     "                     --set model.beams.0.to=[500,0,0] --set test.step=0.0005\n"
     "                     Every part of PATH but the last must exist.\n"
     "  --quiet            no progress line\n"
+    "  --no-compare       skip the rig's compare block (for studies that change the model)\n"
     "\n"
     "outputs in DIR:\n"
     "  channels.csv       one column per channel, header 'name [unit]'\n"
     "  summary.json       rig, status, kpi (name -> number), units, solver settings, settle\n"
     "                     test, steps, wall time\n"
-    "  run.log            what the run did\n";
+    "  run.log            what the run did\n"
+    "  plots/             the rig's plots (outputs: plots:, or its test type's), PNG and SVG\n";
 
 typedef struct {
   const char *command;
@@ -83,6 +86,7 @@ typedef struct {
   double mesh_size;   /* export-ccx: mm */
   int modes;          /* export-ccx: > 0 writes a *FREQUENCY step */
   int run_ccx;        /* export-ccx: run ccx and compare */
+  int no_compare;     /* run: skip the rig's compare block */
 } Args;
 
 static int usage_error(const char *fmt, ...) {
@@ -116,6 +120,8 @@ static int parse_args(int argc, char **argv, Args *a) {
       a->sets[a->nset++] = arg + 6;
     } else if (strcmp(arg, "--quiet") == 0) {
       a->quiet = 1;
+    } else if (strcmp(arg, "--no-compare") == 0) {
+      a->no_compare = 1;
     } else if (!export && (strcmp(arg, "--run") == 0 || strcmp(arg, "--mesh-size") == 0 || strcmp(arg, "--modes") == 0)) {
       return usage_error("%s is an option of export-ccx", arg);
     } else if (strcmp(arg, "--run") == 0) {
@@ -505,7 +511,7 @@ static int command_run(const Args *a, Model *m) {
     fprintf(log, "FAILED: %s\n", err);
   }
   CmpReport *cmp = NULL;
-  if (wrote && !failed && m->compare.enabled) { /* the rig checks itself against its reference */
+  if (wrote && !failed && m->compare.enabled && !a->no_compare) { /* the rig checks itself against its reference */
     cmp = calloc(1, sizeof *cmp);
     if (!cmp || run_compare(m, partial, &kpi, cmp, log, err, sizeof err)) {
       failed = 1;

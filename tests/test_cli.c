@@ -194,7 +194,7 @@ static void test_run_outputs(void) {
   sum1 = read_file(path);
   snprintf(path, sizeof path, "%s/run2/summary.json", tmpdir);
   sum2 = read_file(path);
-  CHECK_STR_CONTAINS(sum1, "\"status\": \"ok\"");
+  CHECK_STR_CONTAINS(sum1, "\"status\": \"pass\""); /* the rig's compare block passed */
   CHECK_STR_CONTAINS(sum1, "\"tip_displacement_mm\": 2.889");
   CHECK_STR_CONTAINS(sum1, "\"step_s\": 0.001");
   CHECK_STR_CONTAINS(sum1, "\"wall_time_s\"");
@@ -265,7 +265,7 @@ static void test_review_fixes(void) {
   free(rig);
   /* 50 modes give 50 KPIs */
   snprintf(args, sizeof args,
-           "run " RIG " --quiet --out %s/modes --set 'test={type: modes, count: 50}' "
+           "run " RIG " --quiet --no-compare --out %s/modes --set 'test={type: modes, count: 50}' "
            "--set model.beams.beam.elements=16", tmpdir);
   CHECK(ctbarig(args, NULL, NULL) == 0);
   snprintf(path, sizeof path, "%s/modes/summary.json", tmpdir);

@@ -161,6 +161,8 @@ static void test_rig_block(void) {
     for (int i = 0; i <= 10; i++) fprintf(f, "%g,%.6f\n", 0.1 * i, 0.1 * i * tip);
     fclose(f);
     char *base = slurp(CTBARIG_SOURCE_DIR "/rigs/cantilever_table1.yaml");
+    char *own = strstr(base, "\ncompare:"); /* the shipped rig's own block: replaced here */
+    if (own) *own = '\0';
     const size_t n = strlen(base) + 600;
     char *text = malloc(n);
     snprintf(text, n, "%s\noutputs: {width: 800, height: 600}\ncompare:\n  reference: tip.csv\n  x: load_factor\n"

@@ -194,7 +194,7 @@ static void test_lateral_load(void) {
  * in summary.json and on stderr. */
 static void test_extrapolation_reported(void) {
   char cmd[1200];
-  snprintf(cmd, sizeof cmd, "%s run %s --out %s/x80 --set test.amplitude=80 > %s/x80.out 2> %s/x80.err", CTBARIG_BINARY,
+  snprintf(cmd, sizeof cmd, "%s run %s --out %s/x80 --no-compare --set test.amplitude=80 > %s/x80.out 2> %s/x80.err", CTBARIG_BINARY,
            PARALLEL, tmp, tmp, tmp);
   const int status = system(cmd);
   char path[300];

@@ -87,10 +87,17 @@ static int check_channel(const CmpTable *res, const CmpTable *ref, int xr, int x
     if (x < lo || x > hi) continue;
     peak = fmax(peak, fabs(ref->col[cf].v[i]));
   }
+  /* the same x values in the same order (the same rig's points): compare row by row */
+  int paired = res->nrow == ref->nrow;
+  for (size_t i = 0; paired && i < ref->nrow; i++) {
+    const double u = res->col[xr].v[i], v = ref->col[xf].v[i];
+    paired = fabs(u - v) <= 1e-9 * fmax(1.0, fmax(fabs(u), fabs(v)));
+  }
   for (size_t i = 0; i < ref->nrow; i++) {
     const double x = ref->col[xf].v[i];
     if (x < lo || x > hi) continue;
-    const double e = cmp_curve_at(a, res->nrow, x) - ref->col[cf].v[i];
+    const double y = paired ? res->col[cr].v[i] : cmp_curve_at(a, res->nrow, x);
+    const double e = y - ref->col[cf].v[i];
     if (fabs(e) >= ck->max_err) ck->max_err = fabs(e), ck->x_at_max = x;
     sum2 += e * e;
     ck->points++;

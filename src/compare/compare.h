@@ -1,9 +1,10 @@
 /* compare.h: a run (or any CSV) against a reference curve set, channel by channel.
  *
- * Columns are matched by name (a map renames the reference's columns to ours); both tables
- * are sorted by the x channel (a quasi-static loop's branches coincide; compare a dynamic run
- * with hysteresis over time) and the result is interpolated linearly at every reference
- * point inside the overlap of the two x ranges. A channel's error is result - reference;
+ * Columns are matched by name (a map renames the reference's columns to ours). When both
+ * tables have the same x values in the same order (the same rig's points) the rows are
+ * compared one to one; otherwise both are sorted by the x channel (a quasi-static loop's
+ * branches coincide; compare a dynamic run with hysteresis over time) and the result is
+ * interpolated linearly at every reference point inside the overlap of the two x ranges. A channel's error is result - reference;
  * its limit is absolute (in the channel's unit) or relative: a fraction of the reference's
  * peak |y| over the overlap. KPIs are compared against a reference summary.json the same
  * way. A channel or KPI is checked only if it has a tolerance ("*" sets one for every
