@@ -3,7 +3,11 @@
  *  - the 12x12 stiffness the six rows produce (J^T diag(k) J, J by finite differences of the
  *    row values) equals Przemieniecki's closed form, so the mid-point rows are Eq. (1);
  *  - rigid translation and large rigid rotation give zero row values (no force);
- *  - the closed form has rigid modes in its null space (the paper's typo would not). */
+ *  - the closed form has rigid modes in its null space (the paper's typo would not);
+ *  - the twist coupling of a tapered element (twist_coupling): rigid motion still gives zero
+ *    row values, the rows' Jacobians are the derivatives of their values (the rows stay the
+ *    gradient of 1/2 k C^2), an end torque twists by T L / GJ as without it and extends and
+ *    bends the element by -a theta. */
 #include "check.h"
 #include "elements/beam.h"
 
@@ -140,11 +144,12 @@ static void test_closed_form_rigid_modes(void) {
   }
 }
 
-static void test_rigid_motion_no_force(void) {
+static void rigid_motion_no_force(const double coupling[3]) {
   const BeamProps p = bar(0);
   const double L = 0.2;
   BeamElement e = {0};
   beam_init(&e, &p, L);
+  for (int j = 0; j < 3; j++) e.twist_coupling[j] = coupling[j];
   /* Element frames rotated in their bodies, to exercise frame composition. */
   const double ra[3] = {0.3, -0.2, 0.1}, rb[3] = {-0.1, 0.4, 0.2};
   q_from_rotvec(e.frame_a.q, ra);
@@ -189,6 +194,12 @@ static void test_rigid_motion_no_force(void) {
   beam_rows(&e, &Ta2, &Tb2, rows);
   const double c[3] = {rows[0].C, rows[1].C, rows[2].C};
   CHECK_NEAR(v3_norm(c), 1e-3, 1e-12);
+}
+
+static void test_rigid_motion_no_force(void) {
+  static const double none[3] = {0, 0, 0}, tapered[3] = {0.004, -0.3, 0.13};
+  rigid_motion_no_force(none);
+  rigid_motion_no_force(tapered);
 }
 
 /* Tip block of the rows (node a fixed) by finite differences, solved for a tip load. */
@@ -253,11 +264,83 @@ static void test_offsets(void) {
   CHECK_NEAR(u[5], 0.0, 1e-9);
 }
 
+/* The coupled rows: with node a fixed and the twist and bending free, an end torque T twists
+ * the element by T L / GJ and offsets it by -a theta (axial on the centroid line, bending about
+ * y and z); the rows' Jacobians (ang, lin at the point) match central differences of C at a
+ * deformed pose; a zero coupling leaves the rows as they were. */
+static void test_twist_coupling(void) {
+  const BeamProps p = bar(0);
+  const double L = 0.3, T = 50.0, a[3] = {0.004, -0.3, 0.13};
+  BeamElement e = {0};
+  beam_init(&e, &p, L);
+  pose_identity(&e.frame_a);
+  pose_identity(&e.frame_b);
+  e.centroid[0] = 0.02;
+  e.centroid[1] = -0.005;
+  e.shear_centre[0] = -0.03;
+  e.shear_centre[1] = 0.01;
+  BeamElement plain = e;
+  for (int j = 0; j < 3; j++) e.twist_coupling[j] = a[j];
+  /* a pure torque: the axial and bending rows are free, so their C relax to zero */
+  const double f[6] = {0, 0, 0, T, 0, 0};
+  double u[6], u0[6];
+  tip_response(&e, f, u);
+  tip_response(&plain, f, u0);
+  const double theta = T * L / p.GJ;
+  CHECK_REL(u[3], theta, 1e-6);
+  CHECK_REL(u0[3], theta, 1e-6);
+  CHECK_REL(u[4], -a[1] * theta, 1e-5);
+  CHECK_REL(u[5], -a[2] * theta, 1e-5);
+  /* the axial row on the centroid line (yc, zc) = (0.02, -0.005): its elongation there,
+   * u_x + zc theta_y - yc theta_z, is -a0 theta */
+  CHECK_REL(u[0] + (-0.005) * u[4] - 0.02 * u[5], -a[0] * theta, 1e-4);
+  /* Jacobians at a deformed pose */
+  Pose Ta, Tb;
+  pose_identity(&Ta);
+  pose_identity(&Tb);
+  const double rv[3] = {0.2, -0.1, 0.15};
+  q_from_rotvec(Tb.q, rv);
+  v3_set(Tb.p, L + 0.002, 0.003, -0.001);
+  PhysRow rows[6];
+  beam_rows(&e, &Ta, &Tb, rows);
+  const double h = 1e-7;
+  for (int k = 0; k < 6; k++) { /* body b: 3 translations, 3 rotations about world axes at the point */
+    for (int i = 0; i < 6; i++) {
+      double dq[6] = {0};
+      PhysRow plus[6], minus[6];
+      dq[k] = h;
+      Pose b1 = perturb(&Tb, dq);
+      dq[k] = -h;
+      Pose b2 = perturb(&Tb, dq);
+      if (k >= 3) { /* perturb() turns about the body origin: keep rows[i].point fixed */
+        double r[3], d1[3], d2[3];
+        v3_sub(r, rows[i].point, Tb.p);
+        double w1[4], w2[4], e1[3] = {0}, e2[3] = {0};
+        e1[k - 3] = h;
+        e2[k - 3] = -h;
+        q_from_rotvec(w1, e1);
+        q_from_rotvec(w2, e2);
+        q_rotate(d1, w1, r);
+        q_rotate(d2, w2, r);
+        for (int c = 0; c < 3; c++) {
+          b1.p[c] += r[c] - d1[c];
+          b2.p[c] += r[c] - d2[c];
+        }
+      }
+      beam_rows(&e, &Ta, &b1, plus);
+      beam_rows(&e, &Ta, &b2, minus);
+      const double fd = (plus[i].C - minus[i].C) / (2 * h), jac = k < 3 ? rows[i].lin[k] : rows[i].ang[k - 3];
+      CHECK_NEAR(fd, jac, 1e-6);
+    }
+  }
+}
+
 int main(void) {
   test_tip_stiffness_closed_form();
   test_rows_equal_closed_form_12();
   test_closed_form_rigid_modes();
   test_rigid_motion_no_force();
   test_offsets();
+  test_twist_coupling();
   return check_report("test_beam");
 }

@@ -3,8 +3,10 @@
  * wheel_travel.yaml. The deck is linear, so both run without spring preload and gravity at
  * +-2 mm, 9 points (5 steps). Asserted: roll stiffness within 3 % and roll camber within 1 %
  * (20 mm shells), the roll stiffness changes < 0.5 % from 30 mm to 20 mm shells, the bump stop
- * stays out of contact, the deck's bytes are the same twice. Printed, not asserted (they miss
- * the issue's 3 %; see the report): the trailing-arm axial force p2p and the roll steer. */
+ * stays out of contact, the deck's bytes are the same twice, and, with the twist coupling of
+ * the tapered beam's elements (beam.h twist_coupling; -37 % without it), the trailing-arm axial
+ * force p2p within 3 %. Printed, not asserted (it misses 3 %; see the report): the roll steer
+ * (+6.3 %, +245 % without the coupling; 0.0006 deg/deg, the same offset as the uniform beam's). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -92,6 +94,7 @@ int main(void) {
            k30.axial_force_p2p[0], k20.axial_force_p2p[0]);
     CHECK_REL(K, k20.roll_stiffness, 0.03);
     CHECK_REL(C, k20.roll_camber, 0.01);
+    CHECK_REL(P, k20.axial_force_p2p[0], 0.03);
     CHECK_REL(k30.roll_stiffness, k20.roll_stiffness, 0.005);
     CHECK_REL(k20.axial_force_p2p[0], k20.axial_force_p2p[1], 0.01); /* left and right mirror */
   }

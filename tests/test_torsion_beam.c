@@ -7,6 +7,7 @@
  *  - ctbarig against a CalculiX S8R shell model written from the same rig data: the static
  *    bending test of the reference beam within the paper's own error (3.7 %), the shell mesh
  *    converged, and static torsion of a uniform open section within the paper's 4.4 %. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <unistd.h>
@@ -243,6 +244,30 @@ static void test_against_calculix(void) {
   printf("torsion of the reference beam, 200 N m: ctbarig %.5f deg, CalculiX %.5f deg, %+.2f %%\n", twist_ref,
          fe_ref, 100 * (twist_ref / fe_ref - 1));
   CHECK_REL(twist_ref, fe_ref, 0.044); /* the paper's own error */
+  model_free(m);
+  /* The same end torque moves the free end's axis sideways (along x, the profiles' y) by the
+   * shear-centre offset and, in the transitions, by the lateral bending of the taper strain
+   * (the time-domain rows' twist coupling): CalculiX's hub 0.773 mm/deg (README), 0.947 mm/deg
+   * without the coupling. The uniform beam's elements have none. */
+  m = compile(RIGS "torsion_beam_torsion.yaml", NULL, 0);
+  CHECK(m != NULL);
+  if (!m) return;
+  Channels ch;
+  KpiSet kpi = {0};
+  CHECK(run(m, &ch, &kpi));
+  const double dx = 1e3 * ch.data[(ch.rows - 1) * (size_t)ch.nchan + (size_t)channels_find(&ch, "tip_dx")];
+  const double tw = kpi_find(&kpi, "twist_angle_deg")->value;
+  printf("reference beam, 200 N m: the free end's axis %.4f mm sideways per degree of twist (CalculiX 0.773)\n",
+         fabs(dx / tw));
+  CHECK_REL(fabs(dx / tw), 0.773, 0.01);
+  CHECK_REL(tw, 7.555, 0.001);
+  channels_free(&ch);
+  model_free(m);
+  m = compile(RIGS "torsion_beam_torsion.yaml", sets, 1);
+  CHECK(m != NULL);
+  if (!m) return;
+  for (int e = 0; e < m->nelem; e++)
+    for (int j = 0; j < 3; j++) CHECK(m->elem[e].twist_coupling[j] == 0.0);
   model_free(m);
   char cmd[300];
   snprintf(cmd, sizeof cmd, "rm -rf %s", dir);

@@ -67,6 +67,7 @@ void beam_init(BeamElement *e, const BeamProps *p, double L) {
   e->k[5] = p->EIzz / L;
   e->centroid[0] = e->centroid[1] = 0.0;
   e->shear_centre[0] = e->shear_centre[1] = 0.0;
+  e->twist_coupling[0] = e->twist_coupling[1] = e->twist_coupling[2] = 0.0;
 }
 
 /* Mid-points of the line at section offset (y, z), carried by a (at +L/2) and by b (at -L/2). */
@@ -91,6 +92,9 @@ void beam_rows(const BeamElement *e, const Pose *Ta, const Pose *Tb, PhysRow row
   so3_relative_rotvec(A.q, B.q, th);
   so3_left_jacobian_inv(th, Jinv);
 
+  /* the twist's Jacobian row, in world axes, for the coupled rows */
+  double jtw[3];
+  q_rotate(jtw, A.q, Jinv[0]);
   for (int i = 0; i < 6; i++) {
     PhysRow *r = &rows[i];
     memset(r, 0, sizeof *r);
@@ -108,5 +112,14 @@ void beam_rows(const BeamElement *e, const Pose *Ta, const Pose *Tb, PhysRow row
       q_rotate(r->ang, A.q, Jinv[i - 3]);
       r->C = th[i - 3];
     }
+  }
+  /* twist-extension and twist-bend coupling of a tapered element (beam.h) */
+  static const int coupled[3] = {0, 4, 5};
+  for (int j = 0; j < 3; j++) {
+    const double a = e->twist_coupling[j];
+    if (a == 0.0) continue;
+    PhysRow *r = &rows[coupled[j]];
+    r->C += a * th[0];
+    for (int c = 0; c < 3; c++) r->ang[c] += a * jtw[c];
   }
 }

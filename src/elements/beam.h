@@ -51,6 +51,18 @@ typedef struct {
   double warping_GJ, warping_ECw, warping_GKw, warping_rhoCw;
   double warping_EHg, warping_EHf, warping_EDgg, warping_EDgf, warping_EDff;
   double warping_rows_psi[3], warping_rows_phi[3];
+  /* Twist-extension and twist-bend coupling of a tapered thin-walled element in the
+   * time-domain rows, which have no warping coordinate (zero otherwise, and exactly zero for a
+   * uniform section): the constraint values of the axial row and of the bending rows about y
+   * and z become
+   *   C_0 = dc . x + a[0] theta_x,  C_4 = theta_y + a[1] theta_x,  C_5 = theta_z + a[2] theta_x
+   * (their Jacobians likewise: ang += a J_twist), so each row is still the gradient of
+   * 1/2 k C^2 and rigid motion gives no force. a is the taper strain's parts in 1, y, z per
+   * unit twist of the element under an end torque in the static model (torsion_beam.c): m/rad,
+   * rad/rad, rad/rad. Where extension and bending are free the rows relax to C = 0, so the
+   * end-torque twist is the equivalent-GJ one and the element extends and bends by
+   * -a theta_x. The modal analysis leaves a out: its warping coordinate does this itself. */
+  double twist_coupling[3];
 } BeamElement;
 
 /* Shear factors P_y = 12 EIzz / (kGAy L^2), P_z = 12 EIyy / (kGAz L^2); zero for EB. */

@@ -154,9 +154,10 @@ static int props_at(const ModelBeam *b, double s, ProfileProps *pp, char *msg, s
  * is E int e^2 t ds: E (Cw psi'^2 + 2 Hg psi psi' + Dgg psi^2 - 2 Hf psi' phi - 2 Dgf psi phi
  * + Dff phi^2), Hg = int omega g t ds, Hf = int omega f t ds, Dgg = int g^2 t ds, ...
  * The parts of g, f in 1, y, z (mg, mf) are left to extension and bending here, which is exact
- * when those are free (end torques: the twist is right, the lateral bending a torque brings
- * with it is not in the time-domain model); the modal analysis puts them on the axial and
- * bending rows (BeamElement warping_rows_*), where they couple lateral bending to torsion. Every
+ * when those are free (end torques); the modal analysis puts them on the axial and bending rows
+ * by its warping coordinate (BeamElement warping_rows_*), the time-domain rows by the element's
+ * twist, with the warping an end torque brings (BeamElement twist_coupling): they couple lateral
+ * bending to torsion. Every
  * integral is 3-point Gauss on the segments (exact to degree 5; the integrands are
  * quadratic), d/dx by a central difference of the interpolated profile. */
 typedef struct {
@@ -278,17 +279,19 @@ static int band_solve(double (*a)[BAND + 1], double *r, int n) {
   return 0;
 }
 
-/* Twist rate phi per unit end torque at the grid nodes s_i = i h, i = 0..n: linear finite
+/* Twist rate phi (and, unless psi is NULL, the warping amplitude psi) per unit end torque at
+ * the grid nodes s_i = i h, i = 0..n: linear finite
  * elements for the warping amplitude psi and the twist rate phi (unknowns psi_0, phi_0,
  * psi_1, ...; two-point Gauss, the coefficients of each interval at its middle) minimising
  *   1/2 int [GJ phi^2 + G Kw (phi - psi)^2 + E Cw psi'^2 + taper terms] ds - int phi ds,
  * with psi = 0 at welded ends; without restraint phi = 1 / GJ. */
-static int twist_rate(const ModelBeam *b, int n, double h, double *phi, char *msg, size_t len) {
+static int twist_rate(const ModelBeam *b, int n, double h, double *phi, double *psi, char *msg, size_t len) {
   if (!b->warping_restrained) {
     for (int i = 0; i <= n; i++) {
       Warping w;
       if (warping_at(b, i * h, &w, msg, len)) return -1;
       phi[i] = 1.0 / w.gj;
+      if (psi) psi[i] = 0.0;
     }
     return 0;
   }
@@ -334,7 +337,10 @@ static int twist_rate(const ModelBeam *b, int n, double h, double *phi, char *ms
       rc = -1;
     }
   }
-  for (int i = 0; rc == 0 && i <= n; i++) phi[i] = r[2 * i + 1];
+  for (int i = 0; rc == 0 && i <= n; i++) {
+    phi[i] = r[2 * i + 1];
+    if (psi) psi[i] = r[2 * i];
+  }
   free(a);
   free(r);
   return rc;
@@ -391,13 +397,13 @@ static int expand(Compiler *c, const SpecNode *item, ModelBeam *b, double beta) 
 
   const int ngrid = (int)ceil(b->length / GRID_STEP);
   const double h = b->length / ngrid;
-  double *phi = calloc((size_t)ngrid + 1, sizeof *phi);
+  double *phi = calloc((size_t)ngrid + 1, sizeof *phi), *psi = calloc((size_t)ngrid + 1, sizeof *psi);
   char msg[256];
-  int rc = twist_rate(b, ngrid, h, phi, msg, sizeof msg);
+  int rc = twist_rate(b, ngrid, h, phi, psi, msg, sizeof msg);
   const int warping = b->warping_restrained;
   b->warping_restrained = 0;
   double *phi_free = calloc((size_t)ngrid + 1, sizeof *phi_free);
-  if (rc == 0) rc = twist_rate(b, ngrid, h, phi_free, msg, sizeof msg);
+  if (rc == 0) rc = twist_rate(b, ngrid, h, phi_free, NULL, msg, sizeof msg);
   b->warping_restrained = warping;
   if (rc == 0) {
     b->torsion_Nm_rad = 1.0 / integrate(phi, ngrid, h, 0.0, b->length);
@@ -416,7 +422,8 @@ static int expand(Compiler *c, const SpecNode *item, ModelBeam *b, double beta) 
     const double ky = pp.kappa_y * ct * ct + pp.kappa_z * st * st;
     const double kz = pp.kappa_y * st * st + pp.kappa_z * ct * ct;
     BeamProps bp = {b->E * pp.A, b->G * pp.J, b->E * Iy, b->E * Iz, ky * b->G * pp.A, kz * b->G * pp.A, b->theory_eb};
-    bp.GJ = L / integrate(phi, ngrid, h, s[e], s[e + 1]);
+    const double twist = integrate(phi, ngrid, h, s[e], s[e + 1]); /* rad per N m of end torque */
+    bp.GJ = L / twist;
     BeamElement *el = compile_push_element(c);
     beam_init(el, &bp, L);
     if (b->warping_restrained) { /* at the mid-station, as the static model's grid */
@@ -443,6 +450,16 @@ static int expand(Compiler *c, const SpecNode *item, ModelBeam *b, double beta) 
       el->warping_rows_phi[1] = Iy > tiny ? L * fz / Iy : 0.0;
       el->warping_rows_psi[2] = Iz > tiny ? L * my / Iz : 0.0;
       el->warping_rows_phi[2] = Iz > tiny ? -L * fy / Iz : 0.0;
+      /* The time-domain rows have no warping coordinate: there the twist carries those parts
+       * (BeamElement twist_coupling). Under an end torque the static model gives the element
+       * the twist theta = int_e phi ds and the mean warping psi_m = int_e psi ds / L, which
+       * offset the rows by rows_psi psi_m + rows_phi theta / L = a theta: the element
+       * extends and bends by -a theta where that is free, as the modal model's element does
+       * with the same psi_m and phi, and it is resisted where it is not (the trailing arms of
+       * a CTBA restrain the beam's lateral bending). Zero for a uniform section (mg = mf = 0). */
+      const double psi_per_twist = integrate(psi, ngrid, h, s[e], s[e + 1]) / (L * twist);
+      for (int j = 0; j < 3; j++)
+        el->twist_coupling[j] = el->warping_rows_psi[j] * psi_per_twist + el->warping_rows_phi[j] / L;
     }
     el->body_a = b->first_body + e;
     el->body_b = b->first_body + e + 1;
@@ -461,6 +478,7 @@ static int expand(Compiler *c, const SpecNode *item, ModelBeam *b, double beta) 
   if (rc == 0) centre_nodes(c, b);
   free(s);
   free(phi);
+  free(psi);
   free(phi_free);
   if (rc) return spec_fail(c->err, c->spec, item, "bad section along the beam: %s", msg);
   return 0;

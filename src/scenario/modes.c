@@ -43,13 +43,17 @@ static Pose perturbed(const Pose *T, const double dq[6]) {
   return r;
 }
 
-/* Row values of element e with body `moved` perturbed by dq (or none when moved < 0). */
+/* Row values of element e with body `moved` perturbed by dq (or none when moved < 0). A warping
+ * element's rows leave out the time-domain twist coupling (BeamElement twist_coupling): the
+ * modal model has the warping coordinate it stands for, and puts the taper strain's parts on
+ * the rows by psi and phi itself. */
 static void element_rows(const Model *m, int e, int moved, const double dq[6], PhysRow rows[6]) {
-  const BeamElement *el = &m->elem[e];
-  Pose a = m->body[el->body_a].pose0, b = m->body[el->body_b].pose0;
-  if (moved == el->body_a) a = perturbed(&a, dq);
-  if (moved == el->body_b) b = perturbed(&b, dq);
-  beam_rows(el, &a, &b, rows);
+  BeamElement el = m->elem[e];
+  Pose a = m->body[el.body_a].pose0, b = m->body[el.body_b].pose0;
+  if (moved == el.body_a) a = perturbed(&a, dq);
+  if (moved == el.body_b) b = perturbed(&b, dq);
+  if (el.warping_ECw > 0.0) el.twist_coupling[0] = el.twist_coupling[1] = el.twist_coupling[2] = 0.0;
+  beam_rows(&el, &a, &b, rows);
 }
 
 /* Warping coordinate of each body: -1 unless it is free and joins two warping elements. */
