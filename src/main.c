@@ -286,6 +286,49 @@ static int run_quietly(const Model *m, KpiSet *kpi, char *err, size_t errlen) {
   return rc;
 }
 
+/* DIR/RIG_ccx.csv (the rig's channels at every point, file units, from CalculiX) and
+ * DIR/RIG_ccx.json (its KPIs): a reference a rig's compare block can use. */
+static int write_ctba_points(const char *dir, const Model *m, const CcxCtbaPoint *p, const CcxCtbaKpis *k, char *err,
+                             size_t errlen) {
+  char path[1200];
+  const double R = 180.0 / M_PI;
+  snprintf(path, sizeof path, "%s/%s_ccx.csv", dir, m->rig);
+  FILE *f = fopen(path, "w");
+  if (!f) {
+    snprintf(err, errlen, "cannot write %.900s", path);
+    return -1;
+  }
+  fprintf(f, "travel_input [mm],wheel_centre_z_L [mm],wheel_centre_z_R [mm],roll_angle [deg],actuator_force_L [N],"
+             "actuator_force_R [N],roll_torque [N m],trailing_arm_axial_force_L [N],trailing_arm_axial_force_R [N],"
+             "toe_L [deg],toe_R [deg],camber_L [deg],camber_R [deg]\n");
+  for (int i = 0; i < m->test.points; i++)
+    fprintf(f, "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n", 1e3 * p[i].input,
+            1e3 * p[i].z[0], 1e3 * p[i].z[1], R * p[i].roll, p[i].force[0], p[i].force[1], p[i].torque,
+            p[i].axial_force[0], p[i].axial_force[1], R * p[i].toe[0], R * p[i].toe[1], R * p[i].camber[0],
+            R * p[i].camber[1]);
+  int rc = fclose(f) != 0;
+  snprintf(path, sizeof path, "%s/%s_ccx.json", dir, m->rig);
+  f = rc ? NULL : fopen(path, "w");
+  if (f) {
+    const int opp = m->test.travel == TRAVEL_OPPOSITE;
+    fprintf(f, "{\n  \"source\": \"CalculiX, ctbarig export-ccx --run\",\n  \"kpi\": {\n");
+    if (opp)
+      fprintf(f, "    \"roll_stiffness_Nm_per_deg\": %.10g,\n    \"roll_steer_deg_per_deg\": %.10g,\n"
+                 "    \"roll_camber_deg_per_deg\": %.10g,\n", k->roll_stiffness, k->roll_steer, k->roll_camber);
+    else
+      fprintf(f, "    \"wheel_rate_N_per_mm\": %.10g,\n    \"ride_steer_deg_per_mm\": %.10g,\n"
+                 "    \"ride_camber_deg_per_mm\": %.10g,\n", k->wheel_rate, k->ride_steer, k->ride_camber);
+    fprintf(f, "    \"trailing_arm_axial_force_p2p_N\": %.10g,\n    \"trailing_arm_axial_force_p2p_R_N\": %.10g\n  }\n}\n",
+            k->axial_force_p2p[0], k->axial_force_p2p[1]);
+    rc = fclose(f) != 0;
+  }
+  if (rc || !f) {
+    snprintf(err, errlen, "cannot write %.900s", path);
+    return -1;
+  }
+  return 0;
+}
+
 /* `ctbarig export-ccx` for a CTBA on the wheel travel rig: the whole-axle deck, and with --run
  * the rig's KPIs from CalculiX beside ctbarig's. */
 static int command_export_ctba(const Args *a, const Model *m) {
@@ -321,11 +364,14 @@ static int command_export_ctba(const Args *a, const Model *m) {
   snprintf(dat, sizeof dat, "%s/%s.dat", a->dir, m->rig);
   CcxCtbaKpis fe;
   KpiSet kpi = {0};
-  if (ccx_run(a->dir, m->rig, err, sizeof err) || export_ccx_ctba_result(&x, &info, dat, NULL, &fe, err, sizeof err) ||
-      run_quietly(m, &kpi, err, sizeof err)) {
-    fprintf(stderr, "ctbarig: %s\n", err);
+  CcxCtbaPoint *pts = calloc((size_t)m->test.points, sizeof *pts);
+  if (!pts || ccx_run(a->dir, m->rig, err, sizeof err) || export_ccx_ctba_result(&x, &info, dat, pts, &fe, err, sizeof err) ||
+      write_ctba_points(a->dir, m, pts, &fe, err, sizeof err) || run_quietly(m, &kpi, err, sizeof err)) {
+    fprintf(stderr, "ctbarig: %s\n", err[0] ? err : "out of memory");
+    free(pts);
     return EXIT_RUN;
   }
+  free(pts);
   const int opp = m->test.travel == TRAVEL_OPPOSITE;
   const struct { const char *name; double value; } rows[] = {
       {opp ? "roll_stiffness_Nm_per_deg" : "wheel_rate_N_per_mm", opp ? fe.roll_stiffness : fe.wheel_rate},
@@ -460,8 +506,23 @@ static int run_compare(const Model *m, const char *dir, const KpiSet *kpi, CmpRe
   return rc;
 }
 
+/* A compare block's files must be readable before the run starts. */
+static int compare_files_ok(const Model *m) {
+  const ModelCompare *k = &m->compare;
+  if (access(k->reference, R_OK) != 0) {
+    fprintf(stderr, "%scannot read the reference '%s'\n", k->reference_at, k->reference);
+    return 0;
+  }
+  if (k->summary[0] && access(k->summary, R_OK) != 0) {
+    fprintf(stderr, "%scannot read the reference summary '%s'\n", k->summary_at, k->summary);
+    return 0;
+  }
+  return 1;
+}
+
 static int command_run(const Args *a, Model *m) {
   char out[900], partial[1024], err[1024] = "";
+  if (m->compare.enabled && !a->no_compare && !compare_files_ok(m)) return EXIT_INPUT;
   if (a->out) snprintf(out, sizeof out, "%s", a->out);
   else snprintf(out, sizeof out, "out/%s", m->rig);
   if (output_begin(out, partial, sizeof partial, err, sizeof err)) {

@@ -18,8 +18,11 @@
 
 #define RIG CTBARIG_SOURCE_DIR "/rigs/ctba_opposite_wheel_travel.yaml"
 
+/* the forces compared are a few newtons: settle far below the rig's 0.03 mm/s, at which the
+ * dampers' residual force (2.5 N s/mm x 0.03 mm/s) is 1 % of the trailing-arm force's swing */
 static const char *const SETS[] = {"test.points=9", "test.amplitude=2", "test.gravity=[0,0,0]",
-                                   "model.ctba.spring.preload=0"};
+                                   "model.ctba.spring.preload=0", "test.settle.velocity=0.001",
+                                   "test.settle.angular_velocity=0.001"};
 
 static CcxCtbaExport x; /* large */
 
@@ -56,7 +59,7 @@ static int same_bytes(const Model *m) {
 }
 
 int main(void) {
-  Model *m = rig_compile(RIG, SETS, 4);
+  Model *m = rig_compile(RIG, SETS, (int)(sizeof SETS / sizeof SETS[0]));
   CHECK(m != NULL);
   if (!m) return check_report("test_ctba_ccx");
   Channels ch;

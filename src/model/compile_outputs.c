@@ -3,7 +3,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "model/compile.h"
 
@@ -95,14 +94,18 @@ static int compile_plots(Compiler *c, const SpecNode *outputs) {
   return 0;
 }
 
-/* A path in the rig file, relative to the file that holds it. */
-static int rig_path(Compiler *c, const SpecNode *node, char *out, size_t len) {
+/* A path in the rig file, relative to the file that holds it. Whether it can be read is
+ * checked when a run compares (so that export-ccx can make a missing reference): *where gets
+ * the "FILE:LINE:COL: " prefix for that message. */
+static int rig_path(Compiler *c, const SpecNode *node, char *out, size_t len, char *where, size_t wlen) {
   if (node->kind != SPEC_SCALAR || !node->text[0]) return spec_fail(c->err, c->spec, node, "expected a file path");
   const char *file = node->file ? node->file : spec_file(c->spec);
   const char *slash = strrchr(file, '/');
   if (node->text[0] == '/' || !slash) snprintf(out, len, "%s", node->text);
   else snprintf(out, len, "%.*s/%s", (int)(slash - file), file, node->text);
-  if (access(out, R_OK) != 0) return spec_fail(c->err, c->spec, node, "cannot read '%s'", out);
+  SpecError e;
+  spec_fail(&e, c->spec, node, "x");
+  snprintf(where, wlen, "%.*s", (int)(strlen(e.msg) - 1), e.msg); /* "FILE:LINE:COL: " */
   return 0;
 }
 
@@ -115,7 +118,8 @@ static int compile_compare(Compiler *c, const SpecNode *cmp) {
   const SpecNode *map = spec_get(cmp, "map"), *tol = spec_get(cmp, "tolerances");
   if (!ref || !x || !tol)
     return spec_fail(c->err, c->spec, cmp, "compare needs 'reference' (a CSV), 'x' (a channel) and 'tolerances'");
-  if (rig_path(c, ref, k->reference, sizeof k->reference) || (sum && rig_path(c, sum, k->summary, sizeof k->summary)) ||
+  if (rig_path(c, ref, k->reference, sizeof k->reference, k->reference_at, sizeof k->reference_at) ||
+      (sum && rig_path(c, sum, k->summary, sizeof k->summary, k->summary_at, sizeof k->summary_at)) ||
       copy_name(c, x, k->x, sizeof k->x))
     return -1;
   if (map) {

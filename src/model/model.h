@@ -165,6 +165,7 @@ typedef struct {
   int enabled;
   char reference[1024];  /* CSV path, resolved against the rig file's directory */
   char summary[1024];    /* reference summary.json for KPI tolerances, or "" */
+  char reference_at[1100], summary_at[1100]; /* "FILE:LINE:COL: " of the two paths in the rig file */
   char x[64];            /* the x channel */
   int nmap;
   char map_ref[MODEL_MAX_CHECKS][64], map_res[MODEL_MAX_CHECKS][64]; /* the reference's name -> ours */
