@@ -10,29 +10,11 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "files.h"
 
 #define RIG CTBARIG_SOURCE_DIR "/rigs/cantilever_table1.yaml"
 
 static char tmpdir[256];
-
-static char *read_file(const char *path) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char *buf = malloc((size_t)n + 1);
-  size_t got = fread(buf, 1, (size_t)n, f);
-  buf[got] = '\0';
-  fclose(f);
-  return buf;
-}
-
-static void write_file(const char *path, const char *text) {
-  FILE *f = fopen(path, "wb");
-  fputs(text, f);
-  fclose(f);
-}
 
 static int exists(const char *path) {
   struct stat st;

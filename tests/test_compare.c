@@ -13,26 +13,9 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "files.h"
 
 static char tmp[128];
-
-static char *slurp(const char *path) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  const long n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char *b = malloc((size_t)n + 1);
-  b[fread(b, 1, (size_t)n, f)] = '\0';
-  fclose(f);
-  return b;
-}
-
-static void spit(const char *path, const char *text) {
-  FILE *f = fopen(path, "wb");
-  fputs(text, f);
-  fclose(f);
-}
 
 /* ctbarig ARGS; exit status, stdout+stderr in *out. */
 static int ctbarig(const char *args, char **out) {
@@ -40,7 +23,7 @@ static int ctbarig(const char *args, char **out) {
   snprintf(path, sizeof path, "%s/out.txt", tmp);
   snprintf(cmd, sizeof cmd, "%s %s > %s 2>&1", CTBARIG_BINARY, args, path);
   const int status = system(cmd);
-  if (out) *out = slurp(path);
+  if (out) *out = read_file(path);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
@@ -84,11 +67,11 @@ static void test_identical_and_shifted(void) {
   free(out);
   char path[400];
   snprintf(path, sizeof path, "%s/shift/junit.xml", tmp);
-  char *junit = slurp(path);
+  char *junit = read_file(path);
   CHECK(junit && strstr(junit, "failures=\"1\"") && strstr(junit, "<failure message=\"y: max error 1.05 N"));
   free(junit);
   snprintf(path, sizeof path, "%s/shift/compare.json", tmp);
-  char *json = slurp(path);
+  char *json = read_file(path);
   CHECK(json && strstr(json, "\"status\": \"fail\""));
   free(json);
   snprintf(path, sizeof path, "%s/shift/overlay_y.png", tmp);
@@ -101,7 +84,7 @@ static void test_other_tool(void) {
   char res[300], ref[300], args[1200], *out = NULL;
   snprintf(res, sizeof res, "%s/res.csv", tmp);
   snprintf(ref, sizeof ref, "%s/adams.csv", tmp);
-  spit(ref, "# exported by another tool\nTRAVEL (mm),FORCE (N)\n0,1\n5,11\n10,21\n");
+  write_file(ref, "# exported by another tool\nTRAVEL (mm),FORCE (N)\n0,1\n5,11\n10,21\n");
   snprintf(args, sizeof args, "compare %s %s --x x --map TRAVEL=x --map FORCE=y --tol y=0.001 --out %s/other", res, ref,
            tmp);
   CHECK(ctbarig(args, &out) == 0);
@@ -123,7 +106,7 @@ static void test_errors(void) {
   snprintf(far, sizeof far, "%s/far.csv", tmp);
   snprintf(unit, sizeof unit, "%s/unit.csv", tmp);
   write_result(far, 1.0, 100.0);
-  spit(unit, "x [mm],y [kN]\n0,0.001\n10,0.021\n");
+  write_file(unit, "x [mm],y [kN]\n0,0.001\n10,0.021\n");
   snprintf(a, sizeof a, "compare %s %s --x x --tol y=3%%", res, far);
   expect_error(a, "the x ranges do not overlap");
   snprintf(a, sizeof a, "compare %s %s --x x --tol y=abc", res, res);
@@ -140,7 +123,7 @@ static void test_errors(void) {
   expect_error(a, "the x channel 'nox' is not in the result");
   char bad[300];
   snprintf(bad, sizeof bad, "%s/bad.csv", tmp);
-  spit(bad, "x,y\n0,1\n1,oops\n");
+  write_file(bad, "x,y\n0,1\n1,oops\n");
   snprintf(a, sizeof a, "compare %s %s --x x --tol y=1%%", res, bad);
   expect_error(a, "bad.csv:3:3: expected a finite number");
 }
@@ -160,14 +143,14 @@ static void test_rig_block(void) {
     fprintf(f, "load_factor [-],tip_displacement [mm]\n");
     for (int i = 0; i <= 10; i++) fprintf(f, "%g,%.6f\n", 0.1 * i, 0.1 * i * tip);
     fclose(f);
-    char *base = slurp(CTBARIG_SOURCE_DIR "/rigs/cantilever_table1.yaml");
+    char *base = read_file(CTBARIG_SOURCE_DIR "/rigs/cantilever_table1.yaml");
     char *own = strstr(base, "\ncompare:"); /* the shipped rig's own block: replaced here */
     if (own) *own = '\0';
     const size_t n = strlen(base) + 600;
     char *text = malloc(n);
     snprintf(text, n, "%s\noutputs: {width: 800, height: 600}\ncompare:\n  reference: tip.csv\n  x: load_factor\n"
              "  tolerances: {tip_displacement: 1%%}\n", base);
-    spit(rig, text);
+    write_file(rig, text);
     free(base), free(text);
     snprintf(a, sizeof a, "run %s --out %s/run%d --set model.beams.beam.elements=16", rig, tmp, pass);
     const int rc = ctbarig(a, &out);
@@ -181,11 +164,11 @@ static void test_rig_block(void) {
   snprintf(path, sizeof path, "%s/run1/plots/displacement.png", tmp);
   CHECK(png_size(path, &w, &h) == 0 && w == 800 && h == 600);
   snprintf(path, sizeof path, "%s/run1/plots/displacement.svg", tmp);
-  char *svg = slurp(path);
+  char *svg = read_file(path);
   CHECK(svg && strstr(svg, "<svg") && strstr(svg, "viewBox=\"0 0 800 600\""));
   free(svg);
   snprintf(path, sizeof path, "%s/run0/summary.json", tmp);
-  char *sum = slurp(path);
+  char *sum = read_file(path);
   CHECK(sum && strstr(sum, "\"status\": \"fail\"") && strstr(sum, "\"compare\""));
   free(sum);
 }

@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "files.h"
 #include "rig_run.h"
 
 #define RIGS CTBARIG_SOURCE_DIR "/rigs/"
@@ -35,24 +36,6 @@ typedef struct {
 } Run;
 
 static char tmp[128];
-
-static char *slurp(const char *path) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  const long n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char *b = malloc((size_t)n + 1);
-  b[fread(b, 1, (size_t)n, f)] = '\0';
-  fclose(f);
-  return b;
-}
-
-static void spit(const char *path, const char *text) {
-  FILE *f = fopen(path, "wb");
-  fputs(text, f);
-  fclose(f);
-}
 
 static Run run(const char *rig, const char *const *sets, int nset) {
   Run r;
@@ -200,9 +183,9 @@ static void test_extrapolation_reported(void) {
   const int status = system(cmd);
   char path[300];
   snprintf(path, sizeof path, "%s/x80/summary.json", tmp);
-  char *summary = slurp(path);
+  char *summary = read_file(path);
   snprintf(path, sizeof path, "%s/x80.err", tmp);
-  char *err = slurp(path);
+  char *err = read_file(path);
   CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 0);
   CHECK(summary && strstr(summary, "\"table_extrapolated_steps\": {\n    \"axle.bump_stop_L\""));
   CHECK(err && strstr(err, "warning: axle.bump_stop_L: table extrapolated beyond its rows"));
@@ -218,10 +201,10 @@ static void test_inputs(void) {
   char table[300], dyn[300];
   snprintf(table, sizeof table, "%s/table.yaml", tmp);
   snprintf(dyn, sizeof dyn, "%s/dynamic.yaml", tmp);
-  spit(table, "rig: t\nmodel: !include " RIGS "ctba_reference.yaml\ntest:\n  type: wheel_travel\n  travel: opposite\n"
+  write_file(table, "rig: t\nmodel: !include " RIGS "ctba_reference.yaml\ntest:\n  type: wheel_travel\n  travel: opposite\n"
               "  input: table\n  table: [[0, 0], [1, 50], [3, -50], [4, 0]]\n  step: 0.002\n  gravity: [0, 0, -9810]\n"
               "  settle: {velocity: 0.03, angular_velocity: 0.03, max_time: 2.0}\n");
-  spit(dyn, "rig: d\nmodel: !include " RIGS "ctba_reference.yaml\ntest:\n  type: wheel_travel\n  travel: opposite\n"
+  write_file(dyn, "rig: d\nmodel: !include " RIGS "ctba_reference.yaml\ntest:\n  type: wheel_travel\n  travel: opposite\n"
             "  amplitude: 50\n  frequency: 0.5\n  output_step: 0.01\n  step: 0.002\n  gravity: [0, 0, -9810]\n"
             "  settle: {velocity: 0.03, angular_velocity: 0.03, max_time: 2.0}\n");
   Run q = run(OPPOSITE, NULL, 0), r = run(OPPOSITE, ramp, 2), t = run(table, NULL, 0), d = run(dyn, NULL, 0);
@@ -241,7 +224,7 @@ static void test_inputs(void) {
 /* ctba_reference.yaml with `from` replaced by `to`, checked through the opposite-travel rig:
  * exit 2, one line naming ctba_reference.yaml at the edited line, and `msg` in it. */
 static void rejects_at(const char *from, const char *to, const char *at_line, const char *msg) {
-  char *ref = slurp(RIGS "ctba_reference.yaml");
+  char *ref = read_file(RIGS "ctba_reference.yaml");
   char *at = strstr(ref, from);
   if (!at) {
     fprintf(stderr, "test bug: '%s' not in ctba_reference.yaml\n", from);
@@ -257,11 +240,11 @@ static void rejects_at(const char *from, const char *to, const char *at_line, co
   char *edited = malloc(n);
   snprintf(edited, n, "%.*s%s%s", (int)(at - ref), ref, to, at + strlen(from));
   snprintf(path, sizeof path, "%s/ctba_reference.yaml", tmp);
-  spit(path, edited);
+  write_file(path, edited);
   snprintf(cmd, sizeof cmd, "%s check %s/rig.yaml > %s/out 2> %s/err", CTBARIG_BINARY, tmp, tmp, tmp);
   const int status = system(cmd);
   snprintf(path, sizeof path, "%s/err", tmp);
-  char *err = slurp(path);
+  char *err = read_file(path);
   snprintf(want, sizeof want, "ctba_reference.yaml:%d:", line);
   const int ok = WIFEXITED(status) && WEXITSTATUS(status) == 2 && err && strstr(err, want) && strstr(err, msg) &&
                  strchr(err, '\n') == err + strlen(err) - 1;

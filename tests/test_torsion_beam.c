@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "rig_run.h"
 #include "model/model.h"
 #include "output/export_ccx.h"
 #include "scenario/scenario.h"
@@ -21,32 +22,12 @@
 
 #define RIGS CTBARIG_SOURCE_DIR "/rigs/"
 
-static Model *compile(const char *rig, const char *const *sets, int nset) {
-  SpecError err;
-  Spec *spec = spec_load(rig, &err);
-  if (!spec) {
-    fprintf(stderr, "%s\n", err.msg);
-    return NULL;
-  }
-  if (spec_apply_sets(spec, "set", &err)) fprintf(stderr, "%s\n", err.msg);
-  for (int i = 0; i < nset; i++)
-    if (spec_set(spec, sets[i], &err)) fprintf(stderr, "%s\n", err.msg);
-  Model *m = model_compile(spec, &err);
-  if (!m) fprintf(stderr, "%s\n", err.msg);
-  spec_free(spec);
-  return m;
-}
+static Model *compile(const char *rig, const char *const *sets, int nset) { return rig_compile(rig, sets, nset); }
 
 /* The rig's test in memory into ch and kpi; 1 when it ran and settled. */
 static int run(const Model *m, Channels *ch, KpiSet *kpi) {
-  char err[512];
   ScenarioResult res;
-  channels_init(ch);
-  SimData *d = sim_create(m, err, sizeof err);
-  const int ok = d && scenario_run(m, d, NULL, ch, kpi, &res, err, sizeof err) == 0 && res.settled;
-  if (!ok) fprintf(stderr, "run failed: %s\n", err);
-  sim_free(d);
-  return ok;
+  return rig_run(m, ch, kpi, &res);
 }
 
 /* The rig's KPI `name`, NAN on failure. */

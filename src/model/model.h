@@ -223,6 +223,10 @@ void model_profile_at(const ModelBeam *b, double s, Profile *out);
 /* Body id by name ("beam.end"), or -1. */
 int model_find_body(const Model *m, const char *name);
 
+/* The wheel travel input u (m) at fraction s of the test's period: sine (0, +A, 0, -A, 0), ramp
+ * (the same path at constant speed) or the test's table. */
+double model_test_input(const ModelTest *t, double s);
+
 /* Point id by name ("axle.wheel_centre_L"), or -1. */
 int model_find_point(const Model *m, const char *name);
 

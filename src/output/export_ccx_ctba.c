@@ -18,25 +18,7 @@
 
 #define RAD2DEG (180.0 / M_PI)
 
-/* The input u at fraction s of the period (wheel_travel.c's input_at). */
-static double input_at(const ModelTest *t, double s) {
-  const double A = t->amplitude;
-  switch (t->input) {
-    case INPUT_SINE:
-      return A * sin(2.0 * M_PI * s);
-    case INPUT_RAMP: {
-      const double x = s - floor(s);
-      if (x < 0.25) return 4.0 * A * x;
-      if (x < 0.75) return A * (2.0 - 4.0 * x);
-      return A * (4.0 * x - 4.0);
-    }
-    case INPUT_TABLE:
-      return table_eval(&t->input_table, s * t->period, NULL, NULL);
-  }
-  return 0.0;
-}
-
-static double point_input(const ModelTest *t, int k) { return input_at(t, (double)k / (t->points - 1)); }
+static double point_input(const ModelTest *t, int k) { return model_test_input(t, (double)k / (t->points - 1)); }
 
 #define SAME_INPUT 1e-9 /* m: inputs this close are one step */
 

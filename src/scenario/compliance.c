@@ -34,17 +34,6 @@ typedef struct {
   double (*vel)[6];
 } Lin;
 
-static Pose perturbed(const Pose *T, const double dq[6]) {
-  Pose r = *T;
-  double dp[3], dr[4];
-  q_rotate(dp, T->q, dq);
-  v3_add(r.p, r.p, dp);
-  q_from_rotvec(dr, dq + 3);
-  q_mul(r.q, T->q, dr);
-  q_normalize(r.q);
-  return r;
-}
-
 /* Poses with the coordinates q applied: roots perturbed, welded bodies carried along. */
 static void apply(Lin *L, const double *q) {
   const Model *m = L->m;
@@ -54,7 +43,7 @@ static void apply(Lin *L, const double *q) {
       L->pose[i] = L->pose0[i];
       continue;
     }
-    const Pose moved = perturbed(&L->pose0[r], q + L->dof[i]);
+    const Pose moved = pose_perturbed(&L->pose0[r], q + L->dof[i]);
     if (r == i) {
       L->pose[i] = moved;
       continue;

@@ -31,18 +31,6 @@
 
 #define FD_STEP 1e-7 /* m and rad */
 
-/* Pose of body b perturbed by dq (translation then rotation, body axes). */
-static Pose perturbed(const Pose *T, const double dq[6]) {
-  Pose r = *T;
-  double dp[3], dr[4];
-  q_rotate(dp, T->q, dq);
-  v3_add(r.p, r.p, dp);
-  q_from_rotvec(dr, dq + 3);
-  q_mul(r.q, T->q, dr);
-  q_normalize(r.q);
-  return r;
-}
-
 /* Row values of element e with body `moved` perturbed by dq (or none when moved < 0). A warping
  * element's rows leave out the time-domain twist coupling (BeamElement twist_coupling): the
  * modal model has the warping coordinate it stands for, and puts the taper strain's parts on
@@ -50,8 +38,8 @@ static Pose perturbed(const Pose *T, const double dq[6]) {
 static void element_rows(const Model *m, int e, int moved, const double dq[6], PhysRow rows[6]) {
   BeamElement el = m->elem[e];
   Pose a = m->body[el.body_a].pose0, b = m->body[el.body_b].pose0;
-  if (moved == el.body_a) a = perturbed(&a, dq);
-  if (moved == el.body_b) b = perturbed(&b, dq);
+  if (moved == el.body_a) a = pose_perturbed(&a, dq);
+  if (moved == el.body_b) b = pose_perturbed(&b, dq);
   if (el.warping_ECw > 0.0) el.twist_coupling[0] = el.twist_coupling[1] = el.twist_coupling[2] = 0.0;
   beam_rows(&el, &a, &b, rows);
 }

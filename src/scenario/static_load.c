@@ -90,18 +90,6 @@ static double residual(const Model *m, const SimData *d, double reaction[3]) {
   return res;
 }
 
-/* The fastest free node: linear (m/s) and angular (rad/s) speed. */
-static double max_speed(const Model *m, const SimData *d, double *angular) {
-  double v = 0.0;
-  *angular = 0.0;
-  for (int i = 0; i < m->nbody; i++)
-    if (!m->body[model_root(m, i)].fixed) {
-      v = fmax(v, v3_norm(d->vel[i]));
-      *angular = fmax(*angular, v3_norm(d->vel[i] + 3));
-    }
-  return v;
-}
-
 static void record(const Model *m, const SimData *d, const WheelChannels *wc, Channels *ch, double s,
                    double speed, double res, const double reaction[3]) {
   double *row = channels_append(ch);
@@ -152,7 +140,7 @@ int scenario_static_load(const Model *m, SimData *d, const ScenarioHooks *hooks,
     const double s = load_factor(t, d->t + t->step);
     apply_loads(m, d, s);
     if (sim_step(m, d, err, errlen)) return -1;
-    speed = max_speed(m, d, &turning);
+    speed = sim_max_speed(m, d, &turning);
     res = residual(m, d, reaction);
     const int loaded = d->t >= t->ramp;
     calm = (loaded && speed < t->settle_velocity && turning < t->settle_angular && res < t->settle_force) ? calm + 1 : 0;

@@ -39,24 +39,6 @@ static double smoothstep(double x) {
   return x * x * (3.0 - 2.0 * x);
 }
 
-/* The input u at fraction s of the period. */
-static double input_at(const ModelTest *t, double s) {
-  const double A = t->amplitude;
-  switch (t->input) {
-    case INPUT_SINE:
-      return A * sin(2.0 * M_PI * s);
-    case INPUT_RAMP: { /* 0 -> A at 1/4 -> -A at 3/4 -> 0 */
-      const double x = s - floor(s);
-      if (x < 0.25) return 4.0 * A * x;
-      if (x < 0.75) return A * (2.0 - 4.0 * x);
-      return A * (4.0 * x - 4.0);
-    }
-    case INPUT_TABLE:
-      return table_eval(&t->input_table, s * t->period, NULL, NULL);
-  }
-  return 0.0;
-}
-
 static void set_targets(const Model *m, SimData *d, double u) {
   const double sign = m->test.travel == TRAVEL_OPPOSITE ? -1.0 : 1.0;
   d->target[0] = m->point[m->wheel[0].centre].world0[2] + u;
@@ -69,17 +51,6 @@ static void apply_gravity(const Model *m, SimData *d) {
       d->ext[i][k] = m->body[i].fixed ? 0.0 : m->body[i].mass * m->test.gravity[k];
       d->ext[i][3 + k] = 0.0;
     }
-}
-
-static double max_speed(const Model *m, const SimData *d, double *angular) {
-  double v = 0.0;
-  *angular = 0.0;
-  for (int i = 0; i < m->nbody; i++)
-    if (!m->body[model_root(m, i)].fixed) {
-      v = fmax(v, v3_norm(d->vel[i]));
-      *angular = fmax(*angular, v3_norm(d->vel[i] + 3));
-    }
-  return v;
 }
 
 static void record(const Model *m, const SimData *d, const WheelChannels *wc, Channels *ch, double u) {
@@ -176,7 +147,7 @@ static int step(Run *r, double u, const char *what, char *err, size_t errlen) {
   set_targets(r->m, r->d, u);
   apply_gravity(r->m, r->d);
   if (sim_step(r->m, r->d, err, errlen)) return -1;
-  r->speed = max_speed(r->m, r->d, &r->turning);
+  r->speed = sim_max_speed(r->m, r->d, &r->turning);
   const double now = wall_clock();
   if (r->hooks && r->hooks->progress && now - r->last_report > 0.5) {
     r->hooks->progress(r->hooks->user, r->d->t, r->t_end, what);
@@ -221,7 +192,7 @@ static int quasi_static(Run *r, const WheelChannels *lay, Channels *ch, Scenario
   else if (ok)
     return -1;
   for (int k = 0; k < t->points && res->settled; k++) {
-    const double u = input_at(t, (double)k / (t->points - 1));
+    const double u = model_test_input(t, (double)k / (t->points - 1));
     if (u != u_prev)
       for (long j = 1; j <= move_steps; j++)
         if (step(r, u_prev + (u - u_prev) * smoothstep((double)j / move_steps), "moving", err, errlen)) return -1;
@@ -249,7 +220,7 @@ static int dynamic(Run *r, const WheelChannels *lay, Channels *ch, ScenarioResul
   const double t0 = r->d->t;
   const long steps = (long)floor(t->period / t->step + 0.5);
   for (long j = 1; j <= steps; j++) {
-    const double u = input_at(t, (double)j / steps);
+    const double u = model_test_input(t, (double)j / steps);
     if (step(r, u, "running", err, errlen)) return -1;
     if (j % t->record_every == 0 || j == steps) {
       record(r->m, r->d, lay, ch, u);

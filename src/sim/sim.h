@@ -70,6 +70,10 @@ void sim_rows(const Model *m, const Pose *pose, const double (*vel)[6], const do
 /* Force (N, world) and moment (N m, about `about`) that group g exerts on its body b. */
 void sim_group_load_on_b(const SimData *d, int g, const double about[3], double force[3], double moment[3]);
 
+/* The fastest free body's linear speed (m/s, returned) and angular speed (rad/s, *angular):
+ * what the settle tests look at. */
+double sim_max_speed(const Model *m, const SimData *d, double *angular);
+
 /* World position of point id p now. */
 void sim_point(const Model *m, const SimData *d, int p, double out[3]);
 

@@ -219,3 +219,14 @@ void sim_group_load_on_b(const SimData *d, int g, const double about[3], double 
 void sim_point(const Model *m, const SimData *d, int p, double out[3]) {
   pose_apply(out, &d->pose[m->point[p].body], m->point[p].p);
 }
+
+double sim_max_speed(const Model *m, const SimData *d, double *angular) {
+  double v = 0.0;
+  *angular = 0.0;
+  for (int i = 0; i < m->nbody; i++)
+    if (!m->body[model_root(m, i)].fixed) {
+      v = fmax(v, v3_norm(d->vel[i]));
+      *angular = fmax(*angular, v3_norm(d->vel[i] + 3));
+    }
+  return v;
+}

@@ -130,4 +130,17 @@ static inline void pose_mul(Pose *r, const Pose *A, const Pose *B) {
 }
 static inline void pose_identity(Pose *T) { T->p[0] = T->p[1] = T->p[2] = 0.0; q_identity(T->q); }
 
+/* T moved by dq: a translation dq[0..2] and then a rotation vector dq[3..5], both in T's axes
+ * (the generalised coordinates of the linearisations). */
+static inline Pose pose_perturbed(const Pose *T, const double dq[6]) {
+  Pose r = *T;
+  double dp[3], dr[4];
+  q_rotate(dp, T->q, dq);
+  v3_add(r.p, r.p, dp);
+  q_from_rotvec(dr, dq + 3);
+  q_mul(r.q, T->q, dr);
+  q_normalize(r.q);
+  return r;
+}
+
 #endif
