@@ -356,11 +356,18 @@ static void draw_grid(void) {
   plbox("g", 0.0, 0, "g", 0.0, 0);
 }
 
-static void draw_axes(const char *xopt, const char *yopt) {
+static void draw_axes(const char *xopt, const char *yopt, double ytick) {
   plcol0(COL_FG);
   plwidth(1.0);
   pllsty(LINE_STYLE_SOLID);
-  plbox(xopt, 0.0, 0, yopt, 0.0, 0);
+  plbox(xopt, 0.0, 0, yopt, ytick, 0);
+}
+
+/* A 1, 2 or 5 x 10^k step giving about two intervals over span: the lower panel is short, and
+ * PLplot's automatic ticks there crowd into the main panel's labels. */
+static double coarse_step(double span) {
+  const double raw = span / 2.0, p = pow(10.0, floor(log10(raw))), f = raw / p;
+  return (f < 1.5 ? 1.0 : f < 3.5 ? 2.0 : f < 7.5 ? 5.0 : 10.0) * p;
 }
 
 static void draw_band(const PlotSpec *sp, double *px, double *py) {
@@ -533,7 +540,7 @@ int plot_write(const char *path, const PlotSpec *sp, char *err, size_t errlen) {
   if (sp->lower) {
     double plot_h = top - bottom;
     lower_top = bottom + 0.28 * plot_h;
-    main_bottom = lower_top + 1.0 * cy;
+    main_bottom = lower_top + 2.2 * cy; /* room for both panels' end tick labels */
   }
   double vp_w_px = (right - left) * W, vp_h_px = (top - main_bottom) * H;
 
@@ -545,7 +552,7 @@ int plot_write(const char *path, const PlotSpec *sp, char *err, size_t errlen) {
   draw_grid();
   for (int i = 0; i < sp->nseries; i++)
     draw_series(&sp->series[i], i, lw);
-  draw_axes(sp->lower ? "bcst" : "bcnst", "bcnst");
+  draw_axes(sp->lower ? "bcst" : "bcnst", "bcnst", 0.0);
   plcol0(COL_FG);
   plmtex("l", 3.6, 0.5, 0.5, ylabel);
   if (!sp->lower)
@@ -584,7 +591,7 @@ int plot_write(const char *path, const PlotSpec *sp, char *err, size_t errlen) {
       pllsty(LINE_STYLE_SOLID);
     }
     draw_series(sp->lower, sp->nseries, lw);
-    draw_axes("bcnst", "bcnst");
+    draw_axes("bcnst", "bcnst", coarse_step(lr.hi - lr.lo));
     plcol0(COL_FG);
     plmtex("l", 3.6, 0.5, 0.5, lylabel);
     plmtex("b", 2.9, 0.5, 0.5, xlabel);
