@@ -28,20 +28,22 @@ pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 # Plots (src/output/plot.c); the pngcairo device is in plplot-driver-cairo.
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
-# Only the tests read PNG files back.
+# Frames (src/render/): PNG files written with libpng (the tests read them back with it too),
+# OpenGL 3.3 core in an off-screen OSMesa context (libosmesa6, llvmpipe: no GPU, no display).
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
 # Everything but main.c is one library, so the tests link the same code the CLI runs.
 file(GLOB CTBARIG_C_SOURCES CONFIGURE_DEPENDS
   src/spec/*.c src/model/*.c src/physics/*.c src/elements/*.c
-  src/sim/*.c src/scenario/*.c src/channels/*.c src/output/*.c src/compare/*.c)
+  src/sim/*.c src/scenario/*.c src/channels/*.c src/output/*.c src/compare/*.c src/render/*.c)
 add_library(ctbacore STATIC ${CTBARIG_C_SOURCES} src/physics/bullet.cc)
 target_include_directories(ctbacore PUBLIC src)
 # Bullet's headers are only seen by the one C++ bridge file.
 set_source_files_properties(src/physics/bullet.cc PROPERTIES
   COMPILE_OPTIONS "-Wno-unused-parameter;-Wno-deprecated-copy;-Wno-class-memaccess")
 target_link_libraries(ctbacore PUBLIC PkgConfig::BULLET PkgConfig::YAML PkgConfig::JANSSON PkgConfig::LAPACKE
-  PkgConfig::PLPLOT m)
+  PkgConfig::PLPLOT PkgConfig::PNG PkgConfig::OSMESA m)
 
 add_executable(ctbarig src/main.c)
 target_link_libraries(ctbarig PRIVATE ctbacore)
@@ -49,9 +51,6 @@ set_target_properties(ctbarig PROPERTIES LINKER_LANGUAGE CXX)
 
 enable_testing()
 add_subdirectory(tests)
-if(TARGET test_plot)
-  target_link_libraries(test_plot PRIVATE PkgConfig::PNG)
-endif()
 
 # The per-step benchmark tools/bench runs (not a test).
 add_executable(bench_step tools/bench_step.c)

@@ -1,6 +1,6 @@
 /* main.c: the ctbarig command line.
  *
- *   ctbarig run RIG.yaml [--out DIR] [--set path=value ...] [--quiet]
+ *   ctbarig run RIG.yaml [--out DIR] [--set path=value ...] [--quiet] [--frames]
  *   ctbarig check RIG.yaml [--set path=value ...]
  *
  * The flow of a run is the flow of the data: rig file -> Spec (+ --set) -> Model ->
@@ -21,6 +21,7 @@
 #include "output/export_ccx.h"
 #include "output/export_ccx_ctba.h"
 #include "output/output.h"
+#include "render/render.h"
 #include "scenario/scenario.h"
 #include "sim/sim.h"
 #include "spec/spec.h"
@@ -52,7 +53,7 @@ static const char *const USAGE =
     "Exit status: 0 success, 1 usage error, 2 invalid rig file, 3 run failed or did not settle.\n";
 
 static const char *const RUN_USAGE =
-    "usage: ctbarig run RIG.yaml [--out DIR] [--set PATH=VALUE ...] [--quiet]\n"
+    "usage: ctbarig run RIG.yaml [--out DIR] [--set PATH=VALUE ...] [--quiet] [--frames]\n"
     "       ctbarig check RIG.yaml [--set PATH=VALUE ...]\n"
     "\n"
     "options:\n"
@@ -67,13 +68,18 @@ static const char *const RUN_USAGE =
     "                     Every part of PATH but the last must exist.\n"
     "  --quiet            no progress line\n"
     "  --no-compare       skip the rig's compare block (for studies that change the model)\n"
+    "  --frames           render the rig (OpenGL, off-screen) to DIR/frames/frame_000001.png ...:\n"
+    "                     one frame per recorded row (per quasi-static point), or at the rig's\n"
+    "                     render: fps of simulated time; size, camera, deformation scale and\n"
+    "                     background from its render: block\n"
     "\n"
     "outputs in DIR:\n"
     "  channels.csv       one column per channel, header 'name [unit]'\n"
     "  summary.json       rig, status, kpi (name -> number), units, solver settings, settle\n"
     "                     test, steps, wall time\n"
     "  run.log            what the run did\n"
-    "  plots/             the rig's plots (outputs: plots:, or its test type's), PNG and SVG\n";
+    "  plots/             the rig's plots (outputs: plots:, or its test type's), PNG and SVG\n"
+    "  frames/            with --frames: frame_000001.png ... (the rig rendered, 1280 x 720)\n";
 
 typedef struct {
   const char *command;
@@ -87,6 +93,7 @@ typedef struct {
   int modes;          /* export-ccx: > 0 writes a *FREQUENCY step */
   int run_ccx;        /* export-ccx: run ccx and compare */
   int no_compare;     /* run: skip the rig's compare block */
+  int frames;         /* run: render frames */
 } Args;
 
 static int usage_error(const char *fmt, ...) {
@@ -122,6 +129,8 @@ static int parse_args(int argc, char **argv, Args *a) {
       a->quiet = 1;
     } else if (strcmp(arg, "--no-compare") == 0) {
       a->no_compare = 1;
+    } else if (strcmp(arg, "--frames") == 0) {
+      a->frames = 1;
     } else if (!export && (strcmp(arg, "--run") == 0 || strcmp(arg, "--mesh-size") == 0 || strcmp(arg, "--modes") == 0)) {
       return usage_error("%s is an option of export-ccx", arg);
     } else if (strcmp(arg, "--run") == 0) {
@@ -146,6 +155,7 @@ static int parse_args(int argc, char **argv, Args *a) {
     }
   }
   if (!a->rig) return usage_error("%s needs a rig file", a->command);
+  if (a->frames && strcmp(a->command, "run") != 0) return usage_error("--frames is an option of run");
   if (strcmp(a->command, "export-ccx") == 0 && !a->dir) return usage_error("export-ccx needs an output directory");
   if (!a->mesh_size) a->mesh_size = 10.0;
   return 0;
@@ -543,10 +553,22 @@ static int command_run(const Args *a, Model *m) {
   ScenarioResult result = {0};
   channels_init(&ch);
   Progress prog = {isatty(STDERR_FILENO) && !a->quiet, 0, time(NULL)};
-  ScenarioHooks hooks = {a->quiet ? NULL : progress, &prog, log};
-  SimData *d = sim_create(m, err, sizeof err);
+  Renderer *frames = NULL;
+  if (a->frames) { /* the GL context exists only for a run with --frames */
+    snprintf(path, sizeof path, "%s/frames", partial);
+    frames = render_create(m, path, err, sizeof err);
+  }
+  ScenarioHooks hooks = {a->quiet ? NULL : progress, &prog, log, frames ? render_frame : NULL, frames};
+  SimData *d = a->frames && !frames ? NULL : sim_create(m, err, sizeof err);
   int failed = !d || scenario_run(m, d, &hooks, &ch, &kpi, &result, err, sizeof err);
   if (prog.shown) fprintf(stderr, "\r%70s\r", "");
+  if (frames) {
+    const int n = render_count(frames);
+    const double s = render_seconds(frames);
+    fprintf(log, "frames: %d written to frames/ (%d x %d px), %.3f s wall, %.1f frames/s\n", n, m->render.width,
+            m->render.height, s, s > 0 ? n / s : 0.0);
+    render_free(frames);
+  }
 
   const char *unsettled = m->test.type == TEST_WHEEL_TRAVEL ? "a point did not settle within test.settle.max_time"
                                                              : "the run did not settle within test.max_time";
@@ -597,7 +619,7 @@ static int command_run(const Args *a, Model *m) {
 
   printf("%s: %s", m->rig, info.status);
   for (int i = 0; i < kpi.n; i++) printf("  %s = %.6g", kpi.kpi[i].name, kpi.kpi[i].value);
-  printf("\noutputs in %s/ (channels.csv, summary.json, run.log)\n", out);
+  printf("\noutputs in %s/ (channels.csv, summary.json, run.log%s)\n", out, a->frames ? ", frames/" : "");
   if (failed) fprintf(stderr, "ctbarig: run failed: %s\n", err);
   else if (!result.settled) fprintf(stderr, "ctbarig: %s\n", info.message);
   const int compare_failed = cmp && cmp->failed;

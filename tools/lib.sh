@@ -36,8 +36,10 @@ CTBARIG_PACKAGES=(
   calculix-ccx
   libplplot-dev
   plplot-driver-cairo
-  # Add later dependencies here, one per line, and nowhere else (rendering, meshes):
-  #   libassimp-dev libosmesa6-dev
+  # Frames (ctbarig run --frames): OpenGL 3.3 core off-screen (llvmpipe), meshes in assets/.
+  libosmesa6-dev
+  libassimp-dev
+  # Add later dependencies here, one per line, and nowhere else.
 )
 
 log() { printf '%s: %s\n' "$CTBARIG_LOG_PREFIX" "$*" >&2; }

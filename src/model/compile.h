@@ -90,5 +90,7 @@ int compile_ctba(Compiler *c, const SpecNode *model);
 /* The rig file's `outputs:` and `compare:` blocks (after the test: defaults depend on it). */
 int compile_outputs(Compiler *c, const SpecNode *root);
 int compile_test(Compiler *c, const SpecNode *root);
+/* The rig file's optional `render:` block (defaults when absent). */
+int compile_render(Compiler *c, const SpecNode *root);
 
 #endif

@@ -185,6 +185,20 @@ typedef struct {
   char y[MODEL_MAX_PLOT_Y][64];
 } ModelPlot;
 
+/* The rig file's `render:` block: how `ctbarig run --frames` draws the rig (src/render/). */
+typedef enum { CAMERA_REAR_THREE_QUARTER, CAMERA_REAR, CAMERA_SIDE, CAMERA_TOP, CAMERA_FREE } CameraPreset;
+typedef struct {
+  int width, height;     /* px */
+  double fps;            /* frames per second of simulated time; 0: one frame per recorded row
+                          * (per quasi-static point for wheel travel) */
+  CameraPreset camera;
+  double eye[3], target[3]; /* m, world (CAMERA_FREE) */
+  double fov;            /* rad, vertical field of view */
+  double deformation_scale; /* displacements from the design pose are drawn this many times */
+  double background[3];  /* 0..1 RGB */
+  int png_level;         /* zlib level of the frames, 1..9 */
+} ModelRender;
+
 typedef struct {
   char rig[MODEL_NAME];  /* rig name */
   char file[512];        /* rig file path */
@@ -211,6 +225,7 @@ typedef struct {
   ModelPlot plot[MODEL_MAX_PLOTS];
   int plot_width, plot_height; /* px */
   ModelCompare compare;
+  ModelRender render;
 } Model;
 
 /* Compiles a rig. NULL with err filled ("FILE:LINE:COL: ...") on any invalid input. */

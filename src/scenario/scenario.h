@@ -24,11 +24,23 @@ typedef struct {
 /* Called about every `progress_period` seconds of wall time with the fraction done. */
 typedef void (*ScenarioProgress)(void *user, double t, double t_end, const char *what);
 
+/* Called after every recorded row of channels (the last row of ch), with the state it was
+ * recorded from (e.g. to render a frame); non-zero stops the run with its message in err. */
+typedef int (*ScenarioFrame)(void *user, const SimData *d, const Channels *ch, char *err, size_t errlen);
+
 typedef struct {
   ScenarioProgress progress;
   void *user;
   FILE *log;              /* may be NULL */
+  ScenarioFrame frame;    /* may be NULL */
+  void *frame_user;
 } ScenarioHooks;
+
+/* The frame hook of `hooks` (if any) for the row just recorded: 0, or -1 with err. */
+static inline int scenario_frame(const ScenarioHooks *hooks, const SimData *d, const Channels *ch, char *err,
+                                 size_t errlen) {
+  return hooks && hooks->frame && hooks->frame(hooks->frame_user, d, ch, err, errlen) ? -1 : 0;
+}
 
 /* Runs the model's test. Fills channels and KPIs. 0 when the run completed (settled or not,
  * see result), -1 with err on a simulation failure. */

@@ -145,7 +145,10 @@ int scenario_static_load(const Model *m, SimData *d, const ScenarioHooks *hooks,
     const int loaded = d->t >= t->ramp;
     calm = (loaded && speed < t->settle_velocity && turning < t->settle_angular && res < t->settle_force) ? calm + 1 : 0;
     const int done = calm >= t->settle_steps || d->steps == max_steps;
-    if (done || d->steps % t->record_every == 0) record(m, d, &wc, ch, s, speed, res, reaction);
+    if (done || d->steps % t->record_every == 0) {
+      record(m, d, &wc, ch, s, speed, res, reaction);
+      if (scenario_frame(hooks, d, ch, err, errlen)) return -1;
+    }
     if (calm >= t->settle_steps) {
       result->settled = 1;
       result->settle_time = d->t;

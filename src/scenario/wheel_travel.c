@@ -201,6 +201,7 @@ static int quasi_static(Run *r, const WheelChannels *lay, Channels *ch, Scenario
     res->settled = ok;
     longest = fmax(longest, held);
     record(r->m, r->d, lay, ch, u);
+    if (scenario_frame(r->hooks, r->d, ch, err, errlen)) return -1;
     res->points++;
     u_prev = u;
   }
@@ -225,6 +226,7 @@ static int dynamic(Run *r, const WheelChannels *lay, Channels *ch, ScenarioResul
     if (j % t->record_every == 0 || j == steps) {
       record(r->m, r->d, lay, ch, u);
       ch->data[(ch->rows - 1) * (size_t)ch->nchan + C_TIME] = r->d->t - t0;
+      if (scenario_frame(r->hooks, r->d, ch, err, errlen)) return -1;
     }
   }
   return 0;

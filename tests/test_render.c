@@ -1,0 +1,220 @@
+/* test_render.c: the frames of `ctbarig run --frames` (src/render/).
+ *  - the scene (GL-free): the reference CTBA gives triangles, the grid lines, a twist range;
+ *  - a frame of the reference CTBA is not blank: many pixels differ from the background;
+ *  - the same state gives the same pixels, in one context and in a fresh one;
+ *  - a known point lands where its projection says: the left wheel's rim face, projected with
+ *    the frame's own camera matrices, has the rim's colour (amber: red > green > blue) there;
+ *  - the CLI: --frames writes DIR/frames/frame_000001.png ... (one per quasi-static point), the
+ *    same run gives the same bytes (also with LP_NUM_THREADS=1: llvmpipe's thread count does
+ *    not change a pixel), no --frames writes no frames; a bad render key is FILE:LINE:COL. */
+#include <png.h>
+#include <stdlib.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "check.h"
+#include "files.h"
+#include "render/render.h"
+#include "render/scene.h"
+#include "rig_run.h"
+
+#define RIG CTBARIG_SOURCE_DIR "/rigs/ctba_opposite_wheel_travel.yaml"
+
+static Pose *design(const Model *m) {
+  Pose *p = malloc((size_t)m->nbody * sizeof *p);
+  for (int i = 0; i < m->nbody; i++) p[i] = m->body[i].pose0;
+  return p;
+}
+
+static void test_scene(const Model *m) {
+  Scene s;
+  Pose *p = design(m);
+  scene_init(&s);
+  CHECK(scene_build(m, p, 1.0, &s) == 0);
+  CHECK(s.ntri > 3000 && s.ntri % 3 == 0);
+  CHECK(s.has_twist);
+  CHECK_NEAR(s.twist_range * 180 / M_PI, 0.1, 1e-12); /* no twist at the design pose: the floor */
+  /* the box holds both tyres (track 1500 mm, 630 mm tyres) */
+  CHECK(s.lo[1] < -0.8 && s.hi[1] > 0.8 && s.hi[2] - s.lo[2] > 0.6);
+  SceneGround g;
+  scene_ground_for(m, &s, &g);
+  CHECK_NEAR(g.z, -0.315, 1e-9);
+  scene_add_ground(&s, &g);
+  CHECK(s.nline > 20);
+  scene_free(&s);
+  free(p);
+}
+
+static long differing(const unsigned char *px, int n, const double bg[3]) {
+  long count = 0;
+  for (int i = 0; i < n; i++) {
+    int d = 0;
+    for (int k = 0; k < 3; k++) d += abs(px[4 * i + k] - (int)(255 * bg[k] + 0.5));
+    count += d > 30;
+  }
+  return count;
+}
+
+static void test_frames(const Model *m) {
+  char err[512] = "";
+  Renderer *r = render_create(m, NULL, err, sizeof err);
+  if (!r) fprintf(stderr, "render_create: %s\n", err);
+  CHECK(r != NULL);
+  if (!r) return;
+  const int w = m->render.width, h = m->render.height, n = w * h;
+  CHECK(w == 1280 && h == 720);
+  Pose *p = design(m);
+  const unsigned char *px;
+  CHECK(render_image(r, p, 0.0, NULL, &px, err, sizeof err) == 0);
+  unsigned char *first = malloc((size_t)n * 4);
+  memcpy(first, px, (size_t)n * 4);
+  const long busy = differing(first, n, m->render.background);
+  printf("frame: %ld of %d pixels differ from the background\n", busy, n);
+  CHECK(busy > n / 20);
+
+  CHECK(render_image(r, p, 0.0, NULL, &px, err, sizeof err) == 0);
+  CHECK(memcmp(first, px, (size_t)n * 4) == 0);
+  Renderer *r2 = render_create(m, NULL, err, sizeof err);
+  CHECK(r2 && render_image(r2, p, 0.0, NULL, &px, err, sizeof err) == 0);
+  CHECK(r2 && memcmp(first, px, (size_t)n * 4) == 0);
+  render_free(r2);
+
+  /* the rim's outer face of the left wheel, where the camera says it is */
+  double face[3], at[2];
+  scene_wheel_face(m, p, 1.0, 0, face);
+  CHECK(scene_project(render_camera(r), face, at) == 0);
+  const int x = (int)at[0], y = (int)at[1];
+  CHECK(x > 0 && x < w && y > 0 && y < h);
+  if (x > 0 && x < w && y > 0 && y < h) {
+    const unsigned char *c = first + ((size_t)(h - 1 - y) * (size_t)w + (size_t)x) * 4; /* bottom-up rows */
+    float rim[3];
+    scene_part_colour(PART_RIM, rim);
+    printf("left rim face at (%d, %d): rgb %d %d %d (rim colour %.0f %.0f %.0f before shading)\n", x, y, c[0], c[1],
+           c[2], 255 * rim[0], 255 * rim[1], 255 * rim[2]);
+    CHECK(c[0] > c[1] + 30 && c[1] > c[2] + 30 && c[0] > 100);
+    /* the same hue as the rim: the channels' ratios within 15 % */
+    CHECK_NEAR((double)c[1] / c[0], rim[1] / rim[0], 0.15);
+  }
+  free(first);
+  free(p);
+  render_free(r);
+}
+
+/* --- the command line ------------------------------------------------------------------- */
+
+static char tmpdir[256];
+
+static int run(const char *env, const char *out, const char *extra) {
+  char cmd[2048];
+  snprintf(cmd, sizeof cmd, "%s %s run %s --quiet --no-compare --set test.points=3 --out %s/%s %s >%s/log 2>&1", env,
+           CTBARIG_BINARY, RIG, tmpdir, out, extra, tmpdir);
+  const int st = system(cmd);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+static int exists(const char *dir, const char *file) {
+  char path[600];
+  struct stat st;
+  snprintf(path, sizeof path, "%s/%s", dir, file);
+  return stat(path, &st) == 0;
+}
+
+/* 1 when both files exist and have the same bytes. */
+static int same_file(const char *a, const char *b) {
+  FILE *fa = fopen(a, "rb"), *fb = fopen(b, "rb");
+  int same = fa && fb;
+  while (same) {
+    const int ca = fgetc(fa), cb = fgetc(fb);
+    if (ca != cb) same = 0;
+    if (ca == EOF) break;
+  }
+  if (fa) fclose(fa);
+  if (fb) fclose(fb);
+  return same;
+}
+
+static void check_png_size(const char *path, int w, int h) {
+  png_image img;
+  memset(&img, 0, sizeof img);
+  img.version = PNG_IMAGE_VERSION;
+  CHECK(png_image_begin_read_from_file(&img, path) != 0);
+  CHECK(img.width == (png_uint_32)w && img.height == (png_uint_32)h);
+  png_image_free(&img);
+}
+
+static void test_cli(void) {
+  char dir[300], a[700], b[700];
+  CHECK(run("", "a", "--frames") == 0);
+  CHECK(run("LP_NUM_THREADS=1", "b", "--frames") == 0);
+  CHECK(run("", "c", "") == 0);
+  snprintf(dir, sizeof dir, "%s/a/frames", tmpdir);
+  CHECK(exists(dir, "frame_000001.png") && exists(dir, "frame_000003.png") && !exists(dir, "frame_000004.png"));
+  for (int i = 1; i <= 3; i++) {
+    snprintf(a, sizeof a, "%s/a/frames/frame_%06d.png", tmpdir, i);
+    snprintf(b, sizeof b, "%s/b/frames/frame_%06d.png", tmpdir, i);
+    CHECK(same_file(a, b));
+  }
+  check_png_size(a, 1280, 720);
+  snprintf(dir, sizeof dir, "%s/c", tmpdir);
+  CHECK(exists(dir, "summary.json") && !exists(dir, "frames"));
+  snprintf(a, sizeof a, "%s/a/run.log", tmpdir);
+  char *log = read_file(a);
+  CHECK(log && strstr(log, "frames: 3 written"));
+  free(log);
+  /* a smaller frame from the rig's render block, through --set */
+  CHECK(run("", "d", "--frames --set 'render={width: 320, height: 200, camera: top}'") == 0);
+  snprintf(a, sizeof a, "%s/d/frames/frame_000002.png", tmpdir);
+  check_png_size(a, 320, 200);
+}
+
+static void test_errors(void) {
+  char *rig = read_file(CTBARIG_SOURCE_DIR "/rigs/cantilever_table1.yaml");
+  CHECK(rig != NULL);
+  if (!rig) return;
+  static const struct { const char *block, *want; } cases[] = {
+      {"render:\n  width: 640\n  camra: top\n", "x.yaml:%d:3: unknown key 'camra' in render (did you mean 'camera'?)"},
+      {"render:\n  camera: front\n", "x.yaml:%d:11: 'front' is not a valid camera"},
+      {"render:\n  camera: {eye: [0, 0, 1000], target: [0, 0, 1000]}\n", "x.yaml:%d:"},
+      {"render:\n  width: 10\n", "x.yaml:%d:10: frames are 64..4096"},
+      {"render:\n  background: [0, 0, 300]\n", "x.yaml:%d:15: background is [R, G, B]"},
+  };
+  int lines = 1;
+  for (const char *c = rig; *c; c++) lines += *c == '\n';
+  if (rig[strlen(rig) - 1] == '\n') lines--;
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    const size_t n = strlen(rig) + strlen(cases[i].block) + 2;
+    char *text = malloc(n), want[256];
+    snprintf(text, n, "%s%s%s", rig, rig[strlen(rig) - 1] == '\n' ? "" : "\n", cases[i].block);
+    SpecError err;
+    Spec *spec = spec_load_string("x.yaml", text, &err);
+    Model *m = spec ? model_compile(spec, &err) : NULL;
+    CHECK(spec && !m);
+    const int line = lines + 1 + (strstr(cases[i].block, "width: 640") ? 2 : 1);
+    snprintf(want, sizeof want, cases[i].want, i == 3 ? lines + 2 : line);
+    if (!m && !strstr(err.msg, want)) fprintf(stderr, "got '%s', want '%s'\n", err.msg, want);
+    CHECK(!m && strstr(err.msg, want));
+    model_free(m);
+    spec_free(spec);
+    free(text);
+  }
+  free(rig);
+}
+
+int main(void) {
+  snprintf(tmpdir, sizeof tmpdir, "/tmp/ctbarig_test_render_XXXXXX");
+  CHECK(mkdtemp(tmpdir) != NULL);
+  Model *m = rig_compile(RIG, NULL, 0);
+  CHECK(m != NULL);
+  if (m) {
+    test_scene(m);
+    test_frames(m);
+  }
+  model_free(m);
+  test_cli();
+  test_errors();
+  char cmd[300];
+  snprintf(cmd, sizeof cmd, "rm -rf %s", tmpdir);
+  if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", tmpdir);
+  printf("%d checks, %d failures\n", check_count, check_failures);
+  return check_failures != 0;
+}
