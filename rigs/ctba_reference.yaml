@@ -25,6 +25,7 @@ ctba:
     trailing_arm: {mass: 5.0, inertia: [2.0e4, 1.0e5, 1.0e5]}   # kg, kg mm^2 at the CoM (mid pivot-wheel centre)
     knuckle:      {mass: 8.0, inertia: [4.0e4, 6.0e4, 4.0e4]}   # spindle, hub and drum, at the wheel centre
     spring_seat:  {mass: 0.8, inertia: [1.0e3, 1.0e3, 2.0e3]}
+    wheel:        {mass: 18.0, inertia: [8.0e5, 1.4e6, 8.0e5]}   # 15" wheel and tyre, on its bearing (a revolute joint)
   torsion_beam:                           # from the left to the right torsion_beam_mount
     z_axis: [0, 0, 1]
     material: steel

@@ -213,7 +213,9 @@ static void log_model(FILE *log, const Model *m) {
     fprintf(log, "  %s %s: %s -> %s\n", kinds[fe->type], fe->name, m->body[fe->body_a].name, m->body[fe->body_b].name);
   }
   for (int i = 0; i < m->nbody; i++)
-    if (m->body[i].weld >= 0) fprintf(log, "  %s welded to %s\n", m->body[i].name, m->body[m->body[i].weld].name);
+    if (m->body[i].weld >= 0)
+      fprintf(log, "  %s %s %s\n", m->body[i].name, m->body[i].hinge ? "on a revolute joint to" : "welded to",
+              m->body[m->body[i].weld].name);
   for (int b = 0; b < m->nbeam; b++) {
     const ModelBeam *beam = &m->beam[b];
     const char *theory = beam->theory_eb ? "Euler-Bernoulli" : "Timoshenko";

@@ -7,7 +7,9 @@
  *  - a welded body is a fixed link: it moves with its root, carries its mass (momentum of
  *    the pair), takes rows and external forces, and rows between two parts of one multibody
  *    are internal;
- *  - a row's bias is a force: implicit with a stiffness, a plain force without. */
+ *  - a row's bias is a force: implicit with a stiffness, a plain force without;
+ *  - a hinged body is a revolute Featherstone link: a pendulum swings with the closed-form
+ *    period, and a row on the hinged link holds it at T / k. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -253,11 +255,93 @@ static void test_weld_statics(int hold_link) {
   phys_destroy(w);
 }
 
+/* A 1 kg bob 0.5 m below a hinge about y, let go at 5 deg: T = 2 pi sqrt(I_pivot / (m g L))
+ * (1 + theta0^2 / 16). */
+static void test_hinge_pendulum(void) {
+  PhysSettings s = {1e-3, {0, 0, -9.81}, 0};
+  PhysWorld *w = phys_create(&s);
+  Pose g, b;
+  pose_identity(&g);
+  pose_identity(&b);
+  const double L = 0.5, th0 = 5.0 * M_PI / 180.0, I[3] = {1e-3, 1e-3, 1e-3};
+  b.p[0] = L * sin(th0), b.p[2] = -L * cos(th0);
+  const double turn[3] = {0, th0, 0}; /* the bob's frame turned with it */
+  q_from_rotvec(b.q, turn);
+  const int G = phys_add_body(w, 0, I, &g, 1), B = phys_add_body(w, 1.0, I, &b, 0);
+  const double pivot[3] = {0, 0, 0}, axis[3] = {0, 1, 0}, zero[3] = {0, 0, 0};
+  CHECK(phys_hinge(w, B, G, pivot, zero) == -1); /* no axis */
+  CHECK(phys_hinge(w, B, G, pivot, axis) == 0);
+  char err[256];
+  double last_x = 0.0, t_cross[3] = {0, 0, 0}, max_r = 0.0, min_r = 1.0;
+  int ncross = 0, ok = 1;
+  for (int k = 1; k <= 5000 && ncross < 3 && ok; k++) {
+    ok = phys_step(w, err, sizeof err) == 0;
+    Pose p;
+    phys_get_pose(w, B, &p);
+    const double r = v3_norm(p.p);
+    max_r = fmax(max_r, r), min_r = fmin(min_r, r);
+    if (k > 1 && (last_x > 0) != (p.p[0] > 0)) /* a zero crossing, interpolated */
+      t_cross[ncross++] = 1e-3 * (k - 1 + last_x / (last_x - p.p[0]));
+    last_x = p.p[0];
+  }
+  const double Ip = 1e-3 + L * L, T = 2 * M_PI * sqrt(Ip / (9.81 * L)) * (1 + th0 * th0 / 16);
+  CHECK(ok && ncross == 3);
+  const double period = t_cross[2] - t_cross[0];
+  printf("hinged pendulum: period %.6f s (closed form %.6f s), bob on a circle of %.9f..%.9f m\n", period, T, min_r, max_r);
+  CHECK_REL(period, T, 2e-3);
+  CHECK_NEAR(max_r - min_r, 0.0, 1e-9); /* the joint keeps the bob at L */
+  phys_destroy(w);
+}
+
+/* A torsion row of k = 100 N m/rad on a hinged link and 5 N m about the axis: 0.05 rad. */
+static void test_hinge_row(void) {
+  PhysSettings s = {1e-3, {0, 0, 0}, 0};
+  PhysWorld *w = phys_create(&s);
+  Pose g, b;
+  pose_identity(&g);
+  pose_identity(&b);
+  b.p[0] = 0.3;
+  const double I[3] = {1e-2, 1e-2, 1e-2}, pivot[3] = {0, 0, 0}, axis[3] = {0, 0, 1};
+  const int G = phys_add_body(w, 0, I, &g, 1), B = phys_add_body(w, 2.0, I, &b, 0);
+  CHECK(phys_hinge(w, B, G, pivot, axis) == 0);
+  const int grp = phys_add_row_group(w, G, B, 1);
+  char err[256];
+  int ok = 1;
+  for (int k = 0; k < 3000 && ok; k++) {
+    Pose p;
+    phys_get_pose(w, B, &p);
+    double rv[3];
+    q_to_rotvec(rv, p.q);
+    PhysRow r;
+    memset(&r, 0, sizeof r);
+    r.body_a = G, r.body_b = B, r.ang[2] = 1.0, r.C = rv[2], r.k = 100.0, r.c = 5.0;
+    v3_copy(r.point, p.p);
+    phys_set_rows(w, grp, &r);
+    const double f[3] = {0, 0, 0}, t[3] = {0, 0, 5.0};
+    phys_set_external(w, B, f, t);
+    ok = phys_step(w, err, sizeof err) == 0;
+  }
+  CHECK(ok);
+  Pose p;
+  phys_get_pose(w, B, &p);
+  double rv[3], v[3], om[3];
+  q_to_rotvec(rv, p.q);
+  phys_get_velocity(w, B, v, om);
+  printf("hinged link on a torsion row: %.9f rad (T / k = 0.05), at %.6f, %.6f m\n", rv[2], p.p[0], p.p[1]);
+  CHECK_REL(rv[2], 0.05, 1e-6);
+  CHECK_REL(p.p[0], 0.3 * cos(0.05), 1e-6);
+  CHECK_REL(p.p[1], 0.3 * sin(0.05), 1e-6);
+  CHECK_NEAR(v3_norm(om), 0.0, 1e-9);
+  phys_destroy(w);
+}
+
 int main(void) {
   test_single_stiff_row();
   test_stiff_chain();
   test_weld_momentum();
   test_weld_statics(0);
   test_weld_statics(1);
+  test_hinge_pendulum();
+  test_hinge_row();
   return check_report("test_physics");
 }

@@ -5,6 +5,8 @@
  *   trailing_arm   a free body, the base of its multibody
  *   knuckle        welded to the arm (the spindle: wheel centre, spin axis)
  *   spring_seat    welded to the arm
+ *   wheel          optional: on a revolute joint (the wheel bearing) to the knuckle, about the
+ *                  spin axis through the wheel centre
  *   pivot_bush     ground -> arm at trailing_arm_mount, six directions in the bush axes
  *   spring         ground (spring_upper) -> spring seat (spring_lower)
  *   damper         ground (damper_upper) -> arm (damper_lower)
@@ -284,7 +286,7 @@ static int make_beam(Compiler *c, const Ctba *t, const SpecNode *item) {
 static int make_side(Compiler *c, Ctba *t, const SpecNode *item, int side) {
   const SpecNode *parts = spec_get(item, "parts");
   if (!parts) return spec_fail(c->err, c->spec, item, "missing required key 'parts'");
-  static const char *const part_keys[] = {"trailing_arm", "knuckle", "spring_seat", NULL};
+  static const char *const part_keys[] = {"trailing_arm", "knuckle", "spring_seat", "wheel", NULL};
   if (spec_check_keys(c->spec, parts, "ctba.parts", part_keys, c->err)) return -1;
   const double (*hp)[3] = t->hp[side];
   double mid[3];
@@ -296,6 +298,17 @@ static int make_side(Compiler *c, Ctba *t, const SpecNode *item, int side) {
     return -1;
   c->m->body[t->knuckle[side]].weld = t->arm[side];
   c->m->body[t->seat[side]].weld = t->arm[side];
+  if (spec_get(parts, "wheel")) { /* the wheel on its bearing: a real joint, free to spin */
+    int wheel;
+    if (make_part(c, t, parts, "wheel", side, hp[WC], &wheel)) return -1;
+    ModelBody *b = &c->m->body[wheel];
+    if (v3_dist(b->pose0.p, hp[WC]) > 1e-6)
+      return compile_fail_at(c, spec_get(parts, "wheel"), "com", "the wheel spins about its centre: no 'com' offset");
+    b->weld = t->knuckle[side];
+    b->hinge = 1;
+    v3_copy(b->hinge_pivot, hp[WC]);
+    v3_set(b->hinge_axis, 0, side ? -1.0 : 1.0, 0);
+  }
   const int pc = point(c, t, side, WC, t->knuckle[side]);
   const int pp = point(c, t, side, TAM, t->arm[side]);
   point(c, t, side, TBM, t->arm[side]);

@@ -32,6 +32,8 @@ typedef struct {
   int fixed;             /* welded to the ground */
   int weld;              /* the body this one is welded to (a fixed link of that body's
                           * Featherstone multibody), or -1: the base of its own */
+  int hinge;             /* 1: not welded but on a revolute joint to `weld` (a real joint) ... */
+  double hinge_pivot[3], hinge_axis[3]; /* ... through this point, about this axis (world, design) */
 } ModelBody;
 
 /* A force element between two bodies (spring, damper, bump stop: one row along their line;

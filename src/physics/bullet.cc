@@ -2,8 +2,10 @@
  *
  * Bodies are declared first and built into multibodies at the first row group or step: a
  * body that is not welded is the base of its own btMultiBody (free or fixed), and the bodies
- * welded to it (directly or through other welded bodies) are its fixed links, parents before
- * children. A link's pose is its root's pose times the fixed relative pose it had when built.
+ * welded or hinged to it (directly or through others) are its links, parents before children:
+ * fixed links (welds) or revolute joints (hinges). A welded link's pose is its root's pose times
+ * the fixed relative pose it had when built; behind a hinge, poses and velocities come from the
+ * multibody's joint state.
  *
  * What it adds to stock Bullet 3.24 (see DESIGN.md, "Physics facts"):
  *  - RowConstraint, a btMultiBodyConstraint whose rows are the caller's PhysRows turned into
@@ -252,8 +254,12 @@ struct Body {
   btVector3 inertia;
   btTransform pose0; /* world, at build */
   bool fixed;
-  int weld; /* the body it is welded to, or -1 */
+  int weld; /* the body it is welded to (or hinged to), or -1 */
+  bool hinge = false;       /* a revolute joint to `weld` instead of a weld ... */
+  btVector3 pivot{0, 0, 0}, axis{0, 0, 1}; /* ... through this world point, about this world axis */
   /* as built */
+  bool moves = false;       /* this link or one between it and the root is hinged: its pose comes
+                             * from Bullet's joint state, not from a fixed offset */
   int root = -1;      /* the body that is the base of this body's multibody */
   int link = -1;      /* link index in that multibody, -1 for the base */
   btQuaternion in_root_q{0, 0, 0, 1}; /* pose in the root's frame (identity for the root) */
@@ -324,6 +330,11 @@ static void order_groups(PhysWorld *w) {
 /* World pose of body i, composed with quaternions (no matrix round trip). */
 static void body_pose(const PhysWorld *w, int i, btQuaternion &q, btVector3 &p) {
   const Body &b = w->bodies[i];
+  if (b.moves) { /* behind a hinge: the link's frame from the multibody's joint state */
+    p = b.mb->localPosToWorld(b.link, btVector3(0, 0, 0));
+    b.mb->localFrameToWorld(b.link, btMatrix3x3::getIdentity()).getRotation(q);
+    return;
+  }
   const btQuaternion qr = b.mb->getWorldToBaseRot().inverse();
   q = qr * b.in_root_q;
   p = b.mb->getBasePos() + quatRotate(qr, b.in_root_p);
@@ -339,6 +350,14 @@ static btVector3 body_origin(const PhysWorld *w, int i) {
 static void body_velocity(const PhysWorld *w, int i, btVector3 &v, btVector3 &omega) {
   const Body &b = w->bodies[i];
   const btMultiBody *mb = b.mb;
+  if (b.moves) { /* the tree's link velocities, in the link's frame, turned to world */
+    std::vector<btVector3> om(mb->getNumLinks() + 1), ve(mb->getNumLinks() + 1);
+    mb->compTreeLinkVelocities(om.data(), ve.data());
+    const btMatrix3x3 R = mb->localFrameToWorld(b.link, btMatrix3x3::getIdentity());
+    omega = R * om[b.link + 1];
+    v = R * ve[b.link + 1];
+    return;
+  }
   omega = mb->getBaseOmega();
   v = mb->getBaseVel();
   if (b.link >= 0) v += omega.cross(body_origin(w, i) - mb->getBasePos());
@@ -373,8 +392,16 @@ static void build_multibody(PhysWorld *w, int root) {
     b.in_root_q = r.pose0.getRotation().inverse() * b.pose0.getRotation();
     b.in_root_p = in_root.getOrigin();
     const btTransform rel = parent.pose0.inverse() * b.pose0; /* this body in its parent's frame */
-    mb->setupFixed(b.link, b.mass, b.inertia, parent.link, rel.getRotation().inverse(), rel.getOrigin(),
-                   btVector3(0, 0, 0));
+    b.moves = b.hinge || parent.moves;
+    if (b.hinge) {
+      const btQuaternion qp = parent.pose0.getRotation(), qb = b.pose0.getRotation();
+      mb->setupRevolute(b.link, b.mass, b.inertia, parent.link, rel.getRotation().inverse(),
+                        quatRotate(qb.inverse(), b.axis).normalized(), quatRotate(qp.inverse(), b.pivot - parent.pose0.getOrigin()),
+                        quatRotate(qb.inverse(), b.pose0.getOrigin() - b.pivot), false);
+    } else {
+      mb->setupFixed(b.link, b.mass, b.inertia, parent.link, rel.getRotation().inverse(), rel.getOrigin(),
+                     btVector3(0, 0, 0));
+    }
   }
   r.root = root;
   r.link = -1;
@@ -496,6 +523,16 @@ int phys_weld(PhysWorld *w, int body, int to) {
   return 0;
 }
 
+int phys_hinge(PhysWorld *w, int body, int to, const double pivot[3], const double axis[3]) {
+  const double n = std::sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
+  if (!(n > 0.0) || phys_weld(w, body, to)) return -1;
+  Body &b = w->bodies[body];
+  b.hinge = true;
+  b.pivot = to_bt(pivot);
+  b.axis = to_bt(axis) / n;
+  return 0;
+}
+
 int phys_add_row_group(PhysWorld *w, int body_a, int body_b, int nrows) {
   build(w);
   const Body &a = w->bodies[body_a], &b = w->bodies[body_b];
@@ -528,7 +565,7 @@ int phys_step(PhysWorld *w, char *err, size_t errlen) {
   if (w->settings.explicit_forces) apply_explicit_rows(w);
   else apply_bias_rows(w);
   for (Body &b : w->bodies) {
-    if (!w->bodies[b.root].fixed) {
+    if (!w->bodies[b.root].fixed || b.moves) { /* a hinged link of a fixed base moves too */
       if (b.link < 0) {
         b.mb->addBaseForce(b.force);
         b.mb->addBaseTorque(b.torque);

@@ -2,7 +2,8 @@
  *
  * No Bullet type crosses this header. Bodies are integer ids; a body is a Featherstone
  * multibody base (a free 6-DOF body, or a fixed one welded to the ground) or, when welded
- * to another body (phys_weld), a fixed link of that body's multibody. Elements do not
+ * to another body (phys_weld), a fixed link of that body's multibody, or, when hinged to it
+ * (phys_hinge), a link on a revolute joint. Elements do not
  * live here: each step the caller hands over force *rows* (PhysRow), one scalar constraint
  * each, that the bridge turns into compliant constraint rows of a custom
  * btMultiBodyConstraint and solves with a direct solver (Cholesky of the MLCP matrix). A compliant row with
@@ -56,6 +57,11 @@ int phys_add_body(PhysWorld *w, double mass, const double inertia[3], const Pose
  * its pose relative to `to` (a welded part). Only before the first row group or step; -1 on
  * a bad id, a second weld of the same body or a loop. A body welded to a fixed one is fixed. */
 int phys_weld(PhysWorld *w, int body, int to);
+
+/* Hinges `body` to `to`: a revolute Featherstone joint (a real joint, free about `axis`, world,
+ * through `pivot`, world m, as the two bodies stand when built). The same rules as phys_weld;
+ * -1 also for a zero axis. */
+int phys_hinge(PhysWorld *w, int body, int to, const double pivot[3], const double axis[3]);
 
 /* Declares a group of `nrows` rows between two bodies (a beam element has 6). Returns the
  * group id. All groups must be declared before the first step. */

@@ -66,7 +66,9 @@ SimData *sim_create(const Model *m, char *err, size_t errlen) {
     d->pose[i] = b->pose0;
   }
   for (int i = 0; i < m->nbody; i++)
-    if (m->body[i].weld >= 0 && phys_weld(d->world, i, m->body[i].weld)) {
+    if (m->body[i].weld >= 0 && (m->body[i].hinge ? phys_hinge(d->world, i, m->body[i].weld, m->body[i].hinge_pivot,
+                                                              m->body[i].hinge_axis)
+                                                  : phys_weld(d->world, i, m->body[i].weld))) {
       snprintf(err, errlen, "cannot weld %s to %s", m->body[i].name, m->body[m->body[i].weld].name);
       sim_free(d);
       return NULL;
