@@ -1,6 +1,6 @@
 /* main.c: the ctbarig command line.
  *
- *   ctbarig run RIG.yaml [--out DIR] [--set path=value ...] [--quiet] [--frames]
+ *   ctbarig run RIG.yaml [--out DIR] [--set path=value ...] [--quiet] [--frames] [--video]
  *   ctbarig check RIG.yaml [--set path=value ...]
  *
  * The flow of a run is the flow of the data: rig file -> Spec (+ --set) -> Model ->
@@ -22,6 +22,7 @@
 #include "output/export_ccx_ctba.h"
 #include "output/output.h"
 #include "render/render.h"
+#include "render/video.h"
 #include "scenario/scenario.h"
 #include "sim/sim.h"
 #include "spec/spec.h"
@@ -53,7 +54,7 @@ static const char *const USAGE =
     "Exit status: 0 success, 1 usage error, 2 invalid rig file, 3 run failed or did not settle.\n";
 
 static const char *const RUN_USAGE =
-    "usage: ctbarig run RIG.yaml [--out DIR] [--set PATH=VALUE ...] [--quiet] [--frames]\n"
+    "usage: ctbarig run RIG.yaml [--out DIR] [--set PATH=VALUE ...] [--quiet] [--frames] [--video]\n"
     "       ctbarig check RIG.yaml [--set PATH=VALUE ...]\n"
     "\n"
     "options:\n"
@@ -71,7 +72,11 @@ static const char *const RUN_USAGE =
     "  --frames           render the rig (OpenGL, off-screen) to DIR/frames/frame_000001.png ...:\n"
     "                     one frame per recorded row (per quasi-static point), or at the rig's\n"
     "                     render: fps of simulated time; size, camera, deformation scale and\n"
-    "                     background from its render: block\n"
+    "                     background from its render: block; also frames/contact_sheet.png\n"
+    "                     (up to six key frames, labelled with their simulated time)\n"
+    "  --video            --frames and frames/video.mp4 (ffmpeg, if on PATH; render: fps\n"
+    "                     frames/s, or 10 for one frame per point); without ffmpeg a warning\n"
+    "                     on stderr and in run.log, not a failure\n"
     "\n"
     "outputs in DIR:\n"
     "  channels.csv       one column per channel, header 'name [unit]'\n"
@@ -79,7 +84,8 @@ static const char *const RUN_USAGE =
     "                     test, steps, wall time\n"
     "  run.log            what the run did\n"
     "  plots/             the rig's plots (outputs: plots:, or its test type's), PNG and SVG\n"
-    "  frames/            with --frames: frame_000001.png ... (the rig rendered, 1280 x 720)\n";
+    "  frames/            with --frames: frame_000001.png ... (the rig rendered, 1280 x 720),\n"
+    "                     contact_sheet.png; with --video also video.mp4\n";
 
 typedef struct {
   const char *command;
@@ -94,6 +100,7 @@ typedef struct {
   int run_ccx;        /* export-ccx: run ccx and compare */
   int no_compare;     /* run: skip the rig's compare block */
   int frames;         /* run: render frames */
+  int video;          /* run: and encode them (implies frames) */
 } Args;
 
 static int usage_error(const char *fmt, ...) {
@@ -131,6 +138,8 @@ static int parse_args(int argc, char **argv, Args *a) {
       a->no_compare = 1;
     } else if (strcmp(arg, "--frames") == 0) {
       a->frames = 1;
+    } else if (strcmp(arg, "--video") == 0) {
+      a->frames = a->video = 1;
     } else if (!export && (strcmp(arg, "--run") == 0 || strcmp(arg, "--mesh-size") == 0 || strcmp(arg, "--modes") == 0)) {
       return usage_error("%s is an option of export-ccx", arg);
     } else if (strcmp(arg, "--run") == 0) {
@@ -155,7 +164,8 @@ static int parse_args(int argc, char **argv, Args *a) {
     }
   }
   if (!a->rig) return usage_error("%s needs a rig file", a->command);
-  if (a->frames && strcmp(a->command, "run") != 0) return usage_error("--frames is an option of run");
+  if (a->frames && strcmp(a->command, "run") != 0)
+    return usage_error("%s is an option of run", a->video ? "--video" : "--frames");
   if (strcmp(a->command, "export-ccx") == 0 && !a->dir) return usage_error("export-ccx needs an output directory");
   if (!a->mesh_size) a->mesh_size = 10.0;
   return 0;
@@ -569,7 +579,16 @@ static int command_run(const Args *a, Model *m) {
     const double s = render_seconds(frames);
     fprintf(log, "frames: %d written to frames/ (%d x %d px), %.3f s wall, %.1f frames/s\n", n, m->render.width,
             m->render.height, s, s > 0 ? n / s : 0.0);
+    if (!failed && render_finish(frames, err, sizeof err)) failed = 1; /* the contact sheet */
+    else if (!failed && n > 0) fprintf(log, "frames: contact_sheet.png\n");
     render_free(frames);
+    if (!failed && a->video && n > 0) { /* a video that cannot be made is a warning, not a failure */
+      char msg[256];
+      snprintf(path, sizeof path, "%s/frames", partial);
+      const int v = render_video(path, m->render.fps > 0 ? m->render.fps : 10.0, msg, sizeof msg);
+      fprintf(log, "%s%s\n", v ? "warning: " : "", msg);
+      if (v) fprintf(stderr, "ctbarig: warning: %s\n", msg);
+    }
   }
 
   const char *unsettled = m->test.type == TEST_WHEEL_TRAVEL ? "a point did not settle within test.settle.max_time"

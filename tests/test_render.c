@@ -4,15 +4,21 @@
  *  - the same state gives the same pixels, in one context and in a fresh one;
  *  - a known point lands where its projection says: the left wheel's rim face, projected with
  *    the frame's own camera matrices, has the rim's colour (amber: red > green > blue) there;
+ *  - a golden image: a 320 x 180 frame of the design pose against tests/data/render/, within a
+ *    tolerance (Mesa versions may move an edge pixel; a changed model, camera or colour fails);
  *  - the CLI: --frames writes DIR/frames/frame_000001.png ... (one per quasi-static point), the
  *    same run gives the same bytes (also with LP_NUM_THREADS=1: llvmpipe's thread count does
- *    not change a pixel), no --frames writes no frames; a bad render key is FILE:LINE:COL. */
+ *    not change a pixel), no --frames writes no frames; a bad render key is FILE:LINE:COL;
+ *    frames/contact_sheet.png (its size from the tiling, not blank); --video without ffmpeg on
+ *    PATH warns and still succeeds (with ffmpeg: frames/video.mp4). */
 #include <png.h>
 #include <stdlib.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include "check.h"
+#include "render/png.h"
+#include "render/sheet.h"
 #include "files.h"
 #include "render/render.h"
 #include "render/scene.h"
@@ -100,6 +106,57 @@ static void test_frames(const Model *m) {
   render_free(r);
 }
 
+/* --- the golden image ------------------------------------------------------------------ */
+
+/* Regenerate after an intended change of the picture (and look at it first):
+ *   CTBARIG_REGEN_GOLDEN=1 build/test_render   (from the source tree)
+ * writes the frame to GOLDEN instead of comparing with it. */
+#define GOLDEN "tests/data/render/golden_ctba_320x180.png"
+#define GOLDEN_MEAN 0.5   /* mean |difference| per channel, 0..255 */
+#define GOLDEN_OFF 40     /* a pixel is off when a channel differs by more than this ... */
+#define GOLDEN_FRAC 0.002 /* ... and at most this fraction of the pixels may be off */
+
+static void test_golden(Model *m) {
+  const ModelRender saved = m->render;
+  m->render.width = 320, m->render.height = 180;
+  char err[512] = "";
+  Renderer *r = render_create(m, NULL, err, sizeof err);
+  Pose *p = design(m);
+  const unsigned char *px = NULL;
+  CHECK(r && render_image(r, p, 0.0, NULL, &px, err, sizeof err) == 0);
+  const int n = 320 * 180;
+  if (px && getenv("CTBARIG_REGEN_GOLDEN")) {
+    CHECK(render_png_write(GOLDEN, px, 320, 180, 9, err, sizeof err) == 0);
+    printf("golden image written to %s\n", GOLDEN);
+  }
+  unsigned char *gold = NULL;
+  int w = 0, h = 0;
+  const int read = px && render_png_read(GOLDEN, &gold, &w, &h, err, sizeof err) == 0;
+  if (!read) fprintf(stderr, "golden: %s\n", err);
+  CHECK(read && w == 320 && h == 180);
+  if (read && w == 320 && h == 180) {
+    double sum = 0;
+    long off = 0;
+    for (int i = 0; i < n; i++) {
+      int worst = 0;
+      for (int k = 0; k < 3; k++) {
+        const int d = abs(px[4 * i + k] - gold[4 * i + k]);
+        sum += d;
+        if (d > worst) worst = d;
+      }
+      off += worst > GOLDEN_OFF;
+    }
+    const double mean = sum / (3.0 * n);
+    printf("golden: mean |difference| %.4f, %ld of %d pixels off by more than %d\n", mean, off, n, GOLDEN_OFF);
+    CHECK(mean < GOLDEN_MEAN);
+    CHECK(off <= (long)(GOLDEN_FRAC * n));
+  }
+  free(gold);
+  free(p);
+  render_free(r);
+  m->render = saved;
+}
+
 /* --- the command line ------------------------------------------------------------------- */
 
 static char tmpdir[256];
@@ -142,6 +199,61 @@ static void check_png_size(const char *path, int w, int h) {
   png_image_free(&img);
 }
 
+/* DIR/frames/contact_sheet.png: k tiles of frames w x h, and not blank. */
+static void check_sheet(const char *out, int k, int w, int h) {
+  char path[600], err[512];
+  int sw, sh, gw = 0, gh = 0;
+  unsigned char *px = NULL;
+  snprintf(path, sizeof path, "%s/%s/frames/contact_sheet.png", tmpdir, out);
+  sheet_size(k, w, h, &sw, &sh);
+  CHECK(sw == (k < 3 ? k : 3) * (w / 3) + 4 * ((k < 3 ? k : 3) + 1));
+  const int read = render_png_read(path, &px, &gw, &gh, err, sizeof err) == 0;
+  if (!read) fprintf(stderr, "%s\n", err);
+  CHECK(read && gw == sw && gh == sh);
+  if (read) {
+    static const double white[3] = {1, 1, 1};
+    const long busy = differing(px, gw * gh, white);
+    printf("contact sheet %s: %d x %d px, %ld pixels differ from the background\n", out, gw, gh, busy);
+    CHECK(busy > (long)gw * gh / 20);
+  }
+  free(px);
+}
+
+/* The key frames: first, last, the extremes, then the middles of the widest gaps. */
+static void test_pick(void) {
+  const double v[11] = {0, 1, 2, 5, 2, 0, -2, -7, -2, 0, NAN};
+  int pick[SHEET_FRAMES];
+  CHECK(sheet_pick(v, 11, 6, pick) == 6);
+  static const int want[6] = {0, 1, 3, 5, 7, 10}; /* 0, 10, max 3, min 7; gap 3..7 -> 5; then 0..3 (first) -> 1 */
+  for (int i = 0; i < 6; i++) CHECK(pick[i] == want[i]);
+  CHECK(sheet_pick(v, 2, 6, pick) == 2 && pick[0] == 0 && pick[1] == 1);
+  CHECK(sheet_pick(NULL, 1, 6, pick) == 1 && pick[0] == 0);
+}
+
+/* --video: without ffmpeg on PATH a warning (stderr and run.log), the frames and exit 0; with
+ * ffmpeg (only if this machine has it) frames/video.mp4. */
+static void test_video(void) {
+  char dir[300], path[700];
+  CHECK(run("PATH=/nonexistent", "v", "--video") == 0);
+  snprintf(dir, sizeof dir, "%s/v/frames", tmpdir);
+  CHECK(exists(dir, "frame_000003.png") && exists(dir, "contact_sheet.png") && !exists(dir, "video.mp4"));
+  snprintf(path, sizeof path, "%s/log", tmpdir);
+  char *log = read_file(path);
+  CHECK(log && strstr(log, "warning: no video: ffmpeg is not on PATH"));
+  free(log);
+  snprintf(path, sizeof path, "%s/v/run.log", tmpdir);
+  log = read_file(path);
+  CHECK(log && strstr(log, "warning: no video: ffmpeg is not on PATH"));
+  free(log);
+  if (system("command -v ffmpeg >/dev/null 2>&1") == 0) {
+    CHECK(run("", "w", "--video") == 0);
+    snprintf(dir, sizeof dir, "%s/w/frames", tmpdir);
+    CHECK(exists(dir, "video.mp4"));
+  } else {
+    printf("no ffmpeg on PATH: the video itself is not tested\n");
+  }
+}
+
 static void test_cli(void) {
   char dir[300], a[700], b[700];
   CHECK(run("", "a", "--frames") == 0);
@@ -165,6 +277,9 @@ static void test_cli(void) {
   CHECK(run("", "d", "--frames --set 'render={width: 320, height: 200, camera: top}'") == 0);
   snprintf(a, sizeof a, "%s/d/frames/frame_000002.png", tmpdir);
   check_png_size(a, 320, 200);
+  check_sheet("a", 3, 1280, 720);
+  check_sheet("d", 3, 320, 200);
+  test_video();
 }
 
 static void test_errors(void) {
@@ -208,8 +323,10 @@ int main(void) {
   if (m) {
     test_scene(m);
     test_frames(m);
+    test_golden(m);
   }
   model_free(m);
+  test_pick();
   test_cli();
   test_errors();
   char cmd[300];

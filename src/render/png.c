@@ -62,3 +62,26 @@ int render_png_write(const char *path, const unsigned char *rgba, int width, int
   free(rows);
   return rc;
 }
+
+int render_png_read(const char *path, unsigned char **rgba, int *width, int *height, char *err, size_t errlen) {
+  png_image img;
+  memset(&img, 0, sizeof img);
+  img.version = PNG_IMAGE_VERSION;
+  *rgba = NULL;
+  if (!png_image_begin_read_from_file(&img, path)) {
+    snprintf(err, errlen, "cannot read %.900s: %s", path, img.message);
+    return -1;
+  }
+  img.format = PNG_FORMAT_RGBA;
+  const size_t stride = (size_t)img.width * 4;
+  unsigned char *px = malloc(stride * img.height);
+  /* a negative row stride: the bottom row first in the buffer */
+  if (!px || !png_image_finish_read(&img, NULL, px, -(png_int_32)stride, NULL)) {
+    snprintf(err, errlen, px ? "cannot read %.900s: %s" : "out of memory for %.900s%s", path, px ? img.message : "");
+    png_image_free(&img);
+    free(px);
+    return -1;
+  }
+  *rgba = px, *width = (int)img.width, *height = (int)img.height;
+  return 0;
+}

@@ -1,7 +1,8 @@
 /* render.c: the frame driver. Per frame: the scene at the bodies' poses (scene.c), drawn by
  * gl.c, then the overlay on the CPU: a caption (rig, simulated time, the rig's main channels:
  * the x and first y of its first plot, e.g. roll angle and roll torque for wheel travel), the
- * twist legend of the beams and the triad's axis letters, then the PNG (png.c). */
+ * twist legend of the beams and the triad's axis letters, then the PNG (png.c). At the end
+ * (render_finish) the contact sheet of a few key frames (sheet.c). */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -14,6 +15,7 @@
 #include "render/gl.h"
 #include "render/png.h"
 #include "render/render.h"
+#include "render/sheet.h"
 
 struct Renderer {
   const Model *m;
@@ -25,6 +27,8 @@ struct Renderer {
   int count;
   double next_t;     /* fps > 0: simulated time of the next frame */
   double seconds;
+  double *t, *value; /* per frame written: simulated time, main channel (NaN if none) */
+  int cap;
 };
 
 static double wall_clock(void) {
@@ -81,6 +85,8 @@ void render_free(Renderer *r) {
   if (!r) return;
   gl_context_free(r->gl);
   scene_free(&r->scene);
+  free(r->t);
+  free(r->value);
   free(r);
 }
 
@@ -169,6 +175,28 @@ static void triad_letters(Renderer *r, FontImage *img) {
   }
 }
 
+/* The main channel (the first plot's first y, as in the caption) in the last row of ch. */
+static double main_value(const Renderer *r, const Channels *ch) {
+  const int c = ch && ch->rows && r->m->nplot > 0 ? channels_find(ch, r->m->plot[0].y[0]) : -1;
+  return c < 0 ? NAN : ch->data[(ch->rows - 1) * (size_t)ch->nchan + (size_t)c];
+}
+
+static int remember(Renderer *r, double t, const Channels *ch, char *err, size_t errlen) {
+  if (r->count == r->cap) {
+    const int cap = r->cap ? 2 * r->cap : 64;
+    double *nt = realloc(r->t, (size_t)cap * sizeof *nt);
+    if (nt) r->t = nt;
+    double *nv = nt ? realloc(r->value, (size_t)cap * sizeof *nv) : NULL;
+    if (!nv) {
+      snprintf(err, errlen, "out of memory for the frame list");
+      return -1;
+    }
+    r->value = nv, r->cap = cap;
+  }
+  r->t[r->count] = t, r->value[r->count] = main_value(r, ch);
+  return 0;
+}
+
 /* --- frames ----------------------------------------------------------------------------- */
 
 int render_image(Renderer *r, const Pose *pose, double t, const Channels *ch, const unsigned char **rgba, char *err,
@@ -203,9 +231,17 @@ int render_frame(void *renderer, const SimData *d, const Channels *ch, char *err
   char path[1200];
   if (render_image(r, d->pose, d->t, ch, &px, err, errlen)) return -1;
   snprintf(path, sizeof path, "%s/frame_%06d.png", r->dir, r->count + 1);
-  if (render_png_write(path, px, r->m->render.width, r->m->render.height, r->m->render.png_level, err, errlen))
+  if (render_png_write(path, px, r->m->render.width, r->m->render.height, r->m->render.png_level, err, errlen) ||
+      remember(r, d->t, ch, err, errlen))
     return -1;
   r->count++;
   r->seconds += wall_clock() - start;
   return 0;
+}
+
+int render_finish(Renderer *r, char *err, size_t errlen) {
+  if (!r->dir[0] || r->count == 0) return 0;
+  int pick[SHEET_FRAMES];
+  const int k = sheet_pick(r->value, r->count, SHEET_FRAMES, pick);
+  return sheet_write(r->dir, pick, k, r->t, r->m->render.background, r->m->render.png_level, err, errlen);
 }

@@ -23,6 +23,11 @@ void render_free(Renderer *r);
  * Its signature is a ScenarioFrame's (scenario.h). */
 int render_frame(void *renderer, const SimData *d, const Channels *ch, char *err, size_t errlen);
 
+/* After the last frame: dir/contact_sheet.png of up to six key frames (sheet.h: the first, the
+ * last, the main channel's extremes, then evenly between), labelled with their simulated
+ * time. Nothing without frames. 0, or -1 with err. */
+int render_finish(Renderer *r, char *err, size_t errlen);
+
 /* Draws the bodies at `pose` with the caption of time t and the last row of ch (may be NULL)
  * into memory: *rgba is width x height RGBA, rows bottom-up, valid until the next call. */
 int render_image(Renderer *r, const Pose *pose, double t, const Channels *ch, const unsigned char **rgba, char *err,
