@@ -32,6 +32,8 @@ pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 # OpenGL 3.3 core in an off-screen OSMesa context (libosmesa6, llvmpipe: no GPU, no display).
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+# Meshes from assets/ (src/model/mesh.c).
+pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 
 # Everything but main.c is one library, so the tests link the same code the CLI runs.
 file(GLOB CTBARIG_C_SOURCES CONFIGURE_DEPENDS
@@ -42,7 +44,7 @@ target_include_directories(ctbacore PUBLIC src)
 # Bullet's headers are only seen by the one C++ bridge file.
 set_source_files_properties(src/physics/bullet.cc PROPERTIES
   COMPILE_OPTIONS "-Wno-unused-parameter;-Wno-deprecated-copy;-Wno-class-memaccess")
-target_link_libraries(ctbacore PUBLIC PkgConfig::BULLET PkgConfig::YAML PkgConfig::JANSSON PkgConfig::LAPACKE
+target_link_libraries(ctbacore PUBLIC PkgConfig::ASSIMP PkgConfig::BULLET PkgConfig::YAML PkgConfig::JANSSON PkgConfig::LAPACKE
   PkgConfig::PLPLOT PkgConfig::PNG PkgConfig::OSMESA m)
 
 add_executable(ctbarig src/main.c)

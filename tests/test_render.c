@@ -315,6 +315,47 @@ static void test_errors(void) {
   free(rig);
 }
 
+/* Meshes from assets/ (assimp): a brake drum OBJ on each knuckle adds its 128 triangles per
+ * wheel to the scene, moving with the knuckle; a missing mesh is an error at its line. */
+static void test_meshes(void) {
+  char rig[400], missing[400];
+  snprintf(rig, sizeof rig, "%s/meshes.yaml", tmpdir);
+  snprintf(missing, sizeof missing, "%s/missing.yaml", tmpdir);
+  const char *head = "rig: m\nmodel: !include " CTBARIG_SOURCE_DIR "/rigs/ctba_reference.yaml\n"
+                     "test: {type: wheel_travel, travel: opposite, amplitude: 10, points: 3, period: 0.1, step: 0.002,\n"
+                     "       settle: {velocity: 1, angular_velocity: 1, max_time: 1.0}}\n";
+  char text[2000];
+  snprintf(text, sizeof text, "%srender:\n  meshes:\n    - {part: axle.knuckle_L, file: %s/assets/meshes/brake_drum.obj, offset: [0, -40, 0]}\n"
+           "    - {part: axle.knuckle_R, file: %s/assets/meshes/brake_drum.obj, offset: [0, 40, 0], colour: [90, 90, 90]}\n",
+           head, CTBARIG_SOURCE_DIR, CTBARIG_SOURCE_DIR);
+  write_file(rig, text);
+  snprintf(text, sizeof text, "%srender:\n  meshes:\n    - {part: axle.knuckle_L, file: no_such_drum.obj}\n", head);
+  write_file(missing, text);
+  Model *with = rig_compile(rig, NULL, 0), *without = rig_compile(RIG, NULL, 0);
+  CHECK(with && without && with->render.nmesh == 2 && with->render.mesh[0].ntri == 128);
+  if (with && without) {
+    Scene a, b;
+    scene_init(&a), scene_init(&b);
+    Pose *pa = design(with), *pb = design(without);
+    CHECK(scene_build(with, pa, 1.0, &a) == 0 && scene_build(without, pb, 1.0, &b) == 0);
+    printf("meshes: %d triangles with two brake drums, %d without\n", a.ntri / 3, b.ntri / 3);
+    CHECK(a.ntri - b.ntri == 3 * 256);
+    free(pa), free(pb);
+    scene_free(&a), scene_free(&b);
+  }
+  model_free(with), model_free(without);
+  char cmd[1200], errpath[400];
+  snprintf(errpath, sizeof errpath, "%s/missing.err", tmpdir);
+  snprintf(cmd, sizeof cmd, "%s run %s --frames --out %s/missing_out 2> %s", CTBARIG_BINARY, missing, tmpdir, errpath);
+  const int status = system(cmd);
+  char *err = read_file(errpath), want[600];
+  snprintf(want, sizeof want, "missing.yaml:7:36: cannot read mesh '%s/no_such_drum.obj'", tmpdir);
+  if (!err || !strstr(err, want)) fprintf(stderr, "missing mesh: got '%s', want '%s'\n", err ? err : "", want);
+  CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 2 && err && strstr(err, want));
+  CHECK(!exists(tmpdir, "missing_out"));
+  free(err);
+}
+
 int main(void) {
   snprintf(tmpdir, sizeof tmpdir, "/tmp/ctbarig_test_render_XXXXXX");
   CHECK(mkdtemp(tmpdir) != NULL);
@@ -329,6 +370,7 @@ int main(void) {
   test_pick();
   test_cli();
   test_errors();
+  test_meshes();
   char cmd[300];
   snprintf(cmd, sizeof cmd, "rm -rf %s", tmpdir);
   if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", tmpdir);

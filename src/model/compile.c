@@ -261,6 +261,8 @@ void model_free(Model *m) {
   free(m->load);
   free(m->force);
   free(m->point);
+  for (int i = 0; m->render.mesh && i < m->render.nmesh; i++) free(m->render.mesh[i].p), free(m->render.mesh[i].n);
+  free(m->render.mesh);
   free(m);
 }
 

@@ -13,9 +13,11 @@
  *     png_level: 2                 # zlib level of the frames, 1 (fast) .. 9 (small) */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "model/compile.h"
+#include "model/mesh.h"
 
 static void render_defaults(ModelRender *r) {
   memset(r, 0, sizeof *r);
@@ -66,9 +68,56 @@ static int background(Compiler *c, const SpecNode *block, ModelRender *r) {
   return 0;
 }
 
+/* A path in the rig file, relative to the file that holds it. */
+static void rig_relative(const Compiler *c, const SpecNode *node, char *out, size_t len) {
+  const char *file = node->file ? node->file : spec_file(c->spec);
+  const char *slash = strrchr(file, '/');
+  if (node->text[0] == '/' || !slash) snprintf(out, len, "%s", node->text);
+  else snprintf(out, len, "%.*s/%s", (int)(slash - file), file, node->text);
+}
+
+/* `meshes: [{part, file, scale, offset, rotation, colour}, ...]`: each file loaded now, so a
+ * missing or unreadable mesh is an error at its line, before anything runs. */
+static int meshes(Compiler *c, const SpecNode *block, ModelRender *r) {
+  static const char *const keys[] = {"part", "file", "scale", "offset", "rotation", "colour", NULL};
+  const SpecNode *list = compile_seq(c, block, "meshes", 0);
+  if (!list) return spec_get(block, "meshes") ? -1 : 0;
+  r->mesh = calloc((size_t)list->n, sizeof *r->mesh);
+  if (!r->mesh) return spec_fail(c->err, c->spec, list, "out of memory");
+  for (int i = 0; i < list->n; i++) {
+    const SpecNode *item = list->items[i];
+    ModelMesh *mesh = &r->mesh[r->nmesh++];
+    const char *part;
+    double scale = 1.0, off[3] = {0, 0, 0}, rot[3] = {0, 0, 0}, rgb[3] = {160, 160, 170};
+    if (spec_check_keys(c->spec, item, "mesh", keys, c->err) || spec_string(c->spec, item, "part", 1, &part, c->err) ||
+        compile_positive(c, item, "scale", 0, 0, &scale) < 0 || spec_vector(c->spec, item, "offset", 0, 3, off, c->err) < 0 ||
+        spec_vector(c->spec, item, "rotation", 0, 3, rot, c->err) < 0 ||
+        spec_vector(c->spec, item, "colour", 0, 3, rgb, c->err) < 0)
+      return -1;
+    mesh->body = model_find_body(c->m, part);
+    if (mesh->body < 0) {
+      char msg[200];
+      snprintf(msg, sizeof msg, "no part '%s' (a body, e.g. axle.trailing_arm_L or axle.knuckle_L)", part);
+      return compile_fail_at(c, item, "part", msg);
+    }
+    const SpecNode *file = spec_get(item, "file");
+    if (!file || file->kind != SPEC_SCALAR) return spec_fail(c->err, c->spec, item, "a mesh needs 'file' (OBJ, STL, glTF)");
+    rig_relative(c, file, mesh->file, sizeof mesh->file);
+    for (int k = 0; k < 3; k++) mesh->colour[k] = (float)(rgb[k] / 255.0);
+    Pose place; /* the mesh's frame in the body's: offset (mm) and a rotation vector (deg) */
+    v3_scale(place.p, off, MM);
+    v3_scale(rot, rot, DEG);
+    q_from_rotvec(place.q, rot);
+    char msg[400];
+    if (mesh_load(mesh->file, scale * MM, &place, &mesh->ntri, &mesh->p, &mesh->n, msg, sizeof msg))
+      return compile_fail_at(c, item, "file", msg);
+  }
+  return 0;
+}
+
 int compile_render(Compiler *c, const SpecNode *root) {
   static const char *const keys[] = {"width", "height", "fps", "camera", "deformation_scale",
-                                     "background", "png_level", NULL};
+                                     "background", "png_level", "meshes", NULL};
   ModelRender *r = &c->m->render;
   render_defaults(r);
   const SpecNode *block = spec_get(root, "render");
@@ -79,7 +128,7 @@ int compile_render(Compiler *c, const SpecNode *root) {
       compile_positive(c, block, "fps", 0, 1, &r->fps) < 0 ||
       spec_number(c->spec, block, "deformation_scale", 0, &r->deformation_scale, c->err) < 0 ||
       spec_int(c->spec, block, "png_level", 0, &r->png_level, c->err) < 0 ||
-      camera(c, block, r) || background(c, block, r))
+      camera(c, block, r) || background(c, block, r) || meshes(c, block, r))
     return -1;
   if (r->width < 64 || r->width > 4096 || r->height < 64 || r->height > 4096)
     return compile_fail_at(c, block, r->width < 64 || r->width > 4096 ? "width" : "height",

@@ -199,7 +199,18 @@ typedef struct {
   double deformation_scale; /* displacements from the design pose are drawn this many times */
   double background[3];  /* 0..1 RGB */
   int png_level;         /* zlib level of the frames, 1..9 */
+  int nmesh;             /* meshes from assets/ drawn with a body (render: meshes:) */
+  struct ModelMesh *mesh;
 } ModelRender;
+
+/* A mesh file loaded with assimp when the rig is compiled, drawn moving with its body. */
+typedef struct ModelMesh {
+  int body;
+  char file[1024];
+  float colour[3];       /* 0..1 */
+  int ntri;
+  float *p, *n;          /* 9 * ntri: vertex positions (m) and normals, in the body's coordinates */
+} ModelMesh;
 
 typedef struct {
   char rig[MODEL_NAME];  /* rig name */

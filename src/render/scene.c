@@ -409,6 +409,20 @@ static int beam(const Model *m, const ModelBeam *b, const Pose *real, const Pose
   return 0;
 }
 
+/* A mesh from assets/ with its body's drawn pose. */
+static void mesh(const ModelMesh *me, const Pose *T, Scene *s) {
+  for (int t = 0; t < me->ntri; t++) {
+    double p[3][3], n[3][3];
+    for (int v = 0; v < 3; v++) {
+      const float *pp = me->p + 9 * t + 3 * v, *nn = me->n + 9 * t + 3 * v;
+      const double x[3] = {pp[0], pp[1], pp[2]}, d[3] = {nn[0], nn[1], nn[2]};
+      pose_apply(p[v], T, x);
+      q_rotate(n[v], T->q, d);
+    }
+    shapes_tri(s, p, n, me->colour);
+  }
+}
+
 int scene_build(const Model *m, const Pose *pose, double scale, Scene *s) {
   Pose *drawn = malloc((size_t)m->nbody * sizeof *drawn);
   if (!drawn) return -1;
@@ -423,6 +437,7 @@ int scene_build(const Model *m, const Pose *pose, double scale, Scene *s) {
     else if (fe->type == FORCE_DAMPER) damper(m, &fe->damper, drawn, s);
     else if (fe->type == FORCE_BUSH) bush(&fe->bush, drawn, s);
   }
+  for (int i = 0; i < m->render.nmesh; i++) mesh(&m->render.mesh[i], &drawn[m->render.mesh[i].body], s);
   int rc = 0;
   for (int b = 0; b < m->nbeam && rc == 0; b++) rc = beam(m, &m->beam[b], pose, drawn, s);
   free(drawn);

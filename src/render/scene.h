@@ -58,7 +58,8 @@ void scene_part_colour(ScenePart part, float rgb[3]);
 void scene_scaled_poses(const Model *m, const Pose *pose, double scale, Pose *out);
 
 /* Every part of the model with its bodies at `pose` (as simulated; drawn at
- * scene_scaled_poses(scale)): wheels, trailing arms, springs, dampers, bushes and beams (a
+ * scene_scaled_poses(scale)): wheels, trailing arms, springs, dampers, bushes, the rig's
+ * meshes (render: meshes:, with their bodies) and beams (a
  * thin-walled beam as its profile swept along the node frames, coloured by its twist from the
  * design pose, unscaled). 0, or -1 when out of memory. */
 int scene_build(const Model *m, const Pose *pose, double scale, Scene *s);
