@@ -87,6 +87,9 @@ int compile_table_node(Compiler *c, const SpecNode *node, double x_scale, double
 /* Three laws [x, y, z] at map[key], each a number or a table. */
 int compile_law3(Compiler *c, const SpecNode *map, const char *key, double x_scale, double y_scale, Law law[3]);
 int compile_ctba(Compiler *c, const SpecNode *model);
+/* The path a scalar node of the rig file names, relative to the file that holds the node
+ * (the rig file or an included one); absolute paths as they are. */
+void compile_rig_path(const Compiler *c, const SpecNode *node, char *out, size_t len);
 /* The rig file's `outputs:` and `compare:` blocks (after the test: defaults depend on it). */
 int compile_outputs(Compiler *c, const SpecNode *root);
 int compile_test(Compiler *c, const SpecNode *root);

@@ -94,15 +94,12 @@ static int compile_plots(Compiler *c, const SpecNode *outputs) {
   return 0;
 }
 
-/* A path in the rig file, relative to the file that holds it. Whether it can be read is
+/* A path in the rig file (compile_rig_path). Whether it can be read is
  * checked when a run compares (so that export-ccx can make a missing reference): *where gets
  * the "FILE:LINE:COL: " prefix for that message. */
 static int rig_path(Compiler *c, const SpecNode *node, char *out, size_t len, char *where, size_t wlen) {
   if (node->kind != SPEC_SCALAR || !node->text[0]) return spec_fail(c->err, c->spec, node, "expected a file path");
-  const char *file = node->file ? node->file : spec_file(c->spec);
-  const char *slash = strrchr(file, '/');
-  if (node->text[0] == '/' || !slash) snprintf(out, len, "%s", node->text);
-  else snprintf(out, len, "%.*s/%s", (int)(slash - file), file, node->text);
+  compile_rig_path(c, node, out, len);
   SpecError e;
   spec_fail(&e, c->spec, node, "x");
   snprintf(where, wlen, "%.*s", (int)(strlen(e.msg) - 1), e.msg); /* "FILE:LINE:COL: " */

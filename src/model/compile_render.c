@@ -68,14 +68,6 @@ static int background(Compiler *c, const SpecNode *block, ModelRender *r) {
   return 0;
 }
 
-/* A path in the rig file, relative to the file that holds it. */
-static void rig_relative(const Compiler *c, const SpecNode *node, char *out, size_t len) {
-  const char *file = node->file ? node->file : spec_file(c->spec);
-  const char *slash = strrchr(file, '/');
-  if (node->text[0] == '/' || !slash) snprintf(out, len, "%s", node->text);
-  else snprintf(out, len, "%.*s/%s", (int)(slash - file), file, node->text);
-}
-
 /* `meshes: [{part, file, scale, offset, rotation, colour}, ...]`: each file loaded now, so a
  * missing or unreadable mesh is an error at its line, before anything runs. */
 static int meshes(Compiler *c, const SpecNode *block, ModelRender *r) {
@@ -102,7 +94,7 @@ static int meshes(Compiler *c, const SpecNode *block, ModelRender *r) {
     }
     const SpecNode *file = spec_get(item, "file");
     if (!file || file->kind != SPEC_SCALAR) return spec_fail(c->err, c->spec, item, "a mesh needs 'file' (OBJ, STL, glTF)");
-    rig_relative(c, file, mesh->file, sizeof mesh->file);
+    compile_rig_path(c, file, mesh->file, sizeof mesh->file);
     for (int k = 0; k < 3; k++) mesh->colour[k] = (float)(rgb[k] / 255.0);
     Pose place; /* the mesh's frame in the body's: offset (mm) and a rotation vector (deg) */
     v3_scale(place.p, off, MM);

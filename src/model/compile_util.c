@@ -223,3 +223,10 @@ void compile_lump(Compiler *c, const BeamElement *e, double rho, double A, doubl
     for (int k = 0; k < 3; k++) b->inertia[k] += add[1 + k];
   }
 }
+
+void compile_rig_path(const Compiler *c, const SpecNode *node, char *out, size_t len) {
+  const char *file = node->file ? node->file : spec_file(c->spec);
+  const char *slash = strrchr(file, '/');
+  if (node->text[0] == '/' || !slash) snprintf(out, len, "%s", node->text);
+  else snprintf(out, len, "%.*s/%s", (int)(slash - file), file, node->text);
+}

@@ -502,21 +502,26 @@ int ccx_write_beam(FILE *f, const CcxBeamJob *job, CcxMeshInfo *info, char *err,
   return rc;
 }
 
-int ccx_write_beam_file(const char *dir, const char *job, const CcxBeamJob *bj, CcxMeshInfo *info, char *err,
-                        size_t errlen) {
-  char path[4096];
-  snprintf(path, sizeof path, "%s/%s.inp", dir, job);
+FILE *ccx_deck_open(const char *dir, const char *job, char *path, size_t len, char *err, size_t errlen) {
+  snprintf(path, len, "%s/%s.inp", dir, job);
   FILE *f = fopen(path, "w");
-  if (!f) {
-    snprintf(err, errlen, "%s: cannot write: %s", path, strerror(errno));
-    return -1;
-  }
-  int rc = ccx_write_beam(f, bj, info, err, errlen);
+  if (!f) snprintf(err, errlen, "%s: cannot write: %s", path, strerror(errno));
+  return f;
+}
+
+int ccx_deck_close(FILE *f, const char *path, int rc, char *err, size_t errlen) {
   if (fclose(f) != 0 && !rc) {
     snprintf(err, errlen, "%s: write failed: %s", path, strerror(errno));
     rc = -1;
   }
   return rc;
+}
+
+int ccx_write_beam_file(const char *dir, const char *job, const CcxBeamJob *bj, CcxMeshInfo *info, char *err,
+                        size_t errlen) {
+  char path[4096];
+  FILE *f = ccx_deck_open(dir, job, path, sizeof path, err, errlen);
+  return f ? ccx_deck_close(f, path, ccx_write_beam(f, bj, info, err, errlen), err, errlen) : -1;
 }
 
 int ccx_write_shell_beam(FILE *f, const CcxBeamJob *job, const double hub0[3], CcxShellParts *parts, char *err,

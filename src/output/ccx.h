@@ -65,6 +65,11 @@ typedef struct {
  * The same job always gives the same bytes. info may be NULL. 0, or -1 with a message. */
 int ccx_write_beam(FILE *f, const CcxBeamJob *job, CcxMeshInfo *info, char *err, size_t errlen);
 
+/* dir/job.inp opened for writing (its path into path), or NULL with a message. */
+FILE *ccx_deck_open(const char *dir, const char *job, char *path, size_t len, char *err, size_t errlen);
+/* Closes a deck opened by ccx_deck_open; rc is the writer's result, a failed close makes it -1. */
+int ccx_deck_close(FILE *f, const char *path, int rc, char *err, size_t errlen);
+
 /* ccx_write_beam into dir/job.inp. */
 int ccx_write_beam_file(const char *dir, const char *job, const CcxBeamJob *bj, CcxMeshInfo *info,
                         char *err, size_t errlen);

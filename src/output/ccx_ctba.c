@@ -259,18 +259,8 @@ int ccx_write_ctba(FILE *f, const CcxCtbaJob *job, CcxCtbaInfo *info, char *err,
 int ccx_write_ctba_file(const char *dir, const char *name, const CcxCtbaJob *job, CcxCtbaInfo *info, char *err,
                         size_t errlen) {
   char path[4096];
-  snprintf(path, sizeof path, "%s/%s.inp", dir, name);
-  FILE *f = fopen(path, "w");
-  if (!f) {
-    snprintf(err, errlen, "%s: cannot write: %s", path, strerror(errno));
-    return -1;
-  }
-  int rc = ccx_write_ctba(f, job, info, err, errlen);
-  if (fclose(f) != 0 && !rc) {
-    snprintf(err, errlen, "%s: write failed: %s", path, strerror(errno));
-    rc = -1;
-  }
-  return rc;
+  FILE *f = ccx_deck_open(dir, name, path, sizeof path, err, errlen);
+  return f ? ccx_deck_close(f, path, ccx_write_ctba(f, job, info, err, errlen), err, errlen) : -1;
 }
 
 int ccx_read_ctba_step(const char *dat_path, const CcxCtbaInfo *info, int step, CcxCtbaStep *out, char *err,

@@ -41,6 +41,21 @@ int export_ccx_stations(const ModelBeam *b, CcxStation *station, int max, int *n
   return 0;
 }
 
+int export_ccx_beam_shell(const ModelBeam *b, double mesh_size, CcxStation *station, CcxBeamJob *j, char *err,
+                          size_t errlen) {
+  if (export_ccx_stations(b, station, CCX_EXPORT_STATIONS, &j->nstation, err, errlen)) return -1;
+  j->station = station;
+  v3_copy(j->origin, b->frame.p);
+  q_axis(j->ex, b->frame.q, 0);
+  q_axis(j->ey, b->frame.q, 1);
+  q_axis(j->ez, b->frame.q, 2);
+  j->E = b->E;
+  j->nu = b->nu;
+  j->density = b->density;
+  j->mesh_size = mesh_size;
+  return 0;
+}
+
 int export_ccx_job(const Model *m, int nmodes, double mesh_size, CcxExport *x, char *err, size_t errlen) {
   memset(x, 0, sizeof *x);
   x->beam = -1;
@@ -58,16 +73,7 @@ int export_ccx_job(const Model *m, int nmodes, double mesh_size, CcxExport *x, c
       return -1;
     }
   CcxBeamJob *j = &x->job;
-  if (export_ccx_stations(b, x->station, CCX_EXPORT_STATIONS, &j->nstation, err, errlen)) return -1;
-  j->station = x->station;
-  v3_copy(j->origin, b->frame.p);
-  q_axis(j->ex, b->frame.q, 0);
-  q_axis(j->ey, b->frame.q, 1);
-  q_axis(j->ez, b->frame.q, 2);
-  j->E = b->E;
-  j->nu = b->nu;
-  j->density = b->density;
-  j->mesh_size = mesh_size;
+  if (export_ccx_beam_shell(b, mesh_size, x->station, j, err, errlen)) return -1;
   pose_apply(j->hub, &m->body[end].pose0, m->body[end].anchor); /* on the axis */
   j->nmodes = nmodes;
   if (nmodes > 0) return 0;

@@ -23,6 +23,11 @@ typedef struct {
  * 0, or -1 with a message. */
 int export_ccx_stations(const ModelBeam *b, CcxStation *station, int max, int *n, char *err, size_t errlen);
 
+/* The shell of thin-walled beam b in a job: its stations (into station[CCX_EXPORT_STATIONS]),
+ * its frame, material and the mesh size (m); hub, loads and steps are the caller's. 0 or -1. */
+int export_ccx_beam_shell(const ModelBeam *b, double mesh_size, CcxStation *station, CcxBeamJob *j, char *err,
+                          size_t errlen);
+
 /* The first thin-walled beam of the model as a shell job: stations from its regions, its
  * start clamped (the model must clamp BEAM.start and nothing else), the test's loads on
  * BEAM.end at the hub (the end node), or nmodes > 0 for a *FREQUENCY step. mesh_size in m.

@@ -12,6 +12,8 @@
  * toe and camber from the knuckle's spin axis). */
 #include "output/export_ccx_ctba.h"
 
+#include "util/fit.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -122,16 +124,7 @@ int export_ccx_ctba_job(const Model *m, double mesh_size, CcxCtbaExport *x, char
   CcxCtbaJob *j = &x->job;
   j->start_side = rs == arm[0] ? 0 : 1;
   CcxBeamJob *bj = &j->beam;
-  if (export_ccx_stations(b, x->station, CCX_EXPORT_STATIONS, &bj->nstation, err, errlen)) return -1;
-  bj->station = x->station;
-  v3_copy(bj->origin, b->frame.p);
-  q_axis(bj->ex, b->frame.q, 0);
-  q_axis(bj->ey, b->frame.q, 1);
-  q_axis(bj->ez, b->frame.q, 2);
-  bj->E = b->E;
-  bj->nu = b->nu;
-  bj->density = b->density;
-  bj->mesh_size = mesh_size;
+  if (export_ccx_beam_shell(b, mesh_size, x->station, bj, err, errlen)) return -1;
   world_point(m, start, m->body[start].anchor, j->beam_start);
   world_point(m, end, m->body[end].anchor, bj->hub);
   x->gravity = v3_norm(m->test.gravity) > 0.0;
@@ -174,20 +167,6 @@ static void point_from_step(const CcxCtbaExport *x, const CcxCtbaStep *st, doubl
   }
   p->roll = atan((p->z[0] - p->z[1]) / x->track);
   p->torque = (p->force[0] - p->force[1]) * x->track / 2.0;
-}
-
-typedef struct {
-  double sx, sy, sxx, sxy;
-  int n;
-} Fit;
-
-static void fit_add(Fit *f, double x, double y) {
-  f->sx += x, f->sy += y, f->sxx += x * x, f->sxy += x * y, f->n++;
-}
-
-static double fit_slope(const Fit *f) {
-  const double den = f->n * f->sxx - f->sx * f->sx;
-  return (f->n >= 2 && den > 0.0) ? (f->n * f->sxy - f->sx * f->sy) / den : NAN;
 }
 
 int export_ccx_ctba_result(const CcxCtbaExport *x, const CcxCtbaInfo *info, const char *dat_path, CcxCtbaPoint *points,

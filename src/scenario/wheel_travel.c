@@ -21,6 +21,7 @@
 
 #include "channels/wheel_channels.h"
 #include "scenario/scenario.h"
+#include "util/fit.h"
 
 #define RAD2DEG (180.0 / M_PI)
 
@@ -63,15 +64,12 @@ static void record(const Model *m, const SimData *d, const WheelChannels *wc, Ch
 
 /* Least-squares slope of y over x (columns of the channel table). */
 static double slope(const Channels *ch, int (*pick)(const double *row, double *x, double *y)) {
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  int n = 0;
+  Fit f = {0, 0, 0, 0, 0};
   for (size_t r = 0; r < ch->rows; r++) {
     double x, y;
-    if (!pick(ch->data + r * (size_t)ch->nchan, &x, &y)) continue;
-    sx += x, sy += y, sxx += x * x, sxy += x * y, n++;
+    if (pick(ch->data + r * (size_t)ch->nchan, &x, &y)) fit_add(&f, x, y);
   }
-  const double den = n * sxx - sx * sx; /* n^2 var(x): no spread in x, no slope */
-  return (n >= 2 && den > 1e-12 * n * n * fmax(1.0, sxx / n)) ? (n * sxy - sx * sy) / den : NAN;
+  return fit_slope(&f);
 }
 
 static int pick_roll_torque(const double *r, double *x, double *y) {
