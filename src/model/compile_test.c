@@ -61,10 +61,38 @@ static int compile_loads(Compiler *c, const SpecNode *test) {
   return 0;
 }
 
+/* test.record_every from output_step (s), which must be a whole multiple of test.step. */
+static int compile_record_every(Compiler *c, const SpecNode *test, ModelTest *t, double output_step) {
+  t->record_every = (int)floor(output_step / t->step + 1e-6);
+  if (t->record_every < 1 || fabs(t->record_every * t->step - output_step) > 1e-9 * output_step)
+    return compile_fail_at(c, test, "output_step", "output_step must be a whole multiple of step");
+  return 0;
+}
+
+/* The `settle:` block: every free body slower than velocity (mm/s) and angular_velocity
+ * (deg/s), the test's own criterion `extra` (> 0, into *extra_value), for `steps` steps in a
+ * row (default default_steps). */
+static int compile_settle(Compiler *c, const SpecNode *test, ModelTest *t, const char *extra, double *extra_value,
+                          int default_steps) {
+  const char *const keys[] = {"velocity", "angular_velocity", extra, "steps", NULL};
+  const SpecNode *settle = spec_get(test, "settle");
+  if (!settle) return spec_fail(c->err, c->spec, test, "missing required key 'settle'");
+  if (spec_check_keys(c->spec, settle, "test.settle", keys, c->err) ||
+      compile_positive(c, settle, "velocity", 1, 0, &t->settle_velocity) ||
+      compile_positive(c, settle, "angular_velocity", 1, 0, &t->settle_angular) ||
+      compile_positive(c, settle, extra, 1, 0, extra_value))
+    return -1;
+  t->settle_velocity *= MM;
+  t->settle_angular *= DEG;
+  t->settle_steps = default_steps;
+  if (spec_int(c->spec, settle, "steps", 0, &t->settle_steps, c->err) < 0) return -1;
+  if (t->settle_steps < 1) return compile_fail_at(c, settle, "steps", "steps must be >= 1");
+  return 0;
+}
+
 static int compile_static_load(Compiler *c, const SpecNode *test) {
   static const char *const keys[] = {"type", "solver", "step", "output_step", "ramp", "max_time",
                                      "settle", "gravity", "loads", NULL};
-  static const char *const settle_keys[] = {"velocity", "angular_velocity", "force", "steps", NULL};
   static const char *const solvers[] = {"implicit", "explicit", NULL};
   if (spec_check_keys(c->spec, test, "test", keys, c->err)) return -1;
   ModelTest *t = &c->m->test;
@@ -84,21 +112,8 @@ static int compile_static_load(Compiler *c, const SpecNode *test) {
   double output_step = t->step;
   if (compile_positive(c, test, "output_step", 0, 0, &output_step) < 0) return -1;
   if (output_step > t->max_time) return compile_fail_at(c, test, "output_step", "output_step is longer than max_time");
-  t->record_every = (int)floor(output_step / t->step + 1e-6);
-  if (t->record_every < 1 || fabs(t->record_every * t->step - output_step) > 1e-9 * output_step)
-    return compile_fail_at(c, test, "output_step", "output_step must be a whole multiple of step");
-  const SpecNode *settle = spec_get(test, "settle");
-  if (!settle) return spec_fail(c->err, c->spec, test, "missing required key 'settle'");
-  if (spec_check_keys(c->spec, settle, "test.settle", settle_keys, c->err) ||
-      compile_positive(c, settle, "velocity", 1, 0, &t->settle_velocity) ||
-      compile_positive(c, settle, "angular_velocity", 1, 0, &t->settle_angular) ||
-      compile_positive(c, settle, "force", 1, 0, &t->settle_force))
+  if (compile_record_every(c, test, t, output_step) || compile_settle(c, test, t, "force", &t->settle_force, 10))
     return -1;
-  t->settle_velocity *= MM;
-  t->settle_angular *= DEG;
-  t->settle_steps = 10;
-  if (spec_int(c->spec, settle, "steps", 0, &t->settle_steps, c->err) < 0) return -1;
-  if (t->settle_steps < 1) return compile_fail_at(c, settle, "steps", "steps must be >= 1");
   if (spec_vector(c->spec, test, "gravity", 0, 3, t->gravity, c->err) < 0) return -1;
   v3_scale(t->gravity, t->gravity, MM);
   if (c->m->nwheel == 2) { /* a K&C rig's pads hold the wheel centres at their design height */
@@ -126,25 +141,6 @@ static int compile_modes(Compiler *c, const SpecNode *test) {
     return spec_fail(c->err, c->spec, test, "modes needs at least one support (free-free modes are not supported)");
   t->step = 1e-3; /* the world is built but never stepped */
   t->record_every = 1;
-  return 0;
-}
-
-/* Settling of a quasi-static point: every free body slower than velocity (mm/s) and
- * angular_velocity (deg/s) for `steps` steps in a row, within max_time (s). */
-static int compile_point_settle(Compiler *c, const SpecNode *test, ModelTest *t) {
-  static const char *const keys[] = {"velocity", "angular_velocity", "steps", "max_time", NULL};
-  const SpecNode *settle = spec_get(test, "settle");
-  if (!settle) return spec_fail(c->err, c->spec, test, "missing required key 'settle'");
-  if (spec_check_keys(c->spec, settle, "test.settle", keys, c->err) ||
-      compile_positive(c, settle, "velocity", 1, 0, &t->settle_velocity) ||
-      compile_positive(c, settle, "angular_velocity", 1, 0, &t->settle_angular) ||
-      compile_positive(c, settle, "max_time", 1, 0, &t->settle_time))
-    return -1;
-  t->settle_velocity *= MM;
-  t->settle_angular *= DEG;
-  t->settle_steps = 5;
-  if (spec_int(c->spec, settle, "steps", 0, &t->settle_steps, c->err) < 0) return -1;
-  if (t->settle_steps < 1) return compile_fail_at(c, settle, "steps", "steps must be >= 1");
   return 0;
 }
 
@@ -201,10 +197,9 @@ static int compile_wheel_travel(Compiler *c, const SpecNode *test) {
   if (compile_positive(c, test, "output_step", 0, 0, &output_step) < 0) return -1;
   if (!t->dynamic && spec_get(test, "output_step"))
     return compile_fail_at(c, test, "output_step", "the quasi-static test records its points; output_step applies with 'frequency'");
-  t->record_every = (int)floor(output_step / t->step + 1e-6);
-  if (t->record_every < 1 || fabs(t->record_every * t->step - output_step) > 1e-9 * output_step)
-    return compile_fail_at(c, test, "output_step", "output_step must be a whole multiple of step");
-  if (compile_point_settle(c, test, t)) return -1;
+  /* settling of a quasi-static point: within max_time (s) each */
+  if (compile_record_every(c, test, t, output_step) || compile_settle(c, test, t, "max_time", &t->settle_time, 5))
+    return -1;
   if ((t->settle_time + t->period) / t->step > MAX_STEPS)
     return compile_fail_at(c, test, "step", "the run would take more than 1e9 steps");
   double k = 1e6; /* N/mm: 5 um under 5 kN; the channels use the actual heights */

@@ -267,6 +267,7 @@ struct Body {
   btMultiBody *mb = nullptr;
   btMultiBodyLinkCollider *collider = nullptr;
   btVector3 force{0, 0, 0}, torque{0, 0, 0};
+  btVector3 v_cache{0, 0, 0}, omega_cache{0, 0, 0}; /* world velocities of a link behind a hinge */
 };
 
 }  // namespace
@@ -350,12 +351,9 @@ static btVector3 body_origin(const PhysWorld *w, int i) {
 static void body_velocity(const PhysWorld *w, int i, btVector3 &v, btVector3 &omega) {
   const Body &b = w->bodies[i];
   const btMultiBody *mb = b.mb;
-  if (b.moves) { /* the tree's link velocities, in the link's frame, turned to world */
-    std::vector<btVector3> om(mb->getNumLinks() + 1), ve(mb->getNumLinks() + 1);
-    mb->compTreeLinkVelocities(om.data(), ve.data());
-    const btMatrix3x3 R = mb->localFrameToWorld(b.link, btMatrix3x3::getIdentity());
-    omega = R * om[b.link + 1];
-    v = R * ve[b.link + 1];
+  if (b.moves) { /* kept by cache_link_velocities after every step */
+    omega = b.omega_cache;
+    v = b.v_cache;
     return;
   }
   omega = mb->getBaseOmega();
@@ -466,6 +464,26 @@ static void apply_bias_rows(PhysWorld *w) {
       a.force -= r.bias * lin;
       a.torque -= ra.cross(r.bias * lin) + r.bias * ang;
     }
+  }
+}
+
+/* The world velocities of the links behind hinges, from each multibody's tree velocities (in
+ * the links' frames) once per step, so that reading them costs nothing. */
+static void cache_link_velocities(PhysWorld *w) {
+  std::vector<btVector3> om, ve;
+  for (const btMultiBody *mb : w->multibodies) {
+    bool any = false;
+    for (const Body &b : w->bodies) any |= b.mb == mb && b.moves;
+    if (!any) continue;
+    om.resize((size_t)mb->getNumLinks() + 1);
+    ve.resize((size_t)mb->getNumLinks() + 1);
+    mb->compTreeLinkVelocities(om.data(), ve.data());
+    for (Body &b : w->bodies)
+      if (b.mb == mb && b.moves) {
+        const btMatrix3x3 R = mb->localFrameToWorld(b.link, btMatrix3x3::getIdentity());
+        b.omega_cache = R * om[(size_t)b.link + 1];
+        b.v_cache = R * ve[(size_t)b.link + 1];
+      }
   }
 }
 
@@ -584,6 +602,7 @@ int phys_step(PhysWorld *w, char *err, size_t errlen) {
                   "failed and Bullet fell back to PGS)", w->solver.last_rows);
     return -1;
   }
+  cache_link_velocities(w);
   for (size_t i = 0; i < w->multibodies.size(); i++) {
     const btMultiBody *mb = w->multibodies[i];
     const btVector3 p = mb->getBasePos(), v = mb->getBaseVel(), o = mb->getBaseOmega();
