@@ -7,38 +7,28 @@
  * the fixed relative pose it had when built; behind a hinge, poses and velocities come from the
  * multibody's joint state.
  *
- * What it adds to stock Bullet 3.24 (see DESIGN.md, "Physics facts"):
- *  - RowConstraint, a btMultiBodyConstraint whose rows are the caller's PhysRows turned into
- *    compliant rows: ERP = h k / (h k + c), CFM = 1 / (h (h k + c)).
- *  - DirectSolver, a btMultiBodyMLCPConstraintSolver whose MLCP matrix A = J M^-1 J^T + CFM
- *    carries each row's own CFM on the diagonal (the stock class adds only the global CFM) and
- *    the cross terms of rows whose two ends lie on the same multibody (the stock class drops
- *    them). A is assembled only where two rows share a multibody, and solved by
- *    BilateralSolver: every row here is bilateral, so A is symmetric positive definite and a
- *    Cholesky factorisation (LAPACK; banded when the rows' order makes A banded, as along a
- *    beam) solves it directly. Rows with limits go to Dantzig. A failed factorisation counts
- *    as a solver fallback, which stops the run.
- *  - An explicit mode that applies the same rows as forces with addBaseForce/addBaseTorque,
- *    for the benchmark that shows why the implicit rows are needed. */
+ * The rows do not go through Bullet's constraint solvers (see DESIGN.md, "Physics facts": the
+ * sequential-impulse solver does not converge for these mass ratios, and the MLCP solver's
+ * per-row set-up costs more than the rest of the step). Each step the bridge describes its
+ * multibodies to rowsolve.c as trees (poses, coordinates, loads), which solves every row
+ * implicitly at once and returns each body's load; the loads go to Bullet as link forces, and
+ * Bullet's Featherstone step integrates them with the same mass matrix. */
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <new>
+#include <array>
 #include <vector>
 
 #include <btBulletDynamicsCommon.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
-#include <BulletDynamics/Featherstone/btMultiBodyConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
-#include <BulletDynamics/Featherstone/btMultiBodyMLCPConstraintSolver.h>
-#include <BulletDynamics/MLCPSolvers/btDantzigSolver.h>
-#include <lapacke.h>
-#include <algorithm>
-#include <map>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 
 extern "C" {
 #include "physics/physics.h"
+#include "physics/rowsolve.h"
 }
 
 static_assert(sizeof(btScalar) == 8, "ctbarig needs Bullet built with double precision (bullet-float64)");
@@ -46,207 +36,6 @@ static_assert(sizeof(btScalar) == 8, "ctbarig needs Bullet built with double pre
 namespace {
 
 btVector3 to_bt(const double v[3]) { return btVector3(v[0], v[1], v[2]); }
-
-/* A group of compliant rows between two multibody bases. */
-class RowConstraint : public btMultiBodyConstraint {
- public:
-  RowConstraint(btMultiBody *a, int link_a, btMultiBody *b, int link_b, int nrows, int group)
-      : btMultiBodyConstraint(a, b, link_a, link_b, nrows, false, MULTIBODY_CONSTRAINT_FIXED),
-        rows(nrows), impulse(nrows, 0.0), id(group) {
-    setMaxAppliedImpulse(BT_INFINITY);
-    finalizeMultiDof();
-  }
-
-  void finalizeMultiDof() override { allocateJacobiansMultiDof(); m_numDofsFinalized = m_jacSizeBoth; }
-  int getIslandIdA() const override { return island(m_bodyA, m_linkA); }
-  int getIslandIdB() const override { return island(m_bodyB, m_linkB); }
-  void debugDraw(btIDebugDraw *) override {}
-
-  void createConstraintRows(btMultiBodyConstraintArray &out, btMultiBodyJacobianData &data,
-                            const btContactSolverInfo &info) override {
-    const btScalar h = info.m_timeStep;
-    for (int i = 0; i < m_numRows; i++) {
-      const PhysRow &r = rows[i];
-      const btScalar hk_c = h * r.k + r.c;
-      if (!(hk_c > 0.0)) { /* no stiffness, no damping: the bias is a plain force */
-        impulse[i] = r.bias * h;
-        continue;
-      }
-      btMultiBodySolverConstraint &c = out.expandNonInitializing();
-      c.m_orgConstraint = this;
-      c.m_orgDofIndex = i;
-      const btVector3 p = to_bt(r.point);
-      /* Bullet's row rate is n.(v_a - v_b); ours is dC/dt = lin.(v_b - v_a) + ...: negate. */
-      const btVector3 lin = -to_bt(r.lin), ang = -to_bt(r.ang);
-      const bool angular = lin.length2() == 0.0;
-      const btScalar rel_vel = fillMultiBodyConstraint(c, data, 0, 0, ang, lin, p, p, 0.0, info,
-                                                       -BT_INFINITY, BT_INFINITY, angular);
-      /* Velocity target of the row, (bias - k C) / (h k + c) - J v*, scaled as Bullet
-       * scales rhs (for bias = 0 this is -ERP C / h with ERP = h k / (h k + c)). */
-      c.m_rhs = ((r.bias - r.k * r.C) / hk_c - rel_vel) * c.m_jacDiagABInv;
-      c.m_cfm = 1.0 / (h * hk_c); /* raw CFM; only DirectSolver reads it */
-      c.m_rhsPenetration = 0.0;
-    }
-  }
-
-  std::vector<PhysRow> rows;
-  std::vector<double> impulse; /* N s, written by DirectSolver after each solve */
-  int id;                      /* solve order (see order_groups): rows are solved in this order */
-
- private:
-  static int island(const btMultiBody *mb, int link) {
-    const btMultiBodyLinkCollider *col = link < 0 ? mb->getBaseCollider() : mb->getLink(link).m_collider;
-    return col ? col->getIslandTag() : -1;
-  }
-};
-
-/* Direct MLCP solve of all multibody rows with per-row CFM and same-body cross terms.
- *
- * A = J M^-1 J^T + diag(CFM) couples only rows that share a multibody; a row whose two ends lie
- * on the same multibody couples with itself through both. When every row is bilateral
- * (lo = -inf, hi = +inf), A is symmetric positive definite: it is assembled straight into
- * LAPACK's band storage, in the order the model made the rows (a beam's elements one after the
- * other, whatever order Bullet's islands gave), and factorised by Cholesky (dpbsv; dense dposv
- * when the band is wide). Otherwise the dense A goes to Dantzig. */
-class DirectSolver : public btMultiBodyMLCPConstraintSolver {
- public:
-  DirectSolver() : btMultiBodyMLCPConstraintSolver(&dantzig) {}
-  int last_rows = 0;
-  int last_bandwidth = 0;
-
- protected:
-  void createMLCPFast(const btContactSolverInfo &info) override {
-    createMLCPFastRigidBody(info);
-    const int n = m_multiBodyAllConstraintPtrArray.size();
-    last_rows = n;
-    if (n == 0) return;
-    collect(n);
-    if (bilateral) build_band(n);
-    else build_dense(n);
-  }
-
-  bool solveMLCP(const btContactSolverInfo &info) override {
-    const int n = m_multiBodyAllConstraintPtrArray.size();
-    bool ok = (n > 0 && bilateral) ? solve_band(n) : btMultiBodyMLCPConstraintSolver::solveMLCP(info);
-    if (!ok) return false;
-    for (int i = 0; i < n; i++) {
-      const btMultiBodySolverConstraint &c = *m_multiBodyAllConstraintPtrArray[i];
-      if (!std::isfinite(m_multiBodyX[i])) return false;
-      /* every multibody constraint in this world is a RowConstraint */
-      static_cast<RowConstraint *>(c.m_orgConstraint)->impulse[c.m_orgDofIndex] = m_multiBodyX[i];
-    }
-    return true;
-  }
-
- private:
-  struct End {
-    int row, jac; /* row index; where its Jacobian on this multibody starts */
-  };
-
-  static bool movable(const btMultiBody *mb) { return !mb->hasFixedBase() || mb->getNumDofs() > 0; }
-
-  /* Right-hand side, limits, the rows' ends per multibody and the model order. */
-  void collect(int n) {
-    m_multiBodyB.resize(n);
-    m_multiBodyLo.resize(n);
-    m_multiBodyHi.resize(n);
-    m_multiBodyX.resize(n);
-    for (auto &e : ends) e.second.clear(); /* keep the allocations */
-    keys.resize(n);
-    order.resize(n);
-    pos.resize(n);
-    bilateral = true;
-    for (int i = 0; i < n; i++) {
-      const btMultiBodySolverConstraint &c = *m_multiBodyAllConstraintPtrArray[i];
-      m_multiBodyB[i] = btFuzzyZero(c.m_jacDiagABInv) ? 0.0 : c.m_rhs / c.m_jacDiagABInv;
-      m_multiBodyLo[i] = c.m_lowerLimit;
-      m_multiBodyHi[i] = c.m_upperLimit;
-      m_multiBodyX[i] = 0.0;
-      bilateral = bilateral && c.m_lowerLimit == -BT_INFINITY && c.m_upperLimit == BT_INFINITY &&
-                  m_multiBodyLimitDependencies[i] < 0;
-      /* a fixed multibody without joints does not move: no coupling through it */
-      if (c.m_multiBodyA && movable(c.m_multiBodyA)) ends[c.m_multiBodyA].push_back({i, c.m_jacAindex});
-      if (c.m_multiBodyB && movable(c.m_multiBodyB)) ends[c.m_multiBodyB].push_back({i, c.m_jacBindex});
-      const RowConstraint *rc = static_cast<const RowConstraint *>(c.m_orgConstraint);
-      keys[i] = (long)rc->id * 64 + c.m_orgDofIndex;
-      order[i] = i;
-    }
-    std::sort(order.begin(), order.end(), [this](int a, int b) { return keys[a] < keys[b]; });
-    for (int k = 0; k < n; k++) pos[order[k]] = k;
-  }
-
-  /* Every coupling J_i M^-1 J_j^T with i <= j (model order) into pairs, and the band. */
-  void couplings() {
-    pairs.clear();
-    kd_now = 0;
-    for (const auto &body : ends) {
-      const int ndof = body.first->getNumDofs() + 6;
-      const std::vector<End> &list = body.second;
-      for (const End &ei : list) {
-        const btScalar *delta = &m_data.m_deltaVelocitiesUnitImpulse[ei.jac];
-        const int pi = pos[ei.row];
-        for (const End &ej : list) {
-          const int pj = pos[ej.row];
-          if (pj < pi) continue; /* the pair's other order gives the same value */
-          const btScalar *jac = &m_data.m_jacobians[ej.jac];
-          double sum = 0.0;
-          for (int k = 0; k < ndof; k++) sum += delta[k] * jac[k];
-          pairs.push_back({pi, pj, sum});
-          kd_now = std::max(kd_now, pj - pi);
-        }
-      }
-    }
-  }
-
-  void build_band(int n) {
-    couplings();
-    const int kd = kd_now;
-    last_bandwidth = kd;
-    dense = 4 * kd >= n;
-    const int ld = dense ? n : kd + 1;
-    band.assign((size_t)ld * n, 0.0);
-    /* column major: dense A(i, j) at i + j n; band (upper) at kd + i - j + j (kd + 1) */
-    auto at = [&](int i, int j) -> double & { return dense ? band[(size_t)i + (size_t)j * n] : band[(size_t)(kd + i - j) + (size_t)j * ld]; };
-    for (const Pair &p : pairs) at(p.i, p.j) += p.v;
-    for (int i = 0; i < n; i++) at(pos[i], pos[i]) += m_multiBodyAllConstraintPtrArray[i]->m_cfm;
-  }
-
-  bool solve_band(int n) {
-    rhs.resize(n);
-    for (int k = 0; k < n; k++) rhs[k] = m_multiBodyB[order[k]];
-    const int kd = last_bandwidth;
-    const lapack_int info = dense ? LAPACKE_dposv_work(LAPACK_COL_MAJOR, 'U', n, 1, band.data(), n, rhs.data(), n)
-                                  : LAPACKE_dpbsv_work(LAPACK_COL_MAJOR, 'U', n, kd, 1, band.data(), kd + 1, rhs.data(), n);
-    if (info != 0) return false;
-    for (int k = 0; k < n; k++) m_multiBodyX[order[k]] = rhs[k];
-    return true;
-  }
-
-  void build_dense(int n) {
-    m_multiBodyA.resize(n, n);
-    m_multiBodyA.setZero();
-    btScalar *A = m_multiBodyA.getBufferPointerWritable();
-    couplings();
-    for (const Pair &p : pairs) {
-      A[(size_t)order[p.i] * n + order[p.j]] += p.v;
-      if (p.i != p.j) A[(size_t)order[p.j] * n + order[p.i]] += p.v;
-    }
-    for (int i = 0; i < n; i++) A[(size_t)i * n + i] += m_multiBodyAllConstraintPtrArray[i]->m_cfm;
-  }
-
-  struct Pair {
-    int i, j; /* model-order positions, i <= j */
-    double v;
-  };
-  btDantzigSolver dantzig;
-  std::map<const btMultiBody *, std::vector<End>> ends;
-  std::vector<long> keys; /* model order of each row */
-  std::vector<int> order, pos; /* order[k]: the row solved k-th; pos[row] = k */
-  std::vector<double> band, rhs;
-  std::vector<Pair> pairs;
-  int kd_now = 0;
-  bool bilateral = true, dense = false;
-};
 
 struct Body {
   /* as declared */
@@ -266,7 +55,7 @@ struct Body {
   btVector3 in_root_p{0, 0, 0};
   btMultiBody *mb = nullptr;
   btMultiBodyLinkCollider *collider = nullptr;
-  btVector3 force{0, 0, 0}, torque{0, 0, 0};
+  int tree = -1;      /* index of its multibody in PhysWorld::multibodies */
   btVector3 v_cache{0, 0, 0}, omega_cache{0, 0, 0}; /* world velocities of a link behind a hinge */
 };
 
@@ -277,56 +66,22 @@ struct PhysWorld {
   btDefaultCollisionConfiguration config;
   btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
-  DirectSolver solver;
+  btMultiBodyConstraintSolver solver; /* idle: the world has no Bullet constraints */
   btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
   btSphereShape marker{0.001};
   std::vector<Body> bodies;
   std::vector<btMultiBody *> multibodies;
-  std::vector<RowConstraint *> groups;
   bool built = false;
-  bool ordered = false;
+  /* the rows: group g is rows[row0[g] .. row0[g + 1]) between group_body[g][0] and [1] */
+  std::vector<int> row0{0};
+  std::vector<std::array<int, 2>> group_body;
+  std::vector<PhysRow> rows;
+  std::vector<double> force; /* N or N m: the rows' forces in the last step */
+  RowSolve *rs = nullptr;     /* made at the first step after the last group */
+  std::vector<int> u0;        /* first coordinate of each multibody in u */
+  std::vector<double> u, ext, load; /* coordinates; 6 per body: external and total loads */
+  std::vector<Pose> pose;     /* every body's pose now */
 };
-
-/* The order the direct solve takes the row groups in: reverse Cuthill-McKee on the graph of
- * groups that share a movable multibody, so that A is banded whatever order the model made
- * them in (a CTBA's arm couples its bush, spring, actuator and the beam's end element). */
-static void order_groups(PhysWorld *w) {
-  const int n = (int)w->groups.size();
-  std::map<const btMultiBody *, std::vector<int>> on;
-  for (int g = 0; g < n; g++) {
-    RowConstraint *rc = w->groups[g];
-    const btMultiBody *ends[2] = {rc->getMultiBodyA(), rc->getMultiBodyB()};
-    for (int k = 0; k < 2; k++)
-      if (ends[k] && (!ends[k]->hasFixedBase() || ends[k]->getNumDofs() > 0) && (k == 0 || ends[1] != ends[0]))
-        on[ends[k]].push_back(g);
-  }
-  std::vector<std::vector<int>> adj(n);
-  for (const auto &mb : on)
-    for (int a : mb.second)
-      for (int b : mb.second)
-        if (a != b) adj[a].push_back(b);
-  for (auto &list : adj) {
-    std::sort(list.begin(), list.end());
-    list.erase(std::unique(list.begin(), list.end()), list.end());
-  }
-  std::vector<int> order, seen(n, 0);
-  for (int start = 0; (int)order.size() < n;) {
-    int best = -1; /* an unvisited group of least degree starts the next component */
-    for (int g = 0; g < n; g++)
-      if (!seen[g] && (best < 0 || adj[g].size() < adj[best].size())) best = g;
-    start = best;
-    seen[start] = 1;
-    for (size_t head = order.size(), k = (order.push_back(start), head); k < order.size(); k++) {
-      std::vector<int> next;
-      for (int b : adj[order[k]])
-        if (!seen[b]) next.push_back(b), seen[b] = 1;
-      std::stable_sort(next.begin(), next.end(), [&](int a, int b) { return adj[a].size() < adj[b].size(); });
-      order.insert(order.end(), next.begin(), next.end());
-    }
-  }
-  for (int k = 0; k < n; k++) w->groups[order[n - 1 - k]]->id = k;
-  w->ordered = true;
-}
 
 /* World pose of body i, composed with quaternions (no matrix round trip). */
 static void body_pose(const PhysWorld *w, int i, btQuaternion &q, btVector3 &p) {
@@ -413,6 +168,7 @@ static void build_multibody(PhysWorld *w, int root) {
   for (int body : members) {
     Body &b = w->bodies[body];
     b.mb = mb;
+    b.tree = (int)w->multibodies.size();
     b.collider = make_collider(w, mb, b.link, b.pose0);
 
     if (b.link < 0) mb->setBaseCollider(b.collider);
@@ -421,50 +177,16 @@ static void build_multibody(PhysWorld *w, int root) {
   w->multibodies.push_back(mb);
 }
 
+static void cache_poses(PhysWorld *w);
+
 static void build(PhysWorld *w) {
   if (w->built) return;
   w->built = true;
   for (size_t i = 0; i < w->bodies.size(); i++)
     if (w->bodies[i].weld < 0) build_multibody(w, (int)i);
-}
-
-static void apply_explicit_rows(PhysWorld *w) {
-  for (RowConstraint *rc : w->groups) {
-    for (size_t i = 0; i < rc->rows.size(); i++) {
-      const PhysRow &r = rc->rows[i];
-      Body &a = w->bodies[r.body_a], &b = w->bodies[r.body_b];
-      const btVector3 p = to_bt(r.point), lin = to_bt(r.lin), ang = to_bt(r.ang);
-      const btVector3 ra = p - body_origin(w, r.body_a), rb = p - body_origin(w, r.body_b);
-      btVector3 va, oa, vb, ob;
-      body_velocity(w, r.body_a, va, oa);
-      body_velocity(w, r.body_b, vb, ob);
-      const double rate = lin.dot(vb + ob.cross(rb) - va - oa.cross(ra)) + ang.dot(ob - oa);
-      const double f = r.bias - r.k * r.C - r.c * rate;
-      rc->impulse[i] = f * w->settings.step;
-      b.force += f * lin;
-      b.torque += rb.cross(f * lin) + f * ang;
-      a.force -= f * lin;
-      a.torque -= ra.cross(f * lin) + f * ang;
-    }
-  }
-}
-
-/* Rows the implicit solve leaves out (no stiffness and no damping) act as plain forces. */
-static void apply_bias_rows(PhysWorld *w) {
-  const double h = w->settings.step;
-  for (RowConstraint *rc : w->groups) {
-    for (size_t i = 0; i < rc->rows.size(); i++) {
-      const PhysRow &r = rc->rows[i];
-      if (h * r.k + r.c > 0.0 || r.bias == 0.0) continue;
-      Body &a = w->bodies[r.body_a], &b = w->bodies[r.body_b];
-      const btVector3 p = to_bt(r.point), lin = to_bt(r.lin), ang = to_bt(r.ang);
-      const btVector3 ra = p - body_origin(w, r.body_a), rb = p - body_origin(w, r.body_b);
-      b.force += r.bias * lin;
-      b.torque += rb.cross(r.bias * lin) + r.bias * ang;
-      a.force -= r.bias * lin;
-      a.torque -= ra.cross(r.bias * lin) + r.bias * ang;
-    }
-  }
+  w->ext.assign(6 * w->bodies.size(), 0.0);
+  w->load.assign(6 * w->bodies.size(), 0.0);
+  cache_poses(w);
 }
 
 /* The world velocities of the links behind hinges, from each multibody's tree velocities (in
@@ -487,13 +209,90 @@ static void cache_link_velocities(PhysWorld *w) {
   }
 }
 
+/* Every body's pose into w->pose (after the build and after every step). */
+static void cache_poses(PhysWorld *w) {
+  w->pose.resize(w->bodies.size());
+  for (size_t i = 0; i < w->bodies.size(); i++) {
+    btQuaternion q;
+    btVector3 p;
+    body_pose(w, (int)i, q, p);
+    Pose &x = w->pose[i];
+    x.p[0] = p.x(), x.p[1] = p.y(), x.p[2] = p.z();
+    x.q[0] = q.x(), x.q[1] = q.y(), x.q[2] = q.z(), x.q[3] = q.w();
+  }
+}
+
+/* The multibodies as rowsolve's trees, and the row solver for the groups declared so far. */
+static bool make_row_solve(PhysWorld *w) {
+  const int nb = (int)w->bodies.size(), nt = (int)w->multibodies.size();
+  std::vector<RsBody> rb((size_t)nb);
+  std::vector<RsTree> rt((size_t)nt);
+  for (int t = 0; t < nt; t++) {
+    const btMultiBody *mb = w->multibodies[(size_t)t];
+    rt[(size_t)t].free_base = !mb->hasFixedBase();
+    rt[(size_t)t].ndof = (rt[(size_t)t].free_base ? 6 : 0) + mb->getNumDofs();
+  }
+  w->u0.assign((size_t)nt + 1, 0);
+  for (int t = 0; t < nt; t++) w->u0[(size_t)t + 1] = w->u0[(size_t)t] + rt[(size_t)t].ndof;
+  for (int i = 0; i < nb; i++) {
+    const Body &b = w->bodies[(size_t)i];
+    RsBody &r = rb[(size_t)i];
+    r.tree = b.tree;
+    r.parent = b.weld;
+    r.dof = b.hinge ? (rt[(size_t)b.tree].free_base ? 6 : 0) + b.mb->getLink(b.link).m_dofOffset : -1;
+    const btQuaternion qi = b.pose0.getRotation().inverse();
+    const btVector3 axis = quatRotate(qi, b.axis), pivot = quatRotate(qi, b.pivot - b.pose0.getOrigin());
+    for (int k = 0; k < 3; k++) r.axis[k] = axis[k], r.pivot[k] = pivot[k], r.inertia[k] = b.inertia[k];
+    r.mass = b.mass;
+  }
+  rs_free(w->rs);
+  w->rs = rs_create(nb, rb.data(), nt, rt.data(), (int)w->group_body.size(), w->row0.data(),
+                    reinterpret_cast<const int(*)[2]>(w->group_body.data()));
+  w->u.assign((size_t)w->u0[(size_t)nt], 0.0);
+  return w->rs != nullptr;
+}
+
+/* The trees' coordinates now: a free base's angular and linear velocity, then the joint rates. */
+static void gather_coordinates(PhysWorld *w) {
+  for (size_t t = 0; t < w->multibodies.size(); t++) {
+    const btMultiBody *mb = w->multibodies[t];
+    double *u = w->u.data() + w->u0[t];
+    int j = 0;
+    if (!mb->hasFixedBase()) {
+      const btVector3 o = mb->getBaseOmega(), v = mb->getBaseVel();
+      for (int k = 0; k < 3; k++) u[j + k] = o[k], u[j + 3 + k] = v[k];
+      j = 6;
+    }
+    for (int l = 0; l < mb->getNumLinks(); l++)
+      if (mb->getLink(l).m_dofCount == 1) u[j + mb->getLink(l).m_dofOffset] = mb->getJointVel(l);
+  }
+}
+
+/* The bodies' loads (external plus rows) onto the multibodies that move. */
+static void apply_loads(PhysWorld *w) {
+  for (size_t i = 0; i < w->bodies.size(); i++) {
+    Body &b = w->bodies[i];
+    const double *L = &w->load[6 * i];
+    if (w->bodies[(size_t)b.root].fixed && !b.moves) continue; /* a hinged link of a fixed base moves */
+    const btVector3 f(L[0], L[1], L[2]), m(L[3], L[4], L[5]);
+    if (b.link < 0) {
+      b.mb->addBaseForce(f);
+      b.mb->addBaseTorque(m);
+    } else {
+      b.mb->addLinkForce(b.link, f);
+      b.mb->addLinkTorque(b.link, m);
+    }
+  }
+}
+
 extern "C" {
 
 PhysWorld *phys_create(const PhysSettings *settings) {
   PhysWorld *w = new (std::nothrow) PhysWorld();
   if (!w) return NULL;
   w->settings = *settings;
-  w->world.setGravity(to_bt(settings->gravity));
+  /* gravity is a load like the others (phys_step), so that the row solve sees it */
+  w->world.setGravity(btVector3(0, 0, 0));
   btContactSolverInfo &info = w->world.getSolverInfo();
   info.m_solverMode &= ~SOLVER_USE_WARMSTARTING;
   info.m_globalCfm = 0.0;
@@ -504,10 +303,7 @@ PhysWorld *phys_create(const PhysSettings *settings) {
 
 void phys_destroy(PhysWorld *w) {
   if (!w) return;
-  for (RowConstraint *rc : w->groups) {
-    w->world.removeMultiBodyConstraint(rc);
-    delete rc;
-  }
+  rs_free(w->rs);
   for (Body &b : w->bodies) {
     if (!b.collider) continue;
     w->world.removeCollisionObject(b.collider);
@@ -553,56 +349,52 @@ int phys_hinge(PhysWorld *w, int body, int to, const double pivot[3], const doub
 
 int phys_add_row_group(PhysWorld *w, int body_a, int body_b, int nrows) {
   build(w);
-  const Body &a = w->bodies[body_a], &b = w->bodies[body_b];
-  RowConstraint *rc = new RowConstraint(a.mb, a.link, b.mb, b.link, nrows, (int)w->groups.size());
-  for (PhysRow &r : rc->rows) {
-    std::memset(&r, 0, sizeof r);
-    r.body_a = body_a;
-    r.body_b = body_b;
-    r.k = 1.0;
-  }
-  w->groups.push_back(rc);
-  w->ordered = false;
-  if (!w->settings.explicit_forces) w->world.addMultiBodyConstraint(rc);
-  return (int)w->groups.size() - 1;
+  PhysRow blank;
+  std::memset(&blank, 0, sizeof blank);
+  blank.body_a = body_a;
+  blank.body_b = body_b;
+  blank.k = 1.0;
+  w->rows.insert(w->rows.end(), (size_t)nrows, blank);
+  w->force.resize(w->rows.size(), 0.0);
+  w->row0.push_back((int)w->rows.size());
+  w->group_body.push_back({body_a, body_b});
+  rs_free(w->rs); /* made again, with this group, at the next step */
+  w->rs = nullptr;
+  return (int)w->group_body.size() - 1;
 }
 
 void phys_set_rows(PhysWorld *w, int group, const PhysRow *rows) {
-  RowConstraint *rc = w->groups[group];
-  for (size_t i = 0; i < rc->rows.size(); i++) rc->rows[i] = rows[i];
+  std::memcpy(&w->rows[(size_t)w->row0[(size_t)group]], rows,
+              (size_t)(w->row0[(size_t)group + 1] - w->row0[(size_t)group]) * sizeof *rows);
 }
 
 void phys_set_external(PhysWorld *w, int body, const double force[3], const double torque[3]) {
-  w->bodies[body].force = to_bt(force);
-  w->bodies[body].torque = to_bt(torque);
+  build(w);
+  double *e = &w->ext[6 * (size_t)body];
+  for (int k = 0; k < 3; k++) e[k] = force[k], e[3 + k] = torque[k];
 }
 
 int phys_step(PhysWorld *w, char *err, size_t errlen) {
   build(w);
-  if (!w->ordered) order_groups(w);
-  if (w->settings.explicit_forces) apply_explicit_rows(w);
-  else apply_bias_rows(w);
-  for (Body &b : w->bodies) {
-    if (!w->bodies[b.root].fixed || b.moves) { /* a hinged link of a fixed base moves too */
-      if (b.link < 0) {
-        b.mb->addBaseForce(b.force);
-        b.mb->addBaseTorque(b.torque);
-      } else {
-        b.mb->addLinkForce(b.link, b.force);
-        b.mb->addLinkTorque(b.link, b.torque);
-      }
-    }
-    b.force.setZero();
-    b.torque.setZero();
-  }
-  const int fallbacks = w->solver.getNumFallbacks();
-  w->world.stepSimulation(w->settings.step, 0, w->settings.step);
-  if (w->solver.getNumFallbacks() != fallbacks) {
-    std::snprintf(err, errlen, "the direct constraint solver failed (the factorisation of the %d-row system "
-                  "failed and Bullet fell back to PGS)", w->solver.last_rows);
+  if (!w->rs && !make_row_solve(w)) {
+    std::snprintf(err, errlen, "out of memory making the row solver");
     return -1;
   }
+  gather_coordinates(w);
+  for (size_t i = 0; i < w->bodies.size(); i++)
+    for (int k = 0; k < 3; k++) w->ext[6 * i + k] += w->bodies[i].mass * w->settings.gravity[k];
+  if (rs_solve(w->rs, w->settings.step, w->settings.explicit_forces, w->pose.data(), w->u.data(),
+               reinterpret_cast<const double(*)[6]>(w->ext.data()), w->rows.data(), w->force.data(),
+               reinterpret_cast<double(*)[6]>(w->load.data()))) {
+    std::snprintf(err, errlen, "the direct row solve failed: the %d-row system is not positive definite "
+                  "or gave a non-finite force", rs_rows(w->rs));
+    return -1;
+  }
+  std::fill(w->ext.begin(), w->ext.end(), 0.0);
+  apply_loads(w);
+  w->world.stepSimulation(w->settings.step, 0, w->settings.step);
   cache_link_velocities(w);
+  cache_poses(w);
   for (size_t i = 0; i < w->multibodies.size(); i++) {
     const btMultiBody *mb = w->multibodies[i];
     const btVector3 p = mb->getBasePos(), v = mb->getBaseVel(), o = mb->getBaseOmega();
@@ -616,11 +408,7 @@ int phys_step(PhysWorld *w, char *err, size_t errlen) {
 
 void phys_get_pose(PhysWorld *w, int body, Pose *pose) {
   build(w);
-  btQuaternion q;
-  btVector3 p;
-  body_pose(w, body, q, p);
-  pose->p[0] = p.x(); pose->p[1] = p.y(); pose->p[2] = p.z();
-  pose->q[0] = q.x(); pose->q[1] = q.y(); pose->q[2] = q.z(); pose->q[3] = q.w();
+  *pose = w->pose[(size_t)body];
 }
 
 void phys_get_velocity(PhysWorld *w, int body, double v[3], double omega[3]) {
@@ -632,10 +420,9 @@ void phys_get_velocity(PhysWorld *w, int body, double v[3], double omega[3]) {
 }
 
 void phys_row_forces(const PhysWorld *w, int group, double *force) {
-  const RowConstraint *rc = w->groups[group];
-  for (size_t i = 0; i < rc->impulse.size(); i++) force[i] = rc->impulse[i] / w->settings.step;
+  for (int r = w->row0[(size_t)group]; r < w->row0[(size_t)group + 1]; r++) *force++ = w->force[(size_t)r];
 }
 
-int phys_last_row_count(const PhysWorld *w) { return w->solver.last_rows; }
+int phys_last_row_count(const PhysWorld *w) { return w->rs ? rs_rows(w->rs) : 0; }
 
 }  /* extern "C" */

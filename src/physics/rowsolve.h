@@ -1,0 +1,62 @@
+/* rowsolve.h: the forces of the compliant rows of one step, implicit, by one direct solve.
+ *
+ * The bridge (bullet.cc) describes its multibodies once as trees of bodies (a base, welded
+ * links, revolute links) and hands over, every step, the bodies' poses, each tree's
+ * generalised velocity u, the external loads and the rows (PhysRow, physics.h). A row with
+ * stiffness k and damping c is an implicit spring-damper on its constraint value C:
+ *     f = bias - k (C + h dC/dt) - c dC/dt,   dC/dt = J u+,   u+ = u* + h M^-1 J^T f,
+ * with u* = u + h M^-1 Q (Q: the external loads and the plain-force rows) the velocity the step
+ * reaches without the implicit rows. All rows at once, in impulses lambda = h f:
+ *     (J M^-1 J^T + diag(1 / (h (h k + c)))) lambda = (bias - k C) / (h k + c) - J u*,
+ * symmetric positive definite (every row is bilateral) and banded when the rows are ordered
+ * along the structure, which rs_create does (reverse Cuthill-McKee on the row groups); it is
+ * factorised by LAPACK's band Cholesky. The rows' forces then go to Bullet as loads, and Bullet
+ * integrates with the same mass matrix, so u+ is what the rows assumed (up to the gyroscopic
+ * terms, second order in the angular velocity, which the prediction u* leaves out and Bullet
+ * keeps). At rest the row force is exactly bias - k C; any stiffness is stable at any step.
+ *
+ * Coordinates of a tree: a free base's angular velocity and the velocity of its origin
+ * (world), then one rate per revolute link (the link's angular velocity about its axis
+ * relative to its parent). A fixed base has no coordinates; a tree without any does not move,
+ * and rows do not couple through it. Body frames are at the centre of mass. */
+#ifndef CTBARIG_ROWSOLVE_H
+#define CTBARIG_ROWSOLVE_H
+
+#include "physics/physics.h"
+
+typedef struct {
+  int tree;                 /* the tree (multibody) the body belongs to */
+  int parent;               /* the body it hangs from, -1 for its tree's base */
+  int dof;                  /* coordinate of its revolute joint in the tree, -1: welded or base */
+  double axis[3], pivot[3]; /* revolute: the axis (unit) and a point on it, in this body's frame */
+  double mass;              /* kg */
+  double inertia[3];        /* kg m^2, principal, body axes */
+} RsBody;
+
+typedef struct {
+  int ndof;      /* coordinates; 0: the tree does not move */
+  int free_base; /* 1: the first six coordinates are the base's angular and linear velocity */
+} RsTree;
+
+typedef struct RowSolve RowSolve;
+
+/* The solver for these trees and row groups: group g has rows row0[g] .. row0[g + 1] - 1,
+ * all between bodies group_body[g][0] (a) and group_body[g][1] (b). NULL if out of memory or
+ * a body's parent does not come from its own tree. */
+RowSolve *rs_create(int nbody, const RsBody *body, int ntree, const RsTree *tree, int ngroup, const int *row0,
+                    const int (*group_body)[2]);
+void rs_free(RowSolve *s);
+
+/* One step of length h: the rows' forces f (N or N m, one per row) and every body's load
+ * (force N and torque N m at its origin, world), the external load ext plus the rows'.
+ * pose: the bodies now; u: the trees' coordinates, tree after tree. With explicit_forces the
+ * rows are plain forces at the current velocities (f = bias - k C - c dC/dt), for the bench.
+ * 0, or -1 when the system is not positive definite. */
+int rs_solve(RowSolve *s, double h, int explicit_forces, const Pose *pose, const double *u, const double (*ext)[6],
+             const PhysRow *rows, double *f, double (*load)[6]);
+
+/* Rows in the implicit solve and the half bandwidth of its matrix (for logs and benchmarks). */
+int rs_rows(const RowSolve *s);
+int rs_bandwidth(const RowSolve *s);
+
+#endif
