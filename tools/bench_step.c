@@ -5,7 +5,7 @@
  * prints, as medians over REPEAT runs: the wall time of the rig's whole test and its
  * real-time factor (simulated / wall time), the cost per step of the full model (elements,
  * actuators, direct solve) held at its start, and the cost per step of a world with the same
- * bodies and welds and no rows at all. */
+ * bodies, welds and joints and no rows at all. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
@@ -69,13 +69,16 @@ static double full_step(const Model *m) {
   return dt;
 }
 
-/* Seconds per step of the same bodies and welds with no rows. */
+/* Seconds per step of the same bodies, welds and joints with no rows. */
 static double bare_step(const Model *m) {
   PhysSettings ps = {m->test.step, {m->test.gravity[0], m->test.gravity[1], m->test.gravity[2]}, 0};
   PhysWorld *w = phys_create(&ps);
   for (int i = 0; i < m->nbody; i++) phys_add_body(w, m->body[i].mass, m->body[i].inertia, &m->body[i].pose0, m->body[i].fixed);
-  for (int i = 0; i < m->nbody; i++)
-    if (m->body[i].weld >= 0) phys_weld(w, i, m->body[i].weld);
+  for (int i = 0; i < m->nbody; i++) {
+    const ModelBody *b = &m->body[i];
+    if (b->weld >= 0 && b->hinge) phys_hinge(w, i, b->weld, b->hinge_pivot, b->hinge_axis);
+    else if (b->weld >= 0) phys_weld(w, i, b->weld);
+  }
   char err[256];
   for (int s = 0; s < 100; s++) phys_step(w, err, sizeof err);
   const double t0 = now();
