@@ -53,8 +53,9 @@ static int run_test(const Model *m, double *wall, double *sim, long *steps) {
   return rc;
 }
 
-/* Seconds per step of the full model held at its start (gravity on). */
-static double full_step(const Model *m) {
+/* Seconds per step of the full model held at its start (gravity on), and the shape of its
+ * linear system. */
+static double full_step(const Model *m, int *coordinates, int *bandwidth) {
   char err[512] = "";
   SimData *d = sim_create(m, err, sizeof err);
   if (!d) return -1.0;
@@ -65,6 +66,7 @@ static double full_step(const Model *m) {
   for (int s = 0; s < STEPS; s++)
     if (sim_step(m, d, err, sizeof err)) break;
   const double dt = (now() - t0) / STEPS;
+  phys_solve_shape(d->world, coordinates, bandwidth);
   sim_free(d);
   return dt;
 }
@@ -108,10 +110,11 @@ int main(int argc, char **argv) {
   }
   double walls[64], fulls[64], bares[64], sim = 0.0;
   long steps = 0;
+  int coordinates = 0, bandwidth = 0;
   const int n = repeat < 1 ? 1 : repeat > 64 ? 64 : repeat;
   for (int i = 0; i < n; i++) {
     if (run_test(m, &walls[i], &sim, &steps)) return 3;
-    fulls[i] = full_step(m);
+    fulls[i] = full_step(m, &coordinates, &bandwidth);
     bares[i] = bare_step(m);
   }
   const double wall = median(walls, n), full = median(fulls, n), bare = median(bares, n);
@@ -119,7 +122,8 @@ int main(int argc, char **argv) {
   for (int e = 0; e < m->nelem; e++) rows += 6;
   for (int f = 0; f < m->nforce; f++) rows += model_force_rows(&m->force[f]);
   rows += m->nactuator;
-  printf("%s: %d bodies, %d rows; medians over %d runs\n", m->rig, m->nbody, rows, n);
+  printf("%s: %d bodies, %d rows, a %d-coordinate system of half bandwidth %d; medians over %d runs\n", m->rig,
+         m->nbody, rows, coordinates, bandwidth, n);
   printf("  whole test: %.4f s wall for %ld steps (%.4g s simulated), real-time factor %.1f\n", wall, steps, sim,
          sim / wall);
   printf("  per step:   %.1f us with the elements, %.1f us for the bare bodies, ratio %.2f\n", 1e6 * full, 1e6 * bare,

@@ -425,4 +425,9 @@ void phys_row_forces(const PhysWorld *w, int group, double *force) {
 
 int phys_last_row_count(const PhysWorld *w) { return w->rs ? rs_rows(w->rs) : 0; }
 
+void phys_solve_shape(const PhysWorld *w, int *coordinates, int *bandwidth) {
+  *coordinates = w->rs ? rs_coordinates(w->rs) : 0;
+  *bandwidth = w->rs ? rs_bandwidth(w->rs) : 0;
+}
+
 }  /* extern "C" */

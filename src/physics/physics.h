@@ -5,8 +5,8 @@
  * to another body (phys_weld), a fixed link of that body's multibody, or, when hinged to it
  * (phys_hinge), a link on a revolute joint. Elements do not
  * live here: each step the caller hands over force *rows* (PhysRow), one scalar constraint
- * each, that the bridge turns into compliant constraint rows of a custom
- * btMultiBodyConstraint and solves with a direct solver (Cholesky of the MLCP matrix). A compliant row with
+ * each, which rowsolve.c solves all at once, implicitly, by a band Cholesky in the
+ * multibodies' coordinates; their forces go to Bullet as link loads. A compliant row with
  * stiffness k and damping c is an implicit spring-damper on its constraint value C:
  *     f = -k (C + h dC/dt) - c dC/dt     (dC/dt at the end of the step),
  * so any stiffness is stable. At rest the row force is exactly -k C. */
@@ -84,7 +84,9 @@ void phys_get_velocity(PhysWorld *w, int body, double v[3], double omega[3]);
 /* Forces of a group's rows in the last step (N or N m), nrows of them. */
 void phys_row_forces(const PhysWorld *w, int group, double *force);
 
-/* Dense solver statistics of the last step, for logs and benchmarks. */
+/* Rows with a stiffness or damping in the last step's solve, for logs and benchmarks. */
 int phys_last_row_count(const PhysWorld *w);
+/* The size of the step's linear system: coordinates and half bandwidth (0 before a step). */
+void phys_solve_shape(const PhysWorld *w, int *coordinates, int *bandwidth);
 
 #endif

@@ -183,6 +183,7 @@ void rs_free(RowSolve *s) {
 
 int rs_rows(const RowSolve *s) { return s->last_rows; }
 int rs_bandwidth(const RowSolve *s) { return s->kd; }
+int rs_coordinates(const RowSolve *s) { return s->ncoord; }
 
 /* --- one step ------------------------------------------------------------------------------------ */
 

@@ -4,16 +4,18 @@
  * links, revolute links) and hands over, every step, the bodies' poses, each tree's
  * generalised velocity u, the external loads and the rows (PhysRow, physics.h). A row with
  * stiffness k and damping c is an implicit spring-damper on its constraint value C:
- *     f = bias - k (C + h dC/dt) - c dC/dt,   dC/dt = J u+,   u+ = u* + h M^-1 J^T f,
- * with u* = u + h M^-1 Q (Q: the external loads and the plain-force rows) the velocity the step
- * reaches without the implicit rows. All rows at once, in impulses lambda = h f:
- *     (J M^-1 J^T + diag(1 / (h (h k + c)))) lambda = (bias - k C) / (h k + c) - J u*,
- * symmetric positive definite (every row is bilateral) and banded when the rows are ordered
- * along the structure, which rs_create does (reverse Cuthill-McKee on the row groups); it is
- * factorised by LAPACK's band Cholesky. The rows' forces then go to Bullet as loads, and Bullet
- * integrates with the same mass matrix, so u+ is what the rows assumed (up to the gyroscopic
- * terms, second order in the angular velocity, which the prediction u* leaves out and Bullet
- * keeps). At rest the row force is exactly bias - k C; any stiffness is stable at any step.
+ *     f = bias - k (C + h dC/dt+) - c dC/dt+,   dC/dt+ = J u+,
+ * where u+ is the velocity at the end of the step, M (u+ - u) = h (Q + J^T f) (semi-implicit
+ * Euler, as Bullet integrates; Q: the external loads). Eliminating f gives one system in the
+ * trees' coordinates,
+ *     (M + h J^T diag(h k + c) J) u+ = M u + h Q + h J^T (bias - k C),
+ * symmetric positive definite and banded when the trees are ordered along the structure, which
+ * rs_create does (reverse Cuthill-McKee on the trees the rows couple); LAPACK's band Cholesky
+ * solves it, and f follows row by row. The forces go to Bullet as loads, and Bullet integrates
+ * with the same mass matrix, so u+ is what the rows assumed (up to the gyroscopic terms, second
+ * order in the angular velocity, which this system leaves out and Bullet keeps). At rest the row
+ * force is exactly bias - k C; any stiffness is stable at any step. A row with k = c = 0 is a
+ * plain force, bias.
  *
  * Coordinates of a tree: a free base's angular velocity and the velocity of its origin
  * (world), then one rate per revolute link (the link's angular velocity about its axis
@@ -55,8 +57,10 @@ void rs_free(RowSolve *s);
 int rs_solve(RowSolve *s, double h, int explicit_forces, const Pose *pose, const double *u, const double (*ext)[6],
              const PhysRow *rows, double *f, double (*load)[6]);
 
-/* Rows in the implicit solve and the half bandwidth of its matrix (for logs and benchmarks). */
+/* Rows with a stiffness or damping in the last solve, and the half bandwidth of its matrix
+ * (for logs and benchmarks). */
 int rs_rows(const RowSolve *s);
 int rs_bandwidth(const RowSolve *s);
+int rs_coordinates(const RowSolve *s);
 
 #endif
