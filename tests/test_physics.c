@@ -9,7 +9,10 @@
  *    are internal;
  *  - a row's bias is a force: implicit with a stiffness, a plain force without;
  *  - a hinged body is a revolute Featherstone link: a pendulum swings with the closed-form
- *    period, and a row on the hinged link holds it at T / k. */
+ *    period, and a row on the hinged link holds it at T / k;
+ *  - in motion, a mass on a spring-damper row follows the implicit step's own recurrence,
+ *    v+ (1 + h (h k + c) / m) = v - h (k x - F) / m, x+ = x + h v+, step for step (a body
+ *    turned out of the world axes). */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -335,8 +338,55 @@ static void test_hinge_row(void) {
   phys_destroy(w);
 }
 
+/* A 2 kg body, turned, on one spring-damper row along z through its centre of mass, released
+ * 10 mm above the rest length under a 5 N load. */
+static void test_implicit_recurrence(void) {
+  const double h = 1e-3, m = 2.0, k = 4e4, c = 30.0, F = -5.0;
+  PhysSettings s = {h, {0, 0, 0}, 0};
+  PhysWorld *w = phys_create(&s);
+  Pose p0, p1;
+  pose_identity(&p0);
+  pose_identity(&p1);
+  const double turn[3] = {0.3, -0.2, 0.5};
+  q_from_rotvec(p1.q, turn);
+  p1.p[2] = 0.01;
+  const double I[3] = {1e3, 1e3, 1e3};
+  const int a = phys_add_body(w, 0, I, &p0, 1), b = phys_add_body(w, m, I, &p1, 0);
+  const int g = phys_add_row_group(w, a, b, 1);
+  double x = 0.01, v = 0.0, worst = 0.0;
+  char err[256] = "";
+  int ok = 1;
+  for (int it = 0; it < 300 && ok; it++) {
+    Pose pb;
+    phys_get_pose(w, b, &pb);
+    PhysRow r = {0};
+    r.body_a = a, r.body_b = b;
+    v3_copy(r.point, pb.p);
+    r.lin[2] = 1.0;
+    r.C = pb.p[2];
+    r.k = k, r.c = c;
+    phys_set_rows(w, g, &r);
+    const double f[3] = {0, 0, F}, t[3] = {0, 0, 0};
+    phys_set_external(w, b, f, t);
+    ok = phys_step(w, err, sizeof err) == 0;
+    v = (v - h * (k * x - F) / m) / (1.0 + h * (h * k + c) / m);
+    x += h * v;
+    phys_get_pose(w, b, &pb);
+    worst = fmax(worst, fabs(pb.p[2] - x));
+  }
+  CHECK(ok);
+  Pose pb;
+  phys_get_pose(w, b, &pb);
+  printf("spring-damper row in motion: z %.9f mm after 300 steps, recurrence %.9f mm, worst gap %.2e m\n",
+         1e3 * pb.p[2], 1e3 * x, worst);
+  CHECK_NEAR(worst, 0.0, 1e-12);
+  CHECK(fabs(x - F / k) > 1e-5); /* still moving: the check is on the dynamics, not the rest state */
+  phys_destroy(w);
+}
+
 int main(void) {
   test_single_stiff_row();
+  test_implicit_recurrence();
   test_stiff_chain();
   test_weld_momentum();
   test_weld_statics(0);
