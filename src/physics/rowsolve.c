@@ -313,14 +313,15 @@ static void row_jacobian(RowSolve *s, const Pose *pose, const PhysRow *r, int ro
   }
 }
 
-/* J x for row r, x the coordinates in the caller's layout (u0). */
-static double row_rate(const RowSolve *s, int row, const double *x) {
+/* J x for row r; tree t's coordinates are at x + at[t] (at: u0 for the caller's u, x0 for the
+ * solve's). */
+static double row_rate(const RowSolve *s, int row, const double *x, const int *at) {
   double v = 0.0;
   for (int k = 0; k < 2; k++) {
     const int t = s->slot_tree[2 * row + k];
     if (t < 0) continue;
     const double *J = s->jac + (size_t)(2 * row + k) * s->maxdof;
-    for (int j = 0; j < s->tree[t].ndof; j++) v += J[j] * x[s->u0[t] + j];
+    for (int j = 0; j < s->tree[t].ndof; j++) v += J[j] * x[at[t] + j];
   }
   return v;
 }
@@ -390,18 +391,6 @@ static int assemble_group(RowSolve *s, double h, const PhysRow *rows, int g) {
   return stiff_rows;
 }
 
-/* J x for row r, x the coordinates in the solve order. */
-static double row_rate_solved(const RowSolve *s, int row, const double *x) {
-  double v = 0.0;
-  for (int k = 0; k < 2; k++) {
-    const int t = s->slot_tree[2 * row + k];
-    if (t < 0) continue;
-    const double *J = s->jac + (size_t)(2 * row + k) * s->maxdof;
-    for (int j = 0; j < s->tree[t].ndof; j++) v += J[j] * x[s->x0[t] + j];
-  }
-  return v;
-}
-
 int rs_solve(RowSolve *s, double h, int explicit_forces, const Pose *pose, const double *u, const double (*ext)[6],
              const PhysRow *rows, double *f, double (*load)[6]) {
   memcpy(load, ext, (size_t)s->nbody * sizeof *load);
@@ -410,7 +399,7 @@ int rs_solve(RowSolve *s, double h, int explicit_forces, const Pose *pose, const
   kinematics(s, pose);
   for (int r = 0; r < s->nrow; r++) row_jacobian(s, pose, &rows[r], r);
   if (explicit_forces) {
-    for (int r = 0; r < s->nrow; r++) f[r] = rows[r].bias - rows[r].k * rows[r].C - rows[r].c * row_rate(s, r, u);
+    for (int r = 0; r < s->nrow; r++) f[r] = rows[r].bias - rows[r].k * rows[r].C - rows[r].c * row_rate(s, r, u, s->u0);
   } else {
     mass(s, pose);
     assemble_mass(s, h, u, ext);
@@ -420,7 +409,7 @@ int rs_solve(RowSolve *s, double h, int explicit_forces, const Pose *pose, const
       return -1;
     for (int r = 0; r < s->nrow; r++) {
       const PhysRow *row = &rows[r];
-      f[r] = row->bias - row->k * row->C - (h * row->k + row->c) * row_rate_solved(s, r, s->rhs);
+      f[r] = row->bias - row->k * row->C - (h * row->k + row->c) * row_rate(s, r, s->rhs, s->x0);
       if (!isfinite(f[r])) return -1;
     }
   }
