@@ -514,24 +514,13 @@ static void expect_reject(const Profile *p, int index, const char *text) {
   CHECK_NEAR(pp.A, 0.0, 0.0);
 }
 
-static void set_poly(Profile *p, int n, const double *yz, double t, int closed) {
-  memset(p, 0, sizeof *p);
-  p->n = n;
-  p->closed = closed;
-  for (int i = 0; i < n; i++) {
-    p->y[i] = yz[2 * i];
-    p->z[i] = yz[2 * i + 1];
-    p->t[i] = t;
-  }
-}
-
 static void test_rejections(void) {
   Profile p;
   const double one[] = {0.0, 0.0};
-  set_poly(&p, 1, one, 0.001, 0);
+  profile_polyline(&p, 1, one, 0.001, 0);
   expect_reject(&p, -1, "open profile needs 2 to 64 points, has 1");
   const double two[] = {0.0, 0.0, 0.1, 0.0};
-  set_poly(&p, 2, two, 0.001, 1);
+  profile_polyline(&p, 2, two, 0.001, 1);
   expect_reject(&p, -1, "closed profile needs 3 to 64 points, has 2");
   p.n = PROFILE_MAX_POINTS + 1;
   p.closed = 0;
@@ -565,28 +554,28 @@ static void test_rejections(void) {
   expect_reject(&p, 2, "segment 2: thickness 0.004 m exceeds its length");
 
   const double back[] = {0.0, 0.0, 0.2, 0.0, 0.1, 0.0};
-  set_poly(&p, 3, back, 0.001, 0);
+  profile_polyline(&p, 3, back, 0.001, 0);
   expect_reject(&p, 1, "segment 1 folds back onto segment 0");
   const double flat[] = {0.0, 0.0, 0.1, 0.0, 0.2, 0.0};
-  set_poly(&p, 3, flat, 0.001, 1);
+  profile_polyline(&p, 3, flat, 0.001, 1);
   expect_reject(&p, 2, "segment 2 folds back onto segment 1");
-  set_poly(&p, 3, flat, 0.001, 0);
+  profile_polyline(&p, 3, flat, 0.001, 0);
   char msg[160];
   CHECK(profile_check(&p, NULL, msg, sizeof msg) == 0); /* open and straight is fine */
   CHECK(profile_check(&p, NULL, NULL, 0) == 0);
 
   const double bowtie[] = {0.0, 0.0, 0.1, 0.1, 0.1, 0.0, 0.0, 0.1};
-  set_poly(&p, 4, bowtie, 0.001, 1);
+  profile_polyline(&p, 4, bowtie, 0.001, 1);
   expect_reject(&p, 2, "segment 2 intersects segment 0");
   const double loop[] = {0.0, 0.0, 0.2, 0.0, 0.2, 0.1, 0.1, 0.1, 0.1, -0.1};
-  set_poly(&p, 5, loop, 0.001, 0);
+  profile_polyline(&p, 5, loop, 0.001, 0);
   expect_reject(&p, 3, "segment 3 intersects segment 0");
   const double tee[] = {0.0, 0.0, 0.2, 0.0, 0.2, 0.1, 0.1, 0.1, 0.1, 0.0};
-  set_poly(&p, 5, tee, 0.001, 0);
+  profile_polyline(&p, 5, tee, 0.001, 0);
   expect_reject(&p, 3, "segment 3 intersects segment 0"); /* touching counts */
   /* a closed figure 8 (two squares sharing a corner point) */
   const double eight[] = {0.0, 0.0, 0.1, 0.0, 0.1, 0.1, 0.2, 0.1, 0.2, 0.2, 0.1, 0.2, 0.1, 0.1, 0.0, 0.1};
-  set_poly(&p, 8, eight, 0.001, 1);
+  profile_polyline(&p, 8, eight, 0.001, 1);
   expect_reject(&p, 5, "segment 5 intersects segment 1");
 
   /* message truncated safely */

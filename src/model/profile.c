@@ -420,7 +420,7 @@ void profile_warping_function(const Profile *p, const ProfileProps *pp, double *
   warping_function(p, pp->ys, pp->zs, psi, omega);
 }
 
-static void set_points(Profile *p, int n, const double *yz, double t, int closed) {
+void profile_polyline(Profile *p, int n, const double *yz, double t, int closed) {
   memset(p, 0, sizeof *p);
   p->n = n;
   p->closed = closed;
@@ -434,30 +434,30 @@ static void set_points(Profile *p, int n, const double *yz, double t, int closed
 void profile_channel(Profile *p, double web, double flange, double t) {
   const double h = 0.5 * web;
   const double yz[] = {-h, flange, -h, 0.0, h, 0.0, h, flange};
-  set_points(p, 4, yz, t, 0);
+  profile_polyline(p, 4, yz, t, 0);
 }
 
 void profile_v(Profile *p, double leg, double included_angle, double t) {
   const double sy = leg * sin(0.5 * included_angle), sz = leg * cos(0.5 * included_angle);
   const double yz[] = {-sy, sz, 0.0, 0.0, sy, sz};
-  set_points(p, 3, yz, t, 0);
+  profile_polyline(p, 3, yz, t, 0);
 }
 
 void profile_hat(Profile *p, double width, double depth, double flange, double t) {
   const double h = 0.5 * width;
   const double yz[] = {-h - flange, depth, -h, depth, -h, 0.0, h, 0.0, h, depth, h + flange, depth};
-  set_points(p, 6, yz, t, 0);
+  profile_polyline(p, 6, yz, t, 0);
 }
 
 void profile_angle(Profile *p, double leg_y, double leg_z, double t) {
   const double yz[] = {leg_y, 0.0, 0.0, 0.0, 0.0, leg_z};
-  set_points(p, 3, yz, t, 0);
+  profile_polyline(p, 3, yz, t, 0);
 }
 
 void profile_rect_tube(Profile *p, double width, double height, double t) {
   const double w = 0.5 * width, h = 0.5 * height;
   const double yz[] = {w, -h, w, h, -w, h, -w, -h};
-  set_points(p, 4, yz, t, 1);
+  profile_polyline(p, 4, yz, t, 1);
 }
 
 void profile_circle_tube(Profile *p, double diameter, double t, int segments) {
@@ -476,10 +476,10 @@ void profile_circle_tube(Profile *p, double diameter, double t, int segments) {
 void profile_rectangle(Profile *p, double width, double height) {
   if (width >= height) {
     const double yz[] = {-0.5 * width, 0.0, 0.5 * width, 0.0};
-    set_points(p, 2, yz, height, 0);
+    profile_polyline(p, 2, yz, height, 0);
   } else {
     const double yz[] = {0.0, -0.5 * height, 0.0, 0.5 * height};
-    set_points(p, 2, yz, width, 0);
+    profile_polyline(p, 2, yz, width, 0);
   }
 }
 

@@ -86,6 +86,9 @@ void profile_warping_function(const Profile *p, const ProfileProps *pp, double *
 /* Shape generators. All dimensions are MIDLINE dimensions (m), uniform thickness t; angles rad.
  * Each sets *p completely. Dimensions are not checked here: profile_check does it. */
 
+/* A midline of n points (yz: y0, z0, y1, z1, ...), thickness t everywhere, open or closed. */
+void profile_polyline(Profile *p, int n, const double *yz, double t, int closed);
+
 /* U channel, 4 points, opening towards +z: web along y from (-web/2, 0) to (web/2, 0), flanges
  * from the web ends to z = +flange. Points (-web/2, flange), (-web/2, 0), (web/2, 0),
  * (web/2, flange). Symmetric about the z axis; the shear centre lies on -z. */
