@@ -40,7 +40,7 @@ static const char *const USAGE =
     "  run RIG.yaml     run the rig's test and write its outputs (see 'ctbarig run --help')\n"
     "  check RIG.yaml   validate the rig file (and --set overrides) without running it\n"
     "  section RIG.yaml print the properties of every profile and of every torsion-beam element\n"
-    "  export-ccx RIG.yaml DIR [--mesh-size MM] [--modes N] [--run]\n"
+    "  export-ccx RIG.yaml DIR [--mesh-size MM] [--modes N] [--nlgeom] [--run]\n"
     "                   write the rig's torsion beam as a CalculiX shell model (S8R on the\n"
     "                   profile midlines, the same clamp and load) to DIR/RIG.inp; --modes N\n"
     "                   writes a *FREQUENCY step instead; --run runs ccx and prints its result\n"
@@ -98,6 +98,7 @@ typedef struct {
   double mesh_size;   /* export-ccx: mm */
   int modes;          /* export-ccx: > 0 writes a *FREQUENCY step */
   int run_ccx;        /* export-ccx: run ccx and compare */
+  int nlgeom;         /* export-ccx: the whole-axle deck geometrically nonlinear */
   int no_compare;     /* run: skip the rig's compare block */
   int frames;         /* run: render frames */
   int video;          /* run: and encode them (implies frames) */
@@ -140,10 +141,13 @@ static int parse_args(int argc, char **argv, Args *a) {
       a->frames = 1;
     } else if (strcmp(arg, "--video") == 0) {
       a->frames = a->video = 1;
-    } else if (!export && (strcmp(arg, "--run") == 0 || strcmp(arg, "--mesh-size") == 0 || strcmp(arg, "--modes") == 0)) {
+    } else if (!export && (strcmp(arg, "--run") == 0 || strcmp(arg, "--mesh-size") == 0 || strcmp(arg, "--modes") == 0 ||
+                           strcmp(arg, "--nlgeom") == 0)) {
       return usage_error("%s is an option of export-ccx", arg);
     } else if (strcmp(arg, "--run") == 0) {
       a->run_ccx = 1;
+    } else if (strcmp(arg, "--nlgeom") == 0) {
+      a->nlgeom = 1;
     } else if (strcmp(arg, "--mesh-size") == 0 || strcmp(arg, "--modes") == 0) {
       char *end;
       if (i + 1 >= argc) return usage_error("%s needs a value", arg);
@@ -361,7 +365,7 @@ static int command_export_ctba(const Args *a, const Model *m) {
     fprintf(stderr, "ctbarig: --modes applies to a torsion beam rig, not to the whole-axle deck\n");
     return EXIT_INPUT;
   }
-  if (export_ccx_ctba_job(m, a->mesh_size * 1e-3, &x, err, sizeof err)) {
+  if (export_ccx_ctba_job(m, a->mesh_size * 1e-3, a->nlgeom, &x, err, sizeof err)) {
     fprintf(stderr, "ctbarig: %s\n", err);
     return EXIT_INPUT;
   }
@@ -374,10 +378,15 @@ static int command_export_ctba(const Args *a, const Model *m) {
     return EXIT_RUN;
   }
   printf("%s/%s.inp: whole axle, %d nodes, %d elements (torsion beam %d x %d S8R shells, mesh size %g mm), "
-         "%d linear steps for the rig's %d points%s\n",
+         "%d %s steps for the rig's %d points%s%s\n",
          a->dir, m->rig, info.nodes, info.elements, info.shell.axial_divisions, info.shell.profile_divisions,
-         a->mesh_size, x.job.nstep, m->test.points, x.bush_tangent ? "; bush tables as their tangent at 0" : "");
-  if (x.preloaded || x.gravity)
+         a->mesh_size, x.job.nstep, a->nlgeom ? "NLGEOM" : "linear", m->test.points,
+         x.bush_tangent ? "; bush tables as their tangent at 0" : "",
+         a->nlgeom && x.spring_tangent ? "; spring tables as their tangent at the design length" : "");
+  if (a->nlgeom && x.gravity)
+    printf("gravity: the torsion beam's shell weighs its sheet density (the model's beam nodes: %.6g kg)\n",
+           x.beam_mass);
+  if (!a->nlgeom && (x.preloaded || x.gravity))
     printf("note: the deck is linear and has no %s%s%s; compare with --set test.gravity=[0,0,0] "
            "--set model.ctba.spring.preload=0 at a small test.amplitude\n",
            x.preloaded ? "spring preload" : "", x.preloaded && x.gravity ? " and no " : "", x.gravity ? "gravity" : "");

@@ -31,7 +31,7 @@ static int run_ccx(const Model *m, double h, const char *dir, CcxCtbaKpis *k) {
   char err[1024], dat[512];
   CcxCtbaInfo info;
   mkdir(dir, 0777);
-  if (export_ccx_ctba_job(m, h, &x, err, sizeof err) || ccx_write_ctba_file(dir, "ctba", &x.job, &info, err, sizeof err) ||
+  if (export_ccx_ctba_job(m, h, 0, &x, err, sizeof err) || ccx_write_ctba_file(dir, "ctba", &x.job, &info, err, sizeof err) ||
       ccx_run(dir, "ctba", err, sizeof err)) {
     fprintf(stderr, "%s\n", err);
     return -1;
@@ -50,7 +50,7 @@ static int same_bytes(const Model *m) {
   char err[256];
   for (int i = 0; i < 2; i++) {
     FILE *f = open_memstream(&buf[i], &len[i]);
-    if (export_ccx_ctba_job(m, 0.02, &x, err, sizeof err) || ccx_write_ctba(f, &x.job, NULL, err, sizeof err)) return 0;
+    if (export_ccx_ctba_job(m, 0.02, 0, &x, err, sizeof err) || ccx_write_ctba(f, &x.job, NULL, err, sizeof err)) return 0;
     fclose(f);
   }
   const int same = len[0] == len[1] && len[0] > 0 && memcmp(buf[0], buf[1], len[0]) == 0;

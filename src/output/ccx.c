@@ -539,28 +539,41 @@ int ccx_write_shell_beam(FILE *f, const CcxBeamJob *job, const double hub0[3], C
   }
   const double *hubx[2] = {hub0, job->hub};
   const int row[2] = {0, m.nr - 1};
-  for (int e = 0; e < 2; e++)
+  if (job->bare_ends) {
+    if (m.nc > CCX_MAX_END_NODES) {
+      snprintf(err, errlen, "ccx: %d nodes per end row (at most %d): use a coarser mesh", m.nc, CCX_MAX_END_NODES);
+      mesh_free(&m);
+      return -1;
+    }
+    parts->nend = m.nc;
+    for (int e = 0; e < 2; e++)
+      for (int c = 0; c < m.nc; c++) parts->end_node[e][c] = node_at(&m, row[e], c);
+  }
+  for (int e = 0; e < 2 && !job->bare_ends; e++)
     if (hub_column(&m, row[e], hubx[e]) >= 0) {
       snprintf(err, errlen, "ccx: the hub at the %s end lies on a shell node; a whole-axle deck needs it off the sheet",
                e ? "s = L" : "s = 0");
       mesh_free(&m);
       return -1;
     }
-  parts->hub[0] = m.nshell + 1;
-  parts->hub[1] = m.nshell + 2;
   parts->axial_divisions = m.na;
   parts->profile_divisions = m.np;
   parts->shell_nodes = m.nshell;
   parts->shell_elements = m.na * m.np;
   write_nodes(f, &m);
-  fprintf(f, "*NODE, NSET=NHUB\n");
-  for (int e = 0; e < 2; e++)
-    fprintf(f, "%d, %.10g, %.10g, %.10g\n", parts->hub[e], nz(hubx[e][0]), nz(hubx[e][1]), nz(hubx[e][2]));
+  int next_node = m.nshell + 1, next_elem = m.na * m.np + 1;
+  if (!job->bare_ends) {
+    parts->hub[0] = m.nshell + 1;
+    parts->hub[1] = m.nshell + 2;
+    next_node = m.nshell + 3;
+    fprintf(f, "*NODE, NSET=NHUB\n");
+    for (int e = 0; e < 2; e++)
+      fprintf(f, "%d, %.10g, %.10g, %.10g\n", parts->hub[e], nz(hubx[e][0]), nz(hubx[e][1]), nz(hubx[e][2]));
+  }
   write_shells(f, &m);
-  int next_node = m.nshell + 3, next_elem = m.na * m.np + 1;
   static const char *const tags[2] = {"S", "E"};
   int rc = 0;
-  for (int e = 0; e < 2 && !rc; e++)
+  for (int e = 0; e < 2 && !rc && !job->bare_ends; e++)
     rc = write_spider(f, &m, row[e], hubx[e], parts->hub[e], -1, tags[e], &next_node, &next_elem, err, errlen);
   if (!rc) {
     write_materials(f, job);
@@ -609,7 +622,9 @@ static int check_log(const char *log, char *err, size_t errlen) {
   int finished = 0, rc = 0;
   while (fgets(line, sizeof line, f)) {
     line[strcspn(line, "\r\n")] = 0;
-    if (strstr(line, "*ERROR") || strstr(line, "no convergence") || strstr(line, "too many cutbacks")) {
+    /* an NLGEOM step prints " no convergence" after every iteration short of its tolerance; what
+     * ends a job that failed is an *ERROR (e.g. "too many cutbacks") and no "Job finished" */
+    if (strstr(line, "*ERROR") || strstr(line, "too many cutbacks")) {
       snprintf(err, errlen, "ccx failed (%s): %s", log, line);
       rc = -1;
       break;

@@ -38,6 +38,9 @@ typedef struct {
                                     (e.g. a V's apex) the hub IS that node (no spoke to it) */
   double force[3], moment[3];    /* N, N m at the hub, world (static analysis) */
   int nmodes;                    /* 0: one static step; > 0: *FREQUENCY with this many modes, no load */
+  int bare_ends;                 /* ccx_write_shell_beam only: 1 writes neither hubs nor spiders and
+                                    lists the end rows' nodes in CcxShellParts.end_node, for the
+                                    caller to tie (the NLGEOM whole-axle deck, ccx_ctba.c) */
   double spoke_stiffness_factor; /* f: every spoke is a massless solid circular B32 beam of radius
                                     t_max (largest sheet thickness of the job) and modulus f E, so
                                     EA = f E pi t_max^2, EI = f E pi t_max^4 / 4, GJ = f G pi t_max^4/2.
@@ -80,8 +83,11 @@ int ccx_write_beam_file(const char *dir, const char *job, const CcxBeamJob *bj, 
  * s = 0 end), hub[1] at job->hub (s = L); then the materials SHEET and SPOKE and the shell
  * sections. No boundary conditions, no step, no load (job->force, moment and nmodes are not
  * used). Shell elements are the set ESHELL. Neither hub may lie on a shell node. */
+#define CCX_MAX_END_NODES 1024
 typedef struct {
-  int hub[2];                    /* node ids of the hubs at s = 0 and s = L */
+  int hub[2];                    /* node ids of the hubs at s = 0 and s = L (0 with bare_ends) */
+  int nend;                      /* bare_ends: nodes per end row, and their ids at s = 0 and s = L */
+  int end_node[2][CCX_MAX_END_NODES];
   int next_node, next_element;   /* the first ids the rest of the deck may use */
   int axial_divisions, profile_divisions;
   int shell_nodes, shell_elements;

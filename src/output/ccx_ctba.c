@@ -18,18 +18,26 @@
  *     coil spring is a SPRING2 along its axis (exactly linear);
  *   - *SPRING constants are always written with a decimal point (%.10g of a whole number
  *     would be an *ERROR); one linear step per travel value, totals per step.
- * Why the deck is linear: with *STEP, NLGEOM the same recipes do not converge in ccx 2.20.
+ * Why this deck is linear: with *STEP, NLGEOM the same recipes do not converge in ccx 2.20.
  * The residual stays at the rigid bodies' REF nodes (1e7 N after the first iteration, then
  * oscillating) whenever a beam node (the hub, or the cross's ends) is a member of a rigid
  * body, whatever the cross's stiffness (E x 1 .. 1e4) or element (B31, B32), and with the
  * actuator as a T3D2 truss (which ccx expands into a brick) even without the beam. Tying the
  * cross's ends to plain member nodes by stiff SPRING2 triples and driving the wheel centre
  * through a long SPRINGA made the design position converge (10 iterations), but the next
- * travel step of 35 mm still failed with "too many cutbacks" at the spiders.
+ * travel step of 35 mm still failed with "too many cutbacks" at the spiders. What converges
+ * is the separate NLGEOM deck below, which has no beam element and no rigid body at all:
+ * whatever a beam node touches in ccx 2.20 NLGEOM (its "knot", with shells or beams) threw
+ * residuals of 1e5 .. 1e7 N after the first iteration of every travel increment (stiff B31
+ * arms with the B32 spiders: each 7.8 mm travel step cut back to 5e-4 of its length, even
+ * with the arms at 1 x E and the spokes at 100 x E), and *RIGID BODY on the shell's end
+ * nodes stalled in the preload step ("too many cutbacks").
  *
  * Node and element ids continue after the shell beam's, in a fixed order, and every number
  * is printed with %.10g, so one job always gives the same bytes. */
 #include "output/ccx_ctba.h"
+
+#include "util/vec.h"
 
 #include <errno.h>
 #include <math.h>
@@ -46,8 +54,10 @@ static int finite3(const double a[3]) { return isfinite(a[0]) && isfinite(a[1]) 
 static void num(FILE *f, double v) {
   char buf[64];
   snprintf(buf, sizeof buf, "%.10g", nz(v));
-  fputs(buf, f);
-  if (!strpbrk(buf, ".eEn")) fputc('.', f);
+  char *e = strpbrk(buf, "eE");
+  if (strchr(buf, '.') || strpbrk(buf, "nN")) fputs(buf, f);
+  else if (e) fprintf(f, "%.*s.%s", (int)(e - buf), buf, e); /* ccx reads "1e+12" as no data: "1.e+12" */
+  else fprintf(f, "%s.", buf);
 }
 
 static void node(FILE *f, int id, const double x[3]) {
@@ -206,11 +216,320 @@ static void write_side(FILE *f, const CcxCtbaJob *job, int k, const SideIds *id,
   fprintf(f, "*ELEMENT, TYPE=T3D2, ELSET=EACT\n%d, %d, %d\n", id->e_act, id->driver, id->ref);
 }
 
+/* ---------------------------------------------------------------- the NLGEOM deck
+ *
+ * Recipes (checked with ccx 2.20 by hand models before they were written here):
+ *   - no beam element and no *RIGID BODY: each arm (with its knuckle and spring seat) is a
+ *     lattice of stiff SPRINGA trusses (line springs, exact in NLGEOM, translations only): the
+ *     pivot node to the six lever nodes and the octahedron of the levers' 12 edges, then the
+ *     wheel centre, the seat, the point masses and every node of the beam's end row each tied
+ *     to those seven; so the end row of the shell is held in translation only (its sheet can
+ *     still turn about the row, as with *RIGID BODY on shell nodes, where the spider of the
+ *     linear deck also holds the rotations);
+ *   - the bush: its translations are three SPRING2 from the pivot node to a fixed ground node
+ *     in the bush axes (exactly the rig's law: the pivot's displacement in fixed axes); its
+ *     rotations act on lever nodes at pivot +- a e_i: for the rotation about e_k (e_i x e_j =
+ *     e_k) two SPRING2 along e_j on the nodes +- a e_i and two along e_i on the nodes +- a e_j,
+ *     each of K_k / (4 a^2), so that the four measure the skew part of the arm's rotation (the
+ *     rotation vector to second order, like the rig's bush); each is NONLINEAR with the law
+ *     F(u) = K asin(u/a) / (4 a sqrt(1 - (u/a)^2)), which makes the moment exactly K theta for
+ *     a rotation about one bush axis (the turn of the lever and of its force); the pairs'
+ *     translational stiffness, sum over k != m of K_k / (2 a^2) along e_m, is taken off the
+ *     pivot's springs;
+ *   - the coil spring: a linear SPRINGA (force along the current line) from the seat to a node
+ *     placed at the spring's free length along its axis, moved in step 1 to the spring's top:
+ *     the preload comes out of the geometry, exactly k (free length - length);
+ *   - gravity: *CLOAD of each point mass's weight at its node on the arm (dead loads, world
+ *     axes) and *DLOAD GRAV on the shell (its sheet density); the spokes are massless;
+ *   - the wheel centres held in z by a stiff SPRING2 (z only) from a driver node whose z is
+ *     the travel (the K&C pads: free in x, y and the rotations); one *STEP, NLGEOM per travel
+ *     value, each continuing from the last, with *CONTROLS that let the increments grow. */
+#define NL_TRUSS_K 1e10   /* N/m, each truss of the arms' lattices */
+#define NL_TABLE_N 121       /* points of the lever springs' law, u/a from -0.6 to 0.6 */
+#define NL_TABLE_S 0.6
+#define NL_INC_FIRST "0.05, 1., 1e-05, 0.25"  /* initial, period, min, max: the preload step */
+#define NL_INC_TRAVEL "0.5, 1., 1e-05, 1."   /* the travel steps */
+/* I0 IR IP IC IL IG IS IA: more iterations before a cutback, growth after convergence in < 8 */
+#define NL_CONTROLS "*CONTROLS, PARAMETERS=TIME INCREMENTATION\n8, 10, 9, 30, 10, 8, , 10"
+#define NL_SAME 1e-9         /* m: a mass this close to a node of the arm is put on it */
+
+typedef struct {
+  int pivot, ref, seat, lever[6], mass[CCX_CTBA_MAX_MASSES], ground_b, ground_s, driver;
+  int e_arm, narm, e_bush, nbush, e_spring, e_act;
+} NlIds;
+
+static double dist3(const double a[3], const double b[3]) {
+  const double d[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+  return sqrt(dot3(d, d));
+}
+
+/* the bush's lever springs: which exist (rotation k with K_k > 0) */
+static int nl_rot_on(const CcxCtbaSide *s, int k) { return s->bush_k[3 + k] > 0.0; }
+
+/* The pivot spring along e_m after the lever pairs' share is taken off. */
+static double nl_pivot_k(const CcxCtbaSide *s, int m, double a) {
+  double k = s->bush_k[m];
+  for (int r = 0; r < 3; r++)
+    if (r != m) k -= s->bush_k[3 + r] / (2.0 * a * a);
+  return k;
+}
+
+static int nl_check_side(const CcxCtbaSide *s, int k, double a, char *err, size_t errlen) {
+  const char *tag = k ? "right" : "left";
+  if (!(s->spring_free_length > 0.0) || !isfinite(s->spring_free_length)) {
+    snprintf(err, errlen, "ccx_ctba: %s side: the spring's free length must be > 0, is %g m", tag,
+             s->spring_free_length);
+    return -1;
+  }
+  for (int m = 0; m < 3; m++)
+    if (!(nl_pivot_k(s, m, a) > 0.5 * s->bush_k[m])) {
+      snprintf(err, errlen,
+               "ccx_ctba: %s side: the NLGEOM deck needs the bush's translational stiffness %d (%g N/m) to exceed "
+               "twice its lever share (%g N/m)",
+               tag, m, s->bush_k[m], 2.0 * (s->bush_k[m] - nl_pivot_k(s, m, a)));
+      return -1;
+    }
+  if (s->nmass < 0 || s->nmass > CCX_CTBA_MAX_MASSES) {
+    snprintf(err, errlen, "ccx_ctba: %s side: %d point masses (0..%d)", tag, s->nmass, CCX_CTBA_MAX_MASSES);
+    return -1;
+  }
+  for (int i = 0; i < s->nmass; i++)
+    if (!finite3(s->mass_at[i]) || !(s->mass[i] >= 0.0) || !isfinite(s->mass[i])) {
+      snprintf(err, errlen, "ccx_ctba: %s side: point mass %d must be finite and >= 0", tag, i);
+      return -1;
+    }
+  return 0;
+}
+
+static void nl_number_side(const CcxCtbaSide *s, int nend, NlIds *id, int *next_node, int *next_elem) {
+  id->pivot = (*next_node)++;
+  id->ref = (*next_node)++;
+  id->seat = (*next_node)++;
+  for (int i = 0; i < 6; i++) id->lever[i] = (*next_node)++;
+  int nfresh = 0;
+  for (int i = 0; i < s->nmass; i++) {
+    const double *x = s->mass_at[i];
+    if (dist3(x, s->wheel_centre) <= NL_SAME) id->mass[i] = id->ref;
+    else if (dist3(x, s->seat) <= NL_SAME) id->mass[i] = id->seat;
+    else if (dist3(x, s->pivot) <= NL_SAME) id->mass[i] = id->pivot;
+    else {
+      id->mass[i] = -1;
+      for (int j = 0; j < i; j++)
+        if (dist3(x, s->mass_at[j]) <= NL_SAME) id->mass[i] = id->mass[j];
+      if (id->mass[i] < 0) id->mass[i] = (*next_node)++, nfresh++;
+    }
+  }
+  id->ground_b = (*next_node)++;
+  id->ground_s = (*next_node)++;
+  id->driver = (*next_node)++;
+  id->e_arm = *next_elem;
+  id->narm = 6 + 12 + 7 * (2 + nfresh + nend); /* the octahedron, then 7 trusses per tied node */
+  *next_elem += id->narm;
+  id->e_bush = *next_elem;
+  id->nbush = 3;
+  for (int r = 0; r < 3; r++) id->nbush += nl_rot_on(s, r) ? 4 : 0;
+  *next_elem += id->nbush;
+  id->e_spring = (*next_elem)++;
+  id->e_act = (*next_elem)++;
+}
+
+/* the spring's node at its free length along the axis, from the seat */
+static void nl_free_top(const CcxCtbaSide *s, double x[3]) {
+  double d[3];
+  for (int i = 0; i < 3; i++) d[i] = s->spring_top[i] - s->seat[i];
+  const double l = sqrt(dot3(d, d));
+  for (int i = 0; i < 3; i++) x[i] = s->seat[i] + s->spring_free_length * d[i] / l;
+}
+
+static void nl_write_side(FILE *f, const CcxCtbaJob *job, int k, const NlIds *id, int nend, const int *end,
+                          CcxCtbaInfo *info) {
+  const CcxCtbaSide *s = &job->side[k];
+  const char *t = TAG[k];
+  const double a = CCX_CTBA_LEVER;
+  fprintf(f, "** ---------------- %s side: trailing arm, knuckle and spring seat as a lattice of stiff trusses\n",
+          k ? "right" : "left");
+  fprintf(f, "*NODE, NSET=NARM_%s\n", t);
+  node(f, id->pivot, s->pivot);
+  node(f, id->ref, s->wheel_centre);
+  node(f, id->seat, s->seat);
+  double lx[6][3];
+  for (int i = 0; i < 6; i++) {
+    for (int c = 0; c < 3; c++) lx[i][c] = s->pivot[c] + (i % 2 ? -a : a) * s->bush_axes[i / 2][c];
+    node(f, id->lever[i], lx[i]);
+  }
+  int wrote[CCX_CTBA_MAX_MASSES] = {0};
+  for (int i = 0; i < s->nmass; i++) {
+    int fresh = id->mass[i] != id->ref && id->mass[i] != id->seat && id->mass[i] != id->pivot;
+    for (int j = 0; j < i && fresh; j++) fresh = id->mass[j] != id->mass[i];
+    if (fresh) node(f, id->mass[i], s->mass_at[i]), wrote[i] = 1;
+  }
+  fprintf(f, "*NODE, NSET=NGROUND_%s\n", t);
+  node(f, id->ground_b, s->pivot);
+  double top0[3];
+  nl_free_top(s, top0);
+  node(f, id->ground_s, top0);
+  fprintf(f, "*NODE, NSET=NDRV_%s\n", t);
+  node(f, id->driver, s->wheel_centre);
+  /* the lattice: the pivot to the six levers and the octahedron's 12 edges (rigid), then every
+   * other node of the arm (wheel centre, seat, masses, the beam's end row) to all seven */
+  fprintf(f, "*ELEMENT, TYPE=SPRINGA, ELSET=ETRUSS_%s\n", t);
+  int e = id->e_arm;
+  for (int i = 0; i < 6; i++) fprintf(f, "%d, %d, %d\n", e++, id->pivot, id->lever[i]);
+  for (int i = 0; i < 6; i++)
+    for (int j = i + 1; j < 6; j++)
+      if (i / 2 != j / 2) fprintf(f, "%d, %d, %d\n", e++, id->lever[i], id->lever[j]);
+  const int ntie = 2 + nend;
+  for (int n = 0; n < ntie + s->nmass; n++) {
+    int tied;
+    if (n == 0) tied = id->ref;
+    else if (n == 1) tied = id->seat;
+    else if (n < ntie) tied = end[n - 2];
+    else if (wrote[n - ntie]) tied = id->mass[n - ntie];
+    else continue;
+    fprintf(f, "%d, %d, %d\n", e++, tied, id->pivot);
+    for (int i = 0; i < 6; i++) fprintf(f, "%d, %d, %d\n", e++, tied, id->lever[i]);
+  }
+  fprintf(f, "*SPRING, ELSET=ETRUSS_%s\n\n", t);
+  num(f, NL_TRUSS_K);
+  fputc('\n', f);
+
+  fprintf(f, "** pivot bush: translations at the pivot node, rotations on the lever nodes (a = %g m), bush axes\n", a);
+  fprintf(f, "*ORIENTATION, NAME=OBUSH_%s, SYSTEM=RECTANGULAR\n%.10g, %.10g, %.10g, %.10g, %.10g, %.10g\n", t,
+          nz(s->bush_axes[0][0]), nz(s->bush_axes[0][1]), nz(s->bush_axes[0][2]), nz(s->bush_axes[1][0]),
+          nz(s->bush_axes[1][1]), nz(s->bush_axes[1][2]));
+  e = id->e_bush;
+  for (int m = 0; m < 3; m++, e++) {
+    fprintf(f, "*ELEMENT, TYPE=SPRING2, ELSET=EBUSH_%sT%d\n%d, %d, %d\n", t, m + 1, e, id->pivot, id->ground_b);
+    fprintf(f, "*SPRING, ELSET=EBUSH_%sT%d, ORIENTATION=OBUSH_%s\n%d, %d\n", t, m + 1, t, m + 1, m + 1);
+    num(f, nl_pivot_k(s, m, a));
+    fputc('\n', f);
+  }
+  for (int r = 0; r < 3; r++) {
+    if (!nl_rot_on(s, r)) continue;
+    const int i = (r + 1) % 3, j = (r + 2) % 3;
+    /* levers +- a e_i with springs along e_j, levers +- a e_j with springs along e_i */
+    const int lev[4] = {id->lever[2 * i], id->lever[2 * i + 1], id->lever[2 * j], id->lever[2 * j + 1]};
+    const int dof[4] = {j + 1, j + 1, i + 1, i + 1};
+    fprintf(f, "*ELEMENT, TYPE=SPRING2, ELSET=EBUSH_%sR%d_%d\n", t, r + 1, j + 1);
+    for (int q = 0; q < 2; q++) fprintf(f, "%d, %d, %d\n", e + q, lev[q], id->ground_b);
+    fprintf(f, "*ELEMENT, TYPE=SPRING2, ELSET=EBUSH_%sR%d_%d\n", t, r + 1, i + 1);
+    for (int q = 2; q < 4; q++) fprintf(f, "%d, %d, %d\n", e + q, lev[q], id->ground_b);
+    e += 4;
+    for (int q = 0; q < 4; q += 2) {
+      fprintf(f, "*SPRING, ELSET=EBUSH_%sR%d_%d, ORIENTATION=OBUSH_%s, NONLINEAR\n%d, %d\n", t, r + 1, dof[q], t,
+              dof[q], dof[q]);
+      const double K = s->bush_k[3 + r];
+      for (int n = 0; n < NL_TABLE_N; n++) {
+        const double x = NL_TABLE_S * (2.0 * n / (NL_TABLE_N - 1) - 1.0);
+        num(f, K * asin(x) / (4.0 * a * sqrt(1.0 - x * x)));
+        fputs(", ", f);
+        num(f, a * x);
+        fputc('\n', f);
+      }
+    }
+  }
+  fprintf(f, "** coil spring: SPRINGA from the seat to its free length along the axis (moved to the top in step 1)\n");
+  fprintf(f, "*ELEMENT, TYPE=SPRINGA, ELSET=ESPRING_%s\n%d, %d, %d\n", t, id->e_spring, id->seat, id->ground_s);
+  fprintf(f, "*SPRING, ELSET=ESPRING_%s\n\n", t);
+  num(f, s->spring_k);
+  fputc('\n', f);
+  fprintf(f, "** actuator: a SPRING2 in world z from a driver node at the wheel centre (held in x, y; its z is the\n"
+             "** travel) to the wheel centre, which is free in x, y\n");
+  fprintf(f, "*ELEMENT, TYPE=SPRING2, ELSET=EACT_%s\n%d, %d, %d\n*SPRING, ELSET=EACT_%s\n3, 3\n", t, id->e_act, id->ref,
+          id->driver, t);
+  num(f, CCX_CTBA_ACTUATOR_K);
+  fputc('\n', f);
+  info->ref[k] = id->ref;
+  info->driver[k] = id->driver;
+  info->pivot[k] = id->pivot;
+  info->bush_ground[k] = id->ground_b;
+  info->spring_ground[k] = id->ground_s;
+  for (int i = 0; i < 6; i++) info->lever[k][i] = id->lever[i];
+  memcpy(info->lever_axis[k], s->bush_axes, sizeof s->bush_axes);
+}
+
+static int nl_write(FILE *f, const CcxCtbaJob *job, CcxCtbaInfo *info, char *err, size_t errlen) {
+  const double a = CCX_CTBA_LEVER;
+  for (int k = 0; k < 2; k++)
+    if (nl_check_side(&job->side[k], k, a, err, errlen)) return -1;
+  if (!finite3(job->gravity)) {
+    snprintf(err, errlen, "ccx_ctba: gravity must be finite");
+    return -1;
+  }
+  fprintf(f, "*HEADING\nctbarig CTBA, whole axle, NLGEOM: S8R shell torsion beam, stiff-beam arms, bushes, springs\n");
+  fprintf(f, "** units: m, N, kg, s, Pa; rotations in rad\n");
+  CcxBeamJob bare = job->beam;
+  bare.bare_ends = 1;
+  if (ccx_write_shell_beam(f, &bare, job->beam_start, &info->shell, err, errlen)) return -1;
+  int next_node = info->shell.next_node, next_elem = info->shell.next_element;
+  NlIds id[2];
+  for (int k = 0; k < 2; k++) nl_number_side(&job->side[k], info->shell.nend, &id[k], &next_node, &next_elem);
+  info->nlgeom = 1;
+  info->lever_arm = a;
+  for (int k = 0; k < 2; k++) {
+    const int end = k == job->start_side ? 0 : 1;
+    nl_write_side(f, job, k, &id[k], info->shell.nend, info->shell.end_node[end], info);
+  }
+  info->nodes = next_node - 1;
+  info->elements = next_elem - 1;
+  fprintf(f, "*NSET, NSET=NDRV\n%d, %d\n", id[0].driver, id[1].driver);
+  fprintf(f, "*NSET, NSET=NKIN\n%d, %d, %d, %d\n", id[0].ref, id[1].ref, id[0].pivot, id[1].pivot);
+  for (int k = 0; k < 2; k++)
+    fprintf(f, "%d, %d, %d, %d, %d, %d\n", id[k].lever[0], id[k].lever[1], id[k].lever[2], id[k].lever[3],
+            id[k].lever[4], id[k].lever[5]);
+  fprintf(f, "*NSET, NSET=NREACT\n%d, %d, %d, %d\n", id[0].ground_b, id[1].ground_b, id[0].ground_s, id[1].ground_s);
+  fprintf(f, "*BOUNDARY\nNGROUND_L, 1, 3\nNGROUND_R, 1, 3\nNDRV_L, 1, 3\nNDRV_R, 1, 3\n");
+  const double g = sqrt(dot3(job->gravity, job->gravity));
+  for (int k = 0; k < job->nstep; k++) {
+    fprintf(f, "** step %d: wheel-centre travel %.10g / %.10g m (left / right)%s\n", k + 1, nz(job->travel[k][0]),
+            nz(job->travel[k][1]), k ? "" : "; the springs' preload and gravity");
+    fprintf(f, "*STEP, NLGEOM, INC=1000\n*STATIC\n%s\n%s\n*BOUNDARY\n", k ? NL_INC_TRAVEL : NL_INC_FIRST, NL_CONTROLS);
+    for (int s = 0; s < 2; s++) fprintf(f, "%d, 3, 3, %.10g\n", id[s].driver, nz(job->travel[k][s]));
+    if (k == 0) {
+      for (int s = 0; s < 2; s++) {
+        double top0[3];
+        nl_free_top(&job->side[s], top0);
+        for (int c = 0; c < 3; c++)
+          fprintf(f, "%d, %d, %d, %.10g\n", id[s].ground_s, c + 1, c + 1, nz(job->side[s].spring_top[c] - top0[c]));
+      }
+      if (g > 0.0) {
+        fprintf(f, "*CLOAD\n");
+        for (int s = 0; s < 2; s++) {
+          const CcxCtbaSide *sd = &job->side[s];
+          for (int i = 0; i < sd->nmass; i++) {
+            int first = 1;
+            double m = 0.0;
+            for (int j = 0; j < sd->nmass; j++)
+              if (id[s].mass[j] == id[s].mass[i]) {
+                if (j < i) first = 0;
+                m += sd->mass[j];
+              }
+            if (!first) continue;
+            for (int c = 0; c < 3; c++) {
+              if (job->gravity[c] == 0.0) continue;
+              fprintf(f, "%d, %d, %.10g\n", id[s].mass[i], c + 1, m * job->gravity[c]);
+            }
+          }
+        }
+        fprintf(f, "*DLOAD\nESHELL, GRAV, %.10g, %.10g, %.10g, %.10g\n", g, nz(job->gravity[0] / g),
+                nz(job->gravity[1] / g), nz(job->gravity[2] / g));
+      }
+    }
+    fprintf(f, "*NODE PRINT, NSET=NDRV\nRF\n*NODE PRINT, NSET=NKIN\nU\n*NODE PRINT, NSET=NREACT\nRF\n*END STEP\n");
+  }
+  if (ferror(f)) {
+    snprintf(err, errlen, "ccx_ctba: write failed");
+    return -1;
+  }
+  return 0;
+}
+
 int ccx_write_ctba(FILE *f, const CcxCtbaJob *job, CcxCtbaInfo *info, char *err, size_t errlen) {
   CcxCtbaInfo local;
   if (!info) info = &local;
   memset(info, 0, sizeof *info);
   if (check_job(job, err, errlen)) return -1;
+  if (job->nlgeom) return nl_write(f, job, info, err, errlen);
   fprintf(f, "*HEADING\nctbarig CTBA, whole axle: S8R shell torsion beam, rigid arms, bushes, springs, actuators\n");
   fprintf(f, "** units: m, N, kg, s, Pa; rotations in rad\n");
   if (ccx_write_shell_beam(f, &job->beam, job->beam_start, &info->shell, err, errlen)) return -1;
@@ -263,6 +582,50 @@ int ccx_write_ctba_file(const char *dir, const char *name, const CcxCtbaJob *job
   return f ? ccx_deck_close(f, path, ccx_write_ctba(f, job, info, err, errlen), err, errlen) : -1;
 }
 
+/* The NLGEOM deck's step: the arm's rotation from its lever nodes (the images of the bush axes). */
+static int nl_read_step(const char *dat_path, const CcxCtbaInfo *info, int step, CcxCtbaStep *out, char *err,
+                        size_t errlen) {
+  const double t = step + 1.0, a = info->lever_arm;
+  int kin[16] = {info->ref[0], info->ref[1], info->pivot[0], info->pivot[1]};
+  for (int k = 0; k < 2; k++)
+    for (int i = 0; i < 6; i++) kin[4 + 6 * k + i] = info->lever[k][i];
+  const int react[4] = {info->bush_ground[0], info->bush_ground[1], info->spring_ground[0], info->spring_ground[1]};
+  double f[2][3], u[16][3], r[4][3];
+  memset(out, 0, sizeof *out);
+  if (ccx_read_set_block(dat_path, "forces", "NDRV", t, 2, info->driver, f, err, errlen) ||
+      ccx_read_set_block(dat_path, "displacements", "NKIN", t, 16, kin, u, err, errlen) ||
+      ccx_read_set_block(dat_path, "forces", "NREACT", t, 4, react, r, err, errlen))
+    return -1;
+  for (int s = 0; s < 2; s++) {
+    out->actuator_force[s] = f[s][2];
+    memcpy(out->wheel_centre_u[s], u[s], sizeof u[s]);
+    memcpy(out->pivot_u[s], u[2 + s], sizeof u[s]);
+    memcpy(out->bush_force[s], r[s], sizeof r[s]);
+    memcpy(out->spring_force[s], r[2 + s], sizeof r[s]);
+    /* c_i = R e_i from the lever pair i; the columns of R are sum_i c_i (e_i)_j */
+    double c[3][3], col[3][3];
+    for (int i = 0; i < 3; i++)
+      for (int m = 0; m < 3; m++)
+        c[i][m] = info->lever_axis[s][i][m] + (u[4 + 6 * s + 2 * i][m] - u[4 + 6 * s + 2 * i + 1][m]) / (2.0 * a);
+    for (int j = 0; j < 3; j++)
+      for (int m = 0; m < 3; m++) col[j][m] = c[0][m] * info->lever_axis[s][0][j] + c[1][m] * info->lever_axis[s][1][j] +
+                                              c[2][m] * info->lever_axis[s][2][j];
+    double ex[3], ey[3], ez[3], q[4];
+    const double nx = sqrt(dot3(col[0], col[0]));
+    for (int m = 0; m < 3; m++) ex[m] = col[0][m] / nx;
+    const double p = dot3(ex, col[1]);
+    for (int m = 0; m < 3; m++) ey[m] = col[1][m] - p * ex[m];
+    const double ny = sqrt(dot3(ey, ey));
+    for (int m = 0; m < 3; m++) ey[m] /= ny;
+    ez[0] = ex[1] * ey[2] - ex[2] * ey[1];
+    ez[1] = ex[2] * ey[0] - ex[0] * ey[2];
+    ez[2] = ex[0] * ey[1] - ex[1] * ey[0];
+    q_from_axes(q, ex, ey, ez);
+    q_to_rotvec(out->rotation[s], q);
+  }
+  return 0;
+}
+
 int ccx_read_ctba_step(const char *dat_path, const CcxCtbaInfo *info, int step, CcxCtbaStep *out, char *err,
                        size_t errlen) {
   const double t = step + 1.0;
@@ -272,6 +635,7 @@ int ccx_read_ctba_step(const char *dat_path, const CcxCtbaInfo *info, int step, 
                         info->bush_rot_ground[1], info->spring_ground[0], info->spring_ground[1]};
   double f[2][3], u[6][3], r[6][3];
   memset(out, 0, sizeof *out);
+  if (info->nlgeom) return nl_read_step(dat_path, info, step, out, err, errlen);
   if (ccx_read_set_block(dat_path, "forces", "NDRV", t, 2, drv, f, err, errlen) ||
       ccx_read_set_block(dat_path, "displacements", "NKIN", t, 6, kin, u, err, errlen) ||
       ccx_read_set_block(dat_path, "forces", "NREACT", t, 6, react, r, err, errlen))

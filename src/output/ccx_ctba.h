@@ -16,9 +16,11 @@
  *     REF NODE; the driver's x, y are fixed and its z is the travel, so the wheel centre is
  *     held in z only;
  *   - one linear *STEP per travel value (values are totals; step k ends at time k).
- * The deck is LINEAR (small displacements): preloads and gravity change nothing in it but
+ * That deck is LINEAR (small displacements): preloads and gravity change nothing in it but
  * constant offsets, so it has neither; compare it with a rig run without them, at a small
- * travel amplitude. (NLGEOM with these recipes does not converge in ccx 2.20: ccx_ctba.c.) */
+ * travel amplitude. (NLGEOM with these recipes does not converge in ccx 2.20: ccx_ctba.c.)
+ * With job.nlgeom the deck is geometrically nonlinear instead, with preload and gravity and
+ * other recipes that converge (no beams, no rigid bodies: ccx_ctba.c, "the NLGEOM deck"). */
 #ifndef CTBARIG_OUTPUT_CCX_CTBA_H
 #define CTBARIG_OUTPUT_CCX_CTBA_H
 
@@ -30,6 +32,8 @@
 #define CCX_CTBA_MAX_STEPS 128
 #define CCX_CTBA_ACTUATOR_LENGTH 1.0 /* m, driver below the wheel centre */
 #define CCX_CTBA_ACTUATOR_K 1e12     /* N/m, axial stiffness of the actuator truss */
+#define CCX_CTBA_MAX_MASSES 8        /* point masses per arm (NLGEOM deck, gravity) */
+#define CCX_CTBA_LEVER 0.5           /* m, NLGEOM deck: the bush's lever arms (see ccx_ctba.c) */
 
 typedef struct {
   double pivot[3];               /* m, world: the pivot bush's centre (on the arm) */
@@ -38,6 +42,12 @@ typedef struct {
   double bush_axes[3][3];        /* rows: the bush frame's x, y, z in world axes (orthonormal) */
   double bush_k[6];              /* N/m along x, y, z; N m/rad about x, y, z of the bush frame; >= 0 */
   double spring_k;               /* N/m, the coil spring's stiffness at the design length, > 0 */
+  /* NLGEOM deck only: */
+  double spring_free_length;     /* m, the coil spring's length at zero force (> 0); its
+                                    preload is k (free length - design length) */
+  int nmass;                     /* point masses carried by this arm (gravity), 0 .. CCX_CTBA_MAX_MASSES */
+  double mass_at[CCX_CTBA_MAX_MASSES][3]; /* m, world, design */
+  double mass[CCX_CTBA_MAX_MASSES];       /* kg */
 } CcxCtbaSide;
 
 typedef struct {
@@ -50,6 +60,13 @@ typedef struct {
   int nstep;                     /* 1 .. CCX_CTBA_MAX_STEPS */
   double travel[CCX_CTBA_MAX_STEPS][2]; /* m: the heights of the drivers (the wheel centres'
                                            change of z) in each step, left and right */
+  int nlgeom;                    /* 1: the geometrically nonlinear deck (ccx_ctba.c): stiff
+                                    beams instead of rigid bodies, the bush's rotations on
+                                    lever arms, the coil spring a line spring from its free
+                                    length (its preload), gravity on the arms' point masses
+                                    and the shell, wheel centres held in z by *BOUNDARY;
+                                    0: the linear deck described above */
+  double gravity[3];             /* m/s^2, world (NLGEOM deck only) */
 } CcxCtbaJob;
 
 typedef struct {
@@ -57,6 +74,11 @@ typedef struct {
   int nodes, elements;           /* totals of the deck */
   int ref[2], rot[2], pivot[2];  /* node ids per side */
   int driver[2], bush_ground[2], bush_rot_ground[2], spring_ground[2];
+  int nlgeom;                    /* the deck is the NLGEOM one: then rot[], bush_rot_ground[] are 0,
+                                    and the arm's rotation comes from ... */
+  int lever[2][6];               /* ... the lever nodes at pivot + a e_i, pivot - a e_i (i = 0, 1, 2) */
+  double lever_axis[2][3][3];    /* the e_i: the bush axes (world) */
+  double lever_arm;              /* m, a */
 } CcxCtbaInfo;
 
 /* Writes the deck; the same job always gives the same bytes. info may be NULL. 0, or -1 with

@@ -83,6 +83,8 @@ static int make_side(const Model *m, int w, CcxCtbaExport *x, char *err, size_t 
     double slope;
     law_eval(&fe->spring.law, fe->spring.free_length - v3_dist(s->spring_top, s->seat), &slope, NULL);
     s->spring_k = slope;
+    s->spring_free_length = fe->spring.free_length;
+    x->spring_tangent |= fe->spring.law.tabular;
     x->preloaded |= fe->spring.free_length != v3_dist(s->spring_top, s->seat);
     found = 1;
   }
@@ -93,7 +95,32 @@ static int make_side(const Model *m, int w, CcxCtbaExport *x, char *err, size_t 
   return 0;
 }
 
-int export_ccx_ctba_job(const Model *m, double mesh_size, CcxCtbaExport *x, char *err, size_t errlen) {
+/* The NLGEOM deck's point masses: every free body but the torsion beam's nodes (the shell
+ * carries its own weight) on the arm it is welded to, at its centre of mass. */
+static int add_masses(const Model *m, const ModelBeam *b, const int arm[2], CcxCtbaExport *x, char *err,
+                      size_t errlen) {
+  for (int i = 0; i < m->nbody; i++) {
+    const ModelBody *bd = &m->body[i];
+    if (bd->fixed || (i >= b->first_body && i <= b->first_body + b->elements)) continue;
+    const int root = model_root(m, i), w = root == arm[0] ? 0 : root == arm[1] ? 1 : -1;
+    if (w < 0) {
+      snprintf(err, errlen, "export-ccx: body %s is on neither trailing arm; the whole-axle deck has no place for it",
+               bd->name);
+      return -1;
+    }
+    CcxCtbaSide *s = &x->job.side[w];
+    if (s->nmass >= CCX_CTBA_MAX_MASSES) {
+      snprintf(err, errlen, "export-ccx: more than %d bodies on one arm", CCX_CTBA_MAX_MASSES);
+      return -1;
+    }
+    v3_copy(s->mass_at[s->nmass], bd->pose0.p);
+    s->mass[s->nmass++] = bd->mass;
+  }
+  for (int i = b->first_body; i <= b->first_body + b->elements; i++) x->beam_mass += m->body[i].mass;
+  return 0;
+}
+
+int export_ccx_ctba_job(const Model *m, double mesh_size, int nlgeom, CcxCtbaExport *x, char *err, size_t errlen) {
   memset(x, 0, sizeof *x);
   if (m->nwheel != 2 || m->test.type != TEST_WHEEL_TRAVEL) {
     snprintf(err, errlen, "export-ccx: a whole-axle deck needs a CTBA with a wheel_travel test");
@@ -128,6 +155,11 @@ int export_ccx_ctba_job(const Model *m, double mesh_size, CcxCtbaExport *x, char
   world_point(m, start, m->body[start].anchor, j->beam_start);
   world_point(m, end, m->body[end].anchor, bj->hub);
   x->gravity = v3_norm(m->test.gravity) > 0.0;
+  if (nlgeom) {
+    j->nlgeom = 1;
+    v3_copy(j->gravity, m->test.gravity);
+    if (add_masses(m, b, arm, x, err, errlen)) return -1;
+  }
   x->test = m->test;
   x->track = x->design_centre[0][1] - x->design_centre[1][1];
   const double sign = m->test.travel == TRAVEL_OPPOSITE ? -1.0 : 1.0;

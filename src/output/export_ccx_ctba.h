@@ -21,7 +21,11 @@ typedef struct {
   double track;              /* m, between the wheel centres */
   int bush_tangent;          /* some bush direction is a table: its tangent at 0 was used */
   int preloaded, gravity;    /* the rig has spring preloads / gravity, which the linear deck
-                                leaves out: compare with a run without them */
+                                leaves out: compare with a run without them (the NLGEOM
+                                deck has both) */
+  int spring_tangent;        /* a coil spring's law is a table: its tangent at the design length was used */
+  double beam_mass;          /* kg, the torsion beam's node bodies in the model (NLGEOM deck:
+                                the shell's own weight stands for them) */
 } CcxCtbaExport;
 
 /* The model (a CTBA: two wheels with pivot bushes, one coil spring per arm, a torsion beam
@@ -29,7 +33,7 @@ typedef struct {
  * no force at the settled points and are left out; so are bump stops (the caller checks that
  * they stay out of contact), the springs' preloads and gravity. mesh_size in m. 0, or -1
  * with a message. */
-int export_ccx_ctba_job(const Model *m, double mesh_size, CcxCtbaExport *x, char *err, size_t errlen);
+int export_ccx_ctba_job(const Model *m, double mesh_size, int nlgeom, CcxCtbaExport *x, char *err, size_t errlen);
 
 /* One quasi-static point, the channels of wheel_travel.c (SI: m, rad, N, N m). */
 typedef struct {
