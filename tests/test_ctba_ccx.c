@@ -13,6 +13,7 @@
 #include <sys/stat.h>
 
 #include "check.h"
+#include "ctba_ccx_check.h"
 #include "output/export_ccx_ctba.h"
 #include "rig_run.h"
 
@@ -44,20 +45,6 @@ static int run_ccx(const Model *m, double h, const char *dir, CcxCtbaKpis *k) {
   return 0;
 }
 
-static int same_bytes(const Model *m) {
-  char *buf[2] = {0, 0};
-  size_t len[2] = {0, 0};
-  char err[256];
-  for (int i = 0; i < 2; i++) {
-    FILE *f = open_memstream(&buf[i], &len[i]);
-    if (export_ccx_ctba_job(m, 0.02, 0, &x, err, sizeof err) || ccx_write_ctba(f, &x.job, NULL, err, sizeof err)) return 0;
-    fclose(f);
-  }
-  const int same = len[0] == len[1] && len[0] > 0 && memcmp(buf[0], buf[1], len[0]) == 0;
-  free(buf[0]), free(buf[1]);
-  return same;
-}
-
 int main(void) {
   Model *m = rig_compile(RIG, SETS, (int)(sizeof SETS / sizeof SETS[0]));
   CHECK(m != NULL);
@@ -66,11 +53,8 @@ int main(void) {
   KpiSet kpi = {0};
   ScenarioResult res;
   CHECK(rig_run(m, &ch, &kpi, &res));
-  for (size_t r = 0; r < ch.rows; r++) {
-    CHECK(rig_channel(&ch, r, "bump_stop_L_force") == 0.0);
-    CHECK(rig_channel(&ch, r, "bump_stop_R_force") == 0.0);
-  }
-  CHECK(same_bytes(m));
+  ccx_ctba_check_no_bump_stop(&ch);
+  CHECK(ccx_ctba_same_bytes(m, 0.02, 0, &x));
   char tmpl[] = "/tmp/ctbarig_ctba_ccx_XXXXXX";
   const char *root = mkdtemp(tmpl);
   CHECK(root != NULL);

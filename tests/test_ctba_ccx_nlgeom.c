@@ -14,6 +14,7 @@
 #include <sys/stat.h>
 
 #include "check.h"
+#include "ctba_ccx_check.h"
 #include "output/export_ccx_ctba.h"
 #include "rig_run.h"
 
@@ -21,25 +22,6 @@
 #define MESH 0.04 /* m */
 
 static CcxCtbaExport x; /* large */
-
-static int same_bytes(const Model *m) {
-  char *buf[2] = {0, 0};
-  size_t len[2] = {0, 0};
-  char err[256];
-  for (int i = 0; i < 2; i++) {
-    FILE *f = open_memstream(&buf[i], &len[i]);
-    if (export_ccx_ctba_job(m, MESH, 1, &x, err, sizeof err) || ccx_write_ctba(f, &x.job, NULL, err, sizeof err)) {
-      fclose(f);
-      free(buf[0]), free(buf[1]);
-      return 0;
-    }
-    fclose(f);
-  }
-  const int same = len[0] == len[1] && len[0] > 0 && memcmp(buf[0], buf[1], len[0]) == 0 &&
-                   strstr(buf[0], "*STEP, NLGEOM") != NULL && strstr(buf[0], "*RIGID BODY") == NULL;
-  free(buf[0]), free(buf[1]);
-  return same;
-}
 
 int main(void) {
   Model *m = rig_compile(RIG, NULL, 0);
@@ -49,12 +31,9 @@ int main(void) {
   KpiSet kpi = {0};
   ScenarioResult res;
   CHECK(rig_run(m, &ch, &kpi, &res));
-  for (size_t r = 0; r < ch.rows; r++) {
-    CHECK(rig_channel(&ch, r, "bump_stop_L_force") == 0.0); /* the deck has no bump stops */
-    CHECK(rig_channel(&ch, r, "bump_stop_R_force") == 0.0);
-  }
+  ccx_ctba_check_no_bump_stop(&ch);
   const double spring0 = rig_channel(&ch, 0, "spring_L_force");
-  CHECK(same_bytes(m));
+  CHECK(ccx_ctba_same_bytes(m, MESH, 1, &x));
   char tmpl[] = "/tmp/ctbarig_ctba_ccx_nl_XXXXXX";
   const char *dir = mkdtemp(tmpl);
   CHECK(dir != NULL);
