@@ -17,8 +17,8 @@ static json_t *solver_json(const Model *m, const RunInfo *info) {
   json_object_set_new(s, "force_elements", json_integer(m->nforce));
   json_object_set_new(s, "linear_solver",
                       json_string(expl ? "none (forces applied with addBaseForce)"
-                                       : "btMultiBodyMLCPConstraintSolver, per-row CFM; LAPACK Cholesky "
-                                         "(banded), Dantzig for rows with limits"));
+                                       : "implicit rows in the multibodies' coordinates: LAPACK band Cholesky "
+                                         "(dpbsv) of M + h J^T diag(h k + c) J; row forces to Bullet as link loads"));
   json_object_set_new(s, "engine", json_string("Bullet Featherstone btMultiBody, double precision"));
   return s;
 }
