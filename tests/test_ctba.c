@@ -193,7 +193,7 @@ static void test_extrapolation_reported(void) {
   free(err);
 }
 
-/* The input shapes: a table that is the ramp's triangle gives the ramp's points exactly; the
+/* The input shapes: a table that is the ramp's triangle gives the ramp's points; the
  * dynamic run at 0.5 Hz fits nearly the quasi-static roll stiffness (the dampers' force is
  * out of phase with the roll angle over a full cycle). */
 static void test_inputs(void) {
@@ -212,7 +212,13 @@ static void test_inputs(void) {
   const char *K = "roll_stiffness_Nm_per_deg";
   printf("inputs: roll stiffness sine %.6g, ramp %.6g, table %.6g, dynamic 0.5 Hz %.6g N m/deg (%zu rows)\n",
          rig_kpi(&q.kpi, K), rig_kpi(&r.kpi, K), rig_kpi(&t.kpi, K), rig_kpi(&d.kpi, K), d.ch.rows);
-  CHECK_REL(rig_kpi(&t.kpi, K), rig_kpi(&r.kpi, K), 1e-9);
+  /* the same points (to rounding), and so the same curve to what the settle test leaves: a
+   * point's hold ends when the bodies are slow enough, which rounding can move by a step (the
+   * spread of period doubling, 1e-7 of the roll stiffness) */
+  CHECK(t.ch.rows == r.ch.rows);
+  for (size_t k = 0; k < t.ch.rows && k < r.ch.rows; k++)
+    CHECK_NEAR(rig_channel(&t.ch, k, "travel_input"), rig_channel(&r.ch, k, "travel_input"), 1e-9);
+  CHECK_REL(rig_kpi(&t.kpi, K), rig_kpi(&r.kpi, K), 1e-6);
   CHECK_REL(rig_kpi(&r.kpi, K), rig_kpi(&q.kpi, K), 5e-3); /* other points on the same curve */
   CHECK_REL(rig_kpi(&d.kpi, K), rig_kpi(&q.kpi, K), 2e-2);
   CHECK(d.ch.rows == 200); /* 2 s at 0.01 s */
