@@ -5,8 +5,9 @@
  * (20 mm shells), the roll stiffness changes < 0.5 % from 30 mm to 20 mm shells, the bump stop
  * stays out of contact, the deck's bytes are the same twice, and, with the twist coupling of
  * the tapered beam's elements (beam.h twist_coupling; -37 % without it), the trailing-arm axial
- * force p2p within 3 %. Printed, not asserted (it misses 3 %; see the report): the roll steer
- * (+6.3 %, +245 % without the coupling; 0.0006 deg/deg, the same offset as the uniform beam's). */
+ * force p2p within 3 %. Printed, not asserted (it misses 3 %): the roll steer, +3.4 % with the
+ * deck's stiff spiders (+6.3 % with the torsion beam decks' spokes, +245 % without the coupling),
+ * the thin-walled twist axis 0.2 mm above the shells' (README "Roll steer"). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>

@@ -15,6 +15,8 @@
 #define CCX_MAX_POINTS 64
 /* Spoke factor used when CcxBeamJob.spoke_stiffness_factor is 0. */
 #define CCX_SPOKE_FACTOR_DEFAULT 1e4
+/* Spoke factor of the whole-CTBA deck's spiders (toe needs them stiffer: export_ccx_ctba.c). */
+#define CCX_CTBA_SPOKE_FACTOR 1e5
 
 typedef struct {
   double s;                      /* m, axial position from the start end (s of first station = 0) */

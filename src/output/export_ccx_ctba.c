@@ -152,6 +152,12 @@ int export_ccx_ctba_job(const Model *m, double mesh_size, int nlgeom, CcxCtbaExp
   j->start_side = rs == arm[0] ? 0 : 1;
   CcxBeamJob *bj = &j->beam;
   if (export_ccx_beam_shell(b, mesh_size, x->station, bj, err, errlen)) return -1;
+  /* The linear deck's spiders make the beam's ends rigid. Toe is far more sensitive to what is
+   * left of their compliance than the torsion beam tests are: CalculiX's roll steer at 20 mm
+   * shells is 0.007453 / 0.009410 / 0.009664 / 0.009688 deg/deg with spokes at 1e3 / 1e4 / 1e5 /
+   * 1e6 x E (1e7: ill-conditioned), while the roll stiffness moves by < 0.1 %. 1e5 is within
+   * 0.25 % of the limit and well conditioned. */
+  bj->spoke_stiffness_factor = CCX_CTBA_SPOKE_FACTOR;
   world_point(m, start, m->body[start].anchor, j->beam_start);
   world_point(m, end, m->body[end].anchor, bj->hub);
   x->gravity = v3_norm(m->test.gravity) > 0.0;
