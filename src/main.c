@@ -422,6 +422,11 @@ static int command_export_ctba(const Args *a, const Model *m) {
 /* `ctbarig export-ccx`: the deck, its mesh facts, and with --run the FE result. */
 static int command_export_ccx(const Args *a, const Model *m) {
   if (m->nwheel == 2 && m->test.type == TEST_WHEEL_TRAVEL) return command_export_ctba(a, m);
+  if (a->nlgeom) {
+    fprintf(stderr, "ctbarig: --nlgeom applies to the whole-axle deck of a CTBA wheel-travel rig, not to a "
+                    "torsion beam rig\n");
+    return EXIT_INPUT;
+  }
   CcxExport x;
   CcxMeshInfo info;
   char err[1024], job[MODEL_NAME + 16];

@@ -228,6 +228,13 @@ static void test_review_fixes(void) {
   CHECK(ctbarig("run " RIG " --modes 3", NULL, &err) == 1);
   CHECK_STR_CONTAINS(err, "--modes is an option of export-ccx");
   free(err);
+  /* --nlgeom is for the whole-axle deck only: refused for a torsion beam rig, nothing written */
+  snprintf(path, sizeof path, "%s/nl", tmpdir);
+  snprintf(args, sizeof args, "export-ccx " CTBARIG_SOURCE_DIR "/rigs/torsion_beam_torsion.yaml %s --nlgeom", path);
+  CHECK(ctbarig(args, NULL, &err) == 2);
+  CHECK_STR_CONTAINS(err, "--nlgeom applies to the whole-axle deck");
+  CHECK(access(path, F_OK) != 0);
+  free(err);
   /* a rig's own set: list: errors point at its entry, and it cannot override itself */
   snprintf(path, sizeof path, "%s/set.yaml", tmpdir);
   char *rig = read_file(RIG), text[8192];
