@@ -377,20 +377,21 @@ void phys_set_external(PhysWorld *w, int body, const double force[3], const doub
 int phys_step(PhysWorld *w, char *err, size_t errlen) {
   build(w);
   if (!w->rs && !make_row_solve(w)) {
-    std::snprintf(err, errlen, "out of memory making the row solver");
+    std::snprintf(err, errlen, "cannot make the row solver (out of memory, or a body tree it cannot order)");
     return -1;
   }
   gather_coordinates(w);
   for (size_t i = 0; i < w->bodies.size(); i++)
     for (int k = 0; k < 3; k++) w->ext[6 * i + k] += w->bodies[i].mass * w->settings.gravity[k];
-  if (rs_solve(w->rs, w->settings.step, w->settings.explicit_forces, w->pose.data(), w->u.data(),
-               reinterpret_cast<const double(*)[6]>(w->ext.data()), w->rows.data(), w->force.data(),
-               reinterpret_cast<double(*)[6]>(w->load.data()))) {
+  const int solved = rs_solve(w->rs, w->settings.step, w->settings.explicit_forces, w->pose.data(), w->u.data(),
+                              reinterpret_cast<const double(*)[6]>(w->ext.data()), w->rows.data(), w->force.data(),
+                              reinterpret_cast<double(*)[6]>(w->load.data()));
+  std::fill(w->ext.begin(), w->ext.end(), 0.0); /* the external loads are for this step only */
+  if (solved) {
     std::snprintf(err, errlen, "the direct row solve failed: the %d-row system is not positive definite "
                   "or gave a non-finite force", rs_rows(w->rs));
     return -1;
   }
-  std::fill(w->ext.begin(), w->ext.end(), 0.0);
   apply_loads(w);
   w->world.stepSimulation(w->settings.step, 0, w->settings.step);
   cache_link_velocities(w);

@@ -25,12 +25,14 @@ typedef struct PhysWorld PhysWorld;
  * row's force f (N or N m, see phys_row_forces) acts on body b as f*lin at `point` plus the
  * torque f*ang, and on body a as the opposite. */
 typedef struct {
-  int body_a, body_b; /* body ids; body_a may be fixed */
+  int body_a, body_b; /* body ids, those of the row's group (phys_add_row_group, which is what
+                       * the solve uses); body_a may be fixed */
   double point[3];    /* m, world */
   double lin[3];      /* world direction of the linear part (zero for a pure angular row) */
   double ang[3];      /* world direction of the angular part */
   double C;           /* constraint value now: m or rad */
-  double k;           /* stiffness: N/m or N m/rad, > 0 */
+  double k;           /* stiffness: N/m or N m/rad, >= 0 (a row whose h k + c is not > 0 acts as
+                       * the plain force bias - k C) */
   double c;           /* damping: N s/m or N m s/rad, >= 0 */
   double bias;        /* N or N m: a force the row adds, so that
                        *   f = bias - k (C + h dC/dt) - c dC/dt.

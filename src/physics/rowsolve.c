@@ -13,6 +13,7 @@
 
 #include <lapacke.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -28,6 +29,7 @@ struct RowSolve {
   int *m0;        /* ntree: tree t's M (ndof x ndof, row major, lower) at M + m0[t] */
   double *S, *M;
   int *slot_tree; /* nrow * 2: the tree of each Jacobian slot of a row, -1 if unused */
+  int *row_body;  /* nrow * 2: each row's bodies a and b, its group's (the rows' own are not read) */
   double *jac;    /* nrow * 2 * maxdof: the rows' Jacobians, slot after slot */
   double *band, *rhs; /* (kd + 1) x ncoord, ncoord: K and r, then u+ */
   int ngroup;
@@ -97,7 +99,10 @@ static void layout_rows(RowSolve *s, int ngroup, const int *row0, const int (*gb
       const int t = t0;
       t0 = t1, t1 = t;
     }
-    for (int r = row0[g]; r < row0[g + 1]; r++) s->slot_tree[2 * r] = t0, s->slot_tree[2 * r + 1] = t1;
+    for (int r = row0[g]; r < row0[g + 1]; r++) {
+      s->slot_tree[2 * r] = t0, s->slot_tree[2 * r + 1] = t1;
+      s->row_body[2 * r] = a, s->row_body[2 * r + 1] = b;
+    }
     if (t1 >= 0) {
       const int lo = s->x0[t0] < s->x0[t1] ? s->x0[t0] : s->x0[t1];
       const int hi = s->x0[t0] + s->tree[t0].ndof > s->x0[t1] + s->tree[t1].ndof ? s->x0[t0] + s->tree[t0].ndof
@@ -140,8 +145,8 @@ RowSolve *rs_create(int nbody, const RsBody *body, int ntree, const RsTree *tree
   if (!s->row0) goto fail;
   memcpy(s->row0, row0, ((size_t)ngroup + 1) * sizeof *row0);
   if (!s->body || !s->tree || !s->topo || !s->u0 || !s->x0 || !s->s0 || !s->m0 || !s->unit) goto fail;
-  memcpy(s->body, body, (size_t)nbody * sizeof *body);
-  memcpy(s->tree, tree, (size_t)ntree * sizeof *tree);
+  if (nbody > 0) memcpy(s->body, body, (size_t)nbody * sizeof *body);
+  if (ntree > 0) memcpy(s->tree, tree, (size_t)ntree * sizeof *tree);
   if (topo_order(s)) goto fail;
   int ns = 0, nm = 0;
   for (int t = 0; t < ntree; t++) {
@@ -159,12 +164,13 @@ RowSolve *rs_create(int nbody, const RsBody *body, int ntree, const RsTree *tree
   s->S = calloc((size_t)ns + 1, sizeof *s->S);
   s->M = calloc((size_t)nm + 1, sizeof *s->M);
   s->slot_tree = calloc(2 * nr, sizeof *s->slot_tree);
+  s->row_body = calloc(2 * nr, sizeof *s->row_body);
   s->jac = calloc(2 * nr * (size_t)(s->maxdof + 1), sizeof *s->jac);
   s->rhs = calloc((size_t)s->ncoord + 1, sizeof *s->rhs);
   s->local = calloc(4 * (size_t)(s->maxdof * s->maxdof) + 1, sizeof *s->local);
   s->jc = calloc(2 * (size_t)s->maxdof + 1, sizeof *s->jc);
   s->idx = calloc(2 * (size_t)s->maxdof + 1, sizeof *s->idx);
-  if (!s->local || !s->jc || !s->idx || !s->S || !s->M || !s->slot_tree || !s->jac || !s->rhs || order_trees(s, ngroup, group_body)) goto fail;
+  if (!s->local || !s->jc || !s->idx || !s->row_body || !s->S || !s->M || !s->slot_tree || !s->jac || !s->rhs || order_trees(s, ngroup, group_body)) goto fail;
   layout_rows(s, ngroup, row0, group_body);
   s->band = calloc((size_t)(s->kd + 1) * ((size_t)s->ncoord + 1), sizeof *s->band);
   if (!s->band) goto fail;
@@ -177,7 +183,7 @@ fail:
 void rs_free(RowSolve *s) {
   if (!s) return;
   free(s->body), free(s->tree), free(s->topo), free(s->u0), free(s->x0), free(s->s0), free(s->unit), free(s->m0);
-  free(s->S), free(s->M), free(s->slot_tree), free(s->jac), free(s->band), free(s->rhs), free(s->row0), free(s->local), free(s->jc), free(s->idx);
+  free(s->S), free(s->M), free(s->slot_tree), free(s->jac), free(s->band), free(s->rhs), free(s->row0), free(s->local), free(s->jc), free(s->idx), free(s->row_body);
   free(s);
 }
 
@@ -292,7 +298,7 @@ static void add_transposed(const double *S, int n, int unit, const double w[6], 
 
 /* Row r's Jacobian into its slots (zeroed first): +w_b S_b - w_a S_a, w = (arm x lin + ang; lin). */
 static void row_jacobian(RowSolve *s, const Pose *pose, const PhysRow *r, int row) {
-  const int ends[2] = {r->body_a, r->body_b};
+  const int ends[2] = {s->row_body[2 * row], s->row_body[2 * row + 1]};
   for (int k = 0; k < 2; k++) {
     const int t = s->slot_tree[2 * row + k];
     if (t >= 0) memset(s->jac + (size_t)(2 * row + k) * s->maxdof, 0, (size_t)s->tree[t].ndof * sizeof *s->jac);
@@ -356,6 +362,14 @@ static void assemble_mass(RowSolve *s, double h, const double *u, const double (
   }
 }
 
+/* h k + c of a row in the implicit solve; 0 for a row without either (or with a tangent the
+ * solve cannot take implicitly: negative or not finite), which acts as bias - k C at its
+ * current state. */
+static double implicit_gain(double h, const PhysRow *row) {
+  const double g = h * row->k + row->c;
+  return g > 0.0 && isfinite(g) ? g : 0.0;
+}
+
 /* Group g into K and r: K += h (h k + c) J^T J and r += h J^T (bias - k C) for each of its
  * rows. All rows of a group couple the same trees, so their J J^T sum up in one dense block
  * (slot 0's coordinates, then slot 1's: ascending), scattered into the band once. */
@@ -372,7 +386,7 @@ static int assemble_group(RowSolve *s, double h, const PhysRow *rows, int g) {
   memset(K, 0, (size_t)(m * m) * sizeof *K);
   for (int r = r0; r < r1; r++) {
     const PhysRow *row = &rows[r];
-    const double drive = h * (row->bias - row->k * row->C), stiff = h * (h * row->k + row->c);
+    const double drive = h * (row->bias - row->k * row->C), stiff = h * implicit_gain(h, row);
     memcpy(Jc, s->jac + (size_t)(2 * r) * s->maxdof, (size_t)n0 * sizeof *Jc);
     if (n1) memcpy(Jc + n0, s->jac + (size_t)(2 * r + 1) * s->maxdof, (size_t)n1 * sizeof *Jc);
     for (int i = 0; i < m; i++) s->rhs[idx[i]] += drive * Jc[i];
@@ -385,8 +399,8 @@ static int assemble_group(RowSolve *s, double h, const PhysRow *rows, int g) {
   }
   const int kd = s->kd, ld = kd + 1;
   for (int j = 0; j < m; j++) { /* K(idx[i], idx[j]) for i <= j: idx ascending, so upper */
-    double *col = s->band + (size_t)(kd - idx[j]) + (size_t)idx[j] * ld;
-    for (int i = 0; i <= j; i++) col[idx[i]] += K[i * m + j];
+    const ptrdiff_t col = (ptrdiff_t)kd - idx[j] + (ptrdiff_t)idx[j] * ld; /* band index of (0, idx[j]) */
+    for (int i = 0; i <= j; i++) s->band[col + idx[i]] += K[i * m + j];
   }
   return stiff_rows;
 }
@@ -409,13 +423,13 @@ int rs_solve(RowSolve *s, double h, int explicit_forces, const Pose *pose, const
       return -1;
     for (int r = 0; r < s->nrow; r++) {
       const PhysRow *row = &rows[r];
-      f[r] = row->bias - row->k * row->C - (h * row->k + row->c) * row_rate(s, r, s->rhs, s->x0);
+      f[r] = row->bias - row->k * row->C - implicit_gain(h, row) * row_rate(s, r, s->rhs, s->x0);
       if (!isfinite(f[r])) return -1;
     }
   }
   for (int r = 0; r < s->nrow; r++) {
-    add_row_load(pose, rows[r].body_a, -1.0, &rows[r], f[r], load);
-    add_row_load(pose, rows[r].body_b, 1.0, &rows[r], f[r], load);
+    add_row_load(pose, s->row_body[2 * r], -1.0, &rows[r], f[r], load);
+    add_row_load(pose, s->row_body[2 * r + 1], 1.0, &rows[r], f[r], load);
   }
   return 0;
 }

@@ -12,10 +12,12 @@
  * symmetric positive definite and banded when the trees are ordered along the structure, which
  * rs_create does (reverse Cuthill-McKee on the trees the rows couple); LAPACK's band Cholesky
  * solves it, and f follows row by row. The forces go to Bullet as loads, and Bullet integrates
- * with the same mass matrix, so u+ is what the rows assumed (up to the gyroscopic terms, second
- * order in the angular velocity, which this system leaves out and Bullet keeps). At rest the row
+ * with the same mass matrix, so u+ is what the rows assumed, up to the velocity-product terms
+ * (gyroscopic, Coriolis and centripetal: quadratic in the rates), which this system leaves out
+ * and Bullet keeps. At rest the row
  * force is exactly bias - k C; any stiffness is stable at any step. A row with k = c = 0 is a
- * plain force, bias.
+ * plain force, bias. A row acts between its group's two bodies (its own body_a and body_b are
+ * not read).
  *
  * Coordinates of a tree: a free base's angular velocity and the velocity of its origin
  * (world), then one rate per revolute link (the link's angular velocity about its axis
