@@ -20,7 +20,7 @@ static void group_bodies(const Model *m, int g, int *a, int *b) {
   } else { /* an actuator: the ground (any fixed body) against its point's body */
     const ModelActuator *act = &m->actuator[g - m->nelem - m->nforce];
     *b = m->point[act->point].body;
-    *a = 0;
+    *a = -1; /* none: sim_create refuses the model */
     for (int i = 0; i < m->nbody; i++)
       if (m->body[i].fixed && m->body[i].weld < 0) {
         *a = i;
@@ -76,6 +76,11 @@ SimData *sim_create(const Model *m, char *err, size_t errlen) {
   for (int g = 0; g < d->ngroup; g++) {
     int a, b;
     group_bodies(m, g, &a, &b);
+    if (a < 0) {
+      snprintf(err, errlen, "the actuators need a fixed body to push from, and the model has none");
+      sim_free(d);
+      return NULL;
+    }
     d->group[g] = phys_add_row_group(d->world, a, b, group_rows(m, g));
   }
   for (int a = 0; a < m->nactuator; a++) d->target[a] = m->point[m->actuator[a].point].world0[2];
