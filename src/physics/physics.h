@@ -75,8 +75,8 @@ void phys_set_rows(PhysWorld *w, int group, const PhysRow *rows);
 /* External force and torque (world, N and N m) at the body frame origin for the coming step. */
 void phys_set_external(PhysWorld *w, int body, const double force[3], const double torque[3]);
 
-/* Advances one step. Returns 0, or -1 with a message in err (solver fallback to iterative,
- * non-finite state). */
+/* Advances one step. Returns 0, or -1 with a message in err (the row system not positive
+ * definite, a non-finite force or state). */
 int phys_step(PhysWorld *w, char *err, size_t errlen);
 
 void phys_get_pose(PhysWorld *w, int body, Pose *pose);
