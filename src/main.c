@@ -607,9 +607,11 @@ static int command_run(const Args *a, Model *m) {
 
   const char *unsettled = m->test.type == TEST_WHEEL_TRAVEL ? "a point did not settle within test.settle.max_time"
                                                              : "the run did not settle within test.max_time";
+  int coordinates = 0, bandwidth = 0;
+  if (d) phys_solve_shape(d->world, &coordinates, &bandwidth);
   RunInfo info = {failed ? "failed" : result.settled ? "ok" : "not_settled", failed ? err : result.settled ? "" : unsettled,
-                  &result, d ? d->steps : 0, d ? d->t : 0.0, d ? phys_last_row_count(d->world) : 0,
-                  d ? d->extrapolated : NULL, NULL};
+                  &result, d ? d->steps : 0, d ? d->t : 0.0, d ? phys_last_row_count(d->world) : 0, coordinates,
+                  bandwidth, d ? d->extrapolated : NULL, NULL};
   if (failed) fprintf(log, "FAILED: %s\n", err);
   for (int f = 0; d && f < m->nforce; f++)
     if (d->extrapolated[f] > 0) {

@@ -21,7 +21,9 @@ typedef struct {
   const ScenarioResult *result;
   long steps;
   double sim_time;      /* s */
-  int rows;             /* constraint rows per step */
+  int rows;             /* constraint rows per step (with a stiffness or damping, last step) */
+  int coordinates;      /* the row solve's unknowns (the multibodies' coordinates) */
+  int bandwidth;        /* and its half bandwidth */
   const long *extrapolated; /* nforce or NULL: steps with a force element's table extrapolated */
   const CmpReport *compare; /* the rig's compare block, or NULL */
 } RunInfo;

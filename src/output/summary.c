@@ -12,6 +12,8 @@ static json_t *solver_json(const Model *m, const RunInfo *info) {
   json_object_set_new(s, "method", json_string(expl ? "explicit" : "implicit"));
   json_object_set_new(s, "step_s", json_real(m->test.step));
   json_object_set_new(s, "rows_per_step", json_integer(info->rows));
+  json_object_set_new(s, "coordinates", json_integer(info->coordinates));
+  json_object_set_new(s, "half_bandwidth", json_integer(info->bandwidth));
   json_object_set_new(s, "bodies", json_integer(m->nbody));
   json_object_set_new(s, "beam_elements", json_integer(m->nelem));
   json_object_set_new(s, "force_elements", json_integer(m->nforce));
