@@ -96,13 +96,6 @@ static void body_pose(const PhysWorld *w, int i, btQuaternion &q, btVector3 &p) 
   p = b.mb->getBasePos() + quatRotate(qr, b.in_root_p);
 }
 
-static btVector3 body_origin(const PhysWorld *w, int i) {
-  btQuaternion q;
-  btVector3 p;
-  body_pose(w, i, q, p);
-  return p;
-}
-
 static void body_velocity(const PhysWorld *w, int i, btVector3 &v, btVector3 &omega) {
   const Body &b = w->bodies[i];
   const btMultiBody *mb = b.mb;
@@ -113,7 +106,7 @@ static void body_velocity(const PhysWorld *w, int i, btVector3 &v, btVector3 &om
   }
   omega = mb->getBaseOmega();
   v = mb->getBaseVel();
-  if (b.link >= 0) v += omega.cross(body_origin(w, i) - mb->getBasePos());
+  if (b.link >= 0) v += omega.cross(to_bt(w->pose[(size_t)i].p) - mb->getBasePos()); /* poses: cache_poses */
 }
 
 static btMultiBodyLinkCollider *make_collider(PhysWorld *w, btMultiBody *mb, int link, const btTransform &tr) {

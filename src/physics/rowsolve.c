@@ -13,7 +13,6 @@
 
 #include <lapacke.h>
 #include <math.h>
-#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -103,11 +102,9 @@ static void layout_rows(RowSolve *s, int ngroup, const int *row0, const int (*gb
       s->slot_tree[2 * r] = t0, s->slot_tree[2 * r + 1] = t1;
       s->row_body[2 * r] = a, s->row_body[2 * r + 1] = b;
     }
-    if (t1 >= 0) {
-      const int lo = s->x0[t0] < s->x0[t1] ? s->x0[t0] : s->x0[t1];
-      const int hi = s->x0[t0] + s->tree[t0].ndof > s->x0[t1] + s->tree[t1].ndof ? s->x0[t0] + s->tree[t0].ndof
-                                                                                  : s->x0[t1] + s->tree[t1].ndof;
-      if (hi - 1 - lo > s->kd) s->kd = hi - 1 - lo;
+    if (t1 >= 0) { /* t0's coordinates come first: the block spans t0's first to t1's last */
+      const int span = s->x0[t1] + s->tree[t1].ndof - 1 - s->x0[t0];
+      if (span > s->kd) s->kd = span;
     }
   }
 }
@@ -332,13 +329,9 @@ static double row_rate(const RowSolve *s, int row, const double *x, const int *a
   return v;
 }
 
-/* K(i, j) += v for solve-order coordinates i, j (either order): upper band, column major. */
-static void band_add(RowSolve *s, int i, int j, double v) {
-  if (i > j) {
-    const int t = i;
-    i = j, j = t;
-  }
-  s->band[(size_t)(s->kd + i - j) + (size_t)j * (size_t)(s->kd + 1)] += v;
+/* Where K(i, j), i <= j (solve-order coordinates), is in the upper band, column major. */
+static size_t band_index(const RowSolve *s, int i, int j) {
+  return (size_t)(s->kd + i - j) + (size_t)j * (size_t)(s->kd + 1);
 }
 
 /* K = M, r = M u + h Q (Q: the generalised external loads). */
@@ -355,7 +348,7 @@ static void assemble_mass(RowSolve *s, double h, const double *u, const double (
     const double *M = s->M + s->m0[t], *ut = u + s->u0[t];
     for (int i = 0; i < n; i++)
       for (int j = 0; j <= i; j++) {
-        band_add(s, x + j, x + i, M[i * n + j]);
+        s->band[band_index(s, x + j, x + i)] += M[i * n + j];
         s->rhs[x + i] += M[i * n + j] * ut[j];
         if (j < i) s->rhs[x + j] += M[i * n + j] * ut[i];
       }
@@ -397,11 +390,8 @@ static int assemble_group(RowSolve *s, double h, const PhysRow *rows, int g) {
       for (int j = i; j < m; j++) K[i * m + j] += v * Jc[j];
     }
   }
-  const int kd = s->kd, ld = kd + 1;
-  for (int j = 0; j < m; j++) { /* K(idx[i], idx[j]) for i <= j: idx ascending, so upper */
-    const ptrdiff_t col = (ptrdiff_t)kd - idx[j] + (ptrdiff_t)idx[j] * ld; /* band index of (0, idx[j]) */
-    for (int i = 0; i <= j; i++) s->band[col + idx[i]] += K[i * m + j];
-  }
+  for (int j = 0; j < m; j++) /* K(idx[i], idx[j]) for i <= j: idx ascending, so upper */
+    for (int i = 0; i <= j; i++) s->band[band_index(s, idx[i], idx[j])] += K[i * m + j];
   return stiff_rows;
 }
 
