@@ -47,8 +47,6 @@
 #define CROSS_SIDE 0.01 /* m, side of its square section */
 
 static double nz(double v) { return v == 0.0 ? 0.0 : v; }
-static double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-static int finite3(const double a[3]) { return isfinite(a[0]) && isfinite(a[1]) && isfinite(a[2]); }
 
 /* %.10g that always has a decimal point or an exponent (ccx reads "500" in *SPRING as no data). */
 static void num(FILE *f, double v) {
@@ -66,19 +64,19 @@ static void node(FILE *f, int id, const double x[3]) {
 
 static int check_side(const CcxCtbaSide *s, int k, char *err, size_t errlen) {
   const char *tag = k ? "right" : "left";
-  if (!finite3(s->pivot) || !finite3(s->wheel_centre) || !finite3(s->seat) || !finite3(s->spring_top)) {
+  if (!v3_finite(s->pivot) || !v3_finite(s->wheel_centre) || !v3_finite(s->seat) || !v3_finite(s->spring_top)) {
     snprintf(err, errlen, "ccx_ctba: %s side: hardpoints must be finite", tag);
     return -1;
   }
   double d[3];
   for (int i = 0; i < 3; i++) d[i] = s->seat[i] - s->spring_top[i];
-  if (!(sqrt(dot3(d, d)) > 1e-6)) {
+  if (!(v3_norm(d) > 1e-6)) {
     snprintf(err, errlen, "ccx_ctba: %s side: the spring has zero length", tag);
     return -1;
   }
   for (int a = 0; a < 3; a++)
     for (int b = 0; b < 3; b++) {
-      const double e = dot3(s->bush_axes[a], s->bush_axes[b]) - (a == b);
+      const double e = v3_dot(s->bush_axes[a], s->bush_axes[b]) - (a == b);
       if (!(fabs(e) < 1e-6)) {
         snprintf(err, errlen, "ccx_ctba: %s side: the bush axes are not orthonormal", tag);
         return -1;
@@ -106,7 +104,7 @@ static int check_job(const CcxCtbaJob *job, char *err, size_t errlen) {
     snprintf(err, errlen, "ccx_ctba: start_side must be 0 or 1");
     return -1;
   }
-  if (!finite3(job->beam_start)) {
+  if (!v3_finite(job->beam_start)) {
     snprintf(err, errlen, "ccx_ctba: the beam's start must be finite");
     return -1;
   }
@@ -204,7 +202,7 @@ static void write_side(FILE *f, const CcxCtbaJob *job, int k, const SideIds *id,
   }
   double ax[3], b[3] = {1, 0, 0};
   for (int i = 0; i < 3; i++) ax[i] = s->spring_top[i] - s->seat[i];
-  if (fabs(ax[0]) > 0.9 * sqrt(dot3(ax, ax))) b[0] = 0, b[1] = 1; /* any b off the axis */
+  if (fabs(ax[0]) > 0.9 * v3_norm(ax)) b[0] = 0, b[1] = 1; /* any b off the axis */
   fprintf(f, "** coil spring: SPRING2 along its design axis, its stiffness at the design length\n");
   fprintf(f, "*ORIENTATION, NAME=OSPRING_%s, SYSTEM=RECTANGULAR\n%.10g, %.10g, %.10g, %.10g, %.10g, %.10g\n", t,
           nz(ax[0]), nz(ax[1]), nz(ax[2]), b[0], b[1], b[2]);
@@ -240,7 +238,7 @@ static void write_side(FILE *f, const CcxCtbaJob *job, int k, const SideIds *id,
  *     placed at the spring's free length along its axis, moved in step 1 to the spring's top:
  *     the preload comes out of the geometry, exactly k (free length - length);
  *   - gravity: *CLOAD of each point mass's weight at its node on the arm (dead loads, world
- *     axes) and *DLOAD GRAV on the shell (its sheet density); the spokes are massless;
+ *     axes) and *DLOAD GRAV on the shell (its sheet density);
  *   - the wheel centres held in z by a stiff SPRING2 (z only) from a driver node whose z is
  *     the travel (the K&C pads: free in x, y and the rotations); one *STEP, NLGEOM per travel
  *     value, each continuing from the last, with *CONTROLS that let the increments grow. */
@@ -255,13 +253,9 @@ static void write_side(FILE *f, const CcxCtbaJob *job, int k, const SideIds *id,
 
 typedef struct {
   int pivot, ref, seat, lever[6], mass[CCX_CTBA_MAX_MASSES], ground_b, ground_s, driver;
+  unsigned char mass_new[CCX_CTBA_MAX_MASSES]; /* mass i has a node of its own (first at its place) */
   int e_arm, narm, e_bush, nbush, e_spring, e_act;
 } NlIds;
-
-static double dist3(const double a[3], const double b[3]) {
-  const double d[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
-  return sqrt(dot3(d, d));
-}
 
 /* the bush's lever springs: which exist (rotation k with K_k > 0) */
 static int nl_rot_on(const CcxCtbaSide *s, int k) { return s->bush_k[3 + k] > 0.0; }
@@ -294,7 +288,7 @@ static int nl_check_side(const CcxCtbaSide *s, int k, double a, char *err, size_
     return -1;
   }
   for (int i = 0; i < s->nmass; i++)
-    if (!finite3(s->mass_at[i]) || !(s->mass[i] >= 0.0) || !isfinite(s->mass[i])) {
+    if (!v3_finite(s->mass_at[i]) || !(s->mass[i] >= 0.0) || !isfinite(s->mass[i])) {
       snprintf(err, errlen, "ccx_ctba: %s side: point mass %d must be finite and >= 0", tag, i);
       return -1;
     }
@@ -302,6 +296,7 @@ static int nl_check_side(const CcxCtbaSide *s, int k, double a, char *err, size_
 }
 
 static void nl_number_side(const CcxCtbaSide *s, int nend, NlIds *id, int *next_node, int *next_elem) {
+  memset(id, 0, sizeof *id);
   id->pivot = (*next_node)++;
   id->ref = (*next_node)++;
   id->seat = (*next_node)++;
@@ -309,14 +304,14 @@ static void nl_number_side(const CcxCtbaSide *s, int nend, NlIds *id, int *next_
   int nfresh = 0;
   for (int i = 0; i < s->nmass; i++) {
     const double *x = s->mass_at[i];
-    if (dist3(x, s->wheel_centre) <= NL_SAME) id->mass[i] = id->ref;
-    else if (dist3(x, s->seat) <= NL_SAME) id->mass[i] = id->seat;
-    else if (dist3(x, s->pivot) <= NL_SAME) id->mass[i] = id->pivot;
+    if (v3_dist(x, s->wheel_centre) <= NL_SAME) id->mass[i] = id->ref;
+    else if (v3_dist(x, s->seat) <= NL_SAME) id->mass[i] = id->seat;
+    else if (v3_dist(x, s->pivot) <= NL_SAME) id->mass[i] = id->pivot;
     else {
       id->mass[i] = -1;
       for (int j = 0; j < i; j++)
-        if (dist3(x, s->mass_at[j]) <= NL_SAME) id->mass[i] = id->mass[j];
-      if (id->mass[i] < 0) id->mass[i] = (*next_node)++, nfresh++;
+        if (v3_dist(x, s->mass_at[j]) <= NL_SAME) id->mass[i] = id->mass[j];
+      if (id->mass[i] < 0) id->mass[i] = (*next_node)++, id->mass_new[i] = 1, nfresh++;
     }
   }
   id->ground_b = (*next_node)++;
@@ -336,9 +331,9 @@ static void nl_number_side(const CcxCtbaSide *s, int nend, NlIds *id, int *next_
 /* the spring's node at its free length along the axis, from the seat */
 static void nl_free_top(const CcxCtbaSide *s, double x[3]) {
   double d[3];
-  for (int i = 0; i < 3; i++) d[i] = s->spring_top[i] - s->seat[i];
-  const double l = sqrt(dot3(d, d));
-  for (int i = 0; i < 3; i++) x[i] = s->seat[i] + s->spring_free_length * d[i] / l;
+  v3_sub(d, s->spring_top, s->seat);
+  v3_copy(x, s->seat);
+  v3_axpy(x, s->spring_free_length / v3_norm(d), d);
 }
 
 static void nl_write_side(FILE *f, const CcxCtbaJob *job, int k, const NlIds *id, int nend, const int *end,
@@ -357,12 +352,8 @@ static void nl_write_side(FILE *f, const CcxCtbaJob *job, int k, const NlIds *id
     for (int c = 0; c < 3; c++) lx[i][c] = s->pivot[c] + (i % 2 ? -a : a) * s->bush_axes[i / 2][c];
     node(f, id->lever[i], lx[i]);
   }
-  int wrote[CCX_CTBA_MAX_MASSES] = {0};
-  for (int i = 0; i < s->nmass; i++) {
-    int fresh = id->mass[i] != id->ref && id->mass[i] != id->seat && id->mass[i] != id->pivot;
-    for (int j = 0; j < i && fresh; j++) fresh = id->mass[j] != id->mass[i];
-    if (fresh) node(f, id->mass[i], s->mass_at[i]), wrote[i] = 1;
-  }
+  for (int i = 0; i < s->nmass; i++)
+    if (id->mass_new[i]) node(f, id->mass[i], s->mass_at[i]);
   fprintf(f, "*NODE, NSET=NGROUND_%s\n", t);
   node(f, id->ground_b, s->pivot);
   double top0[3];
@@ -384,7 +375,7 @@ static void nl_write_side(FILE *f, const CcxCtbaJob *job, int k, const NlIds *id
     if (n == 0) tied = id->ref;
     else if (n == 1) tied = id->seat;
     else if (n < ntie) tied = end[n - 2];
-    else if (wrote[n - ntie]) tied = id->mass[n - ntie];
+    else if (id->mass_new[n - ntie]) tied = id->mass[n - ntie];
     else continue;
     fprintf(f, "%d, %d, %d\n", e++, tied, id->pivot);
     for (int i = 0; i < 6; i++) fprintf(f, "%d, %d, %d\n", e++, tied, id->lever[i]);
@@ -452,11 +443,11 @@ static int nl_write(FILE *f, const CcxCtbaJob *job, CcxCtbaInfo *info, char *err
   const double a = CCX_CTBA_LEVER;
   for (int k = 0; k < 2; k++)
     if (nl_check_side(&job->side[k], k, a, err, errlen)) return -1;
-  if (!finite3(job->gravity)) {
+  if (!v3_finite(job->gravity)) {
     snprintf(err, errlen, "ccx_ctba: gravity must be finite");
     return -1;
   }
-  fprintf(f, "*HEADING\nctbarig CTBA, whole axle, NLGEOM: S8R shell torsion beam, stiff-beam arms, bushes, springs\n");
+  fprintf(f, "*HEADING\nctbarig CTBA, whole axle, NLGEOM: S8R shell torsion beam, truss-lattice arms, bushes, springs\n");
   fprintf(f, "** units: m, N, kg, s, Pa; rotations in rad\n");
   CcxBeamJob bare = job->beam;
   bare.bare_ends = 1;
@@ -479,7 +470,7 @@ static int nl_write(FILE *f, const CcxCtbaJob *job, CcxCtbaInfo *info, char *err
             id[k].lever[4], id[k].lever[5]);
   fprintf(f, "*NSET, NSET=NREACT\n%d, %d, %d, %d\n", id[0].ground_b, id[1].ground_b, id[0].ground_s, id[1].ground_s);
   fprintf(f, "*BOUNDARY\nNGROUND_L, 1, 3\nNGROUND_R, 1, 3\nNDRV_L, 1, 3\nNDRV_R, 1, 3\n");
-  const double g = sqrt(dot3(job->gravity, job->gravity));
+  const double g = v3_norm(job->gravity);
   for (int k = 0; k < job->nstep; k++) {
     fprintf(f, "** step %d: wheel-centre travel %.10g / %.10g m (left / right)%s\n", k + 1, nz(job->travel[k][0]),
             nz(job->travel[k][1]), k ? "" : "; the springs' preload and gravity");
@@ -610,16 +601,12 @@ static int nl_read_step(const char *dat_path, const CcxCtbaInfo *info, int step,
     for (int j = 0; j < 3; j++)
       for (int m = 0; m < 3; m++) col[j][m] = c[0][m] * info->lever_axis[s][0][j] + c[1][m] * info->lever_axis[s][1][j] +
                                               c[2][m] * info->lever_axis[s][2][j];
-    double ex[3], ey[3], ez[3], q[4];
-    const double nx = sqrt(dot3(col[0], col[0]));
-    for (int m = 0; m < 3; m++) ex[m] = col[0][m] / nx;
-    const double p = dot3(ex, col[1]);
-    for (int m = 0; m < 3; m++) ey[m] = col[1][m] - p * ex[m];
-    const double ny = sqrt(dot3(ey, ey));
-    for (int m = 0; m < 3; m++) ey[m] /= ny;
-    ez[0] = ex[1] * ey[2] - ex[2] * ey[1];
-    ez[1] = ex[2] * ey[0] - ex[0] * ey[2];
-    ez[2] = ex[0] * ey[1] - ex[1] * ey[0];
+    double ex[3], ey[3], ez[3], q[4]; /* R's columns, orthonormalised (Gram-Schmidt) */
+    v3_scale(ex, col[0], 1.0 / v3_norm(col[0]));
+    v3_copy(ey, col[1]);
+    v3_axpy(ey, -v3_dot(ex, col[1]), ex);
+    v3_scale(ey, ey, 1.0 / v3_norm(ey));
+    v3_cross(ez, ex, ey);
     q_from_axes(q, ex, ey, ez);
     q_to_rotvec(out->rotation[s], q);
   }

@@ -60,12 +60,12 @@ typedef struct {
   int nstep;                     /* 1 .. CCX_CTBA_MAX_STEPS */
   double travel[CCX_CTBA_MAX_STEPS][2]; /* m: the heights of the drivers (the wheel centres'
                                            change of z) in each step, left and right */
-  int nlgeom;                    /* 1: the geometrically nonlinear deck (ccx_ctba.c): stiff
-                                    beams instead of rigid bodies, the bush's rotations on
-                                    lever arms, the coil spring a line spring from its free
-                                    length (its preload), gravity on the arms' point masses
-                                    and the shell, wheel centres held in z by *BOUNDARY;
-                                    0: the linear deck described above */
+  int nlgeom;                    /* 1: the geometrically nonlinear deck (ccx_ctba.c): arms as
+                                    lattices of stiff trusses instead of rigid bodies, the bush's
+                                    rotations on lever arms, the coil spring a line spring from
+                                    its free length (its preload), gravity on the arms' point
+                                    masses and the shell, wheel centres held in z by stiff z
+                                    springs from driven nodes; 0: the linear deck described above */
   double gravity[3];             /* m/s^2, world (NLGEOM deck only) */
 } CcxCtbaJob;
 

@@ -1,11 +1,11 @@
 /* export_ccx_ctba.c: Model (a CTBA on the wheel travel rig) -> CcxCtbaJob, and the rig's
  * channels and KPIs from the CalculiX results.
  *
- * Mapping (the deck is linear): each arm with everything welded to it is one rigid body; the
- * pivot bush's six laws become their stiffness at zero deflection (a table law: its tangent
- * at 0, flagged in bush_tangent); the coil spring its stiffness at the design length (its
- * preload is not in the deck, flagged in preloaded; nor is gravity); the rig's quasi-static
- * points become one step per distinct input value. The channels and KPIs below repeat the
+ * Mapping: each arm with everything welded to it is one rigid part; the pivot bush's six laws
+ * become their stiffness at zero deflection (a table law: its tangent at 0, flagged in
+ * bush_tangent); the coil spring its stiffness at the design length (the linear deck has no
+ * preload, flagged in preloaded, nor gravity; the NLGEOM deck has its free length and the
+ * parts' masses); the rig's quasi-static points become one step per distinct input value. The channels and KPIs below repeat the
  * definitions of src/scenario/wheel_travel.c (roll angle atan((zL - zR) / T), roll torque
  * (FL - FR) T / 2, least-squares slopes over every point of the path, the trailing-arm
  * axial force as the bush's force on the arm along the current wheel centre -> pivot line,

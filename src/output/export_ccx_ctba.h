@@ -29,10 +29,11 @@ typedef struct {
 } CcxCtbaExport;
 
 /* The model (a CTBA: two wheels with pivot bushes, one coil spring per arm, a torsion beam
- * welded to both arms) with a quasi-static wheel_travel test as a linear job. Dampers carry
- * no force at the settled points and are left out; so are bump stops (the caller checks that
- * they stay out of contact), the springs' preloads and gravity. mesh_size in m. 0, or -1
- * with a message. */
+ * welded to both arms) with a quasi-static wheel_travel test as a job: linear, or with nlgeom
+ * the geometrically nonlinear deck. Dampers carry no force at the settled points and are left
+ * out; so are bump stops (the caller checks that they stay out of contact); the linear job also
+ * leaves out the springs' preloads and gravity, which the NLGEOM job has (the free lengths, the
+ * parts' masses). mesh_size in m. 0, or -1 with a message. */
 int export_ccx_ctba_job(const Model *m, double mesh_size, int nlgeom, CcxCtbaExport *x, char *err, size_t errlen);
 
 /* One quasi-static point, the channels of wheel_travel.c (SI: m, rad, N, N m). */
