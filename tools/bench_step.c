@@ -75,13 +75,11 @@ static double full_step(const Model *m, int *coordinates, int *bandwidth) {
 static double bare_step(const Model *m) {
   PhysSettings ps = {m->test.step, {m->test.gravity[0], m->test.gravity[1], m->test.gravity[2]}, 0};
   PhysWorld *w = phys_create(&ps);
-  for (int i = 0; i < m->nbody; i++) phys_add_body(w, m->body[i].mass, m->body[i].inertia, &m->body[i].pose0, m->body[i].fixed);
-  for (int i = 0; i < m->nbody; i++) {
-    const ModelBody *b = &m->body[i];
-    if (b->weld >= 0 && b->hinge) phys_hinge(w, i, b->weld, b->hinge_pivot, b->hinge_axis);
-    else if (b->weld >= 0) phys_weld(w, i, b->weld);
-  }
   char err[256];
+  if (!w || sim_add_bodies(m, w, err, sizeof err)) {
+    phys_destroy(w);
+    return -1.0;
+  }
   for (int s = 0; s < 100; s++) phys_step(w, err, sizeof err);
   const double t0 = now();
   for (int s = 0; s < STEPS; s++) phys_step(w, err, sizeof err);

@@ -53,6 +53,10 @@ static inline int sim_group_actuator(const Model *m, int a) { return m->nelem + 
 /* Fills row0[0 .. ngroup] (first row of each group, then the total) and returns ngroup. */
 int sim_layout(const Model *m, int *row0);
 
+/* The model's bodies (ids = body indices), welds and revolute joints into world w: all of the
+ * world but its rows. 0, or -1 with err. */
+int sim_add_bodies(const Model *m, PhysWorld *w, char *err, size_t errlen);
+
 /* Builds the physics world of the model. NULL with err on failure. */
 SimData *sim_create(const Model *m, char *err, size_t errlen);
 void sim_free(SimData *d);

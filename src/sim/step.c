@@ -36,6 +36,25 @@ int sim_layout(const Model *m, int *row0) {
   return n;
 }
 
+int sim_add_bodies(const Model *m, PhysWorld *w, char *err, size_t errlen) {
+  for (int i = 0; i < m->nbody; i++) {
+    const ModelBody *b = &m->body[i];
+    if (phys_add_body(w, b->mass, b->inertia, &b->pose0, b->fixed) != i) {
+      snprintf(err, errlen, "out of memory building the physics world");
+      return -1;
+    }
+  }
+  for (int i = 0; i < m->nbody; i++) {
+    const ModelBody *b = &m->body[i];
+    if (b->weld >= 0 &&
+        (b->hinge ? phys_hinge(w, i, b->weld, b->hinge_pivot, b->hinge_axis) : phys_weld(w, i, b->weld))) {
+      snprintf(err, errlen, "cannot weld %s to %s", b->name, m->body[b->weld].name);
+      return -1;
+    }
+  }
+  return 0;
+}
+
 SimData *sim_create(const Model *m, char *err, size_t errlen) {
   SimData *d = calloc(1, sizeof *d);
   if (!d) goto oom;
@@ -59,20 +78,11 @@ SimData *sim_create(const Model *m, char *err, size_t errlen) {
   d->rows = calloc((size_t)d->row0[d->ngroup] + 1, sizeof *d->rows);
   d->row_force = calloc((size_t)d->row0[d->ngroup] + 1, sizeof *d->row_force);
   if (!d->rows || !d->row_force) goto oom;
-  for (int i = 0; i < m->nbody; i++) {
-    const ModelBody *b = &m->body[i];
-    int id = phys_add_body(d->world, b->mass, b->inertia, &b->pose0, b->fixed);
-    if (id != i) goto oom;
-    d->pose[i] = b->pose0;
+  for (int i = 0; i < m->nbody; i++) d->pose[i] = m->body[i].pose0;
+  if (sim_add_bodies(m, d->world, err, errlen)) {
+    sim_free(d);
+    return NULL;
   }
-  for (int i = 0; i < m->nbody; i++)
-    if (m->body[i].weld >= 0 && (m->body[i].hinge ? phys_hinge(d->world, i, m->body[i].weld, m->body[i].hinge_pivot,
-                                                              m->body[i].hinge_axis)
-                                                  : phys_weld(d->world, i, m->body[i].weld))) {
-      snprintf(err, errlen, "cannot weld %s to %s", m->body[i].name, m->body[m->body[i].weld].name);
-      sim_free(d);
-      return NULL;
-    }
   for (int g = 0; g < d->ngroup; g++) {
     int a, b;
     group_bodies(m, g, &a, &b);
