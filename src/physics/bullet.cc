@@ -78,7 +78,6 @@ struct PhysWorld {
   std::vector<PhysRow> rows;
   std::vector<double> force; /* N or N m: the rows' forces in the last step */
   RowSolve *rs = nullptr;     /* made at the first step after the last group */
-  std::vector<int> u0;        /* first coordinate of each multibody in u */
   std::vector<double> u, ext, load; /* coordinates; 6 per body: external and total loads */
   std::vector<Pose> pose;     /* every body's pose now */
 };
@@ -225,8 +224,6 @@ static bool make_row_solve(PhysWorld *w) {
     rt[(size_t)t].free_base = !mb->hasFixedBase();
     rt[(size_t)t].ndof = (rt[(size_t)t].free_base ? 6 : 0) + mb->getNumDofs();
   }
-  w->u0.assign((size_t)nt + 1, 0);
-  for (int t = 0; t < nt; t++) w->u0[(size_t)t + 1] = w->u0[(size_t)t] + rt[(size_t)t].ndof;
   for (int i = 0; i < nb; i++) {
     const Body &b = w->bodies[(size_t)i];
     RsBody &r = rb[(size_t)i];
@@ -241,23 +238,23 @@ static bool make_row_solve(PhysWorld *w) {
   rs_free(w->rs);
   w->rs = rs_create(nb, rb.data(), nt, rt.data(), (int)w->group_body.size(), w->row0.data(),
                     reinterpret_cast<const int(*)[2]>(w->group_body.data()));
-  w->u.assign((size_t)w->u0[(size_t)nt], 0.0);
+  w->u.assign(w->rs ? (size_t)rs_coordinates(w->rs) : 0, 0.0);
   return w->rs != nullptr;
 }
 
-/* The trees' coordinates now: a free base's angular and linear velocity, then the joint rates. */
+/* The trees' coordinates now, tree after tree: a free base's angular and linear velocity, then
+ * the joint rates. */
 static void gather_coordinates(PhysWorld *w) {
-  for (size_t t = 0; t < w->multibodies.size(); t++) {
-    const btMultiBody *mb = w->multibodies[t];
-    double *u = w->u.data() + w->u0[t];
-    int j = 0;
+  double *u = w->u.data();
+  for (const btMultiBody *mb : w->multibodies) {
     if (!mb->hasFixedBase()) {
       const btVector3 o = mb->getBaseOmega(), v = mb->getBaseVel();
-      for (int k = 0; k < 3; k++) u[j + k] = o[k], u[j + 3 + k] = v[k];
-      j = 6;
+      for (int k = 0; k < 3; k++) u[k] = o[k], u[3 + k] = v[k];
+      u += 6;
     }
     for (int l = 0; l < mb->getNumLinks(); l++)
-      if (mb->getLink(l).m_dofCount == 1) u[j + mb->getLink(l).m_dofOffset] = mb->getJointVel(l);
+      if (mb->getLink(l).m_dofCount == 1) u[mb->getLink(l).m_dofOffset] = mb->getJointVel(l);
+    u += mb->getNumDofs();
   }
 }
 
