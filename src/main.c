@@ -27,6 +27,7 @@
 #include "sim/sim.h"
 #include "spec/spec.h"
 #include "compare/command.h"
+#include "util/file.h"
 
 #define EXIT_INPUT 2    /* the rig file or the command line is wrong */
 #define EXIT_RUN 3      /* the simulation failed or did not settle */
@@ -545,12 +546,13 @@ static int run_compare(const Model *m, const char *dir, const KpiSet *kpi, CmpRe
 /* A compare block's files must be readable before the run starts. */
 static int compare_files_ok(const Model *m) {
   const ModelCompare *k = &m->compare;
-  if (access(k->reference, R_OK) != 0) {
-    fprintf(stderr, "%scannot read the reference '%s'\n", k->reference_at, k->reference);
+  char why[128];
+  if (file_check(k->reference, why, sizeof why)) {
+    fprintf(stderr, "%scannot read the reference '%s': %s\n", k->reference_at, k->reference, why);
     return 0;
   }
-  if (k->summary[0] && access(k->summary, R_OK) != 0) {
-    fprintf(stderr, "%scannot read the reference summary '%s'\n", k->summary_at, k->summary);
+  if (k->summary[0] && file_check(k->summary, why, sizeof why)) {
+    fprintf(stderr, "%scannot read the reference summary '%s': %s\n", k->summary_at, k->summary, why);
     return 0;
   }
   return 1;

@@ -110,7 +110,7 @@ static void test_errors(void) {
   snprintf(a, sizeof a, "compare %s %s --x x --tol y=3%%", res, far);
   expect_error(a, "the x ranges do not overlap");
   snprintf(a, sizeof a, "compare %s %s --x x --tol y=abc", res, res);
-  expect_error(a, "the tolerance must be a number");
+  expect_error(a, "the tolerance must be a finite number > 0");
   snprintf(a, sizeof a, "compare %s %s --x x --tol nosuch=3%%", res, res);
   expect_error(a, "no channel 'nosuch'");
   snprintf(a, sizeof a, "compare %s %s --x x --map FORCE", res, res);
@@ -125,7 +125,7 @@ static void test_errors(void) {
   snprintf(bad, sizeof bad, "%s/bad.csv", tmp);
   write_file(bad, "x,y\n0,1\n1,oops\n");
   snprintf(a, sizeof a, "compare %s %s --x x --tol y=1%%", res, bad);
-  expect_error(a, "bad.csv:3:3: expected a finite number");
+  expect_error(a, "bad.csv:3:3: expected a finite decimal number");
 }
 
 /* The shipped Table 1 rig with a compare block against its closed form along the load ramp

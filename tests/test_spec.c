@@ -4,6 +4,9 @@
 #include "spec/spec.h"
 
 #include <limits.h>
+#include <stdlib.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "check.h"
 
@@ -139,7 +142,7 @@ static void test_file_errors(void) {
   CHECK(spec_load("tests/data/spec/missing.yaml", &err) == NULL);
   CHECK_STR_EQ(err.msg, "tests/data/spec/missing.yaml: cannot read: No such file or directory");
   CHECK(spec_load("tests/data/spec", &err) == NULL);
-  CHECK_STR_EQ(err.msg, "tests/data/spec: cannot read: Is a directory");
+  CHECK_STR_EQ(err.msg, "tests/data/spec: cannot read: not a regular file (a directory)");
   CHECK(spec_load("tests/data/spec/empty.yaml", &err) == NULL);
   CHECK_STR_EQ(err.msg, "tests/data/spec/empty.yaml:1:1: empty rig file");
   CHECK(spec_load("tests/data/spec/broken.yaml", &err) == NULL);
@@ -172,7 +175,7 @@ static void test_load_errors(void) {
                     "x.yaml:1:1: expected a map of keys at the top of the rig file, got a "
                     "sequence");
   expect_load_error("\n  5\n",
-                    "x.yaml:2:3: expected a map of keys at the top of the rig file, got '5'");
+                    "x.yaml:2:3: expected a map of keys at the top of the rig file, got a single value ('5')");
   expect_load_error("a: 1\nb:\n  c: 2\n  d: 3\n  c: 4\n",
                     "x.yaml:5:3: duplicate key 'c' (first at line 3)");
   expect_load_error("{a: 1, a: 2}\n", "x.yaml:1:8: duplicate key 'a' (first at line 1)");
@@ -243,6 +246,19 @@ static void test_numbers(void) {
   expect_number_error("v:\n  a: 1\n", "x.yaml:2:3: expected a number, got a map");
   expect_number_error("v: [1]\n", "x.yaml:1:4: expected a number, got a sequence");
   expect_number_error("v: 1 2\n", "x.yaml:1:4: expected a number, got '1 2'");
+
+  /* Decimal only: what strtod takes beyond that is refused (issue 11). */
+  expect_number_error("v: 0x5\n",
+                      "x.yaml:1:4: '0x5' is not a decimal number (numbers are written like 12, -0.5 or 2.1e5)");
+  expect_number_error("v: 0x1p3\n",
+                      "x.yaml:1:4: '0x1p3' is not a decimal number (numbers are written like 12, -0.5 or 2.1e5)");
+  expect_number_error("v: -0X1A\n",
+                      "x.yaml:1:4: '-0X1A' is not a decimal number (numbers are written like 12, -0.5 or 2.1e5)");
+  expect_number_error("v: 5e\n", "x.yaml:1:4: expected a number, got '5e'");
+  expect_number_error("v: .\n", "x.yaml:1:4: expected a number, got '.'");
+  expect_number_error("v: 1_000\n", "x.yaml:1:4: expected a number, got '1_000'");
+  expect_number("v: 5.\n", 5.0);
+  expect_number("v: -0\n", 0.0);
 
   static const char *const nonfinite[] = {".nan", ".NaN", ".NAN", ".inf", ".Inf", ".INF",
                                           "-.inf", "+.inf", "-.Inf", "nan", "NaN", "inf",
@@ -583,7 +599,73 @@ static void test_include(void) {
   CHECK_STR_CONTAINS(err.msg, "inline:1:4: cannot read the included file x.yaml");
 }
 
+/* Every file read is a regular file under the cap, opened without blocking (issue 11). */
+static void test_bounded_input(void) {
+  SpecError err;
+  char dir[] = "/tmp/ctbarig_spec_XXXXXX", path[256], yaml[512];
+  CHECK(mkdtemp(dir) != NULL);
+  CHECK(spec_load("/dev/zero", &err) == NULL);
+  CHECK_STR_EQ(err.msg, "/dev/zero: cannot read: not a regular file (a character device)");
+  CHECK(spec_load_string("inline", "a: !include /dev/zero\n", &err) == NULL);
+  CHECK_STR_EQ(err.msg, "inline:1:4: cannot read the included file /dev/zero: not a regular file (a character device)");
+  snprintf(path, sizeof path, "%s/fifo", dir);
+  CHECK(mkfifo(path, 0600) == 0); /* nobody writes to it: a blocking open would wait for ever */
+  snprintf(yaml, sizeof yaml, "a: !include %s\n", path);
+  CHECK(spec_load_string("inline", yaml, &err) == NULL);
+  CHECK_STR_CONTAINS(err.msg, "/fifo: not a regular file (a FIFO)");
+  remove(path);
+  snprintf(path, sizeof path, "%s/big.yaml", dir); /* a sparse file one byte over the 4 MiB cap */
+  FILE *f = fopen(path, "w");
+  CHECK(f && ftruncate(fileno(f), (4 << 20) + 1) == 0 && fclose(f) == 0);
+  CHECK(spec_load(path, &err) == NULL);
+  CHECK_STR_CONTAINS(err.msg, "big.yaml: cannot read: 4194305 bytes, more than the 4 MiB this file may have");
+  remove(path);
+  /* A text file that is not YAML is not echoed beyond a short excerpt, escaped. */
+  snprintf(path, sizeof path, "%s/passwd", dir);
+  f = fopen(path, "w");
+  CHECK(f && fputs("root:x:0:0:root:/root:/bin/bash\ndaemon:x:1:1:daemon:/usr/sbin\n", f) >= 0 && fclose(f) == 0);
+  snprintf(yaml, sizeof yaml, "a: !include %s\n", path);
+  CHECK(spec_load_string("inline", yaml, &err) == NULL);
+  CHECK(strstr(err.msg, "root:x") == NULL);
+  CHECK_STR_CONTAINS(err.msg, "holds a single value, not a map or a list");
+  CHECK(spec_load(path, &err) == NULL);
+  CHECK_STR_CONTAINS(err.msg, "passwd:1:1: expected a map of keys at the top of the rig file, got a single value "
+                              "('root:x:0:0:r...')");
+  remove(path);
+  expect_load_error("\"\\x01\\x1b[2J\"\n", "x.yaml:1:1: expected a map of keys at the top of the rig file, got a single value ('\\x01\\x1B[2J')");
+  rmdir(dir);
+}
+
+/* Nesting beyond the limit is refused before libyaml's scanner, whose time grows with the
+ * square of the flow depth (100,000 '[' took a minute). */
+static void test_deep_nesting(void) {
+  const size_t n = 100000;
+  char *yaml = malloc(3 * n + 16);
+  CHECK(yaml != NULL);
+  if (!yaml) return;
+  strcpy(yaml, "a: ");
+  for (size_t i = 0; i < n; i++) yaml[3 + i] = i % 2 ? '{' : '[';
+  yaml[3 + n] = '\0';
+  expect_load_error(yaml, "x.yaml:1:104: nested more than 100 levels deep");
+  /* brackets inside quotes and comments do not count */
+  char *p = yaml + sprintf(yaml, "a: '");
+  for (size_t i = 0; i < 200; i++) *p++ = '[';
+  p += sprintf(p, "'\n# ");
+  for (size_t i = 0; i < 200; i++) *p++ = '{';
+  strcpy(p, "\nb: 1\n");
+  Spec *s = load(yaml);
+  spec_free(s);
+  /* block nesting: refused by the event pass as soon as the parser reaches it */
+  p = yaml + sprintf(yaml, "a:\n");
+  for (size_t i = 0; i < n; i++) p += sprintf(p, "- ");
+  strcpy(p, "x\n");
+  expect_load_error(yaml, "x.yaml:2:199: nested more than 100 levels deep");
+  free(yaml);
+}
+
 int main(void) {
+  test_bounded_input();
+  test_deep_nesting();
   test_include();
   test_file_positions();
   test_file_errors();

@@ -8,6 +8,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "util/file.h"
+#include "util/number.h"
+
 int cmp_parse_tol(const char *text, CmpTol *t, char *err, size_t errlen) {
   const char *eq = strchr(text, '=');
   if (!eq || eq == text || (size_t)(eq - text) >= CMP_NAME) {
@@ -16,16 +19,10 @@ int cmp_parse_tol(const char *text, CmpTol *t, char *err, size_t errlen) {
   }
   memset(t, 0, sizeof *t);
   memcpy(t->name, text, (size_t)(eq - text));
-  char *end;
-  errno = 0;
-  t->value = strtod(eq + 1, &end);
-  t->relative = *end == '%';
-  if (t->relative) end++;
-  if (end == eq + 1 || *end || errno || !isfinite(t->value) || t->value < 0.0) {
-    snprintf(err, errlen, "--tol %s: the tolerance must be a number >= 0, optionally with %%", text);
+  if (number_parse_tolerance(eq + 1, &t->value, &t->relative)) {
+    snprintf(err, errlen, "--tol %s: the tolerance must be a finite number > 0, optionally with %%", text);
     return -1;
   }
-  if (t->relative) t->value /= 100.0;
   return 0;
 }
 
@@ -119,10 +116,18 @@ static int check_channel(const CmpTable *res, const CmpTable *ref, int xr, int x
 /* KPIs of a summary.json: the "kpi" object. */
 static json_t *kpis_of(const char *path, char *err, size_t errlen) {
   json_error_t je;
-  json_t *root = json_load_file(path, 0, &je);
+  char *text, why[128];
+  size_t len;
+  if (file_read(path, FILE_READ_MAX, &text, &len, why, sizeof why)) {
+    snprintf(err, errlen, "%s: cannot read: %s", path, why);
+    return NULL;
+  }
+  json_t *root = json_loadb(text, len, 0, &je);
+  free(text);
   json_t *k = root ? json_object_get(root, "kpi") : NULL;
   if (!root || !json_is_object(k)) {
-    snprintf(err, errlen, "%s: %s", path, root ? "no 'kpi' object" : je.text);
+    if (root) snprintf(err, errlen, "%s: no 'kpi' object", path);
+    else snprintf(err, errlen, "%s:%d:%d: not JSON: %s", path, je.line, je.column, je.text);
     json_decref(root);
     return NULL;
   }

@@ -8,6 +8,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "util/file.h"
+#include "util/number.h"
+
 static char *trim(char *s) {
   while (isspace((unsigned char)*s)) s++;
   char *e = s + strlen(s);
@@ -41,16 +44,23 @@ static int fail(char *err, size_t errlen, const char *path, int line, int col, c
 
 int cmp_table_read(const char *path, CmpTable *t, char *err, size_t errlen) {
   memset(t, 0, sizeof *t);
-  FILE *f = fopen(path, "r");
-  if (!f) {
-    snprintf(err, errlen, "%s: cannot read: %s", path, strerror(errno));
+  char *text, why[128];
+  size_t len;
+  if (file_read(path, FILE_READ_MAX, &text, &len, why, sizeof why)) {
+    snprintf(err, errlen, "%s: cannot read: %s", path, why);
     return -1;
   }
-  char *line = NULL;
-  size_t cap = 0, rows_cap = 0;
+  size_t rows_cap = 0;
   int lineno = 0, rc = 0;
-  while (getline(&line, &cap, f) >= 0) {
+  for (char *line = text, *next; rc == 0 && line < text + len; line = next) {
+    char *nl = memchr(line, '\n', (size_t)(text + len - line));
+    next = nl ? nl + 1 : text + len;
+    if (nl) *nl = '\0';
     lineno++;
+    if (strlen(line) != (size_t)((nl ? nl : text + len) - line)) {
+      rc = fail(err, errlen, path, lineno, (int)strlen(line) + 1, "a NUL byte: not a text table");
+      break;
+    }
     char *s = trim(line);
     if (!*s || *s == '#') continue;
     if (t->ncol == 0) { /* the header */
@@ -89,11 +99,12 @@ int cmp_table_read(const char *path, CmpTable *t, char *err, size_t errlen) {
     }
     char *p = s;
     for (int c = 0; c < t->ncol; c++) {
-      char *end;
-      errno = 0;
-      const double v = strtod(p, &end);
-      if (end == p || errno == ERANGE || !isfinite(v)) {
-        rc = fail(err, errlen, path, lineno, (int)(p - s) + 1, "expected a finite number");
+      double v;
+      while (isspace((unsigned char)*p)) p++;
+      const size_t n = number_scan(p, &v);
+      char *end = p + n;
+      if (n == 0 || !isfinite(v)) {
+        rc = fail(err, errlen, path, lineno, (int)(p - s) + 1, "expected a finite decimal number");
         break;
       }
       while (isspace((unsigned char)*end)) end++;
@@ -113,8 +124,7 @@ int cmp_table_read(const char *path, CmpTable *t, char *err, size_t errlen) {
     if (rc) break;
     t->nrow++;
   }
-  free(line);
-  fclose(f);
+  free(text);
   if (!rc && t->ncol == 0) rc = fail(err, errlen, path, 1, 1, "no header line");
   if (!rc && t->nrow == 0) rc = fail(err, errlen, path, lineno, 1, "no rows of numbers");
   if (rc) cmp_table_free(t);

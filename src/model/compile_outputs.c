@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "model/compile.h"
+#include "util/number.h"
 
 static void default_plot(Model *m, const char *name, const char *x, const char *y0, const char *y1) {
   if (m->nplot >= MODEL_MAX_PLOTS) return;
@@ -134,12 +135,9 @@ static int compile_compare(Compiler *c, const SpecNode *cmp) {
   for (int i = 0; i < tol->n; i++) {
     const SpecNode *v = tol->items[i];
     if (copy_name(c, tol->keys[i], k->tol_name[i], sizeof k->tol_name[0])) return -1;
-    char *end;
-    const double val = v->kind == SPEC_SCALAR ? strtod(v->text, &end) : -1.0;
-    k->tol_relative[i] = v->kind == SPEC_SCALAR && *end == '%';
-    if (v->kind != SPEC_SCALAR || end == v->text || (*end && strcmp(end, "%") != 0) || !(val >= 0.0))
-      return spec_fail(c->err, c->spec, v, "a tolerance is a number >= 0 (absolute, the channel's unit) or a percentage (3%%)");
-    k->tol_value[i] = k->tol_relative[i] ? val / 100.0 : val;
+    if (v->kind != SPEC_SCALAR || number_parse_tolerance(v->text, &k->tol_value[i], &k->tol_relative[i]))
+      return spec_fail(c->err, c->spec, v,
+                       "a tolerance is a finite number > 0 (absolute, the channel's unit) or a percentage (3%%)");
     k->ntol++;
   }
   k->enabled = 1;

@@ -9,13 +9,16 @@
 #include <stdlib.h>
 #include <unistd.h>
 
+#include "util/file.h"
+
 #define MESH_MAX_TRIANGLES 2000000
 
 int mesh_load(const char *path, double scale, const Pose *place, int *ntri, float **p, float **n, char *err,
               size_t errlen) {
   *ntri = 0, *p = *n = NULL;
-  if (access(path, R_OK) != 0) {
-    snprintf(err, errlen, "cannot read mesh '%s'", path);
+  char why[128];
+  if (file_check(path, why, sizeof why)) {
+    snprintf(err, errlen, "cannot read mesh '%s': %s", path, why);
     return -1;
   }
   const struct aiScene *sc = aiImportFile(path, aiProcess_Triangulate | aiProcess_GenSmoothNormals |

@@ -20,8 +20,14 @@
 #include <strings.h>
 #include <yaml.h>
 
+#include "util/file.h"
+#include "util/number.h"
+
 /* Rig files are a few levels deep; this only stops runaway nesting. */
 #define SPEC_MAX_DEPTH 100
+/* The largest rig file or included file: 4 MiB (rig files are a few kB; libyaml needs about
+ * 0.3 s a MiB for a long flow list, so this also bounds the time to read one). */
+#define SPEC_FILE_MAX ((size_t)4 << 20)
 /* Longest piece of a value quoted back in a message. */
 #define SPEC_QUOTE_MAX 48
 
@@ -64,19 +70,10 @@ static void node_free(SpecNode *node) {
   free(node);
 }
 
-/* Copies at most SPEC_QUOTE_MAX bytes of `text` into buf, ending in "..." when cut. */
+/* At most SPEC_QUOTE_MAX bytes of `text` into buf, ending in "..." when cut, control
+ * characters escaped as \xNN (texts may come from files that are not rig files at all). */
 static const char *abbrev(const char *text, char *buf, size_t size) {
-  size_t len = strlen(text);
-  if (len <= SPEC_QUOTE_MAX && len < size) {
-    memcpy(buf, text, len + 1);
-    return buf;
-  }
-  size_t keep = SPEC_QUOTE_MAX < size - 4 ? SPEC_QUOTE_MAX : size - 4;
-  while (keep > 0 && ((unsigned char)text[keep] & 0xC0) == 0x80) /* not inside a UTF-8 char */
-    keep--;
-  memcpy(buf, text, keep);
-  memcpy(buf + keep, "...", 4);
-  return buf;
+  return file_excerpt(text, strlen(text), SPEC_QUOTE_MAX, buf, size);
 }
 
 /* "a map", "a sequence", "string '5'", "an empty value", "'abc'": what a node holds. */
@@ -243,7 +240,6 @@ typedef struct {
   int include_depth;
 } Conv;
 
-static int read_file(const char *path, char **buf, size_t *len);
 static int conv_parse(const Conv *c, SpecNode **out);
 
 static int conv_fail(const Conv *c, const yaml_mark_t *mark, const char *fmt, ...)
@@ -290,11 +286,12 @@ static int conv_yaml_problem(const Conv *c, const yaml_parser_t *p) {
   return conv_fail(c, &p->problem_mark, "%s: %s", what, problem);
 }
 
-/* Event pass: syntax, anchors, aliases, and how many documents there are. -1 on error. */
+/* Event pass: syntax, anchors, aliases, nesting depth, and how many documents there are. -1 on
+ * error. */
 static int conv_scan(const Conv *c, int *ndocs) {
   yaml_parser_t p;
   yaml_event_t ev;
-  int rc = 0, done = 0;
+  int rc = 0, done = 0, depth = 0;
   *ndocs = 0;
   if (!yaml_parser_initialize(&p))
     return conv_fail(c, NULL, "out of memory while reading YAML");
@@ -314,10 +311,14 @@ static int conv_scan(const Conv *c, int *ndocs) {
       break;
     case YAML_ALIAS_EVENT: anchor = ev.data.alias.anchor; sigil = "*"; break;
     case YAML_SCALAR_EVENT: anchor = ev.data.scalar.anchor; break;
-    case YAML_SEQUENCE_START_EVENT: anchor = ev.data.sequence_start.anchor; break;
-    case YAML_MAPPING_START_EVENT: anchor = ev.data.mapping_start.anchor; break;
+    case YAML_SEQUENCE_START_EVENT: anchor = ev.data.sequence_start.anchor; depth++; break;
+    case YAML_MAPPING_START_EVENT: anchor = ev.data.mapping_start.anchor; depth++; break;
+    case YAML_SEQUENCE_END_EVENT:
+    case YAML_MAPPING_END_EVENT: depth--; break;
     default: break;
     }
+    if (depth > SPEC_MAX_DEPTH && rc == 0) /* block nesting, as soon as the parser gets there */
+      rc = conv_fail(c, &ev.start_mark, "nested more than %d levels deep", SPEC_MAX_DEPTH);
     if (anchor && rc == 0)
       rc = conv_fail(c, &ev.start_mark,
                      "anchors and aliases are not supported (found '%s%s'); write the values "
@@ -439,16 +440,20 @@ static int conv_include(const Conv *c, yaml_node_t *yn, SpecNode **out) {
   strcpy(path + dir, name);
   *c->includes = grown;
   (*c->includes)[(*c->nincludes)++] = path; /* owned by the Spec from here on */
-  char *buf;
+  char *buf, why[128];
   size_t len;
-  errno = 0;
-  if (read_file(path, &buf, &len))
-    return conv_fail(c, &yn->start_mark, "cannot read the included file %s: %s", path, strerror(errno));
+  if (file_read(path, SPEC_FILE_MAX, &buf, &len, why, sizeof why))
+    return conv_fail(c, &yn->start_mark, "cannot read the included file %s: %s", path, why);
   Conv n = {path, NULL, 0, 0, buf, len, c->err, path, c->includes, c->nincludes, c->include_depth + 1};
   int rc = conv_parse(&n, out);
   free(buf);
   if (rc == 0 && !*out)
     rc = conv_fail(c, &yn->start_mark, "the included file %s is empty", path);
+  if (rc == 0 && (*out)->kind == SPEC_SCALAR) { /* not a YAML tree: say so without quoting it */
+    node_free(*out);
+    *out = NULL;
+    rc = conv_fail(c, &yn->start_mark, "the included file %s holds a single value, not a map or a list", path);
+  }
   return rc;
 }
 
@@ -484,13 +489,57 @@ static int conv_node(const Conv *c, yaml_document_t *doc, yaml_node_t *yn, int d
   return 0;
 }
 
+/* Flow collections ([ and {) nested deeper than SPEC_MAX_DEPTH, refused before libyaml sees
+ * the text: its scanner takes time quadratic in the flow depth (100,000 nested '[' took a
+ * minute to reach conv_node's depth limit). Brackets inside quoted scalars and comments do not
+ * count; those inside plain or block scalars do, which can only refuse a text holding more
+ * than SPEC_MAX_DEPTH unclosed brackets in its values. Block nesting needs indentation, which
+ * libyaml handles in linear time, and is limited in conv_node. */
+static int conv_prescan(const Conv *c) {
+  int depth = 0;
+  char quote = 0, last = 0; /* the open quote; the last non-blank character on this line */
+  yaml_mark_t at = {0, 0, 0};
+  for (size_t i = 0; i < c->len; i++) {
+    const char ch = c->buf[i];
+    if (((unsigned char)ch & 0xC0) != 0x80) at.column++; /* columns count characters */
+    if (ch == '\n') {
+      at.line++, at.column = 0, last = 0;
+      continue;
+    }
+    if (quote == '\'') {
+      if (ch == '\'' && i + 1 < c->len && c->buf[i + 1] == '\'') i++, at.column++; /* '' */
+      else if (ch == '\'') quote = 0;
+      continue;
+    }
+    if (quote == '"') {
+      if (ch == '\\' && i + 1 < c->len && c->buf[i + 1] != '\n') i++, at.column++;
+      else if (ch == '"') quote = 0;
+      continue;
+    }
+    if (ch == ' ' || ch == '\t' || ch == '\r') continue;
+    if (ch == '#' && (i == 0 || c->buf[i - 1] == ' ' || c->buf[i - 1] == '\t' || c->buf[i - 1] == '\n')) {
+      while (i + 1 < c->len && c->buf[i + 1] != '\n') i++; /* a comment, to the end of the line */
+      continue;
+    }
+    if ((ch == '\'' || ch == '"') && (!last || strchr(":-[{,?", last))) quote = ch;
+    if ((ch == '[' || ch == '{') && ++depth > SPEC_MAX_DEPTH) {
+      yaml_mark_t mark = at;
+      mark.column--; /* conv_fail adds 1 */
+      return conv_fail(c, &mark, "nested more than %d levels deep", SPEC_MAX_DEPTH);
+    }
+    if ((ch == ']' || ch == '}') && depth > 0) depth--;
+    last = ch;
+  }
+  return 0;
+}
+
 /* Parses c->buf into *out (NULL when the text holds no document at all). */
 static int conv_parse(const Conv *c, SpecNode **out) {
   yaml_parser_t p;
   yaml_document_t doc;
   int ndocs, rc = 0;
   *out = NULL;
-  if (conv_scan(c, &ndocs))
+  if (conv_prescan(c) || conv_scan(c, &ndocs))
     return -1;
   if (ndocs == 0)
     return 0;
@@ -534,9 +583,14 @@ static Spec *load_buffer(const char *name, const char *buf, size_t len, SpecErro
     return NULL;
   }
   if (root->kind != SPEC_MAP) {
-    fail_at(err, name, NULL, root->line, root->col,
-            "expected a map of keys at the top of the rig file, got %s",
-            describe(root, what, sizeof what));
+    char text[24];
+    if (root->kind == SPEC_SCALAR) /* likely not a rig file at all: quote only its start */
+      snprintf(what, sizeof what, "a single value ('%s')",
+               file_excerpt(root->text, strlen(root->text), 12, text, sizeof text));
+    else
+      describe(root, what, sizeof what);
+    fail_at(err, name, NULL, root->line, root->col, "expected a map of keys at the top of the rig file, got %s",
+            what);
     node_free(root);
     free_paths(includes, nincludes);
     return NULL;
@@ -567,40 +621,6 @@ Spec *spec_load_string(const char *name, const char *yaml, SpecError *err) {
   return load_buffer(name, yaml, strlen(yaml), err);
 }
 
-/* Reads a whole file into a new buffer; -1 with errno set on failure. */
-static int read_file(const char *path, char **buf, size_t *len) {
-  FILE *f = fopen(path, "rb");
-  size_t cap = 4096, used = 0;
-  char *data = NULL;
-  if (!f)
-    return -1;
-  for (;;) {
-    char *grown = realloc(data, cap);
-    if (!grown) {
-      free(data);
-      fclose(f);
-      errno = ENOMEM;
-      return -1;
-    }
-    data = grown;
-    used += fread(data + used, 1, cap - used, f);
-    if (used < cap)
-      break;
-    cap *= 2;
-  }
-  if (ferror(f)) {
-    int e = errno ? errno : EIO;
-    free(data);
-    fclose(f);
-    errno = e;
-    return -1;
-  }
-  fclose(f);
-  *buf = data;
-  *len = used;
-  return 0;
-}
-
 Spec *spec_load(const char *path, SpecError *err) {
   char *buf;
   size_t len;
@@ -608,9 +628,9 @@ Spec *spec_load(const char *path, SpecError *err) {
     fail_at(err, "(rig file)", NULL, 0, 0, "no file name given");
     return NULL;
   }
-  errno = 0;
-  if (read_file(path, &buf, &len)) {
-    fail_at(err, path, NULL, 0, 0, "cannot read: %s", strerror(errno));
+  char why[128];
+  if (file_read(path, SPEC_FILE_MAX, &buf, &len, why, sizeof why)) {
+    fail_at(err, path, NULL, 0, 0, "cannot read: %s", why);
     return NULL;
   }
   Spec *s = load_buffer(path, buf, len, err);
@@ -763,10 +783,16 @@ int spec_node_number(const Spec *s, const SpecNode *node, double *out, SpecError
   if (is_nonfinite_word(node->text))
     return spec_fail(err, s, node, "'%s' is not a finite number",
                      abbrev(node->text, text, sizeof text));
-  errno = 0;
-  double v = strtod(node->text, &end);
-  if (end == node->text || *end != '\0')
+  double v;
+  if (number_parse(node->text, &v)) {
+    const double c_lib = strtod(node->text, &end); /* a form the C library reads (0x5, nan(1)) */
+    if (end != node->text && *end == '\0' && !isfinite(c_lib))
+      return spec_fail(err, s, node, "'%s' is not a finite number", abbrev(node->text, text, sizeof text));
+    if (end != node->text && *end == '\0')
+      return spec_fail(err, s, node, "'%s' is not a decimal number (numbers are written like 12, -0.5 or 2.1e5)",
+                       abbrev(node->text, text, sizeof text));
     return spec_fail(err, s, node, "expected a number, got %s", describe(node, what, sizeof what));
+  }
   if (!isfinite(v))
     return spec_fail(err, s, node, "'%s' is not a finite number",
                      abbrev(node->text, text, sizeof text));
