@@ -7,6 +7,8 @@
  * SimData + scenario -> Channels/KPIs -> DIR/{channels.csv, summary.json, run.log}.
  * Input errors print one line "FILE:LINE:COL: what is wrong" and exit 2 without output. */
 #include <errno.h>
+#include <fcntl.h>
+#include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,11 +18,14 @@
 #include <unistd.h>
 #include <math.h>
 
+#include <jansson.h>
+
 #include "channels/channels.h"
 #include "model/model.h"
 #include "output/export_ccx.h"
 #include "output/export_ccx_ctba.h"
 #include "output/output.h"
+#include "output/plot.h"
 #include "render/render.h"
 #include "render/video.h"
 #include "scenario/scenario.h"
@@ -28,6 +33,7 @@
 #include "spec/spec.h"
 #include "compare/command.h"
 #include "util/file.h"
+#include "util/number.h"
 
 #define EXIT_INPUT 2    /* the rig file or the command line is wrong */
 #define EXIT_RUN 3      /* the simulation failed or did not settle */
@@ -69,6 +75,8 @@ static const char *const RUN_USAGE =
     "                     --set model.beams.0.to=[500,0,0] --set test.step=0.0005\n"
     "                     Every part of PATH but the last must exist.\n"
     "  --quiet            no progress line\n"
+    "  --include-root DIR every !include of the rig file (after symbolic links and ..) must be\n"
+    "                     inside DIR: for rig files one does not trust, e.g. in CI\n"
     "  --no-compare       skip the rig's compare block (for studies that change the model)\n"
     "  --frames           render the rig (OpenGL, off-screen) to DIR/frames/frame_000001.png ...:\n"
     "                     one frame per recorded row (per quasi-static point), or at the rig's\n"
@@ -92,6 +100,7 @@ typedef struct {
   const char *command;
   const char *rig;
   const char *out;
+  const char *include_root; /* --include-root: includes must be inside it */
   const char **sets;
   int nset;
   int quiet;
@@ -130,6 +139,11 @@ static int parse_args(int argc, char **argv, Args *a) {
       if (i + 1 >= argc) return usage_error("%s needs a value", arg);
       if (arg[2] == 'o') a->out = argv[++i];
       else a->sets[a->nset++] = argv[++i];
+    } else if (strcmp(arg, "--include-root") == 0) {
+      if (i + 1 >= argc) return usage_error("%s needs a directory", arg);
+      a->include_root = argv[++i];
+    } else if (strncmp(arg, "--include-root=", 15) == 0) {
+      a->include_root = arg + 15;
     } else if (strncmp(arg, "--out=", 6) == 0) {
       a->out = arg + 6;
     } else if (strncmp(arg, "--set=", 6) == 0) {
@@ -150,11 +164,10 @@ static int parse_args(int argc, char **argv, Args *a) {
     } else if (strcmp(arg, "--nlgeom") == 0) {
       a->nlgeom = 1;
     } else if (strcmp(arg, "--mesh-size") == 0 || strcmp(arg, "--modes") == 0) {
-      char *end;
+      double v = 0.0;
       if (i + 1 >= argc) return usage_error("%s needs a value", arg);
-      const double v = strtod(argv[++i], &end);
-      const int modes = arg[3] == 'o';
-      if (*end || !(v > 0) || v > 1e4 || (modes && (v != floor(v) || v > 50)))
+      const int modes = arg[3] == 'o', bad = number_parse(argv[++i], &v) != 0;
+      if (bad || !(v > 0) || v > 1e4 || (modes && (v != floor(v) || v > 50)))
         return usage_error("%s needs %s, got '%s'", arg, modes ? "a whole number from 1 to 50" : "a size in mm", argv[i]);
       if (modes) a->modes = (int)v;
       else a->mesh_size = v;
@@ -179,7 +192,7 @@ static int parse_args(int argc, char **argv, Args *a) {
 /* Rig file + overrides -> Model, or NULL after printing the one-line error. */
 static Model *load_model(const Args *a) {
   SpecError err;
-  Spec *spec = spec_load(a->rig, &err);
+  Spec *spec = spec_load_in(a->rig, a->include_root, &err);
   if (!spec) {
     fprintf(stderr, "%s\n", err.msg);
     return NULL;
@@ -522,12 +535,14 @@ static int run_compare(const Model *m, const char *dir, const KpiSet *kpi, CmpRe
   int rc = 0;
   if (k->summary[0]) { /* the run's KPIs as a summary the comparison can read */
     FILE *f = fopen(kpis, "w");
-    rc = !f;
+    rc = f ? 0 : CMP_WRITE_FAILED;
     if (f) {
       fprintf(f, "{\"kpi\": {");
       for (int i = 0; i < kpi->n; i++) fprintf(f, "%s\"%s\": %.17g", i ? ", " : "", kpi->kpi[i].name, kpi->kpi[i].value);
       fprintf(f, "}}\n");
-      rc = fclose(f) != 0;
+      rc = output_fclose(f, kpis, err, errlen) ? CMP_WRITE_FAILED : 0;
+    } else {
+      snprintf(err, errlen, "%.900s: cannot write: %s", kpis, strerror(errno));
     }
     o->result_summary = kpis;
     o->reference_summary = k->summary;
@@ -535,8 +550,7 @@ static int run_compare(const Model *m, const char *dir, const KpiSet *kpi, CmpRe
   o->out_dir = out;
   o->title = m->rig;
   fprintf(log, "compare against %s over %s:\n", k->reference, k->x);
-  if (rc) snprintf(err, errlen, "cannot write the scratch KPI file in the run directory");
-  else rc = cmp_check(csv, k->reference, o, r, log, err, errlen);
+  if (rc == 0) rc = cmp_check(csv, k->reference, o, r, log, err, errlen);
   if (rc == 0) fprintf(log, "compare: %s, %d of %d checks outside their tolerance\n", r->failed ? "FAIL" : "pass", r->failed, r->n);
   if (k->summary[0]) remove(kpis);
   free(o);
@@ -558,22 +572,156 @@ static int compare_files_ok(const Model *m) {
   return 1;
 }
 
+/* ---- interruption ---------------------------------------------------------------------------
+ * SIGINT and SIGTERM during a run: the handler writes DIR.partial/summary.json with status
+ * "interrupted" (text made before the run, written with write(2): async-signal-safe), adds a
+ * line to run.log (line-buffered, so everything before is on disk) and dies of the signal. */
+static struct {
+  char *summary_path;     /* DIR.partial/summary.json */
+  const char *lock_path;  /* DIR.lock, removed on the way out like at the end of a run */
+  char *text[2];          /* its content for SIGINT, SIGTERM */
+  int log_fd;             /* run.log, -1 before it is open */
+} interrupt_state = {NULL, NULL, {NULL, NULL}, -1};
+
+static void write_all(int fd, const char *text) {
+  size_t n = strlen(text);
+  while (n > 0) {
+    const ssize_t k = write(fd, text, n);
+    if (k <= 0) return;
+    text += k, n -= (size_t)k;
+  }
+}
+
+static void on_interrupt(int sig) {
+  const int term = sig == SIGTERM;
+  const int fd = open(interrupt_state.summary_path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd >= 0) {
+    write_all(fd, interrupt_state.text[term]);
+    close(fd);
+  }
+  if (interrupt_state.lock_path) unlink(interrupt_state.lock_path);
+  if (interrupt_state.log_fd >= 0) write_all(interrupt_state.log_fd, term ? "INTERRUPTED by SIGTERM\n" : "INTERRUPTED by SIGINT\n");
+  write_all(STDERR_FILENO, term ? "\nctbarig: interrupted (SIGTERM); the partial run is in the .partial directory\n"
+                                : "\nctbarig: interrupted (SIGINT); the partial run is in the .partial directory\n");
+  signal(sig, SIG_DFL);
+  raise(sig);
+}
+
+/* Prepares the interrupted summary of the run being written in `partial`: 0, or -1. */
+static int interrupt_arm(const Model *m, const RunDir *rd) {
+  static const char *const names[2] = {"SIGINT", "SIGTERM"};
+  interrupt_state.summary_path = output_join(rd->partial, "summary.json");
+  interrupt_state.lock_path = rd->lock;
+  for (int i = 0; i < 2; i++) {
+    char msg[64];
+    snprintf(msg, sizeof msg, "interrupted by %s before the run ended", names[i]);
+    json_t *j = json_pack("{s:s, s:s, s:s}", "rig", m->rig, "status", "interrupted", "message", msg);
+    char *text = j ? json_dumps(j, JSON_INDENT(2)) : NULL;
+    json_decref(j);
+    interrupt_state.text[i] = text ? realloc(text, strlen(text) + 2) : NULL;
+    if (!interrupt_state.text[i]) {
+      free(text);
+      return -1;
+    }
+    strcat(interrupt_state.text[i], "\n");
+  }
+  if (!interrupt_state.summary_path) return -1;
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_interrupt;
+  sigemptyset(&sa.sa_mask);
+  sigaddset(&sa.sa_mask, SIGINT), sigaddset(&sa.sa_mask, SIGTERM);
+  return sigaction(SIGINT, &sa, NULL) || sigaction(SIGTERM, &sa, NULL) ? -1 : 0;
+}
+
+/* Blocks (1) or unblocks (0) the two signals: the commit of a finished run is not cut short;
+ * a signal that came during it acts once it is done. */
+static void interrupt_block(int block) {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT), sigaddset(&set, SIGTERM);
+  sigprocmask(block ? SIG_BLOCK : SIG_UNBLOCK, &set, NULL);
+}
+
+static void interrupt_disarm(void) {
+  signal(SIGINT, SIG_DFL);
+  signal(SIGTERM, SIG_DFL);
+  free(interrupt_state.summary_path);
+  free(interrupt_state.text[0]);
+  free(interrupt_state.text[1]);
+  interrupt_state.summary_path = interrupt_state.text[0] = interrupt_state.text[1] = NULL;
+  interrupt_state.lock_path = NULL;
+  interrupt_state.log_fd = -1;
+}
+
+/* A run that finished but has a KPI that is not a number: its name, or NULL. */
+static const char *nonfinite_kpi(const KpiSet *kpi) {
+  for (int i = 0; i < kpi->n; i++)
+    if (!isfinite(kpi->kpi[i].value)) return kpi->kpi[i].name;
+  return NULL;
+}
+
+/* Renders the frames of the run (contact sheet, video) into partial/frames: 0, or -1 with err. */
+static int finish_frames(const Args *a, const Model *m, Renderer *frames, const char *partial, int failed, FILE *log,
+                         char *err, size_t errlen) {
+  const int n = render_count(frames);
+  const double s = render_seconds(frames);
+  int rc = 0;
+  fprintf(log, "frames: %d written to frames/ (%d x %d px), %.3f s wall, %.1f frames/s\n", n, m->render.width,
+          m->render.height, s, s > 0 ? n / s : 0.0);
+  if (!failed && render_finish(frames, err, errlen)) rc = -1; /* the contact sheet */
+  else if (!failed && n > 0) fprintf(log, "frames: contact_sheet.png\n");
+  render_free(frames);
+  if (rc == 0 && !failed && a->video && n > 0) { /* a video that cannot be made is a warning, not a failure */
+    char msg[256], *dir = output_join(partial, "frames");
+    const int v = dir ? render_video(dir, m->render.fps > 0 ? m->render.fps : 10.0, msg, sizeof msg) : -1;
+    if (!dir) snprintf(msg, sizeof msg, "video: out of memory");
+    fprintf(log, "%s%s\n", v ? "warning: " : "", msg);
+    if (v) fprintf(stderr, "ctbarig: warning: %s\n", msg);
+    free(dir);
+  }
+  return rc;
+}
+
+static void log_extrapolation(const Args *a, const Model *m, const SimData *d, FILE *log) {
+  for (int f = 0; d && f < m->nforce; f++)
+    if (d->extrapolated[f] > 0) {
+      fprintf(log, "warning: %s: its table was extrapolated (linearly, with the end segment's slope) in %ld steps\n",
+              m->force[f].name, d->extrapolated[f]);
+      if (!a->quiet)
+        fprintf(stderr, "ctbarig: warning: %s: table extrapolated beyond its rows in %ld of %ld steps\n",
+                m->force[f].name, d->extrapolated[f], d->steps);
+    }
+}
+
 static int command_run(const Args *a, Model *m) {
-  char out[900], partial[1024], err[1024] = "";
+  char err[1024] = "", werr[1024] = "";
   if (m->compare.enabled && !a->no_compare && !compare_files_ok(m)) return EXIT_INPUT;
-  if (a->out) snprintf(out, sizeof out, "%s", a->out);
-  else snprintf(out, sizeof out, "out/%s", m->rig);
-  if (output_begin(out, partial, sizeof partial, err, sizeof err)) {
+  char *default_out = a->out ? NULL : output_join("out", m->rig);
+  RunDir rd;
+  if (!a->out && !default_out) {
+    fprintf(stderr, "ctbarig: out of memory\n");
+    return EXIT_RUN;
+  }
+  const int opened = output_open(&rd, a->out ? a->out : default_out, err, sizeof err);
+  free(default_out);
+  if (opened != 0) { /* before anything runs: a file, a symbolic link, a foreign directory, a lock */
     fprintf(stderr, "ctbarig: %s\n", err);
+    output_close(&rd);
     return EXIT_RUN;
   }
-  char path[1100];
-  snprintf(path, sizeof path, "%s/run.log", partial);
-  FILE *log = fopen(path, "w");
-  if (!log) {
-    fprintf(stderr, "ctbarig: %s: cannot write\n", path);
+  char *log_path = output_join(rd.partial, "run.log");
+  FILE *log = log_path ? fopen(log_path, "w") : NULL;
+  if (!log || interrupt_arm(m, &rd)) {
+    fprintf(stderr, "ctbarig: %s: cannot write: %s\n", log_path ? log_path : rd.partial, strerror(errno));
+    if (log) fclose(log);
+    free(log_path);
+    interrupt_disarm();
+    output_close(&rd);
     return EXIT_RUN;
   }
+  setvbuf(log, NULL, _IOLBF, 0); /* each line on disk as it is written: an interrupted run keeps them */
+  interrupt_state.log_fd = fileno(log);
   log_model(log, m);
 
   Channels ch;
@@ -582,30 +730,20 @@ static int command_run(const Args *a, Model *m) {
   channels_init(&ch);
   Progress prog = {isatty(STDERR_FILENO) && !a->quiet, 0, time(NULL)};
   Renderer *frames = NULL;
-  if (a->frames) { /* the GL context exists only for a run with --frames */
-    snprintf(path, sizeof path, "%s/frames", partial);
-    frames = render_create(m, path, err, sizeof err);
-  }
+  char *frames_dir = a->frames ? output_join(rd.partial, "frames") : NULL;
+  if (a->frames) /* the GL context exists only for a run with --frames */
+    frames = frames_dir ? render_create(m, frames_dir, err, sizeof err) : NULL;
+  free(frames_dir);
   ScenarioHooks hooks = {a->quiet ? NULL : progress, &prog, log, frames ? render_frame : NULL, frames};
   SimData *d = a->frames && !frames ? NULL : sim_create(m, err, sizeof err);
   int failed = !d || scenario_run(m, d, &hooks, &ch, &kpi, &result, err, sizeof err);
   if (prog.shown) fprintf(stderr, "\r%70s\r", "");
-  if (frames) {
-    const int n = render_count(frames);
-    const double s = render_seconds(frames);
-    fprintf(log, "frames: %d written to frames/ (%d x %d px), %.3f s wall, %.1f frames/s\n", n, m->render.width,
-            m->render.height, s, s > 0 ? n / s : 0.0);
-    if (!failed && render_finish(frames, err, sizeof err)) failed = 1; /* the contact sheet */
-    else if (!failed && n > 0) fprintf(log, "frames: contact_sheet.png\n");
-    render_free(frames);
-    if (!failed && a->video && n > 0) { /* a video that cannot be made is a warning, not a failure */
-      char msg[256];
-      snprintf(path, sizeof path, "%s/frames", partial);
-      const int v = render_video(path, m->render.fps > 0 ? m->render.fps : 10.0, msg, sizeof msg);
-      fprintf(log, "%s%s\n", v ? "warning: " : "", msg);
-      if (v) fprintf(stderr, "ctbarig: warning: %s\n", msg);
-    }
+  const char *bad_kpi = failed ? NULL : nonfinite_kpi(&kpi);
+  if (bad_kpi) { /* a number the run did not compute is not a result */
+    snprintf(err, sizeof err, "KPI %s is not a finite number", bad_kpi);
+    failed = 1;
   }
+  if (frames && finish_frames(a, m, frames, rd.partial, failed, log, err, sizeof err)) failed = 1;
 
   const char *unsettled = m->test.type == TEST_WHEEL_TRAVEL ? "a point did not settle within test.settle.max_time"
                                                              : "the run did not settle within test.max_time";
@@ -615,27 +753,28 @@ static int command_run(const Args *a, Model *m) {
                   &result, d ? d->steps : 0, d ? d->t : 0.0, d ? phys_last_row_count(d->world) : 0, coordinates,
                   bandwidth, d ? d->extrapolated : NULL, NULL};
   if (failed) fprintf(log, "FAILED: %s\n", err);
-  for (int f = 0; d && f < m->nforce; f++)
-    if (d->extrapolated[f] > 0) {
-      fprintf(log, "warning: %s: its table was extrapolated (linearly, with the end segment's slope) in %ld steps\n",
-              m->force[f].name, d->extrapolated[f]);
-      if (!a->quiet)
-        fprintf(stderr, "ctbarig: warning: %s: table extrapolated beyond its rows in %ld of %ld steps\n",
-                m->force[f].name, d->extrapolated[f], d->steps);
-    }
-  char werr[1024];
-  snprintf(path, sizeof path, "%s/channels.csv", partial);
-  int wrote = output_csv(path, &ch, werr, sizeof werr) == 0;
-  if (wrote && !failed && output_plots(partial, m, &ch, &kpi, werr, sizeof werr)) {
+  log_extrapolation(a, m, d, log);
+  /* The outputs. A write that fails (werr) leaves the run uncommitted in DIR.partial. */
+  char *csv_path = output_join(rd.partial, "channels.csv");
+  int wrote = csv_path && output_csv(csv_path, &ch, werr, sizeof werr) == 0;
+  free(csv_path);
+  const int plotted = wrote && !failed ? output_plots(rd.partial, m, &ch, &kpi, err, sizeof err) : 0;
+  if (plotted == PLOT_WRITE_FAILED) {
+    wrote = 0;
+    snprintf(werr, sizeof werr, "%s", err);
+  } else if (plotted) {
     failed = 1; /* a plot the rig asked for cannot be drawn: not a good run */
-    snprintf(err, sizeof err, "%s", werr);
     info.status = "failed", info.message = err;
     fprintf(log, "FAILED: %s\n", err);
   }
   CmpReport *cmp = NULL;
   if (wrote && !failed && m->compare.enabled && !a->no_compare) { /* the rig checks itself against its reference */
     cmp = calloc(1, sizeof *cmp);
-    if (!cmp || run_compare(m, partial, &kpi, cmp, log, err, sizeof err)) {
+    const int compared = cmp ? run_compare(m, rd.partial, &kpi, cmp, log, err, sizeof err) : -1;
+    if (compared == CMP_WRITE_FAILED) {
+      wrote = 0;
+      snprintf(werr, sizeof werr, "%s", err);
+    } else if (compared) {
       failed = 1;
       info.status = "failed", info.message = err;
       fprintf(log, "FAILED: %s\n", err);
@@ -645,25 +784,46 @@ static int command_run(const Args *a, Model *m) {
     }
     info.compare = cmp;
   }
-  snprintf(path, sizeof path, "%s/summary.json", partial);
-  wrote = wrote && output_summary(path, m, &ch, &kpi, &info, werr, sizeof werr) == 0;
-  fclose(log);
-  wrote = wrote && output_commit(out, partial, werr, sizeof werr) == 0;
+  interrupt_state.log_fd = -1;
+  char lerr[1024];
+  if (output_fclose(log, log_path, lerr, sizeof lerr) != 0 && wrote) {
+    wrote = 0;
+    snprintf(werr, sizeof werr, "%s", lerr);
+  }
+  free(log_path);
+  if (!wrote) { /* summary.json (if it can be written) says why the run was not committed */
+    info.status = "failed";
+    info.message = werr;
+  }
+  interrupt_block(1); /* from here the run is complete: summary.json, then the commit */
+  char *summary_path = output_join(rd.partial, "summary.json");
+  const int summarised = summary_path && output_summary(summary_path, m, &ch, &kpi, &info, wrote ? werr : lerr,
+                                                        sizeof werr) == 0;
+  free(summary_path);
+  wrote = wrote && summarised;
+  const int committed = wrote && output_commit(&rd, werr, sizeof werr) == 0;
+  interrupt_disarm();
+  interrupt_block(0);
   sim_free(d);
   channels_free(&ch);
-  if (!wrote) {
-    fprintf(stderr, "ctbarig: %s\n", werr);
+  if (!committed) {
+    fprintf(stderr, "ctbarig: run failed: %s\nctbarig: the incomplete run is in %s; %s is unchanged\n",
+            werr[0] ? werr : "out of memory", rd.partial, rd.dir);
+    output_close(&rd);
+    free(cmp);
     return EXIT_RUN;
   }
 
   printf("%s: %s", m->rig, info.status);
   for (int i = 0; i < kpi.n; i++) printf("  %s = %.6g", kpi.kpi[i].name, kpi.kpi[i].value);
-  printf("\noutputs in %s/ (channels.csv, summary.json, run.log%s)\n", out, a->frames ? ", frames/" : "");
+  printf("\noutputs in %s/ (channels.csv, summary.json, run.log%s)\n", rd.dir, a->frames ? ", frames/" : "");
   if (failed) fprintf(stderr, "ctbarig: run failed: %s\n", err);
   else if (!result.settled) fprintf(stderr, "ctbarig: %s\n", info.message);
   const int compare_failed = cmp && cmp->failed;
-  if (compare_failed) fprintf(stderr, "ctbarig: %d checks outside the tolerance of the reference: %s/compare/\n", cmp->failed, out);
+  if (compare_failed)
+    fprintf(stderr, "ctbarig: %d checks outside the tolerance of the reference: %s/compare/\n", cmp->failed, rd.dir);
   free(cmp);
+  output_close(&rd);
   return (failed || !result.settled || compare_failed) ? EXIT_RUN : 0;
 }
 
@@ -685,6 +845,8 @@ int main(int argc, char **argv) {
   }
   Model *m = load_model(&a);
   if (!m) rc = EXIT_INPUT;
+  else if (strcmp(a.command, "check") == 0 && m->compare.enabled && !a.no_compare && !compare_files_ok(m))
+    rc = EXIT_INPUT; /* what run refuses before it simulates, check refuses too */
   else if (strcmp(a.command, "check") == 0) printf("%s: ok (%d bodies, %d beam elements)\n", a.rig, m->nbody, m->nelem);
   else if (strcmp(a.command, "section") == 0) rc = command_section(m);
   else if (strcmp(a.command, "export-ccx") == 0) rc = command_export_ccx(&a, m);

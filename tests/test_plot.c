@@ -229,7 +229,7 @@ static void check_svg(const char *path) {
 static void expect_error(const char *path, const PlotSpec *sp, const char *needle) {
   char err[256] = "";
   int rc = plot_write(path, sp, err, sizeof err);
-  CHECK(rc == -1);
+  CHECK(rc == (strstr(needle, "cannot write") ? PLOT_WRITE_FAILED : -1));
   CHECK(err[0] != '\0');
   CHECK_STR_CONTAINS(err, needle);
 }

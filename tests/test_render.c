@@ -163,7 +163,7 @@ static char tmpdir[256];
 
 static int run(const char *env, const char *out, const char *extra) {
   char cmd[2048];
-  snprintf(cmd, sizeof cmd, "%s %s run %s --quiet --no-compare --set test.points=3 --out %s/%s %s >%s/log 2>&1", env,
+  snprintf(cmd, sizeof cmd, "%s %s run %s --quiet --no-compare --set test.points=4 --out %s/%s %s >%s/log 2>&1", env,
            CTBARIG_BINARY, RIG, tmpdir, out, extra, tmpdir);
   const int st = system(cmd);
   return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
@@ -236,7 +236,7 @@ static void test_video(void) {
   char dir[300], path[700];
   CHECK(run("PATH=/nonexistent", "v", "--video") == 0);
   snprintf(dir, sizeof dir, "%s/v/frames", tmpdir);
-  CHECK(exists(dir, "frame_000003.png") && exists(dir, "contact_sheet.png") && !exists(dir, "video.mp4"));
+  CHECK(exists(dir, "frame_000004.png") && exists(dir, "contact_sheet.png") && !exists(dir, "video.mp4"));
   snprintf(path, sizeof path, "%s/log", tmpdir);
   char *log = read_file(path);
   CHECK(log && strstr(log, "warning: no video: ffmpeg is not on PATH"));
@@ -260,8 +260,8 @@ static void test_cli(void) {
   CHECK(run("LP_NUM_THREADS=1", "b", "--frames") == 0);
   CHECK(run("", "c", "") == 0);
   snprintf(dir, sizeof dir, "%s/a/frames", tmpdir);
-  CHECK(exists(dir, "frame_000001.png") && exists(dir, "frame_000003.png") && !exists(dir, "frame_000004.png"));
-  for (int i = 1; i <= 3; i++) {
+  CHECK(exists(dir, "frame_000001.png") && exists(dir, "frame_000004.png") && !exists(dir, "frame_000005.png"));
+  for (int i = 1; i <= 4; i++) {
     snprintf(a, sizeof a, "%s/a/frames/frame_%06d.png", tmpdir, i);
     snprintf(b, sizeof b, "%s/b/frames/frame_%06d.png", tmpdir, i);
     CHECK(same_file(a, b));
@@ -271,14 +271,14 @@ static void test_cli(void) {
   CHECK(exists(dir, "summary.json") && !exists(dir, "frames"));
   snprintf(a, sizeof a, "%s/a/run.log", tmpdir);
   char *log = read_file(a);
-  CHECK(log && strstr(log, "frames: 3 written"));
+  CHECK(log && strstr(log, "frames: 4 written"));
   free(log);
   /* a smaller frame from the rig's render block, through --set */
   CHECK(run("", "d", "--frames --set 'render={width: 320, height: 200, camera: top}'") == 0);
   snprintf(a, sizeof a, "%s/d/frames/frame_000002.png", tmpdir);
   check_png_size(a, 320, 200);
-  check_sheet("a", 3, 1280, 720);
-  check_sheet("d", 3, 320, 200);
+  check_sheet("a", 4, 1280, 720);
+  check_sheet("d", 4, 320, 200);
   test_video();
 }
 

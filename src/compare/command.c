@@ -62,11 +62,11 @@ int cmp_check(const char *result_csv, const char *reference_csv, const CmpOption
   if (!o->out_dir) return 0;
   if (mkdirs(o->out_dir)) {
     snprintf(err, errlen, "%s: cannot create: %s", o->out_dir, strerror(errno));
-    return -1;
+    return CMP_WRITE_FAILED;
   }
   if (cmp_write_reports(result_csv, reference_csv, o, r, err, errlen) ||
       cmp_write_overlays(result_csv, reference_csv, o, r, err, errlen))
-    return -1;
+    return CMP_WRITE_FAILED; /* the comparison is done: what failed is writing it down */
   return 0;
 }
 

@@ -71,6 +71,10 @@ int cmp_reference_column(const CmpOptions *o, const CmpTable *ref, const char *n
 int cmp_run(const char *result_csv, const char *reference_csv, const CmpOptions *o, CmpReport *r, char *err,
             size_t errlen);
 
+/* What cmp_check returns when the comparison was made but its reports or overlays could not
+ * be written (a full disk, an unwritable directory). */
+#define CMP_WRITE_FAILED (-2)
+
 /* compare.json and junit.xml into out_dir (report.c). 0 or -1. */
 int cmp_write_reports(const char *result_csv, const char *reference_csv, const CmpOptions *o, const CmpReport *r,
                       char *err, size_t errlen);

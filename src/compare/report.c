@@ -42,7 +42,7 @@ static int write_json(const char *path, const char *result, const char *referenc
   json_object_set_new(root, "checks", checks);
   const int rc = json_dump_file(root, path, JSON_INDENT(2) | JSON_REAL_PRECISION(10));
   json_decref(root);
-  if (rc) snprintf(err, errlen, "%s: cannot write", path);
+  if (rc) snprintf(err, errlen, "%s: write failed: %s", path, strerror(errno ? errno : EIO));
   return rc ? -1 : 0;
 }
 
@@ -90,8 +90,9 @@ static int write_junit(const char *path, const CmpOptions *o, const CmpReport *r
     fprintf(f, "</testcase>\n");
   }
   fprintf(f, "  </testsuite>\n</testsuites>\n");
-  if (fclose(f)) {
-    snprintf(err, errlen, "%s: write failed", path);
+  const int failed = ferror(f);
+  if (fclose(f) || failed) {
+    snprintf(err, errlen, "%s: write failed: %s", path, strerror(errno ? errno : EIO));
     return -1;
   }
   return 0;

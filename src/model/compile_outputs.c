@@ -1,5 +1,6 @@
 /* compile_outputs.c: the rig file's `outputs:` (plots) and `compare:` (a reference the run
  * checks itself against) blocks -> Model.plot and Model.compare; defaults per test type. */
+#include <ctype.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -49,6 +50,14 @@ static int copy_name(Compiler *c, const SpecNode *node, char *out, size_t len) {
   return 0;
 }
 
+/* A name that is a file name on every system: [A-Za-z0-9_.-]+, not starting with '.'. */
+static int file_name_ok(const char *name) {
+  if (!name[0] || name[0] == '.') return 0;
+  for (const char *p = name; *p; p++)
+    if (!isalnum((unsigned char)*p) && *p != '_' && *p != '-' && *p != '.') return 0;
+  return 1;
+}
+
 static int compile_plots(Compiler *c, const SpecNode *outputs) {
   static const char *const keys[] = {"plots", "width", "height", NULL};
   static const char *const plot_keys[] = {"name", "x", "y", NULL};
@@ -78,6 +87,10 @@ static int compile_plots(Compiler *c, const SpecNode *outputs) {
     memset(p, 0, sizeof *p);
     const char *name;
     if (spec_check_keys(c->spec, item, "plot", plot_keys, c->err) || compile_name(c, item, list, i, &name)) return -1;
+    if (!file_name_ok(name))
+      return compile_fail_at(c, item, "name",
+                             "a plot's name is its file name (plots/NAME.png): letters, digits, '_', '-' and '.', "
+                             "not starting with '.'");
     snprintf(p->name, sizeof p->name, "%s", name);
     const SpecNode *x = spec_get(item, "x"), *y = spec_get(item, "y");
     if (!x || !y) return spec_fail(c->err, c->spec, item, "a plot needs 'x' (a channel) and 'y' (a channel or a list)");

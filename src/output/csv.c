@@ -21,9 +21,5 @@ int output_csv(const char *path, const Channels *ch, char *err, size_t errlen) {
     }
     fputc('\n', f);
   }
-  if (fclose(f) != 0) {
-    snprintf(err, errlen, "%s: write failed: %s", path, strerror(errno));
-    return -1;
-  }
-  return 0;
+  return output_fclose(f, path, err, errlen);
 }

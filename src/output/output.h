@@ -1,6 +1,6 @@
 /* output.h: what a run leaves on disk. A run writes into DIR.partial and renames it to DIR
- * when it is finished, so a directory named DIR always holds a complete run whose
- * summary.json says whether it passed. */
+ * when it is finished and every write succeeded, so a directory named DIR always holds a
+ * complete run whose summary.json says whether it passed. */
 #ifndef CTBARIG_OUTPUT_H
 #define CTBARIG_OUTPUT_H
 
@@ -32,13 +32,41 @@ typedef struct {
 int output_summary(const char *path, const Model *m, const Channels *ch, const KpiSet *kpi,
                    const RunInfo *info, char *err, size_t errlen);
 
-/* DIR/plots/NAME.png and .svg for every plot of the model. 0 or -1. */
+/* DIR/plots/NAME.png and .svg for every plot of the model. 0, -1 (a plot cannot be drawn) or
+ * PLOT_WRITE_FAILED (a file could not be written). */
 int output_plots(const char *run_dir, const Model *m, const Channels *ch, const KpiSet *kpi, char *err, size_t errlen);
 
-/* Creates DIR.partial (removing a stale one) and writes its path into partial. */
-int output_begin(const char *dir, char *partial, size_t len, char *err, size_t errlen);
-/* Replaces DIR by DIR.partial. An existing DIR is removed only if it holds a previous run
- * (a summary.json) or is empty. */
-int output_commit(const char *dir, const char *partial, char *err, size_t errlen);
+/* The longest --out: the files of a run go a few levels below it, within Linux's PATH_MAX
+ * (4096), and the buffers that hold their paths are OUTPUT_PATH_MAX long. */
+#define OUTPUT_DIR_MAX 3072
+#define OUTPUT_PATH_MAX 4096
+
+/* A run directory being written. */
+typedef struct {
+  char *dir;     /* DIR, as given (without trailing slashes) */
+  char *partial; /* DIR.partial: the run being written */
+  char *old;     /* DIR.old: the previous run, only while the new one is renamed in */
+  char *lock;    /* DIR.lock: held (flock) for the whole run */
+  int lock_fd;
+} RunDir;
+
+/* Before anything runs: DIR must be absent, an empty directory or a previous run (it has a
+ * summary.json); a regular file, a symbolic link (dangling or not), a foreign directory or a
+ * path over OUTPUT_DIR_MAX is refused. Takes DIR.lock, so a second run into DIR fails at once
+ * with a message; restores DIR from DIR.old if a crash interrupted a commit; creates a fresh
+ * DIR.partial. 0, or -1 with err (then call output_close). */
+int output_open(RunDir *rd, const char *dir, char *err, size_t errlen);
+/* DIR.partial becomes DIR: the previous run is renamed to DIR.old, DIR.partial to DIR, then
+ * DIR.old is removed, so a crash at any moment leaves the old run or the new one whole. */
+int output_commit(RunDir *rd, char *err, size_t errlen);
+/* Releases the lock and frees rd. A run not committed stays in DIR.partial. */
+void output_close(RunDir *rd);
+
+/* "DIR/NAME", malloc'd (NULL when out of memory). */
+char *output_join(const char *dir, const char *name);
+
+/* fclose that reports every failed write of the stream, not only the last flush's:
+ * 0, or -1 with err "PATH: write failed: No space left on device". */
+int output_fclose(FILE *f, const char *path, char *err, size_t errlen);
 
 #endif

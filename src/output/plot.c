@@ -13,6 +13,7 @@
  *  - non-fatal errors (plabort) are caught with plsError. */
 #include "output/plot.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -402,6 +403,26 @@ static int device_available(const char *dev) {
   return 0;
 }
 
+/* PLplot reports no write errors (pngcairo and svg write the file when the page ends), so the
+ * file is checked afterwards: it must end as its format ends, a PNG with its IEND chunk, an
+ * SVG with </svg>. A full disk or a failed write leaves a file cut short, which fails here. */
+static int check_written(const char *path, const char *dev, char *err, size_t errlen) {
+  static const unsigned char iend[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xAE, 0x42, 0x60, 0x82};
+  const int png = strcmp(dev, "svg") != 0;
+  unsigned char tail[64];
+  size_t got = 0;
+  FILE *f = fopen(path, "rb");
+  const int opened = f != NULL, open_errno = errno;
+  if (f && fseek(f, -(long)sizeof tail, SEEK_END) != 0) rewind(f); /* a file shorter than the tail */
+  if (f) got = fread(tail, 1, sizeof tail, f), fclose(f);
+  if (png && got >= sizeof iend && memcmp(tail + got - sizeof iend, iend, sizeof iend) == 0) return 0;
+  while (!png && got > 0 && (tail[got - 1] == '\n' || tail[got - 1] == ' ' || tail[got - 1] == '\r')) got--;
+  if (!png && got >= 6 && memcmp(tail + got - 6, "</svg>", 6) == 0) return 0;
+  seterr(err, errlen, "plot: %s was not written whole (%s; a full disk?)", path,
+         opened ? "it ends before its last chunk" : strerror(open_errno));
+  return -1;
+}
+
 int plot_write(const char *path, const PlotSpec *sp, char *err, size_t errlen) {
   if (err && errlen)
     err[0] = '\0';
@@ -481,11 +502,11 @@ int plot_write(const char *path, const PlotSpec *sp, char *err, size_t errlen) {
   }
   /* Open the file once ourselves: PLplot exits the process when it cannot. */
   FILE *probe = fopen(path, "wb");
-  if (!probe) {
-    seterr(err, errlen, "plot: cannot write %s", path);
+  if (!probe || fclose(probe) != 0) {
+    seterr(err, errlen, "plot: cannot write %s: %s", path, strerror(errno));
+    rc = PLOT_WRITE_FAILED;
     goto out_free;
   }
-  fclose(probe);
 
   plmkstrm(&strm);
   if (strm < 0) {
@@ -613,6 +634,8 @@ out_end:
     rc = -1;
   }
   plsstrm(prev_strm);
+  if (rc == 0 && check_written(path, dev, err, errlen))
+    rc = PLOT_WRITE_FAILED;
   if (rc != 0)
     remove(path);
 out_free:

@@ -73,9 +73,11 @@ int output_plots(const char *run_dir, const Model *m, const Channels *ch, const 
   snprintf(dir, sizeof dir, "%s/plots", run_dir);
   if (mkdir(dir, 0777) && errno != EEXIST) {
     snprintf(err, errlen, "%s: cannot create: %s", dir, strerror(errno));
-    return -1;
+    return PLOT_WRITE_FAILED;
   }
-  for (int i = 0; i < m->nplot; i++)
-    if (one_plot(dir, m, &m->plot[i], ch, kpi, err, errlen)) return -1;
+  for (int i = 0; i < m->nplot; i++) {
+    const int rc = one_plot(dir, m, &m->plot[i], ch, kpi, err, errlen);
+    if (rc) return rc;
+  }
   return 0;
 }

@@ -1,4 +1,6 @@
 /* summary.json, written with jansson: the record of a run that compare and CI read back. */
+#include <errno.h>
+#include <string.h>
 #include <jansson.h>
 #include <math.h>
 
@@ -101,10 +103,11 @@ int output_summary(const char *path, const Model *m, const Channels *ch, const K
   json_object_set_new(root, "steps", json_integer(info->steps));
   json_object_set_new(root, "simulated_time_s", json_real(info->sim_time));
   json_object_set_new(root, "wall_time_s", number(info->result ? info->result->wall_time : NAN));
+  errno = 0;
   int rc = json_dump_file(root, path, JSON_INDENT(2) | JSON_REAL_PRECISION(10));
   json_decref(root);
   if (rc != 0) {
-    snprintf(err, errlen, "%s: cannot write", path);
+    snprintf(err, errlen, "%s: write failed: %s", path, strerror(errno ? errno : EIO));
     return -1;
   }
   return 0;

@@ -238,6 +238,7 @@ typedef struct {
   char ***includes;   /* where included paths are kept (NULL: !include not allowed here) */
   int *nincludes;
   int include_depth;
+  const char *include_root; /* NULL, or the real path of the directory includes must be in */
 } Conv;
 
 static int conv_parse(const Conv *c, SpecNode **out);
@@ -418,6 +419,16 @@ static int conv_map(const Conv *c, yaml_document_t *doc, yaml_node_t *yn, int de
   return 0;
 }
 
+/* The file `path` resolves (symbolic links and .. followed) to a place inside the directory
+ * whose real path is `root`. A path that does not resolve is not inside. */
+static int inside_root(const char *path, const char *root) {
+  char *real = realpath(path, NULL);
+  const size_t n = strlen(root);
+  const int in = real && strncmp(real, root, n) == 0 && (real[n] == '/' || (n == 1 && root[0] == '/'));
+  free(real);
+  return in;
+}
+
 /* `!include PATH`: the tree of another YAML file, PATH relative to the including file. */
 static int conv_include(const Conv *c, yaml_node_t *yn, SpecNode **out) {
   if (!c->includes)
@@ -442,9 +453,12 @@ static int conv_include(const Conv *c, yaml_node_t *yn, SpecNode **out) {
   (*c->includes)[(*c->nincludes)++] = path; /* owned by the Spec from here on */
   char *buf, why[128];
   size_t len;
+  if (c->include_root && !inside_root(path, c->include_root))
+    return conv_fail(c, &yn->start_mark, "the included file %s is outside --include-root %s", path, c->include_root);
   if (file_read(path, SPEC_FILE_MAX, &buf, &len, why, sizeof why))
     return conv_fail(c, &yn->start_mark, "cannot read the included file %s: %s", path, why);
-  Conv n = {path, NULL, 0, 0, buf, len, c->err, path, c->includes, c->nincludes, c->include_depth + 1};
+  Conv n = {path, NULL, 0, 0, buf, len, c->err, path, c->includes, c->nincludes, c->include_depth + 1,
+            c->include_root};
   int rc = conv_parse(&n, out);
   free(buf);
   if (rc == 0 && !*out)
@@ -566,10 +580,10 @@ static void free_paths(char **paths, int n) {
   free(paths);
 }
 
-static Spec *load_buffer(const char *name, const char *buf, size_t len, SpecError *err) {
+static Spec *load_buffer(const char *name, const char *buf, size_t len, const char *include_root, SpecError *err) {
   char **includes = NULL;
   int nincludes = 0;
-  Conv c = {name, NULL, 0, 0, buf, len, err, NULL, &includes, &nincludes, 0};
+  Conv c = {name, NULL, 0, 0, buf, len, err, NULL, &includes, &nincludes, 0, include_root};
   SpecNode *root;
   char what[SPEC_QUOTE_MAX + 32];
   if (conv_parse(&c, &root)) {
@@ -618,25 +632,32 @@ Spec *spec_load_string(const char *name, const char *yaml, SpecError *err) {
     fail_at(err, name, NULL, 0, 0, "no text given");
     return NULL;
   }
-  return load_buffer(name, yaml, strlen(yaml), err);
+  return load_buffer(name, yaml, strlen(yaml), NULL, err);
 }
 
-Spec *spec_load(const char *path, SpecError *err) {
-  char *buf;
+Spec *spec_load_in(const char *path, const char *include_root, SpecError *err) {
+  char *buf, why[128], *root = NULL;
   size_t len;
   if (!path) {
     fail_at(err, "(rig file)", NULL, 0, 0, "no file name given");
     return NULL;
   }
-  char why[128];
-  if (file_read(path, SPEC_FILE_MAX, &buf, &len, why, sizeof why)) {
-    fail_at(err, path, NULL, 0, 0, "cannot read: %s", why);
+  if (include_root && !(root = realpath(include_root, NULL))) {
+    fail_at(err, path, NULL, 0, 0, "--include-root %s: %s", include_root, strerror(errno));
     return NULL;
   }
-  Spec *s = load_buffer(path, buf, len, err);
+  if (file_read(path, SPEC_FILE_MAX, &buf, &len, why, sizeof why)) {
+    fail_at(err, path, NULL, 0, 0, "cannot read: %s", why);
+    free(root);
+    return NULL;
+  }
+  Spec *s = load_buffer(path, buf, len, root, err);
   free(buf);
+  free(root);
   return s;
 }
+
+Spec *spec_load(const char *path, SpecError *err) { return spec_load_in(path, NULL, err); }
 
 void spec_free(Spec *s) {
   if (!s)
@@ -1036,7 +1057,7 @@ static int set_resolve(const Spec *s, const char *asg, size_t path_len, SetTarge
 /* Parses the value text as YAML into a tree whose nodes all carry `origin` and line:col. */
 static int set_value(const Spec *s, const char *origin, const char *value, int line, int col,
                      SpecNode **out, SpecError *err) {
-  Conv c = {s->file, origin, line, col, value, strlen(value), err, NULL, NULL, NULL, 0};
+  Conv c = {s->file, origin, line, col, value, strlen(value), err, NULL, NULL, NULL, 0, NULL};
   if (conv_parse(&c, out))
     return -1;
   if (!*out) { /* "key=" with nothing after: an empty value, like "key:" in the file */

@@ -37,6 +37,9 @@ typedef struct {
  * `model: !include ctba_reference.model.yaml`, is replaced by the tree of that YAML file
  * (path relative to the including file); its nodes report their own file in messages. */
 Spec *spec_load(const char *path, SpecError *err);
+/* spec_load, with every included file required to be inside the directory `include_root`
+ * (after symbolic links and ..; NULL: anywhere), for rig files one does not trust. */
+Spec *spec_load_in(const char *path, const char *include_root, SpecError *err);
 /* The same from a memory buffer; `name` is used as FILE in messages. */
 Spec *spec_load_string(const char *name, const char *yaml, SpecError *err);
 void spec_free(Spec *s);
