@@ -28,6 +28,9 @@
 /* The largest rig file or included file: 4 MiB (rig files are a few kB; libyaml needs about
  * 0.3 s a MiB for a long flow list, so this also bounds the time to read one). */
 #define SPEC_FILE_MAX ((size_t)4 << 20)
+/* Longest --set text or file path at the start of a message: the rest of SpecError's 768
+ * bytes is left for the reason. */
+#define SPEC_WHERE_MAX 300
 /* Longest piece of a value quoted back in a message. */
 #define SPEC_QUOTE_MAX 48
 
@@ -103,12 +106,18 @@ static void fail_v(SpecError *err, const char *file, const char *origin, int lin
     return;
   size_t size = sizeof err->msg;
   int k;
-  if (origin)
-    k = snprintf(err->msg, size, "--set %s: ", origin);
-  else if (line > 0)
-    k = snprintf(err->msg, size, "%s:%d:%d: ", file, line, col);
-  else
-    k = snprintf(err->msg, size, "%s: ", file);
+  char where[SPEC_WHERE_MAX + 8];
+  if (origin) { /* a long --set text is cut so that the reason still fits */
+    k = snprintf(err->msg, size, "--set %s: ", file_excerpt(origin, strlen(origin), SPEC_WHERE_MAX, where, sizeof where));
+  } else {
+    const size_t n = strlen(file); /* likewise a long path, keeping its end (the file name) */
+    if (n > SPEC_WHERE_MAX) snprintf(where, sizeof where, "...%s", file + n - SPEC_WHERE_MAX);
+    else snprintf(where, sizeof where, "%s", file);
+    if (line > 0)
+      k = snprintf(err->msg, size, "%s:%d:%d: ", where, line, col);
+    else
+      k = snprintf(err->msg, size, "%s: ", where);
+  }
   if (k < 0)
     k = 0;
   if ((size_t)k >= size)
