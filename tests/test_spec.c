@@ -663,7 +663,24 @@ static void test_deep_nesting(void) {
   free(yaml);
 }
 
+/* A long --set text or path is cut in a message so the reason still fits in it. */
+static void test_long_origin(void) {
+  Spec *s = load("a: 1\n");
+  if (!s) return;
+  char set[4000] = "a=[";
+  for (int i = 0; i < 1200; i++) strcat(set, "1,");
+  strcat(set, "2]");
+  SpecError err;
+  CHECK(spec_set(s, set, &err) == 0);
+  spec_fail(&err, s, spec_get(spec_root(s), "a"), "the reason, at the end");
+  const size_t n = strlen(err.msg);
+  CHECK(n > 30 && strcmp(err.msg + n - 22, "the reason, at the end") == 0);
+  CHECK(strncmp(err.msg, "--set a=[1,1,", 13) == 0 && strstr(err.msg, "...: the reason"));
+  spec_free(s);
+}
+
 int main(void) {
+  test_long_origin();
   test_bounded_input();
   test_deep_nesting();
   test_include();
