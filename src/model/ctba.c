@@ -17,6 +17,12 @@
 #include <string.h>
 
 #include "model/compile.h"
+#include "propfile/adams.h"
+
+/* The sanity limits of a passenger car's rear axle, m: below them a geometry was most likely
+ * typed in metres (README, "Your own axle"). */
+#define CTBA_MIN_TRACK 0.8
+#define CTBA_MIN_ARM 0.1
 
 #define NHP 7
 static const char *const hp_names[NHP + 1] = {"wheel_centre", "trailing_arm_mount", "torsion_beam_mount",
@@ -29,6 +35,7 @@ typedef struct {
   double hp[2][NHP][3];          /* m, world */
   const SpecNode *hp_node[2][NHP];
   const char *name;
+  double toe[2], camber[2];      /* rad, static alignment, ISO 8855 (toe-in, top outward positive) */
   int ground;
   int arm[2], knuckle[2], seat[2];
 } Ctba;
@@ -57,6 +64,23 @@ static int read_hardpoints(Compiler *c, const SpecNode *item, Ctba *t) {
       t->hp_node[1][k] = t->hp_node[0][k];
     }
   }
+  /* A geometry no passenger car has is most likely typed in metres: say so first. */
+  const double track = t->hp[0][WC][1] - t->hp[1][WC][1];
+  if (track < CTBA_MIN_TRACK)
+    return spec_fail(c->err, c->spec, t->hp_node[0][WC],
+                     "a track of %.4g mm: no passenger car is narrower than %.0f mm (rig files are in mm)", track / MM,
+                     CTBA_MIN_TRACK / MM);
+  for (int s = 0; s < 2; s++) {
+    const double arm = v3_dist(t->hp[s][TAM], t->hp[s][WC]);
+    if (arm >= 1e-3 && arm < CTBA_MIN_ARM)
+      return spec_fail(c->err, c->spec, t->hp_node[s][TAM],
+                       "a trailing arm of %.4g mm from pivot to wheel centre: no CTBA has one under %.0f mm (rig files "
+                       "are in mm)", arm / MM, CTBA_MIN_ARM / MM);
+    if (fabs(t->hp[s][WC][1]) < fabs(t->hp[s][TBM][1]))
+      return spec_fail(c->err, c->spec, t->hp_node[s][WC],
+                       "the wheel centre (%s side) lies inboard of the torsion beam's mount: inside the beam (rig files "
+                       "are in mm)", s ? "right" : "left");
+  }
   /* what makes a geometry impossible, at the point that makes it so */
   for (int s = 0; s < 2; s++) {
     for (int k = 0; k < NHP; k++) {
@@ -69,8 +93,8 @@ static int read_hardpoints(Compiler *c, const SpecNode *item, Ctba *t) {
           if (k == TAM && j == WC)
             return spec_fail(c->err, c->spec, t->hp_node[s][k],
                              "a trailing arm of zero length: trailing_arm_mount coincides with wheel_centre");
-          return spec_fail(c->err, c->spec, t->hp_node[s][k], "%s coincides with %s (less than 1 mm apart)",
-                           hp_names[k], hp_names[j]);
+          return spec_fail(c->err, c->spec, t->hp_node[s][k], "%s coincides with %s (less than 1 mm apart; rig "
+                           "files are in mm)", hp_names[k], hp_names[j]);
         }
     }
     if (!(t->hp[s][SPU][2] > t->hp[s][SPL][2]))
@@ -156,27 +180,61 @@ static void law_mirror(Law *l) {
   }
 }
 
+/* `property_file: PATH` of an element (relative to the rig file) into path; 1 if the element
+ * has one, 0 if not, -1 (err set) if it is not a file name. An element with a property file
+ * takes its laws from it and none of `inline_keys`. */
+static int property_file(Compiler *c, const SpecNode *n, const char *const *inline_keys, char *path, size_t len) {
+  const SpecNode *f = spec_get(n, "property_file");
+  if (!f) return 0;
+  if (f->kind != SPEC_SCALAR || !f->text[0])
+    return spec_fail(c->err, c->spec, f, "property_file is the path of an Adams/Car property file");
+  for (int k = 0; inline_keys[k]; k++)
+    if (spec_get(n, inline_keys[k]))
+      return compile_fail_at(c, n, inline_keys[k], "give either a property_file or the values inline, not both");
+  compile_rig_path(c, f, path, len);
+  return 1;
+}
+
+/* A property file's error as the rig's: "RIG:LINE:COL: in PROPFILE:LINE:COL: ..." would be two
+ * positions; the property file's own position is the one to fix, so it is kept as it is. */
+static int property_fail(Compiler *c, const char *msg) {
+  snprintf(c->err->msg, sizeof c->err->msg, "%s", msg);
+  return -1;
+}
+
 static int make_bush(Compiler *c, const Ctba *t, const SpecNode *item, int side) {
   const SpecNode *n = spec_get(item, "pivot_bush");
   if (!n) return spec_fail(c->err, c->spec, item, "missing required key 'pivot_bush'");
-  static const char *const keys[] = {"x_axis", "z_axis", "stiffness", "rotational_stiffness", "damping",
-                                     "rotational_damping", NULL};
+  static const char *const keys[] = {"x_axis", "z_axis", "property_file", "stiffness", "rotational_stiffness",
+                                     "damping", "rotational_damping", NULL};
   if (spec_check_keys(c->spec, n, "pivot_bush", keys, c->err)) return -1;
   ModelForce *f = push_force(c, t, "pivot_bush", side, FORCE_BUSH, t->ground, t->arm[side]);
   Bush *b = &f->bush;
   b->body_a = t->ground;
   b->body_b = t->arm[side];
   double ex[3] = {1, 0, 0}, ez[3] = {0, 0, 1}, ey[3], c3[3] = {0, 0, 0}, r3[3] = {0, 0, 0};
-  if (spec_vector(c->spec, n, "x_axis", 0, 3, ex, c->err) < 0 || spec_vector(c->spec, n, "z_axis", 0, 3, ez, c->err) < 0 ||
-      compile_law3(c, n, "stiffness", MM, 1.0, b->law) ||
-      compile_law3(c, n, "rotational_stiffness", DEG, MM, b->law + 3) ||
-      spec_vector(c->spec, n, "damping", 0, 3, c3, c->err) < 0 ||
-      spec_vector(c->spec, n, "rotational_damping", 0, 3, r3, c->err) < 0)
+  char path[1024];
+  const int from_file = property_file(c, n, keys + 3, path, sizeof path);
+  if (from_file < 0 || spec_vector(c->spec, n, "x_axis", 0, 3, ex, c->err) < 0 ||
+      spec_vector(c->spec, n, "z_axis", 0, 3, ez, c->err) < 0)
     return -1;
-  for (int k = 0; k < 3; k++) {
-    if (c3[k] < 0.0 || r3[k] < 0.0) return compile_fail_at(c, n, c3[k] < 0.0 ? "damping" : "rotational_damping", "damping must be >= 0");
-    b->c[k] = c3[k] / MM;           /* N s/mm -> N s/m */
-    b->c[3 + k] = r3[k] * MM / DEG; /* N mm s/deg -> N m s/rad */
+  if (from_file) { /* an Adams .bus: its six curves and dampings, already SI */
+    AdamsBushing bus;
+    char msg[sizeof c->err->msg];
+    if (adams_read_bushing(path, &bus, msg, sizeof msg)) return property_fail(c, msg);
+    for (int k = 0; k < 6; k++) b->law[k] = bus.stiffness[k], b->c[k] = bus.damping[k];
+  } else {
+    if (compile_law3(c, n, "stiffness", MM, 1.0, b->law) ||
+        compile_law3(c, n, "rotational_stiffness", DEG, MM, b->law + 3) ||
+        spec_vector(c->spec, n, "damping", 0, 3, c3, c->err) < 0 ||
+        spec_vector(c->spec, n, "rotational_damping", 0, 3, r3, c->err) < 0)
+      return -1;
+    for (int k = 0; k < 3; k++) {
+      if (c3[k] < 0.0 || r3[k] < 0.0)
+        return compile_fail_at(c, n, c3[k] < 0.0 ? "damping" : "rotational_damping", "damping must be >= 0");
+      b->c[k] = c3[k] / MM;           /* N s/mm -> N s/m */
+      b->c[3 + k] = r3[k] * MM / DEG; /* N mm s/deg -> N m s/rad */
+    }
   }
   if (v3_norm(ex) == 0.0) return compile_fail_at(c, n, "x_axis", "x_axis must be non-zero");
   v3_scale(ex, ex, 1.0 / v3_norm(ex));
@@ -209,18 +267,33 @@ static int make_bush(Compiler *c, const Ctba *t, const SpecNode *item, int side)
 static int make_spring(Compiler *c, const Ctba *t, const SpecNode *item, int side) {
   const SpecNode *n = spec_get(item, "spring");
   if (!n) return spec_fail(c->err, c->spec, item, "missing required key 'spring'");
-  static const char *const keys[] = {"stiffness", "preload", "free_length", NULL};
+  static const char *const keys[] = {"property_file", "stiffness", "free_length", "preload", NULL};
   if (spec_check_keys(c->spec, n, "spring", keys, c->err)) return -1;
   ModelForce *f = push_force(c, t, "spring", side, FORCE_SPRING, t->ground, t->seat[side]);
   Spring *s = &f->spring;
   line_ends(c, &s->ends, t->ground, t->hp[side][SPU], t->seat[side], t->hp[side][SPL]);
-  if (compile_law(c, n, "stiffness", MM, 1.0, &s->law)) return -1;
+  static const char *const in_file[] = {"stiffness", "free_length", NULL}; /* a preload may stay: see below */
+  char path[1024];
+  const int from_file = property_file(c, n, in_file, path, sizeof path);
+  if (from_file < 0) return -1;
+  AdamsSpring spr;
+  if (from_file) { /* an Adams .spr: its curve and free length (a `preload` replaces the free length) */
+    char msg[sizeof c->err->msg];
+    if (adams_read_spring(path, &spr, msg, sizeof msg)) return property_fail(c, msg);
+    s->law = spr.force;
+  } else if (compile_law(c, n, "stiffness", MM, 1.0, &s->law)) {
+    return -1;
+  }
   const double L = v3_dist(t->hp[side][SPU], t->hp[side][SPL]);
   double preload, free_length;
   const int has_p = spec_number(c->spec, n, "preload", 0, &preload, c->err);
   const int has_f = compile_positive(c, n, "free_length", 0, 0, &free_length);
   if (has_p < 0 || has_f < 0) return -1;
-  if ((has_p == 0) == (has_f == 0))
+  if (from_file && has_p != 0) {
+    s->free_length = spr.free_length;
+    return 0;
+  }
+  if (!from_file && (has_p == 0) == (has_f == 0))
     return spec_fail(c->err, c->spec, n, "give the spring either 'preload' (N at the design length) or 'free_length' (mm)");
   if (has_f == 0) {
     s->free_length = free_length * MM;
@@ -241,26 +314,44 @@ static int make_spring(Compiler *c, const Ctba *t, const SpecNode *item, int sid
 static int make_damper_and_stop(Compiler *c, const Ctba *t, const SpecNode *item, int side) {
   const SpecNode *n = spec_get(item, "damper");
   if (!n) return spec_fail(c->err, c->spec, item, "missing required key 'damper'");
-  static const char *const dkeys[] = {"force_velocity", NULL};
+  static const char *const dkeys[] = {"property_file", "force_velocity", NULL};
   if (spec_check_keys(c->spec, n, "damper", dkeys, c->err)) return -1;
+  char path[1024], msg[sizeof c->err->msg];
+  const int damper_file = property_file(c, n, dkeys + 1, path, sizeof path);
+  if (damper_file < 0) return -1;
   const SpecNode *tab = spec_get(n, "force_velocity");
-  if (!tab) return spec_fail(c->err, c->spec, n, "missing required key 'force_velocity'");
+  if (!tab && !damper_file) return spec_fail(c->err, c->spec, n, "missing required key 'force_velocity' (or a property_file)");
   ModelForce *f = push_force(c, t, "damper", side, FORCE_DAMPER, t->ground, t->arm[side]);
   line_ends(c, &f->damper.ends, t->ground, t->hp[side][DPU], t->arm[side], t->hp[side][DPL]);
-  if (compile_table_node(c, tab, MM, 1.0, &f->damper.force_velocity)) return -1;
+  if (damper_file) { /* an Adams .dpr */
+    AdamsDamper dpr;
+    if (adams_read_damper(path, &dpr, msg, sizeof msg)) return property_fail(c, msg);
+    f->damper.force_velocity = dpr.force.table;
+  } else if (compile_table_node(c, tab, MM, 1.0, &f->damper.force_velocity)) {
+    return -1;
+  }
 
   const SpecNode *b = spec_get(item, "bump_stop");
   if (!b) return spec_fail(c->err, c->spec, item, "missing required key 'bump_stop'");
-  static const char *const bkeys[] = {"clearance", "force_displacement", NULL};
+  static const char *const bkeys[] = {"clearance", "property_file", "force_displacement", NULL};
   if (spec_check_keys(c->spec, b, "bump_stop", bkeys, c->err)) return -1;
+  const int stop_file = property_file(c, b, bkeys + 2, path, sizeof path);
+  if (stop_file < 0) return -1;
   ModelForce *s = push_force(c, t, "bump_stop", side, FORCE_BUMPSTOP, t->ground, t->arm[side]);
   BumpStop *bs = &s->bumpstop;
   line_ends(c, &bs->ends, t->ground, t->hp[side][DPU], t->arm[side], t->hp[side][DPL]);
   bs->design_length = v3_dist(t->hp[side][DPU], t->hp[side][DPL]);
   const SpecNode *fd = spec_get(b, "force_displacement");
-  if (!fd) return spec_fail(c->err, c->spec, b, "missing required key 'force_displacement'");
-  if (compile_positive(c, b, "clearance", 1, 1, &bs->clearance) || compile_table_node(c, fd, MM, 1.0, &bs->force_displacement))
+  if (!fd && !stop_file)
+    return spec_fail(c->err, c->spec, b, "missing required key 'force_displacement' (or a property_file)");
+  if (compile_positive(c, b, "clearance", 1, 1, &bs->clearance)) return -1;
+  if (stop_file) { /* an Adams .bum; the clearance is the rig's, as in an Adams subsystem */
+    AdamsBumpStop bum;
+    if (adams_read_bumpstop(path, &bum, msg, sizeof msg)) return property_fail(c, msg);
+    bs->force_displacement = bum.force.table;
+  } else if (compile_table_node(c, fd, MM, 1.0, &bs->force_displacement)) {
     return -1;
+  }
   bs->clearance *= MM;
   if (bs->clearance >= bs->design_length)
     return compile_fail_at(c, b, "clearance", "the clearance is longer than the damper line it sits on");
@@ -283,6 +374,42 @@ static int make_beam(Compiler *c, const Ctba *t, const SpecNode *item) {
   return 0;
 }
 
+/* The spin axis (outward) of a wheel with the side's static toe and camber: the unit vector
+ * whose toe atan2(x, out) and camber atan2(-z, out) are exactly the given angles (out = +y
+ * on the left, -y on the right), the same measure the toe and camber channels take. */
+static void spin_axis(const Ctba *t, int side, double a[3]) {
+  v3_set(a, tan(t->toe[side]), side ? -1.0 : 1.0, -tan(t->camber[side]));
+  v3_scale(a, a, 1.0 / v3_norm(a));
+}
+
+/* `alignment: {toe: DEG or [L, R], camber: DEG or [L, R]}`, optional (0). */
+static int read_alignment(Compiler *c, const SpecNode *item, Ctba *t) {
+  const SpecNode *n = spec_get(item, "alignment");
+  if (!n) return 0;
+  static const char *const keys[] = {"toe", "camber", NULL};
+  if (spec_check_keys(c->spec, n, "ctba.alignment", keys, c->err)) return -1;
+  double *out[2] = {t->toe, t->camber};
+  static const double limit[2] = {5.0, 10.0}; /* deg: beyond, no road car's static alignment */
+  for (int k = 0; k < 2; k++) {
+    const SpecNode *v = spec_get(n, keys[k]);
+    double lr[2] = {0.0, 0.0};
+    if (!v) continue;
+    if (v->kind == SPEC_SEQ) {
+      if (spec_vector(c->spec, n, keys[k], 1, 2, lr, c->err)) return -1;
+    } else {
+      if (spec_number(c->spec, n, keys[k], 1, &lr[0], c->err)) return -1;
+      lr[1] = lr[0];
+    }
+    for (int s = 0; s < 2; s++) {
+      if (!(fabs(lr[s]) <= limit[k]))
+        return spec_fail(c->err, c->spec, v, "static %s of %g deg: give degrees within +-%g (ISO 8855: toe-in and "
+                         "camber with the wheel top outward positive)", keys[k], lr[s], limit[k]);
+      out[k][s] = lr[s] * DEG;
+    }
+  }
+  return 0;
+}
+
 static int make_side(Compiler *c, Ctba *t, const SpecNode *item, int side) {
   const SpecNode *parts = spec_get(item, "parts");
   if (!parts) return spec_fail(c->err, c->spec, item, "missing required key 'parts'");
@@ -298,9 +425,11 @@ static int make_side(Compiler *c, Ctba *t, const SpecNode *item, int side) {
     return -1;
   c->m->body[t->knuckle[side]].weld = t->arm[side];
   c->m->body[t->seat[side]].weld = t->arm[side];
+  int wheel_body = -1;
   if (spec_get(parts, "wheel")) { /* the wheel on its bearing: a real joint, free to spin */
     int wheel;
     if (make_part(c, t, parts, "wheel", side, hp[WC], &wheel)) return -1;
+    wheel_body = wheel;
     ModelBody *b = &c->m->body[wheel];
     if (v3_dist(b->pose0.p, hp[WC]) > 1e-6)
       return compile_fail_at(c, spec_get(parts, "wheel"), "com", "the wheel spins about its centre: no 'com' offset");
@@ -319,7 +448,8 @@ static int make_side(Compiler *c, Ctba *t, const SpecNode *item, int side) {
   ModelWheel *w = &c->m->wheel[side];
   w->centre = pc;
   w->pivot_point = pp;
-  v3_set(w->spin_axis, 0, side ? -1.0 : 1.0, 0); /* the knuckle is unrotated: world axes */
+  spin_axis(t, side, w->spin_axis); /* the knuckle is unrotated: world axes */
+  if (wheel_body >= 0) v3_copy(c->m->body[wheel_body].hinge_axis, w->spin_axis);
   w->pivot = c->m->nforce;
   return make_bush(c, t, item, side) || make_spring(c, t, item, side) || make_damper_and_stop(c, t, item, side);
 }
@@ -327,7 +457,7 @@ static int make_side(Compiler *c, Ctba *t, const SpecNode *item, int side) {
 int compile_ctba(Compiler *c, const SpecNode *model) {
   const SpecNode *item = spec_get(model, "ctba");
   if (!item) return 0;
-  static const char *const keys[] = {"name", "hardpoints", "right_hardpoints", "parts", "torsion_beam",
+  static const char *const keys[] = {"name", "hardpoints", "right_hardpoints", "alignment", "parts", "torsion_beam",
                                      "pivot_bush", "spring", "damper", "bump_stop", NULL};
   Ctba t;
   memset(&t, 0, sizeof t);
@@ -335,7 +465,7 @@ int compile_ctba(Compiler *c, const SpecNode *model) {
     return -1;
   if (strlen(t.name) >= 24 || strchr(t.name, '.') || !t.name[0])
     return compile_fail_at(c, item, "name", "the axle's name must be 1 to 23 characters, without '.'");
-  if (read_hardpoints(c, item, &t)) return -1;
+  if (read_hardpoints(c, item, &t) || read_alignment(c, item, &t)) return -1;
   ModelBody *g = compile_push_body(c);
   snprintf(g->name, sizeof g->name, "ground");
   g->fixed = 1;

@@ -1,0 +1,170 @@
+/* test_own_axle.c: what a user's own axle brings to the CTBA template (issue 13):
+ *  - static toe and camber per side: the design position's channels give them to 1e-6 deg;
+ *  - a pivot bush from an Adams .bus property file gives the same channels, bit for bit, as the
+ *    same bush written inline (tables of the same rows), and so do .spr/.dpr/.bum files of the
+ *    spring, damper and bump stop; the bush's SI twin in m, kN, rad within 1e-6 of each
+ *    channel's range (its laws differ by rounding, which moves the settled state a little);
+ *  - geometry typed in metres, a wheel centre inside the beam and a property file next to inline
+ *    values are refused with FILE:LINE:COL and the hint "(rig files are in mm)". */
+#include <math.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+#include "check.h"
+#include "files.h"
+#include "rig_run.h"
+
+#define OPPOSITE CTBARIG_SOURCE_DIR "/rigs/ctba_opposite_wheel_travel.yaml"
+
+static char tmp[256];
+
+typedef struct {
+  Channels ch;
+  KpiSet kpi;
+  ScenarioResult res;
+  int ok;
+} Run;
+
+static Run run(const char *const *sets, int nset) {
+  Run r;
+  memset(&r, 0, sizeof r);
+  Model *m = rig_compile(OPPOSITE, sets, nset);
+  r.ok = m && rig_run(m, &r.ch, &r.kpi, &r.res);
+  model_free(m);
+  return r;
+}
+
+/* Without gravity, preload and travel the design position is the written geometry: the
+ * channels' toe and camber are the static alignment. */
+static void test_alignment(void) {
+  static const char *const sets[] = {"model.ctba.alignment={toe: [0.2, 0.35], camber: [-1.5, -1.25]}",
+                                     "test.gravity=[0,0,0]", "model.ctba.spring.preload=0", "test.points=5",
+                                     "test.amplitude=0.001"};
+  Run r = run(sets, 5);
+  CHECK(r.ok);
+  const double R = 180.0 / M_PI;
+  const double want[4] = {0.2, 0.35, -1.5, -1.25};
+  static const char *const names[4] = {"toe_L", "toe_R", "camber_L", "camber_R"};
+  for (int k = 0; k < 4; k++) {
+    const double got = R * rig_channel(&r.ch, 0, names[k]);
+    printf("static alignment: %s = %.9f deg (written %.2f)\n", names[k], got, want[k]);
+    CHECK_NEAR(got, want[k], 1e-6);
+  }
+  channels_free(&r.ch);
+}
+
+/* Two runs must give the same channels: exactly (`tol` 0) or within tol of each channel's range. */
+static void expect_same_channels(const Run *a, const Run *b, double tol, const char *what) {
+  CHECK(a->ok && b->ok && a->ch.rows == b->ch.rows && a->ch.nchan == b->ch.nchan);
+  if (!a->ok || !b->ok || a->ch.rows != b->ch.rows || a->ch.nchan != b->ch.nchan) return;
+  double worst = 0.0;
+  for (int c = 0; c < a->ch.nchan; c++) {
+    double lo = INFINITY, hi = -INFINITY, d = 0.0;
+    for (size_t r = 0; r < a->ch.rows; r++) {
+      const double x = a->ch.data[r * (size_t)a->ch.nchan + (size_t)c], y = b->ch.data[r * (size_t)b->ch.nchan + (size_t)c];
+      lo = fmin(lo, x), hi = fmax(hi, x), d = fmax(d, fabs(x - y));
+    }
+    const double rel = hi > lo ? d / (hi - lo) : d;
+    worst = fmax(worst, rel);
+  }
+  printf("%s: largest channel difference %.3g of its range\n", what, worst);
+  CHECK(worst <= tol);
+}
+
+static void test_property_files(void) {
+  static const char *const inline_bush[] = {
+      "model.ctba.pivot_bush={x_axis: [0, 1, 0], z_axis: [0, 0, 1], "
+      "stiffness: [[[-10, -6000], [0, 0], [10, 6000]], [[-10, -25000], [0, 0], [10, 25000]], "
+      "[[-10, -25000], [0, 0], [10, 25000]]], "
+      "rotational_stiffness: [[[-10, -100000], [0, 0], [10, 100000]], [[-10, -2000000], [0, 0], [10, 2000000]], "
+      "[[-10, -2000000], [0, 0], [10, 2000000]]], damping: [1.0, 1.0, 1.0], rotational_damping: [20, 200, 200]}"};
+  static const char *const file_bush[] = {
+      "model.ctba.pivot_bush={x_axis: [0, 1, 0], z_axis: [0, 0, 1], "
+      "property_file: ../assets/properties/reference_pivot.bus}"};
+  static const char *const si_bush[] = {
+      "model.ctba.pivot_bush={x_axis: [0, 1, 0], z_axis: [0, 0, 1], "
+      "property_file: ../assets/properties/reference_pivot_si.bus}"};
+  Run a = run(inline_bush, 1), b = run(file_bush, 1), c = run(si_bush, 1);
+  expect_same_channels(&a, &b, 0.0, "pivot bush inline vs reference_pivot.bus");
+  /* the SI twin's laws equal the others to rounding (test_propfile); rounding moves where the
+   * dynamic settle stops by much less than its 0.01 mm/s test, not by nothing */
+  expect_same_channels(&a, &c, 1e-6, "pivot bush inline vs reference_pivot_si.bus (m, kN, rad)");
+  channels_free(&a.ch), channels_free(&b.ch), channels_free(&c.ch);
+
+  /* spring, damper and bump stop of the reference rig, inline and as property files */
+  char spr[400], dpr[400], bum[400];
+  snprintf(spr, sizeof spr, "%s/s.spr", tmp);
+  snprintf(dpr, sizeof dpr, "%s/d.dpr", tmp);
+  snprintf(bum, sizeof bum, "%s/b.bum", tmp);
+  static const char *const head = "[MDI_HEADER]\n FILE_TYPE = '%s'\n FILE_VERSION = 4.0\n FILE_FORMAT = 'ASCII'\n"
+                                  "[UNITS]\n LENGTH = 'mm'\n FORCE = 'newton'\n ANGLE = 'deg'\n MASS = 'kg'\n"
+                                  " TIME = 'second'\n";
+  char text[2000];
+  snprintf(text, sizeof text, head, "spr");
+  strcat(text, "[SPRING_DATA]\n FREE_LENGTH = 400.0\n[CURVE]\n{disp force}\n -100 -2500\n 0 0\n 100 2500\n 200 5000\n");
+  write_file(spr, text);
+  snprintf(text, sizeof text, head, "dpr");
+  strcat(text, "[CURVE]\n{vel force}\n -1000 -1000\n 0 0\n 1000 2000\n");
+  write_file(dpr, text);
+  snprintf(text, sizeof text, head, "bum");
+  strcat(text, "[CURVE]\n{disp force}\n 0 0\n 10 300\n 20 1000\n 30 3000\n");
+  write_file(bum, text);
+  char s1[600], s2[600], s3[600];
+  snprintf(s1, sizeof s1, "model.ctba.spring={property_file: %s}", spr);
+  snprintf(s2, sizeof s2, "model.ctba.damper={property_file: %s}", dpr);
+  snprintf(s3, sizeof s3, "model.ctba.bump_stop={clearance: 60, property_file: %s}", bum);
+  static const char *const inline_rest[] = {
+      "model.ctba.spring={stiffness: [[-100, -2500], [0, 0], [100, 2500], [200, 5000]], free_length: 400}",
+      "model.ctba.damper={force_velocity: [[-1000, -1000], [0, 0], [1000, 2000]]}",
+      "model.ctba.bump_stop={clearance: 60, force_displacement: [[0, 0], [10, 300], [20, 1000], [30, 3000]]}"};
+  const char *const file_rest[] = {s1, s2, s3};
+  Run d = run(inline_rest, 3), e = run(file_rest, 3);
+  expect_same_channels(&d, &e, 0.0, "spring, damper, bump stop inline vs .spr, .dpr, .bum");
+  channels_free(&d.ch), channels_free(&e.ch);
+}
+
+/* `ctbarig check` with one override must fail with exit 2 and `want` in its one line. */
+static void expect_check_error(const char *set, const char *want) {
+  char cmd[2000], errp[400];
+  snprintf(errp, sizeof errp, "%s/err", tmp);
+  snprintf(cmd, sizeof cmd, "%s check %s --set '%s' >/dev/null 2>%s", CTBARIG_BINARY, OPPOSITE, set, errp);
+  const int st = system(cmd);
+  char *err = read_file(errp);
+  const int ok = WIFEXITED(st) && WEXITSTATUS(st) == 2 && err && strstr(err, want) && strchr(err, '\n') == strrchr(err, '\n');
+  if (!ok) fprintf(stderr, "--set %s: want exit 2 and '%s', got: %s\n", set, want, err ? err : "");
+  CHECK(ok);
+  free(err);
+}
+
+static void test_sanity_hints(void) {
+  /* the reference axle typed in metres: track 1.5, arm 0.45 */
+  expect_check_error("model.ctba.hardpoints={wheel_centre: [0, 0.75, 0], trailing_arm_mount: [0.45, 0.65, 0.04], "
+                     "torsion_beam_mount: [0.15, 0.55, 0], spring_lower: [-0.08, 0.58, -0.04], spring_upper: [-0.08, "
+                     "0.58, 0.23], damper_lower: [-0.12, 0.66, -0.08], damper_upper: [-0.09, 0.64, 0.33]}",
+                     "a track of 1.5 mm: no passenger car is narrower than 800 mm (rig files are in mm)");
+  expect_check_error("model.ctba.hardpoints.trailing_arm_mount=[40, 740, 10]",
+                     "a trailing arm of 42.43 mm from pivot to wheel centre: no CTBA has one under 100 mm (rig files are "
+                     "in mm)");
+  expect_check_error("model.ctba.hardpoints.torsion_beam_mount=[150, 800, 0]",
+                     "the wheel centre (left side) lies inboard of the torsion beam's mount: inside the beam (rig files "
+                     "are in mm)");
+  expect_check_error("model.ctba.hardpoints.damper_lower=[-90, 640, 330]",
+                     "damper_upper coincides with damper_lower (less than 1 mm apart; rig files are in mm)");
+  expect_check_error("model.ctba.pivot_bush.property_file=../assets/properties/reference_pivot.bus",
+                     "give either a property_file or the values inline, not both");
+  expect_check_error("model.ctba.alignment={toe: 12}", "static toe of 12 deg: give degrees within +-5");
+  expect_check_error("model.ctba.spring={property_file: ../assets/properties/reference_pivot.bus}",
+                     "reference_pivot.bus:3:19: FILE_TYPE is 'bus': a .spr property file is wanted here");
+}
+
+int main(void) {
+  snprintf(tmp, sizeof tmp, "/tmp/ctbarig_test_own_axle_XXXXXX");
+  if (!mkdtemp(tmp)) return 1;
+  test_alignment();
+  test_property_files();
+  test_sanity_hints();
+  char cmd[300];
+  snprintf(cmd, sizeof cmd, "rm -rf %s", tmp);
+  if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", tmp);
+  return check_report("test_own_axle");
+}
