@@ -34,18 +34,20 @@ pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 # Meshes from assets/ (src/model/mesh.c).
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
+# Design studies' optimiser (src/study/optimise.c): Debian libnlopt-dev.
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
 
 # Everything but main.c is one library, so the tests link the same code the CLI runs.
 file(GLOB CTBARIG_C_SOURCES CONFIGURE_DEPENDS
   src/spec/*.c src/model/*.c src/physics/*.c src/elements/*.c
-  src/sim/*.c src/scenario/*.c src/channels/*.c src/output/*.c src/compare/*.c src/render/*.c src/util/*.c src/propfile/*.c)
+  src/sim/*.c src/scenario/*.c src/channels/*.c src/output/*.c src/compare/*.c src/render/*.c src/util/*.c src/propfile/*.c src/study/*.c)
 add_library(ctbacore STATIC ${CTBARIG_C_SOURCES} src/physics/bullet.cc)
 target_include_directories(ctbacore PUBLIC src)
 # Bullet's headers are only seen by the one C++ bridge file.
 set_source_files_properties(src/physics/bullet.cc PROPERTIES
   COMPILE_OPTIONS "-Wno-unused-parameter;-Wno-deprecated-copy;-Wno-class-memaccess")
 target_link_libraries(ctbacore PUBLIC PkgConfig::ASSIMP PkgConfig::BULLET PkgConfig::YAML PkgConfig::JANSSON PkgConfig::LAPACKE
-  PkgConfig::PLPLOT PkgConfig::PNG PkgConfig::OSMESA m)
+  PkgConfig::PLPLOT PkgConfig::PNG PkgConfig::OSMESA PkgConfig::NLOPT m)
 
 add_executable(ctbarig src/main.c)
 target_link_libraries(ctbarig PRIVATE ctbacore)

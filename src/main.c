@@ -32,6 +32,7 @@
 #include "sim/sim.h"
 #include "spec/spec.h"
 #include "compare/command.h"
+#include "study/study.h"
 #include "util/file.h"
 #include "util/number.h"
 
@@ -55,6 +56,10 @@ static const char *const USAGE =
     "  compare RESULT REFERENCE.csv --x NAME --tol NAME=TOL ...\n"
     "                   a run (or CSV) against reference curves: max and RMS error per\n"
     "                   channel, overlay plots, compare.json, junit.xml (see 'ctbarig compare --help')\n"
+    "  study STUDY.yaml [--out DIR] [--jobs N] [--shard I/N] [--slurm] ...\n"
+    "                   a design study: every design of the study file through its rigs, in\n"
+    "                   parallel; results.csv, sensitivities, plots, optimisation (see\n"
+    "                   'ctbarig study --help'); 'study merge DIR... --out DIR' merges shards\n"
     "  help             this text\n"
     "\n"
     "Rig files are YAML in mm, N, N mm, deg, kg, s and MPa; see README.md for every key.\n"
@@ -829,6 +834,7 @@ static int command_run(const Args *a, Model *m) {
 
 int main(int argc, char **argv) {
   if (argc >= 2 && strcmp(argv[1], "compare") == 0) return cmp_main(argc, argv);
+  if (argc >= 2 && strcmp(argv[1], "study") == 0) return study_main(argc, argv);
   if (argc >= 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
                     strcmp(argv[1], "help") == 0)) {
     fputs(USAGE, stdout);

@@ -39,6 +39,11 @@ CTBARIG_PACKAGES=(
   # Frames (ctbarig run --frames): OpenGL 3.3 core off-screen (llvmpipe), meshes in assets/.
   libosmesa6-dev
   libassimp-dev
+  # Design studies (ctbarig study): the optimiser (NLopt); Slurm and munge for the real
+  # single-node cluster tools/test submits a study to.
+  libnlopt-dev
+  slurm-wlm
+  munge
   # Add later dependencies here, one per line, and nowhere else.
 )
 
