@@ -15,7 +15,10 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <dirent.h>
+#include <signal.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <jansson.h>
@@ -368,6 +371,66 @@ static void test_failing_design(void) {
   free(csv);
 }
 
+/* A child process of pid (from /proc/N/stat), or 0. */
+static int child_of(pid_t pid) {
+  DIR *d = opendir("/proc");
+  struct dirent *e;
+  int found = 0;
+  while (d && !found && (e = readdir(d))) {
+    char path[300], comm[256];
+    int ppid = 0;
+    if (e->d_name[0] < '0' || e->d_name[0] > '9') continue;
+    snprintf(path, sizeof path, "/proc/%s/stat", e->d_name);
+    FILE *f = fopen(path, "r");
+    if (f && fscanf(f, "%*d (%255[^)]) %*c %d", comm, &ppid) == 2 && ppid == (int)pid) found = atoi(e->d_name);
+    if (f) fclose(f);
+  }
+  if (d) closedir(d);
+  return found;
+}
+
+/* A worker killed in the middle of the study fails the test it was running, alone. */
+static void test_worker_dies(void) {
+  char text[2048], journal[600];
+  snprintf(text, sizeof text,
+           "study: crash\n"
+           "tests:\n  - {rig: %s, name: opposite, set: [test.points=9]}\n"
+           "parameters:\n  - {name: wall, path: model.profiles.centre.thickness, unit: mm, range: [5, 7]}\n"
+           "design: {type: latin_hypercube, samples: 40, seed: 5}\n", OPP);
+  write_file(path_in("crash.yaml"), text);
+  snprintf(journal, sizeof journal, "%s/crash/designs.jsonl", tmp);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (chdir(tmp) == 0 && freopen("crash.out", "w", stdout) && freopen("crash.err", "w", stderr))
+      execl(CTBARIG_BINARY, CTBARIG_BINARY, "study", "crash.yaml", "--out", "crash", "--jobs", "1", (char *)NULL);
+    _exit(127);
+  }
+  int killed = 0;
+  for (int tries = 0; tries < 600 && !killed; tries++) { /* once two designs are in, kill the worker */
+    usleep(20000);
+    char *j = read_file(journal);
+    int lines = 0;
+    for (const char *c = j; c && *c; c++) lines += *c == '\n';
+    free(j);
+    if (lines < 3) continue;
+    const int worker = child_of(pid);
+    if (worker > 0 && kill(worker, SIGKILL) == 0) killed = 1;
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  CHECK(killed);
+  CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  char *csv = read_file(path_in("crash/results.csv"));
+  int ok = 0, failed = 0;
+  for (char *line = csv ? strchr(csv, '\n') : NULL; line && line[1]; line = strchr(line + 1, '\n')) {
+    char status[32] = ""; /* id,wall,STATUS,... */
+    if (sscanf(line + 1, "%*[^,],%*[^,],%31[^,]", status) == 1) ok += !strcmp(status, "ok"), failed += !strcmp(status, "failed");
+  }
+  CHECK(failed == 1 && ok == 39);
+  CHECK_STR_CONTAINS(csv, "the worker running it died of signal 9 (Killed)");
+  free(csv);
+}
+
 /* ---- the optimiser against a bisection of single runs ---- */
 
 static double roll_stiffness(const Study *st, double wall) {
@@ -450,6 +513,7 @@ int main(void) {
   test_invalid_design();
   test_small_study();
   test_failing_design();
+  test_worker_dies();
   test_optimise();
   test_slurm();
   char cmd[400];

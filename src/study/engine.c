@@ -1,15 +1,18 @@
 /* engine.c (study): the local engine, a pool of fork()ed workers.
  *
- * Why processes and not threads: the evaluation itself would be thread-safe per SimData (each
- * Bullet world is its own), but what it calls is not all so: Bullet 3.24 as Debian builds it
- * profiles every stepSimulation through CProfileManager, whose per-thread slots are handed out
- * by an unsynchronised static counter; PLplot keeps global state; and a design that crashes
- * (a bug, an abort in a library) must not take the study with it. So each worker is forked
- * once from the main process after the study is compiled (copy-on-write: it pays no process
- * start, no exec, no library loading) and evaluates many designs in its own memory; a worker
- * that dies fails only the test it was running, and a new one is forked in its place.
+ * Why processes and not threads: each Bullet world is its own (per SimData), but what a run
+ * calls is not all thread-safe. Bullet 3.24 keeps global statistics that every world writes
+ * without synchronisation during its steps and collision passes (gNumClampedCcdMotions,
+ * gNumSplitImpulseRecoveries, gActualNbTests, ...: data races, however harmless their values);
+ * PLplot keeps global state; and the other libraries (libyaml, jansson, LAPACK, assimp,
+ * OSMesa) were not audited. Processes take the question away, and more: a design that crashes
+ * (a bug, an abort in a library) or leaks fails alone. So each worker is forked once from the
+ * main process after the study is compiled (copy-on-write: it pays no process start, no exec,
+ * no library loading) and evaluates many designs in its own memory; a worker that dies fails
+ * only the test it was running, and a new one is forked in its place.
  *
- * One job is one test of one design: "R t x1 ... xp" (R run, C check only; the values %.17g,
+ * One job is one test of one design: "R t id x1 ... xp" (R run, C check only; id for
+ * --keep-runs; the values %.17g,
  * exact) on the worker's request pipe; the answer is one JSON line (study_test_json) on its
  * result pipe. The main process hands out jobs in design order and polls the result pipes; it
  * alone writes files and draws plots. */

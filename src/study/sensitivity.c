@@ -247,9 +247,10 @@ typedef struct {
 static int one_kpi(Work *w, int t, const StudyKpi *k, char *err, size_t errlen) {
   const Study *st = w->st;
   const int p = st->nparam;
-  char name[STUDY_NAME + STUDY_KPI_NAME + 2], title[256], label[128];
+  char name[STUDY_NAME + STUDY_KPI_NAME + 2], title[256], label[128], change[160];
   snprintf(name, sizeof name, "%s.%s", st->test[t].name, k->name);
   snprintf(label, sizeof label, "%s [%s]", k->name, k->unit);
+  snprintf(change, sizeof change, "change of %s [%s]", k->name, k->unit);
   int m = 0;
   for (int d = 0; d < w->n; d++) {
     const double v = study_kpi_value(&w->res[d].test[t], k->name);
@@ -292,7 +293,7 @@ static int one_kpi(Work *w, int t, const StudyKpi *k, char *err, size_t errlen) 
   if (nbar > 0) {
     snprintf(file, sizeof file, "plots/tornado_%s.png", name);
     path = output_join(w->dir, file);
-    rc = path ? tornado(path, title, oat ? label : "standardised regression coefficient", w->bars, nbar, oat, err, errlen) : -1;
+    rc = path ? tornado(path, title, oat ? change : "standardised regression coefficient", w->bars, nbar, oat, err, errlen) : -1;
     free(path);
   }
   if (rc == 0 && m > 0) {
