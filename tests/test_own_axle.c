@@ -157,10 +157,50 @@ static void test_sanity_hints(void) {
                      "reference_pivot.bus:3:19: FILE_TYPE is 'bus': a .spr property file is wanted here");
 }
 
+/* Least-squares slope of channel y over channel x (pairs: left and right averaged). */
+static double slope_lr(const Channels *ch, const char *xl, const char *xr, const char *yl, const char *yr) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double n = (double)ch->rows;
+  for (size_t r = 0; r < ch->rows; r++) {
+    const double x = 0.5 * (rig_channel(ch, r, xl) + rig_channel(ch, r, xr));
+    const double y = 0.5 * (rig_channel(ch, r, yl) + rig_channel(ch, r, yr));
+    sx += x, sy += y, sxx += x * x, sxy += x * y;
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+/* A tyre: the pads hold its contact patch, so the pads' travel is the wheel centre's plus the
+ * tyre's deflection: without gravity and preload (the patch right below the centre) and over
+ * +-1 mm, the ride rate is the wheel rate in series with the tyre, 1/k_ride = 1/k_wheel + 1/k_t. */
+static void test_tyre(void) {
+  static const char *const sets[] = {"model.ctba.tyre={radius: 300, vertical_stiffness: 250}", "test.amplitude=1",
+                                     "test.travel=parallel", "test.gravity=[0,0,0]", "model.ctba.spring.preload=0"};
+  Model *m = rig_compile(OPPOSITE, sets, 5);
+  CHECK(m != NULL);
+  if (!m) return;
+  const int patch = m->wheel[0].patch_point, pad = m->wheel[0].pad_point;
+  CHECK(patch >= 0 && pad >= 0 && m->actuator[0].point == pad);
+  CHECK_NEAR(m->point[m->wheel[0].centre].world0[2] - m->point[patch].world0[2], 0.3, 1e-12); /* 300 mm below */
+  Channels ch;
+  KpiSet kpi = {0};
+  ScenarioResult res;
+  CHECK(rig_run(m, &ch, &kpi, &res));
+  const double wheel = slope_lr(&ch, "wheel_centre_z_L", "wheel_centre_z_R", "actuator_force_L", "actuator_force_R");
+  const double ride = slope_lr(&ch, "travel_input", "travel_input", "actuator_force_L", "actuator_force_R");
+  const double series = 1.0 / (1.0 / wheel + 1.0 / 250e3);
+  printf("tyre: wheel rate %.6g N/mm (compliance matrix %.6g), ride rate %.6g N/mm, series formula %.6g N/mm (%+.2e)\n",
+         wheel * 1e-3, rig_kpi(&kpi, "wheel_rate_compliance_N_per_mm"), ride * 1e-3, series * 1e-3, ride / series - 1);
+  CHECK_REL(ride, series, 1e-3);
+  CHECK_REL(wheel * 1e-3, rig_kpi(&kpi, "wheel_rate_compliance_N_per_mm"), 1e-3);
+  channels_free(&ch);
+  model_free(m);
+}
+
 int main(void) {
   snprintf(tmp, sizeof tmp, "/tmp/ctbarig_test_own_axle_XXXXXX");
   if (!mkdtemp(tmp)) return 1;
   test_alignment();
+  test_tyre();
   test_property_files();
   test_sanity_hints();
   char cmd[300];

@@ -116,10 +116,10 @@ static int compile_static_load(Compiler *c, const SpecNode *test) {
     return -1;
   if (spec_vector(c->spec, test, "gravity", 0, 3, t->gravity, c->err) < 0) return -1;
   v3_scale(t->gravity, t->gravity, MM);
-  if (c->m->nwheel == 2) { /* a K&C rig's pads hold the wheel centres at their design height */
+  if (c->m->nwheel == 2) { /* a K&C rig's pads hold the wheels (centres or tyres) at their design height */
     c->m->nactuator = 2;
     for (int a = 0; a < 2; a++) {
-      c->m->actuator[a].point = c->m->wheel[a].centre;
+      c->m->actuator[a].point = c->m->wheel[a].pad_point;
       c->m->actuator[a].k = 1e9;
     }
   }
@@ -209,7 +209,7 @@ static int compile_wheel_travel(Compiler *c, const SpecNode *test) {
   v3_scale(t->gravity, t->gravity, MM);
   m->nactuator = 2;
   for (int a = 0; a < 2; a++) {
-    m->actuator[a].point = m->wheel[a].centre;
+    m->actuator[a].point = m->wheel[a].pad_point;
     m->actuator[a].k = t->actuator_k;
   }
   return 0;

@@ -36,6 +36,7 @@ typedef struct {
   const SpecNode *hp_node[2][NHP];
   const char *name;
   double toe[2], camber[2];      /* rad, static alignment, ISO 8855 (toe-in, top outward positive) */
+  const SpecNode *tyre;          /* the tyre block, or NULL (the pads hold the wheel centres) */
   int ground;
   int arm[2], knuckle[2], seat[2];
 } Ctba;
@@ -410,6 +411,64 @@ static int read_alignment(Compiler *c, const SpecNode *item, Ctba *t) {
   return 0;
 }
 
+/* The pad body under a tyre: light, so that it carries the loads and not a weight of its own
+ * (its period on the tyre stays far above the step: README, "Tyres"). */
+#define PAD_MASS 0.5        /* kg */
+#define PAD_INERTIA 5e-4    /* kg m^2, about each axis */
+/* A direction a tyre does not give a stiffness for is held by this (as good as rigid next to
+ * the bushes and the tyre's own rates). */
+#define TYRE_RIGID 1e9      /* N/m */
+#define TYRE_RIGID_ROT 1e7  /* N m/rad */
+#define TYRE_MIN_RADIUS 0.15 /* m: a smaller tyre radius was most likely typed in metres */
+
+/* `tyre: {radius, vertical_stiffness, lateral_stiffness, longitudinal_stiffness}`: the contact
+ * patch is the point `radius` below the wheel centre in the wheel's plane; the rig's pad holds
+ * a pad body there, tied to the knuckle by a bush with the tyre's rates (vertical along world z,
+ * lateral along y, longitudinal along x; rotations and unrated directions as good as rigid).
+ * Generic bodies, points and a bush: nothing after the compiler knows it is a tyre. */
+static int make_tyre(Compiler *c, const Ctba *t, int side) {
+  const SpecNode *n = t->tyre;
+  if (!n) return 0;
+  double radius, kz, ky = -1.0, kx = -1.0;
+  if (compile_positive(c, n, "radius", 1, 0, &radius) || compile_positive(c, n, "vertical_stiffness", 1, 0, &kz) ||
+      compile_positive(c, n, "lateral_stiffness", 0, 0, &ky) < 0 ||
+      compile_positive(c, n, "longitudinal_stiffness", 0, 0, &kx) < 0)
+    return -1;
+  ModelWheel *w = &c->m->wheel[side];
+  const double *wc = t->hp[side][WC];
+  if (radius < TYRE_MIN_RADIUS / MM)
+    return compile_fail_at(c, n, "radius", "a tyre radius under 150 mm: no passenger car has one (rig files are in mm)");
+  /* down in the wheel's plane: -z without its part along the spin axis */
+  double down[3] = {0, 0, -1}, patch[3];
+  v3_axpy(down, -v3_dot(down, w->spin_axis), w->spin_axis);
+  v3_scale(down, down, 1.0 / v3_norm(down));
+  v3_copy(patch, wc);
+  v3_axpy(patch, radius * MM, down);
+  char name[MODEL_NAME + 32];
+  snprintf(name, sizeof name, "%s.contact_patch_%s", t->name, side_tag[side]);
+  w->patch_point = compile_push_point(c, name, t->knuckle[side], patch);
+  ModelBody *pad = compile_push_body(c); /* a free body at the patch, world axes */
+  snprintf(pad->name, sizeof pad->name, "%s.pad_%s", t->name, side_tag[side]);
+  pad->mass = PAD_MASS;
+  for (int k = 0; k < 3; k++) pad->inertia[k] = PAD_INERTIA;
+  v3_copy(pad->pose0.p, patch);
+  const int pad_id = c->m->nbody - 1;
+  snprintf(name, sizeof name, "%s.pad_%s", t->name, side_tag[side]);
+  w->pad_point = compile_push_point(c, name, pad_id, patch);
+  ModelForce *f = push_force(c, t, "tyre", side, FORCE_BUSH, t->knuckle[side], pad_id);
+  Bush *b = &f->bush;
+  b->body_a = t->knuckle[side];
+  b->body_b = pad_id;
+  const double rates[6] = {kx > 0 ? kx / MM : TYRE_RIGID, ky > 0 ? ky / MM : TYRE_RIGID, kz / MM,
+                           TYRE_RIGID_ROT, TYRE_RIGID_ROT, TYRE_RIGID_ROT};
+  for (int k = 0; k < 6; k++) b->law[k] = (Law){.tabular = 0, .k = rates[k]};
+  /* bush axes: world axes at the design position (the knuckle and the pad are unrotated) */
+  pose_identity(&b->frame_a);
+  pose_identity(&b->frame_b);
+  local(c, t->knuckle[side], patch, b->frame_a.p);
+  return 0;
+}
+
 static int make_side(Compiler *c, Ctba *t, const SpecNode *item, int side) {
   const SpecNode *parts = spec_get(item, "parts");
   if (!parts) return spec_fail(c->err, c->spec, item, "missing required key 'parts'");
@@ -448,17 +507,20 @@ static int make_side(Compiler *c, Ctba *t, const SpecNode *item, int side) {
   ModelWheel *w = &c->m->wheel[side];
   w->centre = pc;
   w->pivot_point = pp;
+  w->pad_point = pc;
+  w->patch_point = -1;
   spin_axis(t, side, w->spin_axis); /* the knuckle is unrotated: world axes */
   if (wheel_body >= 0) v3_copy(c->m->body[wheel_body].hinge_axis, w->spin_axis);
   w->pivot = c->m->nforce;
-  return make_bush(c, t, item, side) || make_spring(c, t, item, side) || make_damper_and_stop(c, t, item, side);
+  return make_bush(c, t, item, side) || make_spring(c, t, item, side) || make_damper_and_stop(c, t, item, side) ||
+         make_tyre(c, t, side);
 }
 
 int compile_ctba(Compiler *c, const SpecNode *model) {
   const SpecNode *item = spec_get(model, "ctba");
   if (!item) return 0;
-  static const char *const keys[] = {"name", "hardpoints", "right_hardpoints", "alignment", "parts", "torsion_beam",
-                                     "pivot_bush", "spring", "damper", "bump_stop", NULL};
+  static const char *const keys[] = {"name", "hardpoints", "right_hardpoints", "alignment", "tyre", "parts",
+                                     "torsion_beam", "pivot_bush", "spring", "damper", "bump_stop", NULL};
   Ctba t;
   memset(&t, 0, sizeof t);
   if (spec_check_keys(c->spec, item, "ctba", keys, c->err) || spec_string(c->spec, item, "name", 1, &t.name, c->err))
@@ -466,6 +528,10 @@ int compile_ctba(Compiler *c, const SpecNode *model) {
   if (strlen(t.name) >= 24 || strchr(t.name, '.') || !t.name[0])
     return compile_fail_at(c, item, "name", "the axle's name must be 1 to 23 characters, without '.'");
   if (read_hardpoints(c, item, &t) || read_alignment(c, item, &t)) return -1;
+  static const char *const tyre_keys[] = {"radius", "vertical_stiffness", "lateral_stiffness", "longitudinal_stiffness",
+                                          NULL};
+  t.tyre = spec_get(item, "tyre");
+  if (t.tyre && spec_check_keys(c->spec, t.tyre, "ctba.tyre", tyre_keys, c->err)) return -1;
   ModelBody *g = compile_push_body(c);
   snprintf(g->name, sizeof g->name, "ground");
   g->fixed = 1;

@@ -65,6 +65,9 @@ typedef struct {
   double spin_axis[3];   /* unit, outward, in the centre's body coordinates */
   int pivot;             /* force id of the arm's pivot bush, or -1 */
   int pivot_point;       /* point id of the pivot, or -1 */
+  int pad_point;         /* point id the rig's pad holds: the wheel centre, or the contact patch
+                          * of a tyre (a point on a pad body tied to the wheel by the tyre's bush) */
+  int patch_point;       /* point id of the contact patch on the wheel's carrier, or -1 */
 } ModelWheel;
 
 /* An actuator of the rig: one row holding the height (world z) of a point at the

@@ -42,8 +42,8 @@ static double smoothstep(double x) {
 
 static void set_targets(const Model *m, SimData *d, double u) {
   const double sign = m->test.travel == TRAVEL_OPPOSITE ? -1.0 : 1.0;
-  d->target[0] = m->point[m->wheel[0].centre].world0[2] + u;
-  d->target[1] = m->point[m->wheel[1].centre].world0[2] + sign * u;
+  d->target[0] = m->point[m->actuator[0].point].world0[2] + u; /* each pad's point: a wheel centre or a tyre's patch */
+  d->target[1] = m->point[m->actuator[1].point].world0[2] + sign * u;
 }
 
 static void apply_gravity(const Model *m, SimData *d) {
