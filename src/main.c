@@ -624,8 +624,8 @@ static int command_run(const Args *a, Model *m) {
   char werr[1024];
   snprintf(path, sizeof path, "%s/channels.csv", partial);
   int wrote = output_csv(path, &ch, werr, sizeof werr) == 0;
-  if (wrote && !failed && output_plots(partial, m, &ch, &kpi, werr, sizeof werr)) {
-    failed = 1; /* a plot the rig asked for cannot be drawn: not a good run */
+  if (wrote && !failed && output_plots(partial, m, &ch, &kpi, werr, sizeof werr) && result.settled) {
+    failed = 1; /* a plot the rig asked for cannot be drawn: not a good run (one that did not settle stays that) */
     snprintf(err, sizeof err, "%s", werr);
     info.status = "failed", info.message = err;
     fprintf(log, "FAILED: %s\n", err);

@@ -280,6 +280,9 @@ static void test_rejections(void) {
   rejects("stiffness: 25       # N/mm", "stiffness: -25      # N/mm", "stiffness must be >= 0");
   rejects_at("preload: 3000", "free_length: 300\n    preload: 3000", "stiffness: 25", "either 'preload'");
   rejects("trailing_arm: {mass: 5.0,", "trailing_arm: {mass: 0,", "mass must be > 0");
+  /* a wheel too light to spin on its bearing: Bullet would hold it still */
+  rejects("inertia: [8.0e5, 1.4e6, 8.0e5]", "inertia: [8.0e-13, 1.4e-12, 8.0e-13]",
+          "axle.wheel_L, about its revolute joint: inertia 1.4e-12 kg mm^2 (about the axis) is below 1e-09 kg mm^2");
 }
 
 int main(void) {

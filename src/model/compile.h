@@ -23,6 +23,12 @@ typedef struct {
   SectionProps props;   /* shear factors 0 = Cowper's for the material's nu */
 } Section;
 
+/* Where a body's mass and inertia come from in the rig file (for compile_mass.c's errors). */
+typedef struct {
+  const SpecNode *node;  /* the map holding the keys, or NULL (a fixed body) */
+  const char *mass_key, *inertia_key;
+} BodySource;
+
 typedef struct {
   const Spec *spec;
   SpecError *err;
@@ -31,6 +37,9 @@ typedef struct {
   Material *mat;
   Section *sec;
   int beam_cap, body_cap, elem_cap, force_cap, point_cap; /* allocated lengths of the model's arrays */
+  BodySource *src;       /* per body (src_cap allocated) */
+  int src_cap;
+  const SpecNode *density_at; /* the material of the beam being compiled: its nodes' mass source */
 } Compiler;
 
 /* Fails at map[key] (or at map when key is NULL or absent) with msg; returns -1. */
@@ -93,6 +102,8 @@ void compile_rig_path(const Compiler *c, const SpecNode *node, char *out, size_t
 /* The rig file's `outputs:` and `compare:` blocks (after the test: defaults depend on it). */
 int compile_outputs(Compiler *c, const SpecNode *root);
 int compile_test(Compiler *c, const SpecNode *root);
+/* The masses and inertias against the test's step (after compile_test). */
+int compile_mass_check(Compiler *c);
 /* The rig file's optional `render:` block (defaults when absent). */
 int compile_render(Compiler *c, const SpecNode *root);
 

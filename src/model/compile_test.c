@@ -7,6 +7,7 @@
 #include "model/compile.h"
 
 #define MAX_STEPS 1e9 /* a run longer than this is a mistake in step or max_time */
+#define SETTLE_FORCE_DEFAULT 1e-6 /* test.settle.force: the equilibrium residual of a settled state */
 
 /* A load's `node` (a beam node: it acts at the node's anchor on the axis) or `point` (a
  * template's hardpoint, e.g. axle.wheel_centre_L). */
@@ -70,17 +71,21 @@ static int compile_record_every(Compiler *c, const SpecNode *test, ModelTest *t,
 }
 
 /* The `settle:` block: every free body slower than velocity (mm/s) and angular_velocity
- * (deg/s), the test's own criterion `extra` (> 0, into *extra_value), for `steps` steps in a
- * row (default default_steps). */
+ * (deg/s) for `steps` steps in a row (default default_steps), and then in equilibrium: the
+ * equilibrium residual (sim/equilibrium.c) below `force` (relative, default
+ * SETTLE_FORCE_DEFAULT); `extra` (may be NULL) is the test's own required key (> 0, into
+ * *extra_value). */
 static int compile_settle(Compiler *c, const SpecNode *test, ModelTest *t, const char *extra, double *extra_value,
                           int default_steps) {
-  const char *const keys[] = {"velocity", "angular_velocity", extra, "steps", NULL};
+  const char *const keys[] = {"velocity", "angular_velocity", "force", "steps", extra, NULL};
   const SpecNode *settle = spec_get(test, "settle");
   if (!settle) return spec_fail(c->err, c->spec, test, "missing required key 'settle'");
+  t->settle_force = SETTLE_FORCE_DEFAULT;
   if (spec_check_keys(c->spec, settle, "test.settle", keys, c->err) ||
       compile_positive(c, settle, "velocity", 1, 0, &t->settle_velocity) ||
       compile_positive(c, settle, "angular_velocity", 1, 0, &t->settle_angular) ||
-      compile_positive(c, settle, extra, 1, 0, extra_value))
+      compile_positive(c, settle, "force", 0, 0, &t->settle_force) < 0 ||
+      (extra && compile_positive(c, settle, extra, 1, 0, extra_value)))
     return -1;
   t->settle_velocity *= MM;
   t->settle_angular *= DEG;
@@ -112,7 +117,7 @@ static int compile_static_load(Compiler *c, const SpecNode *test) {
   double output_step = t->step;
   if (compile_positive(c, test, "output_step", 0, 0, &output_step) < 0) return -1;
   if (output_step > t->max_time) return compile_fail_at(c, test, "output_step", "output_step is longer than max_time");
-  if (compile_record_every(c, test, t, output_step) || compile_settle(c, test, t, "force", &t->settle_force, 10))
+  if (compile_record_every(c, test, t, output_step) || compile_settle(c, test, t, NULL, NULL, 10))
     return -1;
   if (spec_vector(c->spec, test, "gravity", 0, 3, t->gravity, c->err) < 0) return -1;
   v3_scale(t->gravity, t->gravity, MM);

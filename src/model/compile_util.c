@@ -110,6 +110,7 @@ BeamElement *compile_push_element(Compiler *c) {
 }
 
 ModelBody *compile_push_body(Compiler *c) {
+  c->src = grow(c->src, c->m->nbody, &c->src_cap, sizeof *c->src);
   c->m->body = grow(c->m->body, c->m->nbody, &c->body_cap, sizeof *c->m->body);
   ModelBody *b = &c->m->body[c->m->nbody++];
   b->weld = -1;
@@ -186,6 +187,7 @@ int compile_beam_material(Compiler *c, ModelBeam *b, const Material *mat) {
   b->nu = mat->nu;
   b->G = mat->E / (2.0 * (1.0 + mat->nu));
   b->density = mat->density;
+  c->density_at = mat->node;
   return 0;
 }
 
@@ -195,6 +197,7 @@ void compile_beam_nodes(Compiler *c, ModelBeam *b, int elements, const double *s
   b->first_elem = c->m->nelem;
   for (int i = 0; i <= elements; i++) {
     ModelBody *body = compile_push_body(c);
+    c->src[c->m->nbody - 1] = (BodySource){c->density_at, "density", "density"};
     snprintf(body->name, sizeof body->name, "%s.node%d", b->name, i);
     body->pose0 = b->frame;
     const double x[3] = {s ? s[i] : b->length * i / elements, 0, 0};

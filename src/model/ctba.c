@@ -107,6 +107,7 @@ static int make_part(Compiler *c, const Ctba *t, const SpecNode *parts, const ch
     v3_copy(com, com_default);
   }
   ModelBody *b = compile_push_body(c);
+  c->src[c->m->nbody - 1] = (BodySource){p, "mass", "inertia"};
   snprintf(b->name, sizeof b->name, "%s.%s_%s", t->name, part, side_tag[side]);
   b->mass = mass;
   for (int k = 0; k < 3; k++) b->inertia[k] = I[k] * MM * MM;

@@ -138,7 +138,8 @@ typedef struct {
   double max_time;      /* s, give up if not settled by then */
   double settle_velocity; /* m/s: every node slower than this ... */
   double settle_angular;  /* rad/s: ... and turning slower than this ... */
-  double settle_force;  /* ... and |sum of loads + reactions| / |loads| below this */
+  double settle_force;  /* ... and then in equilibrium: the equilibrium residual (sim/equilibrium.c)
+                         * below this (static_load: and |loads + reactions| / |loads| too) */
   int settle_steps;     /* ... for this many consecutive steps */
   double gravity[3];    /* m/s^2 */
   int probe_body;       /* body whose displacement is the KPI (the first load's body) */

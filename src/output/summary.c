@@ -37,6 +37,23 @@ static json_t *settle_json(const Model *m, const RunInfo *info) {
   json_object_set_new(s, "angular_velocity_tolerance_deg_s", json_real(m->test.settle_angular * 180.0 / M_PI));
   json_object_set_new(s, "force_tolerance", json_real(m->test.settle_force));
   json_object_set_new(s, "steps_required", json_integer(m->test.settle_steps));
+  json_t *pts = json_array(); /* every equilibrium point: how it was found and its residual */
+  for (int i = 0; r && i < r->npoint; i++) {
+    const SimPoint *p = &r->point[i];
+    json_t *o = json_object();
+    if (m->test.type == TEST_WHEEL_TRAVEL) json_object_set_new(o, "travel_input_mm", number(p->input * 1e3));
+    else json_object_set_new(o, "load_factor", number(p->input));
+    json_object_set_new(o, "method", json_string(p->method == SIM_POINT_STATIC ? "static" : "dynamic"));
+    json_object_set_new(o, "settled", json_boolean(p->settled));
+    json_object_set_new(o, "steps", json_integer(p->steps));
+    if (p->method == SIM_POINT_STATIC) {
+      json_object_set_new(o, "iterations", json_integer(p->iterations));
+      json_object_set_new(o, "correction", number(p->correction));
+    }
+    json_object_set_new(o, "force_residual", number(p->force_residual));
+    json_array_append_new(pts, o);
+  }
+  json_object_set_new(s, "points", pts);
   return s;
 }
 

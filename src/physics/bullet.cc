@@ -79,6 +79,7 @@ struct PhysWorld {
   std::vector<double> force; /* N or N m: the rows' forces in the last step */
   RowSolve *rs = nullptr;     /* made at the first step after the last group */
   std::vector<double> u, ext, load; /* coordinates; 6 per body: external and total loads */
+  std::vector<double> static_ext;   /* 6 per body: the loads of phys_static_forces */
   std::vector<Pose> pose;     /* every body's pose now */
 };
 
@@ -364,9 +365,30 @@ void phys_set_external(PhysWorld *w, int body, const double force[3], const doub
   for (int k = 0; k < 3; k++) e[k] = force[k], e[3 + k] = torque[k];
 }
 
-int phys_step(PhysWorld *w, char *err, size_t errlen) {
+/* The world built and its row solver made (both once). */
+static bool ready(PhysWorld *w) {
   build(w);
-  if (!w->rs && !make_row_solve(w)) {
+  return w->rs || make_row_solve(w);
+}
+
+int phys_coordinates(PhysWorld *w, unsigned char *rotation) {
+  if (!ready(w)) return -1;
+  if (rotation) rs_coordinate_kinds(w->rs, rotation);
+  return rs_coordinates(w->rs);
+}
+
+void phys_static_forces(PhysWorld *w, const PhysRow *rows, const double (*ext)[6], double *r, double *ref,
+                        double *kdiag) {
+  if (!ready(w)) return;
+  std::vector<double> &e = w->static_ext;
+  e.resize(6 * w->bodies.size());
+  for (size_t i = 0; i < w->bodies.size(); i++)
+    for (int k = 0; k < 6; k++) e[6 * i + k] = ext[i][k] + (k < 3 ? w->bodies[i].mass * w->settings.gravity[k] : 0.0);
+  rs_static_forces(w->rs, w->pose.data(), reinterpret_cast<const double(*)[6]>(e.data()), rows, r, ref, kdiag);
+}
+
+int phys_step(PhysWorld *w, char *err, size_t errlen) {
+  if (!ready(w)) {
     std::snprintf(err, errlen, "cannot make the row solver (out of memory, or a body tree it cannot order)");
     return -1;
   }

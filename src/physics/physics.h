@@ -86,6 +86,22 @@ void phys_get_velocity(PhysWorld *w, int body, double v[3], double omega[3]);
 /* Forces of a group's rows in the last step (N or N m), nrows of them. */
 void phys_row_forces(const PhysWorld *w, int group, double *force);
 
+/* --- statics: the same world at rest ------------------------------------------------------------- */
+
+/* The number of the world's coordinates (its multibodies' degrees of freedom: a free base's
+ * rotation and translation, then its joints' angles, multibody after multibody), after every
+ * row group has been declared; -1 if the row solver cannot be made. rotation[j] (may be NULL)
+ * is 1 for a rotational coordinate (rad, its load N m), 0 for a translation (m, N). */
+int phys_coordinates(PhysWorld *w, unsigned char *rotation);
+
+/* The static residual at the current poses (rowsolve.h, rs_static_forces): the generalised
+ * forces r of `rows` (all rows, group after group, at rest: bias - k C) and of the external
+ * loads ext (force N and torque N m at each body's origin, world; the world's gravity is
+ * added), per coordinate the largest single contribution ref and the rows' stiffness on it alone
+ * kdiag. phys_coordinates first. */
+void phys_static_forces(PhysWorld *w, const PhysRow *rows, const double (*ext)[6], double *r, double *ref,
+                        double *kdiag);
+
 /* Rows with a stiffness or damping in the last step's solve, for logs and benchmarks. */
 int phys_last_row_count(const PhysWorld *w);
 /* The size of the step's linear system: coordinates and half bandwidth (0 before a step). */

@@ -10,35 +10,15 @@
  * The structure (which trees each row couples, the order, the band) is fixed when the solver
  * is made; only the numbers change from step to step. */
 #include "physics/rowsolve.h"
+#include "physics/rowsolve_internal.h"
 
 #include <lapacke.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-struct RowSolve {
-  int nbody, ntree, nrow, maxdof, ncoord, kd, last_rows;
-  RsBody *body;
-  RsTree *tree;
-  int *topo;      /* nbody: parents before children */
-  int *u0;        /* ntree + 1: first coordinate of each tree in the caller's u */
-  int *x0;        /* ntree: first coordinate of each tree in the solve order */
-  int *s0;        /* nbody: body i's S (6 x ndof, row major) at S + s0[i] */
-  unsigned char *unit; /* nbody: S = (1 0), the base of a free tree */
-  int *m0;        /* ntree: tree t's M (ndof x ndof, row major, lower) at M + m0[t] */
-  double *S, *M;
-  int *slot_tree; /* nrow * 2: the tree of each Jacobian slot of a row, -1 if unused */
-  int *row_body;  /* nrow * 2: each row's bodies a and b, its group's (the rows' own are not read) */
-  double *jac;    /* nrow * 2 * maxdof: the rows' Jacobians, slot after slot */
-  double *band, *rhs; /* (kd + 1) x ncoord, ncoord: K and r, then u+ */
-  int ngroup;
-  int *row0;      /* ngroup + 1: the groups' rows */
-  double *local;  /* (2 maxdof)^2: one group's K block */
-  double *jc;     /* 2 maxdof: one row's Jacobian on the group's coordinates */
-  int *idx;       /* 2 maxdof: those coordinates in the solve order */
-};
 
-static int moves(const RowSolve *s, int body) { return s->tree[s->body[body].tree].ndof > 0; }
+
 
 /* --- structure (rs_create) ----------------------------------------------------------------------- */
 
@@ -57,7 +37,7 @@ static int order_trees(RowSolve *s, int ngroup, const int (*gb)[2]) {
   for (int g = 0; g < ngroup; g++) {
     const int a = gb[g][0], b = gb[g][1];
     const int ta = s->body[a].tree, tb = s->body[b].tree;
-    if (moves(s, a) && moves(s, b) && ta != tb) adj[(size_t)ta * n + tb] = adj[(size_t)tb * n + ta] = 1;
+    if (rs_moves(s, a) && rs_moves(s, b) && ta != tb) adj[(size_t)ta * n + tb] = adj[(size_t)tb * n + ta] = 1;
   }
   for (int a = 0; a < n; a++)
     for (int b = 0; b < n; b++) deg[a] += adj[(size_t)a * n + b];
@@ -91,7 +71,7 @@ static void layout_rows(RowSolve *s, int ngroup, const int *row0, const int (*gb
     if (s->tree[t].ndof - 1 > s->kd) s->kd = s->tree[t].ndof - 1;
   for (int g = 0; g < ngroup; g++) {
     const int a = gb[g][0], b = gb[g][1];
-    const int ta = moves(s, a) ? s->body[a].tree : -1, tb = moves(s, b) ? s->body[b].tree : -1;
+    const int ta = rs_moves(s, a) ? s->body[a].tree : -1, tb = rs_moves(s, b) ? s->body[b].tree : -1;
     /* slot 0 and 1: the trees of the two ends, when they move and are two */
     int t0 = ta >= 0 ? ta : tb, t1 = (ta >= 0 && tb >= 0 && tb != ta) ? tb : -1;
     if (t1 >= 0 && s->x0[t1] < s->x0[t0]) { /* the lower coordinates first: K's blocks stay upper */
@@ -192,7 +172,7 @@ int rs_coordinates(const RowSolve *s) { return s->ncoord; }
 
 /* S_i for every body, parents first: a welded body moves with its parent's frame, a revolute
  * one adds its own column (axis, axis x (origin - pivot)). */
-static void kinematics(RowSolve *s, const Pose *pose) {
+void rs_kinematics(RowSolve *s, const Pose *pose) {
   for (int k = 0; k < s->nbody; k++) {
     const int i = s->topo[k];
     const RsBody *b = &s->body[i];
@@ -281,7 +261,7 @@ static void add_row_load(const Pose *pose, int b, double sgn, const PhysRow *r, 
 }
 
 /* q += S^T w for w = (torque; force) on a body, or a row's (arm x lin + ang; lin). */
-static void add_transposed(const double *S, int n, int unit, const double w[6], double *q) {
+void rs_add_transposed(const double *S, int n, int unit, const double w[6], double *q) {
   if (unit) {
     for (int j = 0; j < 6; j++) q[j] += w[j];
     return;
@@ -294,7 +274,7 @@ static void add_transposed(const double *S, int n, int unit, const double w[6], 
 }
 
 /* Row r's Jacobian into its slots (zeroed first): +w_b S_b - w_a S_a, w = (arm x lin + ang; lin). */
-static void row_jacobian(RowSolve *s, const Pose *pose, const PhysRow *r, int row) {
+void rs_row_jacobian(RowSolve *s, const Pose *pose, const PhysRow *r, int row) {
   const int ends[2] = {s->row_body[2 * row], s->row_body[2 * row + 1]};
   for (int k = 0; k < 2; k++) {
     const int t = s->slot_tree[2 * row + k];
@@ -312,7 +292,7 @@ static void row_jacobian(RowSolve *s, const Pose *pose, const PhysRow *r, int ro
     v3_copy(w + 3, r->lin);
     if (e == 0)
       for (int j = 0; j < 6; j++) w[j] = -w[j];
-    add_transposed(s->S + s->s0[b], n, s->unit[b], w, s->jac + (size_t)(2 * row + k) * s->maxdof);
+    rs_add_transposed(s->S + s->s0[b], n, s->unit[b], w, s->jac + (size_t)(2 * row + k) * s->maxdof);
   }
 }
 
@@ -330,7 +310,7 @@ static double row_rate(const RowSolve *s, int row, const double *x, const int *a
 }
 
 /* Where K(i, j), i <= j (solve-order coordinates), is in the upper band, column major. */
-static size_t band_index(const RowSolve *s, int i, int j) {
+size_t rs_band_index(const RowSolve *s, int i, int j) {
   return (size_t)(s->kd + i - j) + (size_t)j * (size_t)(s->kd + 1);
 }
 
@@ -341,14 +321,14 @@ static void assemble_mass(RowSolve *s, double h, const double *u, const double (
   for (int i = 0; i < s->nbody; i++) {
     const int t = s->body[i].tree, n = s->tree[t].ndof;
     const double w[6] = {h * ext[i][3], h * ext[i][4], h * ext[i][5], h * ext[i][0], h * ext[i][1], h * ext[i][2]};
-    if (n) add_transposed(s->S + s->s0[i], n, s->unit[i], w, s->rhs + s->x0[t]);
+    if (n) rs_add_transposed(s->S + s->s0[i], n, s->unit[i], w, s->rhs + s->x0[t]);
   }
   for (int t = 0; t < s->ntree; t++) {
     const int n = s->tree[t].ndof, x = s->x0[t];
     const double *M = s->M + s->m0[t], *ut = u + s->u0[t];
     for (int i = 0; i < n; i++)
       for (int j = 0; j <= i; j++) {
-        s->band[band_index(s, x + j, x + i)] += M[i * n + j];
+        s->band[rs_band_index(s, x + j, x + i)] += M[i * n + j];
         s->rhs[x + i] += M[i * n + j] * ut[j];
         if (j < i) s->rhs[x + j] += M[i * n + j] * ut[i];
       }
@@ -391,7 +371,7 @@ static int assemble_group(RowSolve *s, double h, const PhysRow *rows, int g) {
     }
   }
   for (int j = 0; j < m; j++) /* K(idx[i], idx[j]) for i <= j: idx ascending, so upper */
-    for (int i = 0; i <= j; i++) s->band[band_index(s, idx[i], idx[j])] += K[i * m + j];
+    for (int i = 0; i <= j; i++) s->band[rs_band_index(s, idx[i], idx[j])] += K[i * m + j];
   return stiff_rows;
 }
 
@@ -400,8 +380,8 @@ int rs_solve(RowSolve *s, double h, int explicit_forces, const Pose *pose, const
   memcpy(load, ext, (size_t)s->nbody * sizeof *load);
   s->last_rows = 0;
   if (s->nrow == 0) return 0;
-  kinematics(s, pose);
-  for (int r = 0; r < s->nrow; r++) row_jacobian(s, pose, &rows[r], r);
+  rs_kinematics(s, pose);
+  for (int r = 0; r < s->nrow; r++) rs_row_jacobian(s, pose, &rows[r], r);
   if (explicit_forces) {
     for (int r = 0; r < s->nrow; r++) f[r] = rows[r].bias - rows[r].k * rows[r].C - rows[r].c * row_rate(s, r, u, s->u0);
   } else {

@@ -65,4 +65,19 @@ int rs_rows(const RowSolve *s);
 int rs_bandwidth(const RowSolve *s);
 int rs_coordinates(const RowSolve *s);
 
+/* --- statics (statics.c): the same rows at rest, in the same coordinates ------------------- */
+
+/* rotation[j] (one per coordinate, in u's order): 1 for a rotation (rad; its load is a moment,
+ * N m), 0 for a translation (m; N). */
+void rs_coordinate_kinds(const RowSolve *s, unsigned char *rotation);
+
+/* The static generalised forces at `pose`, in u's order: r = sum_i S_i^T ext_i + sum_rows
+ * J^T (bias - k C), the external loads (force N and torque N m at each body's origin, world)
+ * and the rows' forces at rest (their damping does no work at rest); zero on every coordinate
+ * is a static equilibrium. ref[j] is the largest |contribution| of a single row or of a single
+ * body's external load to coordinate j: the scale r[j] is out of balance against; kdiag[j] the
+ * rows' stiffness on coordinate j alone, sum k J_j^2 (N/m or N m/rad). */
+void rs_static_forces(RowSolve *s, const Pose *pose, const double (*ext)[6], const PhysRow *rows, double *r,
+                      double *ref, double *kdiag);
+
 #endif

@@ -14,7 +14,11 @@ typedef struct {
   double settle_time;     /* s, simulated time when it passed */
   double velocity_residual; /* m/s, fastest node at the end */
   double angular_residual;  /* rad/s, fastest turning node at the end */
-  double force_residual;  /* -, |loads + reactions| relative to the loads, at the end */
+  double force_residual;  /* -, the equilibrium residual (sim/equilibrium.c) at the end (wheel travel:
+                           * the largest of the points) */
+  int npoint;             /* the equilibrium points (the design hold first for wheel travel, the end of
+                           * a static load) ... */
+  const SimPoint *point;  /* ... in the SimData of the run: valid until sim_free */
   double wall_time;       /* s */
   int points;             /* quasi-static points recorded (wheel travel) */
   int has_compliance;     /* wheel travel: the wheel-centre compliance at the design position */

@@ -1,6 +1,8 @@
 /* static_load.c: the quasi-static load rig. Loads are ramped with a smoothstep over
- * test.ramp, then held until every node is slower than settle.velocity and the loads and
- * support reactions balance to settle.force (relative) for settle.steps steps in a row.
+ * test.ramp, then held until, for settle.steps steps in a row, every node is slower than
+ * settle.velocity and settle.angular_velocity, and both the equilibrium residual (every
+ * coordinate's loads and elastic forces at rest in balance, sim/equilibrium.c) and the balance
+ * of the loads and the support reactions are below settle.force (relative).
  * Channels: the probe node's displacement and rotation, the load factor, the reactions and
  * the residuals. KPI: the probe's displacement along its load (or rotation about it). */
 #include <math.h>
@@ -13,7 +15,7 @@
 #define RAD2DEG (180.0 / M_PI)
 
 enum { C_TIME, C_LOAD, C_DX, C_DY, C_DZ, C_DISP, C_RX, C_RY, C_RZ, C_ROT, C_FX, C_FY, C_FZ,
-       C_SPEED, C_RESIDUAL, C_COUNT };
+       C_SPEED, C_RESIDUAL, C_FORCE_RESIDUAL, C_COUNT };
 
 static void add_channels(Channels *ch) {
   static const struct { const char *name, *unit; double scale; } defs[C_COUNT] = {
@@ -21,7 +23,8 @@ static void add_channels(Channels *ch) {
       {"tip_dy", "mm", 1e3},       {"tip_dz", "mm", 1e3},       {"tip_displacement", "mm", 1e3},
       {"tip_rx", "deg", RAD2DEG},  {"tip_ry", "deg", RAD2DEG},  {"tip_rz", "deg", RAD2DEG},
       {"tip_rotation", "deg", RAD2DEG}, {"reaction_fx", "N", 1.0}, {"reaction_fy", "N", 1.0},
-      {"reaction_fz", "N", 1.0},   {"max_speed", "mm/s", 1e3},  {"residual", "-", 1.0}};
+      {"reaction_fz", "N", 1.0},   {"max_speed", "mm/s", 1e3},  {"residual", "-", 1.0},
+      {"force_residual", "-", 1.0}};
   for (int i = 0; i < C_COUNT; i++) channels_add(ch, defs[i].name, defs[i].unit, defs[i].scale);
 }
 
@@ -91,7 +94,7 @@ static double residual(const Model *m, const SimData *d, double reaction[3]) {
 }
 
 static void record(const Model *m, const SimData *d, const WheelChannels *wc, Channels *ch, double s,
-                   double speed, double res, const double reaction[3]) {
+                   double speed, double res, double equilibrium, const double reaction[3]) {
   double *row = channels_append(ch);
   if (!row) return;
   if (m->nwheel == 2) wheel_channels_fill(m, d, wc, row);
@@ -114,6 +117,7 @@ static void record(const Model *m, const SimData *d, const WheelChannels *wc, Ch
   row[C_ROT] = v3_dot(rot, m->test.probe_dir);
   row[C_SPEED] = speed;
   row[C_RESIDUAL] = res;
+  row[C_FORCE_RESIDUAL] = equilibrium;
 }
 
 static double wall_clock(void) {
@@ -134,6 +138,7 @@ int scenario_static_load(const Model *m, SimData *d, const ScenarioHooks *hooks,
   }
   const double start = wall_clock();
   double last_report = start, speed = 0.0, turning = 0.0, res = 1.0, reaction[3] = {0, 0, 0};
+  SimResidual eq = {1.0, 0.0, 0.0, -1};
   int calm = 0;
   const long max_steps = (long)ceil(t->max_time / t->step - 1e-9);
   while (d->steps < max_steps) {
@@ -142,11 +147,14 @@ int scenario_static_load(const Model *m, SimData *d, const ScenarioHooks *hooks,
     if (sim_step(m, d, err, errlen)) return -1;
     speed = sim_max_speed(m, d, &turning);
     res = residual(m, d, reaction);
+    apply_loads(m, d, s); /* the same loads at the poses now: the equilibrium of the state reached */
+    if (sim_residual(m, d, (const double(*)[6])d->ext, &eq, err, errlen)) return -1;
     const int loaded = d->t >= t->ramp;
-    calm = (loaded && speed < t->settle_velocity && turning < t->settle_angular && res < t->settle_force) ? calm + 1 : 0;
+    calm = (loaded && speed < t->settle_velocity && turning < t->settle_angular && res < t->settle_force &&
+            eq.force < t->settle_force) ? calm + 1 : 0;
     const int done = calm >= t->settle_steps || d->steps == max_steps;
     if (done || d->steps % t->record_every == 0) {
-      record(m, d, &wc, ch, s, speed, res, reaction);
+      record(m, d, &wc, ch, s, speed, res, eq.force, reaction);
       if (scenario_frame(hooks, d, ch, err, errlen)) return -1;
     }
     if (calm >= t->settle_steps) {
@@ -160,9 +168,21 @@ int scenario_static_load(const Model *m, SimData *d, const ScenarioHooks *hooks,
       last_report = now;
     }
   }
+  SimPoint *p = sim_add_point(d);
+  if (!p) {
+    snprintf(err, errlen, "out of memory for the points");
+    return -1;
+  }
+  p->input = load_factor(t, d->t);
+  p->method = SIM_POINT_DYNAMIC;
+  p->settled = result->settled;
+  p->steps = d->steps;
+  p->force_residual = eq.force;
+  result->npoint = d->npoint;
+  result->point = d->point;
   result->velocity_residual = speed;
   result->angular_residual = turning;
-  result->force_residual = res;
+  result->force_residual = eq.force;
   result->wall_time = wall_clock() - start;
 
   if (ch->rows == 0) {
@@ -176,7 +196,8 @@ int scenario_static_load(const Model *m, SimData *d, const ScenarioHooks *hooks,
     kpi_set(kpi, "tip_displacement_mm", "mm", last[C_DISP] * 1e3);
   if (result->settled) kpi_set(kpi, "settle_time_s", "s", result->settle_time);
   if (hooks && hooks->log)
-    fprintf(hooks->log, "static_load: %s after %ld steps (%.6g s), max speed %.3g mm/s, residual %.3g\n",
-            result->settled ? "settled" : "NOT settled", d->steps, d->t, speed * 1e3, res);
+    fprintf(hooks->log, "static_load: %s after %ld steps (%.6g s), max speed %.3g mm/s, equilibrium residual %.3g, "
+            "loads against reactions %.3g (settle.force %.3g)\n",
+            result->settled ? "settled" : "NOT settled", d->steps, d->t, speed * 1e3, eq.force, res, t->settle_force);
   return 0;
 }

@@ -139,6 +139,7 @@ typedef struct {
   const ScenarioHooks *hooks;
   double start, last_report, t_end;
   double speed, turning;
+  SimResidual res;     /* the equilibrium residual at the end of the last hold */
 } Run;
 
 static int step(Run *r, double u, const char *what, char *err, size_t errlen) {
@@ -154,21 +155,35 @@ static int step(Run *r, double u, const char *what, char *err, size_t errlen) {
   return 0;
 }
 
-/* Holds u until settled; 1 settled, 0 not within settle.max_time, -1 error. */
+/* Holds u until settled: every free body slower than the settle tolerances for settle.steps
+ * steps in a row and then in equilibrium (the residual below settle.force, sim/equilibrium.c),
+ * which is tested on every calm step until it holds. 1 settled, 0 not within settle.max_time
+ * (*held is the time held), -1 error. The point goes to d->point. */
 static int hold(Run *r, double u, double *held, char *err, size_t errlen) {
   const ModelTest *t = &r->m->test;
   const long max_steps = (long)ceil(t->settle_time / t->step);
-  int calm = 0;
-  for (long k = 0; k < max_steps; k++) {
+  SimPoint *p = sim_add_point(r->d);
+  if (!p) {
+    snprintf(err, errlen, "out of memory for the points");
+    return -1;
+  }
+  p->input = u;
+  p->method = SIM_POINT_DYNAMIC;
+  int calm = 0, settled = 0;
+  long k = 0;
+  for (; k < max_steps && !settled; k++) {
     if (step(r, u, "settling", err, errlen)) return -1;
     calm = (r->speed < t->settle_velocity && r->turning < t->settle_angular) ? calm + 1 : 0;
-    if (calm >= t->settle_steps) {
-      *held = (double)(k + 1) * t->step;
-      return 1;
-    }
+    if (calm < t->settle_steps) continue;
+    if (sim_residual(r->m, r->d, (const double(*)[6])r->d->ext, &r->res, err, errlen)) return -1;
+    settled = r->res.force < t->settle_force;
   }
-  *held = t->settle_time;
-  return 0;
+  if (!settled && sim_residual(r->m, r->d, (const double(*)[6])r->d->ext, &r->res, err, errlen)) return -1;
+  *held = (double)k * t->step;
+  p->settled = settled;
+  p->steps = k;
+  p->force_residual = r->res.force;
+  return settled;
 }
 
 /* The compliance at the state the actuators hold now, their forces kept as dead loads. */
@@ -185,6 +200,7 @@ static int quasi_static(Run *r, const WheelChannels *lay, Channels *ch, Scenario
   int ok = hold(r, 0.0, &held, err, errlen); /* the design position */
   if (ok < 0) return -1;
   res->settled = ok;
+  res->force_residual = r->res.force;
   if (ok && compliance(r, res, err, errlen) == 0)
     res->has_compliance = 1;
   else if (ok)
@@ -197,6 +213,7 @@ static int quasi_static(Run *r, const WheelChannels *lay, Channels *ch, Scenario
     ok = hold(r, u, &held, err, errlen);
     if (ok < 0) return -1;
     res->settled = ok;
+    res->force_residual = fmax(res->force_residual, r->res.force);
     longest = fmax(longest, held);
     record(r->m, r->d, lay, ch, u);
     if (scenario_frame(r->hooks, r->d, ch, err, errlen)) return -1;
@@ -213,6 +230,7 @@ static int dynamic(Run *r, const WheelChannels *lay, Channels *ch, ScenarioResul
   int ok = hold(r, 0.0, &held, err, errlen);
   if (ok < 0) return -1;
   res->settled = ok;
+  res->force_residual = r->res.force;
   if (!ok) return 0;
   if (compliance(r, res, err, errlen)) return -1;
   res->has_compliance = 1;
@@ -239,18 +257,30 @@ int scenario_wheel_travel(const Model *m, SimData *d, const ScenarioHooks *hooks
     snprintf(err, errlen, "wheel_travel: more than %d channels", CHANNELS_MAX);
     return -1;
   }
-  Run r = {m, d, hooks, wall_clock(), 0.0, 0.0, 0.0, 0.0};
+  Run r = {m, d, hooks, wall_clock(), 0.0, 0.0, 0.0, 0.0, {1.0, 0.0, 0.0, -1}};
   r.last_report = r.start;
   r.t_end = t->dynamic ? t->period + t->settle_time : t->period + t->points * t->settle_time;
   const int rc = t->dynamic ? dynamic(&r, &lay, ch, result, err, errlen) : quasi_static(&r, &lay, ch, result, err, errlen);
   result->wall_time = wall_clock() - r.start;
+  result->npoint = d->npoint;
+  result->point = d->point;
   result->velocity_residual = r.speed;
   result->angular_residual = r.turning;
   if (rc) return -1;
   if (ch->rows >= 2) kpis(m, ch, &lay, result, kpi);
-  if (hooks && hooks->log)
-    fprintf(hooks->log, "wheel_travel: %s, %d points, %ld steps (%.6g s simulated), longest hold %.4g s, %.3f s wall\n",
+  if (hooks && hooks->log) {
+    for (int k = 0; k < d->npoint; k++) {
+      const SimPoint *p = &d->point[k];
+      char what[32];
+      if (k == 0) snprintf(what, sizeof what, "design");
+      else snprintf(what, sizeof what, "point %d", k - 1);
+      fprintf(hooks->log, "  %s: u = %.6g mm, dynamic, held %ld steps, equilibrium residual %.3g%s\n", what,
+              p->input * 1e3, p->steps, p->force_residual, p->settled ? "" : ", NOT settled");
+    }
+    fprintf(hooks->log, "wheel_travel: %s, %d points, %ld steps (%.6g s simulated), longest hold %.4g s, largest "
+            "equilibrium residual %.3g (settle.force %.3g), %.3f s wall\n",
             result->settled ? "settled" : "NOT settled", result->points, d->steps, d->t, result->settle_time,
-            result->wall_time);
+            result->force_residual, t->settle_force, result->wall_time);
+  }
   return 0;
 }

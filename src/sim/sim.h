@@ -27,6 +27,29 @@ typedef struct {
   BumpStopOut bumpstop;
 } ForceOut;
 
+/* What a scenario found at one equilibrium point (a quasi-static wheel-travel point, a static
+ * load's end), for run.log and summary.json. */
+typedef enum { SIM_POINT_DYNAMIC, SIM_POINT_STATIC } SimPointMethod;
+typedef struct {
+  double input;        /* m: the wheel travel input u (static load: the load factor, -) */
+  SimPointMethod method; /* how it was found: dynamic settling, or the static solver */
+  int settled;         /* 1: the point passed its equilibrium test */
+  long steps;          /* dynamic: steps held at the point */
+  int iterations;      /* static: Newton iterations */
+  double force_residual; /* the equilibrium residual at the point (SimResidual.force) */
+  double correction;   /* static: the last Newton correction (relative, see statics) */
+} SimPoint;
+
+/* The equilibrium residual of a state (equilibrium.c): how far the bodies are from static
+ * balance, whatever their speed. */
+typedef struct {
+  double force;        /* relative: the largest out-of-balance load against the largest load or
+                        * element force (see equilibrium.c) */
+  double out_of_balance; /* N: |r_j| / w_j at the worst coordinate j */
+  double scale;        /* N: the largest load or element force, max_j ref_j / w_j */
+  int coordinate;      /* the worst j, -1 if none */
+} SimResidual;
+
 typedef struct {
   double t;            /* s, simulated time */
   long steps;
@@ -43,6 +66,16 @@ typedef struct {
   ForceOut *fout;      /* nforce */
   long *extrapolated;  /* nforce: steps in which the element's table was extrapolated */
   double diverged_at;  /* m: a body this far from its start means the run has diverged */
+  double length;       /* m: the model's size, the largest distance between two bodies at the start
+                        * (at least 0.1 m): the arm at which the residual weighs moments as forces */
+  /* scratch of the equilibrium residual (equilibrium.c), made at its first use */
+  int ncoord;          /* the world's coordinates, 0 until then */
+  PhysRow *rest_rows;  /* the rows at rest */
+  double (*rest_vel)[6]; /* nbody zeros */
+  double *res_r, *res_ref, *res_k; /* ncoord: generalised static forces, largest contributions, stiffness */
+  unsigned char *res_rot;  /* ncoord: 1 for a rotational coordinate */
+  int npoint, point_cap;
+  SimPoint *point;     /* the equilibrium points found so far (sim_add_point) */
 } SimData;
 
 /* Group index of beam element e, force element f, actuator a. */
@@ -77,6 +110,20 @@ void sim_group_load_on_b(const SimData *d, int g, const double about[3], double 
 /* The fastest free body's linear speed (m/s, returned) and angular speed (rad/s, *angular):
  * what the settle tests look at. */
 double sim_max_speed(const Model *m, const SimData *d, double *angular);
+
+/* The rows of every element at rest at `pose` (velocities zero) with the actuators at
+ * `target`: the elastic rows (beams, bushes, springs, bump stops, actuators) with their damping
+ * c set to zero, and the dampers' rows empty (a damper's force is not elastic). */
+void sim_rest_rows(const Model *m, SimData *d, const Pose *pose, const double *target, PhysRow *rows);
+
+/* The equilibrium residual of the state the world holds now (d->pose, after a step or a
+ * static solve) under the external loads ext (force N and torque N m at each body's origin,
+ * world: weights and loads, as the scenario applies them): see equilibrium.c. The generalised
+ * forces themselves are left in d->res_r (d->ncoord of them). 0, or -1 with err. */
+int sim_residual(const Model *m, SimData *d, const double (*ext)[6], SimResidual *res, char *err, size_t errlen);
+
+/* A new, zeroed point at the end of d->point; NULL if out of memory. */
+SimPoint *sim_add_point(SimData *d);
 
 /* World position of point id p now. */
 void sim_point(const Model *m, const SimData *d, int p, double out[3]);

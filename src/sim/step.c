@@ -98,6 +98,7 @@ SimData *sim_create(const Model *m, char *err, size_t errlen) {
   for (int i = 0; i < m->nbody; i++)
     for (int j = 0; j < i; j++) extent = fmax(extent, v3_dist(m->body[i].pose0.p, m->body[j].pose0.p));
   d->diverged_at = 100.0 * extent;
+  d->length = extent;
   return d;
 oom:
   snprintf(err, errlen, "out of memory building the physics world");
@@ -117,6 +118,13 @@ void sim_free(SimData *d) {
   free(d->row_force);
   free(d->fout);
   free(d->extrapolated);
+  free(d->rest_rows);
+  free(d->rest_vel);
+  free(d->res_r);
+  free(d->res_ref);
+  free(d->res_rot);
+  free(d->res_k);
+  free(d->point);
   free(d);
 }
 
