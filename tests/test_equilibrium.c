@@ -83,7 +83,7 @@ static int cli(const char *args, char **err) {
 
 static void test_damped_ctba_not_settled(void) {
   char args[600], path[300], *err;
-  snprintf(args, sizeof args, "run %sctba_opposite_wheel_travel.yaml --quiet --no-compare --out %s/damped "
+  snprintf(args, sizeof args, "run %sctba_opposite_wheel_travel.yaml --quiet --out %s/damped "
            "--set model.ctba.torsion_beam.damping=1e7", RIGS, tmp);
   const int rc = cli(args, &err);
   snprintf(path, sizeof path, "%s/damped/summary.json", tmp);
@@ -101,7 +101,8 @@ static void test_damped_ctba_not_settled(void) {
   free(err);
 }
 
-/* The cantilever rig with its density replaced: `ctbarig check` exit status and stderr. */
+/* The cantilever rig with its density replaced (and no compare block): `ctbarig check` exit
+ * status and stderr. */
 static int check_density(const char *density, char **err) {
   char *rig = read_file(CANTILEVER), path[300], args[400];
   const char *at = rig ? strstr(rig, "density: 7.85e-6") : NULL;
@@ -114,6 +115,8 @@ static int check_density(const char *density, char **err) {
   const size_t n = strlen(rig) + 64;
   char *edited = malloc(n);
   snprintf(edited, n, "%.*sdensity: %s%s", (int)(at - rig), rig, density, at + strlen("density: 7.85e-6"));
+  char *compare = strstr(edited, "\ncompare:"); /* its reference paths are relative to rigs/ */
+  if (compare) compare[1] = '\0';
   snprintf(path, sizeof path, "%s/light.yaml", tmp);
   write_file(path, edited);
   snprintf(args, sizeof args, "check %s", path);

@@ -1,10 +1,12 @@
 /* compile_outputs.c: the rig file's `outputs:` (plots) and `compare:` (a reference the run
  * checks itself against) blocks -> Model.plot and Model.compare; defaults per test type. */
+#include <ctype.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "model/compile.h"
+#include "util/number.h"
 
 static void default_plot(Model *m, const char *name, const char *x, const char *y0, const char *y1) {
   if (m->nplot >= MODEL_MAX_PLOTS) return;
@@ -48,6 +50,14 @@ static int copy_name(Compiler *c, const SpecNode *node, char *out, size_t len) {
   return 0;
 }
 
+/* A name that is a file name on every system: [A-Za-z0-9_.-]+, not starting with '.'. */
+static int file_name_ok(const char *name) {
+  if (!name[0] || name[0] == '.') return 0;
+  for (const char *p = name; *p; p++)
+    if (!isalnum((unsigned char)*p) && *p != '_' && *p != '-' && *p != '.') return 0;
+  return 1;
+}
+
 static int compile_plots(Compiler *c, const SpecNode *outputs) {
   static const char *const keys[] = {"plots", "width", "height", NULL};
   static const char *const plot_keys[] = {"name", "x", "y", NULL};
@@ -77,6 +87,10 @@ static int compile_plots(Compiler *c, const SpecNode *outputs) {
     memset(p, 0, sizeof *p);
     const char *name;
     if (spec_check_keys(c->spec, item, "plot", plot_keys, c->err) || compile_name(c, item, list, i, &name)) return -1;
+    if (!file_name_ok(name))
+      return compile_fail_at(c, item, "name",
+                             "a plot's name is its file name (plots/NAME.png): letters, digits, '_', '-' and '.', "
+                             "not starting with '.'");
     snprintf(p->name, sizeof p->name, "%s", name);
     const SpecNode *x = spec_get(item, "x"), *y = spec_get(item, "y");
     if (!x || !y) return spec_fail(c->err, c->spec, item, "a plot needs 'x' (a channel) and 'y' (a channel or a list)");
@@ -134,12 +148,9 @@ static int compile_compare(Compiler *c, const SpecNode *cmp) {
   for (int i = 0; i < tol->n; i++) {
     const SpecNode *v = tol->items[i];
     if (copy_name(c, tol->keys[i], k->tol_name[i], sizeof k->tol_name[0])) return -1;
-    char *end;
-    const double val = v->kind == SPEC_SCALAR ? strtod(v->text, &end) : -1.0;
-    k->tol_relative[i] = v->kind == SPEC_SCALAR && *end == '%';
-    if (v->kind != SPEC_SCALAR || end == v->text || (*end && strcmp(end, "%") != 0) || !(val >= 0.0))
-      return spec_fail(c->err, c->spec, v, "a tolerance is a number >= 0 (absolute, the channel's unit) or a percentage (3%%)");
-    k->tol_value[i] = k->tol_relative[i] ? val / 100.0 : val;
+    if (v->kind != SPEC_SCALAR || number_parse_tolerance(v->text, &k->tol_value[i], &k->tol_relative[i]))
+      return spec_fail(c->err, c->spec, v,
+                       "a tolerance is a finite number > 0 (absolute, the channel's unit) or a percentage (3%%)");
     k->ntol++;
   }
   k->enabled = 1;
