@@ -423,10 +423,11 @@ static int read_alignment(Compiler *c, const SpecNode *item, Ctba *t) {
 #define TYRE_MIN_RADIUS 0.15 /* m: a smaller tyre radius was most likely typed in metres */
 
 /* `tyre: {radius, vertical_stiffness, lateral_stiffness, longitudinal_stiffness}`: the contact
- * patch is the point `radius` below the wheel centre in the wheel's plane; the rig's pad holds
- * a pad body there, tied to the knuckle by a bush with the tyre's rates (vertical along world z,
- * lateral along y, longitudinal along x; rotations and unrated directions as good as rigid).
- * Generic bodies, points and a bush: nothing after the compiler knows it is a tyre. */
+ * patch is the point `radius` below the wheel centre in the wheel's plane (a point on the
+ * knuckle, where patch loads act); the rig's pad holds a pad body tied to the knuckle by a bush
+ * with the tyre's rates (vertical along world z, lateral along y, longitudinal along x;
+ * rotations and unrated directions as good as rigid). Generic bodies, points and a bush:
+ * nothing after the compiler knows it is a tyre. */
 static int make_tyre(Compiler *c, const Ctba *t, int side) {
   const SpecNode *n = t->tyre;
   if (!n) return 0;
@@ -448,14 +449,18 @@ static int make_tyre(Compiler *c, const Ctba *t, int side) {
   char name[MODEL_NAME + 32];
   snprintf(name, sizeof name, "%s.contact_patch_%s", t->name, side_tag[side]);
   w->patch_point = compile_push_point(c, name, t->knuckle[side], patch);
-  ModelBody *pad = compile_push_body(c); /* a free body at the patch, world axes */
+  /* The pad body and the tyre's bush sit at the wheel centre's height: the contact force of a
+   * rolling wheel passes under its centre whatever the arm's pitch, where a point fixed to the
+   * knuckle at the patch would swing with the arm (a braked wheel: 12 % softer in roll on the
+   * compact axle). The pad's travel is the patch's. */
+  ModelBody *pad = compile_push_body(c); /* a free body, world axes */
   snprintf(pad->name, sizeof pad->name, "%s.pad_%s", t->name, side_tag[side]);
   pad->mass = PAD_MASS;
   for (int k = 0; k < 3; k++) pad->inertia[k] = PAD_INERTIA;
-  v3_copy(pad->pose0.p, patch);
+  v3_copy(pad->pose0.p, wc);
   const int pad_id = c->m->nbody - 1;
   snprintf(name, sizeof name, "%s.pad_%s", t->name, side_tag[side]);
-  w->pad_point = compile_push_point(c, name, pad_id, patch);
+  w->pad_point = compile_push_point(c, name, pad_id, wc);
   ModelForce *f = push_force(c, t, "tyre", side, FORCE_BUSH, t->knuckle[side], pad_id);
   Bush *b = &f->bush;
   b->body_a = t->knuckle[side];
@@ -463,10 +468,10 @@ static int make_tyre(Compiler *c, const Ctba *t, int side) {
   const double rates[6] = {kx > 0 ? kx / MM : TYRE_RIGID, ky > 0 ? ky / MM : TYRE_RIGID, kz / MM,
                            TYRE_RIGID_ROT, TYRE_RIGID_ROT, TYRE_RIGID_ROT};
   for (int k = 0; k < 6; k++) b->law[k] = (Law){.tabular = 0, .k = rates[k]};
-  /* bush axes: world axes at the design position (the knuckle and the pad are unrotated) */
+  /* bush axes: world axes at the wheel centre (the knuckle and the pad are unrotated) */
   pose_identity(&b->frame_a);
   pose_identity(&b->frame_b);
-  local(c, t->knuckle[side], patch, b->frame_a.p);
+  local(c, t->knuckle[side], wc, b->frame_a.p);
   return 0;
 }
 
