@@ -196,11 +196,51 @@ static void test_tyre(void) {
   model_free(m);
 }
 
+#define SIMPLE CTBARIG_SOURCE_DIR "/tests/data/ctba/simple.yaml"
+
+/* The K&C metrics on the simplified CTBA (pivot, beam end and wheel centre of each arm in one
+ * horizontal plane, spherical pivots, no gravity), whose answers are geometry:
+ *  - in roll each arm turns about its pivot and the knuckle rolls by the roll camber
+ *    -(x_p - x_b)/x_p, which moves a patch R below the centre sideways by R (x_p - x_b)/x_p per
+ *    radian: the kinematic roll centre is h = R (x_p - x_b) / x_p above the ground;
+ *  - in parallel travel the arms turn about the pivots: the side-view swing arm of the patch is
+ *    the line patch -> pivot, tan(theta) = R / x_p; anti-lift = 100 share tan(theta) L / h_cg;
+ *    the wheel centre moves straight up (recession 0, anti-squat 0). */
+static void test_kc_metrics_closed_form(void) {
+  const double R = 0.3, xp = 0.45, xb = 0.15, L = 2.55, h = 0.54, share = 0.3;
+  static const char *const roll_sets[] = {"model.ctba.tyre={radius: 300, vertical_stiffness: 250}", "test.amplitude=1"};
+  Model *m = rig_compile(SIMPLE, roll_sets, 2);
+  Channels ch;
+  KpiSet kpi = {0};
+  ScenarioResult res;
+  CHECK(m && rig_run(m, &ch, &kpi, &res));
+  const double rc = rig_kpi(&kpi, "roll_centre_height_kinematic_mm");
+  printf("roll centre, kinematic: %.6g mm, closed form R (x_p - x_b) / x_p = %.6g mm\n", rc, 1e3 * R * (xp - xb) / xp);
+  CHECK_REL(rc, 1e3 * R * (xp - xb) / xp, 2e-3);
+  channels_free(&ch);
+  model_free(m);
+  static const char *const ride_sets[] = {"model.ctba.tyre={radius: 300, vertical_stiffness: 250}", "test.amplitude=1",
+                                          "test.travel=parallel",
+                                          "vehicle={wheelbase: 2550, cg_height: 540, rear_brake_share: 0.3}"};
+  m = rig_compile(SIMPLE, ride_sets, 4);
+  memset(&kpi, 0, sizeof kpi);
+  CHECK(m && rig_run(m, &ch, &kpi, &res));
+  const double al = rig_kpi(&kpi, "anti_lift_pct"), want = 100 * share * (R / xp) * L / h;
+  printf("anti-lift: %.6g %%, side-view swing arm 100 share (R / x_p) L / h = %.6g %%; anti-squat %.3g %%, recession %.3g mm/mm\n",
+         al, want, rig_kpi(&kpi, "anti_squat_pct"), rig_kpi(&kpi, "wheel_recession_mm_per_mm"));
+  CHECK_REL(al, want, 2e-3);
+  CHECK_NEAR(rig_kpi(&kpi, "anti_squat_pct"), 0.0, 0.05);
+  CHECK_NEAR(rig_kpi(&kpi, "wheel_recession_mm_per_mm"), 0.0, 1e-4);
+  channels_free(&ch);
+  model_free(m);
+}
+
 int main(void) {
   snprintf(tmp, sizeof tmp, "/tmp/ctbarig_test_own_axle_XXXXXX");
   if (!mkdtemp(tmp)) return 1;
   test_alignment();
   test_tyre();
+  test_kc_metrics_closed_form();
   test_property_files();
   test_sanity_hints();
   char cmd[300];

@@ -57,6 +57,13 @@ int wheel_channels_add(const Model *m, Channels *ch, WheelChannels *wc) {
   }
   wc->twist0 = ch->nchan;
   for (int b = 0; b < m->nbeam; b++) add(ch, short_name(m->beam[b].name), "_twist", "deg", RAD2DEG);
+  wc->patch0 = -1;
+  if (m->wheel[0].patch_point >= 0 && m->wheel[1].patch_point >= 0) {
+    static const char *const names[6] = {"contact_patch_x_L", "contact_patch_y_L", "contact_patch_z_L",
+                                         "contact_patch_x_R", "contact_patch_y_R", "contact_patch_z_R"};
+    wc->patch0 = ch->nchan;
+    for (int k = 0; k < 6; k++) channels_add(ch, names[k], "mm", 1e3);
+  }
   if (ch->nchan > CHANNELS_MAX - 1) return -1;
   const double *l = m->point[m->wheel[0].centre].world0, *r = m->point[m->wheel[1].centre].world0;
   wc->track = l[1] - r[1];
@@ -149,8 +156,20 @@ static void fill_twists(const Model *m, const SimData *d, const WheelChannels *w
   }
 }
 
+/* The contact patches (points on the knuckles) from their design positions. */
+static void fill_patches(const Model *m, const SimData *d, const WheelChannels *wc, double *row) {
+  if (wc->patch0 < 0) return;
+  for (int w = 0; w < 2; w++) {
+    double p[3];
+    const int id = m->wheel[w].patch_point;
+    sim_point(m, d, id, p);
+    for (int k = 0; k < 3; k++) row[wc->patch0 + 3 * w + k] = p[k] - m->point[id].world0[k];
+  }
+}
+
 void wheel_channels_fill(const Model *m, const SimData *d, const WheelChannels *wc, double *row) {
   fill_wheels(m, d, wc, row + wc->first);
   fill_forces(m, d, wc, row);
   fill_twists(m, d, wc, row);
+  fill_patches(m, d, wc, row);
 }

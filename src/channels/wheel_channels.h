@@ -3,7 +3,8 @@
  *
  * Channels (appended from column `first` on): wheel-centre z and x (left, right), roll
  * angle, actuator forces, roll torque, trailing-arm axial forces, toe, camber, track change;
- * then per force element its force(s), length and velocity; then every beam's twist.
+ * then per force element its force(s), length and velocity; then every beam's twist; then,
+ * for wheels with a contact patch (a tyre), the patch's x, y, z displacement from the design.
  * Conventions (DESIGN.md, ISO 8855): roll angle phi = atan((zL - zR) / T), positive with the
  * left wheel up, T the design track; roll torque M = (FL - FR) T / 2 from the upward actuator
  * forces on the wheels; trailing-arm axial force positive in tension (the pivot bush pulls
@@ -23,6 +24,7 @@ typedef struct {
   int first;           /* column of WC_ZL */
   int force0;          /* first force-element column */
   int twist0;          /* first beam-twist column */
+  int patch0;          /* first contact-patch column (x, y, z left, then right), or -1 */
   double track;        /* m, design */
 } WheelChannels;
 

@@ -220,7 +220,7 @@ static int compile_supports(Compiler *c, const SpecNode *model) {
 
 Model *model_compile(const Spec *spec, SpecError *err) {
   static const char *const root_keys[] = {"rig", "description", "model", "set", "test",
-                                          "outputs", "compare", "render", NULL};
+                                          "vehicle", "outputs", "compare", "render", NULL};
   static const char *const model_keys[] = {"materials", "sections", "profiles", "beams",
                                            "torsion_beams", "supports", "ctba", NULL};
   Compiler c = {spec, err, calloc(1, sizeof(Model)), 0, 0, NULL, NULL, 0, 0, 0, 0, 0, NULL, 0, NULL};
@@ -239,7 +239,7 @@ Model *model_compile(const Spec *spec, SpecError *err) {
     rc = spec_check_keys(spec, model, "model", model_keys, err) || compile_library(&c, model) ||
          compile_profiles(&c, model) || compile_beams(&c, model) || compile_torsion_beams(&c, model) ||
          compile_ctba(&c, model) || compile_no_beams(&c, model) || compile_supports(&c, model) || compile_test(&c, root) || compile_mass_check(&c) ||
-         compile_outputs(&c, root) || compile_render(&c, root);
+         compile_vehicle(&c, root) || compile_outputs(&c, root) || compile_render(&c, root);
   free(c.mat);
   free(c.sec);
   free(c.src);

@@ -101,6 +101,7 @@ int compile_ctba(Compiler *c, const SpecNode *model);
 void compile_rig_path(const Compiler *c, const SpecNode *node, char *out, size_t len);
 /* The rig file's `outputs:` and `compare:` blocks (after the test: defaults depend on it). */
 int compile_outputs(Compiler *c, const SpecNode *root);
+int compile_vehicle(Compiler *c, const SpecNode *root);
 int compile_test(Compiler *c, const SpecNode *root);
 /* The masses and inertias against the test's step (after compile_test). */
 int compile_mass_check(Compiler *c);

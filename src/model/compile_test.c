@@ -237,3 +237,27 @@ int compile_test(Compiler *c, const SpecNode *root) {
   }
   return compile_static_load(c, test);
 }
+
+/* `vehicle: {wheelbase, cg_height, rear_brake_share}`: what the anti-lift and anti-squat of a
+ * K&C report need of the car around the axle (optional; without it those KPIs are absent). */
+int compile_vehicle(Compiler *c, const SpecNode *root) {
+  const SpecNode *v = spec_get(root, "vehicle");
+  if (!v) return 0;
+  static const char *const keys[] = {"wheelbase", "cg_height", "rear_brake_share", NULL};
+  ModelVehicle *veh = &c->m->vehicle;
+  if (spec_check_keys(c->spec, v, "vehicle", keys, c->err) ||
+      compile_positive(c, v, "wheelbase", 1, 0, &veh->wheelbase) ||
+      compile_positive(c, v, "cg_height", 1, 0, &veh->cg_height) ||
+      compile_positive(c, v, "rear_brake_share", 1, 1, &veh->rear_brake_share))
+    return -1;
+  if (veh->rear_brake_share > 1.0)
+    return compile_fail_at(c, v, "rear_brake_share", "rear_brake_share is the rear axle's fraction of the braking force, 0..1");
+  if (veh->wheelbase < 1500.0 || veh->wheelbase > 5000.0)
+    return compile_fail_at(c, v, "wheelbase", "a wheelbase of 1500 to 5000 mm (rig files are in mm)");
+  if (veh->cg_height < 150.0 || veh->cg_height > 2000.0)
+    return compile_fail_at(c, v, "cg_height", "a centre-of-gravity height of 150 to 2000 mm (rig files are in mm)");
+  veh->wheelbase *= MM;
+  veh->cg_height *= MM;
+  veh->present = 1;
+  return 0;
+}

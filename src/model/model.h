@@ -181,6 +181,14 @@ typedef struct {
   double tol_value[MODEL_MAX_CHECKS];
 } ModelCompare;
 
+/* The car around the axle, for the K&C metrics that need it (anti-lift, anti-squat). */
+typedef struct {
+  int present;
+  double wheelbase;        /* m */
+  double cg_height;        /* m, above the ground */
+  double rear_brake_share; /* 0..1: the rear axle's fraction of the braking force */
+} ModelVehicle;
+
 /* One plot of the rig file's `outputs: plots:` (or a default of the test type). */
 #define MODEL_MAX_PLOTS 16
 #define MODEL_MAX_PLOT_Y 6
@@ -238,6 +246,7 @@ typedef struct {
   int nactuator;
   ModelActuator actuator[2];
   ModelTest test;
+  ModelVehicle vehicle;
   int nplot;             /* the plots every run writes (the rig's, or its test type's defaults) */
   ModelPlot plot[MODEL_MAX_PLOTS];
   int plot_width, plot_height; /* px */

@@ -131,7 +131,7 @@ int scenario_static_load(const Model *m, SimData *d, const ScenarioHooks *hooks,
   const ModelTest *t = &m->test;
   memset(result, 0, sizeof *result);
   add_channels(ch);
-  WheelChannels wc = {0, 0, 0, 0.0}; /* a model with wheels (a CTBA on its pads): what the K&C rig measures */
+  WheelChannels wc = {0}; /* a model with wheels (a CTBA on its pads): what the K&C rig measures */
   if (m->nwheel == 2 && wheel_channels_add(m, ch, &wc)) {
     snprintf(err, errlen, "static_load: more than %d channels", CHANNELS_MAX);
     return -1;

@@ -21,6 +21,7 @@
 
 #include "channels/wheel_channels.h"
 #include "scenario/scenario.h"
+#include "scenario/kc_metrics.h"
 #include "util/fit.h"
 
 #define RAD2DEG (180.0 / M_PI)
@@ -116,6 +117,7 @@ static void kpis(const Model *m, const Channels *ch, const WheelChannels *lay, c
     kpi_set(kpi, "ride_steer_deg_per_mm", "deg/mm", slope(ch, pick_ride_steer));
     kpi_set(kpi, "ride_camber_deg_per_mm", "deg/mm", slope(ch, pick_ride_camber));
   }
+  kc_metrics(m, ch, kpi);
   kpi_set(kpi, "trailing_arm_axial_force_p2p_N", "N", peak_to_peak(ch, W(TAL)));
   kpi_set(kpi, "trailing_arm_axial_force_p2p_R_N", "N", peak_to_peak(ch, W(TAR)));
   if (res->has_compliance) {
