@@ -266,7 +266,7 @@ static void log_model(FILE *log, const Model *m) {
     fprintf(log, "test: modes, the first %d natural frequencies of the linearised model\n", m->test.modes);
   else if (m->test.type == TEST_WHEEL_TRAVEL)
     fprintf(log, "test: wheel_travel, %s, %s input, amplitude %.6g mm, period %.6g s, %s, step %.6g s\n",
-            m->test.travel == TRAVEL_OPPOSITE ? "opposite" : "parallel",
+            m->test.travel == TRAVEL_OPPOSITE ? "opposite" : m->test.travel == TRAVEL_PARALLEL ? "parallel" : "single",
             m->test.input == INPUT_SINE ? "sine" : m->test.input == INPUT_RAMP ? "ramp" : "table",
             m->test.amplitude * 1e3, m->test.period,
             m->test.dynamic ? "dynamic" : "quasi-static", m->test.step);

@@ -235,12 +235,35 @@ static void test_kc_metrics_closed_form(void) {
   model_free(m);
 }
 
+/* Single-wheel travel of a linear axle is half parallel and half opposite travel: the moving
+ * wheel's rate is (k_parallel + k_opposite) / 2 and the other pad's load changes by
+ * (k_parallel - k_opposite) / 2 per mm, k_opposite = 2 K_roll / T^2 per wheel; both rates from
+ * the 12 x 12 compliance matrix of the same run (an independent linearisation). */
+static void test_single_wheel(void) {
+  static const char *const sets[] = {"test.travel=single"};
+  Model *m = rig_compile(SIMPLE, sets, 1);
+  Channels ch;
+  KpiSet kpi = {0};
+  ScenarioResult res;
+  CHECK(m && rig_run(m, &ch, &kpi, &res));
+  const double T = 1.1, K_roll = rig_kpi(&kpi, "roll_rate_compliance_Nm_per_deg") * 180.0 / M_PI; /* N m/rad */
+  const double k_par = rig_kpi(&kpi, "wheel_rate_compliance_N_per_mm"), k_opp = 2.0 * K_roll / (T * T) * 1e-3;
+  const double rate = rig_kpi(&kpi, "single_wheel_rate_N_per_mm"), coupling = rig_kpi(&kpi, "single_wheel_coupling_N_per_mm");
+  printf("single wheel: rate %.6g N/mm (superposition %.6g), coupling %.6g N/mm (superposition %.6g)\n", rate,
+         0.5 * (k_par + k_opp), coupling, 0.5 * (k_par - k_opp));
+  CHECK_REL(rate, 0.5 * (k_par + k_opp), 1e-3);
+  CHECK_REL(coupling, 0.5 * (k_par - k_opp), 1e-3);
+  channels_free(&ch);
+  model_free(m);
+}
+
 int main(void) {
   snprintf(tmp, sizeof tmp, "/tmp/ctbarig_test_own_axle_XXXXXX");
   if (!mkdtemp(tmp)) return 1;
   test_alignment();
   test_tyre();
   test_kc_metrics_closed_form();
+  test_single_wheel();
   test_property_files();
   test_sanity_hints();
   char cmd[300];

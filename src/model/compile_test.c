@@ -153,7 +153,7 @@ static int compile_wheel_travel(Compiler *c, const SpecNode *test) {
   static const char *const keys[] = {"type", "travel", "amplitude", "input", "table", "points", "period",
                                      "frequency", "output_step", "step", "settle", "gravity",
                                      "actuator_stiffness", NULL};
-  static const char *const travels[] = {"opposite", "parallel", NULL};
+  static const char *const travels[] = {"opposite", "parallel", "single", NULL};
   static const char *const inputs[] = {"sine", "ramp", "table", NULL};
   Model *m = c->m;
   ModelTest *t = &m->test;

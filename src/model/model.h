@@ -128,7 +128,7 @@ typedef struct {
 } ModelLoad;
 
 typedef enum { TEST_STATIC_LOAD, TEST_MODES, TEST_WHEEL_TRAVEL } TestType;
-typedef enum { TRAVEL_OPPOSITE, TRAVEL_PARALLEL } TravelMode;
+typedef enum { TRAVEL_OPPOSITE, TRAVEL_PARALLEL, TRAVEL_SINGLE } TravelMode;
 typedef enum { INPUT_SINE, INPUT_RAMP, INPUT_TABLE } InputShape;
 typedef enum { SOLVER_IMPLICIT, SOLVER_EXPLICIT } SolverMethod;
 
@@ -267,6 +267,9 @@ int model_find_body(const Model *m, const char *name);
 /* The wheel travel input u (m) at fraction s of the test's period: sine (0, +A, 0, -A, 0), ramp
  * (the same path at constant speed) or the test's table. */
 double model_test_input(const ModelTest *t, double s);
+/* How wheel w (0 left, 1 right) follows the input u: +1, or for the right wheel -1 (opposite),
+ * +1 (parallel) or 0 (single: the right pad holds its height). */
+double model_travel_sign(const ModelTest *t, int w);
 
 /* Point id by name ("axle.wheel_centre_L"), or -1. */
 int model_find_point(const Model *m, const char *name);

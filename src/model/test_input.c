@@ -3,6 +3,11 @@
 
 #include "model/model.h"
 
+double model_travel_sign(const ModelTest *t, int w) {
+  if (w == 0) return 1.0;
+  return t->travel == TRAVEL_OPPOSITE ? -1.0 : t->travel == TRAVEL_PARALLEL ? 1.0 : 0.0;
+}
+
 double model_test_input(const ModelTest *t, double s) {
   const double A = t->amplitude;
   switch (t->input) {

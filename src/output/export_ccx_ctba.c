@@ -168,7 +168,11 @@ int export_ccx_ctba_job(const Model *m, double mesh_size, int nlgeom, CcxCtbaExp
   }
   x->test = m->test;
   x->track = x->design_centre[0][1] - x->design_centre[1][1];
-  const double sign = m->test.travel == TRAVEL_OPPOSITE ? -1.0 : 1.0;
+  if (m->test.travel == TRAVEL_SINGLE) {
+    snprintf(err, errlen, "export-ccx: the whole-axle deck has the opposite and parallel travel cases, not single");
+    return -1;
+  }
+  const double sign = model_travel_sign(&m->test, 1);
   for (int k = 0; k < m->test.points; k++) {
     const double u = point_input(&m->test, k);
     if (step_of(x, u) >= 0) continue;

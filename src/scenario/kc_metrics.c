@@ -52,5 +52,5 @@ static void ride_metrics(const Model *m, const Channels *ch, KpiSet *kpi) {
 void kc_metrics(const Model *m, const Channels *ch, KpiSet *kpi) {
   if (m->nwheel != 2 || ch->rows < 2) return;
   if (m->test.travel == TRAVEL_OPPOSITE) roll_metrics(m, ch, kpi);
-  else ride_metrics(m, ch, kpi);
+  else if (m->test.travel == TRAVEL_PARALLEL) ride_metrics(m, ch, kpi);
 }

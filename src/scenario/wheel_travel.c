@@ -42,9 +42,8 @@ static double smoothstep(double x) {
 }
 
 static void set_targets(const Model *m, SimData *d, double u) {
-  const double sign = m->test.travel == TRAVEL_OPPOSITE ? -1.0 : 1.0;
-  d->target[0] = m->point[m->actuator[0].point].world0[2] + u; /* each pad's point: a wheel centre or a tyre's patch */
-  d->target[1] = m->point[m->actuator[1].point].world0[2] + sign * u;
+  for (int a = 0; a < 2; a++) /* each pad's point: a wheel centre or a tyre's patch */
+    d->target[a] = m->point[m->actuator[a].point].world0[2] + model_travel_sign(&m->test, a) * u;
 }
 
 static void apply_gravity(const Model *m, SimData *d) {
@@ -98,6 +97,25 @@ static int pick_ride_camber(const double *r, double *x, double *y) {
   return 1;
 }
 
+/* Single-wheel travel: over the left wheel centre's travel, its own load, the right pad's load
+ * (the beam's coupling), the left toe and camber. */
+static int pick_single_rate(const double *r, double *x, double *y) {
+  *x = r[W(ZL)] * 1e3, *y = r[W(FL)];
+  return 1;
+}
+static int pick_single_coupling(const double *r, double *x, double *y) {
+  *x = r[W(ZL)] * 1e3, *y = r[W(FR)];
+  return 1;
+}
+static int pick_single_steer(const double *r, double *x, double *y) {
+  *x = r[W(ZL)] * 1e3, *y = r[W(TOEL)] * RAD2DEG;
+  return 1;
+}
+static int pick_single_camber(const double *r, double *x, double *y) {
+  *x = r[W(ZL)] * 1e3, *y = r[W(CAMBERL)] * RAD2DEG;
+  return 1;
+}
+
 static double peak_to_peak(const Channels *ch, int col) {
   double lo = INFINITY, hi = -INFINITY;
   for (size_t r = 0; r < ch->rows; r++) {
@@ -112,6 +130,11 @@ static void kpis(const Model *m, const Channels *ch, const WheelChannels *lay, c
     kpi_set(kpi, "roll_stiffness_Nm_per_deg", "N m/deg", slope(ch, pick_roll_torque));
     kpi_set(kpi, "roll_steer_deg_per_deg", "deg/deg", slope(ch, pick_roll_steer));
     kpi_set(kpi, "roll_camber_deg_per_deg", "deg/deg", slope(ch, pick_roll_camber));
+  } else if (m->test.travel == TRAVEL_SINGLE) { /* the left wheel moves, the right pad holds */
+    kpi_set(kpi, "single_wheel_rate_N_per_mm", "N/mm", slope(ch, pick_single_rate));
+    kpi_set(kpi, "single_wheel_coupling_N_per_mm", "N/mm", slope(ch, pick_single_coupling));
+    kpi_set(kpi, "single_wheel_steer_deg_per_mm", "deg/mm", slope(ch, pick_single_steer));
+    kpi_set(kpi, "single_wheel_camber_deg_per_mm", "deg/mm", slope(ch, pick_single_camber));
   } else {
     kpi_set(kpi, "wheel_rate_N_per_mm", "N/mm", slope(ch, pick_wheel_rate));
     kpi_set(kpi, "ride_steer_deg_per_mm", "deg/mm", slope(ch, pick_ride_steer));
