@@ -257,6 +257,71 @@ static void test_single_wheel(void) {
   model_free(m);
 }
 
+#define COMPACT(r) CTBARIG_SOURCE_DIR "/rigs/compact_" r ".yaml"
+
+/* The final row's value of channel `name` (SI) of a static-load run of `rig` without gravity
+ * and preload (the design position is then the unloaded equilibrium), load scaled by `scale`. */
+typedef struct {
+  double dx, dy, toe, camber;
+} Response;
+
+static Response static_response(const char *rig, double toe0, double camber0) {
+  static const char *const sets[] = {"test.gravity=[0,0,0]", "model.ctba.spring.preload=0"};
+  Model *m = rig_compile(rig, sets, 2);
+  Channels ch;
+  KpiSet kpi = {0};
+  ScenarioResult res;
+  Response r = {NAN, NAN, NAN, NAN};
+  if (!m || !rig_run(m, &ch, &kpi, &res)) {
+    CHECK(0);
+    model_free(m);
+    return r;
+  }
+  const size_t last = ch.rows - 1;
+  r.dx = rig_channel(&ch, last, "tip_dx"), r.dy = rig_channel(&ch, last, "tip_dy");
+  r.toe = rig_channel(&ch, last, "toe_L") - toe0, r.camber = rig_channel(&ch, last, "camber_L") - camber0;
+  channels_free(&ch);
+  model_free(m);
+  return r;
+}
+
+/* Every compliance KPI of the 12 x 12 matrix (pads held through the tyres, loads at the
+ * patches) against the force test that measures it, on the compact axle (static toe and camber,
+ * tyres) without gravity and preload: the same model two independent ways, a linearisation and
+ * a loaded static equilibrium. */
+static void test_compliance_agreement(void) {
+  static const char *const sets[] = {"test.gravity=[0,0,0]", "model.ctba.spring.preload=0", "test.amplitude=1"};
+  Model *m = rig_compile(COMPACT("opposite_wheel_travel"), sets, 3);
+  Channels ch;
+  KpiSet k = {0};
+  ScenarioResult res;
+  CHECK(m && rig_run(m, &ch, &k, &res));
+  channels_free(&ch);
+  model_free(m);
+  const double D = 180.0 / M_PI, toe0 = 0.15 / D, cam0 = -1.2 / D;
+  const Response lat = static_response(COMPACT("lateral_load"), toe0, cam0);
+  const Response opp = static_response(COMPACT("lateral_opposite_load"), toe0, cam0);
+  const Response brk = static_response(COMPACT("braking_load"), toe0, cam0);
+  const Response trc = static_response(COMPACT("traction_load"), toe0, cam0);
+  const Response ali = static_response(COMPACT("aligning_torque"), toe0, cam0);
+  const struct { const char *kpi; double test; } pairs[] = {
+      {"lateral_force_steer_deg_per_kN", D * lat.toe},
+      {"lateral_force_camber_deg_per_kN", D * lat.camber},
+      {"lateral_stiffness_N_per_mm", 1.0 / lat.dy},              /* 1 kN over m -> N/mm */
+      {"lateral_force_steer_opposite_deg_per_kN", D * opp.toe},
+      {"braking_force_steer_deg_per_kN", D * brk.toe},
+      {"longitudinal_compliance_mm_per_kN", 1e3 * trc.dx},
+      {"traction_force_steer_deg_per_kN", D * trc.toe},
+      {"aligning_torque_steer_deg_per_kNm", 10.0 * D * ali.toe}, /* the rig's 100 N m */
+  };
+  for (size_t i = 0; i < sizeof pairs / sizeof pairs[0]; i++) {
+    const double matrix = rig_kpi(&k, pairs[i].kpi);
+    printf("compliance %-42s matrix %10.6g, force test %10.6g (%+.2f %%)\n", pairs[i].kpi, matrix, pairs[i].test,
+           100 * (pairs[i].test / matrix - 1));
+    CHECK_REL(pairs[i].test, matrix, 1e-2);
+  }
+}
+
 int main(void) {
   snprintf(tmp, sizeof tmp, "/tmp/ctbarig_test_own_axle_XXXXXX");
   if (!mkdtemp(tmp)) return 1;
@@ -264,6 +329,7 @@ int main(void) {
   test_tyre();
   test_kc_metrics_closed_form();
   test_single_wheel();
+  test_compliance_agreement();
   test_property_files();
   test_sanity_hints();
   char cmd[300];

@@ -468,6 +468,7 @@ static int make_tyre(Compiler *c, const Ctba *t, int side) {
   const double rates[6] = {kx > 0 ? kx / MM : TYRE_RIGID, ky > 0 ? ky / MM : TYRE_RIGID, kz / MM,
                            TYRE_RIGID_ROT, TYRE_RIGID_ROT, TYRE_RIGID_ROT};
   for (int k = 0; k < 6; k++) b->law[k] = (Law){.tabular = 0, .k = rates[k]};
+  w->pad_compliance = 1.0 / rates[2];
   /* bush axes: world axes at the wheel centre (the knuckle and the pad are unrotated) */
   pose_identity(&b->frame_a);
   pose_identity(&b->frame_b);

@@ -68,6 +68,8 @@ typedef struct {
   int pad_point;         /* point id the rig's pad holds: the wheel centre, or the contact patch
                           * of a tyre (a point on a pad body tied to the wheel by the tyre's bush) */
   int patch_point;       /* point id of the contact patch on the wheel's carrier, or -1 */
+  double pad_compliance; /* m/N: vertical compliance between the pad and the wheel centre (a
+                          * tyre's 1/k_z; 0 when the pad holds the centre itself) */
 } ModelWheel;
 
 /* An actuator of the rig: one row holding the height (world z) of a point at the

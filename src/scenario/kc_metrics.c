@@ -4,7 +4,11 @@
  * reported. */
 #include "scenario/kc_metrics.h"
 
+#include <math.h>
+#include <string.h>
+
 #include "util/fit.h"
+#include "util/vec.h"
 
 /* The mean of the left and right channel (SI) in row r. */
 static double mean_lr(const Channels *ch, size_t r, int left, int right) {
@@ -53,4 +57,94 @@ void kc_metrics(const Model *m, const Channels *ch, KpiSet *kpi) {
   if (m->nwheel != 2 || ch->rows < 2) return;
   if (m->test.travel == TRAVEL_OPPOSITE) roll_metrics(m, ch, kpi);
   else if (m->test.travel == TRAVEL_PARALLEL) ride_metrics(m, ch, kpi);
+}
+
+/* C with the pads holding their height: the wheel centres' z reacted by the pads through the
+ * compliance s between pad and centre (a tyre's), u_z + s R = 0:
+ * H = C - C[:, z] (C[z, z] + s I)^-1 C[z, :], z = {2, 8}. */
+static void hold_pads(const double C[12][12], const double s[2], double H[12][12]) {
+  const double a = C[2][2] + s[0], b = C[2][8], c = C[8][2], d = C[8][8] + s[1], det = a * d - b * c;
+  const double inv[2][2] = {{d / det, -b / det}, {-c / det, a / det}};
+  static const int z[2] = {2, 8};
+  for (int i = 0; i < 12; i++)
+    for (int j = 0; j < 12; j++) {
+      double sum = 0.0;
+      for (int p = 0; p < 2; p++)
+        for (int q = 0; q < 2; q++) sum += C[i][z[p]] * inv[p][q] * C[z[q]][j];
+      H[i][j] = C[i][j] - sum;
+    }
+}
+
+/* Displacement row `row` of H under the load vector f (12, SI). */
+static double respond(const double H[12][12], int row, const double f[12]) {
+  double s = 0.0;
+  for (int j = 0; j < 12; j++) s += H[row][j] * f[j];
+  return s;
+}
+
+/* A force F (world) on wheel w at the point r from its centre: the force and its moment r x F
+ * about the centre, added to f. */
+static void load_at(double f[12], int w, const double F[3], const double r[3]) {
+  double M[3];
+  v3_cross(M, r, F);
+  for (int k = 0; k < 3; k++) f[6 * w + k] += F[k], f[6 * w + 3 + k] += M[k];
+}
+
+enum { RX_L = 3, X_L = 0, Y_L = 1 };
+
+/* The left wheel's toe and camber change (rad) under the load f: its rotation vector from H,
+ * turning the design spin axis a by theta x a, and the channels' toe atan2(a_x, a_y) and
+ * camber atan2(-a_z, a_y) linearised there (with static toe and camber, a pitch of the knuckle
+ * changes toe too). */
+static void toe_camber_change(const Model *m, const double H[12][12], const double f[12], double *toe,
+                              double *camber) {
+  const double *a = m->wheel[0].spin_axis; /* the knuckle is unrotated at the design position */
+  const double th[3] = {respond(H, 3, f), respond(H, 4, f), respond(H, 5, f)};
+  double da[3];
+  v3_cross(da, th, a);
+  *toe = (a[1] * da[0] - a[0] * da[1]) / (a[0] * a[0] + a[1] * a[1]);
+  *camber = (a[2] * da[1] - a[1] * da[2]) / (a[2] * a[2] + a[1] * a[1]);
+}
+
+void kc_compliance_metrics(const Model *m, const double C[12][12], KpiSet *kpi) {
+  if (m->nwheel != 2) return;
+  double H[12][12];
+  const double series[2] = {m->wheel[0].pad_compliance, m->wheel[1].pad_compliance};
+  hold_pads(C, series, H);
+  /* the contact patches from the wheel centres (with camber a little outboard); without a tyre
+   * the loads act at the wheel centres */
+  double r[2][3] = {{0, 0, 0}, {0, 0, 0}};
+  for (int w = 0; w < 2; w++)
+    if (m->wheel[w].patch_point >= 0)
+      v3_sub(r[w], m->point[m->wheel[w].patch_point].world0, m->point[m->wheel[w].centre].world0);
+  static const double none[3] = {0, 0, 0};
+  const double kN = 1e3, D = 180.0 / M_PI;
+  double f[12] = {0}, toe, camber;
+  const double lat[3] = {0, kN, 0}, lat_r[3] = {0, -kN, 0};
+  load_at(f, 0, lat, r[0]), load_at(f, 1, lat, r[1]);
+  toe_camber_change(m, H, f, &toe, &camber);
+  kpi_set(kpi, "lateral_force_steer_deg_per_kN", "deg/kN", D * toe);
+  kpi_set(kpi, "lateral_force_camber_deg_per_kN", "deg/kN", D * camber);
+  /* the left patch's lateral motion: the centre's plus (theta x r)_y */
+  const double th_patch = respond(H, 5, f) * r[0][0] - respond(H, RX_L, f) * r[0][2];
+  kpi_set(kpi, "lateral_stiffness_N_per_mm", "N/mm", 1e-3 * kN / (respond(H, Y_L, f) + th_patch));
+  memset(f, 0, sizeof f);
+  load_at(f, 0, lat, r[0]), load_at(f, 1, lat_r, r[1]);
+  toe_camber_change(m, H, f, &toe, &camber);
+  kpi_set(kpi, "lateral_force_steer_opposite_deg_per_kN", "deg/kN", D * toe);
+  memset(f, 0, sizeof f);
+  const double fwd[3] = {kN, 0, 0}, back[3] = {-kN, 0, 0};
+  load_at(f, 0, fwd, none), load_at(f, 1, fwd, none);
+  kpi_set(kpi, "longitudinal_compliance_mm_per_kN", "mm/kN", 1e3 * respond(H, X_L, f));
+  kpi_set(kpi, "longitudinal_compliance_free_z_mm_per_kN", "mm/kN", 1e3 * respond((const double (*)[12])C, X_L, f));
+  toe_camber_change(m, H, f, &toe, &camber);
+  kpi_set(kpi, "traction_force_steer_deg_per_kN", "deg/kN", D * toe);
+  memset(f, 0, sizeof f);
+  load_at(f, 0, back, r[0]), load_at(f, 1, back, r[1]);
+  toe_camber_change(m, H, f, &toe, &camber);
+  kpi_set(kpi, "braking_force_steer_deg_per_kN", "deg/kN", D * toe);
+  memset(f, 0, sizeof f);
+  f[5] = f[11] = kN; /* 1 kN m about z at each wheel */
+  toe_camber_change(m, H, f, &toe, &camber);
+  kpi_set(kpi, "aligning_torque_steer_deg_per_kNm", "deg/(kN m)", D * toe);
 }

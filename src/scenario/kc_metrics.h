@@ -26,4 +26,24 @@
 
 void kc_metrics(const Model *m, const Channels *ch, KpiSet *kpi);
 
+/* The compliance metrics from the 12 x 12 wheel-centre compliance C (scenario.h; rows x, y, z,
+ * rx, ry, rz of the left then the right centre; columns fx .. mz likewise; SI), for the left
+ * wheel, with both wheels loaded alike (in phase) unless named otherwise, and as a K&C machine
+ * measures them: the pads holding their height (C condensed on the wheel centres' z, reacted
+ * through the pad-to-centre compliance: a tyre's vertical one, or none);
+ * loads at the contact patch (a tyre's radius R below the centre: the force plus its moment
+ * about the centre) where a K&C machine applies them:
+ *   lateral_force_steer_deg_per_kN, lateral_force_camber_deg_per_kN   lateral force at the patches
+ *   lateral_force_steer_opposite_deg_per_kN                           left +y, right -y
+ *   lateral_stiffness_N_per_mm           the left patch's lateral motion (the wheel's, plus R
+ *                                        times its roll; a tyre's own lateral compliance is not
+ *                                        in C and not included)
+ *   longitudinal_compliance_mm_per_kN    the wheel centre's x per kN of a force at the centre
+ *   longitudinal_compliance_free_z_mm_per_kN   the same with the pads free in z (C itself)
+ *   braking_force_steer_deg_per_kN       a rearward force at the patches (outboard brakes)
+ *   traction_force_steer_deg_per_kN      a forward force at the wheel centres
+ *   aligning_torque_steer_deg_per_kNm    a moment about z at each wheel (+z: steering left)
+ * Toe is positive toe-in (left: -rz, right: +rz), camber positive top outward (left: -rx). */
+void kc_compliance_metrics(const Model *m, const double C[12][12], KpiSet *kpi);
+
 #endif

@@ -149,6 +149,7 @@ static void kpis(const Model *m, const Channels *ch, const WheelChannels *lay, c
     kpi_set(kpi, "roll_rate_compliance_Nm_per_deg", "N m/deg", T * T / den / RAD2DEG);
     /* parallel: equal forces F at both centres lift each by (C33 + C39) F */
     kpi_set(kpi, "wheel_rate_compliance_N_per_mm", "N/mm", 1e-3 / (C[2][2] + C[2][8]));
+    kc_compliance_metrics(m, C, kpi);
   }
 }
 
