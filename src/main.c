@@ -271,7 +271,7 @@ static void log_model(FILE *log, const Model *m) {
     fprintf(log, "test: modes, the first %d natural frequencies of the linearised model\n", m->test.modes);
   else if (m->test.type == TEST_WHEEL_TRAVEL)
     fprintf(log, "test: wheel_travel, %s, %s input, amplitude %.6g mm, period %.6g s, %s, step %.6g s\n",
-            m->test.travel == TRAVEL_OPPOSITE ? "opposite" : "parallel",
+            m->test.travel == TRAVEL_OPPOSITE ? "opposite" : m->test.travel == TRAVEL_PARALLEL ? "parallel" : "single",
             m->test.input == INPUT_SINE ? "sine" : m->test.input == INPUT_RAMP ? "ramp" : "table",
             m->test.amplitude * 1e3, m->test.period,
             m->test.dynamic ? "dynamic" : "quasi-static", m->test.step);
@@ -767,13 +767,13 @@ static int command_run(const Args *a, Model *m) {
   if (plotted == PLOT_WRITE_FAILED) {
     wrote = 0;
     snprintf(werr, sizeof werr, "%s", err);
-  } else if (plotted) {
-    failed = 1; /* a plot the rig asked for cannot be drawn: not a good run */
+  } else if (plotted && result.settled) {
+    failed = 1; /* a plot the rig asked for cannot be drawn: not a good run (one that did not settle stays that) */
     info.status = "failed", info.message = err;
     fprintf(log, "FAILED: %s\n", err);
   }
   CmpReport *cmp = NULL;
-  if (wrote && !failed && m->compare.enabled && !a->no_compare) { /* the rig checks itself against its reference */
+  if (wrote && !failed && result.settled && m->compare.enabled && !a->no_compare) { /* the rig checks itself against its reference */
     cmp = calloc(1, sizeof *cmp);
     const int compared = cmp ? run_compare(m, rd.partial, &kpi, cmp, log, err, sizeof err) : -1;
     if (compared == CMP_WRITE_FAILED) {

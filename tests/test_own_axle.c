@@ -157,10 +157,179 @@ static void test_sanity_hints(void) {
                      "reference_pivot.bus:3:19: FILE_TYPE is 'bus': a .spr property file is wanted here");
 }
 
+/* Least-squares slope of channel y over channel x (pairs: left and right averaged). */
+static double slope_lr(const Channels *ch, const char *xl, const char *xr, const char *yl, const char *yr) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double n = (double)ch->rows;
+  for (size_t r = 0; r < ch->rows; r++) {
+    const double x = 0.5 * (rig_channel(ch, r, xl) + rig_channel(ch, r, xr));
+    const double y = 0.5 * (rig_channel(ch, r, yl) + rig_channel(ch, r, yr));
+    sx += x, sy += y, sxx += x * x, sxy += x * y;
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+/* A tyre: the pads hold its contact patch, so the pads' travel is the wheel centre's plus the
+ * tyre's deflection: without gravity and preload (the patch right below the centre) and over
+ * +-1 mm, the ride rate is the wheel rate in series with the tyre, 1/k_ride = 1/k_wheel + 1/k_t. */
+static void test_tyre(void) {
+  static const char *const sets[] = {"model.ctba.tyre={radius: 300, vertical_stiffness: 250}", "test.amplitude=1",
+                                     "test.travel=parallel", "test.gravity=[0,0,0]", "model.ctba.spring.preload=0"};
+  Model *m = rig_compile(OPPOSITE, sets, 5);
+  CHECK(m != NULL);
+  if (!m) return;
+  const int patch = m->wheel[0].patch_point, pad = m->wheel[0].pad_point;
+  CHECK(patch >= 0 && pad >= 0 && m->actuator[0].point == pad);
+  CHECK_NEAR(m->point[m->wheel[0].centre].world0[2] - m->point[patch].world0[2], 0.3, 1e-12); /* 300 mm below */
+  Channels ch;
+  KpiSet kpi = {0};
+  ScenarioResult res;
+  CHECK(rig_run(m, &ch, &kpi, &res));
+  const double wheel = slope_lr(&ch, "wheel_centre_z_L", "wheel_centre_z_R", "actuator_force_L", "actuator_force_R");
+  const double ride = slope_lr(&ch, "travel_input", "travel_input", "actuator_force_L", "actuator_force_R");
+  const double series = 1.0 / (1.0 / wheel + 1.0 / 250e3);
+  printf("tyre: wheel rate %.6g N/mm (compliance matrix %.6g), ride rate %.6g N/mm, series formula %.6g N/mm (%+.2e)\n",
+         wheel * 1e-3, rig_kpi(&kpi, "wheel_rate_compliance_N_per_mm"), ride * 1e-3, series * 1e-3, ride / series - 1);
+  CHECK_REL(ride, series, 1e-3);
+  CHECK_REL(wheel * 1e-3, rig_kpi(&kpi, "wheel_rate_compliance_N_per_mm"), 1e-3);
+  channels_free(&ch);
+  model_free(m);
+}
+
+#define SIMPLE CTBARIG_SOURCE_DIR "/tests/data/ctba/simple.yaml"
+
+/* The K&C metrics on the simplified CTBA (pivot, beam end and wheel centre of each arm in one
+ * horizontal plane, spherical pivots, no gravity), whose answers are geometry:
+ *  - in roll each arm turns about its pivot and the knuckle rolls by the roll camber
+ *    -(x_p - x_b)/x_p, which moves a patch R below the centre sideways by R (x_p - x_b)/x_p per
+ *    radian: the kinematic roll centre is h = R (x_p - x_b) / x_p above the ground;
+ *  - in parallel travel the arms turn about the pivots: the side-view swing arm of the patch is
+ *    the line patch -> pivot, tan(theta) = R / x_p; anti-lift = 100 share tan(theta) L / h_cg;
+ *    the wheel centre moves straight up (recession 0, anti-squat 0). */
+static void test_kc_metrics_closed_form(void) {
+  const double R = 0.3, xp = 0.45, xb = 0.15, L = 2.55, h = 0.54, share = 0.3;
+  static const char *const roll_sets[] = {"model.ctba.tyre={radius: 300, vertical_stiffness: 250}", "test.amplitude=1"};
+  Model *m = rig_compile(SIMPLE, roll_sets, 2);
+  Channels ch;
+  KpiSet kpi = {0};
+  ScenarioResult res;
+  CHECK(m && rig_run(m, &ch, &kpi, &res));
+  const double rc = rig_kpi(&kpi, "roll_centre_height_kinematic_mm");
+  printf("roll centre, kinematic: %.6g mm, closed form R (x_p - x_b) / x_p = %.6g mm\n", rc, 1e3 * R * (xp - xb) / xp);
+  CHECK_REL(rc, 1e3 * R * (xp - xb) / xp, 2e-3);
+  channels_free(&ch);
+  model_free(m);
+  static const char *const ride_sets[] = {"model.ctba.tyre={radius: 300, vertical_stiffness: 250}", "test.amplitude=1",
+                                          "test.travel=parallel",
+                                          "vehicle={wheelbase: 2550, cg_height: 540, rear_brake_share: 0.3}"};
+  m = rig_compile(SIMPLE, ride_sets, 4);
+  memset(&kpi, 0, sizeof kpi);
+  CHECK(m && rig_run(m, &ch, &kpi, &res));
+  const double al = rig_kpi(&kpi, "anti_lift_pct"), want = 100 * share * (R / xp) * L / h;
+  printf("anti-lift: %.6g %%, side-view swing arm 100 share (R / x_p) L / h = %.6g %%; anti-squat %.3g %%, recession %.3g mm/mm\n",
+         al, want, rig_kpi(&kpi, "anti_squat_pct"), rig_kpi(&kpi, "wheel_recession_mm_per_mm"));
+  CHECK_REL(al, want, 2e-3);
+  CHECK_NEAR(rig_kpi(&kpi, "anti_squat_pct"), 0.0, 0.05);
+  CHECK_NEAR(rig_kpi(&kpi, "wheel_recession_mm_per_mm"), 0.0, 1e-4);
+  channels_free(&ch);
+  model_free(m);
+}
+
+/* Single-wheel travel of a linear axle is half parallel and half opposite travel: the moving
+ * wheel's rate is (k_parallel + k_opposite) / 2 and the other pad's load changes by
+ * (k_parallel - k_opposite) / 2 per mm, k_opposite = 2 K_roll / T^2 per wheel; both rates from
+ * the 12 x 12 compliance matrix of the same run (an independent linearisation). */
+static void test_single_wheel(void) {
+  static const char *const sets[] = {"test.travel=single"};
+  Model *m = rig_compile(SIMPLE, sets, 1);
+  Channels ch;
+  KpiSet kpi = {0};
+  ScenarioResult res;
+  CHECK(m && rig_run(m, &ch, &kpi, &res));
+  const double T = 1.1, K_roll = rig_kpi(&kpi, "roll_rate_compliance_Nm_per_deg") * 180.0 / M_PI; /* N m/rad */
+  const double k_par = rig_kpi(&kpi, "wheel_rate_compliance_N_per_mm"), k_opp = 2.0 * K_roll / (T * T) * 1e-3;
+  const double rate = rig_kpi(&kpi, "single_wheel_rate_N_per_mm"), coupling = rig_kpi(&kpi, "single_wheel_coupling_N_per_mm");
+  printf("single wheel: rate %.6g N/mm (superposition %.6g), coupling %.6g N/mm (superposition %.6g)\n", rate,
+         0.5 * (k_par + k_opp), coupling, 0.5 * (k_par - k_opp));
+  CHECK_REL(rate, 0.5 * (k_par + k_opp), 1e-3);
+  CHECK_REL(coupling, 0.5 * (k_par - k_opp), 1e-3);
+  channels_free(&ch);
+  model_free(m);
+}
+
+#define COMPACT(r) CTBARIG_SOURCE_DIR "/rigs/compact_" r ".yaml"
+
+/* The final row's value of channel `name` (SI) of a static-load run of `rig` without gravity
+ * and preload (the design position is then the unloaded equilibrium), load scaled by `scale`. */
+typedef struct {
+  double dx, dy, toe, camber;
+} Response;
+
+static Response static_response(const char *rig, double toe0, double camber0) {
+  static const char *const sets[] = {"test.gravity=[0,0,0]", "model.ctba.spring.preload=0"};
+  Model *m = rig_compile(rig, sets, 2);
+  Channels ch;
+  KpiSet kpi = {0};
+  ScenarioResult res;
+  Response r = {NAN, NAN, NAN, NAN};
+  if (!m || !rig_run(m, &ch, &kpi, &res)) {
+    CHECK(0);
+    model_free(m);
+    return r;
+  }
+  const size_t last = ch.rows - 1;
+  r.dx = rig_channel(&ch, last, "tip_dx"), r.dy = rig_channel(&ch, last, "tip_dy");
+  r.toe = rig_channel(&ch, last, "toe_L") - toe0, r.camber = rig_channel(&ch, last, "camber_L") - camber0;
+  channels_free(&ch);
+  model_free(m);
+  return r;
+}
+
+/* Every compliance KPI of the 12 x 12 matrix (pads held through the tyres, loads at the
+ * patches) against the force test that measures it, on the compact axle (static toe and camber,
+ * tyres) without gravity and preload: the same model two independent ways, a linearisation and
+ * a loaded static equilibrium. */
+static void test_compliance_agreement(void) {
+  static const char *const sets[] = {"test.gravity=[0,0,0]", "model.ctba.spring.preload=0", "test.amplitude=1"};
+  Model *m = rig_compile(COMPACT("opposite_wheel_travel"), sets, 3);
+  Channels ch;
+  KpiSet k = {0};
+  ScenarioResult res;
+  CHECK(m && rig_run(m, &ch, &k, &res));
+  channels_free(&ch);
+  model_free(m);
+  const double D = 180.0 / M_PI, toe0 = 0.15 / D, cam0 = -1.2 / D;
+  const Response lat = static_response(COMPACT("lateral_load"), toe0, cam0);
+  const Response opp = static_response(COMPACT("lateral_opposite_load"), toe0, cam0);
+  const Response brk = static_response(COMPACT("braking_load"), toe0, cam0);
+  const Response trc = static_response(COMPACT("traction_load"), toe0, cam0);
+  const Response ali = static_response(COMPACT("aligning_torque"), toe0, cam0);
+  const struct { const char *kpi; double test; } pairs[] = {
+      {"lateral_force_steer_deg_per_kN", D * lat.toe},
+      {"lateral_force_camber_deg_per_kN", D * lat.camber},
+      {"lateral_stiffness_N_per_mm", 1.0 / lat.dy},              /* 1 kN over m -> N/mm */
+      {"lateral_force_steer_opposite_deg_per_kN", D * opp.toe},
+      {"braking_force_steer_deg_per_kN", D * brk.toe},
+      {"longitudinal_compliance_mm_per_kN", 1e3 * trc.dx},
+      {"traction_force_steer_deg_per_kN", D * trc.toe},
+      {"aligning_torque_steer_deg_per_kNm", 10.0 * D * ali.toe}, /* the rig's 100 N m */
+  };
+  for (size_t i = 0; i < sizeof pairs / sizeof pairs[0]; i++) {
+    const double matrix = rig_kpi(&k, pairs[i].kpi);
+    printf("compliance %-42s matrix %10.6g, force test %10.6g (%+.2f %%)\n", pairs[i].kpi, matrix, pairs[i].test,
+           100 * (pairs[i].test / matrix - 1));
+    CHECK_REL(pairs[i].test, matrix, 1e-2);
+  }
+}
+
 int main(void) {
   snprintf(tmp, sizeof tmp, "/tmp/ctbarig_test_own_axle_XXXXXX");
   if (!mkdtemp(tmp)) return 1;
   test_alignment();
+  test_tyre();
+  test_kc_metrics_closed_form();
+  test_single_wheel();
+  test_compliance_agreement();
   test_property_files();
   test_sanity_hints();
   char cmd[300];

@@ -7,6 +7,7 @@
 #include "model/compile.h"
 
 #define MAX_STEPS 1e9 /* a run longer than this is a mistake in step or max_time */
+#define SETTLE_FORCE_DEFAULT 1e-6 /* test.settle.force: the equilibrium residual of a settled state */
 
 /* A load's `node` (a beam node: it acts at the node's anchor on the axis) or `point` (a
  * template's hardpoint, e.g. axle.wheel_centre_L). */
@@ -70,17 +71,21 @@ static int compile_record_every(Compiler *c, const SpecNode *test, ModelTest *t,
 }
 
 /* The `settle:` block: every free body slower than velocity (mm/s) and angular_velocity
- * (deg/s), the test's own criterion `extra` (> 0, into *extra_value), for `steps` steps in a
- * row (default default_steps). */
+ * (deg/s) for `steps` steps in a row (default default_steps), and then in equilibrium: the
+ * equilibrium residual (sim/equilibrium.c) below `force` (relative, default
+ * SETTLE_FORCE_DEFAULT); `extra` (may be NULL) is the test's own required key (> 0, into
+ * *extra_value). */
 static int compile_settle(Compiler *c, const SpecNode *test, ModelTest *t, const char *extra, double *extra_value,
                           int default_steps) {
-  const char *const keys[] = {"velocity", "angular_velocity", extra, "steps", NULL};
+  const char *const keys[] = {"velocity", "angular_velocity", "force", "steps", extra, NULL};
   const SpecNode *settle = spec_get(test, "settle");
   if (!settle) return spec_fail(c->err, c->spec, test, "missing required key 'settle'");
+  t->settle_force = SETTLE_FORCE_DEFAULT;
   if (spec_check_keys(c->spec, settle, "test.settle", keys, c->err) ||
       compile_positive(c, settle, "velocity", 1, 0, &t->settle_velocity) ||
       compile_positive(c, settle, "angular_velocity", 1, 0, &t->settle_angular) ||
-      compile_positive(c, settle, extra, 1, 0, extra_value))
+      compile_positive(c, settle, "force", 0, 0, &t->settle_force) < 0 ||
+      (extra && compile_positive(c, settle, extra, 1, 0, extra_value)))
     return -1;
   t->settle_velocity *= MM;
   t->settle_angular *= DEG;
@@ -112,14 +117,14 @@ static int compile_static_load(Compiler *c, const SpecNode *test) {
   double output_step = t->step;
   if (compile_positive(c, test, "output_step", 0, 0, &output_step) < 0) return -1;
   if (output_step > t->max_time) return compile_fail_at(c, test, "output_step", "output_step is longer than max_time");
-  if (compile_record_every(c, test, t, output_step) || compile_settle(c, test, t, "force", &t->settle_force, 10))
+  if (compile_record_every(c, test, t, output_step) || compile_settle(c, test, t, NULL, NULL, 10))
     return -1;
   if (spec_vector(c->spec, test, "gravity", 0, 3, t->gravity, c->err) < 0) return -1;
   v3_scale(t->gravity, t->gravity, MM);
-  if (c->m->nwheel == 2) { /* a K&C rig's pads hold the wheel centres at their design height */
+  if (c->m->nwheel == 2) { /* a K&C rig's pads hold the wheels (centres or tyres) at their design height */
     c->m->nactuator = 2;
     for (int a = 0; a < 2; a++) {
-      c->m->actuator[a].point = c->m->wheel[a].centre;
+      c->m->actuator[a].point = c->m->wheel[a].pad_point;
       c->m->actuator[a].k = 1e9;
     }
   }
@@ -148,7 +153,7 @@ static int compile_wheel_travel(Compiler *c, const SpecNode *test) {
   static const char *const keys[] = {"type", "travel", "amplitude", "input", "table", "points", "period",
                                      "frequency", "output_step", "step", "settle", "gravity",
                                      "actuator_stiffness", NULL};
-  static const char *const travels[] = {"opposite", "parallel", NULL};
+  static const char *const travels[] = {"opposite", "parallel", "single", NULL};
   static const char *const inputs[] = {"sine", "ramp", "table", NULL};
   Model *m = c->m;
   ModelTest *t = &m->test;
@@ -209,7 +214,7 @@ static int compile_wheel_travel(Compiler *c, const SpecNode *test) {
   v3_scale(t->gravity, t->gravity, MM);
   m->nactuator = 2;
   for (int a = 0; a < 2; a++) {
-    m->actuator[a].point = m->wheel[a].centre;
+    m->actuator[a].point = m->wheel[a].pad_point;
     m->actuator[a].k = t->actuator_k;
   }
   return 0;
@@ -231,4 +236,28 @@ int compile_test(Compiler *c, const SpecNode *root) {
       break;
   }
   return compile_static_load(c, test);
+}
+
+/* `vehicle: {wheelbase, cg_height, rear_brake_share}`: what the anti-lift and anti-squat of a
+ * K&C report need of the car around the axle (optional; without it those KPIs are absent). */
+int compile_vehicle(Compiler *c, const SpecNode *root) {
+  const SpecNode *v = spec_get(root, "vehicle");
+  if (!v) return 0;
+  static const char *const keys[] = {"wheelbase", "cg_height", "rear_brake_share", NULL};
+  ModelVehicle *veh = &c->m->vehicle;
+  if (spec_check_keys(c->spec, v, "vehicle", keys, c->err) ||
+      compile_positive(c, v, "wheelbase", 1, 0, &veh->wheelbase) ||
+      compile_positive(c, v, "cg_height", 1, 0, &veh->cg_height) ||
+      compile_positive(c, v, "rear_brake_share", 1, 1, &veh->rear_brake_share))
+    return -1;
+  if (veh->rear_brake_share > 1.0)
+    return compile_fail_at(c, v, "rear_brake_share", "rear_brake_share is the rear axle's fraction of the braking force, 0..1");
+  if (veh->wheelbase < 1500.0 || veh->wheelbase > 5000.0)
+    return compile_fail_at(c, v, "wheelbase", "a wheelbase of 1500 to 5000 mm (rig files are in mm)");
+  if (veh->cg_height < 150.0 || veh->cg_height > 2000.0)
+    return compile_fail_at(c, v, "cg_height", "a centre-of-gravity height of 150 to 2000 mm (rig files are in mm)");
+  veh->wheelbase *= MM;
+  veh->cg_height *= MM;
+  veh->present = 1;
+  return 0;
 }

@@ -65,6 +65,11 @@ typedef struct {
   double spin_axis[3];   /* unit, outward, in the centre's body coordinates */
   int pivot;             /* force id of the arm's pivot bush, or -1 */
   int pivot_point;       /* point id of the pivot, or -1 */
+  int pad_point;         /* point id the rig's pad holds: the wheel centre, or the contact patch
+                          * of a tyre (a point on a pad body tied to the wheel by the tyre's bush) */
+  int patch_point;       /* point id of the contact patch on the wheel's carrier, or -1 */
+  double pad_compliance; /* m/N: vertical compliance between the pad and the wheel centre (a
+                          * tyre's 1/k_z; 0 when the pad holds the centre itself) */
 } ModelWheel;
 
 /* An actuator of the rig: one row holding the height (world z) of a point at the
@@ -125,7 +130,7 @@ typedef struct {
 } ModelLoad;
 
 typedef enum { TEST_STATIC_LOAD, TEST_MODES, TEST_WHEEL_TRAVEL } TestType;
-typedef enum { TRAVEL_OPPOSITE, TRAVEL_PARALLEL } TravelMode;
+typedef enum { TRAVEL_OPPOSITE, TRAVEL_PARALLEL, TRAVEL_SINGLE } TravelMode;
 typedef enum { INPUT_SINE, INPUT_RAMP, INPUT_TABLE } InputShape;
 typedef enum { SOLVER_IMPLICIT, SOLVER_EXPLICIT } SolverMethod;
 
@@ -138,7 +143,8 @@ typedef struct {
   double max_time;      /* s, give up if not settled by then */
   double settle_velocity; /* m/s: every node slower than this ... */
   double settle_angular;  /* rad/s: ... and turning slower than this ... */
-  double settle_force;  /* ... and |sum of loads + reactions| / |loads| below this */
+  double settle_force;  /* ... and then in equilibrium: the equilibrium residual (sim/equilibrium.c)
+                         * below this (static_load: and |loads + reactions| / |loads| too) */
   int settle_steps;     /* ... for this many consecutive steps */
   double gravity[3];    /* m/s^2 */
   int probe_body;       /* body whose displacement is the KPI (the first load's body) */
@@ -176,6 +182,14 @@ typedef struct {
   int tol_relative[MODEL_MAX_CHECKS];   /* a fraction of the reference's peak |y| */
   double tol_value[MODEL_MAX_CHECKS];
 } ModelCompare;
+
+/* The car around the axle, for the K&C metrics that need it (anti-lift, anti-squat). */
+typedef struct {
+  int present;
+  double wheelbase;        /* m */
+  double cg_height;        /* m, above the ground */
+  double rear_brake_share; /* 0..1: the rear axle's fraction of the braking force */
+} ModelVehicle;
 
 /* One plot of the rig file's `outputs: plots:` (or a default of the test type). */
 #define MODEL_MAX_PLOTS 16
@@ -234,6 +248,7 @@ typedef struct {
   int nactuator;
   ModelActuator actuator[2];
   ModelTest test;
+  ModelVehicle vehicle;
   int nplot;             /* the plots every run writes (the rig's, or its test type's defaults) */
   ModelPlot plot[MODEL_MAX_PLOTS];
   int plot_width, plot_height; /* px */
@@ -254,6 +269,9 @@ int model_find_body(const Model *m, const char *name);
 /* The wheel travel input u (m) at fraction s of the test's period: sine (0, +A, 0, -A, 0), ramp
  * (the same path at constant speed) or the test's table. */
 double model_test_input(const ModelTest *t, double s);
+/* How wheel w (0 left, 1 right) follows the input u: +1, or for the right wheel -1 (opposite),
+ * +1 (parallel) or 0 (single: the right pad holds its height). */
+double model_travel_sign(const ModelTest *t, int w);
 
 /* Point id by name ("axle.wheel_centre_L"), or -1. */
 int model_find_point(const Model *m, const char *name);
