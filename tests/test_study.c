@@ -489,6 +489,42 @@ static void test_optimise(void) {
   json_decref(j);
 }
 
+/* --verify-fe: the whole-axle CalculiX deck of the base and of the best design, beside the beam
+ * model (the linear +-2 mm rig, 40 mm shells: a few seconds of ccx). */
+static void test_verify_fe(void) {
+  char text[2048];
+  snprintf(text, sizeof text,
+           "study: fe\n"
+           "tests:\n  - {rig: %s/rigs/ctba_opposite_wheel_travel_linear.yaml, name: linear}\n"
+           "parameters:\n  - {name: wall, path: [model.profiles.centre.thickness, model.profiles.end.thickness], unit: mm, "
+           "range: [5, 7]}\n"
+           "targets:\n  - {kpi: linear.roll_stiffness_Nm_per_deg, value: 1000, tolerance: 0.2%%}\n"
+           "optimise: {xtol: 1e-4}\n", CTBARIG_SOURCE_DIR);
+  write_file(path_in("fe.yaml"), text);
+  CHECK(ctbarig("study fe.yaml --out fe --verify-fe --mesh-size 40 --jobs 2", NULL) == 0);
+  char *csv = read_file(path_in("fe/fe.csv"));
+  int rows = 0;
+  for (const char *c = csv; c && *c; c++) rows += *c == '\n';
+  CHECK(rows == 11); /* the header, 5 KPIs of the base and of the best */
+  double beam[2] = {NAN, NAN}, shell[2] = {NAN, NAN};
+  for (int k = 0; k < 2; k++) {
+    char key[64];
+    snprintf(key, sizeof key, "%s,linear,roll_stiffness_Nm_per_deg,", k ? "best" : "base");
+    const char *p = csv ? strstr(csv, key) : NULL;
+    if (p) sscanf(p + strlen(key), "%lf,%lf", &beam[k], &shell[k]);
+  }
+  const double single = single_run(CTBARIG_SOURCE_DIR "/rigs/ctba_opposite_wheel_travel_linear.yaml", "", "roll_stiffness_Nm_per_deg");
+  CHECK_REL(beam[0], single, 1e-9); /* the base row's beam KPI is the rig's own */
+  CHECK_REL(beam[1], 1000.0, 2e-3); /* the best design's: the target */
+  CHECK_REL(shell[0], beam[0], 0.02); /* the shells within 2 % (README: +0.5 % at 40 mm) */
+  CHECK_REL(shell[1], beam[1], 0.02);
+  CHECK(shell[1] > shell[0]); /* the thicker best design is stiffer in the shells too */
+  CHECK(exists(path_in("fe/plots/fe_linear.png")));
+  printf("verify-fe (40 mm shells): roll stiffness base %.6g / %.6g, best %.6g / %.6g N m/deg (beam / shells)\n", beam[0],
+         shell[0], beam[1], shell[1]);
+  free(csv);
+}
+
 static void test_slurm(void) {
   write_study("sl.yaml", "{type: one_at_a_time}", "");
   CHECK(ctbarig("study sl.yaml --slurm --shards 4 --jobs 2 --out slurm_out --set opposite:test.points=11", NULL) == 0);
@@ -515,6 +551,7 @@ int main(void) {
   test_failing_design();
   test_worker_dies();
   test_optimise();
+  test_verify_fe();
   test_slurm();
   char cmd[400];
   snprintf(cmd, sizeof cmd, "rm -rf %s", tmp);

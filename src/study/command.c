@@ -300,7 +300,7 @@ static int write_outputs(const char *dir, const Study *st, const DesignResult *r
   return rc;
 }
 
-static void print_summary(const Study *st, const DesignResult *res, const char *dir, int plots) {
+static void print_summary(const Study *st, const DesignResult *res, const char *dir, int plots, int fe) {
   int complete = 0, ok = 0, met = 0;
   for (int d = 0; d < st->ndesign; d++) {
     if (!res[d].done) continue;
@@ -315,15 +315,15 @@ static void print_summary(const Study *st, const DesignResult *res, const char *
     if (st->ntarget) printf(", %d meet the targets", met);
     printf("\n");
   }
-  printf("results in %s/ (results.csv, study.json%s%s)\n", dir, st->ndesign && plots ? ", sensitivity.csv, plots/" : "",
-         st->opt.enabled && plots ? ", optimise.csv, best/" : "");
+  printf("results in %s/ (results.csv, study.json%s%s%s)\n", dir, st->ndesign && plots ? ", sensitivity.csv, plots/" : "",
+         st->opt.enabled && plots ? ", optimise.csv, best/" : "", fe ? ", fe.csv, plots/fe_*.png" : "");
 }
 
 /* ---- the FE check ---- */
 
 /* export-ccx --run of one design's rig for test t into DIR/fe/LABEL/TEST; KPIs beside. */
 static int fe_one(const Study *st, const StudyArgs *a, const char *dir, const char *label, int t, const double *x,
-                  json_t *rows, FILE *csv, char *err, size_t errlen) {
+                  json_t *rows, FILE *csv, char names[][STUDY_KPI_NAME], double *diff, int *n, char *err, size_t errlen) {
   char base[4200], rig[4400], out[4400], log[4400], mesh[32], ccx_json[4600];
   snprintf(base, sizeof base, "%s/fe/%s", dir, label);
   snprintf(rig, sizeof rig, "%s/%s.yaml", base, st->test[t].name);
@@ -357,6 +357,10 @@ static int fe_one(const Study *st, const StudyArgs *a, const char *dir, const ch
   json_t *v;
   json_object_foreach(kpi, key, v) {
     const double shell = json_number_value(v), b = study_kpi_value(beam, key);
+    if (*n < STUDY_KPI_MAX) {
+      snprintf(names[*n], STUDY_KPI_NAME, "%s", key);
+      diff[(*n)++] = 100.0 * (b / shell - 1.0);
+    }
     fprintf(csv, "%s,%s,%s,%.10g,%.10g,%.6g\n", label, st->test[t].name, key, b, shell, 100.0 * (b / shell - 1.0));
     json_array_append_new(rows, json_pack("{s:s, s:s, s:s, s:o, s:f, s:o}", "design", label, "test", st->test[t].name, "kpi", key,
                                           "beam", isfinite(b) ? json_real(b) : json_null(), "shell", shell, "diff_percent",
@@ -394,8 +398,19 @@ static int verify_fe(const Study *st, const StudyArgs *a, const char *dir, const
     if (!fe_applies(st, t)) continue;
     n++;
     fprintf(stderr, "ctbarig study: CalculiX, whole axle, test %s: base%s\n", st->test[t].name, best ? " and best" : "");
-    rc = fe_one(st, a, dir, "base", t, base, rows, csv, err, errlen);
-    if (rc == 0 && best) rc = fe_one(st, a, dir, "best", t, best, rows, csv, err, errlen);
+    static char names[2][STUDY_KPI_MAX][STUDY_KPI_NAME];
+    double diff[2][STUDY_KPI_MAX];
+    int nk[2] = {0, 0};
+    rc = fe_one(st, a, dir, "base", t, base, rows, csv, names[0], diff[0], &nk[0], err, errlen);
+    if (rc == 0 && best) rc = fe_one(st, a, dir, "best", t, best, rows, csv, names[1], diff[1], &nk[1], err, errlen);
+    char file[STUDY_NAME + 32], title[256], *plots = output_join(dir, "plots"), *path = NULL;
+    snprintf(file, sizeof file, "plots/fe_%s.png", st->test[t].name);
+    snprintf(title, sizeof title, "%s: test %s, the whole axle in CalculiX (%s deck, %.3g mm shells)", st->name, st->test[t].name,
+             a->nlgeom ? "NLGEOM" : "linear", a->mesh_size);
+    if (rc == 0 && (!plots || (mkdir(plots, 0777) && errno != EEXIST) || !(path = output_join(dir, file))))
+      rc = -1, snprintf(err, errlen, "%s: cannot create", plots ? plots : "plots");
+    if (rc == 0) rc = study_plot_fe(path, title, nk[0], names[0], diff[0], best && nk[1] == nk[0] ? diff[1] : NULL, err, errlen);
+    free(plots), free(path);
   }
   if (rc == 0 && n == 0) rc = -1, snprintf(err, errlen, "--verify-fe: no test is a CTBA on the wheel-travel rig");
   if (csv) {
@@ -497,7 +512,7 @@ static int run_study(Study *st, const StudyArgs *a, const char *dir) {
     const int w = write_outputs(sd.dir, st, res, &info, !a->nshard, err, sizeof err);
     if (w) rc = w == EXIT_INPUT ? EXIT_INPUT : EXIT_RUN;
   }
-  if (rc == 0) print_summary(st, res, sd.dir, !a->nshard);
+  if (rc == 0) print_summary(st, res, sd.dir, !a->nshard, a->verify_fe);
   else if (err[0]) fprintf(stderr, "ctbarig study: %s\n", err);
   engine_stop(e);
   study_dir_close(&sd);
@@ -560,7 +575,7 @@ static int merge_command(Study *st, const StudyArgs *a) {
   if (rc == 0) {
     fprintf(stderr, "ctbarig study merge: %d designs from %d directories (%d lines), %d new\n", st->ndesign - missing, a->ndir,
             found_total, added);
-    print_summary(st, res, sd.dir, 1);
+    print_summary(st, res, sd.dir, 1, 0);
     if (missing) {
       fprintf(stderr, "ctbarig study merge: %d of %d designs are in no shard; run the missing shards and merge again\n", missing,
               st->ndesign);

@@ -11,10 +11,9 @@
  * no library loading) and evaluates many designs in its own memory; a worker that dies fails
  * only the test it was running, and a new one is forked in its place.
  *
- * One job is one test of one design: "R t id x1 ... xp" (R run, C check only; id for
- * --keep-runs; the values %.17g,
- * exact) on the worker's request pipe; the answer is one JSON line (study_test_json) on its
- * result pipe. The main process hands out jobs in design order and polls the result pipes; it
+ * One job is one test of one design: "R t id x1 ... xp" (R run, C check only; id names the
+ * run directory of --keep-runs; the values %.17g, exact) on the worker's request pipe; the
+ * answer is one JSON line (study_test_json) on its result pipe. The main process hands out jobs in design order and polls the result pipes; it
  * alone writes files and draws plots. */
 #include <errno.h>
 #include <poll.h>

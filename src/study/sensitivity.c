@@ -222,6 +222,36 @@ static int scatter(const char *path, const char *title, const char *ylabel, cons
   return page_end(path, prev, err, errlen);
 }
 
+int study_plot_fe(const char *path, const char *title, int n, char names[][STUDY_KPI_NAME], const double *base,
+                  const double *best, char *err, size_t errlen) {
+  PLINT prev;
+  double lo = 0.0, hi = 0.0;
+  for (int i = 0; i < n; i++) {
+    if (isfinite(base[i])) lo = fmin(lo, base[i]), hi = fmax(hi, base[i]);
+    if (best && isfinite(best[i])) lo = fmin(lo, best[i]), hi = fmax(hi, best[i]);
+  }
+  if (!(hi > lo)) lo = -1.0, hi = 1.0;
+  const double pad = 0.08 * (hi - lo);
+  if (page_begin(path, 1280, 160 + 56 * (n < 5 ? 5 : n), &prev, err, errlen)) return -1;
+  plvpor(0.28, 0.96, 0.14, 0.86);
+  plwind(lo - pad, hi + pad, 0.0, n);
+  frame("bcnst", "bc");
+  for (int i = 0; i < n; i++) {
+    const int k = n - 1 - i; /* the first KPI on top */
+    if (isfinite(base[k])) bar(0.0, base[k], i + 0.52, i + 0.85, C_LOW);
+    if (best && isfinite(best[k])) bar(0.0, best[k], i + 0.15, i + 0.48, C_HIGH);
+    plcol0(C_FG);
+    plmtex("lv", 0.8, (i + 0.5) / n, 1.0, names[k]);
+  }
+  PLFLT zx[2] = {0.0, 0.0}, zy[2] = {0.0, (double)n};
+  plcol0(C_FG);
+  plline(2, zx, zy);
+  plmtex("b", 3.0, 0.5, 0.5, "beam model against CalculiX's shells [%]");
+  plmtex("t", 2.4, 0.5, 0.5, title);
+  plmtex("t", 0.8, 0.5, 0.5, best ? "blue: the base design, vermillion: the best design" : "the base design");
+  return page_end(path, prev, err, errlen);
+}
+
 /* ---- per KPI ---- */
 
 static int wanted(const Study *st, const char *test, const char *kpi) {
