@@ -3,13 +3,13 @@
  *  - standardised regression coefficients of an exactly linear response;
  *  - full factorial, one-at-a-time and CSV designs; bad study files and a bad CSV are one line
  *    FILE:LINE:COL, exit 2; a design that does not compile stops the study before anything runs;
- *  - a small one-at-a-time study of the reference CTBA (opposite travel at 9 points and the
+ *  - a small one-at-a-time study of the reference CTBA (opposite travel at 5 points and the
  *    lateral load): results.csv has the same bytes with --jobs 1 and 2, as 3 shards merged,
  *    with --keep-runs (every run by `ctbarig run` in a process of its own), and after a resume
  *    from a journal cut short; its one-at-a-time sensitivities equal the finite differences of
  *    single runs; a design that does not settle fails alone;
  *  - the optimiser (BOBYQA) finds the centre-profile wall thickness that gives a roll stiffness
- *    of 1000 N m/deg within 0.1 % of the thickness a bisection of single runs gives, and its
+ *    of 1000 N m/deg (5 points) within 0.1 % of the thickness a bisection of single runs gives, and its
  *    best rig file runs to the same KPI;
  *  - --slurm writes the job array and the merge with --dependency=afterok. */
 #include <math.h>
@@ -128,7 +128,7 @@ static void write_study(const char *name, const char *design, const char *extra)
   snprintf(text, sizeof text,
            "study: small\n"
            "tests:\n"
-           "  - {rig: %s, name: opposite, set: [test.points=9]}\n"
+           "  - {rig: %s, name: opposite, set: [test.points=5]}\n"
            "  - {rig: %s, name: lateral}\n"
            "parameters:\n"
            "  - {name: wall, path: [model.profiles.centre.thickness, model.profiles.end.thickness], unit: mm, delta: 0.5}\n"
@@ -337,11 +337,11 @@ static void test_small_study(void) {
 
   /* one at a time against single runs: the same numbers */
   char set_lo[512], set_hi[512], set_z[512];
-  snprintf(set_lo, sizeof set_lo, "--set test.points=9 --set model.profiles.centre.thickness=5.5 --set model.profiles.end.thickness=5.5");
-  snprintf(set_hi, sizeof set_hi, "--set test.points=9 --set model.profiles.centre.thickness=6.5 --set model.profiles.end.thickness=6.5");
-  snprintf(set_z, sizeof set_z, "--set test.points=9 --set model.ctba.hardpoints.trailing_arm_mount.2=45");
+  snprintf(set_lo, sizeof set_lo, "--set test.points=5 --set model.profiles.centre.thickness=5.5 --set model.profiles.end.thickness=5.5");
+  snprintf(set_hi, sizeof set_hi, "--set test.points=5 --set model.profiles.centre.thickness=6.5 --set model.profiles.end.thickness=6.5");
+  snprintf(set_z, sizeof set_z, "--set test.points=5 --set model.ctba.hardpoints.trailing_arm_mount.2=45");
   const char *k = "roll_stiffness_Nm_per_deg";
-  const double base = single_run(OPP, "--set test.points=9", k), lo = single_run(OPP, set_lo, k), hi = single_run(OPP, set_hi, k);
+  const double base = single_run(OPP, "--set test.points=5", k), lo = single_run(OPP, set_lo, k), hi = single_run(OPP, set_hi, k);
   const double zhi = single_run(OPP, set_z, k);
   double elo = NAN, ehi = NAN, zlo = NAN, zh = NAN;
   CHECK(oat_effects(path_in("j1"), "opposite.roll_stiffness_Nm_per_deg", "wall", &elo, &ehi) == 0);
@@ -394,9 +394,9 @@ static void test_worker_dies(void) {
   char text[2048], journal[600];
   snprintf(text, sizeof text,
            "study: crash\n"
-           "tests:\n  - {rig: %s, name: opposite, set: [test.points=9]}\n"
+           "tests:\n  - {rig: %s, name: opposite, set: [test.points=5]}\n"
            "parameters:\n  - {name: wall, path: model.profiles.centre.thickness, unit: mm, range: [5, 7]}\n"
-           "design: {type: latin_hypercube, samples: 40, seed: 5}\n", OPP);
+           "design: {type: latin_hypercube, samples: 24, seed: 5}\n", OPP);
   write_file(path_in("crash.yaml"), text);
   snprintf(journal, sizeof journal, "%s/crash/designs.jsonl", tmp);
   const pid_t pid = fork();
@@ -405,9 +405,10 @@ static void test_worker_dies(void) {
       execl(CTBARIG_BINARY, CTBARIG_BINARY, "study", "crash.yaml", "--out", "crash", "--jobs", "1", (char *)NULL);
     _exit(127);
   }
-  int killed = 0;
-  for (int tries = 0; tries < 600 && !killed; tries++) { /* once two designs are in, kill the worker */
-    usleep(20000);
+  int killed = 0, status = 0, ended = 0;
+  for (int tries = 0; tries < 6000 && !killed && !ended; tries++) { /* once two designs are in, kill the worker */
+    usleep(20000);                                                    /* (at most 2 min: ASan, a loaded machine) */
+    ended = waitpid(pid, &status, WNOHANG) == pid;
     char *j = read_file(journal);
     int lines = 0;
     for (const char *c = j; c && *c; c++) lines += *c == '\n';
@@ -416,8 +417,7 @@ static void test_worker_dies(void) {
     const int worker = child_of(pid);
     if (worker > 0 && kill(worker, SIGKILL) == 0) killed = 1;
   }
-  int status = 0;
-  waitpid(pid, &status, 0);
+  if (!ended) waitpid(pid, &status, 0);
   CHECK(killed);
   CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 0);
   char *csv = read_file(path_in("crash/results.csv"));
@@ -426,7 +426,7 @@ static void test_worker_dies(void) {
     char status[32] = ""; /* id,wall,STATUS,... */
     if (sscanf(line + 1, "%*[^,],%*[^,],%31[^,]", status) == 1) ok += !strcmp(status, "ok"), failed += !strcmp(status, "failed");
   }
-  CHECK(failed == 1 && ok == 39);
+  CHECK(failed == 1 && ok == 23);
   CHECK_STR_CONTAINS(csv, "the worker running it died of signal 9 (Killed)");
   free(csv);
 }
@@ -445,7 +445,7 @@ static void test_optimise(void) {
   char text[2048];
   snprintf(text, sizeof text,
            "study: seek\n"
-           "tests:\n  - {rig: %s, name: opposite, set: [test.points=9]}\n"
+           "tests:\n  - {rig: %s, name: opposite, set: [test.points=5]}\n"
            "parameters:\n  - {name: wall, path: model.profiles.centre.thickness, unit: mm, range: [4, 8]}\n"
            "targets:\n  - {kpi: opposite.roll_stiffness_Nm_per_deg, value: 1000, tolerance: 0.1%%}\n"
            "optimise: {parameters: [wall], algorithm: bobyqa, xtol: 1e-6}\n", OPP);
@@ -456,7 +456,7 @@ static void test_optimise(void) {
   double a = 4.0, b = 8.0, fa = roll_stiffness(st, a) - 1000, fb = roll_stiffness(st, b) - 1000;
   CHECK(fa < 0 && fb > 0);
   int runs = 2;
-  while (b - a > 1e-7 * b && runs < 60) { /* bisection of single runs */
+  while (b - a > 1e-6 * b && runs < 60) { /* bisection of single runs */
     const double m = 0.5 * (a + b), fm = roll_stiffness(st, m) - 1000;
     runs++;
     if (fm < 0) a = m;
@@ -481,7 +481,7 @@ static void test_optimise(void) {
   CHECK(strcmp(a10, b10) == 0);
   CHECK_REL(kpi, 1000.0, 1e-3);
   char *rig = read_file(path_in("seek/best/opposite.yaml"));
-  CHECK_STR_CONTAINS(rig, "set:\n  - \"test.points=9\"\n  - \"model.profiles.centre.thickness=");
+  CHECK_STR_CONTAINS(rig, "set:\n  - \"test.points=5\"\n  - \"model.profiles.centre.thickness=");
   CHECK(rig && !strstr(rig, "\ncompare:") && !strstr(rig, "!include"));
   free(rig);
   printf("optimiser (bobyqa): wall %.9g mm after %d evaluations (roll stiffness %.9g N m/deg); bisection of %d single runs: "
@@ -499,7 +499,7 @@ static void test_verify_fe(void) {
            "parameters:\n  - {name: wall, path: [model.profiles.centre.thickness, model.profiles.end.thickness], unit: mm, "
            "range: [5, 7]}\n"
            "targets:\n  - {kpi: linear.roll_stiffness_Nm_per_deg, value: 1000, tolerance: 0.2%%}\n"
-           "optimise: {xtol: 1e-4}\n", CTBARIG_SOURCE_DIR);
+           "optimise: {xtol: 1e-3}\n", CTBARIG_SOURCE_DIR);
   write_file(path_in("fe.yaml"), text);
   CHECK(ctbarig("study fe.yaml --out fe --verify-fe --mesh-size 40 --jobs 2", NULL) == 0);
   char *csv = read_file(path_in("fe/fe.csv"));

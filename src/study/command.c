@@ -1,7 +1,7 @@
 /* command.c (study): the command line of design studies.
  *
- *   ctbarig study STUDY.yaml [--out DIR] [--jobs N] [--shard I/N] [--keep-runs] [--verify-fe
- *                 [--nlgeom] [--mesh-size MM]] [--include-root DIR]
+ *   ctbarig study STUDY.yaml [--out DIR] [--jobs N] [--shard I/N] [--keep-runs] [--set ...]
+ *                 [--verify-fe [--nlgeom] [--mesh-size MM]] [--include-root DIR]
  *   ctbarig study STUDY.yaml --slurm [--shards N] [--submit] [--out DIR] [--jobs N]
  *   ctbarig study merge SHARD_DIR... --out DIR
  *
@@ -34,7 +34,8 @@
 
 static const char *const USAGE =
     "usage: ctbarig study STUDY.yaml [--out DIR] [--jobs N] [--shard I/N] [--keep-runs]\n"
-    "                     [--verify-fe [--nlgeom] [--mesh-size MM]] [--include-root DIR]\n"
+    "                     [--set [TEST:]PATH=VALUE ...] [--verify-fe [--nlgeom] [--mesh-size MM]]\n"
+    "                     [--include-root DIR]\n"
     "       ctbarig study STUDY.yaml --slurm [--shards N] [--submit] [--out DIR] [--jobs N]\n"
     "       ctbarig study merge SHARD_DIR... --out DIR\n"
     "\n"
@@ -51,6 +52,8 @@ static const char *const USAGE =
     "\n"
     "options:\n"
     "  --jobs N           worker processes (default: the number of cores)\n"
+    "  --set PATH=VALUE   override every test's rig (TEST:PATH=VALUE: only that test's), after\n"
+    "                     the test's own set: e.g. --set opposite:test.points=9 for a quick look\n"
     "  --shard I/N        only the designs whose id - 1 is I - 1 modulo N (1 <= I <= N)\n"
     "  --keep-runs        also keep every design's run directories (DIR/runs/ID/TEST/, each\n"
     "                     run by `ctbarig run` in a process of its own, with its rig file)\n"
