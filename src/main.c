@@ -312,8 +312,9 @@ static int command_section(const Model *m) {
   return 0;
 }
 
-/* Runs the model's test in memory: its KPIs (no output directory). */
-static int run_quietly(const Model *m, KpiSet *kpi, char *err, size_t errlen) {
+/* Runs the model's test in memory: its KPIs and, if keep is not NULL, its channels (the
+ * caller frees them; no output directory). */
+static int run_in_memory(const Model *m, KpiSet *kpi, Channels *keep, char *err, size_t errlen) {
   Channels ch;
   ScenarioResult result;
   channels_init(&ch);
@@ -322,8 +323,13 @@ static int run_quietly(const Model *m, KpiSet *kpi, char *err, size_t errlen) {
   int rc = !d || scenario_run(m, d, NULL, &ch, kpi, &result, err, errlen) || !result.settled ? -1 : 0;
   if (rc != 0 && !*err) snprintf(err, errlen, "the run did not settle");
   sim_free(d);
-  channels_free(&ch);
+  if (keep) *keep = ch;
+  else channels_free(&ch);
   return rc;
+}
+
+static int run_quietly(const Model *m, KpiSet *kpi, char *err, size_t errlen) {
+  return run_in_memory(m, kpi, NULL, err, errlen);
 }
 
 /* DIR/RIG_ccx.csv (the rig's channels at every point, file units, from CalculiX) and
@@ -369,8 +375,99 @@ static int write_ctba_points(const char *dir, const Model *m, const CcxCtbaPoint
   return 0;
 }
 
-/* `ctbarig export-ccx` for a CTBA on the wheel travel rig: the whole-axle deck, and with --run
- * the rig's KPIs from CalculiX beside ctbarig's. */
+/* DIR/RIG_ccx.json for a static-load job: CalculiX's state against the design position, in
+ * file units, its KPI under the rig's name (a reference a compare block's summary can use). */
+static int write_static_json(const char *dir, const Model *m, const CcxCtbaStatic *c, char *err, size_t errlen) {
+  char path[1200];
+  const double R = 180.0 / M_PI;
+  snprintf(path, sizeof path, "%s/%s_ccx.json", dir, m->rig);
+  FILE *f = fopen(path, "w");
+  if (!f) {
+    snprintf(err, errlen, "%.900s: cannot write: %s", path, strerror(errno));
+    return -1;
+  }
+  const int rot = m->test.probe_is_rotation;
+  fprintf(f, "{\n  \"source\": \"CalculiX, whole axle, linear (ctbarig export-ccx --run)\",\n  \"kpi\": {\"%s\": %.10g},\n",
+          rot ? "twist_angle_deg" : "tip_displacement_mm", c->probe_along * (rot ? R : 1e3));
+  fprintf(f, "  \"from_design\": {\"toe_L_deg\": %.10g, \"toe_R_deg\": %.10g, \"camber_L_deg\": %.10g, "
+             "\"camber_R_deg\": %.10g,\n", R * c->toe[0], R * c->toe[1], R * c->camber[0], R * c->camber[1]);
+  fprintf(f, "    \"tip_dx_mm\": %.10g, \"tip_dy_mm\": %.10g, \"tip_dz_mm\": %.10g, \"tip_rx_deg\": %.10g, "
+             "\"tip_ry_deg\": %.10g, \"tip_rz_deg\": %.10g,\n", 1e3 * c->probe_u[0], 1e3 * c->probe_u[1],
+          1e3 * c->probe_u[2], R * c->probe_rot[0], R * c->probe_rot[1], R * c->probe_rot[2]);
+  fprintf(f, "    \"wheel_centre_x_L_mm\": %.10g, \"wheel_centre_x_R_mm\": %.10g, \"track_change_mm\": %.10g, "
+             "\"actuator_force_L_N\": %.10g, \"actuator_force_R_N\": %.10g}\n}\n", 1e3 * c->centre_x[0],
+          1e3 * c->centre_x[1], 1e3 * c->track_change, c->actuator_force[0], c->actuator_force[1]);
+  return output_fclose(f, path, err, errlen);
+}
+
+/* One row of the static-load comparison: the difference in the row's unit, and in per cent of
+ * CalculiX's value where that is not a mere rounding residue (>= 1 % of the largest value of
+ * its kind, `scale`). */
+static void static_row(const char *name, const char *unit, double ours, double theirs, double scale) {
+  printf("%-28s %-5s %14.6g %14.6g %12.4g", name, unit, ours, theirs, ours - theirs);
+  if (fabs(theirs) >= 0.01 * scale && theirs != 0.0) printf(" %+8.2f%%\n", 100 * (ours / theirs - 1));
+  else printf(" %9s\n", "-");
+}
+
+/* The static-load comparison: like with like, both from the design position. */
+static void print_static(const Model *m, const CcxCtbaExport *x, const CcxCtbaStatic *o, const CcxCtbaStatic *c) {
+  const double R = 180.0 / M_PI;
+  double sa = 0.0, sd = 0.0, sf = 0.0; /* the largest CalculiX angle, displacement and force */
+  for (int k = 0; k < 3; k++) sa = fmax(sa, fabs(c->probe_rot[k])), sd = fmax(sd, fabs(c->probe_u[k]));
+  for (int w = 0; w < 2; w++) {
+    sa = fmax(sa, fmax(fabs(c->toe[w]), fabs(c->camber[w])));
+    sd = fmax(sd, fmax(fabs(c->centre_x[w]), fabs(c->centre_z[w])));
+    sf = fmax(sf, fabs(c->actuator_force[w]));
+  }
+  sd = fmax(sd, fabs(c->track_change));
+  printf("compared: the settled state against the design position: ctbarig's from the rig's run (its last row;\n"
+         "toe and camber less their design values), CalculiX's from its linear step (the pads at the design\n"
+         "height, the rig's %d load%s at %s points)%s\n", m->nload, m->nload == 1 ? "" : "s", m->nload == 1 ? "its" : "their",
+         x->preloaded || x->gravity ? "; NOT like with like: the rig's gravity and spring preload are not in the deck" : "");
+  printf("%-28s %-5s %14s %14s %12s %9s\n", "quantity", "unit", "ctbarig", "CalculiX", "diff", "diff %");
+  static const char *const side[2] = {"L", "R"};
+  char name[48];
+  for (int w = 0; w < 2; w++) snprintf(name, sizeof name, "toe_%s change", side[w]), static_row(name, "deg", R * o->toe[w], R * c->toe[w], R * sa);
+  for (int w = 0; w < 2; w++)
+    snprintf(name, sizeof name, "camber_%s change", side[w]), static_row(name, "deg", R * o->camber[w], R * c->camber[w], R * sa);
+  static const char *const ax[3] = {"x", "y", "z"};
+  for (int k = 0; k < 3; k++) snprintf(name, sizeof name, "tip_d%s", ax[k]), static_row(name, "mm", 1e3 * o->probe_u[k], 1e3 * c->probe_u[k], 1e3 * sd);
+  for (int k = 0; k < 3; k++)
+    snprintf(name, sizeof name, "tip_r%s", ax[k]), static_row(name, "deg", R * o->probe_rot[k], R * c->probe_rot[k], R * sa);
+  if (m->test.probe_is_rotation) static_row("twist_angle_deg (KPI)", "deg", R * o->probe_along, R * c->probe_along, R * sa);
+  else static_row("tip_displacement_mm (KPI)", "mm", 1e3 * o->probe_along, 1e3 * c->probe_along, 1e3 * sd);
+  for (int w = 0; w < 2; w++)
+    snprintf(name, sizeof name, "wheel_centre_x_%s", side[w]), static_row(name, "mm", 1e3 * o->centre_x[w], 1e3 * c->centre_x[w], 1e3 * sd);
+  for (int w = 0; w < 2; w++)
+    snprintf(name, sizeof name, "wheel_centre_z_%s", side[w]), static_row(name, "mm", 1e3 * o->centre_z[w], 1e3 * c->centre_z[w], 1e3 * sd);
+  static_row("track_change", "mm", 1e3 * o->track_change, 1e3 * c->track_change, 1e3 * sd);
+  for (int w = 0; w < 2; w++)
+    snprintf(name, sizeof name, "actuator_force_%s", side[w]), static_row(name, "N", o->actuator_force[w], c->actuator_force[w], sf);
+}
+
+/* --run of a static-load job: CalculiX, then the rig in memory, side by side. */
+static int run_static(const Args *a, const Model *m, const CcxCtbaExport *x, const CcxCtbaInfo *info) {
+  char err[1024] = "", dat[1200];
+  snprintf(dat, sizeof dat, "%s/%s.dat", a->dir, m->rig);
+  CcxCtbaStatic fe, ours;
+  KpiSet kpi = {0};
+  Channels ch;
+  channels_init(&ch);
+  int rc = ccx_run(a->dir, m->rig, err, sizeof err) || export_ccx_ctba_static_result(x, info, dat, &fe, err, sizeof err) ||
+           write_static_json(a->dir, m, &fe, err, sizeof err) || run_in_memory(m, &kpi, &ch, err, sizeof err) ||
+           export_ccx_ctba_static_of_run(x, &ch, &ours, err, sizeof err);
+  channels_free(&ch);
+  if (rc) {
+    fprintf(stderr, "ctbarig: %s\n", err);
+    return EXIT_RUN;
+  }
+  print_static(m, x, &ours, &fe);
+  return 0;
+}
+
+/* `ctbarig export-ccx` for a CTBA on the wheel travel rig or under a static load on its pads:
+ * the whole-axle deck, and with --run the rig's KPIs (or its state) from CalculiX beside
+ * ctbarig's. */
 static int command_export_ctba(const Args *a, const Model *m) {
   static CcxCtbaExport x; /* large: stations and steps */
   CcxCtbaInfo info;
@@ -391,20 +488,27 @@ static int command_export_ctba(const Args *a, const Model *m) {
     fprintf(stderr, "ctbarig: %s\n", err);
     return EXIT_RUN;
   }
-  printf("%s/%s.inp: whole axle, %d nodes, %d elements (torsion beam %d x %d S8R shells, mesh size %g mm), "
-         "%d %s steps for the rig's %d points%s%s\n",
+  char steps[160];
+  if (x.static_load)
+    snprintf(steps, sizeof steps, "%d %s step%s: the pads at the design height, the rig's %d load%s", x.job.nstep,
+             a->nlgeom ? "NLGEOM" : "linear", x.job.nstep == 1 ? "" : "s", m->nload, m->nload == 1 ? "" : "s");
+  else
+    snprintf(steps, sizeof steps, "%d %s steps for the rig's %d points", x.job.nstep, a->nlgeom ? "NLGEOM" : "linear",
+             m->test.points);
+  printf("%s/%s.inp: whole axle, %d nodes, %d elements (torsion beam %d x %d S8R shells, mesh size %g mm), %s%s%s\n",
          a->dir, m->rig, info.nodes, info.elements, info.shell.axial_divisions, info.shell.profile_divisions,
-         a->mesh_size, x.job.nstep, a->nlgeom ? "NLGEOM" : "linear", m->test.points,
-         x.bush_tangent ? "; bush tables as their tangent at 0" : "",
+         a->mesh_size, steps, x.bush_tangent ? "; bush tables as their tangent at 0" : "",
          a->nlgeom && x.spring_tangent ? "; spring tables as their tangent at the design length" : "");
   if (a->nlgeom && x.gravity)
     printf("gravity: the torsion beam's shell weighs its sheet density (the model's beam nodes: %.6g kg)\n",
            x.beam_mass);
   if (!a->nlgeom && (x.preloaded || x.gravity))
     printf("note: the deck is linear and has no %s%s%s; compare with --set test.gravity=[0,0,0] "
-           "--set model.ctba.spring.preload=0 at a small test.amplitude\n",
-           x.preloaded ? "spring preload" : "", x.preloaded && x.gravity ? " and no " : "", x.gravity ? "gravity" : "");
+           "--set model.ctba.spring.preload=0%s\n",
+           x.preloaded ? "spring preload" : "", x.preloaded && x.gravity ? " and no " : "", x.gravity ? "gravity" : "",
+           x.static_load ? "" : " at a small test.amplitude");
   if (!a->run_ccx) return 0;
+  if (x.static_load) return run_static(a, m, &x, &info);
   char dat[1200];
   snprintf(dat, sizeof dat, "%s/%s.dat", a->dir, m->rig);
   CcxCtbaKpis fe;
@@ -435,7 +539,8 @@ static int command_export_ctba(const Args *a, const Model *m) {
 
 /* `ctbarig export-ccx`: the deck, its mesh facts, and with --run the FE result. */
 static int command_export_ccx(const Args *a, const Model *m) {
-  if (m->nwheel == 2 && m->test.type == TEST_WHEEL_TRAVEL) return command_export_ctba(a, m);
+  if (m->nwheel == 2 && (m->test.type == TEST_WHEEL_TRAVEL || m->test.type == TEST_STATIC_LOAD))
+    return command_export_ctba(a, m);
   if (a->nlgeom) {
     fprintf(stderr, "ctbarig: --nlgeom applies to the whole-axle deck of a CTBA wheel-travel rig, not to a "
                     "torsion beam rig\n");

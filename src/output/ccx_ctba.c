@@ -95,6 +95,25 @@ static int check_side(const CcxCtbaSide *s, int k, char *err, size_t errlen) {
   return 0;
 }
 
+static int check_loads(const CcxCtbaJob *job, char *err, size_t errlen) {
+  if (job->nload < 0 || job->nload > CCX_CTBA_MAX_LOADS) {
+    snprintf(err, errlen, "ccx_ctba: %d loads (0..%d)", job->nload, CCX_CTBA_MAX_LOADS);
+    return -1;
+  }
+  if (job->nload > 0 && (job->load_step < 0 || job->load_step >= job->nstep)) {
+    snprintf(err, errlen, "ccx_ctba: the loads' step %d is not one of the %d steps", job->load_step + 1, job->nstep);
+    return -1;
+  }
+  for (int i = 0; i < job->nload; i++) {
+    const CcxCtbaLoad *l = &job->load[i];
+    if ((l->side != 0 && l->side != 1) || !v3_finite(l->at) || !v3_finite(l->force) || !v3_finite(l->moment)) {
+      snprintf(err, errlen, "ccx_ctba: load %d: its side must be 0 or 1, its point, force and moment finite", i + 1);
+      return -1;
+    }
+  }
+  return 0;
+}
+
 static int check_job(const CcxCtbaJob *job, char *err, size_t errlen) {
   if (job->nstep < 1 || job->nstep > CCX_CTBA_MAX_STEPS) {
     snprintf(err, errlen, "ccx_ctba: %d steps (1..%d)", job->nstep, CCX_CTBA_MAX_STEPS);
@@ -113,7 +132,33 @@ static int check_job(const CcxCtbaJob *job, char *err, size_t errlen) {
       snprintf(err, errlen, "ccx_ctba: the travel of step %d is not finite", k + 1);
       return -1;
     }
+  if (check_loads(job, err, errlen)) return -1;
   return check_side(&job->side[0], 0, err, errlen) || check_side(&job->side[1], 1, err, errlen) ? -1 : 0;
+}
+
+/* The set NLOAD of the loads' nodes (printed every step), if there are loads. */
+static void write_load_set(FILE *f, const CcxCtbaJob *job, const CcxCtbaInfo *info) {
+  if (!job->nload) return;
+  fprintf(f, "*NSET, NSET=NLOAD\n");
+  for (int i = 0; i < job->nload; i++) fprintf(f, "%d%s", info->load_node[i], i + 1 < job->nload ? ", " : "\n");
+}
+
+/* The loads of the static-load case as *CLOAD (dead, world axes; totals, kept by the later
+ * steps): each force at its point's node; the moments per side, summed, on moment_node[side]
+ * (the linear deck's ROT NODE, whose dofs 1..3 take a moment; < 0: none). */
+static void write_loads(FILE *f, const CcxCtbaJob *job, const int *load_node, const int moment_node[2]) {
+  double M[2][3] = {{0, 0, 0}, {0, 0, 0}};
+  fprintf(f, "*CLOAD\n");
+  for (int i = 0; i < job->nload; i++) {
+    const CcxCtbaLoad *l = &job->load[i];
+    for (int c = 0; c < 3; c++) {
+      if (l->force[c] != 0.0) fprintf(f, "%d, %d, %.10g\n", load_node[i], c + 1, l->force[c]);
+      M[l->side][c] += l->moment[c];
+    }
+  }
+  for (int s = 0; s < 2; s++)
+    for (int c = 0; c < 3; c++)
+      if (M[s][c] != 0.0 && moment_node[s] >= 0) fprintf(f, "%d, %d, %.10g\n", moment_node[s], c + 1, M[s][c]);
 }
 
 /* Node ids of one side, in the order they are numbered. */
@@ -143,8 +188,8 @@ static void number_side(SideIds *id, int *next_node, int *next_elem) {
 }
 
 /* The side's parts: nodes, rigid body with the hub and its cross, bush, spring, actuator truss. */
-static void write_side(FILE *f, const CcxCtbaJob *job, int k, const SideIds *id, int hub, const double hubx[3],
-                       double outward) {
+static void write_side(FILE *f, const CcxCtbaJob *job, int k, const SideIds *id, const int *load_node, int hub,
+                       const double hubx[3], double outward) {
   const CcxCtbaSide *s = &job->side[k];
   const char *t = TAG[k];
   const double *ex = job->beam.ex, *ey = job->beam.ey, *ez = job->beam.ez;
@@ -164,6 +209,8 @@ static void write_side(FILE *f, const CcxCtbaJob *job, int k, const SideIds *id,
     for (int i = 0; i < 3; i++) x[i] = hubx[i] + CROSS_ARM * arm[a][i];
     node(f, id->cross[a], x);
   }
+  for (int i = 0; i < job->nload; i++) /* the loads' points: member nodes too */
+    if (job->load[i].side == k) node(f, load_node[i], job->load[i].at);
   fprintf(f, "*NODE, NSET=NREF_%s\n", t);
   node(f, id->ref, s->wheel_centre);
   fprintf(f, "*NODE, NSET=NROT_%s\n", t);
@@ -443,6 +490,10 @@ static int nl_write(FILE *f, const CcxCtbaJob *job, CcxCtbaInfo *info, char *err
   const double a = CCX_CTBA_LEVER;
   for (int k = 0; k < 2; k++)
     if (nl_check_side(&job->side[k], k, a, err, errlen)) return -1;
+  if (job->nload) {
+    snprintf(err, errlen, "ccx_ctba: the NLGEOM deck takes no loads");
+    return -1;
+  }
   if (!v3_finite(job->gravity)) {
     snprintf(err, errlen, "ccx_ctba: gravity must be finite");
     return -1;
@@ -527,9 +578,12 @@ int ccx_write_ctba(FILE *f, const CcxCtbaJob *job, CcxCtbaInfo *info, char *err,
   int next_node = info->shell.next_node, next_elem = info->shell.next_element;
   SideIds id[2];
   for (int k = 0; k < 2; k++) number_side(&id[k], &next_node, &next_elem);
+  info->nload = job->nload;
+  for (int i = 0; i < job->nload; i++) info->load_node[i] = next_node++;
   for (int k = 0; k < 2; k++) {
     const int end = k == job->start_side ? 0 : 1; /* which beam end this arm carries */
-    write_side(f, job, k, &id[k], info->shell.hub[end], end ? job->beam.hub : job->beam_start, end ? 1.0 : -1.0);
+    write_side(f, job, k, &id[k], info->load_node, info->shell.hub[end], end ? job->beam.hub : job->beam_start,
+               end ? 1.0 : -1.0);
     info->ref[k] = id[k].ref;
     info->rot[k] = id[k].rot;
     info->pivot[k] = id[k].pivot;
@@ -551,13 +605,20 @@ int ccx_write_ctba(FILE *f, const CcxCtbaJob *job, CcxCtbaInfo *info, char *err,
   fprintf(f, "*NSET, NSET=NREACT\n%d, %d, %d, %d, %d, %d\n", id[0].ground_t, id[1].ground_t, id[0].ground_r,
           id[1].ground_r, id[0].ground_s, id[1].ground_s);
   fprintf(f, "*NSET, NSET=NDRV\n%d, %d\n", id[0].driver, id[1].driver);
+  write_load_set(f, job, info);
   fprintf(f, "*BOUNDARY\nNGROUND_L, 1, 3\nNGROUND_R, 1, 3\nNDRV, 1, 3\n");
   for (int k = 0; k < job->nstep; k++) {
-    fprintf(f, "** step %d: wheel-centre travel %.10g / %.10g m (left / right)\n", k + 1, nz(job->travel[k][0]),
-            nz(job->travel[k][1]));
+    fprintf(f, "** step %d: wheel-centre travel %.10g / %.10g m (left / right)%s\n", k + 1, nz(job->travel[k][0]),
+            nz(job->travel[k][1]), job->nload && k == job->load_step ? "; the rig's loads" : "");
     fprintf(f, "*STEP\n*STATIC\n*BOUNDARY\n");
     for (int s = 0; s < 2; s++) fprintf(f, "%d, 3, 3, %.10g\n", id[s].driver, nz(job->travel[k][s]));
-    fprintf(f, "*NODE PRINT, NSET=NDRV\nRF\n*NODE PRINT, NSET=NKIN\nU\n*NODE PRINT, NSET=NREACT\nRF\n*END STEP\n");
+    if (job->nload && k == job->load_step) {
+      const int rot[2] = {id[0].rot, id[1].rot};
+      write_loads(f, job, info->load_node, rot);
+    }
+    fprintf(f, "*NODE PRINT, NSET=NDRV\nRF\n*NODE PRINT, NSET=NKIN\nU\n*NODE PRINT, NSET=NREACT\nRF\n");
+    if (job->nload) fprintf(f, "*NODE PRINT, NSET=NLOAD\nU\n");
+    fprintf(f, "*END STEP\n");
   }
   if (ferror(f)) {
     snprintf(err, errlen, "ccx_ctba: write failed");
@@ -571,6 +632,14 @@ int ccx_write_ctba_file(const char *dir, const char *name, const CcxCtbaJob *job
   char path[4096];
   FILE *f = ccx_deck_open(dir, name, path, sizeof path, err, errlen);
   return f ? ccx_deck_close(f, path, ccx_write_ctba(f, job, info, err, errlen), err, errlen) : -1;
+}
+
+/* The displacements of the loads' points at time t, if there are loads. */
+static int read_load_u(const char *dat_path, const CcxCtbaInfo *info, double t, CcxCtbaStep *out, char *err,
+                       size_t errlen) {
+  return info->nload ? ccx_read_set_block(dat_path, "displacements", "NLOAD", t, info->nload, info->load_node,
+                                          out->load_u, err, errlen)
+                     : 0;
 }
 
 /* The NLGEOM deck's step: the arm's rotation from its lever nodes (the images of the bush axes). */
@@ -636,5 +705,5 @@ int ccx_read_ctba_step(const char *dat_path, const CcxCtbaInfo *info, int step, 
     memcpy(out->bush_moment[s], r[2 + s], sizeof r[s]);
     memcpy(out->spring_force[s], r[4 + s], sizeof r[s]);
   }
-  return 0;
+  return read_load_u(dat_path, info, t, out, err, errlen);
 }

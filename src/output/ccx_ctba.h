@@ -15,7 +15,10 @@
  *   - the actuator: a stiff T3D2 truss from a driver node 1 m below the wheel centre to the
  *     REF NODE; the driver's x, y are fixed and its z is the travel, so the wheel centre is
  *     held in z only;
- *   - one linear *STEP per travel value (values are totals; step k ends at time k).
+ *   - one linear *STEP per travel value (values are totals; step k ends at time k);
+ *   - a static-load case (a K&C rig's loads, the pads at the design height): the loads at
+ *     their points, each a member node of its arm's rigid body carrying a dead *CLOAD force,
+ *     a moment on the ROT NODE; they act from step load_step on.
  * That deck is LINEAR (small displacements): preloads and gravity change nothing in it but
  * constant offsets, so it has neither; compare it with a rig run without them, at a small
  * travel amplitude. (NLGEOM with these recipes does not converge in ccx 2.20: ccx_ctba.c.)
@@ -34,6 +37,7 @@
 #define CCX_CTBA_ACTUATOR_K 1e12     /* N/m, axial stiffness of the actuator truss */
 #define CCX_CTBA_MAX_MASSES 8        /* point masses per arm (NLGEOM deck, gravity) */
 #define CCX_CTBA_LEVER 0.5           /* m, NLGEOM deck: the bush's lever arms (see ccx_ctba.c) */
+#define CCX_CTBA_MAX_LOADS 8         /* loads of a static-load case */
 
 typedef struct {
   double pivot[3];               /* m, world: the pivot bush's centre (on the arm) */
@@ -49,6 +53,14 @@ typedef struct {
   double mass_at[CCX_CTBA_MAX_MASSES][3]; /* m, world, design */
   double mass[CCX_CTBA_MAX_MASSES];       /* kg */
 } CcxCtbaSide;
+
+/* A load of a static-load case on one arm's rigid part (world axes, dead: its direction fixed). */
+typedef struct {
+  int side;                      /* the arm (0 left, 1 right) whose rigid part carries it */
+  double at[3];                  /* m, world, design: its point */
+  double force[3];               /* N */
+  double moment[3];              /* N m */
+} CcxCtbaLoad;
 
 typedef struct {
   CcxBeamJob beam;               /* the torsion beam (stations, frame, material, mesh size);
@@ -67,6 +79,9 @@ typedef struct {
                                     masses and the shell, wheel centres held in z by stiff z
                                     springs from driven nodes; 0: the linear deck described above */
   double gravity[3];             /* m/s^2, world (NLGEOM deck only) */
+  int nload;                     /* 0 .. CCX_CTBA_MAX_LOADS: the loads of a static-load case ... */
+  CcxCtbaLoad load[CCX_CTBA_MAX_LOADS];
+  int load_step;                 /* ... which act from this step (0-based) on, totals */
 } CcxCtbaJob;
 
 typedef struct {
@@ -79,6 +94,8 @@ typedef struct {
   int lever[2][6];               /* ... the lever nodes at pivot + a e_i, pivot - a e_i (i = 0, 1, 2) */
   double lever_axis[2][3][3];    /* the e_i: the bush axes (world) */
   double lever_arm;              /* m, a */
+  int nload;                     /* the job's loads, ... */
+  int load_node[CCX_CTBA_MAX_LOADS]; /* ... the node at each one's point (printed as set NLOAD) */
 } CcxCtbaInfo;
 
 /* Writes the deck; the same job always gives the same bytes. info may be NULL. 0, or -1 with
@@ -98,6 +115,7 @@ typedef struct {
   double bush_force[2][3];       /* N, the pivot bush's force on the arm */
   double bush_moment[2][3];      /* N m, ... and its moment (about the rotation-vector dofs) */
   double spring_force[2][3];     /* N, the coil spring's force on the seat */
+  double load_u[CCX_CTBA_MAX_LOADS][3]; /* m, displacement of each load's point (job.nload) */
 } CcxCtbaStep;
 
 /* Step `step` (0-based) from a finished run's .dat. 0, or -1 with a message. */

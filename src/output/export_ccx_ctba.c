@@ -120,16 +120,96 @@ static int add_masses(const Model *m, const ModelBeam *b, const int arm[2], CcxC
   return 0;
 }
 
-int export_ccx_ctba_job(const Model *m, double mesh_size, int nlgeom, CcxCtbaExport *x, char *err, size_t errlen) {
-  memset(x, 0, sizeof *x);
-  if (m->nwheel != 2 || m->test.type != TEST_WHEEL_TRAVEL) {
-    snprintf(err, errlen, "export-ccx: a whole-axle deck needs a CTBA with a wheel_travel test");
-    return -1;
-  }
+/* A wheel_travel test: one step per distinct input value of its quasi-static points. */
+static int travel_steps(const Model *m, CcxCtbaExport *x, char *err, size_t errlen) {
+  CcxCtbaJob *j = &x->job;
   if (m->test.dynamic) {
     snprintf(err, errlen, "export-ccx: the whole-axle deck is static: the wheel_travel test must be quasi-static");
     return -1;
   }
+  const double sign = m->test.travel == TRAVEL_OPPOSITE ? -1.0 : 1.0;
+  for (int k = 0; k < m->test.points; k++) {
+    const double u = point_input(&m->test, k);
+    if (step_of(x, u) >= 0) continue;
+    if (j->nstep >= CCX_CTBA_MAX_STEPS) {
+      snprintf(err, errlen, "export-ccx: the rig's points have more than %d distinct inputs (use fewer test.points)",
+               CCX_CTBA_MAX_STEPS);
+      return -1;
+    }
+    x->step_input[j->nstep] = u;
+    j->travel[j->nstep][0] = u;
+    j->travel[j->nstep][1] = sign * u;
+    j->nstep++;
+  }
+  return 0;
+}
+
+#define HINGE_TOL 1e-9 /* a load's moment about a wheel's spin axis, relative to its size */
+
+/* Load l of the model on the arm's rigid part (side), or -1 with a message: the deck holds
+ * loads on the arms and what is welded to them (the beam's end nodes too), and on a wheel only
+ * if they do not turn it on its bearing (the rig would not settle either). */
+static int load_side(const Model *m, const int arm[2], int l, char *err, size_t errlen) {
+  const ModelLoad *ld = &m->load[l];
+  const ModelBody *b = &m->body[ld->body];
+  const int root = model_root(m, ld->body), side = root == arm[0] ? 0 : root == arm[1] ? 1 : -1;
+  if (side < 0) {
+    snprintf(err, errlen, "export-ccx: load %d acts on %s, which is on neither trailing arm (the whole-axle deck takes "
+             "loads on the arms and the parts welded to them)", l + 1, b->name);
+    return -1;
+  }
+  if (b->hinge) { /* its moment about the bearing's axis */
+    double p[3], r[3], rf[3];
+    pose_apply(p, &b->pose0, ld->at);
+    v3_sub(r, p, b->hinge_pivot);
+    v3_cross(rf, r, ld->force);
+    const double turn = v3_dot(rf, b->hinge_axis) + v3_dot(ld->moment, b->hinge_axis);
+    if (fabs(turn) > HINGE_TOL * (v3_norm(ld->force) * (v3_norm(r) + 1.0) + v3_norm(ld->moment))) {
+      snprintf(err, errlen, "export-ccx: load %d turns %s on its bearing (%g N m about its spin axis): no static "
+               "equilibrium", l + 1, b->name, turn);
+      return -1;
+    }
+  }
+  return side;
+}
+
+/* A static_load test: one step, the pads at the design height (as the rig's actuators hold
+ * them) and the rig's loads at their points. */
+static int load_steps(const Model *m, const int arm[2], CcxCtbaExport *x, char *err, size_t errlen) {
+  CcxCtbaJob *j = &x->job;
+  if (m->nload > CCX_CTBA_MAX_LOADS) {
+    snprintf(err, errlen, "export-ccx: %d loads; the whole-axle deck takes at most %d", m->nload, CCX_CTBA_MAX_LOADS);
+    return -1;
+  }
+  for (int l = 0; l < m->nload; l++) {
+    const int side = load_side(m, arm, l, err, errlen);
+    if (side < 0) return -1;
+    CcxCtbaLoad *c = &j->load[l];
+    const ModelLoad *ld = &m->load[l];
+    c->side = side;
+    world_point(m, ld->body, ld->at, c->at);
+    v3_copy(c->force, ld->force);
+    v3_copy(c->moment, ld->moment);
+  }
+  j->nload = m->nload;
+  j->load_step = 0;
+  j->nstep = 1; /* travel 0: the design height */
+  x->static_load = 1;
+  return 0;
+}
+
+int export_ccx_ctba_job(const Model *m, double mesh_size, int nlgeom, CcxCtbaExport *x, char *err, size_t errlen) {
+  memset(x, 0, sizeof *x);
+  if (m->nwheel != 2 || (m->test.type != TEST_WHEEL_TRAVEL && m->test.type != TEST_STATIC_LOAD)) {
+    snprintf(err, errlen, "export-ccx: a whole-axle deck needs a CTBA with a wheel_travel or static_load test");
+    return -1;
+  }
+  for (int w = 0; w < 2; w++)
+    if (m->wheel[w].pad_point != m->wheel[w].centre) {
+      snprintf(err, errlen, "export-ccx: the whole-axle deck has no tyres: the rig's pads must hold the wheel centres "
+               "(a ctba without 'tyre')");
+      return -1;
+    }
   int beam = -1;
   for (int b = 0; b < m->nbeam && beam < 0; b++)
     if (m->beam[b].thin_walled) beam = b;
@@ -168,21 +248,15 @@ int export_ccx_ctba_job(const Model *m, double mesh_size, int nlgeom, CcxCtbaExp
   }
   x->test = m->test;
   x->track = x->design_centre[0][1] - x->design_centre[1][1];
-  const double sign = m->test.travel == TRAVEL_OPPOSITE ? -1.0 : 1.0;
-  for (int k = 0; k < m->test.points; k++) {
-    const double u = point_input(&m->test, k);
-    if (step_of(x, u) >= 0) continue;
-    if (j->nstep >= CCX_CTBA_MAX_STEPS) {
-      snprintf(err, errlen, "export-ccx: the rig's points have more than %d distinct inputs (use fewer test.points)",
-               CCX_CTBA_MAX_STEPS);
-      return -1;
-    }
-    x->step_input[j->nstep] = u;
-    j->travel[j->nstep][0] = u;
-    j->travel[j->nstep][1] = sign * u;
-    j->nstep++;
-  }
-  return 0;
+  return m->test.type == TEST_WHEEL_TRAVEL ? travel_steps(m, x, err, errlen) : load_steps(m, arm, x, err, errlen);
+}
+
+/* Toe (positive toe-in) and camber (positive top outward) of wheel w from its spin axis a
+ * (outward, world), as src/channels/wheel_channels.c measures them. */
+static void toe_camber(const double a[3], int w, double *toe, double *camber) {
+  const double out = w == 0 ? a[1] : -a[1];
+  *toe = atan2(a[0], out);
+  *camber = atan2(-a[2], out);
 }
 
 /* The channels of one point from its step. */
@@ -199,9 +273,7 @@ static void point_from_step(const CcxCtbaExport *x, const CcxCtbaStep *st, doubl
     p->axial_force[w] = v3_dot(st->bush_force[w], axis) / v3_norm(axis);
     q_from_rotvec(q, st->rotation[w]);
     q_rotate(a, q, x->spin_axis[w]);
-    const double out = w == 0 ? a[1] : -a[1];
-    p->toe[w] = atan2(a[0], out);
-    p->camber[w] = atan2(-a[2], out);
+    toe_camber(a, w, &p->toe[w], &p->camber[w]);
   }
   p->roll = atan((p->z[0] - p->z[1]) / x->track);
   p->torque = (p->force[0] - p->force[1]) * x->track / 2.0;
@@ -209,6 +281,10 @@ static void point_from_step(const CcxCtbaExport *x, const CcxCtbaStep *st, doubl
 
 int export_ccx_ctba_result(const CcxCtbaExport *x, const CcxCtbaInfo *info, const char *dat_path, CcxCtbaPoint *points,
                            CcxCtbaKpis *kpi, char *err, size_t errlen) {
+  if (x->static_load) {
+    snprintf(err, errlen, "export-ccx: a static_load job has no quasi-static points (export_ccx_ctba_static_result)");
+    return -1;
+  }
   CcxCtbaStep st[CCX_CTBA_MAX_STEPS];
   for (int j = 0; j < x->job.nstep; j++)
     if (ccx_read_ctba_step(dat_path, info, j, &st[j], err, errlen)) return -1;
@@ -252,5 +328,78 @@ int export_ccx_ctba_result(const CcxCtbaExport *x, const CcxCtbaInfo *info, cons
     kpi->roll_stiffness = kpi->roll_steer = kpi->roll_camber = NAN;
   }
   for (int w = 0; w < 2; w++) kpi->axial_force_p2p[w] = hi[w] - lo[w];
+  return 0;
+}
+
+/* The probe's displacement or rotation along the first load (static_load.c's tip_displacement,
+ * tip_rotation). */
+static void probe_along(const CcxCtbaExport *x, CcxCtbaStatic *out) {
+  out->probe_along = v3_dot(x->test.probe_is_rotation ? out->probe_rot : out->probe_u, x->test.probe_dir);
+}
+
+int export_ccx_ctba_static_result(const CcxCtbaExport *x, const CcxCtbaInfo *info, const char *dat_path,
+                                  CcxCtbaStatic *out, char *err, size_t errlen) {
+  memset(out, 0, sizeof *out);
+  if (!x->static_load || x->job.nload < 1) {
+    snprintf(err, errlen, "export-ccx: not a static_load job");
+    return -1;
+  }
+  CcxCtbaStep st;
+  if (ccx_read_ctba_step(dat_path, info, x->job.nstep - 1, &st, err, errlen)) return -1;
+  for (int w = 0; w < 2; w++) {
+    double q[4], a[3], toe0, camber0;
+    q_from_rotvec(q, st.rotation[w]);
+    q_rotate(a, q, x->spin_axis[w]);
+    toe_camber(a, w, &out->toe[w], &out->camber[w]);
+    toe_camber(x->spin_axis[w], w, &toe0, &camber0);
+    out->toe[w] -= toe0;
+    out->camber[w] -= camber0;
+    out->centre_x[w] = st.wheel_centre_u[w][0];
+    out->centre_z[w] = st.wheel_centre_u[w][2];
+    out->actuator_force[w] = st.actuator_force[w];
+  }
+  out->track_change = st.wheel_centre_u[0][1] - st.wheel_centre_u[1][1];
+  v3_copy(out->probe_u, st.load_u[0]);
+  v3_copy(out->probe_rot, st.rotation[x->job.load[0].side]);
+  probe_along(x, out);
+  return 0;
+}
+
+/* Channel `name` of the last row of ch (SI) into *v; -1 with a message if it is missing. */
+static int last_of(const Channels *ch, const char *name, double *v, char *err, size_t errlen) {
+  const int c = channels_find(ch, name);
+  if (c < 0 || ch->rows == 0) {
+    snprintf(err, errlen, "export-ccx: the run has no channel %s", name);
+    return -1;
+  }
+  *v = ch->data[(ch->rows - 1) * (size_t)ch->nchan + (size_t)c];
+  return 0;
+}
+
+int export_ccx_ctba_static_of_run(const CcxCtbaExport *x, const Channels *ch, CcxCtbaStatic *out, char *err,
+                                  size_t errlen) {
+  static const char *const side[2] = {"L", "R"}, *const tip[3] = {"x", "y", "z"};
+  memset(out, 0, sizeof *out);
+  char name[48];
+  for (int w = 0; w < 2; w++) {
+    double toe0, camber0;
+    toe_camber(x->spin_axis[w], w, &toe0, &camber0);
+    double *const v[5] = {&out->toe[w], &out->camber[w], &out->centre_x[w], &out->centre_z[w], &out->actuator_force[w]};
+    static const char *const what[5] = {"toe_", "camber_", "wheel_centre_x_", "wheel_centre_z_", "actuator_force_"};
+    for (int i = 0; i < 5; i++) {
+      snprintf(name, sizeof name, "%s%s", what[i], side[w]);
+      if (last_of(ch, name, v[i], err, errlen)) return -1;
+    }
+    out->toe[w] -= toe0;
+    out->camber[w] -= camber0;
+  }
+  if (last_of(ch, "track_change", &out->track_change, err, errlen)) return -1;
+  for (int k = 0; k < 3; k++) {
+    snprintf(name, sizeof name, "tip_d%s", tip[k]);
+    if (last_of(ch, name, &out->probe_u[k], err, errlen)) return -1;
+    snprintf(name, sizeof name, "tip_r%s", tip[k]);
+    if (last_of(ch, name, &out->probe_rot[k], err, errlen)) return -1;
+  }
+  probe_along(x, out);
   return 0;
 }
