@@ -144,37 +144,23 @@ static int travel_steps(const Model *m, CcxCtbaExport *x, char *err, size_t errl
   return 0;
 }
 
-#define HINGE_TOL 1e-9 /* a load's moment about a wheel's spin axis, relative to its size */
-
 /* Load l of the model on the arm's rigid part (side), or -1 with a message: the deck holds
- * loads on the arms and what is welded to them (the beam's end nodes too), and on a wheel only
- * if they do not turn it on its bearing (the rig would not settle either). */
+ * loads on the arms and what is welded to them (the beam's end nodes too), not on a wheel's
+ * spinning body (the deck has no bearing). */
 static int load_side(const Model *m, const int arm[2], int l, char *err, size_t errlen) {
   const ModelLoad *ld = &m->load[l];
   const ModelBody *b = &m->body[ld->body];
   const int root = model_root(m, ld->body), side = root == arm[0] ? 0 : root == arm[1] ? 1 : -1;
-  if (side < 0) {
-    snprintf(err, errlen, "export-ccx: load %d acts on %s, which is on neither trailing arm (the whole-axle deck takes "
-             "loads on the arms and the parts welded to them)", l + 1, b->name);
+  if (side < 0 || b->hinge) {
+    snprintf(err, errlen, "export-ccx: load %d acts on %s, %s (the whole-axle deck takes loads on the arms and the "
+             "parts welded to them)", l + 1, b->name, b->hinge ? "a wheel on its bearing" : "which is on neither trailing arm");
     return -1;
-  }
-  if (b->hinge) { /* its moment about the bearing's axis */
-    double p[3], r[3], rf[3];
-    pose_apply(p, &b->pose0, ld->at);
-    v3_sub(r, p, b->hinge_pivot);
-    v3_cross(rf, r, ld->force);
-    const double turn = v3_dot(rf, b->hinge_axis) + v3_dot(ld->moment, b->hinge_axis);
-    if (fabs(turn) > HINGE_TOL * (v3_norm(ld->force) * (v3_norm(r) + 1.0) + v3_norm(ld->moment))) {
-      snprintf(err, errlen, "export-ccx: load %d turns %s on its bearing (%g N m about its spin axis): no static "
-               "equilibrium", l + 1, b->name, turn);
-      return -1;
-    }
   }
   return side;
 }
 
 /* A static_load test: one step, the pads at the design height (as the rig's actuators hold
- * them) and the rig's loads at their points. */
+ * them) and the rig's loads at their points (dead loads, as the rig applies them). */
 static int load_steps(const Model *m, const int arm[2], CcxCtbaExport *x, char *err, size_t errlen) {
   CcxCtbaJob *j = &x->job;
   if (m->nload > CCX_CTBA_MAX_LOADS) {
