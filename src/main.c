@@ -377,7 +377,8 @@ static int write_ctba_points(const char *dir, const Model *m, const CcxCtbaPoint
 
 /* DIR/RIG_ccx.json for a static-load job: CalculiX's state against the design position, in
  * file units, its KPI under the rig's name (a reference a compare block's summary can use). */
-static int write_static_json(const char *dir, const Model *m, const CcxCtbaStatic *c, char *err, size_t errlen) {
+static int write_static_json(const char *dir, const Model *m, int nlgeom, const CcxCtbaStatic *c, char *err,
+                             size_t errlen) {
   char path[1200];
   const double R = 180.0 / M_PI;
   snprintf(path, sizeof path, "%s/%s_ccx.json", dir, m->rig);
@@ -387,8 +388,8 @@ static int write_static_json(const char *dir, const Model *m, const CcxCtbaStati
     return -1;
   }
   const int rot = m->test.probe_is_rotation;
-  fprintf(f, "{\n  \"source\": \"CalculiX, whole axle, linear (ctbarig export-ccx --run)\",\n  \"kpi\": {\"%s\": %.10g},\n",
-          rot ? "twist_angle_deg" : "tip_displacement_mm", c->probe_along * (rot ? R : 1e3));
+  fprintf(f, "{\n  \"source\": \"CalculiX, whole axle, %s (ctbarig export-ccx --run)\",\n  \"kpi\": {\"%s\": %.10g},\n",
+          nlgeom ? "NLGEOM" : "linear", rot ? "twist_angle_deg" : "tip_displacement_mm", c->probe_along * (rot ? R : 1e3));
   fprintf(f, "  \"from_design\": {\"toe_L_deg\": %.10g, \"toe_R_deg\": %.10g, \"camber_L_deg\": %.10g, "
              "\"camber_R_deg\": %.10g,\n", R * c->toe[0], R * c->toe[1], R * c->camber[0], R * c->camber[1]);
   fprintf(f, "    \"tip_dx_mm\": %.10g, \"tip_dy_mm\": %.10g, \"tip_dz_mm\": %.10g, \"tip_rx_deg\": %.10g, "
@@ -420,10 +421,12 @@ static void print_static(const Model *m, const CcxCtbaExport *x, const CcxCtbaSt
     sf = fmax(sf, fabs(c->actuator_force[w]));
   }
   sd = fmax(sd, fabs(c->track_change));
+  const int nl = x->job.nlgeom;
   printf("compared: the settled state against the design position: ctbarig's from the rig's run (its last row;\n"
-         "toe and camber less their design values), CalculiX's from its linear step (the pads at the design\n"
-         "height, the rig's %d load%s at %s points)%s\n", m->nload, m->nload == 1 ? "" : "s", m->nload == 1 ? "its" : "their",
-         x->preloaded || x->gravity ? "; NOT like with like: the rig's gravity and spring preload are not in the deck" : "");
+         "toe and camber less their design values), CalculiX's from its %s (the pads at the design height, the\n"
+         "rig's %d load%s at %s point%s)%s\n", nl ? "NLGEOM steps (1: the springs' preload and gravity, 2: the loads)" : "linear step",
+         m->nload, m->nload == 1 ? "" : "s", m->nload == 1 ? "its" : "their", m->nload == 1 ? "" : "s",
+         !nl && (x->preloaded || x->gravity) ? "; NOT like with like: the rig's gravity and spring preload are not in the deck" : "");
   printf("%-28s %-5s %14s %14s %12s %9s\n", "quantity", "unit", "ctbarig", "CalculiX", "diff", "diff %");
   static const char *const side[2] = {"L", "R"};
   char name[48];
@@ -454,7 +457,7 @@ static int run_static(const Args *a, const Model *m, const CcxCtbaExport *x, con
   Channels ch;
   channels_init(&ch);
   int rc = ccx_run(a->dir, m->rig, err, sizeof err) || export_ccx_ctba_static_result(x, info, dat, &fe, err, sizeof err) ||
-           write_static_json(a->dir, m, &fe, err, sizeof err) || run_in_memory(m, &kpi, &ch, err, sizeof err) ||
+           write_static_json(a->dir, m, x->job.nlgeom, &fe, err, sizeof err) || run_in_memory(m, &kpi, &ch, err, sizeof err) ||
            export_ccx_ctba_static_of_run(x, &ch, &ours, err, sizeof err);
   channels_free(&ch);
   if (rc) {

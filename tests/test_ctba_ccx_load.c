@@ -17,8 +17,12 @@
  * the four cases the K&C suite uses (lateral in phase, lateral in opposite phase, longitudinal
  * at the left wheel centre, a moment about z there): toe of each wheel and the rig's KPI (the
  * loaded point's displacement along its load, or its rotation about the moment) within 1 %,
- * camber within 3 %. Also: the deck's bytes the same twice, the bump stops out of contact, and
- * what the deck refuses (a load on the torsion beam between its ends, a CTBA with tyres). */
+ * camber within 3 %. The shipped rig as it is (spring preload, gravity) against the NLGEOM deck
+ * (40 mm shells; step 1 the preload and gravity, step 2 the loads), both from the design
+ * position: camber of each wheel and the lateral displacement within 3 %, the pad forces within
+ * 0.5 % (statics); toe printed (+8.6 %, as above). Also: the decks' bytes the same twice, the
+ * bump stops out of contact, and what the deck refuses (a load on the torsion beam between its
+ * ends, a CTBA with tyres). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -31,7 +35,8 @@
 #include "rig_run.h"
 
 #define RIG CTBARIG_SOURCE_DIR "/rigs/ctba_lateral_load.yaml"
-#define MESH 0.02 /* m */
+#define MESH 0.02        /* m */
+#define MESH_NLGEOM 0.04 /* m: the NLGEOM deck at 20 mm takes several times longer */
 #define RAD2DEG (180.0 / M_PI)
 #define MAX_SETS 8
 
@@ -52,7 +57,7 @@ static Model *compile_case(const char *const *extra, int n) {
 
 /* The model's rig run in memory and its CalculiX deck in dir/ctba: the same quantities from
  * both. 0 on success. */
-static int run_case(const Model *m, const char *dir, CcxCtbaStatic *ours, CcxCtbaStatic *fe) {
+static int run_case(const Model *m, double mesh, int nlgeom, const char *dir, CcxCtbaStatic *ours, CcxCtbaStatic *fe) {
   Channels ch;
   KpiSet kpi = {0};
   ScenarioResult res;
@@ -62,7 +67,7 @@ static int run_case(const Model *m, const char *dir, CcxCtbaStatic *ours, CcxCtb
   CcxCtbaInfo info;
   mkdir(dir, 0777);
   snprintf(dat, sizeof dat, "%s/ctba.dat", dir);
-  ok = ok && export_ccx_ctba_job(m, MESH, 0, &x, err, sizeof err) == 0 &&
+  ok = ok && export_ccx_ctba_job(m, mesh, nlgeom, &x, err, sizeof err) == 0 &&
        export_ccx_ctba_static_of_run(&x, &ch, ours, err, sizeof err) == 0 &&
        ccx_write_ctba_file(dir, "ctba", &x.job, &info, err, sizeof err) == 0 && ccx_run(dir, "ctba", err, sizeof err) == 0 &&
        export_ccx_ctba_static_result(&x, &info, dat, fe, err, sizeof err) == 0;
@@ -84,7 +89,7 @@ static void reference_axle(const char *root) {
   char dir[600];
   snprintf(dir, sizeof dir, "%s/reference", root);
   CcxCtbaStatic o, c;
-  const int ok = run_case(m, dir, &o, &c) == 0;
+  const int ok = run_case(m, MESH, 0, dir, &o, &c) == 0;
   CHECK(ok);
   if (ok) {
     const double st[2] = {o.toe[0] * RAD2DEG / kN, o.toe[1] * RAD2DEG / kN};
@@ -120,7 +125,7 @@ static void uniform_case(const char *root, const char *tag, const char *name, co
   char dir[600];
   snprintf(dir, sizeof dir, "%s/%s", root, tag);
   CcxCtbaStatic o, c;
-  const int ok = run_case(m, dir, &o, &c) == 0;
+  const int ok = run_case(m, MESH, 0, dir, &o, &c) == 0;
   CHECK(ok);
   if (ok) {
     const int rot = m->test.probe_is_rotation;
@@ -138,6 +143,38 @@ static void uniform_case(const char *root, const char *tag, const char *name, co
       CHECK_REL(o.camber[w], c.camber[w], 0.03);
     }
     CHECK_REL(o.probe_along, c.probe_along, 0.01);
+  }
+  model_free(m);
+}
+
+/* The shipped rig as it is (spring preload, gravity) against the NLGEOM deck, whose first step
+ * is the preload and gravity and whose second the loads: both from the design position. */
+static void shipped_rig_nlgeom(const char *root) {
+  Model *m = rig_compile(RIG, NULL, 0);
+  CHECK(m != NULL);
+  if (!m) return;
+  CHECK(ccx_ctba_same_bytes(m, MESH_NLGEOM, 1, &x));
+  char dir[600];
+  snprintf(dir, sizeof dir, "%s/nlgeom", root);
+  CcxCtbaStatic o, c;
+  const int ok = run_case(m, MESH_NLGEOM, 1, dir, &o, &c) == 0;
+  CHECK(ok);
+  if (ok) {
+    printf("whole CTBA, the shipped lateral load rig (3000 N spring preload, gravity), NLGEOM CalculiX (40 mm shells), "
+           "from the design position: toe L / R %.6g / %.6g deg against %.6g / %.6g (%+.2f / %+.2f %%), camber L / R "
+           "%.6g / %.6g against %.6g / %.6g (%+.2f / %+.2f %%), lateral displacement %.6g against %.6g mm (%+.2f %%), "
+           "pad forces %.6g / %.6g against %.6g / %.6g N (%+.3f / %+.3f %%)\n",
+           RAD2DEG * o.toe[0], RAD2DEG * o.toe[1], RAD2DEG * c.toe[0], RAD2DEG * c.toe[1], pct(o.toe[0], c.toe[0]),
+           pct(o.toe[1], c.toe[1]), RAD2DEG * o.camber[0], RAD2DEG * o.camber[1], RAD2DEG * c.camber[0],
+           RAD2DEG * c.camber[1], pct(o.camber[0], c.camber[0]), pct(o.camber[1], c.camber[1]), 1e3 * o.probe_u[1],
+           1e3 * c.probe_u[1], pct(o.probe_u[1], c.probe_u[1]), o.actuator_force[0], o.actuator_force[1],
+           c.actuator_force[0], c.actuator_force[1], pct(o.actuator_force[0], c.actuator_force[0]),
+           pct(o.actuator_force[1], c.actuator_force[1]));
+    for (int w = 0; w < 2; w++) {
+      CHECK_REL(o.camber[w], c.camber[w], 0.03);
+      CHECK_REL(o.actuator_force[w], c.actuator_force[w], 0.005); /* statics: the preload and the weights */
+    }
+    CHECK_REL(o.probe_u[1], c.probe_u[1], 0.03);
   }
   model_free(m);
 }
@@ -175,5 +212,6 @@ int main(void) {
                "test.loads=[{point: axle.wheel_centre_L, force: [1000, 0, 0]}]");
   uniform_case(root, "moment", "moment 100 N m about z at the left wheel centre",
                "test.loads=[{point: axle.wheel_centre_L, moment: [0, 0, 100000]}]");
+  shipped_rig_nlgeom(root);
   return check_report("test_ctba_ccx_load");
 }

@@ -486,14 +486,51 @@ static void nl_write_side(FILE *f, const CcxCtbaJob *job, int k, const NlIds *id
   memcpy(info->lever_axis[k], s->bush_axes, sizeof s->bush_axes);
 }
 
+/* The loads' points: a node each, tied like the arm's other nodes to its pivot and six levers
+ * by stiff trusses (elements from e). */
+static void nl_write_load_points(FILE *f, const CcxCtbaJob *job, const NlIds id[2], const int *load_node, int e) {
+  if (!job->nload) return;
+  fprintf(f, "** the loads' points, tied into their arm's lattice\n*NODE, NSET=NLOADPT\n");
+  for (int i = 0; i < job->nload; i++) node(f, load_node[i], job->load[i].at);
+  fprintf(f, "*ELEMENT, TYPE=SPRINGA, ELSET=ETRUSS_LOAD\n");
+  for (int i = 0; i < job->nload; i++) {
+    const NlIds *s = &id[job->load[i].side];
+    fprintf(f, "%d, %d, %d\n", e++, load_node[i], s->pivot);
+    for (int l = 0; l < 6; l++) fprintf(f, "%d, %d, %d\n", e++, load_node[i], s->lever[l]);
+  }
+  fprintf(f, "*SPRING, ELSET=ETRUSS_LOAD\n\n");
+  num(f, NL_TRUSS_K);
+  fputc('\n', f);
+}
+
+/* The loads' moments, summed per side, as couples of dead forces on the lever nodes: m_k about
+ * the bush axis e_k is +-m_k / (2 a) e_j on the levers at +-a e_i (e_i x e_j = e_k). A couple
+ * turns with the arm by second order only (its forces stay perpendicular to the levers about
+ * the moment's own axis); the rig's moment is a world-fixed vector. */
+static void nl_write_couples(FILE *f, const CcxCtbaJob *job, const NlIds id[2]) {
+  const double a = CCX_CTBA_LEVER;
+  for (int s = 0; s < 2; s++) {
+    double M[3] = {0, 0, 0}, F[6][3];
+    memset(F, 0, sizeof F);
+    for (int i = 0; i < job->nload; i++)
+      if (job->load[i].side == s) v3_add(M, M, job->load[i].moment);
+    const double(*e)[3] = job->side[s].bush_axes;
+    for (int k = 0; k < 3; k++) {
+      const int i = (k + 1) % 3, j = (k + 2) % 3;
+      const double mk = v3_dot(M, e[k]) / (2.0 * a);
+      v3_axpy(F[2 * i], mk, e[j]);
+      v3_axpy(F[2 * i + 1], -mk, e[j]);
+    }
+    for (int l = 0; l < 6; l++)
+      for (int c = 0; c < 3; c++)
+        if (F[l][c] != 0.0) fprintf(f, "%d, %d, %.10g\n", id[s].lever[l], c + 1, F[l][c]);
+  }
+}
+
 static int nl_write(FILE *f, const CcxCtbaJob *job, CcxCtbaInfo *info, char *err, size_t errlen) {
   const double a = CCX_CTBA_LEVER;
   for (int k = 0; k < 2; k++)
     if (nl_check_side(&job->side[k], k, a, err, errlen)) return -1;
-  if (job->nload) {
-    snprintf(err, errlen, "ccx_ctba: the NLGEOM deck takes no loads");
-    return -1;
-  }
   if (!v3_finite(job->gravity)) {
     snprintf(err, errlen, "ccx_ctba: gravity must be finite");
     return -1;
@@ -508,10 +545,16 @@ static int nl_write(FILE *f, const CcxCtbaJob *job, CcxCtbaInfo *info, char *err
   for (int k = 0; k < 2; k++) nl_number_side(&job->side[k], info->shell.nend, &id[k], &next_node, &next_elem);
   info->nlgeom = 1;
   info->lever_arm = a;
+  info->nload = job->nload;
+  for (int i = 0; i < job->nload; i++) info->load_node[i] = next_node++;
+  const int e_load = next_elem;
+  next_elem += 7 * job->nload;
   for (int k = 0; k < 2; k++) {
     const int end = k == job->start_side ? 0 : 1;
     nl_write_side(f, job, k, &id[k], info->shell.nend, info->shell.end_node[end], info);
   }
+  nl_write_load_points(f, job, id, info->load_node, e_load);
+  write_load_set(f, job, info);
   info->nodes = next_node - 1;
   info->elements = next_elem - 1;
   fprintf(f, "*NSET, NSET=NDRV\n%d, %d\n", id[0].driver, id[1].driver);
@@ -523,8 +566,9 @@ static int nl_write(FILE *f, const CcxCtbaJob *job, CcxCtbaInfo *info, char *err
   fprintf(f, "*BOUNDARY\nNGROUND_L, 1, 3\nNGROUND_R, 1, 3\nNDRV_L, 1, 3\nNDRV_R, 1, 3\n");
   const double g = v3_norm(job->gravity);
   for (int k = 0; k < job->nstep; k++) {
-    fprintf(f, "** step %d: wheel-centre travel %.10g / %.10g m (left / right)%s\n", k + 1, nz(job->travel[k][0]),
-            nz(job->travel[k][1]), k ? "" : "; the springs' preload and gravity");
+    fprintf(f, "** step %d: wheel-centre travel %.10g / %.10g m (left / right)%s%s\n", k + 1, nz(job->travel[k][0]),
+            nz(job->travel[k][1]), k ? "" : "; the springs' preload and gravity",
+            job->nload && k == job->load_step ? "; the rig's loads" : "");
     fprintf(f, "*STEP, NLGEOM, INC=1000\n*STATIC\n%s\n%s\n*BOUNDARY\n", k ? NL_INC_TRAVEL : NL_INC_FIRST, NL_CONTROLS);
     for (int s = 0; s < 2; s++) fprintf(f, "%d, 3, 3, %.10g\n", id[s].driver, nz(job->travel[k][s]));
     if (k == 0) {
@@ -557,7 +601,13 @@ static int nl_write(FILE *f, const CcxCtbaJob *job, CcxCtbaInfo *info, char *err
                 nz(job->gravity[1] / g), nz(job->gravity[2] / g));
       }
     }
-    fprintf(f, "*NODE PRINT, NSET=NDRV\nRF\n*NODE PRINT, NSET=NKIN\nU\n*NODE PRINT, NSET=NREACT\nRF\n*END STEP\n");
+    if (job->nload && k == job->load_step) {
+      write_loads(f, job, info->load_node, (const int[2]){-1, -1});
+      nl_write_couples(f, job, id);
+    }
+    fprintf(f, "*NODE PRINT, NSET=NDRV\nRF\n*NODE PRINT, NSET=NKIN\nU\n*NODE PRINT, NSET=NREACT\nRF\n");
+    if (job->nload) fprintf(f, "*NODE PRINT, NSET=NLOAD\nU\n");
+    fprintf(f, "*END STEP\n");
   }
   if (ferror(f)) {
     snprintf(err, errlen, "ccx_ctba: write failed");
@@ -679,7 +729,7 @@ static int nl_read_step(const char *dat_path, const CcxCtbaInfo *info, int step,
     q_from_axes(q, ex, ey, ez);
     q_to_rotvec(out->rotation[s], q);
   }
-  return 0;
+  return read_load_u(dat_path, info, t, out, err, errlen);
 }
 
 int ccx_read_ctba_step(const char *dat_path, const CcxCtbaInfo *info, int step, CcxCtbaStep *out, char *err,

@@ -159,8 +159,9 @@ static int load_side(const Model *m, const int arm[2], int l, char *err, size_t 
   return side;
 }
 
-/* A static_load test: one step, the pads at the design height (as the rig's actuators hold
- * them) and the rig's loads at their points (dead loads, as the rig applies them). */
+/* A static_load test: the pads at the design height (as the rig's actuators hold them) and the
+ * rig's loads at their points (dead loads, as the rig applies them), in one step (NLGEOM: after
+ * the step of the preload and gravity). */
 static int load_steps(const Model *m, const int arm[2], CcxCtbaExport *x, char *err, size_t errlen) {
   CcxCtbaJob *j = &x->job;
   if (m->nload > CCX_CTBA_MAX_LOADS) {
@@ -178,8 +179,10 @@ static int load_steps(const Model *m, const int arm[2], CcxCtbaExport *x, char *
     v3_copy(c->moment, ld->moment);
   }
   j->nload = m->nload;
-  j->load_step = 0;
-  j->nstep = 1; /* travel 0: the design height */
+  /* travel 0 (the design height) in every step; the NLGEOM deck's first step is the springs'
+   * preload and gravity, the loads come on top of them in the second */
+  j->nstep = j->nlgeom ? 2 : 1;
+  j->load_step = j->nstep - 1;
   x->static_load = 1;
   return 0;
 }
