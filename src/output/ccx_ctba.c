@@ -288,7 +288,10 @@ static void write_side(FILE *f, const CcxCtbaJob *job, int k, const SideIds *id,
  *     axes) and *DLOAD GRAV on the shell (its sheet density);
  *   - the wheel centres held in z by a stiff SPRING2 (z only) from a driver node whose z is
  *     the travel (the K&C pads: free in x, y and the rotations); one *STEP, NLGEOM per travel
- *     value, each continuing from the last, with *CONTROLS that let the increments grow. */
+ *     value, each continuing from the last, with *CONTROLS that let the increments grow;
+ *   - a static-load case: two steps at the design height, the loads in the second, each force
+ *     on a node at its point tied to its arm's pivot and six levers, the moments as couples on
+ *     the lever nodes (nl_write_couples). */
 #define NL_TRUSS_K 1e10   /* N/m, each truss of the arms' lattices */
 #define NL_TABLE_N 121       /* points of the lever springs' law, u/a from -0.6 to 0.6 */
 #define NL_TABLE_S 0.6

@@ -23,7 +23,9 @@
  * constant offsets, so it has neither; compare it with a rig run without them, at a small
  * travel amplitude. (NLGEOM with these recipes does not converge in ccx 2.20: ccx_ctba.c.)
  * With job.nlgeom the deck is geometrically nonlinear instead, with preload and gravity and
- * other recipes that converge (no beams, no rigid bodies: ccx_ctba.c, "the NLGEOM deck"). */
+ * other recipes that converge (no beams, no rigid bodies: ccx_ctba.c, "the NLGEOM deck"); a
+ * static-load case's points are tied into the arms' truss lattices there, its moments couples
+ * of dead forces on the bush's lever nodes. */
 #ifndef CTBARIG_OUTPUT_CCX_CTBA_H
 #define CTBARIG_OUTPUT_CCX_CTBA_H
 
