@@ -353,9 +353,9 @@ static int write_ctba_points(const char *dir, const Model *m, const CcxCtbaPoint
             1e3 * p[i].z[0], 1e3 * p[i].z[1], R * p[i].roll, p[i].force[0], p[i].force[1], p[i].torque,
             p[i].axial_force[0], p[i].axial_force[1], R * p[i].toe[0], R * p[i].toe[1], R * p[i].camber[0],
             R * p[i].camber[1]);
-  int rc = fclose(f) != 0;
+  if (output_fclose(f, path, err, errlen)) return -1;
   snprintf(path, sizeof path, "%s/%s_ccx.json", dir, m->rig);
-  f = rc ? NULL : fopen(path, "w");
+  f = fopen(path, "w");
   if (f) {
     const int opp = m->test.travel == TRAVEL_OPPOSITE;
     fprintf(f, "{\n  \"source\": \"CalculiX, ctbarig export-ccx --run\",\n  \"kpi\": {\n");
@@ -367,13 +367,10 @@ static int write_ctba_points(const char *dir, const Model *m, const CcxCtbaPoint
                  "    \"ride_camber_deg_per_mm\": %.10g,\n", k->wheel_rate, k->ride_steer, k->ride_camber);
     fprintf(f, "    \"trailing_arm_axial_force_p2p_N\": %.10g,\n    \"trailing_arm_axial_force_p2p_R_N\": %.10g\n  }\n}\n",
             k->axial_force_p2p[0], k->axial_force_p2p[1]);
-    rc = fclose(f) != 0;
+    return output_fclose(f, path, err, errlen);
   }
-  if (rc || !f) {
-    snprintf(err, errlen, "cannot write %.900s", path);
-    return -1;
-  }
-  return 0;
+  snprintf(err, errlen, "%.900s: cannot write: %s", path, strerror(errno));
+  return -1;
 }
 
 /* DIR/RIG_ccx.json for a static-load job: CalculiX's state against the design position, in

@@ -21,8 +21,8 @@
  * (40 mm shells; step 1 the preload and gravity, step 2 the loads), both from the design
  * position: camber of each wheel and the lateral displacement within 3 %, the pad forces within
  * 0.5 % (statics); toe printed (+8.6 %, as above). Also: the decks' bytes the same twice, the
- * bump stops out of contact, and what the deck refuses (a load on the torsion beam between its
- * ends, a CTBA with tyres). */
+ * bump stops out of contact, what the deck refuses (a load on the torsion beam between its
+ * ends, a CTBA with tyres), and the command line on the shipped rig (the linear deck's note). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -31,6 +31,7 @@
 
 #include "check.h"
 #include "ctba_ccx_check.h"
+#include "files.h"
 #include "output/export_ccx_ctba.h"
 #include "rig_run.h"
 
@@ -179,6 +180,28 @@ static void shipped_rig_nlgeom(const char *root) {
   model_free(m);
 }
 
+/* `ctbarig export-ccx RIG DIR --run` on the shipped rig as it is (gravity, preload): the
+ * linear deck says it has neither and that its comparison is not like with like, prints the
+ * rows, and writes DIR/RIG_ccx.json. */
+static void command_line(const char *root) {
+  char cmd[2048], path[700];
+  snprintf(cmd, sizeof cmd, "%s export-ccx %s %s/cli --mesh-size 40 --run > %s/cli.txt 2>&1", CTBARIG_BINARY, RIG, root,
+           root);
+  CHECK(system(cmd) == 0);
+  snprintf(path, sizeof path, "%s/cli.txt", root);
+  char *out = read_file(path);
+  CHECK_STR_CONTAINS(out, "1 linear step: the pads at the design height, the rig's 2 loads");
+  CHECK_STR_CONTAINS(out, "note: the deck is linear and has no spring preload and no gravity");
+  CHECK_STR_CONTAINS(out, "NOT like with like");
+  CHECK_STR_CONTAINS(out, "toe_L change");
+  CHECK_STR_CONTAINS(out, "tip_displacement_mm (KPI)");
+  free(out);
+  snprintf(path, sizeof path, "%s/cli/ctba_lateral_load_ccx.json", root);
+  out = read_file(path);
+  CHECK_STR_CONTAINS(out, "\"kpi\": {\"tip_displacement_mm\": 1.95");
+  free(out);
+}
+
 /* What the whole-axle deck refuses, with the reason. */
 static void refusals(void) {
   char err[1024] = "";
@@ -205,6 +228,7 @@ int main(void) {
   CHECK(root != NULL);
   if (!root) return check_report("test_ctba_ccx_load");
   refusals();
+  command_line(root);
   reference_axle(root);
   uniform_case(root, "lateral", "lateral 1 kN in phase", NULL);
   uniform_case(root, "opposite", "lateral 1 kN in opposite phase", "test.loads.1.force=[0,-1000,0]");
