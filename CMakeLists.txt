@@ -12,12 +12,23 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(CTBARIG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The libFuzzer targets of tests/fuzz/ (tools/fuzz, tools/test): the library instrumented for
+# coverage, ASan and UBSan; only the library and the targets are built in such a tree.
+option(CTBARIG_FUZZ "Build the libFuzzer targets (tests/fuzz/; needs clang)" OFF)
 
 add_compile_options(-Wall -Wextra -Werror)
 # POSIX 2008 and M_PI under strict C11.
 add_compile_definitions(_DEFAULT_SOURCE)
 if(CTBARIG_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(CTBARIG_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID STREQUAL "Clang" OR NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CTBARIG_FUZZ=ON needs clang's libFuzzer: -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -41,11 +52,16 @@ file(GLOB CTBARIG_C_SOURCES CONFIGURE_DEPENDS
   src/sim/*.c src/scenario/*.c src/channels/*.c src/output/*.c src/compare/*.c src/render/*.c)
 add_library(ctbacore STATIC ${CTBARIG_C_SOURCES} src/physics/bullet.cc)
 target_include_directories(ctbacore PUBLIC src)
-# Bullet's headers are only seen by the one C++ bridge file.
+# Bullet's headers are only seen by the one C++ bridge file (clang has no -Wclass-memaccess).
 set_source_files_properties(src/physics/bullet.cc PROPERTIES
-  COMPILE_OPTIONS "-Wno-unused-parameter;-Wno-deprecated-copy;-Wno-class-memaccess")
+  COMPILE_OPTIONS "-Wno-unused-parameter;-Wno-deprecated-copy;$<$<CXX_COMPILER_ID:GNU>:-Wno-class-memaccess>")
 target_link_libraries(ctbacore PUBLIC PkgConfig::ASSIMP PkgConfig::BULLET PkgConfig::YAML PkgConfig::JANSSON PkgConfig::LAPACKE
   PkgConfig::PLPLOT PkgConfig::PNG PkgConfig::OSMESA m)
+
+if(CTBARIG_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 add_executable(ctbarig src/main.c)
 target_link_libraries(ctbarig PRIVATE ctbacore)

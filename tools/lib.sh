@@ -1,5 +1,5 @@
 # shellcheck shell=bash
-# tools/lib.sh: shared set-up for tools/run and tools/test (sourced, never executed).
+# tools/lib.sh: shared set-up for tools/run, tools/test and tools/fuzz (sourced, never executed).
 #
 # The caller sets `set -euo pipefail` and CTBARIG_LOG_PREFIX (e.g. "tools/run") before
 # sourcing. This file provides:
@@ -13,7 +13,7 @@
 # also safe to call as `if configure_and_build ...; then`.
 
 if [[ "${BASH_SOURCE[0]}" == "$0" ]]; then
-  echo "tools/lib.sh: this file is sourced by tools/run and tools/test, not run" >&2
+  echo "tools/lib.sh: this file is sourced by tools/run, tools/test and tools/fuzz, not run" >&2
   exit 2
 fi
 
@@ -39,6 +39,9 @@ CTBARIG_PACKAGES=(
   # Frames (ctbarig run --frames): OpenGL 3.3 core off-screen (llvmpipe), meshes in assets/.
   libosmesa6-dev
   libassimp-dev
+  # The libFuzzer targets (tools/fuzz, tools/test): clang with its fuzzer and sanitizer runtimes.
+  clang
+  libclang-rt-14-dev
   # Add later dependencies here, one per line, and nowhere else.
 )
 

@@ -1,0 +1,119 @@
+/* sandbox.c (fuzz): the fuzz targets' scratch directory and read guard (see sandbox.h). */
+#include "sandbox.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+/* What -Wl,--wrap=fopen,--wrap=access redirect to (the linker defines the __real_ ones). */
+FILE *__real_fopen(const char *path, const char *mode);
+int __real_access(const char *path, int mode);
+FILE *__wrap_fopen(const char *path, const char *mode);
+int __wrap_access(const char *path, int mode);
+
+#define MAX_MADE 16
+
+static char dir[256];
+static size_t dirlen;
+static char made[MAX_MADE][320]; /* files and links to remove at exit */
+static int nmade;
+static int armed;
+
+static void remove_all(void) {
+  while (nmade > 0) unlink(made[--nmade]);
+  if (dirlen) rmdir(dir);
+}
+
+static void die(const char *what) {
+  perror(what);
+  abort();
+}
+
+static void remember(const char *path) {
+  if (nmade == MAX_MADE) die("sandbox: too many files");
+  snprintf(made[nmade++], sizeof made[0], "%s", path);
+}
+
+/* The files the shipped rigs include (the rigs in rigs/, and rigs/models/torsion_beam.yaml, a seed
+ * of its own), links to rigs/ under the names they include them by. */
+static void link_includes(void) {
+  static const char *const names[][2] = {{"ctba_reference.yaml", "ctba_reference.yaml"},
+                                         {"models", "models"},
+                                         {"torsion_beam_profiles.yaml", "models/torsion_beam_profiles.yaml"}};
+  for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+    char from[512], to[320];
+    snprintf(from, sizeof from, "%s/rigs/%s", CTBARIG_SOURCE_DIR, names[i][1]);
+    sandbox_path(names[i][0], to, sizeof to);
+    if (symlink(from, to)) die(to);
+    remember(to);
+  }
+}
+
+const char *sandbox_dir(void) {
+  if (dirlen) return dir;
+  const char *tmp = getenv("TMPDIR");
+  snprintf(dir, sizeof dir, "%s/ctbarig-fuzz-XXXXXX", tmp && *tmp ? tmp : "/tmp");
+  if (!mkdtemp(dir)) die("sandbox: mkdtemp");
+  dirlen = strlen(dir);
+  atexit(remove_all);
+  link_includes();
+  return dir;
+}
+
+void sandbox_path(const char *name, char *out, size_t len) {
+  snprintf(out, len, "%s/%s", sandbox_dir(), name);
+}
+
+int sandbox_file(const char *name, char *out, size_t len) {
+  char tmpl[320];
+  snprintf(tmpl, sizeof tmpl, "%s/%s-XXXXXX", sandbox_dir(), name);
+  const int fd = mkstemp(tmpl);
+  if (fd < 0) die("sandbox: mkstemp");
+  remember(tmpl);
+  snprintf(out, len, "%s", tmpl);
+  return fd;
+}
+
+void sandbox_rewrite(int fd, const uint8_t *data, size_t size) {
+  size_t done = 0;
+  if (ftruncate(fd, 0)) die("sandbox: ftruncate");
+  while (done < size) {
+    const ssize_t n = pwrite(fd, data + done, size - done, (off_t)done);
+    if (n <= 0) die("sandbox: pwrite");
+    done += (size_t)n;
+  }
+}
+
+void sandbox_arm(int on) { armed = on; }
+
+/* Inside the directory: under it, with no ".." that could climb out. */
+static int inside(const char *path) {
+  return dirlen && strncmp(path, dir, dirlen) == 0 && path[dirlen] == '/' && !strstr(path, "/..");
+}
+
+/* Writes pass: the code under test writes nothing here, and libFuzzer writes its crash
+ * reproducers with fopen(..., "wb") from inside the armed call. */
+FILE *__wrap_fopen(const char *path, const char *mode) {
+  if (armed && mode[0] == 'r' && !inside(path)) {
+    errno = EACCES;
+    return NULL;
+  }
+  return __real_fopen(path, mode);
+}
+
+int __wrap_access(const char *path, int mode) {
+  if (armed && !inside(path)) {
+    errno = EACCES;
+    return -1;
+  }
+  return __real_access(path, mode);
+}
+
+void sandbox_check_error(const char *msg) {
+  if (!msg[0] || strchr(msg, '\n')) {
+    fprintf(stderr, "fuzz: the error is not one non-empty line: \"%s\"\n", msg);
+    abort();
+  }
+}
