@@ -2,16 +2,18 @@
 #include "sandbox.h"
 
 #include <errno.h>
+#include <fcntl.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
-/* What -Wl,--wrap=fopen,--wrap=access redirect to (the linker defines the __real_ ones). */
+/* What -Wl,--wrap=open,--wrap=fopen redirect to (the linker defines the __real_ ones). */
+int __real_open(const char *path, int flags, ...);
 FILE *__real_fopen(const char *path, const char *mode);
-int __real_access(const char *path, int mode);
+int __wrap_open(const char *path, int flags, ...);
 FILE *__wrap_fopen(const char *path, const char *mode);
-int __wrap_access(const char *path, int mode);
 
 #define MAX_MADE 16
 
@@ -93,8 +95,23 @@ static int inside(const char *path) {
   return dirlen && strncmp(path, dir, dirlen) == 0 && path[dirlen] == '/' && !strstr(path, "/..");
 }
 
-/* Writes pass: the code under test writes nothing here, and libFuzzer writes its crash
- * reproducers with fopen(..., "wb") from inside the armed call. */
+/* Only reads are refused: the code under test writes nothing here, and libFuzzer writes its
+ * crash reproducers from inside the armed call. */
+int __wrap_open(const char *path, int flags, ...) {
+  mode_t mode = 0;
+  if (flags & O_CREAT) {
+    va_list ap;
+    va_start(ap, flags);
+    mode = (mode_t)va_arg(ap, int);
+    va_end(ap);
+  }
+  if (armed && (flags & O_ACCMODE) == O_RDONLY && !inside(path)) {
+    errno = EACCES;
+    return -1;
+  }
+  return __real_open(path, flags, mode);
+}
+
 FILE *__wrap_fopen(const char *path, const char *mode) {
   if (armed && mode[0] == 'r' && !inside(path)) {
     errno = EACCES;
@@ -103,15 +120,10 @@ FILE *__wrap_fopen(const char *path, const char *mode) {
   return __real_fopen(path, mode);
 }
 
-int __wrap_access(const char *path, int mode) {
-  if (armed && !inside(path)) {
-    errno = EACCES;
-    return -1;
-  }
-  return __real_access(path, mode);
-}
-
 void sandbox_check_error(const char *msg) {
+  static int verbose = -1;
+  if (verbose < 0) verbose = getenv("CTBARIG_FUZZ_VERBOSE") != NULL;
+  if (verbose) fprintf(stderr, "fuzz: error: %s\n", msg);
   if (!msg[0] || strchr(msg, '\n')) {
     fprintf(stderr, "fuzz: the error is not one non-empty line: \"%s\"\n", msg);
     abort();

@@ -3,9 +3,10 @@
  *
  * A fuzzed rig names files (`!include PATH`, a mesh's `file:`) that the loader and the
  * compiler open; the targets give the rig a name inside this directory, so relative paths
- * resolve there, and link with -Wl,--wrap=fopen,--wrap=access so that, while armed, any read
+ * resolve there, and link with -Wl,--wrap=open,--wrap=fopen so that, while armed, any read
  * outside it (an absolute path, "..") fails with EACCES like an unreadable file: no fuzz input
- * reads /dev/zero, a FIFO or the machine's files. The directory holds links to the files the
+ * reads the machine's files (src/util/file.c refuses FIFOs and devices; this also keeps
+ * /etc/passwd out of libyaml and assimp, and big files out of the run). The directory holds links to the files the
  * shipped rigs include, so the seed rigs load whole. It is removed at exit. */
 #ifndef CTBARIG_FUZZ_SANDBOX_H
 #define CTBARIG_FUZZ_SANDBOX_H
@@ -22,10 +23,11 @@ void sandbox_path(const char *name, char *out, size_t len);
 int sandbox_file(const char *name, char *out, size_t len);
 /* Replaces the whole content of the file behind fd with the size bytes. Aborts on failure. */
 void sandbox_rewrite(int fd, const uint8_t *data, size_t size);
-/* While on, fopen for reading and access() outside the directory fail with EACCES. */
+/* While on, open and fopen for reading outside the directory fail with EACCES. */
 void sandbox_arm(int on);
 /* Aborts (a finding) unless msg is one non-empty line: every error the targets reach must be
- * the one-line "FILE:LINE:COL: what is wrong" the project promises. */
+ * the one-line "FILE:LINE:COL: what is wrong" the project promises. With CTBARIG_FUZZ_VERBOSE
+ * set in the environment it also prints msg (to see what a replayed input does). */
 void sandbox_check_error(const char *msg);
 
 #endif
