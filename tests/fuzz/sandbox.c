@@ -78,14 +78,15 @@ int sandbox_file(const char *name, char *out, size_t len) {
   return fd;
 }
 
+/* Over the old content, then cut to size (truncating to 0 first costs the page cache more). */
 void sandbox_rewrite(int fd, const uint8_t *data, size_t size) {
   size_t done = 0;
-  if (ftruncate(fd, 0)) die("sandbox: ftruncate");
   while (done < size) {
     const ssize_t n = pwrite(fd, data + done, size - done, (off_t)done);
     if (n <= 0) die("sandbox: pwrite");
     done += (size_t)n;
   }
+  if (ftruncate(fd, (off_t)size)) die("sandbox: ftruncate");
 }
 
 void sandbox_arm(int on) { armed = on; }
