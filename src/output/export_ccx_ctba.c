@@ -127,7 +127,11 @@ static int travel_steps(const Model *m, CcxCtbaExport *x, char *err, size_t errl
     snprintf(err, errlen, "export-ccx: the whole-axle deck is static: the wheel_travel test must be quasi-static");
     return -1;
   }
-  const double sign = m->test.travel == TRAVEL_OPPOSITE ? -1.0 : 1.0;
+  if (m->test.travel == TRAVEL_SINGLE) {
+    snprintf(err, errlen, "export-ccx: the whole-axle deck has the opposite and parallel travel cases, not single");
+    return -1;
+  }
+  const double sign = model_travel_sign(&m->test, 1);
   for (int k = 0; k < m->test.points; k++) {
     const double u = point_input(&m->test, k);
     if (step_of(x, u) >= 0) continue;
