@@ -7,12 +7,14 @@
  *  - the SVG: XML/SVG header, the requested size, the title text; same bytes twice;
  *  - repeated calls in one process keep the caller's PLplot stream current;
  *  - constant data (zero y range) plots; text with PLplot's escape character '#';
+ *  - the premise of plot.c's PNGs: PLplot's memcairo device drawing over a white buffer gives
+ *    exactly the pixels of its pngcairo device (a page with lines, a fill and text);
  *  - errors: n = 1, NaN, width 0, unknown extension, band lo > hi, unwritable path; a spec
  *    that fails validation leaves an existing file untouched.
  * Files go into a mkdtemp() directory under /tmp that is removed at the end. With
  * CTBARIG_PLOT_EXAMPLE=DIR set, the example PNG and SVG are also copied to DIR.
  * Under AddressSanitizer the test re-executes itself with tests/lsan.supp (fontconfig leaks
- * inside Pango, under PLplot's pngcairo driver; see that file). */
+ * inside Pango, under PLplot's cairo driver; see that file). */
 #include <png.h>
 #include <plplot.h>
 #include <stdint.h>
@@ -345,6 +347,84 @@ static void test_constant_and_plain(void) {
   CHECK(plot_write(path, &sp, err, sizeof err) == 0);
 }
 
+/* One small page with what the plots use: lines, a dashed line, a fill and text. */
+static void draw_page(void) {
+  double x[NP], y[NP], fx[4] = {-2.0, -1.0, -1.0, -2.0}, fy[4] = {-500.0, -500.0, 500.0, 500.0};
+  for (int i = 0; i < NP; i++)
+    x[i] = ang[i], y[i] = meas[i];
+  pladv(0);
+  plschr(3.0, 1.0);
+  plvpor(0.15, 0.95, 0.15, 0.9);
+  plwind(-3.0, 3.0, -3500.0, 3500.0);
+  plcol0(3);
+  plfill(4, fx, fy);
+  plcol0(1);
+  plwidth(1.0);
+  plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
+  plcol0(2);
+  plwidth(2.0);
+  plline(NP, x, y);
+  pllsty(3);
+  plline(NP, ang, ref);
+  pllsty(1);
+  plcol0(1);
+  plmtex("t", 1.0, 0.5, 0.5, "memcairo = pngcairo");
+  plmtex("l", 3.6, 0.5, 0.5, "roll moment [N m]");
+}
+
+/* Draws the page with `dev` into the file `path` (pngcairo) or the RGB buffer `rgb`
+ * (memcairo, pre-filled white), in a stream of its own. */
+static void page_with(const char *dev, const char *path, unsigned char *rgb, int w, int h) {
+  PLINT prev, strm;
+  plgstrm(&prev);
+  plmkstrm(&strm);
+  plsdev(dev);
+  plspage(0.0, 0.0, w, h, 0, 0);
+  if (rgb) {
+    memset(rgb, 255, (size_t)w * (size_t)h * 3);
+    plsmem(w, h, rgb);
+  } else {
+    plsfnam(path);
+  }
+  plscmap0n(4);
+  plscol0(0, 255, 255, 255);
+  plscol0(1, 0, 0, 0);
+  plscol0(2, 0, 114, 178);
+  plscol0(3, 204, 224, 242);
+  plinit();
+  draw_page();
+  plend1();
+  plsstrm(prev);
+}
+
+static void test_memcairo_is_pngcairo(void) {
+  enum { PW = 400, PH = 300 };
+  char path[512];
+  path_in(path, sizeof path, "pngcairo.png");
+  static unsigned char mem[PW * PH * 3];
+  page_with("pngcairo", path, NULL, PW, PH);
+  page_with("memcairo", NULL, mem, PW, PH);
+  png_image img;
+  memset(&img, 0, sizeof img);
+  img.version = PNG_IMAGE_VERSION;
+  CHECK(png_image_begin_read_from_file(&img, path) != 0);
+  img.format = PNG_FORMAT_RGBA;
+  unsigned char *px = img.width == PW && img.height == PH ? malloc(PNG_IMAGE_SIZE(img)) : NULL;
+  CHECK(px && png_image_finish_read(&img, NULL, px, 0, NULL) != 0);
+  if (!px)
+    return;
+  long differ = 0, ink = 0;
+  for (size_t i = 0; i < (size_t)PW * PH; i++) {
+    differ += memcmp(px + 4 * i, mem + 3 * i, 3) != 0 || px[4 * i + 3] != 255;
+    ink += mem[3 * i] < 128;
+  }
+  printf("memcairo vs pngcairo: %ld of %d pixels differ, %ld dark\n", differ, PW * PH, ink);
+  CHECK(ink > 1000); /* the page was drawn */
+  CHECK(differ == 0);
+  free(px);
+  remove(path);
+}
+
 static void copy_file(const char *from, const char *dir, const char *name) {
   char to[1024];
   size_t len = 0;
@@ -431,6 +511,7 @@ int main(int argc, char **argv) {
   CHECK(same_bytes(loop, a_png));
 
   test_constant_and_plain();
+  test_memcairo_is_pngcairo();
   test_errors();
   /* Still works after the errors. */
   CHECK(plot_write(b_png, &sp, err, sizeof err) == 0);

@@ -1,4 +1,10 @@
-/* plot.c: engineering line plots with PLplot (pngcairo for .png, svg for .svg). See plot.h.
+/* plot.c: engineering line plots with PLplot (memcairo for .png, svg for .svg). See plot.h.
+ *
+ * PNG: PLplot's memcairo device draws with cairo into our own RGB buffer (pre-filled with the
+ * white background, which is what pngcairo paints first: the same pixels), and render/png.c
+ * writes it with libpng at a fast zlib level (PLOT_PNG_LEVEL): pngcairo writes through
+ * cairo at zlib's default level with every row filter tried, 20 of its 26 ms per 1280 x 720
+ * plot; now 6 ms. Every write is checked by the writer.
  *
  * PLplot pitfalls handled here:
  *  - it keeps global state: every call creates its own stream (plmkstrm), ends it with plend1
@@ -22,6 +28,10 @@
 #include <strings.h>
 
 #include <plplot.h>
+
+#include "render/png.h"
+
+#define PLOT_PNG_LEVEL 2 /* zlib level of the PNGs: 1..3 cost about the same, 60 kB a plot */
 
 /* Colour map 0 of the plot stream. */
 enum {
@@ -403,23 +413,29 @@ static int device_available(const char *dev) {
   return 0;
 }
 
-/* PLplot reports no write errors (pngcairo and svg write the file when the page ends), so the
- * file is checked afterwards: it must end as its format ends, a PNG with its IEND chunk, an
- * SVG with </svg>. A full disk or a failed write leaves a file cut short, which fails here. */
-static int check_written(const char *path, const char *dev, char *err, size_t errlen) {
-  static const unsigned char iend[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xAE, 0x42, 0x60, 0x82};
-  const int png = strcmp(dev, "svg") != 0;
+/* PLplot's svg device reports no write errors (it writes the file when the page ends), so the
+ * file is checked afterwards: it must end as an SVG ends, with </svg>. A full disk or a failed
+ * write leaves a file cut short, which fails here. */
+static int check_svg_written(const char *path, char *err, size_t errlen) {
   unsigned char tail[64];
   size_t got = 0;
   FILE *f = fopen(path, "rb");
   const int opened = f != NULL, open_errno = errno;
   if (f && fseek(f, -(long)sizeof tail, SEEK_END) != 0) rewind(f); /* a file shorter than the tail */
   if (f) got = fread(tail, 1, sizeof tail, f), fclose(f);
-  if (png && got >= sizeof iend && memcmp(tail + got - sizeof iend, iend, sizeof iend) == 0) return 0;
-  while (!png && got > 0 && (tail[got - 1] == '\n' || tail[got - 1] == ' ' || tail[got - 1] == '\r')) got--;
-  if (!png && got >= 6 && memcmp(tail + got - 6, "</svg>", 6) == 0) return 0;
+  while (got > 0 && (tail[got - 1] == '\n' || tail[got - 1] == ' ' || tail[got - 1] == '\r')) got--;
+  if (got >= 6 && memcmp(tail + got - 6, "</svg>", 6) == 0) return 0;
   seterr(err, errlen, "plot: %s was not written whole (%s; a full disk?)", path,
-         opened ? "it ends before its last chunk" : strerror(open_errno));
+         opened ? "it ends before its last element" : strerror(open_errno));
+  return -1;
+}
+
+/* The PNG of the memcairo buffer (rows top-down, RGB). */
+static int write_png(const char *path, const unsigned char *rgb, int width, int height, char *err, size_t errlen) {
+  char msg[1024];
+  const PngPixels img = {rgb, width, height, 3, 0};
+  if (render_png_write_pixels(path, &img, PLOT_PNG_LEVEL, msg, sizeof msg) == 0) return 0;
+  seterr(err, errlen, "plot: %s", msg);
   return -1;
 }
 
@@ -437,7 +453,7 @@ int plot_write(const char *path, const PlotSpec *sp, char *err, size_t errlen) {
   const char *ext = strrchr(path, '.');
   const char *dev;
   if (ext && strcasecmp(ext, ".png") == 0)
-    dev = "pngcairo";
+    dev = "memcairo";
   else if (ext && strcasecmp(ext, ".svg") == 0)
     dev = "svg";
   else {
@@ -485,8 +501,11 @@ int plot_write(const char *path, const PlotSpec *sp, char *err, size_t errlen) {
     px = malloc(2 * (size_t)sp->nband * sizeof *px);
     py = malloc(2 * (size_t)sp->nband * sizeof *py);
   }
+  const int png = strcmp(dev, "memcairo") == 0;
+  const size_t npx = png ? (size_t)sp->width * (size_t)sp->height * 3 : 0;
+  unsigned char *rgb = png ? malloc(npx) : NULL; /* memcairo's page: RGB, top row first */
   int rc = -1;
-  if (!title || !subtitle || !xlabel || !ylabel || !lylabel || (sp->band_x && (!px || !py))) {
+  if (!title || !subtitle || !xlabel || !ylabel || !lylabel || (sp->band_x && (!px || !py)) || (png && !rgb)) {
     seterr(err, errlen, "plot: out of memory");
     goto out_free;
   }
@@ -496,7 +515,7 @@ int plot_write(const char *path, const PlotSpec *sp, char *err, size_t errlen) {
   /* plgDevs works on the current stream's library state only (no plinit). */
   if (!device_available(dev)) {
     seterr(err, errlen, "plot: PLplot device %s is not installed (%s)", dev,
-           strcmp(dev, "pngcairo") == 0 ? "Debian package plplot-driver-cairo"
+           strcmp(dev, "memcairo") == 0 ? "Debian package plplot-driver-cairo"
                                         : "Debian package libplplot17");
     goto out_free;
   }
@@ -528,8 +547,13 @@ int plot_write(const char *path, const PlotSpec *sp, char *err, size_t errlen) {
   double lw = font_px / 7.5;
 
   plsdev(dev);
-  plsfnam(path);
   plspage(0.0, 0.0, sp->width, sp->height, 0, 0);
+  if (png) {
+    memset(rgb, 255, npx); /* the background (COL_BG): memcairo draws over what the buffer holds */
+    plsmem(sp->width, sp->height, rgb);
+  } else {
+    plsfnam(path);
+  }
   plscmap0n(COL_SERIES + NPALETTE);
   plscol0(COL_BG, 255, 255, 255);
   plscol0(COL_FG, 0, 0, 0);
@@ -627,14 +651,15 @@ int plot_write(const char *path, const PlotSpec *sp, char *err, size_t errlen) {
   rc = 0;
 
 out_end:
-  plend1(); /* writes the page (pngcairo: at the end of the page), frees the stream */
+  plend1(); /* ends the page (svg: writes the file; memcairo: fills rgb), frees the stream */
   chomp(plmsg);
   if (rc == 0 && plerr) {
     seterr(err, errlen, "plot: PLplot failed writing %s: %s", path, plmsg);
     rc = -1;
   }
   plsstrm(prev_strm);
-  if (rc == 0 && check_written(path, dev, err, errlen))
+  if (rc == 0 && (png ? write_png(path, rgb, sp->width, sp->height, err, errlen)
+                      : check_svg_written(path, err, errlen)))
     rc = PLOT_WRITE_FAILED;
   if (rc != 0)
     remove(path);
@@ -646,5 +671,6 @@ out_free:
   free(lylabel);
   free(px);
   free(py);
+  free(rgb);
   return rc;
 }

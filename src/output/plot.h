@@ -53,12 +53,13 @@ typedef struct {
 #define PLOT_MIN_SIZE 200
 #define PLOT_MAX_SIZE 8192
 
-/* Writes path; the device from the extension (case-insensitive): .png (PLplot's pngcairo) or
- * .svg (PLplot's svg). 0, or -1 with a message in err (bad size, no points, non-finite data,
- * unknown extension, device not installed, PLplot failure), or PLOT_WRITE_FAILED when the file
- * could not be written whole (checked after PLplot closed it: a PNG must end with its IEND
- * chunk, an SVG with </svg>). A spec that fails validation leaves path untouched; a failure
- * after the file was opened removes it. */
+/* Writes path; the device from the extension (case-insensitive): .png (drawn by PLplot's
+ * memcairo into memory, written with libpng at zlib level 2) or .svg (PLplot's svg). 0, or -1
+ * with a message in err (bad size, no points, non-finite data, unknown extension, device not
+ * installed, PLplot failure), or PLOT_WRITE_FAILED when the file could not be written whole
+ * (a PNG: every write checked; an SVG: checked after PLplot closed it, it must end with
+ * </svg>). A spec that fails validation leaves path untouched; a failure after the file was
+ * opened removes it. */
 #define PLOT_WRITE_FAILED (-2)
 int plot_write(const char *path, const PlotSpec *spec, char *err, size_t errlen);
 

@@ -1,6 +1,11 @@
-/* png.c: PNG writing with libpng. The rows are handed to libpng bottom-up in place (no copy)
- * and the filler byte is stripped by libpng. Speed: one fixed filter (Sub, cheap and good on
- * flat backgrounds) and a low zlib level; level 1..3 keeps a 1280 x 720 frame at a few ms. */
+/* png.c: PNG writing and reading with libpng (see png.h).
+ *
+ * Speed: the rows are handed to libpng in place (bottom-up frames by reversed row pointers, the
+ * alpha byte stripped by libpng), with no row filter and a low zlib level. Measured on 1280 x
+ * 720 frames and plots: filter None is the cheapest and, on their flat backgrounds, as small
+ * as Sub (a frame 124 kB at level 2, 8 ms; a plot 60 kB, 6 ms; libpng's default of trying
+ * every filter at level 6, which cairo uses, 25-37 ms). The bytes written go through our own
+ * write callback, so a failed fwrite or fclose reports the file and errno. */
 #include <errno.h>
 #include <png.h>
 #include <setjmp.h>
@@ -10,14 +15,23 @@
 
 #include "render/png.h"
 
+/* The state of one write: the file, and where a failure is described. */
 typedef struct {
+  FILE *f;
+  const char *path;
   char *err;
   size_t errlen;
-} PngErr;
+  int io_failed; /* err already names the file and the system's reason */
+} PngOut;
+
+static void io_failure(PngOut *o, int e) {
+  if (!o->io_failed) snprintf(o->err, o->errlen, "cannot write %.900s: %s", o->path, strerror(e));
+  o->io_failed = 1;
+}
 
 static void on_error(png_structp png, png_const_charp msg) {
-  PngErr *e = png_get_error_ptr(png);
-  snprintf(e->err, e->errlen, "libpng: %s", msg);
+  PngOut *o = png_get_error_ptr(png);
+  if (!o->io_failed) snprintf(o->err, o->errlen, "libpng: %.900s: %s", o->path, msg);
   png_longjmp(png, 1);
 }
 
@@ -25,42 +39,74 @@ static void on_warning(png_structp png, png_const_charp msg) {
   (void)png, (void)msg; /* warnings do not change the file */
 }
 
-int render_png_write(const char *path, const unsigned char *rgba, int width, int height, int level, char *err,
-                     size_t errlen) {
-  PngErr e = {err, errlen};
-  png_bytep *rows = malloc((size_t)height * sizeof *rows);
-  FILE *f = rows ? fopen(path, "wb") : NULL;
-  if (!f) {
-    snprintf(err, errlen, rows ? "cannot write %.900s: %s" : "out of memory for %.900s%s", path, rows ? strerror(errno) : "");
-    free(rows);
-    return -1;
+static void on_write(png_structp png, png_bytep data, size_t n) {
+  PngOut *o = png_get_io_ptr(png);
+  if (fwrite(data, 1, n, o->f) != n) {
+    io_failure(o, errno);
+    png_error(png, "write failed");
   }
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &e, on_error, on_warning);
+}
+
+static void on_flush(png_structp png) {
+  PngOut *o = png_get_io_ptr(png);
+  if (fflush(o->f) != 0) {
+    io_failure(o, errno);
+    png_error(png, "flush failed");
+  }
+}
+
+/* Compresses the image into o->f. 0, or -1 with o->err. */
+static int encode(PngOut *o, const PngPixels *img, png_bytep *rows, int level) {
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, o, on_error, on_warning);
   png_infop info = png ? png_create_info_struct(png) : NULL;
   volatile int rc = -1;
-  if (png && info && setjmp(png_jmpbuf(png)) == 0) {
-    for (int y = 0; y < height; y++) rows[y] = (png_bytep)(rgba + (size_t)(height - 1 - y) * (size_t)width * 4);
-    png_init_io(png, f);
+  if (!png || !info) {
+    snprintf(o->err, o->errlen, "libpng: out of memory for %.900s", o->path);
+  } else if (setjmp(png_jmpbuf(png)) == 0) {
+    const size_t stride = (size_t)img->width * (size_t)img->channels;
+    for (int y = 0; y < img->height; y++)
+      rows[y] = (png_bytep)(img->px + (size_t)(img->bottom_up ? img->height - 1 - y : y) * stride);
+    png_set_write_fn(png, o, on_write, on_flush);
     png_set_compression_level(png, level);
-    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
-    png_set_IHDR(png, info, (png_uint_32)width, (png_uint_32)height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
-                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
+    png_set_IHDR(png, info, (png_uint_32)img->width, (png_uint_32)img->height, 8, PNG_COLOR_TYPE_RGB,
+                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_write_info(png, info);
-    png_set_filler(png, 0, PNG_FILLER_AFTER); /* the input has an alpha byte to drop */
+    if (img->channels == 4) png_set_filler(png, 0, PNG_FILLER_AFTER); /* the alpha byte is dropped */
     png_write_image(png, rows);
     png_write_end(png, NULL);
     rc = 0;
-  } else if (!png || !info) {
-    snprintf(err, errlen, "libpng: out of memory");
   }
   png_destroy_write_struct(png ? &png : NULL, info ? &info : NULL);
-  if (fclose(f) != 0 && rc == 0) {
-    snprintf(err, errlen, "cannot write %.900s: %s", path, strerror(errno));
+  return rc;
+}
+
+int render_png_write_pixels(const char *path, const PngPixels *img, int level, char *err, size_t errlen) {
+  PngOut o = {NULL, path, err, errlen, 0};
+  png_bytep *rows = malloc((size_t)img->height * sizeof *rows);
+  if (!rows) {
+    snprintf(err, errlen, "out of memory for %.900s", path);
+    return -1;
+  }
+  if (!(o.f = fopen(path, "wb"))) {
+    io_failure(&o, errno);
+    free(rows);
+    return -1;
+  }
+  int rc = encode(&o, img, rows, level);
+  if (fclose(o.f) != 0 && rc == 0) {
+    io_failure(&o, errno);
     rc = -1;
   }
   if (rc) remove(path);
   free(rows);
   return rc;
+}
+
+int render_png_write(const char *path, const unsigned char *rgba, int width, int height, int level, char *err,
+                     size_t errlen) {
+  const PngPixels img = {rgba, width, height, 4, 1};
+  return render_png_write_pixels(path, &img, level, err, errlen);
 }
 
 int render_png_read(const char *path, unsigned char **rgba, int *width, int *height, char *err, size_t errlen) {

@@ -1,11 +1,25 @@
-/* png.h: frames to and from PNG files with libpng (8-bit RGB, no alpha). */
+/* png.h: images to and from PNG files with libpng (written as 8-bit RGB, no alpha): the frames
+ * (RGBA rows bottom-up, as GL stores them), the plots (RGB rows top-down, as PLplot's memory
+ * device fills them). Every write is checked: a failure names the file and the system's reason. */
 #ifndef CTBARIG_RENDER_PNG_H
 #define CTBARIG_RENDER_PNG_H
 
 #include <stddef.h>
 
-/* Writes the width x height RGBA image (rows bottom-up, as GL stores them; the alpha byte is
- * dropped) to path as RGB at zlib level `level` (1..9). 0, or -1 with err. */
+/* An image in memory: height rows of width pixels, `channels` bytes each (3: RGB; 4: RGBA,
+ * the alpha byte is not written), the bottom row first when bottom_up (GL), else the top. */
+typedef struct {
+  const unsigned char *px;
+  int width, height;
+  int channels;
+  int bottom_up;
+} PngPixels;
+
+/* Writes the image to path as RGB at zlib level `level` (1..9). 0, or -1 with err (the path
+ * is removed). */
+int render_png_write_pixels(const char *path, const PngPixels *img, int level, char *err, size_t errlen);
+
+/* The same for a width x height RGBA image with its rows bottom-up (a frame). */
 int render_png_write(const char *path, const unsigned char *rgba, int width, int height, int level, char *err,
                      size_t errlen);
 
