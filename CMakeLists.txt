@@ -32,20 +32,37 @@ pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 # OpenGL 3.3 core in an off-screen OSMesa context (libosmesa6, llvmpipe: no GPU, no display).
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
-# Meshes from assets/ (src/model/mesh.c).
+# Meshes from assets/ (src/model/mesh.c), loaded with dlopen: its headers only at build time.
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
+string(REGEX MATCH "^[0-9]+" ASSIMP_SOVERSION "${ASSIMP_VERSION}")
+find_package(Threads REQUIRED)
 
 # Everything but main.c is one library, so the tests link the same code the CLI runs.
 file(GLOB CTBARIG_C_SOURCES CONFIGURE_DEPENDS
   src/spec/*.c src/model/*.c src/physics/*.c src/elements/*.c
   src/sim/*.c src/scenario/*.c src/channels/*.c src/output/*.c src/compare/*.c src/render/*.c src/util/*.c)
+# The renderer (src/render/gl.c) is a module of its own, the one part linked with OSMesa (and
+# through it LLVM): src/render/gl_load.c loads it with dlopen for --frames only, so no other
+# run maps them. assimp is loaded the same way by src/model/mesh.c for rigs with meshes. Check
+# with `readelf -d build/ctbarig`: neither is NEEDED.
+list(REMOVE_ITEM CTBARIG_C_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/render/gl.c)
+add_library(ctbarig_gl MODULE src/render/gl.c)
+target_include_directories(ctbarig_gl PRIVATE src)
+target_link_libraries(ctbarig_gl PRIVATE PkgConfig::OSMESA m)
+set_target_properties(ctbarig_gl PROPERTIES C_VISIBILITY_PRESET hidden)
 add_library(ctbacore STATIC ${CTBARIG_C_SOURCES} src/physics/bullet.cc)
+add_dependencies(ctbacore ctbarig_gl)
 target_include_directories(ctbacore PUBLIC src)
+target_include_directories(ctbacore PRIVATE ${ASSIMP_INCLUDE_DIRS})
 # Bullet's headers are only seen by the one C++ bridge file.
 set_source_files_properties(src/physics/bullet.cc PROPERTIES
   COMPILE_OPTIONS "-Wno-unused-parameter;-Wno-deprecated-copy;-Wno-class-memaccess")
-target_link_libraries(ctbacore PUBLIC PkgConfig::ASSIMP PkgConfig::BULLET PkgConfig::YAML PkgConfig::JANSSON PkgConfig::LAPACKE
-  PkgConfig::PLPLOT PkgConfig::PNG PkgConfig::OSMESA m)
+set_source_files_properties(src/render/gl_load.c PROPERTIES
+  COMPILE_DEFINITIONS "CTBARIG_GL_MODULE=\"$<TARGET_FILE:ctbarig_gl>\"")
+set_source_files_properties(src/model/mesh.c PROPERTIES
+  COMPILE_DEFINITIONS "CTBARIG_ASSIMP_SONAME=\"libassimp.so.${ASSIMP_SOVERSION}\"")
+target_link_libraries(ctbacore PUBLIC PkgConfig::BULLET PkgConfig::YAML PkgConfig::JANSSON PkgConfig::LAPACKE
+  PkgConfig::PLPLOT PkgConfig::PNG Threads::Threads ${CMAKE_DL_LIBS} m)
 
 add_executable(ctbarig src/main.c)
 target_link_libraries(ctbarig PRIVATE ctbacore)

@@ -10,7 +10,10 @@
  *    same run gives the same bytes (also with LP_NUM_THREADS=1: llvmpipe's thread count does
  *    not change a pixel), no --frames writes no frames; a bad render key is FILE:LINE:COL;
  *    frames/contact_sheet.png (its size from the tiling, not blank); --video without ffmpeg on
- *    PATH warns and still succeeds (with ffmpeg: frames/video.mp4). */
+ *    PATH warns and still succeeds (with ffmpeg: frames/video.mp4);
+ *  - the render stack is loaded for --frames only: the executable does not need OSMesa or
+ *    assimp (readelf -d), and a renderer module that cannot be loaded fails the run with its
+ *    path and the reason, before anything is simulated. */
 #include <png.h>
 #include <stdlib.h>
 #include <sys/stat.h>
@@ -282,6 +285,32 @@ static void test_cli(void) {
   test_video();
 }
 
+/* readelf -d: no libOSMesa, no libassimp among the executable's NEEDED libraries. */
+static void test_needed(void) {
+  char cmd[1200], path[400];
+  snprintf(path, sizeof path, "%s/needed", tmpdir);
+  snprintf(cmd, sizeof cmd, "readelf -d %s > %s 2>&1", CTBARIG_BINARY, path);
+  CHECK(system(cmd) == 0);
+  char *text = read_file(path);
+  CHECK(text && strstr(text, "(NEEDED)") && strstr(text, "[libc.so.6]")); /* readelf read it */
+  CHECK(text && !strstr(text, "libOSMesa") && !strstr(text, "libassimp") && !strstr(text, "libLLVM"));
+  free(text);
+}
+
+static void test_module_missing(void) {
+  char path[400];
+  CHECK(run("CTBARIG_GL_MODULE=/nonexistent/ctbarig_gl.so", "nomodule", "--frames") == 3);
+  snprintf(path, sizeof path, "%s/log", tmpdir);
+  char *log = read_file(path);
+  CHECK(log && strstr(log, "run failed: --frames needs the renderer module, which cannot be loaded: "
+                           "/nonexistent/ctbarig_gl.so: cannot open shared object file"));
+  free(log);
+  snprintf(path, sizeof path, "%s/nomodule/summary.json", tmpdir);
+  char *summary = read_file(path);
+  CHECK(summary && strstr(summary, "\"status\": \"failed\"") && strstr(summary, "\"steps\": 0,"));
+  free(summary);
+}
+
 static void test_errors(void) {
   char *rig = read_file(CTBARIG_SOURCE_DIR "/rigs/cantilever_table1.yaml");
   CHECK(rig != NULL);
@@ -368,6 +397,8 @@ int main(void) {
   }
   model_free(m);
   test_pick();
+  test_needed();
+  test_module_missing();
   test_cli();
   test_errors();
   test_meshes();

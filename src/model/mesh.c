@@ -1,17 +1,58 @@
-/* mesh.c: loading mesh files with assimp (see mesh.h). */
+/* mesh.c: loading mesh files with assimp (see mesh.h). assimp (a large C++ library with its
+ * own dependencies) is loaded with dlopen when the first mesh is read, so a rig without
+ * meshes never maps it; its three functions keep the prototypes of assimp's headers. */
 #include "model/mesh.h"
 
 #include <assimp/cimport.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <dlfcn.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <unistd.h>
 
 #include "util/file.h"
 
 #define MESH_MAX_TRIANGLES 2000000
+
+#ifndef CTBARIG_ASSIMP_SONAME
+#error "CTBARIG_ASSIMP_SONAME (assimp's shared library, e.g. libassimp.so.5) is set by CMakeLists.txt"
+#endif
+
+typedef struct {
+  __typeof__(&aiImportFile) import_file;
+  __typeof__(&aiReleaseImport) release_import;
+  __typeof__(&aiGetErrorString) error_string;
+} Assimp;
+
+/* *fn = the function `name` of the library h (NULL if h is): POSIX makes dlsym's object
+ * pointer a function pointer, copied here as bytes. */
+static void symbol(void *h, const char *name, void *fn) {
+  _Static_assert(sizeof(void *) == sizeof(&aiImportFile), "function pointers are data pointers (POSIX)");
+  void *p = h ? dlsym(h, name) : NULL;
+  memcpy(fn, &p, sizeof p);
+}
+
+/* assimp's functions, loaded once (the library stays loaded). NULL with err. */
+static const Assimp *assimp(const char *path, char *err, size_t errlen) {
+  static Assimp a;
+  if (a.import_file) return &a;
+  void *h = dlopen(CTBARIG_ASSIMP_SONAME, RTLD_NOW | RTLD_LOCAL);
+  Assimp got;
+  symbol(h, "aiImportFile", &got.import_file);
+  symbol(h, "aiReleaseImport", &got.release_import);
+  symbol(h, "aiGetErrorString", &got.error_string);
+  if (!got.import_file || !got.release_import || !got.error_string) {
+    const char *why = dlerror();
+    snprintf(err, errlen, "cannot read mesh '%s': assimp cannot be loaded (%s)", path, why ? why : CTBARIG_ASSIMP_SONAME);
+    if (h) dlclose(h);
+    return NULL;
+  }
+  a = got;
+  return &a;
+}
 
 int mesh_load(const char *path, double scale, const Pose *place, int *ntri, float **p, float **n, char *err,
               size_t errlen) {
@@ -21,10 +62,12 @@ int mesh_load(const char *path, double scale, const Pose *place, int *ntri, floa
     snprintf(err, errlen, "cannot read mesh '%s': %s", path, why);
     return -1;
   }
-  const struct aiScene *sc = aiImportFile(path, aiProcess_Triangulate | aiProcess_GenSmoothNormals |
-                                                    aiProcess_PreTransformVertices | aiProcess_SortByPType);
+  const Assimp *ai = assimp(path, err, errlen);
+  if (!ai) return -1;
+  const struct aiScene *sc = ai->import_file(path, aiProcess_Triangulate | aiProcess_GenSmoothNormals |
+                                                       aiProcess_PreTransformVertices | aiProcess_SortByPType);
   if (!sc) {
-    snprintf(err, errlen, "cannot read mesh '%s': %s", path, aiGetErrorString());
+    snprintf(err, errlen, "cannot read mesh '%s': %s", path, ai->error_string());
     return -1;
   }
   long total = 0;
@@ -32,7 +75,7 @@ int mesh_load(const char *path, double scale, const Pose *place, int *ntri, floa
     for (unsigned f = 0; f < sc->mMeshes[i]->mNumFaces; f++) total += sc->mMeshes[i]->mFaces[f].mNumIndices == 3;
   if (total == 0 || total > MESH_MAX_TRIANGLES) {
     snprintf(err, errlen, "mesh '%s' has %ld triangles (1 to %d)", path, total, MESH_MAX_TRIANGLES);
-    aiReleaseImport(sc);
+    ai->release_import(sc);
     return -1;
   }
   *p = malloc((size_t)total * 9 * sizeof **p);
@@ -40,7 +83,7 @@ int mesh_load(const char *path, double scale, const Pose *place, int *ntri, floa
   if (!*p || !*n) {
     free(*p), free(*n);
     *p = *n = NULL;
-    aiReleaseImport(sc);
+    ai->release_import(sc);
     snprintf(err, errlen, "mesh '%s': out of memory", path);
     return -1;
   }
@@ -66,6 +109,6 @@ int mesh_load(const char *path, double scale, const Pose *place, int *ntri, floa
     }
   }
   *ntri = k;
-  aiReleaseImport(sc);
+  ai->release_import(sc);
   return 0;
 }

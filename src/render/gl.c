@@ -1,4 +1,6 @@
-/* gl.c: OpenGL 3.3 core drawing into an OSMesa buffer.
+/* gl.c: OpenGL 3.3 core drawing into an OSMesa buffer: the renderer module (gl.h). Built as a
+ * shared module linked with OSMesa, loaded by gl_load.c for --frames only; its one exported
+ * symbol is the GlModule table at the end of this file.
  *
  * Anti-aliasing: 4x MSAA. The scene is drawn into a multisampled framebuffer (an RGBA8
  * multisample texture and a 24-bit depth renderbuffer), then resolved into the default
@@ -128,7 +130,9 @@ static int framebuffer(GlContext *g, char *err, size_t errlen) {
   return 0;
 }
 
-GlContext *gl_context_create(int width, int height, char *err, size_t errlen) {
+static void context_free(GlContext *g);
+
+static GlContext *context_create(int width, int height, char *err, size_t errlen) {
   static const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 0,
                                 OSMESA_PROFILE, OSMESA_CORE_PROFILE, OSMESA_CONTEXT_MAJOR_VERSION, 3,
                                 OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
@@ -142,16 +146,16 @@ GlContext *gl_context_create(int width, int height, char *err, size_t errlen) {
   g->ctx = OSMesaCreateContextAttribs(attribs, NULL);
   if (!g->ctx) {
     snprintf(err, errlen, "OSMesa: cannot create an OpenGL 3.3 core context (libosmesa6, llvmpipe)");
-    gl_context_free(g);
+    context_free(g);
     return NULL;
   }
   if (!OSMesaMakeCurrent(g->ctx, g->buffer, GL_UNSIGNED_BYTE, width, height)) {
     snprintf(err, errlen, "OSMesa: cannot bind a %d x %d buffer", width, height);
-    gl_context_free(g);
+    context_free(g);
     return NULL;
   }
   if (program(g, err, errlen) || framebuffer(g, err, errlen)) {
-    gl_context_free(g);
+    context_free(g);
     return NULL;
   }
   glGenVertexArrays(1, &g->vao);
@@ -165,7 +169,7 @@ GlContext *gl_context_create(int width, int height, char *err, size_t errlen) {
   return g;
 }
 
-void gl_context_free(GlContext *g) {
+static void context_free(GlContext *g) {
   if (!g) return;
   if (g->ctx) {
     if (g->vbo) glDeleteBuffers(1, &g->vbo);
@@ -199,8 +203,8 @@ static void upload_and_draw(const SceneVertex *v, int n, GLenum mode) {
   glDrawArrays(mode, 0, n);
 }
 
-int gl_context_draw(GlContext *g, const Scene *s, const SceneCamera *cam, const double background[3],
-                    unsigned char **rgba, char *err, size_t errlen) {
+static int context_draw(GlContext *g, const Scene *s, const SceneCamera *cam, const double background[3],
+                        unsigned char **rgba, char *err, size_t errlen) {
   float mvp[16], eye[3], light[3];
   for (int c = 0; c < 4; c++)
     for (int r = 0; r < 4; r++) {
@@ -240,3 +244,6 @@ int gl_context_draw(GlContext *g, const Scene *s, const SceneCamera *cam, const 
   *rgba = g->buffer;
   return 0;
 }
+
+__attribute__((visibility("default"))) const GlModule ctbarig_gl_module = {
+    GL_MODULE_ABI, sizeof(Scene), sizeof(SceneCamera), sizeof(SceneVertex), context_create, context_free, context_draw};
