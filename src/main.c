@@ -661,16 +661,19 @@ static const char *nonfinite_kpi(const KpiSet *kpi) {
   return NULL;
 }
 
-/* Renders the frames of the run (contact sheet, video) into partial/frames: 0, or -1 with err. */
+/* Renders the frames of the run (contact sheet, video) into partial/frames: 0, or -1 with err
+ * (a run that failed already keeps its own message). */
 static int finish_frames(const Args *a, const Model *m, Renderer *frames, const char *partial, int failed, FILE *log,
                          char *err, size_t errlen) {
+  char ferr[1024];
+  int rc = render_flush(frames, failed ? ferr : err, failed ? sizeof ferr : errlen); /* the last PNGs on disk */
   const int n = render_count(frames);
   const double s = render_seconds(frames);
-  int rc = 0;
-  fprintf(log, "frames: %d written to frames/ (%d x %d px), %.3f s wall, %.1f frames/s\n", n, m->render.width,
-          m->render.height, s, s > 0 ? n / s : 0.0);
-  if (!failed && render_finish(frames, err, errlen)) rc = -1; /* the contact sheet */
-  else if (!failed && n > 0) fprintf(log, "frames: contact_sheet.png\n");
+  if (rc == 0)
+    fprintf(log, "frames: %d written to frames/ (%d x %d px), %.3f s wall, %.1f frames/s\n", n, m->render.width,
+            m->render.height, s, s > 0 ? n / s : 0.0);
+  if (rc == 0 && !failed && render_finish(frames, err, errlen)) rc = -1; /* the contact sheet */
+  else if (rc == 0 && !failed && n > 0) fprintf(log, "frames: contact_sheet.png\n");
   render_free(frames);
   if (rc == 0 && !failed && a->video && n > 0) { /* a video that cannot be made is a warning, not a failure */
     char msg[256], *dir = output_join(partial, "frames");

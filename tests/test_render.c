@@ -11,11 +11,17 @@
  *    not change a pixel), no --frames writes no frames; a bad render key is FILE:LINE:COL;
  *    frames/contact_sheet.png (its size from the tiling, not blank); --video without ffmpeg on
  *    PATH warns and still succeeds (with ffmpeg: frames/video.mp4);
+ *  - the PNG writer thread: its files have the bytes of a direct write; an image it cannot
+ *    write fails the next put and the wait with the file and the reason, and nothing more is
+ *    queued; a run whose frames fill the disk (a small tmpfs, as root) fails with the frame's
+ *    file and "No space left on device";
  *  - the render stack is loaded for --frames only: the executable does not need OSMesa or
  *    assimp (readelf -d), and a renderer module that cannot be loaded fails the run with its
  *    path and the reason, before anything is simulated. */
+#include <errno.h>
 #include <png.h>
 #include <stdlib.h>
+#include <sys/mount.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -285,6 +291,65 @@ static void test_cli(void) {
   test_video();
 }
 
+/* A 64 x 48 test image, RGBA bottom-up. */
+static unsigned char *test_image(int seed) {
+  unsigned char *px = malloc(64 * 48 * 4);
+  for (int i = 0; i < 64 * 48; i++)
+    for (int k = 0; k < 4; k++) px[4 * i + k] = (unsigned char)(i * (k + 1) + seed * 7);
+  return px;
+}
+
+static void test_writer(void) {
+  char err[512] = "", direct[400], queued[400], bad[400], after[400];
+  snprintf(direct, sizeof direct, "%s/direct.png", tmpdir);
+  snprintf(queued, sizeof queued, "%s/queued.png", tmpdir);
+  snprintf(bad, sizeof bad, "%s/no_such_dir/bad.png", tmpdir);
+  snprintf(after, sizeof after, "%s/after.png", tmpdir);
+  unsigned char *a = test_image(1), *b = test_image(2);
+  PngWriter *w = render_png_writer_create(err, sizeof err);
+  CHECK(w != NULL);
+  if (!w) return;
+  const PngPixels img = {a, 64, 48, 4, 1}, img2 = {b, 64, 48, 4, 1};
+  CHECK(render_png_write(direct, a, 64, 48, 2, err, sizeof err) == 0);
+  CHECK(render_png_writer_put(w, queued, &img, 2, err, sizeof err) == 0);
+  memset(a, 0, 64 * 48 * 4); /* the writer has its own copy */
+  CHECK(render_png_writer_wait(w, err, sizeof err) == 0);
+  CHECK(same_file(direct, queued));
+  CHECK(render_png_writer_put(w, bad, &img2, 2, err, sizeof err) == 0); /* fails on the thread ... */
+  CHECK(render_png_writer_wait(w, err, sizeof err) == -1);              /* ... and is reported */
+  char want[600];
+  snprintf(want, sizeof want, "cannot write %s: No such file or directory", bad);
+  if (!strstr(err, want)) fprintf(stderr, "writer: got '%s', want '%s'\n", err, want);
+  CHECK(strstr(err, want) != NULL);
+  err[0] = '\0';
+  CHECK(render_png_writer_put(w, after, &img2, 2, err, sizeof err) == -1 && strstr(err, want));
+  CHECK(render_png_writer_wait(w, err, sizeof err) == -1);
+  render_png_writer_free(w);
+  CHECK(!exists(tmpdir, "after.png"));
+  free(a), free(b);
+}
+
+/* Frames onto a full disk: the writer thread's ENOSPC fails the run, naming the frame. */
+static void test_frames_full_disk(void) {
+  char dir[400], path[500];
+  snprintf(dir, sizeof dir, "%s/small", tmpdir);
+  CHECK(mkdir(dir, 0777) == 0);
+  if (geteuid() != 0 || mount("tmpfs", dir, "tmpfs", 0, "size=400k") != 0) {
+    printf("frames on a full disk: skipped (needs root to mount a small tmpfs: %s)\n", strerror(errno));
+    return;
+  }
+  CHECK(run("", "small/run", "--frames --set 'outputs={plots: []}'") == 3);
+  snprintf(path, sizeof path, "%s/log", tmpdir);
+  char *log = read_file(path), want[600];
+  snprintf(want, sizeof want, "run failed: cannot write %s/run.partial/frames/frame_0000", dir);
+  const int says = log && strstr(log, want) && strstr(log, ".png: No space left on device");
+  if (!says) fprintf(stderr, "frames on a full disk: got '%s', want '%s...png: No space left on device'\n", log, want);
+  else printf("frames on a full disk: %s", strstr(log, "run failed"));
+  CHECK(says);
+  free(log);
+  umount(dir);
+}
+
 /* readelf -d: no libOSMesa, no libassimp among the executable's NEEDED libraries. */
 static void test_needed(void) {
   char cmd[1200], path[400];
@@ -397,6 +462,8 @@ int main(void) {
   }
   model_free(m);
   test_pick();
+  test_writer();
+  test_frames_full_disk();
   test_needed();
   test_module_missing();
   test_cli();

@@ -7,8 +7,12 @@
  * framebuffer, which is the OSMesa buffer itself: its bytes are the frame (bottom-up RGBA),
  * no glReadPixels copy; glBlitFramebuffer does the resolve. (Measured on llvmpipe at
  * 1280 x 720: the resolve costs 7-9 ms whether it is a blit, a texelFetch shader pass or a
- * 2x supersampled render downsampled by a linear fetch; the blit is the least code.) Shading: Blinn-Phong in world space, one key light over the camera's
- * left shoulder plus ambient, normals turned towards the eye (two-sided); lines unlit.
+ * 2x supersampled render downsampled by a linear fetch; the blit is the least code.) Its cost
+ * is per pixel, so only the rectangle the scene's vertices project into is resolved and the
+ * rest of the frame is cleared to the background, which is what the resolve would give there
+ * (resolve() below; the default rig: about 70 % of the frame). Shading: Blinn-Phong in world
+ * space, one key light over the camera's left shoulder plus ambient, normals turned towards
+ * the eye (two-sided); lines unlit.
  *
  * llvmpipe rasterises in tiles on LP_NUM_THREADS threads; a pixel's value does not depend on
  * the thread that drew it (checked by tests/test_render.c with the default thread count). */
@@ -197,23 +201,79 @@ static void key_light(const SceneCamera *cam, float light[3]) {
   for (int k = 0; k < 3; k++) light[k] = (float)(l[k] * n);
 }
 
-static void upload_and_draw(const SceneVertex *v, int n, GLenum mode) {
-  if (n <= 0) return;
+/* What a frame's primitives can cover, from their vertices projected on the CPU. */
+typedef struct {
+  int x0, y0, x1, y1; /* px, GL window coordinates (y up): the rectangle to resolve */
+} Coverage;
+
+/* Widens the window box (lo, hi) by n vertices. 0, or -1 when a vertex is at or behind the eye
+ * plane (its projection bounds nothing). */
+static int cover_vertices(const SceneVertex *v, int n, const double M[16], double lo[2], double hi[2]) {
+  for (int i = 0; i < n; i++) {
+    const float *p = v[i].p;
+    double c[4];
+    for (int r = 0; r < 4; r++) c[r] = M[r] * p[0] + M[4 + r] * p[1] + M[8 + r] * p[2] + M[12 + r];
+    if (!(c[3] > 0)) return -1;
+    for (int k = 0; k < 2; k++) {
+      lo[k] = fmin(lo[k], c[k] / c[3]);
+      hi[k] = fmax(hi[k], c[k] / c[3]);
+    }
+  }
+  return 0;
+}
+
+/* The window rectangle the scene can touch: its vertices' projections, 2 px wider for lines and
+ * multisampling, clipped to the frame; the whole frame when a projection is not defined. */
+static void coverage(const GlContext *g, const Scene *s, const double M[16], Coverage *cv) {
+  double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+  *cv = (Coverage){0, 0, g->width, g->height};
+  if (cover_vertices(s->tri, s->ntri, M, lo, hi) || cover_vertices(s->line, s->nline, M, lo, hi)) return;
+  if (!(lo[0] <= hi[0])) { /* nothing to draw */
+    cv->x1 = cv->y1 = 0;
+    return;
+  }
+  const double px[2] = {0.5 * (lo[0] + 1.0) * g->width - 2.0, 0.5 * (hi[0] + 1.0) * g->width + 2.0};
+  const double py[2] = {0.5 * (lo[1] + 1.0) * g->height - 2.0, 0.5 * (hi[1] + 1.0) * g->height + 2.0};
+  cv->x0 = (int)fmax(0.0, floor(px[0])), cv->x1 = (int)fmin(g->width, ceil(px[1]));
+  cv->y0 = (int)fmax(0.0, floor(py[0])), cv->y1 = (int)fmin(g->height, ceil(py[1]));
+}
+
+static void draw_range(GLint first, GLsizei n, GLenum mode) {
+  if (n > 0) glDrawArrays(mode, first, n);
+}
+
+static void upload(const SceneVertex *v, int n) {
   glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)((size_t)n * sizeof *v), v, GL_STREAM_DRAW);
-  glDrawArrays(mode, 0, n);
+}
+
+/* The resolve of the multisampled frame into OSMesa's buffer. Only the covered rectangle holds
+ * anything but the background: the rest is cleared to it instead (the same bytes: four samples
+ * of the clear colour resolve to the clear colour), which saves its share of the resolve, the
+ * costliest step after the drawing (~9 ms CPU for a whole 1280 x 720 frame on llvmpipe). */
+static void resolve(const GlContext *g, const Coverage *cv) {
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, g->fbo);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+  const int whole = cv->x0 == 0 && cv->y0 == 0 && cv->x1 == g->width && cv->y1 == g->height;
+  if (!whole) glClear(GL_COLOR_BUFFER_BIT);
+  if (cv->x1 > cv->x0 && cv->y1 > cv->y0)
+    glBlitFramebuffer(cv->x0, cv->y0, cv->x1, cv->y1, cv->x0, cv->y0, cv->x1, cv->y1, GL_COLOR_BUFFER_BIT, GL_NEAREST);
 }
 
 static int context_draw(GlContext *g, const Scene *s, const SceneCamera *cam, const double background[3],
                         unsigned char **rgba, char *err, size_t errlen) {
+  double M[16];
   float mvp[16], eye[3], light[3];
   for (int c = 0; c < 4; c++)
     for (int r = 0; r < 4; r++) {
       double x = 0.0;
       for (int k = 0; k < 4; k++) x += cam->proj[k * 4 + r] * cam->view[c * 4 + k];
+      M[c * 4 + r] = x;
       mvp[c * 4 + r] = (float)x;
     }
   for (int k = 0; k < 3; k++) eye[k] = (float)cam->eye[k];
   key_light(cam, light);
+  Coverage cv;
+  coverage(g, s, M, &cv);
 
   glBindFramebuffer(GL_FRAMEBUFFER, g->fbo);
   glViewport(0, 0, g->width, g->height);
@@ -228,13 +288,11 @@ static int context_draw(GlContext *g, const Scene *s, const SceneCamera *cam, co
   glBindVertexArray(g->vao);
   glBindBuffer(GL_ARRAY_BUFFER, g->vbo);
   glUniform1i(g->u_lit, 0);
-  upload_and_draw(s->line, s->nline, GL_LINES);
+  if (s->nline > 0) upload(s->line, s->nline), draw_range(0, s->nline, GL_LINES);
   glUniform1i(g->u_lit, 1);
-  upload_and_draw(s->tri, s->ntri, GL_TRIANGLES);
+  if (s->ntri > 0) upload(s->tri, s->ntri), draw_range(0, s->ntri, GL_TRIANGLES);
 
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, g->fbo); /* resolve into OSMesa's buffer */
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-  glBlitFramebuffer(0, 0, g->width, g->height, 0, 0, g->width, g->height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  resolve(g, &cv);
   glFinish();
   const GLenum e = glGetError();
   if (e != GL_NO_ERROR) {

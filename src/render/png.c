@@ -1,4 +1,4 @@
-/* png.c: PNG writing and reading with libpng (see png.h).
+/* png.c: PNG writing and reading with libpng, and the writer thread (see png.h).
  *
  * Speed: the rows are handed to libpng in place (bottom-up frames by reversed row pointers, the
  * alpha byte stripped by libpng), with no row filter and a low zlib level. Measured on 1280 x
@@ -8,7 +8,9 @@
  * write callback, so a failed fwrite or fclose reports the file and errno. */
 #include <errno.h>
 #include <png.h>
+#include <pthread.h>
 #include <setjmp.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -130,4 +132,133 @@ int render_png_read(const char *path, unsigned char **rgba, int *width, int *hei
   }
   *rgba = px, *width = (int)img.width, *height = (int)img.height;
   return 0;
+}
+
+/* --- the writer thread ------------------------------------------------------------------ */
+
+/* An image to write: its own copy of the pixels. */
+typedef struct {
+  char *path;
+  PngPixels img;
+  int level;
+  unsigned char *buf;
+  size_t cap;
+} PngJob;
+
+struct PngWriter {
+  pthread_t thread;
+  pthread_mutex_t mu;
+  pthread_cond_t changed; /* any of the flags below changed (broadcast) */
+  int pending;            /* `next` holds an image for the thread */
+  int busy;               /* the thread is writing `work` */
+  int quit;
+  int failed;             /* an image could not be written: err says why */
+  PngJob next, work;
+  char err[1024];
+};
+
+static void *writer_main(void *arg) {
+  PngWriter *w = arg;
+  pthread_mutex_lock(&w->mu);
+  for (;;) {
+    while (!w->pending && !w->quit) pthread_cond_wait(&w->changed, &w->mu);
+    if (!w->pending) break;
+    const PngJob taken = w->next; /* swap the buffers: the caller may fill `next` again */
+    w->next = w->work, w->work = taken;
+    w->pending = 0, w->busy = 1;
+    const int skip = w->failed;
+    pthread_cond_broadcast(&w->changed);
+    pthread_mutex_unlock(&w->mu);
+    char err[1024];
+    const int rc = skip ? 0 : render_png_write_pixels(w->work.path, &w->work.img, w->work.level, err, sizeof err);
+    pthread_mutex_lock(&w->mu);
+    if (rc && !w->failed) {
+      w->failed = 1;
+      snprintf(w->err, sizeof w->err, "%s", err);
+    }
+    w->busy = 0;
+    pthread_cond_broadcast(&w->changed);
+  }
+  pthread_mutex_unlock(&w->mu);
+  return NULL;
+}
+
+PngWriter *render_png_writer_create(char *err, size_t errlen) {
+  PngWriter *w = calloc(1, sizeof *w);
+  if (!w) {
+    snprintf(err, errlen, "out of memory for the PNG writer");
+    return NULL;
+  }
+  pthread_mutex_init(&w->mu, NULL);
+  pthread_cond_init(&w->changed, NULL);
+  sigset_t all, old;
+  sigfillset(&all);
+  pthread_sigmask(SIG_SETMASK, &all, &old); /* the thread inherits the full mask */
+  const int rc = pthread_create(&w->thread, NULL, writer_main, w);
+  pthread_sigmask(SIG_SETMASK, &old, NULL);
+  if (rc != 0) {
+    snprintf(err, errlen, "cannot start the PNG writer thread: %s", strerror(rc));
+    pthread_cond_destroy(&w->changed);
+    pthread_mutex_destroy(&w->mu);
+    free(w);
+    return NULL;
+  }
+  return w;
+}
+
+/* The first failure's message, if any (called with the lock held). */
+static int failure(PngWriter *w, char *err, size_t errlen) {
+  if (w->failed) snprintf(err, errlen, "%s", w->err);
+  return w->failed ? -1 : 0;
+}
+
+int render_png_writer_put(PngWriter *w, const char *path, const PngPixels *img, int level, char *err, size_t errlen) {
+  pthread_mutex_lock(&w->mu);
+  while (w->pending && !w->failed) pthread_cond_wait(&w->changed, &w->mu);
+  const int failed = failure(w, err, errlen);
+  pthread_mutex_unlock(&w->mu);
+  if (failed) return -1;
+  /* `next` is ours until pending is set: the thread only reads it then */
+  PngJob *j = &w->next;
+  const size_t n = (size_t)img->width * (size_t)img->height * (size_t)img->channels;
+  char *p = strdup(path);
+  if (n > j->cap) {
+    unsigned char *b = realloc(j->buf, n);
+    if (b) j->buf = b, j->cap = n;
+  }
+  if (!p || n > j->cap) {
+    free(p);
+    snprintf(err, errlen, "out of memory for %.900s", path);
+    return -1;
+  }
+  memcpy(j->buf, img->px, n);
+  free(j->path);
+  j->path = p, j->img = *img, j->img.px = j->buf, j->level = level;
+  pthread_mutex_lock(&w->mu);
+  w->pending = 1;
+  pthread_cond_broadcast(&w->changed);
+  pthread_mutex_unlock(&w->mu);
+  return 0;
+}
+
+int render_png_writer_wait(PngWriter *w, char *err, size_t errlen) {
+  pthread_mutex_lock(&w->mu);
+  while (w->pending || w->busy) pthread_cond_wait(&w->changed, &w->mu);
+  const int rc = failure(w, err, errlen);
+  pthread_mutex_unlock(&w->mu);
+  return rc;
+}
+
+void render_png_writer_free(PngWriter *w) {
+  if (!w) return;
+  pthread_mutex_lock(&w->mu);
+  w->quit = 1;
+  pthread_cond_broadcast(&w->changed);
+  pthread_mutex_unlock(&w->mu);
+  pthread_join(w->thread, NULL);
+  pthread_cond_destroy(&w->changed);
+  pthread_mutex_destroy(&w->mu);
+  free(w->next.path), free(w->next.buf);
+  free(w->work.path), free(w->work.buf);
+  free(w);
 }

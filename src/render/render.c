@@ -1,8 +1,10 @@
 /* render.c: the frame driver. Per frame: the scene at the bodies' poses (scene.c), drawn by
  * gl.c, then the overlay on the CPU: a caption (rig, simulated time, the rig's main channels:
  * the x and first y of its first plot, e.g. roll angle and roll torque for wheel travel), the
- * twist legend of the beams and the triad's axis letters, then the PNG (png.c). At the end
- * (render_finish) the contact sheet of a few key frames (sheet.c). */
+ * twist legend of the beams and the triad's axis letters, then the PNG: handed to png.c's
+ * writer thread, which compresses frame k while frame k+1 is simulated and drawn (the bytes
+ * are those of a direct write; a failed write fails the next frame or render_flush). At the
+ * end (render_finish) the contact sheet of a few key frames (sheet.c). */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -21,6 +23,7 @@ struct Renderer {
   const Model *m;
   char dir[1024];
   GlContext *gl;
+  PngWriter *writer; /* with a dir: the frames' PNGs */
   Scene scene;
   SceneGround ground;
   SceneCamera cam;
@@ -74,7 +77,8 @@ Renderer *render_create(const Model *m, const char *dir, char *err, size_t errle
     render_free(r);
     return NULL;
   }
-  if (frame_the_model(r, err, errlen) || !(r->gl = gl_context_create(m->render.width, m->render.height, err, errlen))) {
+  if (frame_the_model(r, err, errlen) || !(r->gl = gl_context_create(m->render.width, m->render.height, err, errlen)) ||
+      (dir && !(r->writer = render_png_writer_create(err, errlen)))) {
     render_free(r);
     return NULL;
   }
@@ -83,6 +87,7 @@ Renderer *render_create(const Model *m, const char *dir, char *err, size_t errle
 
 void render_free(Renderer *r) {
   if (!r) return;
+  render_png_writer_free(r->writer);
   gl_context_free(r->gl);
   scene_free(&r->scene);
   free(r->t);
@@ -231,7 +236,8 @@ int render_frame(void *renderer, const SimData *d, const Channels *ch, char *err
   char path[1200];
   if (render_image(r, d->pose, d->t, ch, &px, err, errlen)) return -1;
   snprintf(path, sizeof path, "%s/frame_%06d.png", r->dir, r->count + 1);
-  if (render_png_write(path, px, r->m->render.width, r->m->render.height, r->m->render.png_level, err, errlen) ||
+  const PngPixels img = {px, r->m->render.width, r->m->render.height, 4, 1};
+  if (render_png_writer_put(r->writer, path, &img, r->m->render.png_level, err, errlen) ||
       remember(r, d->t, ch, err, errlen))
     return -1;
   r->count++;
@@ -239,7 +245,16 @@ int render_frame(void *renderer, const SimData *d, const Channels *ch, char *err
   return 0;
 }
 
+int render_flush(Renderer *r, char *err, size_t errlen) {
+  if (!r->writer) return 0;
+  const double start = wall_clock();
+  const int rc = render_png_writer_wait(r->writer, err, errlen);
+  r->seconds += wall_clock() - start;
+  return rc;
+}
+
 int render_finish(Renderer *r, char *err, size_t errlen) {
+  if (render_flush(r, err, errlen)) return -1;
   if (!r->dir[0] || r->count == 0) return 0;
   int pick[SHEET_FRAMES];
   const int k = sheet_pick(r->value, r->count, SHEET_FRAMES, pick);

@@ -19,13 +19,18 @@ Renderer *render_create(const Model *m, const char *dir, char *err, size_t errle
 void render_free(Renderer *r);
 
 /* The frame of the state just recorded (the last row of ch gives the caption), when it is
- * due (Model.render.fps): written to dir/frame_NNNNNN.png, numbered from 1. 0, or -1 with err.
- * Its signature is a ScenarioFrame's (scenario.h). */
+ * due (Model.render.fps): drawn, and queued to be written to dir/frame_NNNNNN.png (numbered
+ * from 1) by the writer thread. 0, or -1 with err (also when an earlier frame could not be
+ * written: its file and the reason). Its signature is a ScenarioFrame's (scenario.h). */
 int render_frame(void *renderer, const SimData *d, const Channels *ch, char *err, size_t errlen);
 
-/* After the last frame: dir/contact_sheet.png of up to six key frames (sheet.h: the first, the
- * last, the main channel's extremes, then evenly between), labelled with their simulated
- * time. Nothing without frames. 0, or -1 with err. */
+/* Waits until every queued frame is on disk (the wait counts in render_seconds). 0, or -1
+ * with the first failed frame's file and reason. */
+int render_flush(Renderer *r, char *err, size_t errlen);
+
+/* After the last frame: render_flush, then dir/contact_sheet.png of up to six key frames
+ * (sheet.h: the first, the last, the main channel's extremes, then evenly between), labelled
+ * with their simulated time. Nothing without frames. 0, or -1 with err. */
 int render_finish(Renderer *r, char *err, size_t errlen);
 
 /* Draws the bodies at `pose` with the caption of time t and the last row of ch (may be NULL)
@@ -36,7 +41,8 @@ int render_image(Renderer *r, const Pose *pose, double t, const Channels *ch, co
 /* What the camera of the run is (for projecting points onto frames). */
 const SceneCamera *render_camera(const Renderer *r);
 
-/* Frames written so far, and the wall time (s) spent on them (drawing, reading, PNG). */
+/* Frames drawn so far, and the wall time (s) the run spent on them: drawing, reading, handing
+ * the pixels to the writer (and waiting for it when it is behind), render_flush. */
 int render_count(const Renderer *r);
 double render_seconds(const Renderer *r);
 
