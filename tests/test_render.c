@@ -1,5 +1,7 @@
 /* test_render.c: the frames of `ctbarig run --frames` (src/render/).
  *  - the scene (GL-free): the reference CTBA gives triangles, the grid lines, a twist range;
+ *    its parts are closed surfaces wound consistently (every edge is run once each way, which
+ *    is what lets gl.c cull back faces), the meshes are the range drawn from both sides;
  *  - a frame of the reference CTBA is not blank: many pixels differ from the background;
  *  - the same state gives the same pixels, in one context and in a fresh one;
  *  - a known point lands where its projection says: the left wheel's rim face, projected with
@@ -41,6 +43,54 @@ static Pose *design(const Model *m) {
   return p;
 }
 
+typedef struct {
+  long a[3], b[3]; /* the edge's ends in um, a < b */
+  int dir;         /* +1 when the triangle runs a -> b, -1 when b -> a */
+} Edge;
+
+static int edge_order(const void *x, const void *y) {
+  const Edge *e = x, *f = y;
+  for (int k = 0; k < 3; k++)
+    if (e->a[k] != f->a[k]) return e->a[k] < f->a[k] ? -1 : 1;
+  for (int k = 0; k < 3; k++)
+    if (e->b[k] != f->b[k]) return e->b[k] < f->b[k] ? -1 : 1;
+  return 0;
+}
+
+static int point_less(const long p[3], const long q[3]) {
+  for (int k = 0; k < 3; k++)
+    if (p[k] != q[k]) return p[k] < q[k];
+  return 0;
+}
+
+/* Edges of the triangles [lo, hi) (vertex indices) that are not run exactly as often one way
+ * as the other: 0 for closed surfaces with a consistent winding. */
+static long unbalanced_edges(const Scene *s, int lo, int hi) {
+  Edge *e = malloc((size_t)(hi - lo) * sizeof *e);
+  long n = 0, bad = 0;
+  for (int t = lo; t + 2 < hi; t += 3)
+    for (int j = 0; j < 3; j++) {
+      long p[3], q[3];
+      for (int k = 0; k < 3; k++) {
+        p[k] = lrint(1e6 * s->tri[t + j].p[k]);
+        q[k] = lrint(1e6 * s->tri[t + (j + 1) % 3].p[k]);
+      }
+      if (!point_less(p, q) && !point_less(q, p)) continue; /* a degenerate edge */
+      const int fwd = point_less(p, q);
+      memcpy(e[n].a, fwd ? p : q, sizeof p), memcpy(e[n].b, fwd ? q : p, sizeof q);
+      e[n++].dir = fwd ? 1 : -1;
+    }
+  qsort(e, (size_t)n, sizeof *e, edge_order);
+  for (long i = 0; i < n;) {
+    long j = i, sum = 0;
+    for (; j < n && edge_order(&e[i], &e[j]) == 0; j++) sum += e[j].dir;
+    bad += sum != 0;
+    i = j;
+  }
+  free(e);
+  return bad;
+}
+
 static void test_scene(const Model *m) {
   Scene s;
   Pose *p = design(m);
@@ -56,6 +106,10 @@ static void test_scene(const Model *m) {
   CHECK_NEAR(g.z, -0.315, 1e-9);
   scene_add_ground(&s, &g);
   CHECK(s.nline > 20);
+  CHECK(s.mesh_lo == s.mesh_hi); /* no meshes */
+  const long open = unbalanced_edges(&s, 0, s.ntri);
+  printf("scene: %d triangles, %ld edges not closed\n", s.ntri / 3, open);
+  CHECK(open == 0);
   scene_free(&s);
   free(p);
 }
@@ -434,6 +488,8 @@ static void test_meshes(void) {
     CHECK(scene_build(with, pa, 1.0, &a) == 0 && scene_build(without, pb, 1.0, &b) == 0);
     printf("meshes: %d triangles with two brake drums, %d without\n", a.ntri / 3, b.ntri / 3);
     CHECK(a.ntri - b.ntri == 3 * 256);
+    CHECK(a.mesh_hi - a.mesh_lo == 3 * 256); /* the drums: both sides drawn */
+    CHECK(unbalanced_edges(&a, 0, a.mesh_lo) == 0 && unbalanced_edges(&a, a.mesh_hi, a.ntri) == 0);
     free(pa), free(pb);
     scene_free(&a), scene_free(&b);
   }

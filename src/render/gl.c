@@ -10,9 +10,13 @@
  * 2x supersampled render downsampled by a linear fetch; the blit is the least code.) Its cost
  * is per pixel, so only the rectangle the scene's vertices project into is resolved and the
  * rest of the frame is cleared to the background, which is what the resolve would give there
- * (resolve() below; the default rig: about 70 % of the frame). Shading: Blinn-Phong in world
- * space, one key light over the camera's left shoulder plus ambient, normals turned towards
- * the eye (two-sided); lines unlit.
+ * (resolve() below; the default rig: about 70 % of the frame). Back faces of the model's own
+ * parts, closed surfaces (scene.h), are culled when the eye is outside them: they are always
+ * hidden, and skipping them halves llvmpipe's cost per triangle, the largest of a frame; only
+ * samples on silhouette edges, where a back face tied a front one in depth, change (with the
+ * spring wire's end caps, which close it, about ten pixels of the default rig's frame).
+ * Shading: Blinn-Phong in world space, one key light over the camera's left shoulder plus
+ * ambient, normals turned towards the eye (two-sided: the meshes); lines unlit.
  *
  * llvmpipe rasterises in tiles on LP_NUM_THREADS threads; a pixel's value does not depend on
  * the thread that drew it (checked by tests/test_render.c with the default thread count). */
@@ -204,30 +208,45 @@ static void key_light(const SceneCamera *cam, float light[3]) {
 /* What a frame's primitives can cover, from their vertices projected on the CPU. */
 typedef struct {
   int x0, y0, x1, y1; /* px, GL window coordinates (y up): the rectangle to resolve */
+  int cull;           /* back faces of closed surfaces may be skipped: the eye is outside the
+                       * triangles' bounding box and the near plane clips no vertex */
 } Coverage;
 
-/* Widens the window box (lo, hi) by n vertices. 0, or -1 when a vertex is at or behind the eye
- * plane (its projection bounds nothing). */
-static int cover_vertices(const SceneVertex *v, int n, const double M[16], double lo[2], double hi[2]) {
+/* Widens the window box (lo, hi) and the world box (wlo, whi; triangles only) by n vertices.
+ * 0, or -1 when a vertex is at or behind the eye plane (its projection bounds nothing);
+ * *clipped is set when one is in front of the near plane. */
+static int cover_vertices(const SceneVertex *v, int n, const double M[16], int world, double lo[2], double hi[2],
+                          double wlo[3], double whi[3], int *clipped) {
   for (int i = 0; i < n; i++) {
     const float *p = v[i].p;
     double c[4];
     for (int r = 0; r < 4; r++) c[r] = M[r] * p[0] + M[4 + r] * p[1] + M[8 + r] * p[2] + M[12 + r];
     if (!(c[3] > 0)) return -1;
+    if (c[2] < -c[3]) *clipped = 1;
     for (int k = 0; k < 2; k++) {
       lo[k] = fmin(lo[k], c[k] / c[3]);
       hi[k] = fmax(hi[k], c[k] / c[3]);
     }
+    for (int k = 0; world && k < 3; k++) wlo[k] = fmin(wlo[k], p[k]), whi[k] = fmax(whi[k], p[k]);
   }
   return 0;
 }
 
-/* The window rectangle the scene can touch: its vertices' projections, 2 px wider for lines and
- * multisampling, clipped to the frame; the whole frame when a projection is not defined. */
-static void coverage(const GlContext *g, const Scene *s, const double M[16], Coverage *cv) {
+/* The window rectangle the scene can touch (its vertices' projections, 2 px wider for lines and
+ * multisampling, clipped to the frame; the whole frame when a projection is not defined), and
+ * whether back faces may be culled: closed surfaces seen from outside them, none cut open by
+ * the near plane, show only their front faces (a back face is always behind one). */
+static void coverage(const GlContext *g, const Scene *s, const double M[16], const double eye[3], Coverage *cv) {
   double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
-  *cv = (Coverage){0, 0, g->width, g->height};
-  if (cover_vertices(s->tri, s->ntri, M, lo, hi) || cover_vertices(s->line, s->nline, M, lo, hi)) return;
+  double wlo[3] = {INFINITY, INFINITY, INFINITY}, whi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  int clipped = 0;
+  *cv = (Coverage){0, 0, g->width, g->height, 0};
+  if (cover_vertices(s->tri, s->ntri, M, 1, lo, hi, wlo, whi, &clipped) ||
+      cover_vertices(s->line, s->nline, M, 0, lo, hi, wlo, whi, &clipped))
+    return;
+  int outside = 0;
+  for (int k = 0; k < 3; k++) outside |= eye[k] < wlo[k] || eye[k] > whi[k];
+  cv->cull = outside && !clipped;
   if (!(lo[0] <= hi[0])) { /* nothing to draw */
     cv->x1 = cv->y1 = 0;
     return;
@@ -273,12 +292,14 @@ static int context_draw(GlContext *g, const Scene *s, const SceneCamera *cam, co
   for (int k = 0; k < 3; k++) eye[k] = (float)cam->eye[k];
   key_light(cam, light);
   Coverage cv;
-  coverage(g, s, M, &cv);
+  coverage(g, s, M, cam->eye, &cv);
 
   glBindFramebuffer(GL_FRAMEBUFFER, g->fbo);
   glViewport(0, 0, g->width, g->height);
   glEnable(GL_DEPTH_TEST);
   glEnable(GL_MULTISAMPLE);
+  glFrontFace(GL_CCW);
+  glCullFace(GL_BACK);
   glClearColor((float)background[0], (float)background[1], (float)background[2], 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glUseProgram(g->program);
@@ -290,7 +311,14 @@ static int context_draw(GlContext *g, const Scene *s, const SceneCamera *cam, co
   glUniform1i(g->u_lit, 0);
   if (s->nline > 0) upload(s->line, s->nline), draw_range(0, s->nline, GL_LINES);
   glUniform1i(g->u_lit, 1);
-  if (s->ntri > 0) upload(s->tri, s->ntri), draw_range(0, s->ntri, GL_TRIANGLES);
+  if (s->ntri > 0) {
+    upload(s->tri, s->ntri);
+    if (cv.cull) glEnable(GL_CULL_FACE); /* the parts' closed surfaces: a back face is always hidden */
+    draw_range(0, s->mesh_lo, GL_TRIANGLES);
+    draw_range(s->mesh_hi, s->ntri - s->mesh_hi, GL_TRIANGLES);
+    glDisable(GL_CULL_FACE); /* the meshes: both sides */
+    draw_range(s->mesh_lo, s->mesh_hi - s->mesh_lo, GL_TRIANGLES);
+  }
 
   resolve(g, &cv);
   glFinish();

@@ -67,6 +67,7 @@ void scene_init(Scene *s) {
 
 void scene_clear(Scene *s) {
   s->ntri = s->nline = 0;
+  s->mesh_lo = s->mesh_hi = 0;
   s->has_twist = 0, s->twist_range = 0.0, s->oom = 0;
   for (int k = 0; k < 3; k++) s->lo[k] = INFINITY, s->hi[k] = -INFINITY;
 }
@@ -437,7 +438,9 @@ int scene_build(const Model *m, const Pose *pose, double scale, Scene *s) {
     else if (fe->type == FORCE_DAMPER) damper(m, &fe->damper, drawn, s);
     else if (fe->type == FORCE_BUSH) bush(&fe->bush, drawn, s);
   }
+  s->mesh_lo = s->ntri;
   for (int i = 0; i < m->render.nmesh; i++) mesh(&m->render.mesh[i], &drawn[m->render.mesh[i].body], s);
+  s->mesh_hi = s->ntri;
   int rc = 0;
   for (int b = 0; b < m->nbeam && rc == 0; b++) rc = beam(m, &m->beam[b], pose, drawn, s);
   free(drawn);

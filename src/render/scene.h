@@ -20,9 +20,14 @@ typedef enum {
   PART_BEAM, PART_GRID, PART_AXIS_X, PART_AXIS_Y, PART_AXIS_Z, PART_COUNT
 } ScenePart;
 
+/* Triangles are wound counter-clockwise seen from the side their normals point to. Those of
+ * the model's own parts form closed surfaces (every shape is capped), so gl.c may skip the
+ * back faces; the rig's meshes (render: meshes:) may be open and are drawn from both sides:
+ * they are the vertices mesh_lo .. mesh_hi of tri. */
 typedef struct {
   int ntri, tri_cap;     /* vertices, three per triangle */
   SceneVertex *tri;
+  int mesh_lo, mesh_hi;  /* vertices [mesh_lo, mesh_hi) of tri: open surfaces, both sides drawn */
   int nline, line_cap;   /* vertices, two per line (drawn unlit) */
   SceneVertex *line;
   double lo[3], hi[3];   /* m: bounding box of the triangles */

@@ -1,5 +1,8 @@
 /* shapes.c: triangle primitives for the scene (GL-free). Every curved shape is a sweep of a
- * ring of vertices along a path of frames, with smooth normals; cylinders get flat caps.
+ * ring of vertices along a path of frames, with smooth normals; cylinders, tubes and the
+ * spring's wire get flat caps whose rims are the end rings' own vertices, so every shape is a
+ * closed surface (scene.h: gl.c skips back faces). Every triangle is wound counter-clockwise
+ * seen from the side its normals point to (shapes_tri3 turns one that is not).
  * Ring sizes are kept small (llvmpipe's cost grows with the triangle count): 20 around a
  * cylinder or the tyre's section, 8 around a spring's wire. */
 #include <math.h>
@@ -34,11 +37,23 @@ static void vertex(SceneVertex *v, const double p[3], const double n[3], const f
   }
 }
 
+/* 1 when p0, p1, p2 run clockwise seen from the side the normals point to. */
+static int clockwise(const double p[3][3], const double n[3][3]) {
+  double a[3], b[3], c[3];
+  v3_sub(a, p[1], p[0]);
+  v3_sub(b, p[2], p[0]);
+  v3_cross(c, a, b);
+  return c[0] * (n[0][0] + n[1][0] + n[2][0]) + c[1] * (n[0][1] + n[1][1] + n[2][1]) +
+             c[2] * (n[0][2] + n[1][2] + n[2][2]) < 0;
+}
+
 void shapes_tri3(Scene *s, const double p[3][3], const double n[3][3], const float c[3][3]) {
   SceneVertex *v = grow(&s->tri, &s->ntri, &s->tri_cap, 3, &s->oom);
   if (!v) return;
-  for (int i = 0; i < 3; i++) {
-    vertex(&v[i], p[i], n[i], c[i]);
+  const int order[2][3] = {{0, 1, 2}, {0, 2, 1}}, *o = order[clockwise(p, n)];
+  for (int j = 0; j < 3; j++) {
+    const int i = o[j];
+    vertex(&v[j], p[i], n[i], c[i]);
     for (int k = 0; k < 3; k++) {
       s->lo[k] = fmin(s->lo[k], p[i][k]);
       s->hi[k] = fmax(s->hi[k], p[i][k]);
@@ -100,14 +115,15 @@ static void ring_band(Scene *s, const double c0[3], const double u0[3], const do
   }
 }
 
-/* A flat disc of radius r at centre facing `normal` (u, v: its plane). */
+/* A flat disc of radius r at centre facing `normal`, its rim the `ring` points of ring_point
+ * in the plane (u, v). */
 static void disc(Scene *s, const double centre[3], const double normal[3], const double u[3], const double v[3],
-                 double r, const float col[3]) {
-  for (int k = 0; k < RING; k++) {
+                 double r, int ring, const float col[3]) {
+  for (int k = 0; k < ring; k++) {
     double p[3][3], n[3][3], dummy[3];
     v3_copy(p[0], centre);
-    ring_point(centre, u, v, r, k, RING, p[1], dummy);
-    ring_point(centre, u, v, r, k + 1, RING, p[2], dummy);
+    ring_point(centre, u, v, r, k, ring, p[1], dummy);
+    ring_point(centre, u, v, r, k + 1, ring, p[2], dummy);
     for (int i = 0; i < 3; i++) v3_copy(n[i], normal);
     shapes_tri(s, p, n, col);
   }
@@ -122,13 +138,14 @@ void shapes_cylinder(Scene *s, const double a[3], const double b[3], double r, c
   shapes_basis(axis, u, v);
   ring_band(s, a, u, v, b, u, v, r, RING, c);
   v3_scale(back, axis, -1.0);
-  disc(s, b, axis, u, v, r, c);
-  disc(s, a, back, v, u, r, c); /* u and v swapped: wound the other way round */
+  disc(s, b, axis, u, v, r, RING, c);
+  disc(s, a, back, v, u, r, RING, c); /* u and v swapped: wound the other way round */
 }
 
-/* A tube of radius r along the closed or open path of n points with their tangents. */
+/* A tube of radius r along the closed or open path of n points with their tangents; u, v get
+ * the frame of its last ring (the first one's is shapes_basis of tangent[0]). */
 static void sweep(Scene *s, int n, const double (*path)[3], const double (*tangent)[3], double r, int ring,
-                  const float c[3]) {
+                  const float c[3], double u_last[3], double v_last[3]) {
   double u_prev[3], v_prev[3];
   shapes_basis(tangent[0], u_prev, v_prev);
   for (int i = 1; i < n; i++) {
@@ -143,17 +160,22 @@ static void sweep(Scene *s, int n, const double (*path)[3], const double (*tange
     ring_band(s, path[i - 1], u_prev, v_prev, path[i], u, v, r, ring, c);
     v3_copy(u_prev, u), v3_copy(v_prev, v);
   }
+  v3_copy(u_last, u_prev), v3_copy(v_last, v_prev);
+}
+
+/* sweep with a flat cap on each end, on the end rings' own vertices. */
+static void capped_sweep(Scene *s, int n, const double (*path)[3], const double (*tangent)[3], double r, int ring,
+                         const float c[3]) {
+  double u[3], v[3], back[3];
+  sweep(s, n, path, tangent, r, ring, c, u, v);
+  disc(s, path[n - 1], tangent[n - 1], u, v, r, ring, c);
+  shapes_basis(tangent[0], u, v);
+  v3_scale(back, tangent[0], -1.0);
+  disc(s, path[0], back, v, u, r, ring, c); /* u and v swapped: wound the other way round */
 }
 
 void shapes_tube(Scene *s, int n, const double (*path)[3], const double (*tangent)[3], double r, const float c[3]) {
-  if (n < 2) return;
-  double u[3], v[3], back[3];
-  sweep(s, n, path, tangent, r, RING, c);
-  shapes_basis(tangent[0], u, v);
-  v3_scale(back, tangent[0], -1.0);
-  disc(s, path[0], back, v, u, r, c);
-  shapes_basis(tangent[n - 1], u, v);
-  disc(s, path[n - 1], tangent[n - 1], u, v, r, c);
+  if (n >= 2) capped_sweep(s, n, path, tangent, r, RING, c);
 }
 
 void shapes_torus(Scene *s, const double centre[3], const double axis[3], double R, double r, const float c[3]) {
@@ -200,5 +222,5 @@ void shapes_helix(Scene *s, const double a[3], const double b[3], double R, doub
     }
     v3_scale(tangent[i], tangent[i], 1.0 / v3_norm(tangent[i]));
   }
-  sweep(s, n, (const double (*)[3])path, (const double (*)[3])tangent, r, WIRE_RING, c);
+  capped_sweep(s, n, (const double (*)[3])path, (const double (*)[3])tangent, r, WIRE_RING, c);
 }
