@@ -6,6 +6,7 @@
  *    pixels of the text and axes; no tIME chunk; the same spec gives the same bytes;
  *  - the SVG: XML/SVG header, the requested size, the title text; same bytes twice;
  *  - repeated calls in one process keep the caller's PLplot stream current;
+ *  - a batch (PNGs compressed on a thread) writes the same bytes as plot_write;
  *  - constant data (zero y range) plots; text with PLplot's escape character '#';
  *  - the premise of plot.c's PNGs: PLplot's memcairo device drawing over a white buffer gives
  *    exactly the pixels of its pngcairo device (a page with lines, a fill and text);
@@ -509,6 +510,21 @@ int main(int argc, char **argv) {
   for (int i = 0; i < 20; i++)
     CHECK(plot_write(loop, &sp, err, sizeof err) == 0);
   CHECK(same_bytes(loop, a_png));
+
+  /* A batch: the same files; the SVG between two PNGs is written at once. */
+  char batch_png[512], batch_svg[512], batch_png2[512];
+  path_in(batch_png, sizeof batch_png, "batch.png");
+  path_in(batch_svg, sizeof batch_svg, "batch.svg");
+  path_in(batch_png2, sizeof batch_png2, "batch2.png");
+  PlotBatch *batch = plot_batch_create();
+  CHECK(batch != NULL);
+  CHECK(plot_batch_write(batch, batch_png, &sp, err, sizeof err) == 0);
+  CHECK(plot_batch_write(batch, batch_svg, &sp, err, sizeof err) == 0);
+  CHECK(plot_batch_write(batch, batch_png2, &sp, err, sizeof err) == 0);
+  CHECK(plot_batch_finish(batch, err, sizeof err) == 0);
+  CHECK(same_bytes(a_png, batch_png) && same_bytes(a_png, batch_png2) && same_bytes(a_svg, batch_svg));
+  CHECK(plot_batch_finish(NULL, err, sizeof err) == 0);
+  remove(batch_png), remove(batch_svg), remove(batch_png2);
 
   test_constant_and_plain();
   test_memcairo_is_pngcairo();

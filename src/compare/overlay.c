@@ -9,8 +9,8 @@
 #include "compare/compare.h"
 #include "output/plot.h"
 
-static int overlay(const CmpTable *res, const CmpTable *ref, int xr, int xf, int cr, int cf, const CmpCheck *ck,
-                   const CmpOptions *o, char *err, size_t errlen) {
+static int overlay(PlotBatch *batch, const CmpTable *res, const CmpTable *ref, int xr, int xf, int cr, int cf,
+                   const CmpCheck *ck, const CmpOptions *o, char *err, size_t errlen) {
   const size_t n = res->nrow, m = ref->nrow;
   CmpPoint *a = cmp_curve(res->col[xr].v, res->col[cr].v, n), *b = cmp_curve(ref->col[xf].v, ref->col[cf].v, m);
   double *buf = malloc((2 * n + 6 * m) * sizeof *buf);
@@ -42,7 +42,7 @@ static int overlay(const CmpTable *res, const CmpTable *ref, int xr, int xf, int
                          .band_x = bx, .band_lo = lo, .band_hi = hi, .nband = (int)m, .band_label = "tolerance",
                          .lower = ne >= 2 ? &error : NULL, .lower_ylabel = elabel, .lower_limit = limit > 0.0 ? &limit : NULL};
   snprintf(path, sizeof path, "%s/overlay_%s.png", o->out_dir, ck->name);
-  rc = plot_write(path, &spec, err, errlen);
+  rc = plot_batch_write(batch, path, &spec, err, errlen);
 done:
   free(a), free(b), free(buf);
   return rc;
@@ -58,12 +58,16 @@ int cmp_write_overlays(const char *result_csv, const char *reference_csv, const 
   }
   int rc = 0;
   const int xr = cmp_table_find(&res, o->x), xf = cmp_reference_column(o, &ref, o->x);
+  PlotBatch *batch = plot_batch_create(); /* each PNG compressed while the next overlay is drawn */
   for (int i = 0; rc == 0 && i < r->n; i++) {
     if (r->check[i].is_kpi) continue;
     const int cr = cmp_table_find(&res, r->check[i].name), cf = cmp_reference_column(o, &ref, r->check[i].name);
     if (xr < 0 || xf < 0 || cr < 0 || cf < 0) continue;
-    rc = overlay(&res, &ref, xr, xf, cr, cf, &r->check[i], o, err, errlen);
+    rc = overlay(batch, &res, &ref, xr, xf, cr, cf, &r->check[i], o, err, errlen);
   }
+  char werr[1024];
+  const int written = plot_batch_finish(batch, werr, sizeof werr);
+  if (rc == 0 && written) snprintf(err, errlen, "%s", werr), rc = written;
   cmp_table_free(&res);
   cmp_table_free(&ref);
   return rc;

@@ -430,16 +430,53 @@ static int check_svg_written(const char *path, char *err, size_t errlen) {
   return -1;
 }
 
-/* The PNG of the memcairo buffer (rows top-down, RGB). */
-static int write_png(const char *path, const unsigned char *rgb, int width, int height, char *err, size_t errlen) {
+struct PlotBatch {
+  PngWriter *writer;
+};
+
+PlotBatch *plot_batch_create(void) {
+  char msg[256];
+  PlotBatch *b = malloc(sizeof *b);
+  if (b && !(b->writer = render_png_writer_create(msg, sizeof msg))) {
+    free(b);
+    b = NULL;
+  }
+  return b;
+}
+
+int plot_batch_finish(PlotBatch *b, char *err, size_t errlen) {
+  char msg[1024];
+  int rc = 0;
+  if (!b)
+    return 0;
+  if (render_png_writer_wait(b->writer, msg, sizeof msg)) {
+    seterr(err, errlen, "plot: %s", msg);
+    rc = PLOT_WRITE_FAILED;
+  }
+  render_png_writer_free(b->writer);
+  free(b);
+  return rc;
+}
+
+/* The PNG of the memcairo buffer (rows top-down, RGB): written now, or queued on the batch's
+ * thread (which copies the buffer). */
+static int write_png(PlotBatch *b, const char *path, const unsigned char *rgb, int width, int height, char *err,
+                     size_t errlen) {
   char msg[1024];
   const PngPixels img = {rgb, width, height, 3, 0};
-  if (render_png_write_pixels(path, &img, PLOT_PNG_LEVEL, msg, sizeof msg) == 0) return 0;
+  const int rc = b ? render_png_writer_put(b->writer, path, &img, PLOT_PNG_LEVEL, msg, sizeof msg)
+                   : render_png_write_pixels(path, &img, PLOT_PNG_LEVEL, msg, sizeof msg);
+  if (rc == 0)
+    return 0;
   seterr(err, errlen, "plot: %s", msg);
   return -1;
 }
 
 int plot_write(const char *path, const PlotSpec *sp, char *err, size_t errlen) {
+  return plot_batch_write(NULL, path, sp, err, errlen);
+}
+
+int plot_batch_write(PlotBatch *b, const char *path, const PlotSpec *sp, char *err, size_t errlen) {
   if (err && errlen)
     err[0] = '\0';
   if (!path || !*path) {
@@ -658,7 +695,7 @@ out_end:
     rc = -1;
   }
   plsstrm(prev_strm);
-  if (rc == 0 && (png ? write_png(path, rgb, sp->width, sp->height, err, errlen)
+  if (rc == 0 && (png ? write_png(b, path, rgb, sp->width, sp->height, err, errlen)
                       : check_svg_written(path, err, errlen)))
     rc = PLOT_WRITE_FAILED;
   if (rc != 0)

@@ -63,4 +63,18 @@ typedef struct {
 #define PLOT_WRITE_FAILED (-2)
 int plot_write(const char *path, const PlotSpec *spec, char *err, size_t errlen);
 
+/* A batch of plots whose PNGs are compressed and written on a thread of their own while the
+ * caller draws the next plot (the same bytes). NULL when the thread cannot be started: the
+ * functions below then write at once, like plot_write. */
+typedef struct PlotBatch PlotBatch;
+PlotBatch *plot_batch_create(void);
+
+/* plot_write, the PNG queued on the batch: PLOT_WRITE_FAILED is also the answer when an
+ * earlier PNG of the batch could not be written (err names it). */
+int plot_batch_write(PlotBatch *b, const char *path, const PlotSpec *spec, char *err, size_t errlen);
+
+/* Waits for the batch's PNGs and frees it: 0, or PLOT_WRITE_FAILED with the first file that
+ * could not be written. Call it before using the files, also after an error. NULL: 0. */
+int plot_batch_finish(PlotBatch *b, char *err, size_t errlen);
+
 #endif

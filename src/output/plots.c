@@ -18,8 +18,8 @@ static void label(const Channels *ch, int c, char *out, size_t len) {
   snprintf(out, len, "%s [%s]", name, ch->def[c].unit);
 }
 
-static int one_plot(const char *dir, const Model *m, const ModelPlot *p, const Channels *ch, const KpiSet *kpi,
-                    char *err, size_t errlen) {
+static int one_plot(PlotBatch *batch, const char *dir, const Model *m, const ModelPlot *p, const Channels *ch,
+                    const KpiSet *kpi, char *err, size_t errlen) {
   const int cx = channels_find(ch, p->x);
   if (cx < 0) {
     snprintf(err, errlen, "plot '%s': no channel '%s' in this run", p->name, p->x);
@@ -57,7 +57,7 @@ static int one_plot(const char *dir, const Model *m, const ModelPlot *p, const C
   char path[8192];
   for (int fmt = 0; rc == 0 && fmt < 2; fmt++) {
     snprintf(path, sizeof path, "%s/%s.%s", dir, p->name, fmt ? "svg" : "png");
-    rc = plot_write(path, &spec, err, errlen);
+    rc = plot_batch_write(batch, path, &spec, err, errlen);
   }
   free(buf);
   return rc;
@@ -75,9 +75,11 @@ int output_plots(const char *run_dir, const Model *m, const Channels *ch, const 
     snprintf(err, errlen, "%s: cannot create: %s", dir, strerror(errno));
     return PLOT_WRITE_FAILED;
   }
-  for (int i = 0; i < m->nplot; i++) {
-    const int rc = one_plot(dir, m, &m->plot[i], ch, kpi, err, errlen);
-    if (rc) return rc;
-  }
-  return 0;
+  PlotBatch *batch = plot_batch_create(); /* each PNG compressed while the next plot is drawn */
+  int rc = 0;
+  for (int i = 0; i < m->nplot && rc == 0; i++) rc = one_plot(batch, dir, m, &m->plot[i], ch, kpi, err, errlen);
+  char werr[1024];
+  const int written = plot_batch_finish(batch, werr, sizeof werr);
+  if (rc == 0 && written) snprintf(err, errlen, "%s", werr);
+  return rc ? rc : written;
 }
