@@ -40,7 +40,7 @@ find_package(Threads REQUIRED)
 # Everything but main.c is one library, so the tests link the same code the CLI runs.
 file(GLOB CTBARIG_C_SOURCES CONFIGURE_DEPENDS
   src/spec/*.c src/model/*.c src/physics/*.c src/elements/*.c
-  src/sim/*.c src/scenario/*.c src/channels/*.c src/output/*.c src/compare/*.c src/render/*.c src/util/*.c)
+  src/sim/*.c src/scenario/*.c src/channels/*.c src/output/*.c src/compare/*.c src/render/*.c src/util/*.c src/propfile/*.c)
 # The renderer (src/render/gl.c) is a module of its own, the one part linked with OSMesa (and
 # through it LLVM): src/render/gl_load.c loads it with dlopen for --frames only, so no other
 # run maps them. assimp is loaded the same way by src/model/mesh.c for rigs with meshes. Check
