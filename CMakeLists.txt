@@ -12,6 +12,9 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(CTBARIG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The libFuzzer targets of tests/fuzz/ (tools/fuzz, tools/test): the library instrumented for
+# coverage, ASan and UBSan; only the library and the targets are built in such a tree.
+option(CTBARIG_FUZZ "Build the libFuzzer targets (tests/fuzz/; needs clang)" OFF)
 
 add_compile_options(-Wall -Wextra -Werror)
 # POSIX 2008 and M_PI under strict C11.
@@ -20,13 +23,21 @@ if(CTBARIG_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(CTBARIG_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID STREQUAL "Clang" OR NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CTBARIG_FUZZ=ON needs clang's libFuzzer: -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
-# Plots (src/output/plot.c); the pngcairo device is in plplot-driver-cairo.
+# Plots (src/output/plot.c); the memcairo device (PNG) is in plplot-driver-cairo.
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 # Frames (src/render/): PNG files written with libpng (the tests read them back with it too),
 # OpenGL 3.3 core in an off-screen OSMesa context (libosmesa6, llvmpipe: no GPU, no display).
@@ -54,15 +65,20 @@ add_library(ctbacore STATIC ${CTBARIG_C_SOURCES} src/physics/bullet.cc)
 add_dependencies(ctbacore ctbarig_gl)
 target_include_directories(ctbacore PUBLIC src)
 target_include_directories(ctbacore PRIVATE ${ASSIMP_INCLUDE_DIRS})
-# Bullet's headers are only seen by the one C++ bridge file.
+# Bullet's headers are only seen by the one C++ bridge file (clang has no -Wclass-memaccess).
 set_source_files_properties(src/physics/bullet.cc PROPERTIES
-  COMPILE_OPTIONS "-Wno-unused-parameter;-Wno-deprecated-copy;-Wno-class-memaccess")
+  COMPILE_OPTIONS "-Wno-unused-parameter;-Wno-deprecated-copy;$<$<CXX_COMPILER_ID:GNU>:-Wno-class-memaccess>")
 set_source_files_properties(src/render/gl_load.c PROPERTIES
   COMPILE_DEFINITIONS "CTBARIG_GL_MODULE=\"$<TARGET_FILE:ctbarig_gl>\"")
 set_source_files_properties(src/model/mesh.c PROPERTIES
   COMPILE_DEFINITIONS "CTBARIG_ASSIMP_SONAME=\"libassimp.so.${ASSIMP_SOVERSION}\"")
 target_link_libraries(ctbacore PUBLIC PkgConfig::BULLET PkgConfig::YAML PkgConfig::JANSSON PkgConfig::LAPACKE
   PkgConfig::PLPLOT PkgConfig::PNG Threads::Threads ${CMAKE_DL_LIBS} m)
+
+if(CTBARIG_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 add_executable(ctbarig src/main.c)
 target_link_libraries(ctbarig PRIVATE ctbacore)
