@@ -206,6 +206,7 @@ static Model *load_model(const Args *a) {
   }
   Model *m = model_compile(spec, &err);
   if (!m) fprintf(stderr, "%s\n", err.msg);
+  for (int i = 0; m && !a->quiet && i < m->nwarning; i++) fprintf(stderr, "%s\n", m->warning[i]); /* FILE:LINE:COL: warning: */
   spec_free(spec);
   return m;
 }
@@ -271,8 +272,9 @@ static void log_model(FILE *log, const Model *m) {
             m->test.amplitude * 1e3, m->test.period,
             m->test.dynamic ? "dynamic" : "quasi-static", m->test.step);
   else
-    fprintf(log, "test: static_load, %s solver, step %.6g s, ramp %.6g s, max %.6g s\n",
-            m->test.solver == SOLVER_EXPLICIT ? "explicit" : "implicit", m->test.step, m->test.ramp,
+    fprintf(log, "test: static_load, %s solver, %s integrator, step %.6g s, ramp %.6g s, max %.6g s\n",
+            m->test.static_solver ? "static" : "dynamic", m->test.solver == SOLVER_EXPLICIT ? "explicit" : "implicit",
+            m->test.step, m->test.ramp,
             m->test.max_time);
 }
 

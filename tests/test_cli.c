@@ -191,8 +191,9 @@ static void test_run_outputs(void) {
   free(csv2);
   free(sum1);
   free(sum2);
-  /* A run that does not settle says so and exits 3. */
-  snprintf(args, sizeof args, "run " RIG " --quiet --out %s/run3 --set test.max_time=0.06", tmpdir);
+  /* A run that does not settle says so and exits 3 (settling in time, cut short). */
+  snprintf(args, sizeof args, "run " RIG " --quiet --out %s/run3 --set test.solver=dynamic --set test.max_time=0.06",
+           tmpdir);
   CHECK(ctbarig(args, NULL, NULL) == 3);
   snprintf(path, sizeof path, "%s/run3/summary.json", tmpdir);
   sum1 = read_file(path);
@@ -201,7 +202,7 @@ static void test_run_outputs(void) {
   /* Explicit forces at a step far too large diverge: the run stops with status failed. */
   char *err = NULL;
   snprintf(args, sizeof args,
-           "run " RIG " --quiet --out %s/run4 --set test.solver=explicit --set test.step=1e-4 "
+           "run " RIG " --quiet --out %s/run4 --set test.solver=dynamic --set test.integrator=explicit --set test.step=1e-4 "
            "--set model.beams.beam.elements=4", tmpdir);
   CHECK(ctbarig(args, NULL, &err) == 3);
   CHECK_STR_CONTAINS(err, "run failed: the simulation diverged");

@@ -107,17 +107,19 @@ static void test_opposite(void) {
   CHECK(d_toe < 3e-4 / RAD); /* 0.00022 deg, 0.4 % of the toe range, from the element frames */
   CHECK(d_camber < 1e-4 / RAD);
   CHECK(d_spring < 0.05);
-  /* quasi-static: the same with the input twice as slow */
-  const char *slow[] = {"test.period=2.0"};
-  Run s = run(OPPOSITE, slow, 1);
-  CHECK(s.ok);
+  /* quasi-static when settled in time: the same with the input twice as slow (the static solver
+   * has no period) */
+  const char *fast[] = {"test.solver=dynamic"}, *slow[] = {"test.solver=dynamic", "test.period=2.0"};
+  Run f = run(OPPOSITE, fast, 1), s = run(OPPOSITE, slow, 2);
+  CHECK(f.ok && s.ok);
   const char *kpis[] = {"roll_stiffness_Nm_per_deg", "trailing_arm_axial_force_p2p_N", "roll_steer_deg_per_deg",
                         "roll_camber_deg_per_deg", "roll_rate_compliance_Nm_per_deg"};
   for (size_t i = 0; i < sizeof kpis / sizeof kpis[0]; i++) {
-    printf("  period 1 s -> 2 s: %s %.7g -> %.7g\n", kpis[i], rig_kpi(&r.kpi, kpis[i]), rig_kpi(&s.kpi, kpis[i]));
-    CHECK_REL(rig_kpi(&s.kpi, kpis[i]), rig_kpi(&r.kpi, kpis[i]), 1e-3);
+    printf("  period 1 s -> 2 s: %s %.7g -> %.7g\n", kpis[i], rig_kpi(&f.kpi, kpis[i]), rig_kpi(&s.kpi, kpis[i]));
+    CHECK_REL(rig_kpi(&s.kpi, kpis[i]), rig_kpi(&f.kpi, kpis[i]), 1e-3);
   }
   channels_free(&r.ch);
+  channels_free(&f.ch);
   channels_free(&s.ch);
 }
 
@@ -229,6 +231,8 @@ static void test_inputs(void) {
 
 /* ctba_reference.yaml with `from` replaced by `to`, checked through the opposite-travel rig:
  * exit 2, one line naming ctba_reference.yaml at the edited line, and `msg` in it. */
+static const char *rig_file = "rig.yaml"; /* in tmp: the rig that includes the edited reference */
+
 static void rejects_at(const char *from, const char *to, const char *at_line, const char *msg) {
   char *ref = read_file(RIGS "ctba_reference.yaml");
   char *at = strstr(ref, from);
@@ -247,7 +251,7 @@ static void rejects_at(const char *from, const char *to, const char *at_line, co
   snprintf(edited, n, "%.*s%s%s", (int)(at - ref), ref, to, at + strlen(from));
   snprintf(path, sizeof path, "%s/ctba_reference.yaml", tmp);
   write_file(path, edited);
-  snprintf(cmd, sizeof cmd, "%s check %s/rig.yaml > %s/out 2> %s/err", CTBARIG_BINARY, tmp, tmp, tmp);
+  snprintf(cmd, sizeof cmd, "%s check %s/%s > %s/out 2> %s/err", CTBARIG_BINARY, tmp, rig_file, tmp, tmp);
   const int status = system(cmd);
   snprintf(path, sizeof path, "%s/err", tmp);
   char *err = read_file(path);
@@ -280,9 +284,51 @@ static void test_rejections(void) {
   rejects("stiffness: 25       # N/mm", "stiffness: -25      # N/mm", "stiffness must be >= 0");
   rejects_at("preload: 3000", "free_length: 300\n    preload: 3000", "stiffness: 25", "either 'preload'");
   rejects("trailing_arm: {mass: 5.0,", "trailing_arm: {mass: 0,", "mass must be > 0");
-  /* a wheel too light to spin on its bearing: Bullet would hold it still */
-  rejects("inertia: [8.0e5, 1.4e6, 8.0e5]", "inertia: [8.0e-13, 1.4e-12, 8.0e-13]",
-          "axle.wheel_L, about its revolute joint: inertia 1.4e-12 kg mm^2 (about the axis) is below 1e-09 kg mm^2");
+  /* a wheel too light to spin on its bearing: Bullet would hold it still (when the rig settles in
+   * time; the static solver does not use the masses: a warning) */
+  char *rig = read_file(OPPOSITE), *at = rig ? strstr(rig, "  type: wheel_travel\n") : NULL;
+  CHECK(at != NULL);
+  if (at) {
+    char path[300], *dyn = malloc(strlen(rig) + 64), *compare;
+    const size_t head = (size_t)(at - rig) + strlen("  type: wheel_travel\n");
+    sprintf(dyn, "%.*s  solver: dynamic\n%s", (int)head, rig, rig + head);
+    compare = strstr(dyn, "\ncompare:"); /* its reference paths are relative to rigs/ */
+    if (compare) compare[1] = '\0';
+    snprintf(path, sizeof path, "%s/dynamic.yaml", tmp);
+    write_file(path, dyn);
+    rig_file = "dynamic.yaml";
+    rejects("inertia: [8.0e5, 1.4e6, 8.0e5]", "inertia: [8.0e-13, 1.4e-12, 8.0e-13]",
+            "axle.wheel_L, about its revolute joint: inertia 1.4e-12 kg mm^2 (about the axis) is below 1e-09 kg mm^2");
+    rig_file = "rig.yaml";
+    /* the same with the static solver: accepted, with the warning at the same place */
+    char *ref = read_file(RIGS "ctba_reference.yaml"), *w = ref ? strstr(ref, "inertia: [8.0e5, 1.4e6, 8.0e5]") : NULL;
+    CHECK(w != NULL);
+    if (w) {
+      int line = 1;
+      for (const char *q = ref; q < w; q++) line += *q == '\n';
+      memcpy(w, "inertia: [8e-13,1.4e-12,8e-13] ", strlen("inertia: [8.0e5, 1.4e6, 8.0e5]")); /* as long */
+      snprintf(path, sizeof path, "%s/ctba_reference.yaml", tmp);
+      write_file(path, ref);
+      memcpy(dyn, rig, strlen(rig) + 1);
+      compare = strstr(dyn, "\ncompare:");
+      if (compare) compare[1] = '\0';
+      snprintf(path, sizeof path, "%s/static.yaml", tmp);
+      write_file(path, dyn);
+      char cmd[1200], want[64];
+      snprintf(cmd, sizeof cmd, "%s check %s/static.yaml > %s/out 2> %s/err", CTBARIG_BINARY, tmp, tmp, tmp);
+      const int status = system(cmd);
+      snprintf(path, sizeof path, "%s/err", tmp);
+      char *err = read_file(path);
+      snprintf(want, sizeof want, "ctba_reference.yaml:%d:", line);
+      CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+      CHECK_STR_CONTAINS(err, want);
+      CHECK_STR_CONTAINS(err, ": warning: axle.wheel_L, about its revolute joint: inertia 1.4e-12 kg mm^2");
+      free(err);
+    }
+    free(ref);
+    free(dyn);
+  }
+  free(rig);
 }
 
 int main(void) {

@@ -1,5 +1,5 @@
 /* test_equilibrium.c: the settle tests measure equilibrium, not only slowness (issue 11,
- * "honest status").
+ * "honest status"), with test.solver: dynamic (settling in time).
  *  - A hugely damped cantilever creeps slower than the velocity tolerance: it must end not
  *    settled, with the equilibrium residual it really has, 1 - delta / delta_static (the
  *    stiffness-proportional damping creeps along the static shape), against the closed form.
@@ -7,7 +7,9 @@
  *    status not_settled, the point's residual in summary.json).
  *  - Masses too small for the step are refused at the key they come from, FILE:LINE:COL:
  *    below Bullet's floor, and with a period on their rows below 1e-5 of the step; a density
- *    a hundred times above that bound is accepted and settles to the closed form. */
+ *    a hundred times above that bound is accepted and settles to the closed form.
+ * And the static solver (the default), which neither damping nor mass enters: the same damped
+ * and massless cantilevers give the closed form, the massless one with a warning. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -41,16 +43,17 @@ static void run_cantilever(const char *const *sets, int nset, ScenarioResult *re
   SimData *d = sim_create(m, err, sizeof err);
   CHECK(d && scenario_run(m, d, NULL, &ch, &kpi, res, err, sizeof err) == 0);
   *tip = rig_kpi(&kpi, "tip_displacement_mm");
-  CHECK(res->npoint == 1);
+  CHECK(res->npoint >= 1);
   sim_free(d);
   channels_free(&ch);
   model_free(m);
 }
 
 static void test_settled_cantilever(void) {
+  const char *sets[] = {"test.solver=dynamic"};
   ScenarioResult res;
   double tip;
-  run_cantilever(NULL, 0, &res, &tip);
+  run_cantilever(sets, 1, &res, &tip);
   printf("cantilever: tip %.6f mm (closed form %.6f), equilibrium residual %.3g\n", tip, closed_form_mm(),
          res.force_residual);
   CHECK(res.settled);
@@ -59,16 +62,21 @@ static void test_settled_cantilever(void) {
 }
 
 static void test_damped_cantilever(void) {
-  const char *sets[] = {"model.beams.beam.damping=1e5"};
+  const char *sets[] = {"model.beams.beam.damping=1e5", "test.solver=dynamic"};
   ScenarioResult res;
   double tip;
-  run_cantilever(sets, 1, &res, &tip);
+  run_cantilever(sets, 2, &res, &tip);
   const double want = 1.0 - tip / closed_form_mm();
   printf("damping 1e5 s: tip %.4g mm after %.3g s, equilibrium residual %.9f (1 - tip / static = %.9f)\n", tip,
          2.0, res.force_residual, want);
   CHECK(!res.settled);
   CHECK(tip > 0.0 && tip < 1e-3 * closed_form_mm());
   CHECK_NEAR(res.force_residual, want, 1e-6);
+  /* the static solver: damping does no work at rest */
+  run_cantilever(sets, 1, &res, &tip);
+  printf("damping 1e5 s, static solver: tip %.6f mm, equilibrium residual %.3g\n", tip, res.force_residual);
+  CHECK(res.settled);
+  CHECK_REL(tip, closed_form_mm(), 1e-4);
 }
 
 /* `ctbarig ARGS` with stdout and stderr into tmp/out, tmp/err: the exit status. */
@@ -84,7 +92,7 @@ static int cli(const char *args, char **err) {
 static void test_damped_ctba_not_settled(void) {
   char args[600], path[300], *err;
   snprintf(args, sizeof args, "run %sctba_opposite_wheel_travel.yaml --quiet --out %s/damped "
-           "--set model.ctba.torsion_beam.damping=1e7", RIGS, tmp);
+           "--set model.ctba.torsion_beam.damping=1e7 --set test.solver=dynamic", RIGS, tmp);
   const int rc = cli(args, &err);
   snprintf(path, sizeof path, "%s/damped/summary.json", tmp);
   char *summary = read_file(path);
@@ -101,9 +109,9 @@ static void test_damped_ctba_not_settled(void) {
   free(err);
 }
 
-/* The cantilever rig with its density replaced (and no compare block): `ctbarig check` exit
- * status and stderr. */
-static int check_density(const char *density, char **err) {
+/* The cantilever rig with its density replaced, settling in time (and no compare block):
+ * `ctbarig check` exit status and stderr; with `solver` the static solver instead. */
+static int check_density(const char *density, int solver, char **err) {
   char *rig = read_file(CANTILEVER), path[300], args[400];
   const char *at = rig ? strstr(rig, "density: 7.85e-6") : NULL;
   CHECK(at != NULL);
@@ -113,10 +121,15 @@ static int check_density(const char *density, char **err) {
     return -1;
   }
   const size_t n = strlen(rig) + 64;
-  char *edited = malloc(n);
+  char *edited = malloc(n), *edited2 = malloc(n + 32);
   snprintf(edited, n, "%.*sdensity: %s%s", (int)(at - rig), rig, density, at + strlen("density: 7.85e-6"));
   char *compare = strstr(edited, "\ncompare:"); /* its reference paths are relative to rigs/ */
   if (compare) compare[1] = '\0';
+  const char *type = strstr(edited, "  type: static_load\n"); /* the lines after it keep their numbers */
+  const size_t head = type ? (size_t)(type - edited) + strlen("  type: static_load\n") : strlen(edited);
+  snprintf(edited2, n + 32, "%.*s%s%s", (int)head, edited, solver ? "" : "  solver: dynamic\n", edited + head);
+  free(edited);
+  edited = edited2;
   snprintf(path, sizeof path, "%s/light.yaml", tmp);
   write_file(path, edited);
   snprintf(args, sizeof args, "check %s", path);
@@ -129,22 +142,32 @@ static void test_light_refused(void) {
   char *err;
   char want[400];
   snprintf(want, sizeof want, "%s/light.yaml:13:16: beam.node1: mass 3.3e-17 kg (x) is below 1e-15 kg", tmp);
-  CHECK(check_density("1e-22", &err) == 2);
+  CHECK(check_density("1e-22", 0, &err) == 2);
   CHECK_STR_CONTAINS(err, want);
   CHECK(err && strchr(err, '\n') == err + strlen(err) - 1);
   free(err);
   snprintf(want, sizeof want, "%s/light.yaml:13:16: beam.node1: mass 3.3e-09 kg (x) is too small for the step", tmp);
-  CHECK(check_density("1e-14", &err) == 2);
+  CHECK(check_density("1e-14", 0, &err) == 2);
   CHECK_STR_CONTAINS(err, want);
   CHECK_STR_CONTAINS(err, "sqrt(m/k) = 4.88e-09 s, is 4.88e-06 of test.step 0.001 s");
   free(err);
-  CHECK(check_density("1e-12", &err) == 0); /* tau / h = 4.9e-5 */
+  CHECK(check_density("1e-12", 0, &err) == 0); /* tau / h = 4.9e-5 */
   free(err);
-  /* and a light but admissible structure settles where it should */
-  const char *sets[] = {"model.materials.steel.density=1e-12"};
+  /* the static solver does not use the masses: a warning at the same place */
+  snprintf(want, sizeof want, "%s/light.yaml:13:16: warning: beam.node1: mass 3.3e-17 kg (x) is below 1e-15 kg", tmp);
+  CHECK(check_density("1e-22", 1, &err) == 0);
+  CHECK_STR_CONTAINS(err, want);
+  free(err);
+  const char *massless[] = {"model.materials.steel.density=1e-22"};
   ScenarioResult res;
   double tip;
-  run_cantilever(sets, 1, &res, &tip);
+  run_cantilever(massless, 1, &res, &tip);
+  printf("density 1e-22 kg/mm^3, static solver: tip %.6f mm\n", tip);
+  CHECK(res.settled);
+  CHECK_REL(tip, closed_form_mm(), 1e-4);
+  /* and a light but admissible structure settles in time where it should */
+  const char *sets[] = {"model.materials.steel.density=1e-12", "test.solver=dynamic"};
+  run_cantilever(sets, 2, &res, &tip);
   printf("density 1e-12 kg/mm^3: tip %.6f mm, equilibrium residual %.3g\n", tip, res.force_residual);
   CHECK(res.settled);
   CHECK_REL(tip, closed_form_mm(), 1e-4);

@@ -102,6 +102,9 @@ void beam_rows(const BeamElement *e, const Pose *Ta, const Pose *Tb, PhysRow row
     r->body_b = e->body_b;
     r->k = e->k[i];
     r->c = e->beta * e->k[i];
+    r->follows = PHYS_ROW_FRAME_A;
+    memcpy(r->frame_q, A.q, sizeof r->frame_q);
+    v3_copy(r->theta, th);
     if (i < 3) {
       /* axial on the centroid line, shear on the shear-centre line */
       q_axis(r->lin, A.q, i);
@@ -110,6 +113,7 @@ void beam_rows(const BeamElement *e, const Pose *Ta, const Pose *Tb, PhysRow row
     } else {
       v3_copy(r->point, Psb);
       q_rotate(r->ang, A.q, Jinv[i - 3]);
+      r->mix[i - 3] = 1.0;
       r->C = th[i - 3];
     }
   }
@@ -121,5 +125,6 @@ void beam_rows(const BeamElement *e, const Pose *Ta, const Pose *Tb, PhysRow row
     PhysRow *r = &rows[coupled[j]];
     r->C += a * th[0];
     for (int c = 0; c < 3; c++) r->ang[c] += a * jtw[c];
+    r->mix[0] += a;
   }
 }

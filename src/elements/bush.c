@@ -20,12 +20,16 @@ void bush_rows(const Bush *b, const Pose *Ta, const Pose *Tb, PhysRow rows[6], B
     r->body_a = b->body_a;
     r->body_b = b->body_b;
     v3_copy(r->point, B.p);
+    r->follows = PHYS_ROW_FRAME_A;
+    memcpy(r->frame_q, A.q, sizeof r->frame_q);
+    v3_copy(r->theta, th);
     double x;
     if (i < 3) {
       q_axis(r->lin, A.q, i);
       x = v3_dot(r->lin, d);
     } else {
       q_rotate(r->ang, A.q, Jinv[i - 3]);
+      r->mix[i - 3] = 1.0;
       x = th[i - 3];
     }
     double slope;

@@ -31,6 +31,8 @@ void line_row(const LineEnds *e, const LineState *s, double bias, double k, doub
   row->body_b = e->body_b;
   v3_copy(row->point, s->b);
   v3_copy(row->lin, s->dir);
+  row->follows = PHYS_ROW_LINE;
+  v3_copy(row->from, s->a);
   row->bias = bias;
   row->k = k;
   row->c = c;

@@ -13,9 +13,11 @@
  * 1e-10 of the diagonal, too few of a double's digits left for the motion; the dynamic settle
  * of the Table 1 cantilever fails from about 3e-7), or a mass or inertia below MASS_MIN, is
  * refused at the key the mass comes from (a material's density for beam nodes, a part's mass
- * or inertia) when the test's equilibria are found by stepping in time. (A strongly damped part
- * is not refused: the settle test's equilibrium residual tells when it has not arrived.) Modes
- * use the masses as they are and are not checked. */
+ * or inertia) when the test steps in time (test.solver: dynamic, or a dynamic wheel travel);
+ * with the static solver, whose equilibria the masses do not enter, it is a warning in the
+ * model instead (run.log, summary.json, `ctbarig check`). (A strongly damped part is not
+ * refused: the settle test's equilibrium residual tells when it has not arrived.) Modes use the
+ * masses as they are and are not checked. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -135,12 +137,23 @@ static int design_rows(const Model *m, PhysRow *rows, int *ra, int *rb) {
   return n;
 }
 
-/* Fails at the key group g's mass (direction j < 3) or inertia comes from. */
+/* At the key group g's mass (direction j < 3) or inertia comes from: fails when the test steps
+ * in time; with the static solver (which the masses do not enter) a warning in the model, once
+ * per group. */
 static int refuse(Compiler *c, const Group *g, int j, const char *msg) {
   const int b = g->joint >= 0 ? g->joint : g->root;
   const BodySource *src = &c->src[b];
-  if (!src->node) return spec_fail(c->err, c->spec, spec_root(c->spec), "%s", msg);
-  return compile_fail_at(c, src->node, j < 3 ? src->mass_key : src->inertia_key, msg);
+  const SpecNode *at = src->node ? spec_get(src->node, j < 3 ? src->mass_key : src->inertia_key) : NULL;
+  if (!at) at = src->node ? src->node : spec_root(c->spec);
+  Model *m = c->m;
+  if (!m->test.static_solver || (m->test.type == TEST_WHEEL_TRAVEL && m->test.dynamic))
+    return spec_fail(c->err, c->spec, at, "%s", msg);
+  if (m->nwarning == MODEL_MAX_WARNINGS) return 1;
+  SpecError w;
+  spec_fail(&w, c->spec, at, "warning: %s (the static solver does not use the masses; test.solver: dynamic would "
+            "refuse it)", msg);
+  snprintf(m->warning[m->nwarning++], MODEL_WARNING, "%s", w.msg);
+  return 1;
 }
 
 /* g's directions against the step: 0, or -1 refused. */
@@ -166,7 +179,7 @@ static int check_group(Compiler *c, Group *g, const PhysRow *rows, const int *ra
     if (!(M >= MASS_MIN)) {
       snprintf(msg, sizeof msg, "%s: %s %.3g %s (%s) is below %.0e %s: Bullet cannot accelerate it", where, what,
                M * file, unit, g->joint >= 0 ? "about the axis" : dir[j], MASS_MIN * file, unit);
-      return refuse(c, g, j, msg);
+      return refuse(c, g, j, msg) < 0 ? -1 : 0;
     }
     if (!(g->k[j] > 0.0)) continue;
     const double tau = sqrt(M / g->k[j]);
@@ -174,7 +187,7 @@ static int check_group(Compiler *c, Group *g, const PhysRow *rows, const int *ra
       snprintf(msg, sizeof msg, "%s: %s %.3g %s (%s) is too small for the step: its period on its rows, sqrt(m/k) "
                "= %.3g s, is %.3g of test.step %.3g s (at least %.0e, or the implicit solve loses the %s to rounding)",
                where, what, M * file, unit, g->joint >= 0 ? "about the axis" : dir[j], tau, tau / h, h, TAU_MIN, what);
-      return refuse(c, g, j, msg);
+      return refuse(c, g, j, msg) < 0 ? -1 : 0;
     }
   }
   return 0;

@@ -8,6 +8,7 @@
 
 #define MAX_STEPS 1e9 /* a run longer than this is a mistake in step or max_time */
 #define SETTLE_FORCE_DEFAULT 1e-6 /* test.settle.force: the equilibrium residual of a settled state */
+#define SETTLE_CORRECTION_DEFAULT 1e-12 /* test.settle.correction: the static solver's last correction, of the model's size */
 
 /* A load's `node` (a beam node: it acts at the node's anchor on the axis) or `point` (a
  * template's hardpoint, e.g. axle.wheel_centre_L). */
@@ -77,14 +78,16 @@ static int compile_record_every(Compiler *c, const SpecNode *test, ModelTest *t,
  * *extra_value). */
 static int compile_settle(Compiler *c, const SpecNode *test, ModelTest *t, const char *extra, double *extra_value,
                           int default_steps) {
-  const char *const keys[] = {"velocity", "angular_velocity", "force", "steps", extra, NULL};
+  const char *const keys[] = {"velocity", "angular_velocity", "force", "correction", "steps", extra, NULL};
   const SpecNode *settle = spec_get(test, "settle");
   if (!settle) return spec_fail(c->err, c->spec, test, "missing required key 'settle'");
   t->settle_force = SETTLE_FORCE_DEFAULT;
+  t->settle_correction = SETTLE_CORRECTION_DEFAULT;
   if (spec_check_keys(c->spec, settle, "test.settle", keys, c->err) ||
       compile_positive(c, settle, "velocity", 1, 0, &t->settle_velocity) ||
       compile_positive(c, settle, "angular_velocity", 1, 0, &t->settle_angular) ||
       compile_positive(c, settle, "force", 0, 0, &t->settle_force) < 0 ||
+      compile_positive(c, settle, "correction", 0, 0, &t->settle_correction) < 0 ||
       (extra && compile_positive(c, settle, extra, 1, 0, extra_value)))
     return -1;
   t->settle_velocity *= MM;
@@ -95,15 +98,36 @@ static int compile_settle(Compiler *c, const SpecNode *test, ModelTest *t, const
   return 0;
 }
 
+/* test.solver: how the test's equilibria are found, static (Newton, the default) or dynamic
+ * (settling in time); test.integrator (static_load only, with_integrator): implicit (default)
+ * or explicit (the bench's explicit forces, dynamic only). `solver: implicit|explicit` was the
+ * integrator's old spelling: refused with the new one. */
+static int compile_solver(Compiler *c, const SpecNode *test, ModelTest *t, int with_integrator) {
+  static const char *const solvers[] = {"static", "dynamic", NULL};
+  static const char *const integrators[] = {"implicit", "explicit", NULL};
+  const SpecNode *sv = spec_get(test, "solver");
+  if (sv && sv->kind == SPEC_SCALAR && (strcmp(sv->text, "implicit") == 0 || strcmp(sv->text, "explicit") == 0)) {
+    char msg[240];
+    snprintf(msg, sizeof msg, "solver is static or dynamic (how the equilibria are found); the time integrator is "
+             "'integrator: %s'%s", sv->text, with_integrator ? "" : " (static_load only)");
+    return compile_fail_at(c, test, "solver", msg);
+  }
+  int solver = 0, integrator = 0;
+  if (spec_enum(c->spec, test, "solver", 0, solvers, &solver, c->err) < 0) return -1;
+  if (with_integrator && spec_enum(c->spec, test, "integrator", 0, integrators, &integrator, c->err) < 0) return -1;
+  t->static_solver = solver == 0;
+  t->solver = (SolverMethod)integrator;
+  if (t->static_solver && t->solver == SOLVER_EXPLICIT)
+    return compile_fail_at(c, test, "integrator", "integrator: explicit steps in time: it needs solver: dynamic");
+  return 0;
+}
+
 static int compile_static_load(Compiler *c, const SpecNode *test) {
-  static const char *const keys[] = {"type", "solver", "step", "output_step", "ramp", "max_time",
+  static const char *const keys[] = {"type", "solver", "integrator", "step", "output_step", "ramp", "max_time",
                                      "settle", "gravity", "loads", NULL};
-  static const char *const solvers[] = {"implicit", "explicit", NULL};
   if (spec_check_keys(c->spec, test, "test", keys, c->err)) return -1;
   ModelTest *t = &c->m->test;
-  int solver = 0;
-  if (spec_enum(c->spec, test, "solver", 0, solvers, &solver, c->err) < 0) return -1;
-  t->solver = (SolverMethod)solver;
+  if (compile_solver(c, test, t, 1)) return -1;
   if (compile_positive(c, test, "step", 1, 0, &t->step) || compile_positive(c, test, "ramp", 1, 1, &t->ramp) ||
       compile_positive(c, test, "max_time", 1, 0, &t->max_time))
     return -1;
@@ -152,7 +176,7 @@ static int compile_modes(Compiler *c, const SpecNode *test) {
 static int compile_wheel_travel(Compiler *c, const SpecNode *test) {
   static const char *const keys[] = {"type", "travel", "amplitude", "input", "table", "points", "period",
                                      "frequency", "output_step", "step", "settle", "gravity",
-                                     "actuator_stiffness", NULL};
+                                     "actuator_stiffness", "solver", NULL};
   static const char *const travels[] = {"opposite", "parallel", NULL};
   static const char *const inputs[] = {"sine", "ramp", "table", NULL};
   Model *m = c->m;
@@ -160,6 +184,7 @@ static int compile_wheel_travel(Compiler *c, const SpecNode *test) {
   if (spec_check_keys(c->spec, test, "test", keys, c->err)) return -1;
   if (m->nwheel != 2)
     return spec_fail(c->err, c->spec, test, "wheel_travel needs a model with two wheels (a 'ctba')");
+  if (compile_solver(c, test, t, 0)) return -1;
   int travel, input = 0;
   if (spec_enum(c->spec, test, "travel", 1, travels, &travel, c->err) ||
       spec_enum(c->spec, test, "input", 0, inputs, &input, c->err) < 0 ||

@@ -141,6 +141,8 @@ typedef struct {
   double settle_force;  /* ... and then in equilibrium: the equilibrium residual (sim/equilibrium.c)
                          * below this (static_load: and |loads + reactions| / |loads| too) */
   int settle_steps;     /* ... for this many consecutive steps */
+  int static_solver;    /* 1: equilibria by Newton's method (sim/statics.c), 0: by dynamic settling */
+  double settle_correction; /* the static solver's correction tolerance (relative to the model's size) */
   double gravity[3];    /* m/s^2 */
   int probe_body;       /* body whose displacement is the KPI (the first load's body) */
   double probe_at[3];   /* m, body coordinates: the point it is measured at (the first load's) */
@@ -213,6 +215,9 @@ typedef struct ModelMesh {
   float *p, *n;          /* 9 * ntri: vertex positions (m) and normals, in the body's coordinates */
 } ModelMesh;
 
+#define MODEL_MAX_WARNINGS 8
+#define MODEL_WARNING 800
+
 typedef struct {
   char rig[MODEL_NAME];  /* rig name */
   char file[512];        /* rig file path */
@@ -240,6 +245,8 @@ typedef struct {
   int plot_width, plot_height; /* px */
   ModelCompare compare;
   ModelRender render;
+  int nwarning;          /* what the compiler accepted but the run should say: "FILE:LINE:COL: warning: ..." */
+  char warning[MODEL_MAX_WARNINGS][MODEL_WARNING];
 } Model;
 
 /* Compiles a rig. NULL with err filled ("FILE:LINE:COL: ...") on any invalid input. */

@@ -12,6 +12,8 @@ static json_t *solver_json(const Model *m, const RunInfo *info) {
   json_t *s = json_object();
   const int expl = m->test.solver == SOLVER_EXPLICIT;
   json_object_set_new(s, "method", json_string(expl ? "explicit" : "implicit"));
+  json_object_set_new(s, "equilibria", json_string(m->test.static_solver ? "static: Newton's method, analytic tangent"
+                                                                         : "dynamic: settling in time"));
   json_object_set_new(s, "step_s", json_real(m->test.step));
   json_object_set_new(s, "rows_per_step", json_integer(info->rows));
   json_object_set_new(s, "coordinates", json_integer(info->coordinates));
@@ -48,10 +50,11 @@ static json_t *settle_json(const Model *m, const RunInfo *info) {
     json_object_set_new(o, "method", json_string(p->method == SIM_POINT_STATIC ? "static" : "dynamic"));
     json_object_set_new(o, "settled", json_boolean(p->settled));
     json_object_set_new(o, "steps", json_integer(p->steps));
-    if (p->method == SIM_POINT_STATIC) {
+    if (p->method == SIM_POINT_STATIC || p->fallback) { /* Newton's, or its attempt before the dynamic fallback */
       json_object_set_new(o, "iterations", json_integer(p->iterations));
       json_object_set_new(o, "correction", number(p->correction));
     }
+    if (p->fallback) json_object_set_new(o, "fallback", json_string("the static solver did not converge: settled dynamically"));
     json_object_set_new(o, "force_residual", number(p->force_residual));
     json_array_append_new(pts, o);
   }
@@ -104,6 +107,9 @@ int output_summary(const char *path, const Model *m, const Channels *ch, const K
   for (int f = 0; info->extrapolated && f < m->nforce; f++)
     if (info->extrapolated[f] > 0) json_object_set_new(ex, m->force[f].name, json_integer(info->extrapolated[f]));
   json_object_set_new(root, "table_extrapolated_steps", ex);
+  json_t *warnings = json_array(); /* what the compiler accepted with a warning */
+  for (int i = 0; i < m->nwarning; i++) json_array_append_new(warnings, json_string(m->warning[i]));
+  json_object_set_new(root, "warnings", warnings);
   if (info->compare) {
     json_t *c = json_object();
     json_object_set_new(c, "reference", json_string(m->compare.reference));

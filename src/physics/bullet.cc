@@ -80,6 +80,8 @@ struct PhysWorld {
   RowSolve *rs = nullptr;     /* made at the first step after the last group */
   std::vector<double> u, ext, load; /* coordinates; 6 per body: external and total loads */
   std::vector<double> static_ext;   /* 6 per body: the loads of phys_static_forces */
+  bool static_fresh = false; /* the row solver's kinematics and Jacobians are those of the last
+                              * phys_static_forces, at the poses now (no displace, restore, step since) */
   std::vector<Pose> pose;     /* every body's pose now */
 };
 
@@ -385,9 +387,117 @@ void phys_static_forces(PhysWorld *w, const PhysRow *rows, const double (*ext)[6
   for (size_t i = 0; i < w->bodies.size(); i++)
     for (int k = 0; k < 6; k++) e[6 * i + k] = ext[i][k] + (k < 3 ? w->bodies[i].mass * w->settings.gravity[k] : 0.0);
   rs_static_forces(w->rs, w->pose.data(), reinterpret_cast<const double(*)[6]>(e.data()), rows, r, ref, kdiag);
+  w->static_fresh = true;
+}
+
+/* The loads plus the world's gravity, a dead load at each body's origin. */
+static std::vector<PhysLoad> with_gravity(const PhysWorld *w, const PhysLoad *loads, int nload) {
+  std::vector<PhysLoad> all(loads, loads + nload);
+  const double *g = w->settings.gravity;
+  if (g[0] == 0.0 && g[1] == 0.0 && g[2] == 0.0) return all;
+  for (size_t i = 0; i < w->bodies.size(); i++) {
+    PhysLoad l;
+    std::memset(&l, 0, sizeof l);
+    l.body = (int)i;
+    for (int k = 0; k < 3; k++) l.point[k] = w->pose[i].p[k], l.force[k] = w->bodies[i].mass * g[k];
+    all.push_back(l);
+  }
+  return all;
+}
+
+int phys_static_correction(PhysWorld *w, const PhysRow *rows, const PhysLoad *loads, int nload, int geometric,
+                           double length, const double *r, double *dq, int *held) {
+  if (!ready(w)) return -1;
+  const std::vector<PhysLoad> all = with_gravity(w, loads, nload);
+  const int rc = rs_static_correction(w->rs, w->pose.data(), rows, all.data(), (int)all.size(), geometric, w->static_fresh,
+                                      length, r, dq, held);
+  w->static_fresh = true; /* both leave the kinematics and Jacobians of these poses and rows */
+  return rc;
+}
+
+int phys_static_tangent(PhysWorld *w, const PhysRow *rows, const PhysLoad *loads, int nload, int geometric, double *K) {
+  if (!ready(w)) return -1;
+  const std::vector<PhysLoad> all = with_gravity(w, loads, nload);
+  const int n = rs_static_tangent(w->rs, w->pose.data(), rows, all.data(), (int)all.size(), geometric, 0, K);
+  w->static_fresh = true;
+  return n;
+}
+
+int phys_static_resolve(PhysWorld *w, const double *r, double *dq) {
+  return w->rs ? rs_static_resolve(w->rs, r, dq) : -1;
+}
+
+void phys_displace(PhysWorld *w, const double *dq) {
+  if (!ready(w)) return;
+  w->static_fresh = false;
+  for (btMultiBody *mb : w->multibodies) {
+    if (!mb->hasFixedBase()) {
+      const btVector3 phi(dq[0], dq[1], dq[2]), dp(dq[3], dq[4], dq[5]);
+      const double a = phi.length();
+      const btQuaternion turn = a > 0.0 ? btQuaternion(phi / a, a) : btQuaternion(0, 0, 0, 1);
+      btQuaternion q = turn * mb->getWorldToBaseRot().inverse(); /* the base's frame in the world, turned */
+      q.normalize();
+      mb->setWorldToBaseRot(q.inverse());
+      mb->setBasePos(mb->getBasePos() + dp);
+      mb->setBaseVel(btVector3(0, 0, 0));
+      mb->setBaseOmega(btVector3(0, 0, 0));
+      dq += 6;
+    }
+    for (int l = 0; l < mb->getNumLinks(); l++)
+      if (mb->getLink(l).m_dofCount == 1) {
+        mb->setJointPos(l, mb->getJointPos(l) + dq[mb->getLink(l).m_dofOffset]);
+        mb->setJointVel(l, 0.0);
+      }
+    dq += mb->getNumDofs();
+  }
+  cache_link_velocities(w);
+  cache_poses(w);
+}
+
+int phys_state_size(PhysWorld *w) {
+  build(w);
+  int n = 0;
+  for (const btMultiBody *mb : w->multibodies) n += 13 + 2 * mb->getNumLinks();
+  return n;
+}
+
+void phys_save_state(PhysWorld *w, double *x) {
+  build(w);
+  for (const btMultiBody *mb : w->multibodies) {
+    const btVector3 p = mb->getBasePos(), v = mb->getBaseVel(), o = mb->getBaseOmega();
+    const btQuaternion q = mb->getWorldToBaseRot();
+    for (int k = 0; k < 3; k++) x[k] = p[k], x[3 + k] = v[k], x[6 + k] = o[k];
+    x[9] = q.x(), x[10] = q.y(), x[11] = q.z(), x[12] = q.w();
+    x += 13;
+    for (int l = 0; l < mb->getNumLinks(); l++) {
+      const bool joint = mb->getLink(l).m_dofCount == 1;
+      *x++ = joint ? mb->getJointPos(l) : 0.0;
+      *x++ = joint ? mb->getJointVel(l) : 0.0;
+    }
+  }
+}
+
+void phys_restore_state(PhysWorld *w, const double *x) {
+  build(w);
+  w->static_fresh = false;
+  for (btMultiBody *mb : w->multibodies) {
+    mb->setBasePos(btVector3(x[0], x[1], x[2]));
+    mb->setBaseVel(btVector3(x[3], x[4], x[5]));
+    mb->setBaseOmega(btVector3(x[6], x[7], x[8]));
+    mb->setWorldToBaseRot(btQuaternion(x[9], x[10], x[11], x[12]));
+    x += 13;
+    for (int l = 0; l < mb->getNumLinks(); l++, x += 2)
+      if (mb->getLink(l).m_dofCount == 1) {
+        mb->setJointPos(l, x[0]);
+        mb->setJointVel(l, x[1]);
+      }
+  }
+  cache_link_velocities(w);
+  cache_poses(w);
 }
 
 int phys_step(PhysWorld *w, char *err, size_t errlen) {
+  w->static_fresh = false;
   if (!ready(w)) {
     std::snprintf(err, errlen, "cannot make the row solver (out of memory, or a body tree it cannot order)");
     return -1;

@@ -39,7 +39,29 @@ typedef struct {
                        * A nonlinear element linearised about its current state sets C = 0,
                        * bias = its force now, k and c its tangents. A row with k = c = 0 is
                        * a plain force (bias), applied outside the implicit solve. */
+  /* How the row's directions move with its bodies, for the static solve's geometric stiffness
+   * (statics.c); `point` always moves with body b. */
+  int follows;        /* PHYS_ROW_FIXED (0): lin and ang fixed in the world;
+                       * PHYS_ROW_FRAME_A: lin turns with body a, and
+                       *   ang = R_A Jinv(theta)^T mix (R_A = frame_q; Jinv the inverse left Jacobian
+                       *   of SO(3), util/so3.h: the rows of a relative rotation vector theta);
+                       * PHYS_ROW_LINE: lin the unit vector from `from` (a point of body a) to point */
+  double from[3];     /* PHYS_ROW_LINE: m, world */
+  double frame_q[4];  /* PHYS_ROW_FRAME_A: the rotation of the frame theta is measured in (world) */
+  double theta[3];    /* PHYS_ROW_FRAME_A: rad, that frame's axes */
+  double mix[3];      /* PHYS_ROW_FRAME_A: ang's combination of Jinv's rows (zero: no angular part) */
 } PhysRow;
+
+enum { PHYS_ROW_FIXED = 0, PHYS_ROW_FRAME_A = 1, PHYS_ROW_LINE = 2 };
+
+/* A dead load for the static solve: a force fixed in the world at a point that moves with its
+ * body, and a torque fixed in the world (weights, the static load rig's loads). */
+typedef struct {
+  int body;
+  double point[3];  /* m, world, now */
+  double force[3];  /* N, world */
+  double torque[3]; /* N m, world */
+} PhysLoad;
 
 typedef struct {
   double step;      /* s */
@@ -101,6 +123,36 @@ int phys_coordinates(PhysWorld *w, unsigned char *rotation);
  * kdiag. phys_coordinates first. */
 void phys_static_forces(PhysWorld *w, const PhysRow *rows, const double (*ext)[6], double *r, double *ref,
                         double *kdiag);
+
+/* The Newton correction of the static solve (statics.c): dq (one per coordinate, in their
+ * order) with K dq = r, K the static tangent at the current poses of `rows` (at rest) and of
+ * `loads`: the rows' sum k J^T J and, with `geometric`, the geometric stiffness of the rows'
+ * turning directions, of the dead loads and of the multibodies' own kinematics; r the static
+ * forces there (phys_static_forces, called last with the same rows: its kinematics and Jacobians
+ * are used again). Coordinates without stiffness (a wheel's spin) are held:
+ * their dq is 0 (*held says how many). `length` (m) weighs rotations against translations
+ * there. 0, or -1 when K is not positive definite. */
+int phys_static_correction(PhysWorld *w, const PhysRow *rows, const PhysLoad *loads, int nload, int geometric,
+                           double length, const double *r, double *dq, int *held);
+
+/* That tangent itself (its symmetric part, nothing held), dense: n x n, row major, in the
+ * coordinates' order; for checks and linearisations. Returns n, or -1. */
+int phys_static_tangent(PhysWorld *w, const PhysRow *rows, const PhysLoad *loads, int nload, int geometric, double *K);
+
+/* dq = K^-1 r with the tangent of the last phys_static_correction (at the poses it was made at)
+ * for another r, e.g. the residual after a trial step: Newton's simplified correction. 0, or -1
+ * when there is none (a step was taken since). */
+int phys_static_resolve(PhysWorld *w, const double *r, double *dq);
+
+/* Moves every multibody by dq (its coordinates, in their order: a free base turned by the
+ * rotation vector dq[0..2] (world, about its origin) and moved by dq[3..5], then each joint's
+ * angle), through Bullet's own kinematics; the velocities become zero. */
+void phys_displace(PhysWorld *w, const double *dq);
+
+/* The multibodies' positions and velocities: the number of doubles, and a copy out and back. */
+int phys_state_size(PhysWorld *w);
+void phys_save_state(PhysWorld *w, double *state);
+void phys_restore_state(PhysWorld *w, const double *state);
 
 /* Rows with a stiffness or damping in the last step's solve, for logs and benchmarks. */
 int phys_last_row_count(const PhysWorld *w);

@@ -147,7 +147,9 @@ RowSolve *rs_create(int nbody, const RsBody *body, int ntree, const RsTree *tree
   s->local = calloc(4 * (size_t)(s->maxdof * s->maxdof) + 1, sizeof *s->local);
   s->jc = calloc(2 * (size_t)s->maxdof + 1, sizeof *s->jc);
   s->idx = calloc(2 * (size_t)s->maxdof + 1, sizeof *s->idx);
-  if (!s->local || !s->jc || !s->idx || !s->row_body || !s->S || !s->M || !s->slot_tree || !s->jac || !s->rhs || order_trees(s, ngroup, group_body)) goto fail;
+  s->wrench = calloc((size_t)nbody + 1, sizeof *s->wrench);
+  s->held = calloc((size_t)s->ncoord + 1, 1);
+  if (!s->local || !s->jc || !s->idx || !s->wrench || !s->held || !s->row_body || !s->S || !s->M || !s->slot_tree || !s->jac || !s->rhs || order_trees(s, ngroup, group_body)) goto fail;
   layout_rows(s, ngroup, row0, group_body);
   s->band = calloc((size_t)(s->kd + 1) * ((size_t)s->ncoord + 1), sizeof *s->band);
   if (!s->band) goto fail;
@@ -160,7 +162,7 @@ fail:
 void rs_free(RowSolve *s) {
   if (!s) return;
   free(s->body), free(s->tree), free(s->topo), free(s->u0), free(s->x0), free(s->s0), free(s->unit), free(s->m0);
-  free(s->S), free(s->M), free(s->slot_tree), free(s->jac), free(s->band), free(s->rhs), free(s->row0), free(s->local), free(s->jc), free(s->idx), free(s->row_body);
+  free(s->S), free(s->M), free(s->slot_tree), free(s->jac), free(s->band), free(s->rhs), free(s->row0), free(s->local), free(s->jc), free(s->idx), free(s->row_body), free(s->wrench), free(s->held);
   free(s);
 }
 
@@ -378,6 +380,7 @@ static int assemble_group(RowSolve *s, double h, const PhysRow *rows, int g) {
 int rs_solve(RowSolve *s, double h, int explicit_forces, const Pose *pose, const double *u, const double (*ext)[6],
              const PhysRow *rows, double *f, double (*load)[6]) {
   memcpy(load, ext, (size_t)s->nbody * sizeof *load);
+  s->factored = 0; /* the band is this step's */
   s->last_rows = 0;
   if (s->nrow == 0) return 0;
   rs_kinematics(s, pose);

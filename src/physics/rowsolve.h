@@ -80,4 +80,20 @@ void rs_coordinate_kinds(const RowSolve *s, unsigned char *rotation);
 void rs_static_forces(RowSolve *s, const Pose *pose, const double (*ext)[6], const PhysRow *rows, double *r,
                       double *ref, double *kdiag);
 
+/* The Newton correction dq (u's order) of K dq = r, K the static tangent at `pose` (see
+ * statics.c and phys_static_correction); with `fresh`, the last rs_static_forces was at this
+ * pose with these rows, and its kinematics and Jacobians are used again. 0, or -1 when K is not
+ * positive definite. */
+int rs_static_correction(RowSolve *s, const Pose *pose, const PhysRow *rows, const PhysLoad *loads, int nload,
+                         int geometric, int fresh, double length, const double *r, double *dq, int *held);
+
+/* The same tangent K (its symmetric part), dense, n x n row major in u's order (n returned):
+ * for checks. */
+int rs_static_tangent(RowSolve *s, const Pose *pose, const PhysRow *rows, const PhysLoad *loads, int nload,
+                      int geometric, int fresh, double *K);
+
+/* dq = K^-1 r with the tangent of the last rs_static_correction (its factor; its coordinates
+ * held), for another r: Newton's simplified correction. 0, or -1 without a factor. */
+int rs_static_resolve(RowSolve *s, const double *r, double *dq);
+
 #endif

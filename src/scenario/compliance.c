@@ -11,7 +11,12 @@
  * that turns with its body adds second-order work, and without it K would not be the
  * tangent of the state the rig held (with a 3 kN spring preload the roll rate came out 1.4 %
  * stiffer than the rig's small-amplitude fit). Unit loads at the wheel centres give the columns of G, and
- * C = G^T K^-1 G. Roll rate from it (DESIGN.md): K_roll = T^2 / (C33 - C39 - C93 + C99). */
+ * C = G^T K^-1 G. Roll rate from it (DESIGN.md): K_roll = T^2 / (C33 - C39 - C93 + C99).
+ *
+ * The rig reports scenario_wheel_compliance_tangent: the same model, the same dead loads, with K
+ * the static solver's analytic tangent (physics/statics.c) in the multibodies' own coordinates,
+ * one band factorisation for the twelve columns instead of 2 n evaluations of the rows. The
+ * differences' version stays as its independent check (tests/test_statics.c: 1e-9 apart). */
 #include <lapacke.h>
 #include <math.h>
 #include <stdio.h>
@@ -195,5 +200,93 @@ done:
   if (rc && !err[0]) snprintf(err, errlen, "out of memory for the compliance matrix");
   free(L.dof), free(L.row0), free(L.pose), free(L.vel), free(L.rows);
   free(K), free(Qp), free(Qm), free(q), free(G);
+  return rc;
+}
+
+/* --- the same from the static solver's analytic tangent ---------------------------------------- */
+
+/* The world's static forces of ext alone (no rows): the generalised force of one load. */
+static void unit_column(const Model *m, SimData *d, const PhysRow *none, double (*ext)[6], int body, const double P[3],
+                        int k, double *col) {
+  memset(ext, 0, (size_t)m->nbody * sizeof *ext);
+  double F[3] = {0, 0, 0}, T[3] = {0, 0, 0}, arm[3], mo[3];
+  if (k < 3) F[k] = 1.0;
+  else T[k - 3] = 1.0;
+  v3_sub(arm, P, d->pose[body].p);
+  v3_cross(mo, arm, F);
+  for (int c = 0; c < 3; c++) ext[body][c] = F[c], ext[body][3 + c] = T[c] + mo[c];
+  phys_static_forces(d->world, none, (const double(*)[6])ext, col, d->res_ref, d->res_k);
+}
+
+int scenario_wheel_compliance_tangent(const Model *m, SimData *d, const double wheel_load[2], double C[12][12],
+                                      char *err, size_t errlen) {
+  if (m->nwheel != 2) {
+    snprintf(err, errlen, "the compliance matrix needs two wheels");
+    return -1;
+  }
+  if (sim_statics_prepare(m, d, err, errlen)) return -1;
+  const int n = d->ncoord, nrow = d->row0[d->ngroup];
+  PhysRow *rows = d->rest_rows, *none = calloc((size_t)nrow + 1, sizeof *none);
+  PhysLoad *loads = calloc((size_t)m->nbody + 3, sizeof *loads);
+  double (*ext)[6] = calloc((size_t)m->nbody + 1, sizeof *ext), *G = calloc(12 * (size_t)n + 1, sizeof *G);
+  double *X = calloc(12 * (size_t)n + 1, sizeof *X), *r = calloc((size_t)n + 1, sizeof *r);
+  int rc = -1;
+  if (!none || !loads || !ext || !G || !X || !r) {
+    snprintf(err, errlen, "out of memory for the compliance matrix");
+    goto done;
+  }
+  double centre[2][3];
+  for (int w = 0; w < 2; w++) sim_point(m, d, m->wheel[w].centre, centre[w]);
+  for (int w = 0; w < 2; w++) /* the columns of G: unit loads at the wheel centres */
+    for (int k = 0; k < 6; k++)
+      unit_column(m, d, none, ext, m->point[m->wheel[w].centre].body, centre[w], k, G + (size_t)(6 * w + k) * n);
+  /* the model without its actuators, their loads kept as dead loads, and the weights */
+  sim_rest_rows(m, d, d->pose, d->target, rows);
+  for (int a = 0; a < m->nactuator; a++) {
+    PhysRow *row = &rows[d->row0[sim_group_actuator(m, a)]];
+    row->bias = row->k = 0.0;
+  }
+  int nl = 0;
+  for (int i = 0; i < m->nbody; i++)
+    if (!m->body[i].fixed) {
+      PhysLoad *l = &loads[nl++];
+      l->body = i;
+      v3_copy(l->point, d->pose[i].p);
+      v3_scale(l->force, m->test.gravity, m->body[i].mass);
+    }
+  for (int w = 0; w < 2; w++) {
+    PhysLoad *l = &loads[nl++];
+    l->body = m->point[m->wheel[w].centre].body;
+    v3_copy(l->point, centre[w]);
+    l->force[2] = wheel_load[w];
+  }
+  memset(ext, 0, (size_t)m->nbody * sizeof *ext);
+  for (int l = 0; l < nl; l++) {
+    double arm[3], mo[3];
+    v3_sub(arm, loads[l].point, d->pose[loads[l].body].p);
+    v3_cross(mo, arm, loads[l].force);
+    for (int c = 0; c < 3; c++) ext[loads[l].body][c] += loads[l].force[c], ext[loads[l].body][3 + c] += mo[c];
+  }
+  phys_static_forces(d->world, rows, (const double(*)[6])ext, r, d->res_ref, d->res_k); /* its Jacobians */
+  int held;
+  if (phys_static_correction(d->world, rows, loads, nl, 1, d->length, G, X, &held)) {
+    snprintf(err, errlen, "the model without its actuators is not held: its stiffness matrix is not positive "
+             "definite; is every part supported by a bush or a spring?");
+    goto done;
+  }
+  for (int c = 1; c < 12; c++)
+    if (phys_static_resolve(d->world, G + (size_t)c * n, X + (size_t)c * n)) {
+      snprintf(err, errlen, "the compliance matrix: no tangent to solve with");
+      goto done;
+    }
+  for (int a = 0; a < 12; a++)
+    for (int b = 0; b < 12; b++) {
+      double v = 0.0;
+      for (int j = 0; j < n; j++) v += G[(size_t)a * n + j] * X[(size_t)b * n + j];
+      C[a][b] = v;
+    }
+  rc = 0;
+done:
+  free(none), free(loads), free(ext), free(G), free(X), free(r);
   return rc;
 }

@@ -1,8 +1,26 @@
-/* scenario.c: picks the rig driver of the model's test type. */
+/* scenario.c: picks the rig driver of the model's test type; what the drivers share. */
 #include "scenario/scenario.h"
+
+void scenario_log_point(FILE *log, int index, const char *input, const char *unit, double scale, const SimPoint *p) {
+  char what[32];
+  if (index < 0) snprintf(what, sizeof what, "design");
+  else snprintf(what, sizeof what, "point %d", index);
+  fprintf(log, "  %s: %s = %.6g %s, ", what, input, p->input * scale, unit);
+  if (p->method == SIM_POINT_STATIC)
+    fprintf(log, "static, %d Newton iterations, equilibrium residual %.3g, correction %.3g\n", p->iterations,
+            p->force_residual, p->correction);
+  else if (p->fallback)
+    fprintf(log, "the static solver did not converge (%d Newton iterations, last correction %.3g): settled "
+            "dynamically instead, held %ld steps, equilibrium residual %.3g%s\n", p->iterations, p->correction,
+            p->steps, p->force_residual, p->settled ? "" : ", NOT settled");
+  else
+    fprintf(log, "dynamic, held %ld steps, equilibrium residual %.3g%s\n", p->steps, p->force_residual,
+            p->settled ? "" : ", NOT settled");
+}
 
 int scenario_run(const Model *m, SimData *d, const ScenarioHooks *hooks, Channels *ch,
                  KpiSet *kpi, ScenarioResult *result, char *err, size_t errlen) {
+  for (int i = 0; hooks && hooks->log && i < m->nwarning; i++) fprintf(hooks->log, "%s\n", m->warning[i]);
   switch (m->test.type) {
     case TEST_MODES:
       return scenario_modes(m, d, hooks, ch, kpi, result, err, errlen);

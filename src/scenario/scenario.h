@@ -51,6 +51,10 @@ static inline int scenario_frame(const ScenarioHooks *hooks, const SimData *d, c
 int scenario_run(const Model *m, SimData *d, const ScenarioHooks *hooks, Channels *ch,
                  KpiSet *kpi, ScenarioResult *result, char *err, size_t errlen);
 
+/* One line of run.log about equilibrium point p: "  point INDEX: INPUT = VALUE UNIT, how it
+ * was found" (index -1: "design"); the input is p->input * scale. */
+void scenario_log_point(FILE *log, int index, const char *input, const char *unit, double scale, const SimPoint *p);
+
 /* The drivers scenario_run dispatches to, one per test type. */
 int scenario_static_load(const Model *m, SimData *d, const ScenarioHooks *hooks, Channels *ch,
                          KpiSet *kpi, ScenarioResult *result, char *err, size_t errlen);
@@ -67,6 +71,12 @@ int scenario_wheel_travel(const Model *m, SimData *d, const ScenarioHooks *hooks
  * their geometric stiffness), C = G^T K^-1 G. 0, or -1 with err. */
 int scenario_wheel_compliance(const Model *m, const Pose *pose, const double wheel_load[2], double C[12][12],
                               char *err, size_t errlen);
+
+/* The same matrix at the state d's world holds now, with K the static solver's analytic tangent
+ * (physics/statics.c) in the multibodies' coordinates (the wheels' spin held) instead of central
+ * differences in the free bodies': what the wheel travel rig reports. 0, or -1 with err. */
+int scenario_wheel_compliance_tangent(const Model *m, SimData *d, const double wheel_load[2], double C[12][12],
+                                      char *err, size_t errlen);
 
 /* Natural frequencies (Hz) of the model linearised about its initial pose: K from the
  * element rows (J^T diag(k) J, J by central differences), M lumped; free bodies only.

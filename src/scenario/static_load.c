@@ -126,6 +126,121 @@ static double wall_clock(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* The dead loads at load factor *user for the static solver: the weights and the loads at
+ * their points (as apply_loads). */
+static int static_loads(const Model *m, const SimData *d, void *user, PhysLoad *out) {
+  const double s = *(const double *)user;
+  int n = 0;
+  for (int i = 0; i < m->nbody; i++) {
+    if (m->body[model_root(m, i)].fixed) continue;
+    PhysLoad *l = &out[n++];
+    memset(l, 0, sizeof *l);
+    l->body = i;
+    v3_copy(l->point, d->pose[i].p);
+    v3_scale(l->force, m->test.gravity, m->body[i].mass);
+  }
+  for (int k = 0; k < m->nload; k++) {
+    const ModelLoad *ld = &m->load[k];
+    PhysLoad *l = &out[n++];
+    l->body = ld->body;
+    pose_apply(l->point, &d->pose[ld->body], ld->at);
+    v3_scale(l->force, ld->force, s);
+    v3_scale(l->torque, ld->moment, s);
+  }
+  return n;
+}
+
+typedef struct {
+  const Model *m;
+  SimData *d;
+  const ScenarioHooks *hooks;
+  const WheelChannels *wc;
+  Channels *ch;
+  double start, last_report;
+  double speed, turning, res, reaction[3];
+  SimResidual eq;
+} Rig;
+
+/* Dynamic: steps from d->t with the loads on their ramp until settled: for settle.steps steps in
+ * a row slower than the settle tolerances, the equilibrium residual and the balance of loads
+ * and reactions both below settle.force. 1 settled, 0 not by test.max_time, -1 error. */
+static int settle_dynamic(Rig *g, ScenarioResult *result, char *err, size_t errlen) {
+  const Model *m = g->m;
+  SimData *d = g->d;
+  const ModelTest *t = &m->test;
+  int calm = 0;
+  const long max_steps = (long)ceil(t->max_time / t->step - 1e-9);
+  while (d->steps < max_steps) {
+    const double s = load_factor(t, d->t + t->step);
+    apply_loads(m, d, s);
+    if (sim_step(m, d, err, errlen)) return -1;
+    g->speed = sim_max_speed(m, d, &g->turning);
+    g->res = residual(m, d, g->reaction);
+    apply_loads(m, d, s); /* the same loads at the poses now: the equilibrium of the state reached */
+    if (sim_residual(m, d, (const double(*)[6])d->ext, &g->eq, err, errlen)) return -1;
+    const int loaded = d->t >= t->ramp;
+    calm = (loaded && g->speed < t->settle_velocity && g->turning < t->settle_angular && g->res < t->settle_force &&
+            g->eq.force < t->settle_force) ? calm + 1 : 0;
+    const int done = calm >= t->settle_steps || d->steps == max_steps;
+    if (done || d->steps % t->record_every == 0) {
+      record(m, d, g->wc, g->ch, s, g->speed, g->res, g->eq.force, g->reaction);
+      if (scenario_frame(g->hooks, d, g->ch, err, errlen)) return -1;
+    }
+    if (calm >= t->settle_steps) {
+      result->settle_time = d->t;
+      return 1;
+    }
+    const double now = wall_clock();
+    if (g->hooks && g->hooks->progress && now - g->last_report > 0.5) {
+      g->hooks->progress(g->hooks->user, d->t, t->max_time, "settling");
+      g->last_report = now;
+    }
+  }
+  return 0;
+}
+
+/* Static: the equilibrium at every recorded time of the ramp (every output_step, until the
+ * full load), each from the one before by the static solver. A load step that does not
+ * converge falls back to settle_dynamic from the last equilibrium. 1 settled, 0 not, -1 error. */
+static int solve_static(Rig *g, ScenarioResult *result, char *err, size_t errlen) {
+  const Model *m = g->m;
+  SimData *d = g->d;
+  const ModelTest *t = &m->test;
+  const double dt = t->record_every * t->step;
+  const long n = t->ramp > 0.0 ? (long)fmax(1.0, ceil(t->ramp / dt - 1e-9)) : 1;
+  for (long k = 1; k <= n; k++) {
+    double s = load_factor(t, (double)k * dt);
+    const SimLoads loads = {static_loads, &s};
+    SimPoint *p = sim_add_point(d);
+    if (!p) {
+      snprintf(err, errlen, "out of memory for the points");
+      return -1;
+    }
+    p->input = s;
+    const int rc = sim_static_solve(m, d, &loads, p, err, errlen);
+    if (rc < 0) return -1;
+    if (rc == 0) { /* from the last equilibrium, in time */
+      p->fallback = 1;
+      d->steps = (k - 1) * t->record_every;
+      d->t = (double)d->steps * t->step;
+      const int ok = settle_dynamic(g, result, err, errlen);
+      if (ok < 0) return -1;
+      p->method = SIM_POINT_DYNAMIC;
+      p->settled = ok;
+      p->steps = d->steps;
+      p->force_residual = g->eq.force;
+      return ok;
+    }
+    g->speed = g->turning = 0.0;
+    g->res = residual(m, d, g->reaction);
+    g->eq.force = p->force_residual;
+    record(m, d, g->wc, g->ch, s, 0.0, g->res, p->force_residual, g->reaction);
+    g->ch->data[(g->ch->rows - 1) * (size_t)g->ch->nchan + C_TIME] = (double)k * dt; /* on the ramp: no time passes */
+    if (scenario_frame(g->hooks, d, g->ch, err, errlen)) return -1;
+  }
+  return 1;
+}
+
 int scenario_static_load(const Model *m, SimData *d, const ScenarioHooks *hooks, Channels *ch,
                          KpiSet *kpi, ScenarioResult *result, char *err, size_t errlen) {
   const ModelTest *t = &m->test;
@@ -136,54 +251,29 @@ int scenario_static_load(const Model *m, SimData *d, const ScenarioHooks *hooks,
     snprintf(err, errlen, "static_load: more than %d channels", CHANNELS_MAX);
     return -1;
   }
-  const double start = wall_clock();
-  double last_report = start, speed = 0.0, turning = 0.0, res = 1.0, reaction[3] = {0, 0, 0};
-  SimResidual eq = {1.0, 0.0, 0.0, -1};
-  int calm = 0;
-  const long max_steps = (long)ceil(t->max_time / t->step - 1e-9);
-  while (d->steps < max_steps) {
-    const double s = load_factor(t, d->t + t->step);
-    apply_loads(m, d, s);
-    if (sim_step(m, d, err, errlen)) return -1;
-    speed = sim_max_speed(m, d, &turning);
-    res = residual(m, d, reaction);
-    apply_loads(m, d, s); /* the same loads at the poses now: the equilibrium of the state reached */
-    if (sim_residual(m, d, (const double(*)[6])d->ext, &eq, err, errlen)) return -1;
-    const int loaded = d->t >= t->ramp;
-    calm = (loaded && speed < t->settle_velocity && turning < t->settle_angular && res < t->settle_force &&
-            eq.force < t->settle_force) ? calm + 1 : 0;
-    const int done = calm >= t->settle_steps || d->steps == max_steps;
-    if (done || d->steps % t->record_every == 0) {
-      record(m, d, &wc, ch, s, speed, res, eq.force, reaction);
-      if (scenario_frame(hooks, d, ch, err, errlen)) return -1;
+  Rig g = {m, d, hooks, &wc, ch, wall_clock(), 0.0, 0.0, 0.0, 1.0, {0, 0, 0}, {1.0, 0.0, 0.0, -1}};
+  g.last_report = g.start;
+  const int ok = t->static_solver ? solve_static(&g, result, err, errlen) : settle_dynamic(&g, result, err, errlen);
+  if (ok < 0) return -1;
+  result->settled = ok;
+  if (!t->static_solver) {
+    SimPoint *p = sim_add_point(d);
+    if (!p) {
+      snprintf(err, errlen, "out of memory for the points");
+      return -1;
     }
-    if (calm >= t->settle_steps) {
-      result->settled = 1;
-      result->settle_time = d->t;
-      break;
-    }
-    const double now = wall_clock();
-    if (hooks && hooks->progress && now - last_report > 0.5) {
-      hooks->progress(hooks->user, d->t, t->max_time, "settling");
-      last_report = now;
-    }
+    p->input = load_factor(t, d->t);
+    p->method = SIM_POINT_DYNAMIC;
+    p->settled = ok;
+    p->steps = d->steps;
+    p->force_residual = g.eq.force;
   }
-  SimPoint *p = sim_add_point(d);
-  if (!p) {
-    snprintf(err, errlen, "out of memory for the points");
-    return -1;
-  }
-  p->input = load_factor(t, d->t);
-  p->method = SIM_POINT_DYNAMIC;
-  p->settled = result->settled;
-  p->steps = d->steps;
-  p->force_residual = eq.force;
+  for (int k = 0; k < d->npoint; k++) result->force_residual = fmax(result->force_residual, d->point[k].force_residual);
   result->npoint = d->npoint;
   result->point = d->point;
-  result->velocity_residual = speed;
-  result->angular_residual = turning;
-  result->force_residual = eq.force;
-  result->wall_time = wall_clock() - start;
+  result->velocity_residual = g.speed;
+  result->angular_residual = g.turning;
+  result->wall_time = wall_clock() - g.start;
 
   if (ch->rows == 0) {
     snprintf(err, errlen, "static_load: no step was recorded");
@@ -194,10 +284,13 @@ int scenario_static_load(const Model *m, SimData *d, const ScenarioHooks *hooks,
     kpi_set(kpi, "twist_angle_deg", "deg", last[C_ROT] * RAD2DEG);
   else
     kpi_set(kpi, "tip_displacement_mm", "mm", last[C_DISP] * 1e3);
-  if (result->settled) kpi_set(kpi, "settle_time_s", "s", result->settle_time);
-  if (hooks && hooks->log)
-    fprintf(hooks->log, "static_load: %s after %ld steps (%.6g s), max speed %.3g mm/s, equilibrium residual %.3g, "
-            "loads against reactions %.3g (settle.force %.3g)\n",
-            result->settled ? "settled" : "NOT settled", d->steps, d->t, speed * 1e3, eq.force, res, t->settle_force);
+  if (result->settled && result->settle_time > 0.0) kpi_set(kpi, "settle_time_s", "s", result->settle_time);
+  if (hooks && hooks->log) {
+    for (int k = 0; k < d->npoint; k++) scenario_log_point(hooks->log, k, "load factor", "", 1.0, &d->point[k]);
+    fprintf(hooks->log, "static_load: %s, %s solver, %ld steps (%.6g s), max speed %.3g mm/s, largest equilibrium "
+            "residual %.3g, loads against reactions %.3g (settle.force %.3g)\n",
+            result->settled ? "settled" : "NOT settled", t->static_solver ? "static" : "dynamic", d->steps, d->t,
+            g.speed * 1e3, result->force_residual, g.res, t->settle_force);
+  }
   return 0;
 }

@@ -158,16 +158,10 @@ static int step(Run *r, double u, const char *what, char *err, size_t errlen) {
 /* Holds u until settled: every free body slower than the settle tolerances for settle.steps
  * steps in a row and then in equilibrium (the residual below settle.force, sim/equilibrium.c),
  * which is tested on every calm step until it holds. 1 settled, 0 not within settle.max_time
- * (*held is the time held), -1 error. The point goes to d->point. */
-static int hold(Run *r, double u, double *held, char *err, size_t errlen) {
+ * (*held is the time held), -1 error; the outcome goes to point p. */
+static int hold(Run *r, double u, SimPoint *p, double *held, char *err, size_t errlen) {
   const ModelTest *t = &r->m->test;
   const long max_steps = (long)ceil(t->settle_time / t->step);
-  SimPoint *p = sim_add_point(r->d);
-  if (!p) {
-    snprintf(err, errlen, "out of memory for the points");
-    return -1;
-  }
-  p->input = u;
   p->method = SIM_POINT_DYNAMIC;
   int calm = 0, settled = 0;
   long k = 0;
@@ -186,36 +180,75 @@ static int hold(Run *r, double u, double *held, char *err, size_t errlen) {
   return settled;
 }
 
+/* The rig's dead loads for the static solver: the weights (the actuators are rows). */
+static int weights(const Model *m, const SimData *d, void *user, PhysLoad *out) {
+  (void)user;
+  int n = 0;
+  for (int i = 0; i < m->nbody; i++) {
+    if (m->body[i].fixed) continue; /* as apply_gravity */
+    PhysLoad *l = &out[n++];
+    memset(l, 0, sizeof *l);
+    l->body = i;
+    v3_copy(l->point, d->pose[i].p);
+    v3_scale(l->force, m->test.gravity, m->body[i].mass);
+  }
+  return n;
+}
+
+/* The equilibrium at input u, reached from the one at u_prev (the state now): by the static
+ * solver, or by moving the input there over move_steps (when move_steps > 0) and holding it;
+ * a static solve that does not converge falls back to the second. 1 settled, 0 not, -1 error. */
+static int equilibrium(Run *r, double u_prev, double u, long move_steps, double *held, char *err, size_t errlen) {
+  SimPoint *p = sim_add_point(r->d);
+  if (!p) {
+    snprintf(err, errlen, "out of memory for the points");
+    return -1;
+  }
+  p->input = u;
+  *held = 0.0;
+  if (r->m->test.static_solver) {
+    const SimLoads loads = {weights, NULL};
+    set_targets(r->m, r->d, u);
+    const int rc = sim_static_solve(r->m, r->d, &loads, p, err, errlen);
+    if (rc) return rc;
+    p->fallback = 1; /* not converged: the state is back at u_prev */
+  }
+  if (u != u_prev)
+    for (long j = 1; j <= move_steps; j++)
+      if (step(r, u_prev + (u - u_prev) * smoothstep((double)j / move_steps), "moving", err, errlen)) return -1;
+  return hold(r, u, p, held, err, errlen);
+}
+
 /* The compliance at the state the actuators hold now, their forces kept as dead loads. */
 static int compliance(Run *r, ScenarioResult *res, char *err, size_t errlen) {
   double load[2];
   for (int a = 0; a < 2; a++) load[a] = r->d->row_force[r->d->row0[sim_group_actuator(r->m, a)]];
-  return scenario_wheel_compliance(r->m, r->d->pose, load, res->compliance, err, errlen);
+  return scenario_wheel_compliance_tangent(r->m, r->d, load, res->compliance, err, errlen);
 }
 
 static int quasi_static(Run *r, const WheelChannels *lay, Channels *ch, ScenarioResult *res, char *err, size_t errlen) {
   const ModelTest *t = &r->m->test;
   const long move_steps = (long)fmax(1.0, floor(t->period / (t->points - 1) / t->step + 0.5));
   double u_prev = 0.0, held, longest = 0.0;
-  int ok = hold(r, 0.0, &held, err, errlen); /* the design position */
+  int ok = equilibrium(r, 0.0, 0.0, 0, &held, err, errlen); /* the design position */
   if (ok < 0) return -1;
   res->settled = ok;
-  res->force_residual = r->res.force;
+  res->force_residual = r->d->point[r->d->npoint - 1].force_residual;
   if (ok && compliance(r, res, err, errlen) == 0)
     res->has_compliance = 1;
   else if (ok)
     return -1;
   for (int k = 0; k < t->points && res->settled; k++) {
-    const double u = model_test_input(t, (double)k / (t->points - 1));
-    if (u != u_prev)
-      for (long j = 1; j <= move_steps; j++)
-        if (step(r, u_prev + (u - u_prev) * smoothstep((double)j / move_steps), "moving", err, errlen)) return -1;
-    ok = hold(r, u, &held, err, errlen);
+    const double s = (double)k / (t->points - 1), u = model_test_input(t, s);
+    ok = equilibrium(r, u_prev, u, move_steps, &held, err, errlen);
     if (ok < 0) return -1;
+    const SimPoint *p = &r->d->point[r->d->npoint - 1];
     res->settled = ok;
-    res->force_residual = fmax(res->force_residual, r->res.force);
+    res->force_residual = fmax(res->force_residual, p->force_residual);
     longest = fmax(longest, held);
     record(r->m, r->d, lay, ch, u);
+    if (p->method == SIM_POINT_STATIC) /* no time passes: the point's time on the input's path */
+      ch->data[(ch->rows - 1) * (size_t)ch->nchan + C_TIME] = s * t->period;
     if (scenario_frame(r->hooks, r->d, ch, err, errlen)) return -1;
     res->points++;
     u_prev = u;
@@ -227,10 +260,10 @@ static int quasi_static(Run *r, const WheelChannels *lay, Channels *ch, Scenario
 static int dynamic(Run *r, const WheelChannels *lay, Channels *ch, ScenarioResult *res, char *err, size_t errlen) {
   const ModelTest *t = &r->m->test;
   double held;
-  int ok = hold(r, 0.0, &held, err, errlen);
+  int ok = equilibrium(r, 0.0, 0.0, 0, &held, err, errlen);
   if (ok < 0) return -1;
   res->settled = ok;
-  res->force_residual = r->res.force;
+  res->force_residual = r->d->point[r->d->npoint - 1].force_residual;
   if (!ok) return 0;
   if (compliance(r, res, err, errlen)) return -1;
   res->has_compliance = 1;
@@ -269,18 +302,11 @@ int scenario_wheel_travel(const Model *m, SimData *d, const ScenarioHooks *hooks
   if (rc) return -1;
   if (ch->rows >= 2) kpis(m, ch, &lay, result, kpi);
   if (hooks && hooks->log) {
-    for (int k = 0; k < d->npoint; k++) {
-      const SimPoint *p = &d->point[k];
-      char what[32];
-      if (k == 0) snprintf(what, sizeof what, "design");
-      else snprintf(what, sizeof what, "point %d", k - 1);
-      fprintf(hooks->log, "  %s: u = %.6g mm, dynamic, held %ld steps, equilibrium residual %.3g%s\n", what,
-              p->input * 1e3, p->steps, p->force_residual, p->settled ? "" : ", NOT settled");
-    }
-    fprintf(hooks->log, "wheel_travel: %s, %d points, %ld steps (%.6g s simulated), longest hold %.4g s, largest "
-            "equilibrium residual %.3g (settle.force %.3g), %.3f s wall\n",
-            result->settled ? "settled" : "NOT settled", result->points, d->steps, d->t, result->settle_time,
-            result->force_residual, t->settle_force, result->wall_time);
+    for (int k = 0; k < d->npoint; k++) scenario_log_point(hooks->log, k == 0 ? -1 : k - 1, "u", "mm", 1e3, &d->point[k]);
+    fprintf(hooks->log, "wheel_travel: %s, %d points, %s solver, %ld steps (%.6g s simulated), longest hold %.4g s, "
+            "largest equilibrium residual %.3g (settle.force %.3g), %.3f s wall\n",
+            result->settled ? "settled" : "NOT settled", result->points, t->static_solver ? "static" : "dynamic",
+            d->steps, d->t, result->settle_time, result->force_residual, t->settle_force, result->wall_time);
   }
   return 0;
 }

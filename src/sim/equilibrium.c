@@ -49,8 +49,7 @@ void sim_rest_rows(const Model *m, SimData *d, const Pose *pose, const double *t
   }
 }
 
-/* The scratch of the residual, once. */
-static int prepare(const Model *m, SimData *d, char *err, size_t errlen) {
+int sim_statics_prepare(const Model *m, SimData *d, char *err, size_t errlen) {
   if (d->rest_rows) return 0;
   const int n = phys_coordinates(d->world, NULL);
   if (n < 0) {
@@ -63,8 +62,14 @@ static int prepare(const Model *m, SimData *d, char *err, size_t errlen) {
   d->res_ref = calloc((size_t)n + 1, sizeof *d->res_ref);
   d->res_rot = calloc((size_t)n + 1, sizeof *d->res_rot);
   d->res_k = calloc((size_t)n + 1, sizeof *d->res_k);
+  d->loads = calloc((size_t)m->nbody + m->nload + 1, sizeof *d->loads);
+  d->load_ext = calloc((size_t)m->nbody + 1, sizeof *d->load_ext);
+  d->dq = calloc(2 * (size_t)n + 1, sizeof *d->dq);
+  d->nstate = phys_state_size(d->world);
+  d->state = calloc(2 * (size_t)d->nstate + 1, sizeof *d->state);
   d->rest_rows = calloc((size_t)d->row0[d->ngroup] + 1, sizeof *d->rest_rows);
-  if (!d->rest_vel || !d->res_r || !d->res_ref || !d->res_rot || !d->res_k || !d->rest_rows) {
+  if (!d->rest_vel || !d->res_r || !d->res_ref || !d->res_rot || !d->res_k || !d->loads || !d->load_ext || !d->dq ||
+      !d->state || !d->rest_rows) {
     free(d->rest_rows);
     d->rest_rows = NULL;
     snprintf(err, errlen, "out of memory for the equilibrium residual");
@@ -75,7 +80,7 @@ static int prepare(const Model *m, SimData *d, char *err, size_t errlen) {
 }
 
 int sim_residual(const Model *m, SimData *d, const double (*ext)[6], SimResidual *res, char *err, size_t errlen) {
-  if (prepare(m, d, err, errlen)) return -1;
+  if (sim_statics_prepare(m, d, err, errlen)) return -1;
   sim_rest_rows(m, d, d->pose, d->target, d->rest_rows);
   phys_static_forces(d->world, d->rest_rows, ext, d->res_r, d->res_ref, d->res_k);
   double scale = 0.0, worst = 0.0, out = 0.0;

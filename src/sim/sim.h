@@ -37,7 +37,9 @@ typedef struct {
   long steps;          /* dynamic: steps held at the point */
   int iterations;      /* static: Newton iterations */
   double force_residual; /* the equilibrium residual at the point (SimResidual.force) */
-  double correction;   /* static: the last Newton correction (relative, see statics) */
+  double correction;   /* static: the Newton correction at the point (relative, sim/statics.c) */
+  int fallback;        /* 1: the static solver did not converge here (iterations, correction: its
+                        * last), and the point was settled dynamically instead */
 } SimPoint;
 
 /* The equilibrium residual of a state (equilibrium.c): how far the bodies are from static
@@ -76,7 +78,19 @@ typedef struct {
   unsigned char *res_rot;  /* ncoord: 1 for a rotational coordinate */
   int npoint, point_cap;
   SimPoint *point;     /* the equilibrium points found so far (sim_add_point) */
+  /* scratch of the static solver (statics.c), made with the residual's */
+  PhysLoad *loads;     /* nbody + nload + 1 */
+  double (*load_ext)[6]; /* nbody: the loads as forces and torques at the origins */
+  double *dq, *state;  /* 2 ncoord (the correction and a trial's); 2 nstate (two saved states) */
+  int nstate;          /* phys_state_size */
 } SimData;
+
+/* The dead loads of a static solve at the poses now: the scenario's weights and loads.
+ * Returns how many were written to out (at most m->nbody + m->nload + 1). */
+typedef struct {
+  int (*fill)(const Model *m, const SimData *d, void *user, PhysLoad *out);
+  void *user;
+} SimLoads;
 
 /* Group index of beam element e, force element f, actuator a. */
 static inline int sim_group_elem(const Model *m, int e) { (void)m; return e; }
@@ -121,6 +135,15 @@ void sim_rest_rows(const Model *m, SimData *d, const Pose *pose, const double *t
  * world: weights and loads, as the scenario applies them): see equilibrium.c. The generalised
  * forces themselves are left in d->res_r (d->ncoord of them). 0, or -1 with err. */
 int sim_residual(const Model *m, SimData *d, const double (*ext)[6], SimResidual *res, char *err, size_t errlen);
+
+/* The static equilibrium nearest the state the world holds now, by Newton's method
+ * (statics.c), under `loads` and the actuators at d->target: 1 converged (the state is the
+ * equilibrium: poses, rows and row forces at rest, velocities zero), 0 not converged (the
+ * state is back where it started), -1 error. The iterations, residual and correction go to p. */
+int sim_static_solve(const Model *m, SimData *d, const SimLoads *loads, SimPoint *p, char *err, size_t errlen);
+
+/* The scratch of the residual and the static solver, once: 0, or -1 with err. */
+int sim_statics_prepare(const Model *m, SimData *d, char *err, size_t errlen);
 
 /* A new, zeroed point at the end of d->point; NULL if out of memory. */
 SimPoint *sim_add_point(SimData *d);

@@ -125,6 +125,10 @@ void sim_free(SimData *d) {
   free(d->res_rot);
   free(d->res_k);
   free(d->point);
+  free(d->loads);
+  free(d->load_ext);
+  free(d->dq);
+  free(d->state);
   free(d);
 }
 

@@ -1,0 +1,170 @@
+/* statics.c: a static equilibrium of the model by Newton's method (test.solver: static).
+ *
+ * The unknowns are the multibodies' own coordinates q, posed through Bullet's Featherstone
+ * kinematics (phys_displace): a free base's rotation (a world rotation vector about its origin)
+ * and translation, each revolute joint's angle. The equations are the equilibrium residual's
+ * (equilibrium.c): the static generalised forces
+ *     r(q) = sum_i S_i^T (dead loads on body i) + sum_rows J^T (bias - k C) = 0
+ * of the same rows and element laws the dynamic step uses, at rest (no damping, no dampers),
+ * with the actuators holding their targets. Newton's method on r:
+ *     K(q) dq = r(q),   q <- q + alpha dq,
+ * K = -dr/dq the analytic tangent (physics/statics.c): the rows' sum k J^T J plus the
+ * geometric stiffness of the co-rotated rows, of the dead loads and of the multibodies'
+ * kinematics, its symmetric part; coordinates without stiffness (a wheel's spin) are held.
+ * alpha starts at 1 and is halved (at most MAX_HALVINGS times) while the step does not reduce
+ * the residual, measured as the displacement it stands for: the simplified correction
+ * K(q)^-1 r(q + alpha dq) with the same tangent must be shorter than (1 - alpha/2) |dq| (the
+ * natural monotonicity test, Deuflhard 2004; both in the correction's norm below, 2-norm). A
+ * norm of r itself would be ruled by the stiffest rows: after a step that bends a beam, the
+ * chord's second-order stretch gives the axial rows a large force that a micrometre undoes.
+ * If the tangent is not positive definite (a compressive preload larger than the stiffness it
+ * rests on, or a structure loaded past a buckling load), the step is taken with its material
+ * part alone.
+ *
+ * Converged when both
+ *     the equilibrium residual (equilibrium.c's norm)      < test.settle.force, and
+ *     the correction max_j |dq_j| / w'_j (w'_j = L for a translation, 1 for a rotation: the
+ *       largest move the next Newton step would make, relative to the model's size)
+ *                                                           < test.settle.correction,
+ * both reported per point; at most MAX_ITERATIONS steps. A point that does not converge is
+ * put back where it started, for the caller to settle dynamically. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "sim/sim.h"
+
+#define MAX_ITERATIONS 50
+#define MAX_HALVINGS 20
+
+/* d->pose and d->vel from the world (after a displacement or a restore). */
+static void sense(const Model *m, SimData *d) {
+  for (int i = 0; i < m->nbody; i++) {
+    phys_get_pose(d->world, i, &d->pose[i]);
+    memset(d->vel[i], 0, sizeof d->vel[i]);
+  }
+}
+
+/* The dead loads at the poses now into d->loads (returns how many) and, as forces and torques
+ * at the bodies' origins, into d->load_ext. */
+static int dead_loads(const Model *m, SimData *d, const SimLoads *L) {
+  const int n = L->fill(m, d, L->user, d->loads);
+  memset(d->load_ext, 0, (size_t)m->nbody * sizeof *d->load_ext);
+  for (int l = 0; l < n; l++) {
+    const PhysLoad *ld = &d->loads[l];
+    double arm[3], mo[3];
+    v3_sub(arm, ld->point, d->pose[ld->body].p);
+    v3_cross(mo, arm, ld->force);
+    for (int k = 0; k < 3; k++) {
+      d->load_ext[ld->body][k] += ld->force[k];
+      d->load_ext[ld->body][3 + k] += ld->torque[k] + mo[k];
+    }
+  }
+  return n;
+}
+
+/* The residual at the state now: its rows at rest left in d->rest_rows, r in d->res_r. */
+static int evaluate(const Model *m, SimData *d, const SimLoads *L, int *nload, SimResidual *res, char *err,
+                    size_t errlen) {
+  *nload = dead_loads(m, d, L);
+  return sim_residual(m, d, (const double(*)[6])d->load_ext, res, err, errlen);
+}
+
+/* The weighted 2-norm of a correction: translations relative to the model's size, rotations in
+ * rad. */
+static double norm(const SimData *d, const double *dq) {
+  double s = 0.0;
+  for (int j = 0; j < d->ncoord; j++) {
+    const double v = dq[j] / (d->res_rot[j] ? 1.0 : d->length);
+    s += v * v;
+  }
+  return sqrt(s);
+}
+
+/* The largest move of dq: translations relative to the model's size, rotations in rad. */
+static double correction(const SimData *d, const double *dq, double alpha) {
+  double c = 0.0;
+  for (int j = 0; j < d->ncoord; j++) c = fmax(c, fabs(alpha * dq[j]) / (d->res_rot[j] ? 1.0 : d->length));
+  return c;
+}
+
+/* The converged state as the scenario reads it: rows and their forces at rest, the dampers'
+ * rows empty, the loads in d->ext; a table run past its rows counts once per point. */
+static void finish(const Model *m, SimData *d) {
+  sim_rows(m, d->pose, (const double(*)[6])d->rest_vel, d->target, d->row0, d->rows, d->fout);
+  for (int g = 0; g < d->ngroup; g++) {
+    const int force = g >= m->nelem && g < m->nelem + m->nforce;
+    const int damper = force && m->force[g - m->nelem].type == FORCE_DAMPER;
+    for (int r = d->row0[g]; r < d->row0[g + 1]; r++) {
+      PhysRow *row = &d->rows[r];
+      row->c = 0.0;
+      if (damper) row->bias = row->k = 0.0;
+      d->row_force[r] = row->bias - row->k * row->C;
+    }
+  }
+  for (int f = 0; f < m->nforce; f++) {
+    const ForceOut *o = &d->fout[f];
+    const int ex = m->force[f].type == FORCE_BUSH     ? o->bush.extrapolated
+                   : m->force[f].type == FORCE_SPRING ? o->spring.extrapolated
+                   : m->force[f].type == FORCE_DAMPER ? o->damper.extrapolated
+                                                      : o->bumpstop.extrapolated;
+    d->extrapolated[f] += ex;
+  }
+  memcpy(d->ext, d->load_ext, (size_t)m->nbody * sizeof *d->ext);
+}
+
+/* Moves the world by alpha dq from the state `from`. */
+static void step_to(const Model *m, SimData *d, const double *from, double alpha) {
+  phys_restore_state(d->world, from);
+  double *dq = d->dq;
+  if (alpha != 1.0)
+    for (int j = 0; j < d->ncoord; j++) dq[j] *= alpha;
+  phys_displace(d->world, dq);
+  if (alpha != 1.0)
+    for (int j = 0; j < d->ncoord; j++) dq[j] /= alpha;
+  sense(m, d);
+}
+
+int sim_static_solve(const Model *m, SimData *d, const SimLoads *L, SimPoint *p, char *err, size_t errlen) {
+  if (sim_statics_prepare(m, d, err, errlen)) return -1;
+  const double tol_f = m->test.settle_force, tol_x = m->test.settle_correction;
+  double *start = d->state, *base = d->state + d->nstate; /* before the solve; before the step */
+  double *bar = d->dq + d->ncoord;                         /* the simplified correction at a trial */
+  phys_save_state(d->world, start);
+  SimResidual res;
+  int nload;
+  p->method = SIM_POINT_STATIC;
+  if (evaluate(m, d, L, &nload, &res, err, errlen)) return -1;
+  for (int it = 0;; it++) {
+    int held = 0;
+    p->force_residual = res.force;
+    if (phys_static_correction(d->world, d->rest_rows, d->loads, nload, 1, d->length, d->res_r, d->dq, &held) &&
+        phys_static_correction(d->world, d->rest_rows, d->loads, nload, 0, d->length, d->res_r, d->dq, &held))
+      break; /* not even the material tangent is positive definite */
+    p->correction = correction(d, d->dq, 1.0);
+    if (res.force < tol_f && p->correction < tol_x) {
+      finish(m, d);
+      p->settled = 1;
+      return 1;
+    }
+    if (it == MAX_ITERATIONS) break;
+    phys_save_state(d->world, base);
+    const double n0 = norm(d, d->dq);
+    double alpha = 1.0;
+    int accepted = 0;
+    for (int h = 0; h <= MAX_HALVINGS && !accepted; h++, alpha *= 0.5) {
+      step_to(m, d, base, alpha);
+      SimResidual trial;
+      if (evaluate(m, d, L, &nload, &trial, err, errlen)) return -1;
+      if (phys_static_resolve(d->world, d->res_r, bar)) break;
+      accepted = norm(d, bar) <= (1.0 - 0.5 * alpha) * n0 || (trial.force < tol_f && correction(d, bar, 1.0) < tol_x);
+      if (accepted) res = trial;
+    }
+    if (!accepted) break; /* no step along dq reduces the residual */
+    p->iterations = it + 1;
+  }
+  phys_restore_state(d->world, start); /* not converged: back to the start for the caller */
+  sense(m, d);
+  p->settled = 0;
+  return 0;
+}
