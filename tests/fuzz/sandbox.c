@@ -91,9 +91,29 @@ void sandbox_rewrite(int fd, const uint8_t *data, size_t size) {
 
 void sandbox_arm(int on) { armed = on; }
 
-/* Inside the directory: under it, with no ".." that could climb out. */
-static int inside(const char *path) {
-  return dirlen && strncmp(path, dir, dirlen) == 0 && path[dirlen] == '/' && !strstr(path, "/..");
+/* The real paths reads may reach: the directory and the shipped rigs and assets (its links
+ * point there, and the shipped models name their property files as ../../assets/...). */
+static char roots[3][4096];
+
+static void resolve_roots(void) {
+  static const char *const shipped[] = {CTBARIG_SOURCE_DIR "/rigs", CTBARIG_SOURCE_DIR "/assets"};
+  if (!realpath(sandbox_dir(), roots[0])) die("sandbox: realpath");
+  for (int i = 0; i < 2; i++)
+    if (!realpath(shipped[i], roots[i + 1])) die(shipped[i]);
+}
+
+/* 1 when path, resolved (symbolic links, ".."), is under one of the roots; else 0 with errno:
+ * EACCES, or realpath's (ENOENT for a missing file, as open would say). */
+static int allowed(const char *path) {
+  char real[4096];
+  if (!roots[0][0]) resolve_roots();
+  if (!realpath(path, real)) return 0;
+  for (int i = 0; i < 3; i++) {
+    const size_t n = strlen(roots[i]);
+    if (strncmp(real, roots[i], n) == 0 && (real[n] == '/' || real[n] == '\0')) return 1;
+  }
+  errno = EACCES;
+  return 0;
 }
 
 /* Only reads are refused: the code under test writes nothing here, and libFuzzer writes its
@@ -106,18 +126,12 @@ int __wrap_open(const char *path, int flags, ...) {
     mode = (mode_t)va_arg(ap, int);
     va_end(ap);
   }
-  if (armed && (flags & O_ACCMODE) == O_RDONLY && !inside(path)) {
-    errno = EACCES;
-    return -1;
-  }
+  if (armed && (flags & O_ACCMODE) == O_RDONLY && !allowed(path)) return -1;
   return __real_open(path, flags, mode);
 }
 
 FILE *__wrap_fopen(const char *path, const char *mode) {
-  if (armed && mode[0] == 'r' && !inside(path)) {
-    errno = EACCES;
-    return NULL;
-  }
+  if (armed && mode[0] == 'r' && !allowed(path)) return NULL;
   return __real_fopen(path, mode);
 }
 

@@ -1,0 +1,27 @@
+# The compact axle (rigs/models/compact_ctba.yaml) on the K&C rig, parallel wheel travel
+# +-40 mm at the pads (through the tyres). KPIs: ride and wheel rates, ride steer and camber,
+# trailing-arm forces.
+rig: compact_parallel_wheel_travel
+description: Compact CTBA with tyres, parallel wheel travel +-40 mm, quasi-static.
+model: !include models/compact_ctba.yaml
+test:
+  type: wheel_travel
+  travel: parallel
+  amplitude: 40
+  input: sine
+  points: 41
+  period: 1.0
+  step: 0.002
+  gravity: [0, 0, -9810]
+  settle:
+    velocity: 0.01
+    angular_velocity: 0.01
+    steps: 5
+    max_time: 2.0
+# A regression gate: the accepted run of this axle (tests/reference/README.md).
+compare:
+  reference: ../tests/reference/compact_parallel_wheel_travel.csv
+  summary: ../tests/reference/compact_parallel_wheel_travel.json
+  x: travel_input
+  tolerances: {actuator_force_L: 0.5%, actuator_force_R: 0.5%, toe_L: 1%, toe_R: 1%, camber_L: 0.5%, camber_R: 0.5%,
+               wheel_rate_N_per_mm: 0.1%, wheel_rate_compliance_N_per_mm: 0.1%}
