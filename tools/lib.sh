@@ -42,6 +42,11 @@ CTBARIG_PACKAGES=(
   # The libFuzzer targets (tools/fuzz, tools/test): clang with its fuzzer and sanitizer runtimes.
   clang
   libclang-rt-14-dev
+  # Design studies (ctbarig study): the optimiser (NLopt); Slurm and munge for the real
+  # single-node cluster tools/test submits a study to.
+  libnlopt-dev
+  slurm-wlm
+  munge
   # Add later dependencies here, one per line, and nowhere else.
 )
 

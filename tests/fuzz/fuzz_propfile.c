@@ -1,8 +1,8 @@
-/* fuzz_propfile.c: libFuzzer target for the Adams/Car property-file reader (src/propfile/): the
- * bytes through the TeimOrbit parser (teim_parse, a NUL-terminated copy of the len bytes) and,
- * written to a file in the fuzz sandbox (the readers take a path), through each of the four
- * readers (.bus, .spr, .dpr, .bum: header, units, curves into SI laws). Any input must end in
- * a result or in a one-line error. */
+/* fuzz_propfile.c: libFuzzer target for the Adams/Car property-file reader (src/propfile/):
+ * the bytes are parsed as TeimOrbit text (teim_parse, from memory) and, written to a file in
+ * the fuzz sandbox, read as each of the four kinds (.bus, .spr, .dpr, .bum), whose readers
+ * check the header, the units, the blocks and the curves. Any input must end in laws or in a
+ * one-line "FILE:LINE:COL: what is wrong". */
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -19,35 +19,39 @@ static char input[320];
 
 int LLVMFuzzerInitialize(int *argc, char ***argv) {
   (void)argc, (void)argv;
-  input_fd = sandbox_file("input.bus", input, sizeof input);
+  input_fd = sandbox_file("input", input, sizeof input);
   return 0;
 }
 
-/* The TeimOrbit grammar alone, from memory. */
-static void parse(const uint8_t *data, size_t size) {
-  char *text = malloc(size + 1), err[1024] = "";
-  if (!text) return;
-  memcpy(text, data, size);
-  text[size] = '\0';
-  TeimFile f;
-  if (teim_parse("input.bus", text, size, &f, err, sizeof err) == 0) teim_free(&f);
-  else sandbox_check_error(err);
-  free(text);
+/* A reader's result: 0 with laws whose tables are well formed, or a one-line error. */
+static void check_law(const Law *l) {
+  if (!l->tabular) return;
+  if (l->table.n < 2 || l->table.n > TABLE_MAX) abort();
+  for (int i = 1; i < l->table.n; i++)
+    if (!(l->table.x[i] > l->table.x[i - 1])) abort();
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
-  static AdamsBushing bushing; /* Laws of 64-row tables: kept off the stack */
-  static AdamsSpring spring;
-  static AdamsDamper damper;
-  static AdamsBumpStop bumpstop;
   char err[1024] = "";
-  parse(data, size);
+  TeimFile f;
+  if (teim_parse("input", (const char *)data, size, &f, err, sizeof err) == 0) teim_free(&f);
+  else sandbox_check_error(err);
   sandbox_rewrite(input_fd, data, size);
   sandbox_arm(1);
-  if (adams_read_bushing(input, &bushing, err, sizeof err)) sandbox_check_error(err);
-  if (adams_read_spring(input, &spring, err, sizeof err)) sandbox_check_error(err);
-  if (adams_read_damper(input, &damper, err, sizeof err)) sandbox_check_error(err);
-  if (adams_read_bumpstop(input, &bumpstop, err, sizeof err)) sandbox_check_error(err);
+  static AdamsBushing bus; /* large: kept off the stack */
+  AdamsSpring spr;
+  AdamsDamper dpr;
+  AdamsBumpStop bum;
+  if (adams_read_bushing(input, &bus, err, sizeof err) == 0)
+    for (int k = 0; k < 6; k++) check_law(&bus.stiffness[k]);
+  else
+    sandbox_check_error(err);
+  if (adams_read_spring(input, &spr, err, sizeof err) == 0) check_law(&spr.force);
+  else sandbox_check_error(err);
+  if (adams_read_damper(input, &dpr, err, sizeof err) == 0) check_law(&dpr.force);
+  else sandbox_check_error(err);
+  if (adams_read_bumpstop(input, &bum, err, sizeof err) == 0) check_law(&bum.force);
+  else sandbox_check_error(err);
   sandbox_arm(0);
   return 0;
 }
