@@ -47,11 +47,14 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 string(REGEX MATCH "^[0-9]+" ASSIMP_SOVERSION "${ASSIMP_VERSION}")
 find_package(Threads REQUIRED)
+# Design studies' optimiser (src/study/optimise.c): Debian libnlopt-dev.
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
 
 # Everything but main.c is one library, so the tests link the same code the CLI runs.
 file(GLOB CTBARIG_C_SOURCES CONFIGURE_DEPENDS
   src/spec/*.c src/model/*.c src/physics/*.c src/elements/*.c
-  src/sim/*.c src/scenario/*.c src/channels/*.c src/output/*.c src/compare/*.c src/render/*.c src/util/*.c src/propfile/*.c)
+  src/sim/*.c src/scenario/*.c src/channels/*.c src/output/*.c src/compare/*.c src/render/*.c src/util/*.c src/propfile/*.c
+  src/study/*.c)
 # The renderer (src/render/gl.c) is a module of its own, the one part linked with OSMesa (and
 # through it LLVM): src/render/gl_load.c loads it with dlopen for --frames only, so no other
 # run maps them. assimp is loaded the same way by src/model/mesh.c for rigs with meshes. Check
@@ -73,7 +76,7 @@ set_source_files_properties(src/render/gl_load.c PROPERTIES
 set_source_files_properties(src/model/mesh.c PROPERTIES
   COMPILE_DEFINITIONS "CTBARIG_ASSIMP_SONAME=\"libassimp.so.${ASSIMP_SOVERSION}\"")
 target_link_libraries(ctbacore PUBLIC PkgConfig::BULLET PkgConfig::YAML PkgConfig::JANSSON PkgConfig::LAPACKE
-  PkgConfig::PLPLOT PkgConfig::PNG Threads::Threads ${CMAKE_DL_LIBS} m)
+  PkgConfig::PLPLOT PkgConfig::PNG PkgConfig::NLOPT Threads::Threads ${CMAKE_DL_LIBS} m)
 
 if(CTBARIG_FUZZ)
   add_subdirectory(tests/fuzz)
