@@ -1,5 +1,6 @@
-/* export_ccx_ctba.c: Model (a CTBA on the wheel travel rig) -> CcxCtbaJob, and the rig's
- * channels and KPIs from the CalculiX results.
+/* export_ccx_ctba.c: Model (a CTBA on the wheel travel rig, or on its pads under a static
+ * load) -> CcxCtbaJob, and the rig's channels and KPIs (or its static state) from the CalculiX
+ * results.
  *
  * Mapping: each arm with everything welded to it is one rigid part; the pivot bush's six laws
  * become their stiffness at zero deflection (a table law: its tangent at 0, flagged in
@@ -9,7 +10,11 @@
  * definitions of src/scenario/wheel_travel.c (roll angle atan((zL - zR) / T), roll torque
  * (FL - FR) T / 2, least-squares slopes over every point of the path, the trailing-arm
  * axial force as the bush's force on the arm along the current wheel centre -> pivot line,
- * toe and camber from the knuckle's spin axis). */
+ * toe and camber from the knuckle's spin axis). A static_load rig's loads become the job's
+ * loads on the arms' rigid parts at their points, in one step at the design height (NLGEOM:
+ * after the step of the preload and gravity); its state is compared from the design position,
+ * CalculiX's from the step and the rig's from its channels' last row, with the same toe and
+ * camber definitions (less their design values). */
 #include "output/export_ccx_ctba.h"
 
 #include "util/fit.h"
