@@ -32,6 +32,7 @@
 #include "sim/sim.h"
 #include "spec/spec.h"
 #include "compare/command.h"
+#include "study/study.h"
 #include "util/file.h"
 #include "util/number.h"
 
@@ -56,6 +57,10 @@ static const char *const USAGE =
     "  compare RESULT REFERENCE.csv --x NAME --tol NAME=TOL ...\n"
     "                   a run (or CSV) against reference curves: max and RMS error per\n"
     "                   channel, overlay plots, compare.json, junit.xml (see 'ctbarig compare --help')\n"
+    "  study STUDY.yaml [--out DIR] [--jobs N] [--shard I/N] [--slurm] ...\n"
+    "                   a design study: every design of the study file through its rigs, in\n"
+    "                   parallel; results.csv, sensitivities, plots, optimisation (see\n"
+    "                   'ctbarig study --help'); 'study merge DIR... --out DIR' merges shards\n"
     "  help             this text\n"
     "\n"
     "Rig files are YAML in mm, N, N mm, deg, kg, s and MPa; see README.md for every key.\n"
@@ -767,16 +772,19 @@ static const char *nonfinite_kpi(const KpiSet *kpi) {
   return NULL;
 }
 
-/* Renders the frames of the run (contact sheet, video) into partial/frames: 0, or -1 with err. */
+/* Renders the frames of the run (contact sheet, video) into partial/frames: 0, or -1 with err
+ * (a run that failed already keeps its own message). */
 static int finish_frames(const Args *a, const Model *m, Renderer *frames, const char *partial, int failed, FILE *log,
                          char *err, size_t errlen) {
+  char ferr[1024];
+  int rc = render_flush(frames, failed ? ferr : err, failed ? sizeof ferr : errlen); /* the last PNGs on disk */
   const int n = render_count(frames);
   const double s = render_seconds(frames);
-  int rc = 0;
-  fprintf(log, "frames: %d written to frames/ (%d x %d px), %.3f s wall, %.1f frames/s\n", n, m->render.width,
-          m->render.height, s, s > 0 ? n / s : 0.0);
-  if (!failed && render_finish(frames, err, errlen)) rc = -1; /* the contact sheet */
-  else if (!failed && n > 0) fprintf(log, "frames: contact_sheet.png\n");
+  if (rc == 0)
+    fprintf(log, "frames: %d written to frames/ (%d x %d px), %.3f s wall, %.1f frames/s\n", n, m->render.width,
+            m->render.height, s, s > 0 ? n / s : 0.0);
+  if (rc == 0 && !failed && render_finish(frames, err, errlen)) rc = -1; /* the contact sheet */
+  else if (rc == 0 && !failed && n > 0) fprintf(log, "frames: contact_sheet.png\n");
   render_free(frames);
   if (rc == 0 && !failed && a->video && n > 0) { /* a video that cannot be made is a warning, not a failure */
     char msg[256], *dir = output_join(partial, "frames");
@@ -935,6 +943,7 @@ static int command_run(const Args *a, Model *m) {
 
 int main(int argc, char **argv) {
   if (argc >= 2 && strcmp(argv[1], "compare") == 0) return cmp_main(argc, argv);
+  if (argc >= 2 && strcmp(argv[1], "study") == 0) return study_main(argc, argv);
   if (argc >= 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
                     strcmp(argv[1], "help") == 0)) {
     fputs(USAGE, stdout);
