@@ -68,25 +68,25 @@ static void test_table1(void) {
       }
 }
 
-static void test_step_halving(void) {
-  const char *base[] = {"model.beams.beam.elements=16"};
-  const char *half[] = {"model.beams.beam.elements=16", "test.step=0.0005"};
+static void test_step_halving(void) { /* settled in time: the static solver has no step */
+  const char *base[] = {"model.beams.beam.elements=16", "test.solver=dynamic"};
+  const char *half[] = {"model.beams.beam.elements=16", "test.solver=dynamic", "test.step=0.0005"};
   ScenarioResult r1, r2;
-  const double a = run(base, 1, &r1), b = run(half, 2, &r2);
+  const double a = run(base, 2, &r1), b = run(half, 3, &r2);
   printf("16 elements: h = 1 ms %.7f mm, h = 0.5 ms %.7f mm\n", a, b);
   CHECK(r1.settled && r2.settled);
   CHECK_REL(b, a, 5e-4);
 }
 
-/* A pure end torque: the settle test must wait for the nodes to stop turning (their origins
- * hardly move), so the force residual is switched off here. Closed form T L / (G J), J from
- * Roark's series for the 6 x 110 rectangle. */
+/* A pure end torque, settled in time: the settle test must wait for the nodes to stop turning
+ * (their origins hardly move), so the force residual is switched off here. Closed form
+ * T L / (G J), J from Roark's series for the 6 x 110 rectangle. */
 static void test_torque_settles(void) {
   const char *sets[] = {"test.loads=[{node: beam.end, moment: [20000, 0, 0]}]", "test.settle.force=1e9",
-                        "model.beams.beam.elements=4"};
+                        "model.beams.beam.elements=4", "test.solver=dynamic"};
   SpecError err;
   Spec *spec = spec_load(RIG, &err);
-  for (int i = 0; spec && i < 3; i++) spec_set(spec, sets[i], &err);
+  for (int i = 0; spec && i < 4; i++) spec_set(spec, sets[i], &err);
   Model *m = spec ? model_compile(spec, &err) : NULL;
   spec_free(spec);
   CHECK(m != NULL);

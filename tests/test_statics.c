@@ -453,6 +453,37 @@ static void compliance(void) {
   model_free(m);
 }
 
+/* The rig keys: test.solver static | dynamic, test.integrator (static_load) implicit | explicit,
+ * the integrator's old spelling refused with the new one. */
+static void keys(void) {
+  static const struct { const char *rig, *set, *msg; } cases[] = {
+      {"cantilever_table1.yaml", "test.solver=explicit",
+       "solver is static or dynamic (how the equilibria are found); the time integrator is 'integrator: explicit'"},
+      {"cantilever_table1.yaml", "test.integrator=explicit", "integrator: explicit steps in time: it needs solver: dynamic"},
+      {"cantilever_table1.yaml", "test.solver=newton", "'newton' is not a valid solver (expected static or dynamic)"},
+      {"ctba_opposite_wheel_travel.yaml", "test.solver=implicit", "'integrator: implicit' (static_load only)"},
+      {"ctba_opposite_wheel_travel.yaml", "test.integrator=implicit", "unknown key 'integrator' in test"},
+      {"cantilever_table1.yaml", "test.settle.correction=0", "correction must be > 0, got 0"}};
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    char rig[400];
+    snprintf(rig, sizeof rig, "%s%s", RIGS, cases[i].rig);
+    SpecError err;
+    Spec *spec = spec_load(rig, &err);
+    Model *m = spec && spec_set(spec, cases[i].set, &err) == 0 ? model_compile(spec, &err) : NULL;
+    CHECK(m == NULL);
+    CHECK_STR_CONTAINS(err.msg, cases[i].msg);
+    model_free(m);
+    spec_free(spec);
+  }
+  const char *dyn[] = {"test.solver=dynamic", "test.integrator=explicit"};
+  Model *m = rig_compile(RIGS "cantilever_table1.yaml", dyn, 2);
+  CHECK(m && !m->test.static_solver && m->test.solver == SOLVER_EXPLICIT);
+  model_free(m);
+  m = rig_compile(RIGS "cantilever_table1.yaml", NULL, 0);
+  CHECK(m && m->test.static_solver && m->test.solver == SOLVER_IMPLICIT && m->test.settle_correction == 1e-12);
+  model_free(m);
+}
+
 int main(void) {
   const char *opposite[] = {NULL};
   model_case(RIGS "ctba_opposite_wheel_travel.yaml", opposite, 0, 0.03, 300, 0.0,
@@ -463,6 +494,7 @@ int main(void) {
              "cantilever, 4 elements, a 30 mm round bar, 3 kN down, 1 kN sideways and 200 N m twist at the tip, near "
              "its equilibrium", 1e-6, 1e-3);
   hinge_case();
+  keys();
   convergence();
   compliance();
   fallback();
