@@ -32,6 +32,7 @@
 #include "sim/sim.h"
 #include "spec/spec.h"
 #include "compare/command.h"
+#include "study/study.h"
 #include "util/file.h"
 #include "util/number.h"
 
@@ -49,12 +50,17 @@ static const char *const USAGE =
     "  section RIG.yaml print the properties of every profile and of every torsion-beam element\n"
     "  export-ccx RIG.yaml DIR [--mesh-size MM] [--modes N] [--nlgeom] [--run]\n"
     "                   write the rig's torsion beam as a CalculiX shell model (S8R on the\n"
-    "                   profile midlines, the same clamp and load) to DIR/RIG.inp; --modes N\n"
-    "                   writes a *FREQUENCY step instead; --run runs ccx and prints its result\n"
-    "                   beside ctbarig's\n"
+    "                   profile midlines, the same clamp and load) to DIR/RIG.inp, or for a\n"
+    "                   CTBA on a wheel_travel or static_load rig the whole axle (--nlgeom:\n"
+    "                   geometrically nonlinear); --modes N writes a *FREQUENCY step instead;\n"
+    "                   --run runs ccx and prints its result beside ctbarig's\n"
     "  compare RESULT REFERENCE.csv --x NAME --tol NAME=TOL ...\n"
     "                   a run (or CSV) against reference curves: max and RMS error per\n"
     "                   channel, overlay plots, compare.json, junit.xml (see 'ctbarig compare --help')\n"
+    "  study STUDY.yaml [--out DIR] [--jobs N] [--shard I/N] [--slurm] ...\n"
+    "                   a design study: every design of the study file through its rigs, in\n"
+    "                   parallel; results.csv, sensitivities, plots, optimisation (see\n"
+    "                   'ctbarig study --help'); 'study merge DIR... --out DIR' merges shards\n"
     "  help             this text\n"
     "\n"
     "Rig files are YAML in mm, N, N mm, deg, kg, s and MPa; see README.md for every key.\n"
@@ -267,7 +273,7 @@ static void log_model(FILE *log, const Model *m) {
     fprintf(log, "test: modes, the first %d natural frequencies of the linearised model\n", m->test.modes);
   else if (m->test.type == TEST_WHEEL_TRAVEL)
     fprintf(log, "test: wheel_travel, %s, %s input, amplitude %.6g mm, period %.6g s, %s, step %.6g s\n",
-            m->test.travel == TRAVEL_OPPOSITE ? "opposite" : "parallel",
+            m->test.travel == TRAVEL_OPPOSITE ? "opposite" : m->test.travel == TRAVEL_PARALLEL ? "parallel" : "single",
             m->test.input == INPUT_SINE ? "sine" : m->test.input == INPUT_RAMP ? "ramp" : "table",
             m->test.amplitude * 1e3, m->test.period,
             m->test.dynamic ? "dynamic" : "quasi-static", m->test.step);
@@ -314,8 +320,9 @@ static int command_section(const Model *m) {
   return 0;
 }
 
-/* Runs the model's test in memory: its KPIs (no output directory). */
-static int run_quietly(const Model *m, KpiSet *kpi, char *err, size_t errlen) {
+/* Runs the model's test in memory: its KPIs and, if keep is not NULL, its channels (the
+ * caller frees them; no output directory). */
+static int run_in_memory(const Model *m, KpiSet *kpi, Channels *keep, char *err, size_t errlen) {
   Channels ch;
   ScenarioResult result;
   channels_init(&ch);
@@ -324,8 +331,13 @@ static int run_quietly(const Model *m, KpiSet *kpi, char *err, size_t errlen) {
   int rc = !d || scenario_run(m, d, NULL, &ch, kpi, &result, err, errlen) || !result.settled ? -1 : 0;
   if (rc != 0 && !*err) snprintf(err, errlen, "the run did not settle");
   sim_free(d);
-  channels_free(&ch);
+  if (keep) *keep = ch;
+  else channels_free(&ch);
   return rc;
+}
+
+static int run_quietly(const Model *m, KpiSet *kpi, char *err, size_t errlen) {
+  return run_in_memory(m, kpi, NULL, err, errlen);
 }
 
 /* DIR/RIG_ccx.csv (the rig's channels at every point, file units, from CalculiX) and
@@ -348,9 +360,9 @@ static int write_ctba_points(const char *dir, const Model *m, const CcxCtbaPoint
             1e3 * p[i].z[0], 1e3 * p[i].z[1], R * p[i].roll, p[i].force[0], p[i].force[1], p[i].torque,
             p[i].axial_force[0], p[i].axial_force[1], R * p[i].toe[0], R * p[i].toe[1], R * p[i].camber[0],
             R * p[i].camber[1]);
-  int rc = fclose(f) != 0;
+  if (output_fclose(f, path, err, errlen)) return -1;
   snprintf(path, sizeof path, "%s/%s_ccx.json", dir, m->rig);
-  f = rc ? NULL : fopen(path, "w");
+  f = fopen(path, "w");
   if (f) {
     const int opp = m->test.travel == TRAVEL_OPPOSITE;
     fprintf(f, "{\n  \"source\": \"CalculiX, ctbarig export-ccx --run\",\n  \"kpi\": {\n");
@@ -362,17 +374,108 @@ static int write_ctba_points(const char *dir, const Model *m, const CcxCtbaPoint
                  "    \"ride_camber_deg_per_mm\": %.10g,\n", k->wheel_rate, k->ride_steer, k->ride_camber);
     fprintf(f, "    \"trailing_arm_axial_force_p2p_N\": %.10g,\n    \"trailing_arm_axial_force_p2p_R_N\": %.10g\n  }\n}\n",
             k->axial_force_p2p[0], k->axial_force_p2p[1]);
-    rc = fclose(f) != 0;
+    return output_fclose(f, path, err, errlen);
   }
-  if (rc || !f) {
-    snprintf(err, errlen, "cannot write %.900s", path);
+  snprintf(err, errlen, "%.900s: cannot write: %s", path, strerror(errno));
+  return -1;
+}
+
+/* DIR/RIG_ccx.json for a static-load job: CalculiX's state against the design position, in
+ * file units, its KPI under the rig's name (a reference a compare block's summary can use). */
+static int write_static_json(const char *dir, const Model *m, int nlgeom, const CcxCtbaStatic *c, char *err,
+                             size_t errlen) {
+  char path[1200];
+  const double R = 180.0 / M_PI;
+  snprintf(path, sizeof path, "%s/%s_ccx.json", dir, m->rig);
+  FILE *f = fopen(path, "w");
+  if (!f) {
+    snprintf(err, errlen, "%.900s: cannot write: %s", path, strerror(errno));
     return -1;
   }
+  const int rot = m->test.probe_is_rotation;
+  fprintf(f, "{\n  \"source\": \"CalculiX, whole axle, %s (ctbarig export-ccx --run)\",\n  \"kpi\": {\"%s\": %.10g},\n",
+          nlgeom ? "NLGEOM" : "linear", rot ? "twist_angle_deg" : "tip_displacement_mm", c->probe_along * (rot ? R : 1e3));
+  fprintf(f, "  \"from_design\": {\"toe_L_deg\": %.10g, \"toe_R_deg\": %.10g, \"camber_L_deg\": %.10g, "
+             "\"camber_R_deg\": %.10g,\n", R * c->toe[0], R * c->toe[1], R * c->camber[0], R * c->camber[1]);
+  fprintf(f, "    \"tip_dx_mm\": %.10g, \"tip_dy_mm\": %.10g, \"tip_dz_mm\": %.10g, \"tip_rx_deg\": %.10g, "
+             "\"tip_ry_deg\": %.10g, \"tip_rz_deg\": %.10g,\n", 1e3 * c->probe_u[0], 1e3 * c->probe_u[1],
+          1e3 * c->probe_u[2], R * c->probe_rot[0], R * c->probe_rot[1], R * c->probe_rot[2]);
+  fprintf(f, "    \"wheel_centre_x_L_mm\": %.10g, \"wheel_centre_x_R_mm\": %.10g, \"track_change_mm\": %.10g, "
+             "\"actuator_force_L_N\": %.10g, \"actuator_force_R_N\": %.10g}\n}\n", 1e3 * c->centre_x[0],
+          1e3 * c->centre_x[1], 1e3 * c->track_change, c->actuator_force[0], c->actuator_force[1]);
+  return output_fclose(f, path, err, errlen);
+}
+
+/* One row of the static-load comparison: the difference in the row's unit, and in per cent of
+ * CalculiX's value where that is not a mere rounding residue (>= 1 % of the largest value of
+ * its kind, `scale`). */
+static void static_row(const char *name, const char *unit, double ours, double theirs, double scale) {
+  printf("%-28s %-5s %14.6g %14.6g %12.4g", name, unit, ours, theirs, ours - theirs);
+  if (fabs(theirs) >= 0.01 * scale && theirs != 0.0) printf(" %+8.2f%%\n", 100 * (ours / theirs - 1));
+  else printf(" %9s\n", "-");
+}
+
+/* The static-load comparison: like with like, both from the design position. */
+static void print_static(const Model *m, const CcxCtbaExport *x, const CcxCtbaStatic *o, const CcxCtbaStatic *c) {
+  const double R = 180.0 / M_PI;
+  double sa = 0.0, sd = 0.0, sf = 0.0; /* the largest CalculiX angle, displacement and force */
+  for (int k = 0; k < 3; k++) sa = fmax(sa, fabs(c->probe_rot[k])), sd = fmax(sd, fabs(c->probe_u[k]));
+  for (int w = 0; w < 2; w++) {
+    sa = fmax(sa, fmax(fabs(c->toe[w]), fabs(c->camber[w])));
+    sd = fmax(sd, fmax(fabs(c->centre_x[w]), fabs(c->centre_z[w])));
+    sf = fmax(sf, fabs(c->actuator_force[w]));
+  }
+  sd = fmax(sd, fabs(c->track_change));
+  const int nl = x->job.nlgeom;
+  printf("compared: the settled state against the design position: ctbarig's from the rig's run (its last row;\n"
+         "toe and camber less their design values), CalculiX's from its %s (the pads at the design height, the\n"
+         "rig's %d load%s at %s point%s)%s\n", nl ? "NLGEOM steps (1: the springs' preload and gravity, 2: the loads)" : "linear step",
+         m->nload, m->nload == 1 ? "" : "s", m->nload == 1 ? "its" : "their", m->nload == 1 ? "" : "s",
+         !nl && (x->preloaded || x->gravity) ? "; NOT like with like: the rig's gravity and spring preload are not in the deck" : "");
+  printf("%-28s %-5s %14s %14s %12s %9s\n", "quantity", "unit", "ctbarig", "CalculiX", "diff", "diff %");
+  static const char *const side[2] = {"L", "R"};
+  char name[48];
+  for (int w = 0; w < 2; w++) snprintf(name, sizeof name, "toe_%s change", side[w]), static_row(name, "deg", R * o->toe[w], R * c->toe[w], R * sa);
+  for (int w = 0; w < 2; w++)
+    snprintf(name, sizeof name, "camber_%s change", side[w]), static_row(name, "deg", R * o->camber[w], R * c->camber[w], R * sa);
+  static const char *const ax[3] = {"x", "y", "z"};
+  for (int k = 0; k < 3; k++) snprintf(name, sizeof name, "tip_d%s", ax[k]), static_row(name, "mm", 1e3 * o->probe_u[k], 1e3 * c->probe_u[k], 1e3 * sd);
+  for (int k = 0; k < 3; k++)
+    snprintf(name, sizeof name, "tip_r%s", ax[k]), static_row(name, "deg", R * o->probe_rot[k], R * c->probe_rot[k], R * sa);
+  if (m->test.probe_is_rotation) static_row("twist_angle_deg (KPI)", "deg", R * o->probe_along, R * c->probe_along, R * sa);
+  else static_row("tip_displacement_mm (KPI)", "mm", 1e3 * o->probe_along, 1e3 * c->probe_along, 1e3 * sd);
+  for (int w = 0; w < 2; w++)
+    snprintf(name, sizeof name, "wheel_centre_x_%s", side[w]), static_row(name, "mm", 1e3 * o->centre_x[w], 1e3 * c->centre_x[w], 1e3 * sd);
+  for (int w = 0; w < 2; w++)
+    snprintf(name, sizeof name, "wheel_centre_z_%s", side[w]), static_row(name, "mm", 1e3 * o->centre_z[w], 1e3 * c->centre_z[w], 1e3 * sd);
+  static_row("track_change", "mm", 1e3 * o->track_change, 1e3 * c->track_change, 1e3 * sd);
+  for (int w = 0; w < 2; w++)
+    snprintf(name, sizeof name, "actuator_force_%s", side[w]), static_row(name, "N", o->actuator_force[w], c->actuator_force[w], sf);
+}
+
+/* --run of a static-load job: CalculiX, then the rig in memory, side by side. */
+static int run_static(const Args *a, const Model *m, const CcxCtbaExport *x, const CcxCtbaInfo *info) {
+  char err[1024] = "", dat[1200];
+  snprintf(dat, sizeof dat, "%s/%s.dat", a->dir, m->rig);
+  CcxCtbaStatic fe, ours;
+  KpiSet kpi = {0};
+  Channels ch;
+  channels_init(&ch);
+  int rc = ccx_run(a->dir, m->rig, err, sizeof err) || export_ccx_ctba_static_result(x, info, dat, &fe, err, sizeof err) ||
+           write_static_json(a->dir, m, x->job.nlgeom, &fe, err, sizeof err) || run_in_memory(m, &kpi, &ch, err, sizeof err) ||
+           export_ccx_ctba_static_of_run(x, &ch, &ours, err, sizeof err);
+  channels_free(&ch);
+  if (rc) {
+    fprintf(stderr, "ctbarig: %s\n", err);
+    return EXIT_RUN;
+  }
+  print_static(m, x, &ours, &fe);
   return 0;
 }
 
-/* `ctbarig export-ccx` for a CTBA on the wheel travel rig: the whole-axle deck, and with --run
- * the rig's KPIs from CalculiX beside ctbarig's. */
+/* `ctbarig export-ccx` for a CTBA on the wheel travel rig or under a static load on its pads:
+ * the whole-axle deck, and with --run the rig's KPIs (or its state) from CalculiX beside
+ * ctbarig's. */
 static int command_export_ctba(const Args *a, const Model *m) {
   static CcxCtbaExport x; /* large: stations and steps */
   CcxCtbaInfo info;
@@ -393,20 +496,27 @@ static int command_export_ctba(const Args *a, const Model *m) {
     fprintf(stderr, "ctbarig: %s\n", err);
     return EXIT_RUN;
   }
-  printf("%s/%s.inp: whole axle, %d nodes, %d elements (torsion beam %d x %d S8R shells, mesh size %g mm), "
-         "%d %s steps for the rig's %d points%s%s\n",
+  char steps[160];
+  if (x.static_load)
+    snprintf(steps, sizeof steps, "%d %s step%s: the pads at the design height, the rig's %d load%s", x.job.nstep,
+             a->nlgeom ? "NLGEOM" : "linear", x.job.nstep == 1 ? "" : "s", m->nload, m->nload == 1 ? "" : "s");
+  else
+    snprintf(steps, sizeof steps, "%d %s steps for the rig's %d points", x.job.nstep, a->nlgeom ? "NLGEOM" : "linear",
+             m->test.points);
+  printf("%s/%s.inp: whole axle, %d nodes, %d elements (torsion beam %d x %d S8R shells, mesh size %g mm), %s%s%s\n",
          a->dir, m->rig, info.nodes, info.elements, info.shell.axial_divisions, info.shell.profile_divisions,
-         a->mesh_size, x.job.nstep, a->nlgeom ? "NLGEOM" : "linear", m->test.points,
-         x.bush_tangent ? "; bush tables as their tangent at 0" : "",
+         a->mesh_size, steps, x.bush_tangent ? "; bush tables as their tangent at 0" : "",
          a->nlgeom && x.spring_tangent ? "; spring tables as their tangent at the design length" : "");
   if (a->nlgeom && x.gravity)
     printf("gravity: the torsion beam's shell weighs its sheet density (the model's beam nodes: %.6g kg)\n",
            x.beam_mass);
   if (!a->nlgeom && (x.preloaded || x.gravity))
     printf("note: the deck is linear and has no %s%s%s; compare with --set test.gravity=[0,0,0] "
-           "--set model.ctba.spring.preload=0 at a small test.amplitude\n",
-           x.preloaded ? "spring preload" : "", x.preloaded && x.gravity ? " and no " : "", x.gravity ? "gravity" : "");
+           "--set model.ctba.spring.preload=0%s\n",
+           x.preloaded ? "spring preload" : "", x.preloaded && x.gravity ? " and no " : "", x.gravity ? "gravity" : "",
+           x.static_load ? "" : " at a small test.amplitude");
   if (!a->run_ccx) return 0;
+  if (x.static_load) return run_static(a, m, &x, &info);
   char dat[1200];
   snprintf(dat, sizeof dat, "%s/%s.dat", a->dir, m->rig);
   CcxCtbaKpis fe;
@@ -437,7 +547,8 @@ static int command_export_ctba(const Args *a, const Model *m) {
 
 /* `ctbarig export-ccx`: the deck, its mesh facts, and with --run the FE result. */
 static int command_export_ccx(const Args *a, const Model *m) {
-  if (m->nwheel == 2 && m->test.type == TEST_WHEEL_TRAVEL) return command_export_ctba(a, m);
+  if (m->nwheel == 2 && (m->test.type == TEST_WHEEL_TRAVEL || m->test.type == TEST_STATIC_LOAD))
+    return command_export_ctba(a, m);
   if (a->nlgeom) {
     fprintf(stderr, "ctbarig: --nlgeom applies to the whole-axle deck of a CTBA wheel-travel rig, not to a "
                     "torsion beam rig\n");
@@ -663,16 +774,19 @@ static const char *nonfinite_kpi(const KpiSet *kpi) {
   return NULL;
 }
 
-/* Renders the frames of the run (contact sheet, video) into partial/frames: 0, or -1 with err. */
+/* Renders the frames of the run (contact sheet, video) into partial/frames: 0, or -1 with err
+ * (a run that failed already keeps its own message). */
 static int finish_frames(const Args *a, const Model *m, Renderer *frames, const char *partial, int failed, FILE *log,
                          char *err, size_t errlen) {
+  char ferr[1024];
+  int rc = render_flush(frames, failed ? ferr : err, failed ? sizeof ferr : errlen); /* the last PNGs on disk */
   const int n = render_count(frames);
   const double s = render_seconds(frames);
-  int rc = 0;
-  fprintf(log, "frames: %d written to frames/ (%d x %d px), %.3f s wall, %.1f frames/s\n", n, m->render.width,
-          m->render.height, s, s > 0 ? n / s : 0.0);
-  if (!failed && render_finish(frames, err, errlen)) rc = -1; /* the contact sheet */
-  else if (!failed && n > 0) fprintf(log, "frames: contact_sheet.png\n");
+  if (rc == 0)
+    fprintf(log, "frames: %d written to frames/ (%d x %d px), %.3f s wall, %.1f frames/s\n", n, m->render.width,
+            m->render.height, s, s > 0 ? n / s : 0.0);
+  if (rc == 0 && !failed && render_finish(frames, err, errlen)) rc = -1; /* the contact sheet */
+  else if (rc == 0 && !failed && n > 0) fprintf(log, "frames: contact_sheet.png\n");
   render_free(frames);
   if (rc == 0 && !failed && a->video && n > 0) { /* a video that cannot be made is a warning, not a failure */
     char msg[256], *dir = output_join(partial, "frames");
@@ -831,6 +945,7 @@ static int command_run(const Args *a, Model *m) {
 
 int main(int argc, char **argv) {
   if (argc >= 2 && strcmp(argv[1], "compare") == 0) return cmp_main(argc, argv);
+  if (argc >= 2 && strcmp(argv[1], "study") == 0) return study_main(argc, argv);
   if (argc >= 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
                     strcmp(argv[1], "help") == 0)) {
     fputs(USAGE, stdout);

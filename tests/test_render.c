@@ -1,5 +1,7 @@
 /* test_render.c: the frames of `ctbarig run --frames` (src/render/).
  *  - the scene (GL-free): the reference CTBA gives triangles, the grid lines, a twist range;
+ *    its parts are closed surfaces wound consistently (every edge is run once each way, which
+ *    is what lets gl.c cull back faces), the meshes are the range drawn from both sides;
  *  - a frame of the reference CTBA is not blank: many pixels differ from the background;
  *  - the same state gives the same pixels, in one context and in a fresh one;
  *  - a known point lands where its projection says: the left wheel's rim face, projected with
@@ -10,9 +12,18 @@
  *    same run gives the same bytes (also with LP_NUM_THREADS=1: llvmpipe's thread count does
  *    not change a pixel), no --frames writes no frames; a bad render key is FILE:LINE:COL;
  *    frames/contact_sheet.png (its size from the tiling, not blank); --video without ffmpeg on
- *    PATH warns and still succeeds (with ffmpeg: frames/video.mp4). */
+ *    PATH warns and still succeeds (with ffmpeg: frames/video.mp4);
+ *  - the PNG writer thread: its files have the bytes of a direct write; an image it cannot
+ *    write fails the next put and the wait with the file and the reason, and nothing more is
+ *    queued; a run whose frames fill the disk (a small tmpfs, as root) fails with the frame's
+ *    file and "No space left on device";
+ *  - the render stack is loaded for --frames only: the executable does not need OSMesa or
+ *    assimp (readelf -d), and a renderer module that cannot be loaded fails the run with its
+ *    path and the reason, before anything is simulated. */
+#include <errno.h>
 #include <png.h>
 #include <stdlib.h>
+#include <sys/mount.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -32,6 +43,54 @@ static Pose *design(const Model *m) {
   return p;
 }
 
+typedef struct {
+  long a[3], b[3]; /* the edge's ends in um, a < b */
+  int dir;         /* +1 when the triangle runs a -> b, -1 when b -> a */
+} Edge;
+
+static int edge_order(const void *x, const void *y) {
+  const Edge *e = x, *f = y;
+  for (int k = 0; k < 3; k++)
+    if (e->a[k] != f->a[k]) return e->a[k] < f->a[k] ? -1 : 1;
+  for (int k = 0; k < 3; k++)
+    if (e->b[k] != f->b[k]) return e->b[k] < f->b[k] ? -1 : 1;
+  return 0;
+}
+
+static int point_less(const long p[3], const long q[3]) {
+  for (int k = 0; k < 3; k++)
+    if (p[k] != q[k]) return p[k] < q[k];
+  return 0;
+}
+
+/* Edges of the triangles [lo, hi) (vertex indices) that are not run exactly as often one way
+ * as the other: 0 for closed surfaces with a consistent winding. */
+static long unbalanced_edges(const Scene *s, int lo, int hi) {
+  Edge *e = malloc((size_t)(hi - lo) * sizeof *e);
+  long n = 0, bad = 0;
+  for (int t = lo; t + 2 < hi; t += 3)
+    for (int j = 0; j < 3; j++) {
+      long p[3], q[3];
+      for (int k = 0; k < 3; k++) {
+        p[k] = lrint(1e6 * s->tri[t + j].p[k]);
+        q[k] = lrint(1e6 * s->tri[t + (j + 1) % 3].p[k]);
+      }
+      if (!point_less(p, q) && !point_less(q, p)) continue; /* a degenerate edge */
+      const int fwd = point_less(p, q);
+      memcpy(e[n].a, fwd ? p : q, sizeof p), memcpy(e[n].b, fwd ? q : p, sizeof q);
+      e[n++].dir = fwd ? 1 : -1;
+    }
+  qsort(e, (size_t)n, sizeof *e, edge_order);
+  for (long i = 0; i < n;) {
+    long j = i, sum = 0;
+    for (; j < n && edge_order(&e[i], &e[j]) == 0; j++) sum += e[j].dir;
+    bad += sum != 0;
+    i = j;
+  }
+  free(e);
+  return bad;
+}
+
 static void test_scene(const Model *m) {
   Scene s;
   Pose *p = design(m);
@@ -47,6 +106,10 @@ static void test_scene(const Model *m) {
   CHECK_NEAR(g.z, -0.315, 1e-9);
   scene_add_ground(&s, &g);
   CHECK(s.nline > 20);
+  CHECK(s.mesh_lo == s.mesh_hi); /* no meshes */
+  const long open = unbalanced_edges(&s, 0, s.ntri);
+  printf("scene: %d triangles, %ld edges not closed\n", s.ntri / 3, open);
+  CHECK(open == 0);
   scene_free(&s);
   free(p);
 }
@@ -282,6 +345,91 @@ static void test_cli(void) {
   test_video();
 }
 
+/* A 64 x 48 test image, RGBA bottom-up. */
+static unsigned char *test_image(int seed) {
+  unsigned char *px = malloc(64 * 48 * 4);
+  for (int i = 0; i < 64 * 48; i++)
+    for (int k = 0; k < 4; k++) px[4 * i + k] = (unsigned char)(i * (k + 1) + seed * 7);
+  return px;
+}
+
+static void test_writer(void) {
+  char err[512] = "", direct[400], queued[400], bad[400], after[400];
+  snprintf(direct, sizeof direct, "%s/direct.png", tmpdir);
+  snprintf(queued, sizeof queued, "%s/queued.png", tmpdir);
+  snprintf(bad, sizeof bad, "%s/no_such_dir/bad.png", tmpdir);
+  snprintf(after, sizeof after, "%s/after.png", tmpdir);
+  unsigned char *a = test_image(1), *b = test_image(2);
+  PngWriter *w = render_png_writer_create(err, sizeof err);
+  CHECK(w != NULL);
+  if (!w) return;
+  const PngPixels img = {a, 64, 48, 4, 1}, img2 = {b, 64, 48, 4, 1};
+  CHECK(render_png_write(direct, a, 64, 48, 2, err, sizeof err) == 0);
+  CHECK(render_png_writer_put(w, queued, &img, 2, err, sizeof err) == 0);
+  memset(a, 0, 64 * 48 * 4); /* the writer has its own copy */
+  CHECK(render_png_writer_wait(w, err, sizeof err) == 0);
+  CHECK(same_file(direct, queued));
+  CHECK(render_png_writer_put(w, bad, &img2, 2, err, sizeof err) == 0); /* fails on the thread ... */
+  CHECK(render_png_writer_wait(w, err, sizeof err) == -1);              /* ... and is reported */
+  char want[600];
+  snprintf(want, sizeof want, "cannot write %s: No such file or directory", bad);
+  if (!strstr(err, want)) fprintf(stderr, "writer: got '%s', want '%s'\n", err, want);
+  CHECK(strstr(err, want) != NULL);
+  err[0] = '\0';
+  CHECK(render_png_writer_put(w, after, &img2, 2, err, sizeof err) == -1 && strstr(err, want));
+  CHECK(render_png_writer_wait(w, err, sizeof err) == -1);
+  render_png_writer_free(w);
+  CHECK(!exists(tmpdir, "after.png"));
+  free(a), free(b);
+}
+
+/* Frames onto a full disk: the writer thread's ENOSPC fails the run, naming the frame. */
+static void test_frames_full_disk(void) {
+  char dir[400], path[500];
+  snprintf(dir, sizeof dir, "%s/small", tmpdir);
+  CHECK(mkdir(dir, 0777) == 0);
+  if (geteuid() != 0 || mount("tmpfs", dir, "tmpfs", 0, "size=400k") != 0) {
+    printf("frames on a full disk: skipped (needs root to mount a small tmpfs: %s)\n", strerror(errno));
+    return;
+  }
+  CHECK(run("", "small/run", "--frames --set 'outputs={plots: []}'") == 3);
+  snprintf(path, sizeof path, "%s/log", tmpdir);
+  char *log = read_file(path), want[600];
+  snprintf(want, sizeof want, "run failed: cannot write %s/run.partial/frames/frame_0000", dir);
+  const int says = log && strstr(log, want) && strstr(log, ".png: No space left on device");
+  if (!says) fprintf(stderr, "frames on a full disk: got '%s', want '%s...png: No space left on device'\n", log, want);
+  else printf("frames on a full disk: %s", strstr(log, "run failed"));
+  CHECK(says);
+  free(log);
+  umount(dir);
+}
+
+/* readelf -d: no libOSMesa, no libassimp among the executable's NEEDED libraries. */
+static void test_needed(void) {
+  char cmd[1200], path[400];
+  snprintf(path, sizeof path, "%s/needed", tmpdir);
+  snprintf(cmd, sizeof cmd, "readelf -d %s > %s 2>&1", CTBARIG_BINARY, path);
+  CHECK(system(cmd) == 0);
+  char *text = read_file(path);
+  CHECK(text && strstr(text, "(NEEDED)") && strstr(text, "[libc.so.6]")); /* readelf read it */
+  CHECK(text && !strstr(text, "libOSMesa") && !strstr(text, "libassimp") && !strstr(text, "libLLVM"));
+  free(text);
+}
+
+static void test_module_missing(void) {
+  char path[400];
+  CHECK(run("CTBARIG_GL_MODULE=/nonexistent/ctbarig_gl.so", "nomodule", "--frames") == 3);
+  snprintf(path, sizeof path, "%s/log", tmpdir);
+  char *log = read_file(path);
+  CHECK(log && strstr(log, "run failed: --frames needs the renderer module, which cannot be loaded: "
+                           "/nonexistent/ctbarig_gl.so: cannot open shared object file"));
+  free(log);
+  snprintf(path, sizeof path, "%s/nomodule/summary.json", tmpdir);
+  char *summary = read_file(path);
+  CHECK(summary && strstr(summary, "\"status\": \"failed\"") && strstr(summary, "\"steps\": 0,"));
+  free(summary);
+}
+
 static void test_errors(void) {
   char *rig = read_file(CTBARIG_SOURCE_DIR "/rigs/cantilever_table1.yaml");
   CHECK(rig != NULL);
@@ -340,6 +488,8 @@ static void test_meshes(void) {
     CHECK(scene_build(with, pa, 1.0, &a) == 0 && scene_build(without, pb, 1.0, &b) == 0);
     printf("meshes: %d triangles with two brake drums, %d without\n", a.ntri / 3, b.ntri / 3);
     CHECK(a.ntri - b.ntri == 3 * 256);
+    CHECK(a.mesh_hi - a.mesh_lo == 3 * 256); /* the drums: both sides drawn */
+    CHECK(unbalanced_edges(&a, 0, a.mesh_lo) == 0 && unbalanced_edges(&a, a.mesh_hi, a.ntri) == 0);
     free(pa), free(pb);
     scene_free(&a), scene_free(&b);
   }
@@ -368,6 +518,10 @@ int main(void) {
   }
   model_free(m);
   test_pick();
+  test_writer();
+  test_frames_full_disk();
+  test_needed();
+  test_module_missing();
   test_cli();
   test_errors();
   test_meshes();

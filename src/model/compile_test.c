@@ -145,10 +145,10 @@ static int compile_static_load(Compiler *c, const SpecNode *test) {
     return -1;
   if (spec_vector(c->spec, test, "gravity", 0, 3, t->gravity, c->err) < 0) return -1;
   v3_scale(t->gravity, t->gravity, MM);
-  if (c->m->nwheel == 2) { /* a K&C rig's pads hold the wheel centres at their design height */
+  if (c->m->nwheel == 2) { /* a K&C rig's pads hold the wheels (centres or tyres) at their design height */
     c->m->nactuator = 2;
     for (int a = 0; a < 2; a++) {
-      c->m->actuator[a].point = c->m->wheel[a].centre;
+      c->m->actuator[a].point = c->m->wheel[a].pad_point;
       c->m->actuator[a].k = 1e9;
     }
   }
@@ -177,7 +177,7 @@ static int compile_wheel_travel(Compiler *c, const SpecNode *test) {
   static const char *const keys[] = {"type", "travel", "amplitude", "input", "table", "points", "period",
                                      "frequency", "output_step", "step", "settle", "gravity",
                                      "actuator_stiffness", "solver", NULL};
-  static const char *const travels[] = {"opposite", "parallel", NULL};
+  static const char *const travels[] = {"opposite", "parallel", "single", NULL};
   static const char *const inputs[] = {"sine", "ramp", "table", NULL};
   Model *m = c->m;
   ModelTest *t = &m->test;
@@ -239,7 +239,7 @@ static int compile_wheel_travel(Compiler *c, const SpecNode *test) {
   v3_scale(t->gravity, t->gravity, MM);
   m->nactuator = 2;
   for (int a = 0; a < 2; a++) {
-    m->actuator[a].point = m->wheel[a].centre;
+    m->actuator[a].point = m->wheel[a].pad_point;
     m->actuator[a].k = t->actuator_k;
   }
   return 0;
@@ -261,4 +261,28 @@ int compile_test(Compiler *c, const SpecNode *root) {
       break;
   }
   return compile_static_load(c, test);
+}
+
+/* `vehicle: {wheelbase, cg_height, rear_brake_share}`: what the anti-lift and anti-squat of a
+ * K&C report need of the car around the axle (optional; without it those KPIs are absent). */
+int compile_vehicle(Compiler *c, const SpecNode *root) {
+  const SpecNode *v = spec_get(root, "vehicle");
+  if (!v) return 0;
+  static const char *const keys[] = {"wheelbase", "cg_height", "rear_brake_share", NULL};
+  ModelVehicle *veh = &c->m->vehicle;
+  if (spec_check_keys(c->spec, v, "vehicle", keys, c->err) ||
+      compile_positive(c, v, "wheelbase", 1, 0, &veh->wheelbase) ||
+      compile_positive(c, v, "cg_height", 1, 0, &veh->cg_height) ||
+      compile_positive(c, v, "rear_brake_share", 1, 1, &veh->rear_brake_share))
+    return -1;
+  if (veh->rear_brake_share > 1.0)
+    return compile_fail_at(c, v, "rear_brake_share", "rear_brake_share is the rear axle's fraction of the braking force, 0..1");
+  if (veh->wheelbase < 1500.0 || veh->wheelbase > 5000.0)
+    return compile_fail_at(c, v, "wheelbase", "a wheelbase of 1500 to 5000 mm (rig files are in mm)");
+  if (veh->cg_height < 150.0 || veh->cg_height > 2000.0)
+    return compile_fail_at(c, v, "cg_height", "a centre-of-gravity height of 150 to 2000 mm (rig files are in mm)");
+  veh->wheelbase *= MM;
+  veh->cg_height *= MM;
+  veh->present = 1;
+  return 0;
 }
