@@ -62,6 +62,13 @@ int output_commit(RunDir *rd, char *err, size_t errlen);
 /* Releases the lock and frees rd. A run not committed stays in DIR.partial. */
 void output_close(RunDir *rd);
 
+/* Takes the lock file `lock` of directory `dir` (flock, released by the kernel if the process
+ * dies) for a ctbarig `who` ("run", "study"): a second holder fails at once with
+ * "another ctbarig run is writing DIR (it holds DIR.lock) ...". 0 and *fd, or -1 with err. */
+int output_lock(const char *lock, const char *dir, const char *who, int *fd, char *err, size_t errlen);
+/* Removes the lock file and releases the lock (fd < 0: nothing to do). */
+void output_unlock(const char *lock, int fd);
+
 /* "DIR/NAME", malloc'd (NULL when out of memory). */
 char *output_join(const char *dir, const char *name);
 

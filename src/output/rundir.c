@@ -100,29 +100,35 @@ static int check_target(const char *dir, char *err, size_t errlen) {
   return 0;
 }
 
-/* Takes DIR.lock (flock, released by the kernel if the process dies). The file is removed when
- * the run ends, so a lock taken on a file another run has just removed is taken again. */
-static int take_lock(RunDir *rd, char *err, size_t errlen) {
+/* The lock file is removed when its holder ends (output_unlock), so a lock taken on a file
+ * another process has just removed is taken again on the file the name holds now. */
+int output_lock(const char *lock, const char *dir, const char *who, int *fd_out, char *err, size_t errlen) {
+  *fd_out = -1;
   for (int tries = 0; tries < 100; tries++) {
-    const int fd = open(rd->lock, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
-    if (fd < 0) return fail(err, errlen, "%s: cannot create the lock file: %s", rd->lock, strerror(errno));
+    const int fd = open(lock, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+    if (fd < 0) return fail(err, errlen, "%s: cannot create the lock file: %s", lock, strerror(errno));
     if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
       const int e = errno;
       close(fd);
       if (e == EWOULDBLOCK)
-        return fail(err, errlen, "another ctbarig run is writing %s (it holds %s); wait for it or use another --out",
-                    rd->dir, rd->lock);
-      return fail(err, errlen, "%s: cannot lock: %s", rd->lock, strerror(e));
+        return fail(err, errlen, "another ctbarig %s is writing %s (it holds %s); wait for it or use another --out", who,
+                    dir, lock);
+      return fail(err, errlen, "%s: cannot lock: %s", lock, strerror(e));
     }
     struct stat held, named;
-    if (fstat(fd, &held) == 0 && stat(rd->lock, &named) == 0 && held.st_ino == named.st_ino &&
-        held.st_dev == named.st_dev) {
-      rd->lock_fd = fd;
+    if (fstat(fd, &held) == 0 && stat(lock, &named) == 0 && held.st_ino == named.st_ino && held.st_dev == named.st_dev) {
+      *fd_out = fd;
       return 0;
     }
-    close(fd); /* removed or replaced while we waited: try the file the name holds now */
+    close(fd); /* removed or replaced while we waited */
   }
-  return fail(err, errlen, "%s: cannot take the lock", rd->lock);
+  return fail(err, errlen, "%s: cannot take the lock", lock);
+}
+
+void output_unlock(const char *lock, int fd) {
+  if (fd < 0) return;
+  unlink(lock); /* while still holding it: see output_lock */
+  close(fd);
 }
 
 /* A crash between the two renames of a commit left DIR.old and no DIR: that was the previous
@@ -155,7 +161,9 @@ int output_open(RunDir *rd, const char *dir, char *err, size_t errlen) {
   if (!rd->partial || !rd->old || !rd->lock) return fail(err, errlen, "out of memory");
   if (check_target(rd->dir, err, errlen)) return -1;
   if (make_parents(rd->dir) != 0) return fail(err, errlen, "%s: cannot create its parents: %s", rd->dir, strerror(errno));
-  if (take_lock(rd, err, errlen) || recover(rd, err, errlen) || check_target(rd->dir, err, errlen)) return -1;
+  if (output_lock(rd->lock, rd->dir, "run", &rd->lock_fd, err, errlen) || recover(rd, err, errlen) ||
+      check_target(rd->dir, err, errlen))
+    return -1;
   if (remove_tree(rd->partial) != 0) /* a run that died; nobody else writes it while we hold the lock */
     return fail(err, errlen, "%s: cannot remove a stale partial run: %s", rd->partial, strerror(errno));
   if (mkdir(rd->partial, 0777) != 0) return fail(err, errlen, "%s: cannot create: %s", rd->partial, strerror(errno));
@@ -178,10 +186,7 @@ int output_commit(RunDir *rd, char *err, size_t errlen) {
 }
 
 void output_close(RunDir *rd) {
-  if (rd->lock_fd >= 0) {
-    unlink(rd->lock); /* while still holding it: see take_lock */
-    close(rd->lock_fd);
-  }
+  output_unlock(rd->lock, rd->lock_fd);
   free(rd->dir);
   free(rd->partial);
   free(rd->old);

@@ -16,7 +16,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #include <dirent.h>
@@ -183,19 +182,6 @@ static int check_dir(const char *dir, char *err, size_t errlen) {
   return 0;
 }
 
-static int take_lock(StudyDir *sd, char *err, size_t errlen) {
-  const int fd = open(sd->lock, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
-  if (fd < 0) return fail(err, errlen, "%s: cannot create the lock file: %s", sd->lock, strerror(errno));
-  if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
-    const int e = errno;
-    close(fd);
-    return fail(err, errlen, e == EWOULDBLOCK ? "another ctbarig study is writing %s (it holds %s)" : "%s: cannot lock %s",
-                sd->dir, sd->lock);
-  }
-  sd->lock_fd = fd;
-  return 0;
-}
-
 int study_dir_open(StudyDir *sd, const char *dir, const Study *st, DesignResult *res, char *err, size_t errlen) {
   memset(sd, 0, sizeof *sd);
   sd->lock_fd = -1;
@@ -208,7 +194,7 @@ int study_dir_open(StudyDir *sd, const char *dir, const Study *st, DesignResult 
   snprintf(sd->lock, n + 6, "%s.lock", sd->dir);
   if (check_dir(sd->dir, err, errlen)) return -1;
   if (mkdirs(sd->dir)) return fail(err, errlen, "%s: cannot create: %s", sd->dir, strerror(errno));
-  if (take_lock(sd, err, errlen) || check_dir(sd->dir, err, errlen)) return -1;
+  if (output_lock(sd->lock, sd->dir, "study", &sd->lock_fd, err, errlen) || check_dir(sd->dir, err, errlen)) return -1;
   sd->journal_path = output_join(sd->dir, "designs.jsonl");
   if (!sd->journal_path) return fail(err, errlen, "out of memory");
   struct stat s;
@@ -245,10 +231,7 @@ int study_dir_append(StudyDir *sd, const Study *st, const DesignResult *r, char 
 
 void study_dir_close(StudyDir *sd) {
   if (sd->journal) fclose(sd->journal);
-  if (sd->lock_fd >= 0) {
-    unlink(sd->lock);
-    close(sd->lock_fd);
-  }
+  output_unlock(sd->lock, sd->lock_fd);
   free(sd->dir);
   free(sd->lock);
   free(sd->journal_path);
