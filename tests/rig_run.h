@@ -4,6 +4,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "model/model.h"
 #include "scenario/scenario.h"
@@ -36,6 +37,25 @@ static inline int rig_run(const Model *m, Channels *ch, KpiSet *kpi, ScenarioRes
   if (!ok) fprintf(stderr, "run failed: %s\n", err);
   sim_free(d);
   return ok;
+}
+
+/* A rig's test run in memory: compiled with `sets`, run, the model freed; ok is 1 when it ran
+ * and settled. The caller frees ch. */
+typedef struct {
+  Channels ch;
+  KpiSet kpi;
+  ScenarioResult res;
+  int ok;
+} RigRun;
+
+static inline RigRun rig_run_with(const char *rig, const char *const *sets, int nset) {
+  RigRun r;
+  memset(&r, 0, sizeof r);
+  Model *m = rig_compile(rig, sets, nset);
+  r.ok = m && rig_run(m, &r.ch, &r.kpi, &r.res);
+  if (!m) channels_init(&r.ch);
+  model_free(m);
+  return r;
 }
 
 /* Value of channel `name` in row r of ch (SI), NAN if absent. */

@@ -28,26 +28,10 @@
 
 static const double RAD = 180.0 / M_PI;
 
-typedef struct {
-  Channels ch;
-  KpiSet kpi;
-  ScenarioResult res;
-  int ok;
-} Run;
-
 static char tmp[128];
 
-static Run run(const char *rig, const char *const *sets, int nset) {
-  Run r;
-  memset(&r, 0, sizeof r);
-  Model *m = rig_compile(rig, sets, nset);
-  r.ok = m && rig_run(m, &r.ch, &r.kpi, &r.res);
-  model_free(m);
-  return r;
-}
-
 static void test_simple_hand_calculation(void) {
-  Run r = run(CTBARIG_SOURCE_DIR "/tests/data/ctba/simple.yaml", NULL, 0);
+  RigRun r = rig_run_with(CTBARIG_SOURCE_DIR "/tests/data/ctba/simple.yaml", NULL, 0);
   CHECK(r.ok);
   /* the beam: a 48-sided regular polygon tube of midline diameter 57 mm, 3 mm wall (Bredt) */
   const double n = 48, rad = 28.5e-3, t = 3e-3, G = 210e9 / 2.6;
@@ -67,7 +51,7 @@ static void test_simple_hand_calculation(void) {
 
 /* The reference CTBA, opposite travel, its 41 points: rows k and k + 20 have the input u and -u. */
 static void test_opposite(void) {
-  Run r = run(OPPOSITE, NULL, 0);
+  RigRun r = rig_run_with(OPPOSITE, NULL, 0);
   CHECK(r.ok);
   CHECK(r.ch.rows == 41);
   const double K = rig_kpi(&r.kpi, "roll_stiffness_Nm_per_deg");
@@ -110,7 +94,7 @@ static void test_opposite(void) {
   /* quasi-static when settled in time: the same with the input twice as slow (the static solver
    * has no period) */
   const char *fast[] = {"test.solver=dynamic"}, *slow[] = {"test.solver=dynamic", "test.period=2.0"};
-  Run f = run(OPPOSITE, fast, 1), s = run(OPPOSITE, slow, 2);
+  RigRun f = rig_run_with(OPPOSITE, fast, 1), s = rig_run_with(OPPOSITE, slow, 2);
   CHECK(f.ok && s.ok);
   const char *kpis[] = {"roll_stiffness_Nm_per_deg", "trailing_arm_axial_force_p2p_N", "roll_steer_deg_per_deg",
                         "roll_camber_deg_per_deg", "roll_rate_compliance_Nm_per_deg"};
@@ -126,7 +110,7 @@ static void test_opposite(void) {
 /* Small travel: the fitted rates are the tangent the compliance matrix linearises. */
 static void test_compliance_small_travel(void) {
   const char *sets[] = {"test.amplitude=2", "test.settle.velocity=0.001", "test.settle.angular_velocity=0.001"};
-  Run o = run(OPPOSITE, sets, 3), p = run(PARALLEL, sets, 3);
+  RigRun o = rig_run_with(OPPOSITE, sets, 3), p = rig_run_with(PARALLEL, sets, 3);
   CHECK(o.ok && p.ok);
   const double K = rig_kpi(&o.kpi, "roll_stiffness_Nm_per_deg"), Kc = rig_kpi(&o.kpi, "roll_rate_compliance_Nm_per_deg");
   const double k = rig_kpi(&p.kpi, "wheel_rate_N_per_mm"), kc = rig_kpi(&p.kpi, "wheel_rate_compliance_N_per_mm");
@@ -141,7 +125,7 @@ static void test_compliance_small_travel(void) {
  * until the line has shortened by 60 mm, then pushes. */
 static void test_bump_stop_clearance(void) {
   const char *sets[] = {"test.amplitude=80", "test.points=33"};
-  Run r = run(PARALLEL, sets, 2);
+  RigRun r = rig_run_with(PARALLEL, sets, 2);
   CHECK(r.ok);
   const double design = rig_channel(&r.ch, 0, "damper_L_length");
   int silent = 0, engaged = 0, wrong = 0;
@@ -158,7 +142,7 @@ static void test_bump_stop_clearance(void) {
 }
 
 static void test_lateral_load(void) {
-  Run r = run(RIGS "ctba_lateral_load.yaml", NULL, 0);
+  RigRun r = rig_run_with(RIGS "ctba_lateral_load.yaml", NULL, 0);
   CHECK(r.ok);
   const size_t last = r.ch.rows - 1;
   double mass = 0.0; /* the axle's weight from its parts and the beam */
@@ -209,7 +193,7 @@ static void test_inputs(void) {
   write_file(dyn, "rig: d\nmodel: !include " RIGS "ctba_reference.yaml\ntest:\n  type: wheel_travel\n  travel: opposite\n"
             "  amplitude: 50\n  frequency: 0.5\n  output_step: 0.01\n  step: 0.002\n  gravity: [0, 0, -9810]\n"
             "  settle: {velocity: 0.03, angular_velocity: 0.03, max_time: 2.0}\n");
-  Run q = run(OPPOSITE, NULL, 0), r = run(OPPOSITE, ramp, 2), t = run(table, NULL, 0), d = run(dyn, NULL, 0);
+  RigRun q = rig_run_with(OPPOSITE, NULL, 0), r = rig_run_with(OPPOSITE, ramp, 2), t = rig_run_with(table, NULL, 0), d = rig_run_with(dyn, NULL, 0);
   CHECK(q.ok && r.ok && t.ok && d.ok);
   const char *K = "roll_stiffness_Nm_per_deg";
   printf("inputs: roll stiffness sine %.6g, ramp %.6g, table %.6g, dynamic 0.5 Hz %.6g N m/deg (%zu rows)\n",

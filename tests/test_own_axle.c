@@ -18,21 +18,6 @@
 
 static char tmp[256];
 
-typedef struct {
-  Channels ch;
-  KpiSet kpi;
-  ScenarioResult res;
-  int ok;
-} Run;
-
-static Run run(const char *const *sets, int nset) {
-  Run r;
-  memset(&r, 0, sizeof r);
-  Model *m = rig_compile(OPPOSITE, sets, nset);
-  r.ok = m && rig_run(m, &r.ch, &r.kpi, &r.res);
-  model_free(m);
-  return r;
-}
 
 /* Without gravity, preload and travel the design position is the written geometry: the
  * channels' toe and camber are the static alignment. */
@@ -40,7 +25,7 @@ static void test_alignment(void) {
   static const char *const sets[] = {"model.ctba.alignment={toe: [0.2, 0.35], camber: [-1.5, -1.25]}",
                                      "test.gravity=[0,0,0]", "model.ctba.spring.preload=0", "test.points=5",
                                      "test.amplitude=0.001"};
-  Run r = run(sets, 5);
+  RigRun r = rig_run_with(OPPOSITE, sets, 5);
   CHECK(r.ok);
   const double R = 180.0 / M_PI;
   const double want[4] = {0.2, 0.35, -1.5, -1.25};
@@ -54,7 +39,7 @@ static void test_alignment(void) {
 }
 
 /* Two runs must give the same channels: exactly (`tol` 0) or within tol of each channel's range. */
-static void expect_same_channels(const Run *a, const Run *b, double tol, const char *what) {
+static void expect_same_channels(const RigRun *a, const RigRun *b, double tol, const char *what) {
   CHECK(a->ok && b->ok && a->ch.rows == b->ch.rows && a->ch.nchan == b->ch.nchan);
   if (!a->ok || !b->ok || a->ch.rows != b->ch.rows || a->ch.nchan != b->ch.nchan) return;
   double worst = 0.0;
@@ -84,7 +69,7 @@ static void test_property_files(void) {
   static const char *const si_bush[] = {
       "model.ctba.pivot_bush={x_axis: [0, 1, 0], z_axis: [0, 0, 1], "
       "property_file: ../assets/properties/reference_pivot_si.bus}"};
-  Run a = run(inline_bush, 1), b = run(file_bush, 1), c = run(si_bush, 1);
+  RigRun a = rig_run_with(OPPOSITE, inline_bush, 1), b = rig_run_with(OPPOSITE, file_bush, 1), c = rig_run_with(OPPOSITE, si_bush, 1);
   expect_same_channels(&a, &b, 0.0, "pivot bush inline vs reference_pivot.bus");
   /* the SI twin's laws equal the others to rounding (test_propfile); rounding moves where the
    * dynamic settle stops by much less than its 0.01 mm/s test, not by nothing */
@@ -118,7 +103,7 @@ static void test_property_files(void) {
       "model.ctba.damper={force_velocity: [[-1000, -1000], [0, 0], [1000, 2000]]}",
       "model.ctba.bump_stop={clearance: 60, force_displacement: [[0, 0], [10, 300], [20, 1000], [30, 3000]]}"};
   const char *const file_rest[] = {s1, s2, s3};
-  Run d = run(inline_rest, 3), e = run(file_rest, 3);
+  RigRun d = rig_run_with(OPPOSITE, inline_rest, 3), e = rig_run_with(OPPOSITE, file_rest, 3);
   expect_same_channels(&d, &e, 0.0, "spring, damper, bump stop inline vs .spr, .dpr, .bum");
   channels_free(&d.ch), channels_free(&e.ch);
 }
@@ -209,30 +194,25 @@ static void test_tyre(void) {
 static void test_kc_metrics_closed_form(void) {
   const double R = 0.3, xp = 0.45, xb = 0.15, L = 2.55, h = 0.54, share = 0.3;
   static const char *const roll_sets[] = {"model.ctba.tyre={radius: 300, vertical_stiffness: 250}", "test.amplitude=1"};
-  Model *m = rig_compile(SIMPLE, roll_sets, 2);
-  Channels ch;
-  KpiSet kpi = {0};
-  ScenarioResult res;
-  CHECK(m && rig_run(m, &ch, &kpi, &res));
-  const double rc = rig_kpi(&kpi, "roll_centre_height_kinematic_mm");
+  RigRun r = rig_run_with(SIMPLE, roll_sets, 2);
+  CHECK(r.ok);
+  const double rc = rig_kpi(&r.kpi, "roll_centre_height_kinematic_mm");
   printf("roll centre, kinematic: %.6g mm, closed form R (x_p - x_b) / x_p = %.6g mm\n", rc, 1e3 * R * (xp - xb) / xp);
   CHECK_REL(rc, 1e3 * R * (xp - xb) / xp, 2e-3);
-  channels_free(&ch);
-  model_free(m);
+  channels_free(&r.ch);
   static const char *const ride_sets[] = {"model.ctba.tyre={radius: 300, vertical_stiffness: 250}", "test.amplitude=1",
                                           "test.travel=parallel",
                                           "vehicle={wheelbase: 2550, cg_height: 540, rear_brake_share: 0.3}"};
-  m = rig_compile(SIMPLE, ride_sets, 4);
-  memset(&kpi, 0, sizeof kpi);
-  CHECK(m && rig_run(m, &ch, &kpi, &res));
-  const double al = rig_kpi(&kpi, "anti_lift_pct"), want = 100 * share * (R / xp) * L / h;
+  r = rig_run_with(SIMPLE, ride_sets, 4);
+  CHECK(r.ok);
+  const KpiSet *kpi = &r.kpi;
+  const double al = rig_kpi(kpi, "anti_lift_pct"), want = 100 * share * (R / xp) * L / h;
   printf("anti-lift: %.6g %%, side-view swing arm 100 share (R / x_p) L / h = %.6g %%; anti-squat %.3g %%, recession %.3g mm/mm\n",
-         al, want, rig_kpi(&kpi, "anti_squat_pct"), rig_kpi(&kpi, "wheel_recession_mm_per_mm"));
+         al, want, rig_kpi(kpi, "anti_squat_pct"), rig_kpi(kpi, "wheel_recession_mm_per_mm"));
   CHECK_REL(al, want, 2e-3);
-  CHECK_NEAR(rig_kpi(&kpi, "anti_squat_pct"), 0.0, 0.05);
-  CHECK_NEAR(rig_kpi(&kpi, "wheel_recession_mm_per_mm"), 0.0, 1e-4);
-  channels_free(&ch);
-  model_free(m);
+  CHECK_NEAR(rig_kpi(kpi, "anti_squat_pct"), 0.0, 0.05);
+  CHECK_NEAR(rig_kpi(kpi, "wheel_recession_mm_per_mm"), 0.0, 1e-4);
+  channels_free(&r.ch);
 }
 
 /* Single-wheel travel of a linear axle is half parallel and half opposite travel: the moving
@@ -241,47 +221,39 @@ static void test_kc_metrics_closed_form(void) {
  * the 12 x 12 compliance matrix of the same run (an independent linearisation). */
 static void test_single_wheel(void) {
   static const char *const sets[] = {"test.travel=single"};
-  Model *m = rig_compile(SIMPLE, sets, 1);
-  Channels ch;
-  KpiSet kpi = {0};
-  ScenarioResult res;
-  CHECK(m && rig_run(m, &ch, &kpi, &res));
-  const double T = 1.1, K_roll = rig_kpi(&kpi, "roll_rate_compliance_Nm_per_deg") * 180.0 / M_PI; /* N m/rad */
-  const double k_par = rig_kpi(&kpi, "wheel_rate_compliance_N_per_mm"), k_opp = 2.0 * K_roll / (T * T) * 1e-3;
-  const double rate = rig_kpi(&kpi, "single_wheel_rate_N_per_mm"), coupling = rig_kpi(&kpi, "single_wheel_coupling_N_per_mm");
+  RigRun r = rig_run_with(SIMPLE, sets, 1);
+  CHECK(r.ok);
+  const KpiSet *kpi = &r.kpi;
+  const double T = 1.1, K_roll = rig_kpi(kpi, "roll_rate_compliance_Nm_per_deg") * 180.0 / M_PI; /* N m/rad */
+  const double k_par = rig_kpi(kpi, "wheel_rate_compliance_N_per_mm"), k_opp = 2.0 * K_roll / (T * T) * 1e-3;
+  const double rate = rig_kpi(kpi, "single_wheel_rate_N_per_mm"), coupling = rig_kpi(kpi, "single_wheel_coupling_N_per_mm");
   printf("single wheel: rate %.6g N/mm (superposition %.6g), coupling %.6g N/mm (superposition %.6g)\n", rate,
          0.5 * (k_par + k_opp), coupling, 0.5 * (k_par - k_opp));
   CHECK_REL(rate, 0.5 * (k_par + k_opp), 1e-3);
   CHECK_REL(coupling, 0.5 * (k_par - k_opp), 1e-3);
-  channels_free(&ch);
-  model_free(m);
+  channels_free(&r.ch);
 }
 
 #define COMPACT(r) CTBARIG_SOURCE_DIR "/rigs/compact_" r ".yaml"
 
-/* The final row's value of channel `name` (SI) of a static-load run of `rig` without gravity
- * and preload (the design position is then the unloaded equilibrium), load scaled by `scale`. */
+/* The left wheel's response at the last row of a static-load run of `rig` without gravity and
+ * preload (the design position is then the unloaded equilibrium): the loaded point's x and y
+ * (m) and the toe and camber changes from toe0, camber0 (rad). */
 typedef struct {
   double dx, dy, toe, camber;
 } Response;
 
 static Response static_response(const char *rig, double toe0, double camber0) {
   static const char *const sets[] = {"test.gravity=[0,0,0]", "model.ctba.spring.preload=0"};
-  Model *m = rig_compile(rig, sets, 2);
-  Channels ch;
-  KpiSet kpi = {0};
-  ScenarioResult res;
+  RigRun run = rig_run_with(rig, sets, 2);
   Response r = {NAN, NAN, NAN, NAN};
-  if (!m || !rig_run(m, &ch, &kpi, &res)) {
-    CHECK(0);
-    model_free(m);
-    return r;
+  CHECK(run.ok);
+  if (run.ok) {
+    const size_t last = run.ch.rows - 1;
+    r.dx = rig_channel(&run.ch, last, "tip_dx"), r.dy = rig_channel(&run.ch, last, "tip_dy");
+    r.toe = rig_channel(&run.ch, last, "toe_L") - toe0, r.camber = rig_channel(&run.ch, last, "camber_L") - camber0;
   }
-  const size_t last = ch.rows - 1;
-  r.dx = rig_channel(&ch, last, "tip_dx"), r.dy = rig_channel(&ch, last, "tip_dy");
-  r.toe = rig_channel(&ch, last, "toe_L") - toe0, r.camber = rig_channel(&ch, last, "camber_L") - camber0;
-  channels_free(&ch);
-  model_free(m);
+  channels_free(&run.ch);
   return r;
 }
 
@@ -291,13 +263,10 @@ static Response static_response(const char *rig, double toe0, double camber0) {
  * a loaded static equilibrium. */
 static void test_compliance_agreement(void) {
   static const char *const sets[] = {"test.gravity=[0,0,0]", "model.ctba.spring.preload=0", "test.amplitude=1"};
-  Model *m = rig_compile(COMPACT("opposite_wheel_travel"), sets, 3);
-  Channels ch;
-  KpiSet k = {0};
-  ScenarioResult res;
-  CHECK(m && rig_run(m, &ch, &k, &res));
-  channels_free(&ch);
-  model_free(m);
+  RigRun travel = rig_run_with(COMPACT("opposite_wheel_travel"), sets, 3);
+  CHECK(travel.ok);
+  channels_free(&travel.ch);
+  const KpiSet *k = &travel.kpi;
   const double D = 180.0 / M_PI, toe0 = 0.15 / D, cam0 = -1.2 / D;
   const Response lat = static_response(COMPACT("lateral_load"), toe0, cam0);
   const Response opp = static_response(COMPACT("lateral_opposite_load"), toe0, cam0);
@@ -315,7 +284,7 @@ static void test_compliance_agreement(void) {
       {"aligning_torque_steer_deg_per_kNm", 10.0 * D * ali.toe}, /* the rig's 100 N m */
   };
   for (size_t i = 0; i < sizeof pairs / sizeof pairs[0]; i++) {
-    const double matrix = rig_kpi(&k, pairs[i].kpi);
+    const double matrix = rig_kpi(k, pairs[i].kpi);
     printf("compliance %-42s matrix %10.6g, force test %10.6g (%+.2f %%)\n", pairs[i].kpi, matrix, pairs[i].test,
            100 * (pairs[i].test / matrix - 1));
     CHECK_REL(pairs[i].test, matrix, 1e-2);
