@@ -176,9 +176,11 @@ static void test_interrupt(void) {
   if (pid == 0) {
     const int null = open("/dev/null", O_WRONLY);
     dup2(null, 1), dup2(null, 2);
-    /* a hold that cannot settle: the run goes on until it is interrupted */
+    /* a dynamic hold that cannot settle: the run goes on until it is interrupted (the static
+     * solver, the default, would find the equilibria in milliseconds and end first) */
     execl(CTBARIG_BINARY, "ctbarig", "run", CTBA, "--quiet", "--no-compare", "--out", in_tmp("int"), "--set",
-          "test.settle.velocity=1e-30", "--set", "test.settle.max_time=1000", (char *)NULL);
+          "test.solver=dynamic", "--set", "test.settle.velocity=1e-30", "--set", "test.settle.max_time=1000",
+          (char *)NULL);
     _exit(127);
   }
   CHECK(pid > 0);
