@@ -8,9 +8,6 @@ description: Reference CTBA on its wheel pads, 1000 N lateral at each wheel cent
 model: !include ctba_reference.yaml
 test:
   type: static_load
-  solver: dynamic       # its reference (below) is the recorded dynamic ramp; the static solver's
-                        # equilibria along the ramp lie up to 0.14 mm from it mid-ramp (the
-                        # ramp's dynamics), and agree at the end (tests/test_statics.c)
   step: 0.002           # s
   ramp: 0.1             # s, smoothstep from 0 to the full load
   max_time: 3.0         # s

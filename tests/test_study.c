@@ -355,12 +355,14 @@ static void test_small_study(void) {
   free(csv);
 }
 
-/* A design that does not settle fails alone; the study completes. */
+/* A design that does not settle fails alone; the study completes. The lateral load settles
+ * dynamically (test.solver=dynamic): 0.15 s is too short for it, while the static solver has no
+ * time to run out of. */
 static void test_failing_design(void) {
   char text[2048];
   snprintf(text, sizeof text,
            "study: unsettled\n"
-           "tests:\n  - {rig: %s, name: lateral}\n"
+           "tests:\n  - {rig: %s, name: lateral, set: [test.solver=dynamic]}\n"
            "parameters:\n  - {name: max_time, path: test.max_time, unit: s, levels: [3.0, 0.15]}\n"
            "design: {type: full_factorial}\n", LAT);
   write_file(path_in("u.yaml"), text);
