@@ -171,8 +171,10 @@ static void angular_turn(const PhysRow *r, Turn *tc, M3 T) {
  * its load W_e on body e (0: a, 1: b), z = (phi_a, x_a, phi_b, x_b). The derivatives of its
  * point P, its lin and its ang are 3 x 12, kept as four 3 x 3 blocks (one per part of z). */
 static void row_geometric(const PhysRow *r, double f, const Pose *pa, const Pose *pb, Turn *tc, double G[2][6][12]) {
-  M3 lin[4], ang[4], Srb, Sl, S; /* d lin / dz and d ang / dz by blocks */
-  unsigned mlin = 0, mang = 0;    /* which blocks are not zero */
+  /* d lin / dz and d ang / dz by blocks; ang is zeroed as a whole, because which of its blocks
+   * are set (mang) depends on the row's kind in ways -O3's flow analysis cannot follow */
+  M3 lin[4], ang[4] = {{{0.0}}}, Srb, Sl, S;
+  unsigned mlin = 0, mang = 0; /* which blocks are not zero */
   double rb[3];
   v3_sub(rb, r->point, pb->p);
   skew(Srb, rb); /* dP / dz = (0, 0, -[rb], 1) */
