@@ -1,14 +1,19 @@
-/* bench_step.c: a rig's whole test with the static and the dynamic solver, and the per-step
- * cost against the same bodies in Bullet with no elements (built as build/bench_step; tools/bench
- * runs it; a benchmark, never a test).
+/* bench_step.c: a rig's whole test with the static and the dynamic solver, the cost of making
+ * its world, and the per-step cost against the same bodies in Bullet with no elements (built as
+ * build/bench_step; tools/bench runs it; a benchmark, never a test).
  *
- *   bench_step RIG.yaml [REPEAT]
+ *   bench_step RIG.yaml [REPEAT] [--steps] [--set KEY=VALUE ...]
  * prints, as medians over REPEAT runs: the wall and CPU time of the rig's whole test with
- * test.solver static (its Newton iterations) and dynamic (its steps and real-time factor), the
- * cost per step of the full model (elements, actuators, direct solve) held at its start, and
- * the cost per step of a world with the same bodies, welds and joints and no rows at all. */
+ * test.solver static (its Newton iterations) and dynamic (its steps and real-time factor);
+ * sim_create (the world, its bodies and row groups) and the first step (which makes the row
+ * solver); the cost per step of the full model (elements, actuators, direct solve) held at its
+ * start, and the cost per step of a world with the same bodies, welds and joints and no rows at
+ * all, measured in turn in each run (CPU time of this thread: what a shared machine changes
+ * least; the ratio is the median of the runs' ratios). --steps prints the per-step line only;
+ * --set changes the rig as ctbarig's --set does (tools/bench: the beam's element count). */
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
 
 #include "model/model.h"
@@ -63,48 +68,82 @@ static int run_test(const Model *m, double *wall, double *cpu_s, double *sim, lo
   return rc;
 }
 
-/* Seconds per step of the full model held at its start (gravity on), and the shape of its
- * linear system. */
-static double full_step(const Model *m, int *coordinates, int *bandwidth) {
+/* Seconds per step (wall and CPU) of the full model held at its start (gravity on), and the
+ * shape of its linear system. */
+static int full_step(const Model *m, double *wall, double *cpu_s, int *coordinates, int *bandwidth) {
   char err[512] = "";
   SimData *d = sim_create(m, err, sizeof err);
-  if (!d) return -1.0;
+  if (!d) return -1;
   for (int i = 0; i < m->nbody; i++)
     for (int k = 0; k < 3; k++) d->ext[i][k] = m->body[i].fixed ? 0.0 : m->body[i].mass * m->test.gravity[k];
   for (int s = 0; s < 100; s++) sim_step(m, d, err, sizeof err);
-  const double t0 = now();
-  for (int s = 0; s < STEPS; s++)
-    if (sim_step(m, d, err, sizeof err)) break;
-  const double dt = (now() - t0) / STEPS;
+  const double t0 = now(), c0 = cpu();
+  int rc = 0;
+  for (int s = 0; s < STEPS && !rc; s++) rc = sim_step(m, d, err, sizeof err);
+  *wall = (now() - t0) / STEPS;
+  *cpu_s = (cpu() - c0) / STEPS;
   phys_solve_shape(d->world, coordinates, bandwidth);
+  if (rc) fprintf(stderr, "bench_step: %s\n", err);
   sim_free(d);
-  return dt;
+  return rc;
 }
 
-/* Seconds per step of the same bodies, welds and joints with no rows. */
-static double bare_step(const Model *m) {
+/* Seconds per step (wall and CPU) of the same bodies, welds and joints with no rows. */
+static int bare_step(const Model *m, double *wall, double *cpu_s) {
   PhysSettings ps = {m->test.step, {m->test.gravity[0], m->test.gravity[1], m->test.gravity[2]}, 0};
   PhysWorld *w = phys_create(&ps);
   char err[256];
   if (!w || sim_add_bodies(m, w, err, sizeof err)) {
     phys_destroy(w);
-    return -1.0;
+    return -1;
   }
   for (int s = 0; s < 100; s++) phys_step(w, err, sizeof err);
-  const double t0 = now();
+  const double t0 = now(), c0 = cpu();
   for (int s = 0; s < STEPS; s++) phys_step(w, err, sizeof err);
-  const double dt = (now() - t0) / STEPS;
+  *wall = (now() - t0) / STEPS;
+  *cpu_s = (cpu() - c0) / STEPS;
   phys_destroy(w);
-  return dt;
+  return 0;
 }
 
-/* The rig with test.solver set (NULL: as it is). */
-static Model *compile(const char *rig, const char *solver) {
+/* Seconds (wall and CPU) of one sim_create, and of the first step after it (the row solver is
+ * made there), each the median of `n` worlds; once_* the first world of the process (called
+ * before any other: fresh memory, as a `ctbarig run` makes its one world). */
+static int create_cost(const Model *m, int n, double *wall, double *cpu_s, double *first_wall, double *first_cpu,
+                       double *once_wall, double *once_cpu) {
+  double w[64], c[64], fw[64], fc[64];
+  char err[512] = "";
+  for (int i = 0; i < n; i++) {
+    const double t0 = now(), c0 = cpu();
+    SimData *d = sim_create(m, err, sizeof err);
+    w[i] = now() - t0, c[i] = cpu() - c0;
+    if (!d) {
+      fprintf(stderr, "bench_step: %s\n", err);
+      return -1;
+    }
+    const double t1 = now(), c1 = cpu();
+    const int rc = sim_step(m, d, err, sizeof err);
+    fw[i] = now() - t1, fc[i] = cpu() - c1;
+    sim_free(d);
+    if (rc) {
+      fprintf(stderr, "bench_step: %s\n", err);
+      return -1;
+    }
+  }
+  *once_wall = w[0], *once_cpu = c[0];
+  *wall = median(w, n), *cpu_s = median(c, n), *first_wall = median(fw, n), *first_cpu = median(fc, n);
+  return 0;
+}
+
+/* The rig with the --set assignments and test.solver set (NULL: as it is). */
+static Model *compile(const char *rig, char **sets, int nset, const char *solver) {
   SpecError err;
   Spec *spec = spec_load(rig, &err);
   char set[64];
   snprintf(set, sizeof set, "test.solver=%s", solver ? solver : "");
-  if (!spec || spec_apply_sets(spec, "set", &err) || (solver && spec_set(spec, set, &err))) {
+  int bad = !spec || spec_apply_sets(spec, "set", &err);
+  for (int i = 0; !bad && i < nset; i++) bad = spec_set(spec, sets[i], &err) != 0;
+  if (bad || (solver && spec_set(spec, set, &err))) {
     fprintf(stderr, "%s\n", err.msg);
     spec_free(spec);
     return NULL;
@@ -116,40 +155,59 @@ static Model *compile(const char *rig, const char *solver) {
 }
 
 int main(int argc, char **argv) {
-  if (argc < 2) {
-    fprintf(stderr, "usage: bench_step RIG.yaml [REPEAT]\n");
+  const char *rig = NULL;
+  char *sets[32];
+  int nset = 0, repeat = 7, steps_only = 0;
+  for (int i = 1; i < argc; i++) {
+    if (!strcmp(argv[i], "--steps")) steps_only = 1;
+    else if (!strcmp(argv[i], "--set") && i + 1 < argc && nset < 32) sets[nset++] = argv[++i];
+    else if (!rig) rig = argv[i];
+    else repeat = atoi(argv[i]);
+  }
+  if (!rig) {
+    fprintf(stderr, "usage: bench_step RIG.yaml [REPEAT] [--steps] [--set KEY=VALUE ...]\n");
     return 1;
   }
-  const int repeat = argc > 2 ? atoi(argv[2]) : 7;
-  Model *m = compile(argv[1], NULL);
+  Model *m = compile(rig, sets, nset, NULL);
   if (!m) return 2;
-  const int solvers = m->test.type != TEST_MODES;
-  Model *ms = solvers ? compile(argv[1], "static") : NULL, *md = solvers ? compile(argv[1], "dynamic") : NULL;
+  const int solvers = !steps_only && m->test.type != TEST_MODES;
+  Model *ms = solvers ? compile(rig, sets, nset, "static") : NULL, *md = solvers ? compile(rig, sets, nset, "dynamic") : NULL;
   if (solvers && (!ms || !md)) return 2;
-  double walls[64], cpus[64], swalls[64], scpus[64], fulls[64], bares[64], sim = 0.0, ssim = 0.0;
+  double walls[64], cpus[64], swalls[64], scpus[64], fw[64], fc[64], bw[64], bc[64], ratio[64], sim = 0.0, ssim = 0.0;
   long steps = 0, iterations = 0, ssteps = 0, siterations = 0;
   int coordinates = 0, bandwidth = 0;
   const int n = repeat < 1 ? 1 : repeat > 64 ? 64 : repeat;
+  double cw = 0, cc = 0, sw = 0, sc = 0, ow = 0, oc = 0;
+  if (!steps_only && create_cost(m, n < 15 ? 15 : n, &cw, &cc, &sw, &sc, &ow, &oc)) return 3;
   for (int i = 0; i < n; i++) {
     if (solvers && run_test(ms, &swalls[i], &scpus[i], &ssim, &ssteps, &siterations)) return 3;
-    if (run_test(solvers ? md : m, &walls[i], &cpus[i], &sim, &steps, &iterations)) return 3;
-    fulls[i] = full_step(m, &coordinates, &bandwidth);
-    bares[i] = bare_step(m);
+    if (!steps_only && run_test(solvers ? md : m, &walls[i], &cpus[i], &sim, &steps, &iterations)) return 3;
+    if (full_step(m, &fw[i], &fc[i], &coordinates, &bandwidth) || bare_step(m, &bw[i], &bc[i])) return 3;
+    ratio[i] = fc[i] / bc[i];
   }
-  const double wall = median(walls, n), cpu_s = median(cpus, n), full = median(fulls, n), bare = median(bares, n);
   int rows = 0;
   for (int e = 0; e < m->nelem; e++) rows += 6;
   for (int f = 0; f < m->nforce; f++) rows += model_force_rows(&m->force[f]);
   rows += m->nactuator;
-  printf("%s: %d bodies, %d rows, a %d-coordinate system of half bandwidth %d; medians over %d runs\n", m->rig,
-         m->nbody, rows, coordinates, bandwidth, n);
-  if (solvers)
-    printf("  whole test, static:  %.4f s wall, %.4f s CPU, %ld Newton iterations over %d points\n", median(swalls, n),
-           median(scpus, n), siterations, m->test.type == TEST_WHEEL_TRAVEL ? m->test.points + 1 : 0);
-  printf("  whole test%s: %.4f s wall, %.4f s CPU for %ld steps (%.4g s simulated), real-time factor %.1f\n",
-         solvers ? ", dynamic" : "", wall, cpu_s, steps, sim, sim / wall);
-  printf("  per step:   %.1f us with the elements, %.1f us for the bare bodies, ratio %.2f\n", 1e6 * full, 1e6 * bare,
-         full / bare);
+  if (!steps_only) {
+    printf("%s: %d bodies, %d rows, a %d-coordinate system of half bandwidth %d; medians over %d runs\n", m->rig,
+           m->nbody, rows, coordinates, bandwidth, n);
+    if (solvers)
+      printf("  whole test, static:  %.4f s wall, %.4f s CPU, %ld Newton iterations over %d points\n", median(swalls, n),
+             median(scpus, n), siterations, m->test.type == TEST_WHEEL_TRAVEL ? m->test.points + 1 : 0);
+    printf("  whole test%s: %.4f s wall, %.4f s CPU for %ld steps (%.4g s simulated), real-time factor %.1f\n",
+           solvers ? ", dynamic" : "", median(walls, n), median(cpus, n), steps, sim, sim / median(walls, n));
+    if (solvers)
+      printf("  static / dynamic whole test: %.4f (CPU), %.4f (wall)\n", median(scpus, n) / median(cpus, n),
+             median(swalls, n) / median(walls, n));
+    printf("  sim_create: %.3f ms wall, %.3f ms CPU (the process's first: %.3f / %.3f ms); its first step (makes the "
+           "row solver): %.3f ms wall, %.3f ms CPU\n", 1e3 * cw, 1e3 * cc, 1e3 * ow, 1e3 * oc, 1e3 * sw, 1e3 * sc);
+  } else {
+    printf("%s: %d bodies, %d elements, %d rows, %d coordinates, half bandwidth %d; medians over %d runs\n", m->rig,
+           m->nbody, m->nelem, rows, coordinates, bandwidth, n);
+  }
+  printf("  per step:   %.2f us with the elements, %.2f us for the bare bodies (CPU), ratio %.3f; wall %.2f / %.2f us\n",
+         1e6 * median(fc, n), 1e6 * median(bc, n), median(ratio, n), 1e6 * median(fw, n), 1e6 * median(bw, n));
   model_free(m);
   model_free(ms);
   model_free(md);

@@ -7,6 +7,11 @@
  * the fixed relative pose it had when built; behind a hinge, poses and velocities come from the
  * multibody's joint state.
  *
+ * Nothing collides: the bodies have no collision objects at all (a multibody needs none to be
+ * integrated), so Bullet's collision pass in the step (bounding boxes, broadphase, islands) has
+ * nothing to visit, and its collision configuration is made with pools of one entry (the
+ * defaults preallocate 4096 manifolds and algorithms, most of the cost of making a world).
+ *
  * The rows do not go through Bullet's constraint solvers (see DESIGN.md, "Physics facts": the
  * sequential-impulse solver does not converge for these mass ratios, and the MLCP solver's
  * per-row set-up costs more than the rest of the step). Each step the bridge describes its
@@ -23,7 +28,6 @@
 #include <btBulletDynamicsCommon.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
-#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 
 extern "C" {
@@ -54,23 +58,38 @@ struct Body {
   btQuaternion in_root_q{0, 0, 0, 1}; /* pose in the root's frame (identity for the root) */
   btVector3 in_root_p{0, 0, 0};
   btMultiBody *mb = nullptr;
-  btMultiBodyLinkCollider *collider = nullptr;
   int tree = -1;      /* index of its multibody in PhysWorld::multibodies */
   btVector3 v_cache{0, 0, 0}, omega_cache{0, 0, 0}; /* world velocities of a link behind a hinge */
+};
+
+/* The collision configuration's pools at their smallest (Bullet allocates from the heap past
+ * them; the world never asks, as there are no collision objects). */
+btDefaultCollisionConstructionInfo small_pools() {
+  btDefaultCollisionConstructionInfo info;
+  info.m_defaultMaxPersistentManifoldPoolSize = 1;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = 1;
+  return info;
+}
+
+/* A multibody with links behind hinges: the bodies whose velocities come from its joint state. */
+struct MovingTree {
+  btMultiBody *mb;
+  std::vector<int> bodies;
 };
 
 }  // namespace
 
 struct PhysWorld {
   PhysSettings settings;
-  btDefaultCollisionConfiguration config;
+  btDefaultCollisionConfiguration config{small_pools()};
   btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
   btMultiBodyConstraintSolver solver; /* idle: the world has no Bullet constraints */
   btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
-  btSphereShape marker{0.001};
   std::vector<Body> bodies;
   std::vector<btMultiBody *> multibodies;
+  std::vector<MovingTree> moving;     /* the multibodies with hinged links (cache_link_velocities) */
+  std::vector<btVector3> scratch_omega, scratch_vel; /* their tree velocities, one per link + 1 */
   bool built = false;
   /* the rows: group g is rows[row0[g] .. row0[g + 1]) between group_body[g][0] and [1] */
   std::vector<int> row0{0};
@@ -109,15 +128,6 @@ static void body_velocity(const PhysWorld *w, int i, btVector3 &v, btVector3 &om
   omega = mb->getBaseOmega();
   v = mb->getBaseVel();
   if (b.link >= 0) v += omega.cross(to_bt(w->pose[(size_t)i].p) - mb->getBasePos()); /* poses: cache_poses */
-}
-
-static btMultiBodyLinkCollider *make_collider(PhysWorld *w, btMultiBody *mb, int link, const btTransform &tr) {
-  btMultiBodyLinkCollider *col = new btMultiBodyLinkCollider(mb, link);
-  col->setCollisionShape(&w->marker);
-  col->setWorldTransform(tr);
-  col->setActivationState(DISABLE_DEACTIVATION);
-  w->world.addCollisionObject(col, 0, 0); /* no contacts: group and mask 0 */
-  return col;
 }
 
 /* One multibody: the root as its base, the bodies welded to it as fixed links. */
@@ -160,14 +170,19 @@ static void build_multibody(PhysWorld *w, int root) {
   mb->setHasSelfCollision(false);
   mb->finalizeMultiDof();
   w->world.addMultiBody(mb, 0, 0);
+  MovingTree moving{mb, {}};
   for (int body : members) {
     Body &b = w->bodies[body];
     b.mb = mb;
     b.tree = (int)w->multibodies.size();
-    b.collider = make_collider(w, mb, b.link, b.pose0);
-
-    if (b.link < 0) mb->setBaseCollider(b.collider);
-    else mb->getLink(b.link).m_collider = b.collider;
+    if (b.moves) moving.bodies.push_back(body);
+  }
+  if (!moving.bodies.empty()) {
+    w->moving.push_back(moving);
+    if ((size_t)nlinks + 1 > w->scratch_omega.size()) {
+      w->scratch_omega.resize((size_t)nlinks + 1);
+      w->scratch_vel.resize((size_t)nlinks + 1);
+    }
   }
   w->multibodies.push_back(mb);
 }
@@ -185,22 +200,18 @@ static void build(PhysWorld *w) {
 }
 
 /* The world velocities of the links behind hinges, from each multibody's tree velocities (in
- * the links' frames) once per step, so that reading them costs nothing. */
+ * the links' frames) once per step, so that reading them costs nothing: only the multibodies
+ * with such links, only those links (linear in the bodies). */
 static void cache_link_velocities(PhysWorld *w) {
-  std::vector<btVector3> om, ve;
-  for (const btMultiBody *mb : w->multibodies) {
-    bool any = false;
-    for (const Body &b : w->bodies) any |= b.mb == mb && b.moves;
-    if (!any) continue;
-    om.resize((size_t)mb->getNumLinks() + 1);
-    ve.resize((size_t)mb->getNumLinks() + 1);
-    mb->compTreeLinkVelocities(om.data(), ve.data());
-    for (Body &b : w->bodies)
-      if (b.mb == mb && b.moves) {
-        const btMatrix3x3 R = mb->localFrameToWorld(b.link, btMatrix3x3::getIdentity());
-        b.omega_cache = R * om[(size_t)b.link + 1];
-        b.v_cache = R * ve[(size_t)b.link + 1];
-      }
+  btVector3 *om = w->scratch_omega.data(), *ve = w->scratch_vel.data();
+  for (const MovingTree &t : w->moving) {
+    t.mb->compTreeLinkVelocities(om, ve);
+    for (int i : t.bodies) {
+      Body &b = w->bodies[(size_t)i];
+      const btMatrix3x3 R = t.mb->localFrameToWorld(b.link, btMatrix3x3::getIdentity());
+      b.omega_cache = R * om[(size_t)b.link + 1];
+      b.v_cache = R * ve[(size_t)b.link + 1];
+    }
   }
 }
 
@@ -297,11 +308,6 @@ PhysWorld *phys_create(const PhysSettings *settings) {
 void phys_destroy(PhysWorld *w) {
   if (!w) return;
   rs_free(w->rs);
-  for (Body &b : w->bodies) {
-    if (!b.collider) continue;
-    w->world.removeCollisionObject(b.collider);
-    delete b.collider;
-  }
   for (btMultiBody *mb : w->multibodies) {
     w->world.removeMultiBody(mb);
     delete mb;
