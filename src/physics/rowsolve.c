@@ -147,9 +147,10 @@ RowSolve *rs_create(int nbody, const RsBody *body, int ntree, const RsTree *tree
   s->local = calloc(4 * (size_t)(s->maxdof * s->maxdof) + 1, sizeof *s->local);
   s->jc = calloc(2 * (size_t)s->maxdof + 1, sizeof *s->jc);
   s->idx = calloc(2 * (size_t)s->maxdof + 1, sizeof *s->idx);
+  s->nz = calloc(2 * (size_t)s->maxdof + 1, sizeof *s->nz);
   s->wrench = calloc((size_t)nbody + 1, sizeof *s->wrench);
   s->held = calloc((size_t)s->ncoord + 1, 1);
-  if (!s->local || !s->jc || !s->idx || !s->wrench || !s->held || !s->row_body || !s->S || !s->M || !s->slot_tree || !s->jac || !s->rhs || order_trees(s, ngroup, group_body)) goto fail;
+  if (!s->local || !s->jc || !s->idx || !s->nz || !s->wrench || !s->held || !s->row_body || !s->S || !s->M || !s->slot_tree || !s->jac || !s->rhs || order_trees(s, ngroup, group_body)) goto fail;
   layout_rows(s, ngroup, row0, group_body);
   s->band = calloc((size_t)(s->kd + 1) * ((size_t)s->ncoord + 1), sizeof *s->band);
   if (!s->band) goto fail;
@@ -162,7 +163,7 @@ fail:
 void rs_free(RowSolve *s) {
   if (!s) return;
   free(s->body), free(s->tree), free(s->topo), free(s->u0), free(s->x0), free(s->s0), free(s->unit), free(s->m0);
-  free(s->S), free(s->M), free(s->slot_tree), free(s->jac), free(s->band), free(s->rhs), free(s->row0), free(s->local), free(s->jc), free(s->idx), free(s->row_body), free(s->wrench), free(s->held);
+  free(s->S), free(s->M), free(s->slot_tree), free(s->jac), free(s->band), free(s->rhs), free(s->row0), free(s->local), free(s->jc), free(s->idx), free(s->nz), free(s->row_body), free(s->wrench), free(s->held);
   free(s);
 }
 
@@ -346,34 +347,40 @@ static double implicit_gain(double h, const PhysRow *row) {
 }
 
 /* Group g into K and r: K += h (h k + c) J^T J and r += h J^T (bias - k C) for each of its
- * rows. All rows of a group couple the same trees, so their J J^T sum up in one dense block
- * (slot 0's coordinates, then slot 1's: ascending), scattered into the band once. */
+ * rows. All rows of a group couple the same trees (slot 0's coordinates, then slot 1's:
+ * ascending, so each product lands in the upper band). A row's Jacobian is sparse (a moment
+ * row has no translational part, a force row on a free base none on the other coordinates of
+ * its tree): only its non-zero entries are multiplied, straight into the band. */
 static int assemble_group(RowSolve *s, double h, const PhysRow *rows, int g) {
   const int r0 = s->row0[g], r1 = s->row0[g + 1];
   if (r0 == r1) return 0;
   const int t0 = s->slot_tree[2 * r0], t1 = s->slot_tree[2 * r0 + 1];
   if (t0 < 0) return 0; /* neither end moves */
   const int n0 = s->tree[t0].ndof, n1 = t1 >= 0 ? s->tree[t1].ndof : 0, m = n0 + n1;
-  double *K = s->local, *Jc = s->jc;
-  int *idx = s->idx, stiff_rows = 0;
+  const size_t kd = (size_t)s->kd; /* K(i, j), i <= j, at band[kd + i - j + j (kd + 1)] = band[kd + i + j kd] */
+  double *Jc = s->jc;
+  int *idx = s->idx, *nz = s->nz, stiff_rows = 0;
   for (int i = 0; i < n0; i++) idx[i] = s->x0[t0] + i;
   for (int j = 0; j < n1; j++) idx[n0 + j] = s->x0[t1] + j;
-  memset(K, 0, (size_t)(m * m) * sizeof *K);
   for (int r = r0; r < r1; r++) {
     const PhysRow *row = &rows[r];
     const double drive = h * (row->bias - row->k * row->C), stiff = h * implicit_gain(h, row);
-    memcpy(Jc, s->jac + (size_t)(2 * r) * s->maxdof, (size_t)n0 * sizeof *Jc);
-    if (n1) memcpy(Jc + n0, s->jac + (size_t)(2 * r + 1) * s->maxdof, (size_t)n1 * sizeof *Jc);
-    for (int i = 0; i < m; i++) s->rhs[idx[i]] += drive * Jc[i];
+    const double *J0 = s->jac + (size_t)(2 * r) * s->maxdof, *J1 = J0 + s->maxdof;
+    int n = 0;
+    for (int i = 0; i < m; i++) {
+      const double v = i < n0 ? J0[i] : J1[i - n0];
+      if (v == 0.0) continue;
+      s->rhs[idx[i]] += drive * v;
+      Jc[n] = v, nz[n] = idx[i], n++;
+    }
     if (!(stiff > 0.0)) continue;
     stiff_rows++;
-    for (int i = 0; i < m; i++) {
-      const double v = stiff * Jc[i];
-      for (int j = i; j < m; j++) K[i * m + j] += v * Jc[j];
+    for (int b = 0; b < n; b++) { /* column nz[b]: its rows nz[a] <= nz[b] lie together in the band */
+      const double v = stiff * Jc[b];
+      double *Kj = s->band + kd + (size_t)nz[b] * kd; /* K(i, nz[b]) at Kj[i] */
+      for (int a = 0; a <= b; a++) Kj[nz[a]] += v * Jc[a];
     }
   }
-  for (int j = 0; j < m; j++) /* K(idx[i], idx[j]) for i <= j: idx ascending, so upper */
-    for (int i = 0; i <= j; i++) s->band[rs_band_index(s, idx[i], idx[j])] += K[i * m + j];
   return stiff_rows;
 }
 
