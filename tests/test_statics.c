@@ -424,9 +424,10 @@ static int weights(const Model *m, const SimData *d, void *user, PhysLoad *out) 
 }
 
 /* The wheel-centre compliance from the analytic tangent against the one by central
- * differences (scenario_wheel_compliance), at the design equilibrium of the reference CTBA. */
-static void compliance(void) {
-  Model *m = rig_compile(RIGS "ctba_opposite_wheel_travel.yaml", NULL, 0);
+ * differences (scenario_wheel_compliance), at the design equilibrium of an axle on its rig: the
+ * reference CTBA, and the compact axle with its tyres (pads, tyre bushes, property files). */
+static void compliance(const char *rig, const char *what) {
+  Model *m = rig_compile(rig, NULL, 0);
   CHECK(m != NULL);
   if (!m) return;
   char err[256] = "";
@@ -440,13 +441,22 @@ static void compliance(void) {
   CHECK(scenario_wheel_compliance_tangent(m, d, load, Ct, err, sizeof err) == 0);
   CHECK(scenario_wheel_compliance(m, d->pose, load, Cf, err, sizeof err) == 0);
   double gap = 0.0, top = 0.0; /* SI: m/N, rad/N, m/(N m), rad/(N m) */
+  int gi = 0, gj = 0;
   for (int i = 0; i < 12; i++)
-    for (int j = 0; j < 12; j++) gap = fmax(gap, fabs(Ct[i][j] - Cf[i][j])), top = fmax(top, fabs(Cf[i][j]));
-  /* the roll rate T^2 / (C33 - C39 - C93 + C99), T = 1.5 m */
-  const double roll_t = 2.25 / (Ct[2][2] - Ct[2][8] - Ct[8][2] + Ct[8][8]);
-  const double roll_f = 2.25 / (Cf[2][2] - Cf[2][8] - Cf[8][2] + Cf[8][8]);
-  printf("compliance: from the analytic tangent against central differences %.3g of its largest entry; roll rate "
-         "%.9g against %.9g N m/rad\n", gap / top, roll_t, roll_f);
+    for (int j = 0; j < 12; j++) {
+      if (fabs(Ct[i][j] - Cf[i][j]) > gap) gap = fabs(Ct[i][j] - Cf[i][j]), gi = i, gj = j;
+      top = fmax(top, fabs(Cf[i][j]));
+    }
+  /* the roll rate T^2 / (C33 - C39 - C93 + C99), T the track (the wheel centres' distance in y) */
+  double cl[3], cr[3];
+  sim_point(m, d, m->wheel[0].centre, cl);
+  sim_point(m, d, m->wheel[1].centre, cr);
+  const double T2 = (cl[1] - cr[1]) * (cl[1] - cr[1]);
+  const double roll_t = T2 / (Ct[2][2] - Ct[2][8] - Ct[8][2] + Ct[8][8]);
+  const double roll_f = T2 / (Cf[2][2] - Cf[2][8] - Cf[8][2] + Cf[8][8]);
+  printf("compliance, %s: from the analytic tangent against central differences %.3g of its largest entry (C%d,%d: "
+         "%.9g against %.9g); roll rate %.9g against %.9g N m/rad\n", what, gap / top, gi + 1, gj + 1, Ct[gi][gj],
+         Cf[gi][gj], roll_t, roll_f);
   CHECK(gap < 1e-6 * top);
   CHECK_REL(roll_t, roll_f, 1e-7);
   sim_free(d);
@@ -493,10 +503,13 @@ int main(void) {
   model_case(RIGS "cantilever_table1.yaml", bent, 3, 0.0, -1, 1.0,
              "cantilever, 4 elements, a 30 mm round bar, 3 kN down, 1 kN sideways and 200 N m twist at the tip, near "
              "its equilibrium", 1e-6, 1e-3);
+  model_case(RIGS "compact_opposite_wheel_travel.yaml", opposite, 0, 0.03, 300, 0.0,
+             "compact axle with tyres, 30 mm opposite travel, not settled", 1e-6, 1e-4);
   hinge_case();
   keys();
   convergence();
-  compliance();
+  compliance(RIGS "ctba_opposite_wheel_travel.yaml", "reference CTBA");
+  compliance(RIGS "compact_opposite_wheel_travel.yaml", "compact axle with tyres");
   fallback();
   return check_report("test_statics");
 }

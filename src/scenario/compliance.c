@@ -6,8 +6,10 @@
  * forces Q(q) follow from the same sim_rows() the simulation steps with, and K = -dQ/dq by
  * central differences includes the geometric stiffness of preloaded springs and of the
  * deformed beam. The actuators are left out: the wheel centres are free, held only by the
- * axle's own elements, but the loads they carried stay on as dead loads (vertical, at the
- * wheel centres), like gravity (at each body's centre of mass): a constant force at a point
+ * axle's own elements, but the loads they carried stay on as dead loads (vertical, where they
+ * held: the pads' points, the wheel centres or, under tyres, the pad bodies; at the wheel
+ * centres, a tyred axle's pads would be left pushed by their deflected tyres and the knuckles
+ * loaded twice, and K the tangent of no equilibrium), like gravity (at each body's centre of mass): a constant force at a point
  * that turns with its body adds second-order work, and without it K would not be the
  * tangent of the state the rig held (with a 3 kN spring preload the roll rate came out 1.4 %
  * stiffer than the rig's small-amplitude fit). Unit loads at the wheel centres give the columns of G, and
@@ -89,8 +91,8 @@ static void forces(Lin *L, const double *q, double *Q) {
     v3_scale(W, L->m->test.gravity, L->m->body[i].mass);
     add_load(L, Q, i, L->pose[i].p, W, zero);
   }
-  for (int w = 0; w < 2; w++) {
-    const ModelPoint *p = &L->m->point[L->m->wheel[w].centre];
+  for (int w = 0; w < 2; w++) { /* where the actuator held: the pad's point */
+    const ModelPoint *p = &L->m->point[L->m->wheel[w].pad_point];
     double at[3];
     const double F[3] = {0, 0, L->wheel_load[w]};
     pose_apply(at, &L->pose[p->body], p->p);
@@ -254,10 +256,10 @@ int scenario_wheel_compliance_tangent(const Model *m, SimData *d, const double w
       v3_copy(l->point, d->pose[i].p);
       v3_scale(l->force, m->test.gravity, m->body[i].mass);
     }
-  for (int w = 0; w < 2; w++) {
+  for (int w = 0; w < 2; w++) { /* where the actuator held: the pad's point */
     PhysLoad *l = &loads[nl++];
-    l->body = m->point[m->wheel[w].centre].body;
-    v3_copy(l->point, centre[w]);
+    l->body = m->point[m->wheel[w].pad_point].body;
+    sim_point(m, d, m->wheel[w].pad_point, l->point);
     l->force[2] = wheel_load[w];
   }
   memset(ext, 0, (size_t)m->nbody * sizeof *ext);
