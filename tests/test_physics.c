@@ -10,6 +10,9 @@
  *  - a row's bias is a force: implicit with a stiffness, a plain force without;
  *  - a hinged body is a revolute Featherstone link: a pendulum swings with the closed-form
  *    period, and a row on the hinged link holds it at T / k;
+ *  - the velocities read back are those the poses move with, for every body of several
+ *    multibodies (a free body, a pendulum, a free base with a welded and a hinged link):
+ *    against the differences of their poses, step by step;
  *  - in motion, a mass on a spring-damper row follows the implicit step's own recurrence,
  *    v+ (1 + h (h k + c) / m) = v - h (k x - F) / m, x+ = x + h v+, step for step (a body
  *    turned out of the world axes). */
@@ -20,6 +23,7 @@
 #include "check.h"
 #include "elements/beam.h"
 #include "physics/physics.h"
+#include "util/so3.h"
 
 static void test_single_stiff_row(void) {
   PhysSettings s = {1e-3, {0, 0, 0}, 0};
@@ -296,6 +300,71 @@ static void test_hinge_pendulum(void) {
   phys_destroy(w);
 }
 
+/* Velocities read back (phys_get_velocity) against the poses' own differences: after a step,
+ * p_k = p_k-1 + h v_k for a base, and a joint angle moves by h times its rate, so a point on a
+ * link moves along the chord of its circle: v_k against (p_k - p_k-1) / h to within the chord's
+ * turn, h omega / 2 of the speed; omega against the rotation vector of q_k-1^-1 q_k over h. The
+ * bodies are declared so that multibodies and bodies are numbered differently: a free body, a
+ * pendulum on a fixed base, a free base with a welded link and a link hinged to that one. */
+static void test_velocity_readback(void) {
+  const double h = 1e-3;
+  PhysSettings s = {h, {0, 0, -9.81}, 0};
+  PhysWorld *w = phys_create(&s);
+  const double I[3] = {2e-3, 3e-3, 4e-3};
+  Pose pf, pg, pb, p2, pw, ph;
+  pose_identity(&pf), pose_identity(&pg), pose_identity(&pb), pose_identity(&p2), pose_identity(&pw),
+      pose_identity(&ph);
+  v3_set(pf.p, 1.0, 0.0, 0.0);
+  v3_set(pb.p, 0.3, 0.0, -0.4);
+  v3_set(p2.p, -1.0, 0.0, 0.0);
+  v3_set(pw.p, -1.0, 0.2, 0.0);
+  v3_set(ph.p, -0.7, 0.2, -0.1);
+  const int F = phys_add_body(w, 1.0, I, &pf, 0);
+  const int H2 = phys_add_body(w, 0.5, I, &ph, 0); /* hinged to W, declared before it */
+  const int G = phys_add_body(w, 0, I, &pg, 1), B = phys_add_body(w, 1.0, I, &pb, 0);
+  const int P2 = phys_add_body(w, 2.0, I, &p2, 0), W = phys_add_body(w, 0.3, I, &pw, 0);
+  const double pivot1[3] = {0, 0, 0}, axis1[3] = {0, 1, 0}, pivot2[3] = {-1.0, 0.2, 0.0}, axis2[3] = {0.2, 1, 0.1};
+  CHECK(phys_hinge(w, B, G, pivot1, axis1) == 0);
+  CHECK(phys_weld(w, W, P2) == 0);
+  CHECK(phys_hinge(w, H2, W, pivot2, axis2) == 0);
+  const int body[5] = {F, B, P2, W, H2};
+  const char *name[5] = {"free body", "pendulum", "free base", "welded link", "hinged link"};
+  Pose last[5];
+  for (int i = 0; i < 5; i++) phys_get_pose(w, body[i], &last[i]);
+  char err[256];
+  double worst_v[5] = {0}, worst_w[5] = {0}, top_v[5] = {0}, top_w[5] = {0};
+  int ok = 1;
+  for (int k = 0; k < 300 && ok; k++) {
+    const double push[3] = {0.0, 0.0, 3.0}, twist[3] = {0.0, 0.0, 0.0};
+    phys_set_external(w, P2, push, twist); /* the free base is lifted a little: not a free fall */
+    ok = phys_step(w, err, sizeof err) == 0;
+    for (int i = 0; i < 5; i++) {
+      Pose p;
+      double v[3], om[3], dp[3], th[3];
+      phys_get_pose(w, body[i], &p);
+      phys_get_velocity(w, body[i], v, om);
+      v3_sub(dp, p.p, last[i].p);
+      v3_scale(dp, dp, 1.0 / h);
+      so3_relative_rotvec(last[i].q, p.q, th); /* in the body's frame at k - 1 */
+      q_rotate(th, last[i].q, th);
+      v3_scale(th, th, 1.0 / h);
+      worst_v[i] = fmax(worst_v[i], v3_dist(v, dp)), top_v[i] = fmax(top_v[i], v3_norm(v));
+      worst_w[i] = fmax(worst_w[i], v3_dist(om, th)), top_w[i] = fmax(top_w[i], v3_norm(om));
+      last[i] = p;
+    }
+  }
+  CHECK(ok);
+  for (int i = 0; i < 5; i++) {
+    printf("velocity read-back, %-11s: |v - dp/h| %.3g of %.4g m/s, |omega - dtheta/h| %.3g of %.4g rad/s\n", name[i],
+           worst_v[i], top_v[i], worst_w[i], top_w[i]);
+    CHECK(top_v[i] > 0.05); /* every body moved */
+    CHECK(worst_v[i] < 2e-3 * top_v[i]);
+    CHECK(worst_w[i] < 2e-3 * fmax(top_w[i], 1e-3) + 1e-9);
+  }
+  CHECK(top_w[1] > 0.1 && top_w[4] > 0.1); /* the pendulum and the hinged link swing */
+  phys_destroy(w);
+}
+
 /* A torsion row of k = 100 N m/rad on a hinged link and 5 N m about the axis: 0.05 rad. */
 static void test_hinge_row(void) {
   PhysSettings s = {1e-3, {0, 0, 0}, 0};
@@ -393,5 +462,6 @@ int main(void) {
   test_weld_statics(1);
   test_hinge_pendulum();
   test_hinge_row();
+  test_velocity_readback();
   return check_report("test_physics");
 }
