@@ -26,8 +26,12 @@
  *     the correction max_j |dq_j| / w'_j (w'_j = L for a translation, 1 for a rotation: the
  *       largest move the next Newton step would make, relative to the model's size)
  *                                                           < test.settle.correction,
- * both reported per point; at most MAX_ITERATIONS steps. A point that does not converge is
- * put back where it started, for the caller to settle dynamically. */
+ * both reported per point; at most MAX_ITERATIONS steps. After a step the simplified correction
+ * at the new state (the last tangent's, which the step's test has just computed) is the
+ * correction measured: when it and the residual pass, the point is converged without a tangent
+ * of its own (one assembly and factorisation a point fewer); else the next step's correction,
+ * with a fresh tangent, is tested as before it. A point that does not converge is put back
+ * where it started, for the caller to settle dynamically. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -157,8 +161,17 @@ int sim_static_solve(const Model *m, SimData *d, const SimLoads *L, SimPoint *p,
       SimResidual trial;
       if (evaluate(m, d, L, &nload, &trial, err, errlen)) return -1;
       if (phys_static_resolve(d->world, d->res_r, bar)) break;
-      accepted = norm(d, bar) <= (1.0 - 0.5 * alpha) * n0 || (trial.force < tol_f && correction(d, bar, 1.0) < tol_x);
+      const int converged = trial.force < tol_f && correction(d, bar, 1.0) < tol_x;
+      accepted = norm(d, bar) <= (1.0 - 0.5 * alpha) * n0 || converged;
       if (accepted) res = trial;
+      if (converged) { /* measured by the simplified correction: no tangent needed here */
+        p->iterations = it + 1;
+        p->force_residual = res.force;
+        p->correction = correction(d, bar, 1.0);
+        finish(m, d);
+        p->settled = 1;
+        return 1;
+      }
     }
     if (!accepted) break; /* no step along dq reduces the residual */
     p->iterations = it + 1;
