@@ -1,6 +1,6 @@
 # ctbarig: headless multibody test rig for twist-beam rear axles.
 cmake_minimum_required(VERSION 3.18)
-project(ctbarig C CXX)
+project(ctbarig VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -54,7 +54,7 @@ pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
 file(GLOB CTBARIG_C_SOURCES CONFIGURE_DEPENDS
   src/spec/*.c src/model/*.c src/physics/*.c src/elements/*.c
   src/sim/*.c src/scenario/*.c src/channels/*.c src/output/*.c src/compare/*.c src/render/*.c src/util/*.c src/propfile/*.c
-  src/study/*.c)
+  src/study/*.c src/cli/*.c src/run/*.c)
 # The renderer (src/render/gl.c) is a module of its own, the one part linked with OSMesa (and
 # through it LLVM): src/render/gl_load.c loads it with dlopen for --frames only, so no other
 # run maps them. assimp is loaded the same way by src/model/mesh.c for rigs with meshes. Check
@@ -73,6 +73,15 @@ set_source_files_properties(src/physics/bullet.cc PROPERTIES
   COMPILE_OPTIONS "-Wno-unused-parameter;-Wno-deprecated-copy;$<$<CXX_COMPILER_ID:GNU>:-Wno-class-memaccess>")
 set_source_files_properties(src/render/gl_load.c PROPERTIES
   COMPILE_DEFINITIONS "CTBARIG_GL_MODULE=\"$<TARGET_FILE:ctbarig_gl>\"")
+# `ctbarig --version` (src/cli/version.c): the version above, the git revision at configure
+# time, the libraries' versions as built against.
+execute_process(COMMAND git describe --always --dirty --abbrev=12 WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+  OUTPUT_VARIABLE CTBARIG_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT CTBARIG_GIT_REVISION)
+  set(CTBARIG_GIT_REVISION "unknown")
+endif()
+set_source_files_properties(src/cli/version.c PROPERTIES COMPILE_DEFINITIONS
+  "CTBARIG_VERSION=\"${PROJECT_VERSION}\";CTBARIG_GIT_REVISION=\"${CTBARIG_GIT_REVISION}\";CTBARIG_BULLET_VERSION=\"${BULLET_VERSION}\";CTBARIG_OSMESA_VERSION=\"${OSMESA_VERSION}\";CTBARIG_GL_MODULE=\"$<TARGET_FILE:ctbarig_gl>\";CTBARIG_ASSIMP_SONAME=\"libassimp.so.${ASSIMP_SOVERSION}\"")
 set_source_files_properties(src/model/mesh.c PROPERTIES
   COMPILE_DEFINITIONS "CTBARIG_ASSIMP_SONAME=\"libassimp.so.${ASSIMP_SOVERSION}\"")
 target_link_libraries(ctbacore PUBLIC PkgConfig::BULLET PkgConfig::YAML PkgConfig::JANSSON PkgConfig::LAPACKE

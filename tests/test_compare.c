@@ -1,6 +1,9 @@
 /* test_compare.c: `ctbarig compare` and the rig's compare block, through the binary.
  *  - a reference identical to the result passes; the same shifted by 5 % fails at 3 %;
  *  - a reference from another tool (other names via --map, units in parentheses) compares;
+ *    files as other tools write them (';' and decimal commas, tabs, quoted headers, CRLF, kN,
+ *    m, N-mm, rad) are converted: the same curves pass, 5 % off fails; the unit factors
+ *    against hand values; a missing column names the closest;
  *  - bad tolerances and maps, a tolerance for a missing channel, a unit mismatch and x
  *    ranges that do not overlap are clear errors (exit 2), never a silent pass;
  *  - the reports (compare.json, junit.xml) and overlay plots are written; every plot is a PNG
@@ -12,8 +15,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <math.h>
+
 #include "check.h"
 #include "files.h"
+#include "util/units.h"
 
 static char tmp[128];
 
@@ -62,7 +68,7 @@ static void test_identical_and_shifted(void) {
   CHECK(out && strstr(out, "pass: 0 of 2 checks"));
   free(out);
   snprintf(args, sizeof args, "compare %s %s --x x --tol y=3%% --out %s/shift", res, shifted, tmp);
-  CHECK(ctbarig(args, &out) == 3);
+  CHECK(ctbarig(args, &out) == 4); /* outside the tolerance: its own exit code */
   CHECK(out && strstr(out, "y ") && strstr(out, "FAIL"));
   free(out);
   char path[400];
@@ -91,6 +97,90 @@ static void test_other_tool(void) {
   free(out);
 }
 
+/* The unit conversions against factors by hand. */
+static void test_units(void) {
+  static const struct {
+    const char *from, *to;
+    double scale; /* 0: must not convert */
+  } cases[] = {
+      {"kN", "N", 1e3},           {"N-mm", "N m", 1e-3},      {"N\xc2\xb7mm", "N m", 1e-3}, {"N*mm", "Nm", 1e-3},
+      {"Nmm", "N.m", 1e-3},       {"N mm", "kN m", 1e-6},     {"m", "mm", 1e3},             {"rad", "deg", 180 / M_PI},
+      {"\xc2\xb0", "rad", M_PI / 180}, {"N/mm", "N/m", 1e3}, {"kN/m", "N/mm", 1.0},       {"N m/deg", "N mm/rad", 1e3 * 180 / M_PI},
+      {"mm^2", "m2", 1e-6},       {"kg/mm^3", "kg/m\xc2\xb3", 1e9}, {"MPa", "N/mm^2", 1.0}, {"mm/kN", "m/N", 1e-6},
+      {"deg/kN", "deg/N", 1e-3},  {"-", "", 1.0},             {"N", "mm", 0},               {"deg", "-", 0},
+      {"N m", "N", 0},            {"furlong", "m", 0},        {"N/", "N", 0},
+  };
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    double k = -1;
+    const int rc = unit_conversion(cases[i].from, cases[i].to, &k);
+    const int ok = cases[i].scale == 0 ? rc != 0 : rc == 0 && fabs(k / cases[i].scale - 1) < 1e-12;
+    if (!ok) fprintf(stderr, "unit %s -> %s: rc %d, %.17g (want %.17g)\n", cases[i].from, cases[i].to, rc, k, cases[i].scale);
+    CHECK(ok);
+  }
+}
+
+/* Files as other tools write them: ';' with decimal commas and quoted headers in other units
+ * (m, kN, N-mm), tab-delimited in rad, CRLF; the same curves pass, the same 5 % off fail (so
+ * the values were converted, not the names only). */
+static void test_foreign_files(void) {
+  char res[300], args[1400], path[400], *out = NULL;
+  snprintf(res, sizeof res, "%s/res3.csv", tmp);
+  write_file(res, "travel [mm],force [N],torque [N m],toe [deg]\n-20,-400,-30,-0.5\n0,0,0,0\n20,410,31,0.52\n40,800,60,1.1\n");
+  for (int off = 0; off <= 1; off++) {
+    const double f = off ? 1.05 : 1.0;
+    char text[1200];
+    snprintf(path, sizeof path, "%s/semicolon%d.csv", tmp, off);
+    snprintf(text, sizeof text,
+             "# exported by a K&C machine\r\n\"Travel [m]\";\"Pad \"\"force\"\" (kN)\";\"Torque [N-mm]\"\r\n"
+             "-0,02;%.6g;%.6g\r\n0;0;0\r\n0,02;%s;%.6g\r\n0,04;%.6g;%.6g\r\n",
+             -0.4 * f, -30000 * f, off ? "0,4305" : "0,41", 31000 * f, 0.8 * f, 60000 * f);
+    for (char *p = text; *p; p++) /* decimal commas in the numbers */
+      if (*p == '.' && p[-1] >= '0' && p[-1] <= '9') *p = ',';
+    write_file(path, text);
+    snprintf(args, sizeof args,
+             "compare %s %s --x travel --map Travel=travel --map 'Pad \"force\"'=force --map Torque=torque "
+             "--tol force=1%% --tol torque=1%% --out %s/semi%d", res, path, tmp, off);
+    const int rc = ctbarig(args, &out);
+    if (rc != (off ? 4 : 0)) fprintf(stderr, "semicolon file %d: exit %d: %s\n", off, rc, out ? out : "");
+    CHECK(rc == (off ? 4 : 0));
+    CHECK(out && strstr(out, "the reference in kN, converted") && strstr(out, "the reference in N-mm, converted"));
+    free(out);
+  }
+  snprintf(path, sizeof path, "%s/semi0/compare.json", tmp);
+  char *json = read_file(path);
+  CHECK(json && strstr(json, "\"reference_unit\": \"kN\"") && strstr(json, "\"status\": \"pass\""));
+  free(json);
+  /* tabs, the toe in rad: 0.52 deg = 0.00907571 rad; a reference in deg mislabelled rad fails */
+  snprintf(path, sizeof path, "%s/tabs.txt", tmp);
+  write_file(path, "travel (mm)\ttoe (rad)\n-20\t-0.00872665\n0\t0\n20\t0.00907571\n40\t0.01919862\n");
+  snprintf(args, sizeof args, "compare %s %s --x travel --tol toe=0.001 --out %s/tabs", res, path, tmp);
+  CHECK(ctbarig(args, &out) == 0);
+  free(out);
+  write_file(path, "travel (mm)\ttoe (rad)\n-20\t-0.5\n0\t0\n20\t0.52\n40\t1.1\n");
+  CHECK(ctbarig(args, &out) == 4);
+  free(out);
+  /* a missing column names the closest one */
+  snprintf(args, sizeof args, "compare %s %s --x travel --tol tow=0.001 --out %s/tabs", res, path, tmp);
+  CHECK(ctbarig(args, &out) == 2);
+  CHECK(out && strstr(out, "no channel 'tow' in the result (did you mean 'toe'?)"));
+  free(out);
+  snprintf(path, sizeof path, "%s/semicolon0.csv", tmp);
+  snprintf(args, sizeof args, "compare %s %s --x travel --tol force=1%%", res, path);
+  CHECK(ctbarig(args, &out) == 2);
+  CHECK(out && strstr(out, "the x channel 'travel' is not in the reference (did you mean 'Travel'?"));
+  CHECK(out && !strstr(out, "compare: compare:"));
+  free(out);
+  /* usage errors are 1: no --x, a misspelt option (with the closest) */
+  snprintf(args, sizeof args, "compare %s %s --tol force=1%%", res, path);
+  CHECK(ctbarig(args, &out) == 1);
+  CHECK(out && strstr(out, "ctbarig compare: needs the x channel") && !strstr(out, "compare: compare:"));
+  free(out);
+  snprintf(args, sizeof args, "compare %s %s --x travel --tl force=1%%", res, path);
+  CHECK(ctbarig(args, &out) == 1);
+  CHECK(out && strstr(out, "unknown option '--tl' (did you mean '--tol'?)"));
+  free(out);
+}
+
 static void expect_error(const char *args, const char *msg) {
   char *out = NULL;
   const int rc = ctbarig(args, &out);
@@ -115,8 +205,11 @@ static void test_errors(void) {
   expect_error(a, "no channel 'nosuch'");
   snprintf(a, sizeof a, "compare %s %s --x x --map FORCE", res, res);
   expect_error(a, "want REFERENCE_NAME=OUR_NAME");
+  write_file(unit, "x [mm],y [mm]\n0,0.001\n10,0.021\n");
   snprintf(a, sizeof a, "compare %s %s --x x --tol y=1%%", res, unit);
-  expect_error(a, "'y' is in N in the result but in kN in the reference");
+  expect_error(a, "'y' is in N in the result but in mm in the reference, which do not convert");
+  snprintf(a, sizeof a, "compare %s %s --x x", res, res);
+  CHECK(ctbarig(a, NULL) == 2); /* nothing to compare is bad input */
   snprintf(a, sizeof a, "compare %s %s --x x", res, res);
   expect_error(a, "nothing to compare");
   snprintf(a, sizeof a, "compare %s %s --x nox --tol y=1%%", res, res);
@@ -156,7 +249,7 @@ static void test_rig_block(void) {
     const int rc = ctbarig(a, &out);
     if (pass && !(rc == 0 && out && strstr(out, ": pass "))) fprintf(stderr, "rig with compare: %d %s\n", rc, out ? out : "");
     if (pass) CHECK(rc == 0 && out && strstr(out, ": pass "));
-    else CHECK(rc == 3 && out && strstr(out, ": fail "));
+    else CHECK(rc == 4 && out && strstr(out, ": fail "));
     free(out);
   }
   char path[400];
@@ -181,6 +274,8 @@ int main(void) {
   test_identical_and_shifted();
   test_other_tool();
   test_errors();
+  test_units();
+  test_foreign_files();
   test_rig_block();
   snprintf(cmd, sizeof cmd, "rm -rf %s", tmp);
   CHECK(system(cmd) == 0);

@@ -9,7 +9,9 @@
 #include <string.h>
 
 #include "util/file.h"
+#include "cli/cli.h"
 #include "util/number.h"
+#include "util/units.h"
 
 int cmp_parse_tol(const char *text, CmpTol *t, char *err, size_t errlen) {
   const char *eq = strchr(text, '=');
@@ -68,7 +70,7 @@ static int check_channel(const CmpTable *res, const CmpTable *ref, int xr, int x
                          CmpCheck *ck, char *err, size_t errlen) {
   CmpPoint *a = cmp_curve(res->col[xr].v, res->col[cr].v, res->nrow);
   if (!a) {
-    snprintf(err, errlen, "compare: out of memory");
+    snprintf(err, errlen, "out of memory");
     return -1;
   }
   const double lo = a[0].x, hi = a[res->nrow - 1].x;
@@ -101,7 +103,7 @@ static int check_channel(const CmpTable *res, const CmpTable *ref, int xr, int x
   }
   free(a);
   if (ck->points == 0) {
-    snprintf(err, errlen, "compare: the x ranges do not overlap: result %s from %g to %g, reference from %g to %g",
+    snprintf(err, errlen, "the x ranges do not overlap: result %s from %g to %g, reference from %g to %g",
              res->col[xr].name, lo, hi, rmin, rmax);
     return -1;
   }
@@ -142,7 +144,7 @@ static int check_kpis(const CmpOptions *o, CmpReport *r, char *err, size_t errle
   for (int i = 0; i < o->ntol; i++) wanted |= strcmp(o->tol[i].name, "*") != 0;
   if (!o->reference_summary) return 0;
   if (!o->result_summary) {
-    snprintf(err, errlen, "compare: a reference summary needs the result's summary.json (give a run directory)");
+    snprintf(err, errlen, "a reference summary needs the result's summary.json (give a run directory)");
     return -1;
   }
   if (!(res = kpis_of(o->result_summary, err, errlen)) || !(ref = kpis_of(o->reference_summary, err, errlen))) {
@@ -153,7 +155,7 @@ static int check_kpis(const CmpOptions *o, CmpReport *r, char *err, size_t errle
     const json_t *a = json_object_get(res, o->tol[i].name), *b = json_object_get(ref, o->tol[i].name);
     if (!a && !b) continue; /* a channel's tolerance */
     if (!json_is_number(a) || !json_is_number(b)) {
-      snprintf(err, errlen, "compare: KPI '%s' is not a number in both summaries", o->tol[i].name);
+      snprintf(err, errlen, "KPI '%s' is not a number in both summaries", o->tol[i].name);
       json_decref(res), json_decref(ref);
       return -1;
     }
@@ -175,6 +177,40 @@ static int check_kpis(const CmpOptions *o, CmpReport *r, char *err, size_t errle
   return 0;
 }
 
+/* ", did you mean 'x'?" with the closest column of t to name (by our names: a reference's
+ * through the map), or ", the reference's columns: a, b, ..." when none is close. */
+static void missing_hint(const CmpOptions *o, const CmpTable *t, int reference, const char *name, char *hint,
+                         size_t len) {
+  const char *names[CMP_MAX + 1];
+  int n = 0;
+  for (int c = 0; c < t->ncol && n < CMP_MAX; c++) names[n++] = reference ? mapped(o, t->col[c].name) : t->col[c].name;
+  names[n] = NULL;
+  const char *near = cli_nearest(name, names);
+  if (near) {
+    snprintf(hint, len, " (did you mean '%s'?%s)", near, reference ? " or give --map REFERENCE_NAME=OUR_NAME" : "");
+    return;
+  }
+  size_t k = (size_t)snprintf(hint, len, " (the %s's columns:", reference ? "reference" : "result");
+  for (int i = 0; i < n && k < len; i++) k += (size_t)snprintf(hint + k, len - k, "%s %s", i ? "," : "", names[i]);
+  if (k < len) snprintf(hint + k, len - k, ")");
+}
+
+/* Reference column f into the result's unit `to` (kN to N, m to mm, rad to deg, ...) when both
+ * name a unit and they differ: 0, or -1 with err when they measure different things. */
+static int convert(CmpTable *ref, int f, const char *to, const char *name, char *err, size_t errlen) {
+  CmpColumn *col = &ref->col[f];
+  if (!col->unit[0] || !to[0] || strcmp(col->unit, to) == 0) return 0;
+  double scale;
+  if (unit_conversion(col->unit, to, &scale)) {
+    snprintf(err, errlen, "'%s' is in %s in the result but in %s in the reference, which do not convert", name, to,
+             col->unit);
+    return -1;
+  }
+  for (size_t i = 0; i < ref->nrow; i++) col->v[i] *= scale;
+  snprintf(col->unit, sizeof col->unit, "%s", to);
+  return 0;
+}
+
 int cmp_run(const char *result_csv, const char *reference_csv, const CmpOptions *o, CmpReport *r, char *err,
             size_t errlen) {
   memset(r, 0, sizeof *r);
@@ -187,13 +223,16 @@ int cmp_run(const char *result_csv, const char *reference_csv, const CmpOptions 
   int rc = -1;
   const int xr = o->x ? cmp_table_find(&res, o->x) : -1, xf = o->x ? cmp_reference_column(o, &ref, o->x) : -1;
   if (!o->x) {
-    snprintf(err, errlen, "compare: give the x channel (--x NAME)");
+    snprintf(err, errlen, "give the x channel (--x NAME)");
     goto done;
   }
   if (xr < 0 || xf < 0) {
-    snprintf(err, errlen, "compare: the x channel '%s' is not in the %s", o->x, xr < 0 ? "result" : "reference");
+    char hint[600];
+    missing_hint(o, xr < 0 ? &res : &ref, xr < 0 ? 0 : 1, o->x, hint, sizeof hint);
+    snprintf(err, errlen, "the x channel '%s' is not in the %s%s", o->x, xr < 0 ? "result" : "reference", hint);
     goto done;
   }
+  if (convert(&ref, xf, res.col[xr].unit, o->x, err, errlen)) goto done;
   snprintf(r->x_name, sizeof r->x_name, "%s", o->x);
   snprintf(r->x_unit, sizeof r->x_unit, "%s", res.col[xr].unit);
   for (int i = 0; i < o->ntol; i++) { /* every named tolerance must find its channel or KPI */
@@ -206,8 +245,11 @@ int cmp_run(const char *result_csv, const char *reference_csv, const CmpOptions 
       json_decref(a);
     }
     if (!kpi) {
-      snprintf(err, errlen, "compare: --tol %s: no channel '%s' in both the result and the reference%s", n, n,
-               o->reference_summary ? " and no such KPI" : "");
+      char hint[600];
+      const int in_res = cmp_table_find(&res, n) >= 0;
+      missing_hint(o, in_res ? &ref : &res, in_res, n, hint, sizeof hint);
+      snprintf(err, errlen, "--tol %s: no channel '%s' in the %s%s%s", n, n, in_res ? "reference" : "result",
+               o->reference_summary ? " and no such KPI" : "", hint);
       goto done;
     }
   }
@@ -217,14 +259,11 @@ int cmp_run(const char *result_csv, const char *reference_csv, const CmpOptions 
     int explicit_ = 0;
     const CmpTol *tol = f >= 0 ? tol_for(o, res.col[c].name, &explicit_) : NULL;
     if (!tol) continue;
-    if (ref.col[f].unit[0] && res.col[c].unit[0] && strcmp(ref.col[f].unit, res.col[c].unit) != 0) {
-      snprintf(err, errlen, "compare: '%s' is in %s in the result but in %s in the reference", res.col[c].name,
-               res.col[c].unit, ref.col[f].unit);
-      goto done;
-    }
     if (r->n >= CMP_MAX) break;
     CmpCheck *ck = &r->check[r->n];
     memset(ck, 0, sizeof *ck);
+    snprintf(ck->reference_unit, sizeof ck->reference_unit, "%s", ref.col[f].unit);
+    if (convert(&ref, f, res.col[c].unit, res.col[c].name, err, errlen)) goto done;
     snprintf(ck->name, sizeof ck->name, "%s", res.col[c].name);
     snprintf(ck->unit, sizeof ck->unit, "%s", res.col[c].unit);
     if (check_channel(&res, &ref, xr, xf, c, f, tol, ck, err, errlen)) goto done;
@@ -233,7 +272,7 @@ int cmp_run(const char *result_csv, const char *reference_csv, const CmpOptions 
   }
   if (check_kpis(o, r, err, errlen)) goto done;
   if (r->n == 0) {
-    snprintf(err, errlen, "compare: nothing to compare: no channel of the reference has a tolerance (--tol NAME=..., or --tol '*=1%%')");
+    snprintf(err, errlen, "nothing to compare: no channel of the reference has a tolerance (--tol NAME=..., or --tol '*=1%%')");
     goto done;
   }
   rc = 0;

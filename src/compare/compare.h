@@ -7,7 +7,9 @@
  * interpolated linearly at every reference point inside the overlap of the two x ranges. A channel's error is result - reference;
  * its limit is absolute (in the channel's unit) or relative: a fraction of the reference's
  * peak |y| over the overlap. KPIs are compared against a reference summary.json the same
- * way. A channel or KPI is checked only if it has a tolerance ("*" sets one for every
+ * way. A reference column whose unit differs from ours but measures the same (kN and N, m and
+ * mm, rad and deg, N-mm and N m: util/units.h) is converted to ours. A channel or KPI is
+ * checked only if it has a tolerance ("*" sets one for every
  * matched channel); naming one that is not in both is an error, not a pass. */
 #ifndef CTBARIG_COMPARE_COMPARE_H
 #define CTBARIG_COMPARE_COMPARE_H
@@ -40,6 +42,7 @@ typedef struct {
 typedef struct {
   char name[CMP_NAME];
   char unit[24];
+  char reference_unit[24]; /* the reference's unit before it was converted to `unit` ("" none) */
   int is_kpi;
   double limit;          /* absolute, in the unit */
   double max_err;        /* max |result - reference| */

@@ -25,6 +25,8 @@ static int write_json(const char *path, const char *result, const char *referenc
     json_object_set_new(j, "name", json_string(c->name));
     json_object_set_new(j, "kind", json_string(c->is_kpi ? "kpi" : "channel"));
     json_object_set_new(j, "unit", json_string(c->unit));
+    if (c->reference_unit[0] && strcmp(c->reference_unit, c->unit) != 0)
+      json_object_set_new(j, "reference_unit", json_string(c->reference_unit)); /* converted from */
     json_object_set_new(j, "pass", json_boolean(c->pass));
     json_object_set_new(j, "max_error", num(c->max_err));
     json_object_set_new(j, "limit", num(c->limit));

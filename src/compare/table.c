@@ -42,6 +42,61 @@ static int fail(char *err, size_t errlen, const char *path, int line, int col, c
   return -1;
 }
 
+/* The delimiter of a table from its header line: the most frequent of ',', ';' and tab outside
+ * quotes (',' on a tie or when there is none: one column). */
+static char detect_delimiter(const char *line) {
+  int comma = 0, semi = 0, tab = 0, quoted = 0;
+  for (const char *p = line; *p; p++) {
+    if (*p == '"') quoted = !quoted;
+    else if (!quoted) comma += *p == ',', semi += *p == ';', tab += *p == '\t';
+  }
+  if (semi > comma && semi >= tab) return ';';
+  if (tab > comma && tab > semi) return '\t';
+  return ',';
+}
+
+/* Splits line (in place) at delim into at most max cells, unquoting "..." cells ("" is a quote
+ * inside one); at[c] is the 0-based column where cell c starts in the line. The number of
+ * cells, or -1 (an unclosed quote, at[0] where it opened). */
+static int split_cells(char *line, char delim, char **cell, int *at, int max) {
+  int n = 0;
+  char *p = line;
+  for (;;) {
+    while (*p == ' ' || (*p == '\t' && delim != '\t')) p++;
+    at[n] = (int)(p - line);
+    if (n == max) return n + 1; /* more than max: the caller says so */
+    if (*p == '"') {
+      char *w = p, *r = p + 1;
+      cell[n] = w;
+      for (;; r++) {
+        if (!*r) {
+          at[0] = at[n];
+          return -1;
+        }
+        if (*r == '"' && r[1] == '"') *w++ = '"', r++;
+        else if (*r == '"') break;
+        else *w++ = *r;
+      }
+      *w = '\0';
+      p = r + 1;
+      while (*p && *p != delim) p++; /* what follows a closing quote up to the delimiter: ignored if blank */
+    } else {
+      cell[n] = p;
+      while (*p && *p != delim) p++;
+    }
+    n++;
+    if (!*p) return n;
+    *p++ = '\0';
+  }
+}
+
+/* A value cell: trimmed; with ';' or tab delimiters a decimal comma (1,5) is a decimal point. */
+static int value_of(char *cell, char delim, double *v) {
+  char *s = trim(cell);
+  if (delim != ',' && strchr(s, ',') && !strchr(s, '.')) *strchr(s, ',') = '.';
+  return number_parse(s, v) == 0 && isfinite(*v) ? 0 : -1;
+}
+
 int cmp_table_read(const char *path, CmpTable *t, char *err, size_t errlen) {
   memset(t, 0, sizeof *t);
   char *text, why[128];
@@ -51,7 +106,9 @@ int cmp_table_read(const char *path, CmpTable *t, char *err, size_t errlen) {
     return -1;
   }
   size_t rows_cap = 0;
-  int lineno = 0, rc = 0;
+  int lineno = 0, rc = 0, max = 0;
+  char delim = ',', **cell = NULL;
+  int *at = NULL;
   for (char *line = text, *next; rc == 0 && line < text + len; line = next) {
     char *nl = memchr(line, '\n', (size_t)(text + len - line));
     next = nl ? nl + 1 : text + len;
@@ -61,31 +118,33 @@ int cmp_table_read(const char *path, CmpTable *t, char *err, size_t errlen) {
       rc = fail(err, errlen, path, lineno, (int)strlen(line) + 1, "a NUL byte: not a text table");
       break;
     }
-    char *s = trim(line);
-    if (!*s || *s == '#') continue;
+    if (nl && nl > line && nl[-1] == '\r') nl[-1] = '\0'; /* CRLF */
+    const size_t lead = strspn(line, " \t");
+    char *s = line + lead;
+    if (!*trim(s) || *s == '#') continue;
     if (t->ncol == 0) { /* the header */
-      int n = 1;
-      for (char *p = s; *p; p++) n += *p == ',';
-      t->col = calloc((size_t)n, sizeof *t->col);
-      if (!t->col) { rc = fail(err, errlen, path, lineno, 1, "out of memory"); break; }
-      char *cell = s;
+      delim = detect_delimiter(s);
+      max = 1;
+      for (char *p = s; *p; p++) max += *p == delim;
+      t->col = calloc((size_t)max, sizeof *t->col);
+      cell = calloc((size_t)max + 1, sizeof *cell);
+      at = calloc((size_t)max + 1, sizeof *at);
+      if (!t->col || !cell || !at) { rc = fail(err, errlen, path, lineno, 1, "out of memory"); break; }
+      const int n = split_cells(s, delim, cell, at, max);
+      if (n < 0) { rc = fail(err, errlen, path, lineno, at[0] + 1, "a quote that is not closed"); break; }
       for (int c = 0; c < n; c++) {
-        char *comma = strchr(cell, ',');
-        if (comma) *comma = '\0';
-        if (header_cell(cell, &t->col[c])) {
-          rc = fail(err, errlen, path, lineno, (int)(cell - s) + 1, "bad column name: want 'name', 'name [unit]' or 'name (unit)'");
+        if (header_cell(cell[c], &t->col[c])) {
+          rc = fail(err, errlen, path, lineno, at[c] + 1, "bad column name: want 'name', 'name [unit]' or 'name (unit)'");
           break;
         }
         for (int k = 0; k < c; k++)
           if (strcmp(t->col[k].name, t->col[c].name) == 0) {
-            rc = fail(err, errlen, path, lineno, (int)(cell - s) + 1, "a column of this name exists already");
+            rc = fail(err, errlen, path, lineno, at[c] + 1, "a column of this name exists already");
             break;
           }
         if (rc) break;
         t->ncol = c + 1;
-        cell = comma ? comma + 1 : cell + strlen(cell);
       }
-      if (rc) break;
       continue;
     }
     if (t->nrow == rows_cap) {
@@ -97,34 +156,34 @@ int cmp_table_read(const char *path, CmpTable *t, char *err, size_t errlen) {
       }
       if (rc) break;
     }
-    char *p = s;
-    for (int c = 0; c < t->ncol; c++) {
+    const int linelen = (int)strlen(s);
+    const int n = split_cells(s, delim, cell, at, t->ncol);
+    if (n < 0) { rc = fail(err, errlen, path, lineno, (int)lead + at[0] + 1, "a quote that is not closed"); break; }
+    for (int c = 0; c < n && c < t->ncol; c++) {
       double v;
-      while (isspace((unsigned char)*p)) p++;
-      const size_t n = number_scan(p, &v);
-      char *end = p + n;
-      if (n == 0 || !isfinite(v)) {
-        rc = fail(err, errlen, path, lineno, (int)(p - s) + 1, "expected a finite decimal number");
-        break;
-      }
-      while (isspace((unsigned char)*end)) end++;
-      if (c + 1 < t->ncol && *end != ',') {
-        char msg[96];
-        snprintf(msg, sizeof msg, "row has %d values, the header %d columns", c + 1, t->ncol);
-        rc = fail(err, errlen, path, lineno, (int)(end - s) + 1, msg);
-        break;
-      }
-      if (c + 1 == t->ncol && *end) {
-        rc = fail(err, errlen, path, lineno, (int)(end - s) + 1, "more values than the header has columns");
+      if (value_of(cell[c], delim, &v)) {
+        const int col = (int)lead + at[c] + (int)strspn(cell[c], " \t") + 1;
+        rc = fail(err, errlen, path, lineno, col, "expected a finite decimal number");
         break;
       }
       t->col[c].v[t->nrow] = v;
-      p = end + 1;
     }
     if (rc) break;
+    if (n < t->ncol) {
+      char msg[96];
+      snprintf(msg, sizeof msg, "row has %d values, the header %d columns", n, t->ncol);
+      rc = fail(err, errlen, path, lineno, (int)lead + linelen + 1, msg);
+      break;
+    }
+    if (n > t->ncol) {
+      rc = fail(err, errlen, path, lineno, (int)lead + at[t->ncol] + 1, "more values than the header has columns");
+      break;
+    }
     t->nrow++;
   }
   free(text);
+  free(cell);
+  free(at);
   if (!rc && t->ncol == 0) rc = fail(err, errlen, path, 1, 1, "no header line");
   if (!rc && t->nrow == 0) rc = fail(err, errlen, path, lineno, 1, "no rows of numbers");
   if (rc) cmp_table_free(t);

@@ -1,9 +1,11 @@
 /* table.h (compare): a CSV table as other tools write it, for comparisons.
  *
- * The first non-comment line is the header: comma-separated names, each optionally followed
- * by its unit in brackets ("roll_torque [N m]", ctbarig's own form) or parentheses; lines
- * starting with '#' are comments; every other line is one row of numbers. A bad line is an
- * error "FILE:LINE:COL: ...". */
+ * The first non-comment line is the header: names, each optionally followed by its unit in
+ * brackets ("roll_torque [N m]", ctbarig's own form) or parentheses, separated by ',', ';' or
+ * tabs (the delimiter is the most frequent of the three in the header); a cell may be quoted
+ * ("name [unit]", with "" for a quote). Lines starting with '#' are comments; every other line
+ * is one row of numbers (with ';' or tabs a decimal comma is taken: 1,5). CRLF line ends are
+ * taken. A bad line is an error "FILE:LINE:COL: ...". */
 #ifndef CTBARIG_COMPARE_TABLE_H
 #define CTBARIG_COMPARE_TABLE_H
 

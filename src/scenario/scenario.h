@@ -25,8 +25,21 @@ typedef struct {
   double compliance[12][12]; /* see scenario_wheel_compliance */
 } ScenarioResult;
 
-/* Called about every `progress_period` seconds of wall time with the fraction done. */
-typedef void (*ScenarioProgress)(void *user, double t, double t_end, const char *what);
+/* Where a run is, for its progress line. */
+typedef struct {
+  const char *what;   /* "settling", "moving", "running" */
+  int point, points;  /* a quasi-static test: the point being solved (1-based; 0: the design
+                       * position) of `points`; points 0: the test has no points */
+  const char *input;  /* the test's input ("travel", "load factor"), or NULL */
+  double value;       /* its value now, in `unit` */
+  const char *unit;   /* "mm", "" */
+  double t, t_end;    /* s simulated: in the dynamic cycle (t_end its length), or since the start of
+                       * a dynamic settling (t_end the most it may take) */
+  double residual, residual_limit; /* the equilibrium residual now and settle.force (limit 0: none) */
+} ScenarioProgressInfo;
+
+/* Called about every half second of wall time with where the run is. */
+typedef void (*ScenarioProgress)(void *user, const ScenarioProgressInfo *p);
 
 /* Called after every recorded row of channels (the last row of ch), with the state it was
  * recorded from (e.g. to render a frame); non-zero stops the run with its message in err. */

@@ -192,7 +192,9 @@ static int settle_dynamic(Rig *g, ScenarioResult *result, char *err, size_t errl
     }
     const double now = wall_clock();
     if (g->hooks && g->hooks->progress && now - g->last_report > 0.5) {
-      g->hooks->progress(g->hooks->user, d->t, t->max_time, "settling");
+      const ScenarioProgressInfo info = {"settling", 0, 0, "load factor", s, "", d->t, t->max_time, g->eq.force,
+                                         t->settle_force};
+      g->hooks->progress(g->hooks->user, &info);
       g->last_report = now;
     }
   }

@@ -164,6 +164,8 @@ typedef struct {
   SimData *d;
   const ScenarioHooks *hooks;
   double start, last_report, t_end;
+  int point;           /* the quasi-static point being solved (1-based), 0: the design position */
+  double t0;           /* s: the start of the dynamic cycle (-1 before it) */
   double speed, turning;
   SimResidual res;     /* the equilibrium residual at the end of the last hold */
 } Run;
@@ -175,7 +177,11 @@ static int step(Run *r, double u, const char *what, char *err, size_t errlen) {
   r->speed = sim_max_speed(r->m, r->d, &r->turning);
   const double now = wall_clock();
   if (r->hooks && r->hooks->progress && now - r->last_report > 0.5) {
-    r->hooks->progress(r->hooks->user, r->d->t, r->t_end, what);
+    const int cycle = r->t0 >= 0.0;
+    const ScenarioProgressInfo info = {what, r->point, r->m->test.dynamic ? 0 : r->m->test.points, "travel", 1e3 * u, "mm",
+                                       cycle ? r->d->t - r->t0 : r->d->t, cycle ? r->m->test.period : r->t_end,
+                                       r->res.force, 0.0};
+    r->hooks->progress(r->hooks->user, &info);
     r->last_report = now;
   }
   return 0;
@@ -266,6 +272,7 @@ static int quasi_static(Run *r, const WheelChannels *lay, Channels *ch, Scenario
     return -1;
   for (int k = 0; k < t->points && res->settled; k++) {
     const double s = (double)k / (t->points - 1), u = model_test_input(t, s);
+    r->point = k + 1;
     ok = equilibrium(r, u_prev, u, move_steps, &held, err, errlen);
     if (ok < 0) return -1;
     const SimPoint *p = &r->d->point[r->d->npoint - 1];
@@ -294,6 +301,7 @@ static int dynamic(Run *r, const WheelChannels *lay, Channels *ch, ScenarioResul
   if (compliance(r, res, err, errlen)) return -1;
   res->has_compliance = 1;
   const double t0 = r->d->t;
+  r->t0 = t0;
   const long steps = (long)floor(t->period / t->step + 0.5);
   for (long j = 1; j <= steps; j++) {
     const double u = model_test_input(t, (double)j / steps);
@@ -316,7 +324,7 @@ int scenario_wheel_travel(const Model *m, SimData *d, const ScenarioHooks *hooks
     snprintf(err, errlen, "wheel_travel: more than %d channels", CHANNELS_MAX);
     return -1;
   }
-  Run r = {m, d, hooks, wall_clock(), 0.0, 0.0, 0.0, 0.0, {1.0, 0.0, 0.0, -1}};
+  Run r = {m, d, hooks, wall_clock(), 0.0, 0.0, 0, -1.0, 0.0, 0.0, {1.0, 0.0, 0.0, -1}};
   r.last_report = r.start;
   r.t_end = t->dynamic ? t->period + t->settle_time : t->period + t->points * t->settle_time;
   const int rc = t->dynamic ? dynamic(&r, &lay, ch, result, err, errlen) : quasi_static(&r, &lay, ch, result, err, errlen);
