@@ -5,12 +5,14 @@
  *  - a good run writes channels.csv, summary.json and run.log, and the same rig gives the
  *    same bytes twice;
  *  - --help documents the commands. */
+#include <math.h>
 #include <stdlib.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include "check.h"
 #include "files.h"
+#include "run/run.h"
 
 #define RIG CTBARIG_SOURCE_DIR "/rigs/cantilever_table1.yaml"
 
@@ -212,6 +214,66 @@ static void test_run_outputs(void) {
   CHECK_STR_CONTAINS(sum1, "\"status\": \"failed\"");
   CHECK_STR_CONTAINS(sum1, "diverged");
   free(sum1);
+  /* the rig has a compare block it did not get to: a failing JUnit case all the same */
+  snprintf(path, sizeof path, "%s/run4/compare/junit.xml", tmpdir);
+  sum1 = read_file(path);
+  CHECK_STR_CONTAINS(sum1, "tests=\"1\" failures=\"1\"");
+  CHECK_STR_CONTAINS(sum1, "<failure message=\"failed: the simulation diverged");
+  free(sum1);
+}
+
+/* A K&C run that does not settle: not_settled (not failed, whatever it could not plot), the
+ * point that failed with its input (the sine's value there, by hand) and its residual (above
+ * settle.force), exit 3, a failing JUnit case; its progress lines count points, not time. */
+static void test_not_settled(void) {
+  char args[800], path[400], *out = NULL, *err = NULL;
+  snprintf(args, sizeof args,
+           "run " CTBARIG_SOURCE_DIR "/rigs/ctba_opposite_wheel_travel.yaml --out %s/ns --set test.solver=dynamic "
+           "--set test.settle.max_time=0.3", tmpdir);
+  CHECK(ctbarig(args, &out, &err) == 3);
+  snprintf(path, sizeof path, "%s/ns/summary.json", tmpdir);
+  char *sum = read_file(path);
+  CHECK_STR_CONTAINS(sum, "\"status\": \"not_settled\"");
+  const char *msg = sum ? strstr(sum, "\"message\": \"point ") : NULL;
+  int k = 0, n = 0;
+  double travel = 0, residual = 0, limit = 0;
+  const int got = msg ? sscanf(msg, "\"message\": \"point %d of %d (travel %lf mm) did not settle within "
+                                    "test.settle.max_time: equilibrium residual %lf (settle.force %lf)",
+                               &k, &n, &travel, &residual, &limit) : 0;
+  if (got != 5) fprintf(stderr, "not settled: %s\n", sum ? sum : "(no summary)");
+  CHECK(got == 5 && n == 41 && k >= 1);
+  /* point k of 41 of the 50 mm sine over one period: u = 50 sin(2 pi (k - 1) / 40) */
+  CHECK(got == 5 && fabs(travel - 50 * sin(2 * M_PI * (k - 1) / 40.0)) < 0.01);
+  CHECK(got == 5 && limit == 1e-6 && residual > limit);
+  CHECK_STR_CONTAINS(err, "ctbarig: not settled: point ");
+  CHECK(err && !strstr(err, "of at most") && !strstr(err, "plots:"));
+  /* a progress line (if the run was slow enough to get one): points done and the input */
+  const char *line = err ? strstr(err, "ctbarig: point ") : NULL;
+  int pk = 0, pn = 0;
+  double pu = 0;
+  if (line) CHECK(sscanf(line, "ctbarig: point %d/%d, travel %lf mm", &pk, &pn, &pu) == 3 && pn == 41 && pk <= k);
+  free(sum);
+  snprintf(path, sizeof path, "%s/ns/compare/junit.xml", tmpdir);
+  sum = read_file(path);
+  CHECK_STR_CONTAINS(sum, "failures=\"1\"");
+  CHECK_STR_CONTAINS(sum, "<failure message=\"not_settled: point ");
+  free(sum);
+  free(out), free(err);
+  /* the progress text by hand */
+  char text[256];
+  const ScenarioProgressInfo point = {"settling", 17, 41, "travel", 23.4, "mm", 3.2, 83, 0, 0};
+  run_progress_text(&point, text, sizeof text);
+  CHECK_STR_CONTAINS(text, "point 17/41, travel +23.4 mm, settling");
+  CHECK(!strstr(text, "t ="));
+  const ScenarioProgressInfo design = {"settling", 0, 41, "travel", 0, "mm", 0.2, 83, 0, 0};
+  run_progress_text(&design, text, sizeof text);
+  CHECK_STR_CONTAINS(text, "design position, travel +0 mm, settling");
+  const ScenarioProgressInfo cycle = {"running", 0, 0, "travel", -12.5, "mm", 0.25, 1, 0, 0};
+  run_progress_text(&cycle, text, sizeof text);
+  CHECK_STR_CONTAINS(text, "travel -12.5 mm, running, t = 0.250 s of 1 s");
+  const ScenarioProgressInfo load = {"settling", 0, 0, "load factor", 1, "", 2.3, 83, 3.1e-4, 1e-6};
+  run_progress_text(&load, text, sizeof text);
+  CHECK_STR_CONTAINS(text, "load factor +1, settling, t = 2.300 s of at most 83 s, residual 3.10e-04 (settle.force 1e-06)");
 }
 
 /* What the review found: each used to crash, run on, or point nowhere. */
@@ -288,6 +350,58 @@ static void test_help(void) {
   CHECK(ctbarig("frobnicate x.yaml", NULL, NULL) == 1);
   CHECK(ctbarig("run", NULL, NULL) == 1);
   CHECK(ctbarig("run " RIG " --bogus", NULL, NULL) == 1);
+  /* every command documents its own options, and only its own */
+  static const struct {
+    const char *command, *has, *hasnt;
+  } helps[] = {
+      {"export-ccx", "--mesh-size MM", "--frames"}, {"section", "usage: ctbarig section RIG.yaml", "--frames"},
+      {"check", "usage: ctbarig check RIG.yaml", "--mesh-size"}, {"run", "--frames", "--mesh-size"},
+      {"compare", "--tol NAME=3%", "--frames"}, {"study", "--jobs N", "--mesh-size MM     element"},
+  };
+  for (size_t i = 0; i < sizeof helps / sizeof helps[0]; i++) {
+    char args[64];
+    snprintf(args, sizeof args, "%s --help", helps[i].command);
+    CHECK(ctbarig(args, &out, NULL) == 0);
+    CHECK_STR_CONTAINS(out, helps[i].has);
+    if (out && strstr(out, helps[i].hasnt)) fprintf(stderr, "%s --help names %s\n", helps[i].command, helps[i].hasnt);
+    CHECK(out && !strstr(out, helps[i].hasnt));
+    free(out);
+  }
+  /* did you mean, for options and commands; an option of another command says whose it is */
+  char *err = NULL;
+  CHECK(ctbarig("run " RIG " --ot x", NULL, &err) == 1);
+  CHECK_STR_CONTAINS(err, "ctbarig run: unknown option '--ot' (did you mean '--out'?)");
+  free(err);
+  CHECK(ctbarig("export-ccx " RIG " d --mesh-sise 5", NULL, &err) == 1);
+  CHECK_STR_CONTAINS(err, "(did you mean '--mesh-size'?)");
+  free(err);
+  CHECK(ctbarig("check " RIG " --frames", NULL, &err) == 1);
+  CHECK_STR_CONTAINS(err, "--frames is an option of run");
+  free(err);
+  CHECK(ctbarig("rnu " RIG, NULL, &err) == 1);
+  CHECK_STR_CONTAINS(err, "unknown command 'rnu' (did you mean 'run'?)");
+  free(err);
+  CHECK(ctbarig("run " RIG " --out", NULL, &err) == 1);
+  CHECK_STR_CONTAINS(err, "--out needs a value");
+  free(err);
+  /* --version: ours, and the libraries' as pkg-config gives them */
+  CHECK(ctbarig("--version", &out, NULL) == 0);
+  CHECK_STR_CONTAINS(out, "ctbarig 0.");
+  CHECK_STR_CONTAINS(out, "(git ");
+  static const char *const libs[][2] = {{"bullet-float64", "Bullet "}, {"plplot", "PLplot "}, {"assimp", "assimp "},
+                                        {"osmesa", "OSMesa "}};
+  for (int i = 0; i < 4; i++) {
+    char cmd[128], want[96] = "";
+    snprintf(cmd, sizeof cmd, "pkg-config --modversion %s", libs[i][0]);
+    FILE *p = popen(cmd, "r");
+    char v[64] = "";
+    if (p && fgets(v, sizeof v, p)) v[strcspn(v, "\n")] = '\0';
+    if (p) pclose(p);
+    snprintf(want, sizeof want, "%s%s", libs[i][1], v);
+    CHECK(v[0] != '\0');
+    CHECK_STR_CONTAINS(out, want);
+  }
+  free(out);
 }
 
 int main(void) {
@@ -296,6 +410,7 @@ int main(void) {
   test_rejections();
   test_set_errors();
   test_run_outputs();
+  test_not_settled();
   test_help();
   test_review_fixes();
   char cmd[400];

@@ -7,8 +7,7 @@
 
 #include "run/run.h"
 
-/* "point 17/41, travel +23.4 mm, settling" and the like. */
-static void describe(const ScenarioProgressInfo *p, char *buf, size_t len) {
+void run_progress_text(const ScenarioProgressInfo *p, char *buf, size_t len) {
   size_t n = 0;
 #define ADD(...) (n += (size_t)snprintf(buf + n, n < len ? len - n : 0, __VA_ARGS__))
   if (p->points > 0 && p->point > 0) ADD("point %d/%d, ", p->point, p->points);
@@ -23,7 +22,7 @@ static void describe(const ScenarioProgressInfo *p, char *buf, size_t len) {
 void run_progress(void *user, const ScenarioProgressInfo *info) {
   RunProgress *p = user;
   char line[256];
-  describe(info, line, sizeof line);
+  run_progress_text(info, line, sizeof line);
   if (p->tty) {
     const int w = (int)strlen(line) + 9;
     fprintf(stderr, "\rctbarig: %s%*s", line, p->width > w ? p->width - w : 0, "");

@@ -45,6 +45,10 @@ typedef struct {
   long last_line;   /* s: when the last non-terminal line was printed */
 } RunProgress;
 void run_progress(void *user, const ScenarioProgressInfo *p);
+/* The line's text: "point 17/41, travel +23.4 mm, settling", "design position, travel +0 mm,
+ * settling", "travel +12.5 mm, running, t = 0.250 s of 1 s", "load factor +1, settling, t =
+ * 2.300 s of at most 83 s, residual 3.10e-04 (settle.force 1e-06)". */
+void run_progress_text(const ScenarioProgressInfo *p, char *buf, size_t len);
 void run_progress_clear(RunProgress *p);
 
 /* log.c: run.log's description of the model, and the tables that were extrapolated. */
