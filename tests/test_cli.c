@@ -200,6 +200,8 @@ static void test_run_outputs(void) {
   snprintf(path, sizeof path, "%s/run3/summary.json", tmpdir);
   sum1 = read_file(path);
   CHECK_STR_CONTAINS(sum1, "\"status\": \"not_settled\"");
+  CHECK_STR_CONTAINS(sum1, "\"message\": \"the static load (load factor 1) did not settle within test.max_time: "
+                           "equilibrium residual ");
   free(sum1);
   /* Explicit forces at a step far too large diverge: the run stops with status failed. */
   char *err = NULL;

@@ -58,6 +58,9 @@ static int unknown_option(const char *command, const char *arg, const struct opt
   names_of(longopts, names, 32);
   int prefixed = 0;
   for (int i = 0; names[i]; i++) prefixed += name[0] && strncmp(names[i], name, strlen(name)) == 0;
+  for (const struct option *o = longopts; o->name; o++)
+    if (!strcmp(o->name, name) && o->has_arg == no_argument && strchr(arg, '='))
+      return cli_usage_error(command, "--%s takes no value", name);
   if (prefixed > 1) return cli_usage_error(command, "option '%s' is ambiguous (it begins several options)", arg);
   for (size_t c = 0; c < sizeof OWNED / sizeof OWNED[0]; c++) {
     if (strcmp(OWNED[c].command, command) == 0) continue;
@@ -74,19 +77,32 @@ static int unknown_option(const char *command, const char *arg, const struct opt
 }
 
 int cli_getopt(int argc, char **argv, const struct option *longopts, int *rc) {
+  static int ended; /* getopt_long saw "--" (or the end): the rest are positional */
   *rc = 0;
   opterr = 0;
+  if (optind == 0) ended = 0;
+  if (ended) {
+    if (optind >= argc) return -1;
+    optarg = argv[optind++];
+    return 1;
+  }
   /* "-": positional arguments in order (as 1), whatever POSIXLY_CORRECT says; ":": a missing
    * value is ':' (not '?'); h: -h. */
   const int c = getopt_long(argc, argv, "-:h", longopts, NULL);
+  if (c == -1) {
+    ended = 1;
+    if (optind <= 0 || optind >= argc) return -1;
+    optarg = argv[optind++]; /* after "--": positional, whatever they look like */
+    return 1;
+  }
   const char *arg = optind - 1 < argc && optind > 0 ? argv[optind - 1] : "?";
   if (c == ':') {
     *rc = cli_usage_error(argv[0], "%s needs a value", arg);
     return -1;
   }
   if (c == '?') {
-    if (optopt && optopt != '?') *rc = cli_usage_error(argv[0], "unknown option '-%c'", optopt);
-    else *rc = unknown_option(argv[0], arg, longopts);
+    if (strncmp(arg, "--", 2) == 0) *rc = unknown_option(argv[0], arg, longopts);
+    else *rc = cli_usage_error(argv[0], "unknown option '-%c'", optopt > 0 && optopt < 128 ? optopt : '?');
     return -1;
   }
   return c;
