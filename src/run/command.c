@@ -76,6 +76,7 @@ int run_main(int argc, char **argv) {
   }
   if (rc == 0 && !r.rig) rc = cli_usage_error(argv[0], "needs a rig file");
   o.quiet = r.quiet;
+  o.sets = r.sets, o.nset = r.nset;
   Model *m = rc ? NULL : cli_load_model(&r);
   if (rc == 0) rc = m ? run_rig(&o, m) : EXIT_INPUT;
   model_free(m);

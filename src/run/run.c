@@ -145,11 +145,15 @@ static void compare_outputs(Run *r) {
     r->wrote = 0;
 }
 
-/* The writers that read the finished outputs (a report of the whole run, say) go here: after
- * the outputs and the comparison, before summary.json and the commit. */
-static void write_reports(Run *r) { (void)r; }
+/* The writers that read the finished run from its files (a report of the whole run, say) go
+ * here: after every output, the comparison and summary.json, before the commit. 1 written (or
+ * nothing to write), 0 with r->werr. */
+static int write_reports(Run *r) {
+  (void)r;
+  return 1;
+}
 
-/* run.log closed, summary.json written, DIR.partial renamed to DIR: 1, or 0. */
+/* run.log closed, summary.json written, the reports, DIR.partial renamed to DIR: 1, or 0. */
 static int commit(Run *r) {
   run_interrupt_log(-1);
   char lerr[1024];
@@ -165,6 +169,7 @@ static int commit(Run *r) {
                                                         r->wrote ? r->werr : lerr, sizeof r->werr) == 0;
   free(summary_path);
   r->wrote = r->wrote && summarised;
+  r->wrote = r->wrote && write_reports(r);
   const int committed = r->wrote && output_commit(&r->rd, r->werr, sizeof r->werr) == 0;
   run_interrupt_disarm();
   run_interrupt_block(0);
@@ -188,7 +193,6 @@ int run_rig(const RunOptions *o, const Model *m) {
   simulate(r);
   write_outputs(r);
   compare_outputs(r);
-  write_reports(r);
   const int committed = commit(r);
   sim_free(r->d);
   channels_free(&r->ch);

@@ -20,6 +20,8 @@
 
 typedef struct {
   const char *out;  /* --out DIR, or NULL: out/RIG */
+  const char **sets; /* the --set overrides, in order (for the reports) */
+  int nset;
   int quiet;        /* no progress line, no warnings on stderr */
   int no_compare;   /* skip the rig's compare block */
   int frames;       /* render frames */
