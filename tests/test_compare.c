@@ -19,6 +19,7 @@
 
 #include "check.h"
 #include "files.h"
+#include "compare/table.h"
 #include "util/units.h"
 
 static char tmp[128];
@@ -181,6 +182,55 @@ static void test_foreign_files(void) {
   free(out);
 }
 
+/* The shipped reference of the K&C rig as another tool would write it (m, rad, N-mm, kN; ';',
+ * decimal commas, quoted headers, CRLF) against itself as ctbarig writes it: every column
+ * within 1e-9 of its unit; the same file with the roll torque's unit left at "N m" (its values
+ * in N mm) fails on that column alone. */
+static void test_shipped_reference(void) {
+  const char *orig = CTBARIG_SOURCE_DIR "/tests/reference/ctba_opposite_wheel_travel.csv";
+  CmpTable t;
+  char err[512], path[300], args[1200], *out = NULL;
+  CHECK(cmp_table_read(orig, &t, err, sizeof err) == 0);
+  if (t.ncol == 0) return;
+  for (int mislabel = 0; mislabel <= 1; mislabel++) {
+    snprintf(path, sizeof path, "%s/foreign%d.csv", tmp, mislabel);
+    FILE *f = fopen(path, "w");
+    double scale[64];
+    for (int c = 0; c < t.ncol && c < 64; c++) {
+      const char *u = t.col[c].unit, *to = u;
+      scale[c] = 1.0;
+      if (!strcmp(u, "mm")) to = "m", scale[c] = 1e-3;
+      else if (!strcmp(u, "deg")) to = "rad", scale[c] = M_PI / 180;
+      else if (!strcmp(u, "N m")) to = mislabel ? "N m" : "N-mm", scale[c] = 1e3;
+      else if (!strcmp(u, "N")) to = "kN", scale[c] = 1e-3;
+      fprintf(f, "%s\"%s [%s]\"", c ? ";" : "", t.col[c].name, to);
+    }
+    fputs("\r\n", f);
+    for (size_t i = 0; i < t.nrow; i++) {
+      for (int c = 0; c < t.ncol && c < 64; c++) {
+        char num[64];
+        snprintf(num, sizeof num, "%.17g", t.col[c].v[i] * scale[c]);
+        char *dot = strchr(num, '.');
+        if (dot) *dot = ',';
+        fprintf(f, "%s%s", c ? ";" : "", num);
+      }
+      fputs("\r\n", f);
+    }
+    fclose(f);
+    snprintf(args, sizeof args, "compare %s %s --x travel_input --tol '*=1e-9' --out %s/shipped%d", orig, path, tmp,
+             mislabel);
+    const int rc = ctbarig(args, &out);
+    char want[64];
+    snprintf(want, sizeof want, "%s: %d of %d checks outside", mislabel ? "FAIL" : "pass", mislabel, t.ncol - 1);
+    if (rc != (mislabel ? 4 : 0) || !out || !strstr(out, want)) fprintf(stderr, "shipped reference %d: %d %s\n", mislabel, rc, out ? out : "");
+    CHECK(rc == (mislabel ? 4 : 0));
+    CHECK(out && strstr(out, want));
+    CHECK(!mislabel || (out && strstr(out, "roll_torque") && strstr(strstr(out, "roll_torque"), "FAIL")));
+    free(out);
+  }
+  cmp_table_free(&t);
+}
+
 static void expect_error(const char *args, const char *msg) {
   char *out = NULL;
   const int rc = ctbarig(args, &out);
@@ -276,6 +326,7 @@ int main(void) {
   test_errors();
   test_units();
   test_foreign_files();
+  test_shipped_reference();
   test_rig_block();
   snprintf(cmd, sizeof cmd, "rm -rf %s", tmp);
   CHECK(system(cmd) == 0);
