@@ -310,6 +310,11 @@ static void test_rig_block(void) {
   char *svg = read_file(path);
   CHECK(svg && strstr(svg, "<svg") && strstr(svg, "viewBox=\"0 0 800 600\""));
   free(svg);
+  snprintf(path, sizeof path, "%s/run1/compare/compare.json", tmp);
+  char *cj = read_file(path), want[400];
+  snprintf(want, sizeof want, "\"result\": \"%s/run1/channels.csv\"", tmp); /* where it is, not DIR.partial */
+  CHECK(cj && strstr(cj, want) && !strstr(cj, ".partial"));
+  free(cj);
   snprintf(path, sizeof path, "%s/run0/summary.json", tmp);
   char *sum = read_file(path);
   CHECK(sum && strstr(sum, "\"status\": \"fail\"") && strstr(sum, "\"compare\""));

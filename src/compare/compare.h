@@ -37,6 +37,7 @@ typedef struct {
   const char *reference_summary;   /* the reference's summary.json, or NULL */
   const char *out_dir;             /* plots and reports; NULL: none written */
   const char *title;               /* plot titles, report name */
+  const char *result_name;         /* the result as compare.json names it (NULL: its path) */
 } CmpOptions;
 
 typedef struct {

@@ -104,7 +104,7 @@ int cmp_write_reports(const char *result_csv, const char *reference_csv, const C
                       char *err, size_t errlen) {
   char path[4096];
   snprintf(path, sizeof path, "%s/compare.json", o->out_dir);
-  if (write_json(path, result_csv, reference_csv, o, r, err, errlen)) return -1;
+  if (write_json(path, o->result_name ? o->result_name : result_csv, reference_csv, o, r, err, errlen)) return -1;
   snprintf(path, sizeof path, "%s/junit.xml", o->out_dir);
   return write_junit(path, o, r, err, errlen);
 }

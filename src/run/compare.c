@@ -51,6 +51,12 @@ int run_compare(const Model *m, const char *dir, const KpiSet *kpi, CmpReport *r
   }
   o->out_dir = out;
   o->title = m->rig;
+  char final[4200];
+  const size_t n = strlen(dir);
+  if (n > 8 && !strcmp(dir + n - 8, ".partial")) { /* where the file is once the run is committed */
+    snprintf(final, sizeof final, "%.*s/channels.csv", (int)(n - 8), dir);
+    o->result_name = final;
+  }
   fprintf(log, "compare against %s over %s:\n", k->reference, k->x);
   if (rc == 0) rc = cmp_check(csv, k->reference, o, r, log, err, errlen);
   if (rc == -1) { /* its message without the word: it is the comparison's */
