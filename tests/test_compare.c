@@ -110,6 +110,7 @@ static void test_units(void) {
       {"mm^2", "m2", 1e-6},       {"kg/mm^3", "kg/m\xc2\xb3", 1e9}, {"MPa", "N/mm^2", 1.0}, {"mm/kN", "m/N", 1e-6},
       {"deg/kN", "deg/N", 1e-3},  {"-", "", 1.0},             {"N", "mm", 0},               {"deg", "-", 0},
       {"N m", "N", 0},            {"furlong", "m", 0},        {"N/", "N", 0},
+      {"kN6666666666666666", "N", 0}, {"m^99", "m", 0},   {"s^-2", "s-2", 1.0}, /* fuzz: a power that overflowed */
   };
   for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
     double k = -1;

@@ -31,6 +31,9 @@ static const struct {
     {"-", 1.0, {0, 0, 0, 0}},      {"1", 1.0, {0, 0, 0, 0}},      {"%", 0.01, {0, 0, 0, 0}},
 };
 
+/* The largest power of a symbol (m^9): no unit has more, and the sums of powers cannot overflow. */
+#define POWER_MAX 9
+
 /* One symbol with its power, e.g. "mm^2", "s-1", "mm²": 0, or -1. */
 static int factor_of(const char *tok, int sign, Unit *u) {
   char sym[32];
@@ -38,8 +41,9 @@ static int factor_of(const char *tok, int sign, Unit *u) {
   int power = 1;
   if (tok[n] == '^') {
     char *end;
-    power = (int)strtol(tok + n + 1, &end, 10);
-    if (end == tok + n + 1 || *end || power == 0) return -1;
+    const long p = strtol(tok + n + 1, &end, 10);
+    if (end == tok + n + 1 || *end || p == 0 || p < -POWER_MAX || p > POWER_MAX) return -1;
+    power = (int)p;
   } else if (n >= 2 && !strcmp(tok + n - 2, "\xc2\xb2")) n -= 2, power = 2; /* ² */
   else if (n >= 2 && !strcmp(tok + n - 2, "\xc2\xb3")) n -= 2, power = 3;   /* ³ */
   else {
@@ -47,8 +51,9 @@ static int factor_of(const char *tok, int sign, Unit *u) {
     while (k > 0 && (isdigit((unsigned char)tok[k - 1]) || tok[k - 1] == '-')) k--;
     if (k > 0 && k < n && strcmp(tok, "1") != 0) { /* mm2, s-1 */
       char *end;
-      power = (int)strtol(tok + k, &end, 10);
-      if (*end || power == 0) return -1;
+      const long p = strtol(tok + k, &end, 10);
+      if (*end || p == 0 || p < -POWER_MAX || p > POWER_MAX) return -1;
+      power = (int)p;
       n = k;
     }
   }
