@@ -7,7 +7,9 @@
  * interpolated linearly at every reference point inside the overlap of the two x ranges. A channel's error is result - reference;
  * its limit is absolute (in the channel's unit) or relative: a fraction of the reference's
  * peak |y| over the overlap. KPIs are compared against a reference summary.json the same
- * way. A channel or KPI is checked only if it has a tolerance ("*" sets one for every
+ * way. A reference column whose unit differs from ours but measures the same (kN and N, m and
+ * mm, rad and deg, N-mm and N m: util/units.h) is converted to ours. A channel or KPI is
+ * checked only if it has a tolerance ("*" sets one for every
  * matched channel); naming one that is not in both is an error, not a pass. */
 #ifndef CTBARIG_COMPARE_COMPARE_H
 #define CTBARIG_COMPARE_COMPARE_H
@@ -35,11 +37,13 @@ typedef struct {
   const char *reference_summary;   /* the reference's summary.json, or NULL */
   const char *out_dir;             /* plots and reports; NULL: none written */
   const char *title;               /* plot titles, report name */
+  const char *result_name;         /* the result as compare.json names it (NULL: its path) */
 } CmpOptions;
 
 typedef struct {
   char name[CMP_NAME];
   char unit[24];
+  char reference_unit[24]; /* the reference's unit before it was converted to `unit` ("" none) */
   int is_kpi;
   double limit;          /* absolute, in the unit */
   double max_err;        /* max |result - reference| */
