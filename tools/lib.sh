@@ -47,6 +47,8 @@ CTBARIG_PACKAGES=(
   libnlopt-dev
   slurm-wlm
   munge
+  # tools/docs: the KPIs of runs in the Markdown files (summary.json).
+  jq
   # Add later dependencies here, one per line, and nowhere else.
 )
 

@@ -5,7 +5,7 @@
  * angle, actuator forces, roll torque, trailing-arm axial forces, toe, camber, track change;
  * then per force element its force(s), length and velocity; then every beam's twist; then,
  * for wheels with a contact patch (a tyre), the patch's x, y, z displacement from the design.
- * Conventions (DESIGN.md, ISO 8855): roll angle phi = atan((zL - zR) / T), positive with the
+ * Conventions (src/README.md, ISO 8855): roll angle phi = atan((zL - zR) / T), positive with the
  * left wheel up, T the design track; roll torque M = (FL - FR) T / 2 from the upward actuator
  * forces on the wheels; trailing-arm axial force positive in tension (the pivot bush pulls
  * the arm towards the pivot); toe positive toe-in, camber positive top outward. */

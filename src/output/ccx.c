@@ -6,7 +6,7 @@
  * (odd/odd points are not nodes: S8R is serendipity). The s = 0 row is clamped (dofs 1-6,
  * which makes ccx tie each expanded shell node rigidly); the s = L row is made rigid by a
  * spider of stiff, massless B32 beams from one hub node to every node of that row, and the
- * load goes on the hub as *CLOAD. DESIGN.md ("CalculiX facts") says why not *RIGID BODY or
+ * load goes on the hub as *CLOAD. src/README.md ("CalculiX facts") says why not *RIGID BODY or
  * *COUPLING. The .dat is read back: displacements of node sets, eigenfrequencies.
  *
  * Everything is printed with %.10g from values computed in a fixed order, so one job always

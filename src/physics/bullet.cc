@@ -7,7 +7,7 @@
  * the fixed relative pose it had when built; behind a hinge, poses and velocities come from the
  * multibody's joint state.
  *
- * The rows do not go through Bullet's constraint solvers (see DESIGN.md, "Physics facts": the
+ * The rows do not go through Bullet's constraint solvers (see src/README.md, "Physics facts": the
  * sequential-impulse solver does not converge for these mass ratios, and the MLCP solver's
  * per-row set-up costs more than the rest of the step). Each step the bridge describes its
  * multibodies to rowsolve.c as trees (poses, coordinates, loads), which solves every row

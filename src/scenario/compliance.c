@@ -11,7 +11,7 @@
  * that turns with its body adds second-order work, and without it K would not be the
  * tangent of the state the rig held (with a 3 kN spring preload the roll rate came out 1.4 %
  * stiffer than the rig's small-amplitude fit). Unit loads at the wheel centres give the columns of G, and
- * C = G^T K^-1 G. Roll rate from it (DESIGN.md): K_roll = T^2 / (C33 - C39 - C93 + C99).
+ * C = G^T K^-1 G. Roll rate from it (src/README.md): K_roll = T^2 / (C33 - C39 - C93 + C99).
  *
  * The rig reports scenario_wheel_compliance_tangent: the same model, the same dead loads, with K
  * the static solver's analytic tangent (physics/statics.c) in the multibodies' own coordinates,
