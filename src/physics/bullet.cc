@@ -12,7 +12,7 @@
  * nothing to visit, and its collision configuration is made with pools of one entry (the
  * defaults preallocate 4096 manifolds and algorithms, most of the cost of making a world).
  *
- * The rows do not go through Bullet's constraint solvers (see DESIGN.md, "Physics facts": the
+ * The rows do not go through Bullet's constraint solvers (see src/README.md, "Physics facts": the
  * sequential-impulse solver does not converge for these mass ratios, and the MLCP solver's
  * per-row set-up costs more than the rest of the step). Each step the bridge describes its
  * multibodies to rowsolve.c as trees (poses, coordinates, loads), which solves every row
