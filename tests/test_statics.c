@@ -454,7 +454,7 @@ static void compliance(const char *rig, const char *what) {
   const double T2 = (cl[1] - cr[1]) * (cl[1] - cr[1]);
   const double roll_t = T2 / (Ct[2][2] - Ct[2][8] - Ct[8][2] + Ct[8][8]);
   const double roll_f = T2 / (Cf[2][2] - Cf[2][8] - Cf[8][2] + Cf[8][8]);
-  printf("compliance, %s: from the analytic tangent against central differences %.3g of its largest entry (C%d,%d: "
+  printf("compliance: %s, from the analytic tangent against central differences %.3g of its largest entry (C%d,%d: "
          "%.9g against %.9g); roll rate %.9g against %.9g N m/rad\n", what, gap / top, gi + 1, gj + 1, Ct[gi][gj],
          Cf[gi][gj], roll_t, roll_f);
   CHECK(gap < 1e-6 * top);
