@@ -49,12 +49,16 @@ string(REGEX MATCH "^[0-9]+" ASSIMP_SOVERSION "${ASSIMP_VERSION}")
 find_package(Threads REQUIRED)
 # Design studies' optimiser (src/study/optimise.c): Debian libnlopt-dev.
 pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
+# Run and study reports (src/report/): the page as a libxml2 HTML tree (escaping, SVG
+# embedding), GLib's base64 and UTF-8 repair.
+pkg_check_modules(LIBXML2 REQUIRED IMPORTED_TARGET libxml-2.0)
+pkg_check_modules(GLIB REQUIRED IMPORTED_TARGET glib-2.0)
 
 # Everything but main.c is one library, so the tests link the same code the CLI runs.
 file(GLOB CTBARIG_C_SOURCES CONFIGURE_DEPENDS
   src/spec/*.c src/model/*.c src/physics/*.c src/elements/*.c
   src/sim/*.c src/scenario/*.c src/channels/*.c src/output/*.c src/compare/*.c src/render/*.c src/util/*.c src/propfile/*.c
-  src/study/*.c)
+  src/study/*.c src/report/*.c)
 # The renderer (src/render/gl.c) is a module of its own, the one part linked with OSMesa (and
 # through it LLVM): src/render/gl_load.c loads it with dlopen for --frames only, so no other
 # run maps them. assimp is loaded the same way by src/model/mesh.c for rigs with meshes. Check
@@ -76,7 +80,7 @@ set_source_files_properties(src/render/gl_load.c PROPERTIES
 set_source_files_properties(src/model/mesh.c PROPERTIES
   COMPILE_DEFINITIONS "CTBARIG_ASSIMP_SONAME=\"libassimp.so.${ASSIMP_SOVERSION}\"")
 target_link_libraries(ctbacore PUBLIC PkgConfig::BULLET PkgConfig::YAML PkgConfig::JANSSON PkgConfig::LAPACKE
-  PkgConfig::PLPLOT PkgConfig::PNG PkgConfig::NLOPT Threads::Threads ${CMAKE_DL_LIBS} m)
+  PkgConfig::PLPLOT PkgConfig::PNG PkgConfig::NLOPT PkgConfig::LIBXML2 PkgConfig::GLIB Threads::Threads ${CMAKE_DL_LIBS} m)
 
 if(CTBARIG_FUZZ)
   add_subdirectory(tests/fuzz)

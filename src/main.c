@@ -27,6 +27,7 @@
 #include "output/output.h"
 #include "output/plot.h"
 #include "render/render.h"
+#include "report/report.h"
 #include "render/video.h"
 #include "scenario/scenario.h"
 #include "sim/sim.h"
@@ -917,6 +918,7 @@ static int command_run(const Args *a, Model *m) {
                                                         sizeof werr) == 0;
   free(summary_path);
   wrote = wrote && summarised;
+  wrote = wrote && report_run(rd.partial, a->sets, a->nset, werr, sizeof werr) == 0; /* DIR/report.html, from the files */
   const int committed = wrote && output_commit(&rd, werr, sizeof werr) == 0;
   interrupt_disarm();
   interrupt_block(0);

@@ -81,6 +81,48 @@ static json_t *compliance_json(const ScenarioResult *r) {
   return c;
 }
 
+/* The model as compiled: counts, every beam with its section stiffnesses per element (as
+ * `ctbarig section` prints them) and every force element, for the run report. */
+static json_t *model_json(const Model *m) {
+  static const char *const tests[] = {"static_load", "modes", "wheel_travel"};
+  static const char *const kinds[] = {"bush", "spring", "damper", "bump stop"};
+  json_t *o = json_object(), *beams = json_array(), *forces = json_array();
+  json_object_set_new(o, "test", json_string(tests[m->test.type]));
+  json_object_set_new(o, "bodies", json_integer(m->nbody));
+  json_object_set_new(o, "beam_elements", json_integer(m->nelem));
+  json_object_set_new(o, "force_elements", json_integer(m->nforce));
+  json_object_set_new(o, "loads", json_integer(m->nload));
+  for (int b = 0; b < m->nbeam; b++) {
+    const ModelBeam *beam = &m->beam[b];
+    json_t *j = json_object(), *el = json_array();
+    json_object_set_new(j, "name", json_string(beam->name));
+    json_object_set_new(j, "length_mm", number(beam->length * 1e3));
+    json_object_set_new(j, "theory", json_string(beam->theory_eb ? "Euler-Bernoulli" : "Timoshenko"));
+    if (beam->thin_walled) {
+      json_object_set_new(j, "warping", json_string(beam->warping_restrained ? "restrained at both ends" : "free"));
+      json_object_set_new(j, "torsion_stiffness_Nm_per_deg", number(beam->torsion_Nm_rad * M_PI / 180));
+      json_object_set_new(j, "torsion_stiffness_st_venant_Nm_per_deg", number(beam->torsion_free_Nm_rad * M_PI / 180));
+    }
+    for (int e = beam->first_elem; e < beam->first_elem + beam->elements; e++) {
+      const BeamElement *be = &m->elem[e];
+      json_array_append_new(el, json_pack("{s:o, s:o, s:o, s:o, s:o, s:o}", "length_mm", number(be->L * 1e3), "EA_N",
+                                          number(be->k[0] * be->L), "GJ_N_m2", number(be->k[3] * be->L), "EIyy_N_m2",
+                                          number(be->k[4] * be->L), "EIzz_N_m2", number(be->k[5] * be->L),
+                                          "shear_z_N_per_mm", number(be->k[2] * 1e-3)));
+    }
+    json_object_set_new(j, "elements", el);
+    json_array_append_new(beams, j);
+  }
+  for (int f = 0; f < m->nforce; f++) {
+    const ModelForce *fe = &m->force[f];
+    json_array_append_new(forces, json_pack("{s:s, s:s, s:s, s:s}", "name", fe->name, "type", kinds[fe->type], "from",
+                                            m->body[fe->body_a].name, "to", m->body[fe->body_b].name));
+  }
+  json_object_set_new(o, "beams", beams);
+  json_object_set_new(o, "force_element_list", forces);
+  return o;
+}
+
 int output_summary(const char *path, const Model *m, const Channels *ch, const KpiSet *kpi,
                    const RunInfo *info, char *err, size_t errlen) {
   json_t *root = json_object();
@@ -102,6 +144,7 @@ int output_summary(const char *path, const Model *m, const Channels *ch, const K
   json_object_set_new(root, "kpi", k);
   json_object_set_new(root, "units", units);
   json_object_set_new(root, "solver", solver_json(m, info));
+  json_object_set_new(root, "model", model_json(m));
   json_object_set_new(root, "settle", m->test.type == TEST_MODES ? json_null() : settle_json(m, info));
   json_t *ex = json_object(); /* tables run past their rows (extrapolated linearly) */
   for (int f = 0; info->extrapolated && f < m->nforce; f++)
