@@ -53,6 +53,9 @@ pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
 # embedding), GLib's base64 and UTF-8 repair.
 pkg_check_modules(LIBXML2 REQUIRED IMPORTED_TARGET libxml-2.0)
 pkg_check_modules(GLIB REQUIRED IMPORTED_TARGET glib-2.0)
+# The study report reads results.csv (quoted messages) with libcsv (Debian libcsv-dev, no .pc).
+find_path(LIBCSV_INCLUDE_DIR csv.h REQUIRED)
+find_library(LIBCSV_LIBRARY NAMES csv REQUIRED)
 
 # Everything but main.c is one library, so the tests link the same code the CLI runs.
 file(GLOB CTBARIG_C_SOURCES CONFIGURE_DEPENDS
@@ -80,7 +83,7 @@ set_source_files_properties(src/render/gl_load.c PROPERTIES
 set_source_files_properties(src/model/mesh.c PROPERTIES
   COMPILE_DEFINITIONS "CTBARIG_ASSIMP_SONAME=\"libassimp.so.${ASSIMP_SOVERSION}\"")
 target_link_libraries(ctbacore PUBLIC PkgConfig::BULLET PkgConfig::YAML PkgConfig::JANSSON PkgConfig::LAPACKE
-  PkgConfig::PLPLOT PkgConfig::PNG PkgConfig::NLOPT PkgConfig::LIBXML2 PkgConfig::GLIB Threads::Threads ${CMAKE_DL_LIBS} m)
+  PkgConfig::PLPLOT PkgConfig::PNG PkgConfig::NLOPT PkgConfig::LIBXML2 PkgConfig::GLIB ${LIBCSV_LIBRARY} Threads::Threads ${CMAKE_DL_LIBS} m)
 
 if(CTBARIG_FUZZ)
   add_subdirectory(tests/fuzz)

@@ -11,3 +11,5 @@ foreach(src ${CTBARIG_TESTS})
     CTBARIG_BINARY="$<TARGET_FILE:ctbarig>")
   add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()
+# test_report skips (exit 77) only when chromium is not installed, and says so loudly.
+set_tests_properties(test_report PROPERTIES SKIP_RETURN_CODE 77)

@@ -47,6 +47,13 @@ CTBARIG_PACKAGES=(
   libnlopt-dev
   slurm-wlm
   munge
+  # Run and study reports (DIR/report.html, src/report/): libxml2 (the HTML tree, SVG
+  # embedding), GLib (base64, UTF-8 repair), libcsv (results.csv); chromium to check the page
+  # in a real headless browser (tests/test_report.c).
+  libxml2-dev
+  libglib2.0-dev
+  libcsv-dev
+  chromium
   # Add later dependencies here, one per line, and nowhere else.
 )
 

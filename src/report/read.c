@@ -6,6 +6,8 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include <csv.h>
+
 #include "report/read.h"
 #include "output/output.h"
 #include "util/file.h"
@@ -78,4 +80,101 @@ int report_list(const char *dir, const char *prefix, const char *suffix, char **
 void report_list_free(char **names, int n) {
   for (int i = 0; i < n; i++) free(names[i]);
   free(names);
+}
+
+/* libcsv's callbacks: a field, the end of a row. */
+typedef struct {
+  ReportCsv *t;
+  int cap_rows, cap_cells, failed;
+} CsvBuild;
+
+static void csv_field(void *data, size_t len, void *user) {
+  CsvBuild *b = user;
+  ReportCsv *t = b->t;
+  if (b->failed) return;
+  if (b->cap_cells < 0) { /* the first field of a new row */
+    if (t->nrow == b->cap_rows) {
+      const int cap = b->cap_rows ? 2 * b->cap_rows : 64;
+      int *nc = realloc(t->ncell, (size_t)cap * sizeof *nc);
+      if (nc) t->ncell = nc;
+      char ***c = nc ? realloc(t->cell, (size_t)cap * sizeof *c) : NULL;
+      if (!c) {
+        b->failed = 1;
+        return;
+      }
+      t->cell = c;
+      b->cap_rows = cap;
+    }
+    t->ncell[t->nrow] = 0;
+    t->cell[t->nrow] = NULL;
+    t->nrow++;
+    b->cap_cells = 0;
+  }
+  const int r = t->nrow - 1;
+  if (t->ncell[r] == b->cap_cells) {
+    const int cap = b->cap_cells ? 2 * b->cap_cells : 16;
+    char **c = realloc(t->cell[r], (size_t)cap * sizeof *c);
+    if (!c) {
+      b->failed = 1;
+      return;
+    }
+    t->cell[r] = c;
+    b->cap_cells = cap;
+  }
+  char *v = malloc(len + 1);
+  if (!v) {
+    b->failed = 1;
+    return;
+  }
+  if (len) memcpy(v, data, len);
+  v[len] = '\0';
+  t->cell[r][t->ncell[r]++] = v;
+}
+
+static void csv_row(int c, void *user) {
+  (void)c;
+  CsvBuild *b = user;
+  b->cap_cells = -1; /* the next field starts a row */
+}
+
+int report_read_csv(const char *dir, const char *name, ReportCsv *t, char *err, size_t errlen) {
+  memset(t, 0, sizeof *t);
+  char *path = output_join(dir, name), *buf = NULL, why[256];
+  size_t len = 0;
+  if (!path || file_read(path, FILE_READ_MAX, &buf, &len, why, sizeof why)) {
+    snprintf(err, errlen, "%s/%s: %s", dir, name, path ? why : "out of memory");
+    free(path);
+    return -1;
+  }
+  struct csv_parser p;
+  CsvBuild b = {t, 0, -1, 0};
+  int rc = csv_init(&p, CSV_APPEND_NULL) ? -1 : 0;
+  if (rc == 0 && (csv_parse(&p, buf, len, csv_field, csv_row, &b) != len || csv_fini(&p, csv_field, csv_row, &b) || b.failed))
+    rc = -1;
+  if (rc) snprintf(err, errlen, "%s: %s", path, b.failed ? "out of memory" : csv_strerror(csv_error(&p)));
+  csv_free(&p);
+  free(buf);
+  free(path);
+  if (rc) report_csv_free(t);
+  return rc;
+}
+
+void report_csv_free(ReportCsv *t) {
+  for (int r = 0; r < t->nrow; r++) {
+    for (int i = 0; i < t->ncell[r]; i++) free(t->cell[r][i]);
+    free(t->cell[r]);
+  }
+  free(t->cell);
+  free(t->ncell);
+  memset(t, 0, sizeof *t);
+}
+
+int report_csv_column(const ReportCsv *t, const char *name) {
+  for (int i = 0; t->nrow > 0 && i < t->ncell[0]; i++)
+    if (!strcmp(t->cell[0][i], name)) return i;
+  return -1;
+}
+
+const char *report_csv_cell(const ReportCsv *t, int row, int col) {
+  return row >= 0 && row < t->nrow && col >= 0 && col < t->ncell[row] ? t->cell[row][col] : "";
 }

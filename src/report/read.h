@@ -22,4 +22,18 @@ int report_exists(const char *dir, const char *name);
 int report_list(const char *dir, const char *prefix, const char *suffix, char ***names);
 void report_list_free(char **names, int n);
 
+/* A CSV file as text cells (libcsv: quoted fields, embedded commas): row 0 is the header. */
+typedef struct {
+  int nrow;
+  int *ncell;      /* cells of each row */
+  char ***cell;    /* cell[row][i], NUL-terminated */
+} ReportCsv;
+/* DIR/NAME read: 0, or -1 with err "DIR/NAME: what is wrong". */
+int report_read_csv(const char *dir, const char *name, ReportCsv *t, char *err, size_t errlen);
+void report_csv_free(ReportCsv *t);
+/* The column of the header named `name`, or -1. */
+int report_csv_column(const ReportCsv *t, const char *name);
+/* Cell (row, col), or "" when the row is short. */
+const char *report_csv_cell(const ReportCsv *t, int row, int col);
+
 #endif

@@ -51,11 +51,12 @@ static void verdict(json_t *summary, json_t *cmp, char *buf, size_t size) {
   else if (!strcmp(status, "not_settled")) {
     char pt[160];
     unsettled_point(summary, pt, sizeof pt);
-    snprintf(buf, size, "The run did not settle (%s%s%s): its numbers are not results.", msg, pt[0] ? "; " : "", pt);
+    snprintf(buf, size, "Not settled: %s%s%s. Its numbers are not results.", msg[0] ? msg : "a point did not settle",
+             pt[0] ? "; " : "", pt);
   } else if (!strcmp(status, "failed"))
-    snprintf(buf, size, "The run failed: %s. Its numbers are not results.", msg[0] ? msg : "no message");
+    snprintf(buf, size, "Failed: %s. Its numbers are not results.", msg[0] ? msg : "no message");
   else if (!strcmp(status, "interrupted"))
-    snprintf(buf, size, "The run was interrupted (%s): what it recorded is incomplete.", msg);
+    snprintf(buf, size, "Interrupted: %s. What it recorded is incomplete.", msg[0] ? msg : "the run was stopped");
   else
     snprintf(buf, size, "Status %s%s%s.", status, msg[0] ? ": " : "", msg);
 }

@@ -25,6 +25,7 @@
 #include <jansson.h>
 
 #include "output/output.h"
+#include "report/report.h"
 #include "study/study.h"
 #include "util/number.h"
 
@@ -297,6 +298,7 @@ static int write_outputs(const char *dir, const Study *st, const DesignResult *r
   if (rc == 0) rc = study_write_results(csv, st, res, st->ndesign, cols, err, errlen);
   if (rc == 0 && plots && st->ndesign > 0) rc = study_sensitivity(dir, st, res, st->ndesign, cols, err, errlen);
   if (rc == 0) rc = study_write_json(json, st, res, st->ndesign, info, err, errlen);
+  if (rc == 0) rc = report_study(dir, err, errlen); /* DIR/report.html, from the files above */
   free(cols);
   free(csv);
   free(json);
