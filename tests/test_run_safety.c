@@ -207,13 +207,13 @@ static void test_interrupt(void) {
 
 /* A nearly full filesystem: at every fill level the run either completes (exit 0, every file)
  * or fails with the file and the reason, leaving the previous run whole. Needs root (mount).
- * The tmpfs holds two runs (about 1.25 MB each: the previous one is kept until the new one is
+ * The tmpfs holds two runs (about 2.5 MB each with report.html: the previous one is kept until the new one is
  * complete) and the fill levels cross the point where the second no longer fits. */
 static void test_full_disk(void) {
   char dir[1300], a[3000];
   snprintf(dir, sizeof dir, "%s/small", tmp);
   CHECK(mkdir(dir, 0777) == 0);
-  if (geteuid() != 0 || mount("tmpfs", dir, "tmpfs", 0, "size=3000k") != 0) {
+  if (geteuid() != 0 || mount("tmpfs", dir, "tmpfs", 0, "size=6000k") != 0) {
     printf("full disk: skipped (needs root to mount a small tmpfs: %s)\n", strerror(errno));
     return;
   }

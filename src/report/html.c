@@ -52,7 +52,7 @@ static const char STYLE[] =
     "td.fail{color:#b3261e;font-weight:700}\n"
     ".wide{overflow-x:auto}\n"
     "figure{margin:14px 0 22px;border:1px solid var(--line);border-radius:4px;padding:10px;break-inside:avoid}\n"
-    "figure svg,figure img{display:block;width:100%;max-width:980px;height:auto;margin:0 auto}\n"
+    "figure svg,figure img{display:block;width:100%;max-width:880px;height:auto;margin:0 auto}\n"
     "figcaption{font-size:13px;color:var(--muted);margin-top:6px}\n"
     ".grid2{display:grid;grid-template-columns:1fr 1fr;gap:0 18px}\n"
     "ul.warnings li{color:#8a4b00}\n"

@@ -369,6 +369,11 @@ int report_run(const char *dir, const char *const *sets, int nset, char *err, si
     rc = report_page_write(&p, out, err, errlen);
     g_free(out);
   }
+  if (rc && !strcmp(report_jstr(s, "status"), "failed") && report_jstr(s, "message")[0]) {
+    char *why = g_strdup_printf("%s; then %s", report_jstr(s, "message"), err); /* what failed first comes first */
+    snprintf(err, errlen, "%s", why);
+    g_free(why);
+  }
   report_page_free(&p);
   json_decref(cmp);
   json_decref(s);

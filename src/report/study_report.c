@@ -77,7 +77,7 @@ static void study_section(ReportPage *p, ReportNav *nav, json_t *s) {
   else snprintf(line, sizeof line, "%.150s", type);
   report_pair(dl, "design of experiments", line);
   json_t *c = json_object_get(s, "counts"), *t = json_object_get(c, "tests");
-  report_pair(dl, "designs", report_textf_buf(line, sizeof line, "%s, %s complete (%s evaluated by this command, %s resumed from the journal)",
+  report_pair(dl, "designs", report_textf_buf(line, sizeof line, "%s designs, %s complete (%s evaluated by this command, %s resumed from the journal)",
                                                num(c, "designs", a, sizeof a), num(c, "complete", b, sizeof b),
                                                report_num(report_jnum(s, "evaluated_now"), (char[40]){0}, 40),
                                                report_num(report_jnum(s, "resumed"), (char[40]){0}, 40)));
@@ -285,11 +285,12 @@ static void csv_table(ReportPage *p, xmlNodePtr sec, const ReportCsv *t, const c
   }
 }
 
-/* Figures plots/PREFIX*.png, two a row: 0, or -1 with err. */
-static int png_figures(ReportPage *p, xmlNodePtr sec, const char *dir, const char *prefix, const char *what, char *err, size_t errlen) {
+/* Figures plots/PREFIX*.png, one a row, or two (pair): 0, or -1 with err. */
+static int png_figures(ReportPage *p, xmlNodePtr sec, const char *dir, const char *prefix, const char *what, int pair, char *err,
+                       size_t errlen) {
   char *plots = g_build_filename(dir, "plots", NULL), **names = NULL;
   const int n = report_list(plots, prefix, ".png", &names);
-  xmlNodePtr grid = n ? report_el(sec, "div", "grid2") : NULL;
+  xmlNodePtr grid = n ? report_el(sec, "div", pair ? "grid2" : NULL) : NULL;
   int rc = 0;
   for (int i = 0; rc == 0 && i < n; i++) {
     char *path = g_build_filename(plots, names[i], NULL);
@@ -313,9 +314,9 @@ static int sensitivity_section(ReportPage *p, ReportNav *nav, const char *dir, c
   csv_table(p, sec, &t, "sensitivity.csv: each KPI's sensitivity to each parameter");
   report_csv_free(&t);
   report_el_text(sec, "h3", NULL, "Tornado charts");
-  if (png_figures(p, sec, dir, "tornado_", "tornado chart", err, errlen)) return -1;
+  if (png_figures(p, sec, dir, "tornado_", "tornado chart", 0, err, errlen)) return -1;
   report_el_text(sec, "h3", NULL, "Scatter plots");
-  return png_figures(p, sec, dir, "scatter_", "scatter plot", err, errlen);
+  return png_figures(p, sec, dir, "scatter_", "scatter plot", 1, err, errlen);
 }
 
 static int fe_section(ReportPage *p, ReportNav *nav, const char *dir, char *err, size_t errlen) {
@@ -325,7 +326,7 @@ static int fe_section(ReportPage *p, ReportNav *nav, const char *dir, char *err,
   xmlNodePtr sec = report_nav_section(p, nav, "fe", "CalculiX check");
   csv_table(p, sec, &t, "fe.csv: the beam model's KPIs beside CalculiX's shells");
   report_csv_free(&t);
-  return png_figures(p, sec, dir, "fe_", "CalculiX check", err, errlen);
+  return png_figures(p, sec, dir, "fe_", "CalculiX check", 0, err, errlen);
 }
 
 int report_study(const char *dir, char *err, size_t errlen) {
