@@ -101,7 +101,9 @@ static void test_svg_ids(void) {
   const char *svg = "<?xml version=\"1.0\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" "
                     "xmlns:xlink=\"http://www.w3.org/1999/xlink\" width=\"1280pt\" height=\"720pt\" viewBox=\"0 0 1280 720\" "
                     "onload=\"alert(1)\"><clipPath id=\"c0\"><rect width=\"5\" height=\"5\"/></clipPath>"
-                    "<script>alert(2)</script><g clip-path=\"url(#c0)\"><use xlink:href=\"#c0\"/></g></svg>\n";
+                    "<script>alert(2)</script><style>@import url(http://example.org/x.css);</style>"
+                    "<a xlink:href=\"javascript:alert(3)\"><rect fill=\"url(http://example.org/p)\" width=\"1\" height=\"1\"/></a>"
+                    "<g clip-path=\"url(#c0)\"><use xlink:href=\"#c0\"/></g></svg>\n";
   char *a = path_in("a.svg", NULL), *b = path_in("b.svg", NULL), *out = path_in("svg.html", NULL), err[512] = "";
   write_file(a, svg);
   write_file(b, svg);
@@ -121,6 +123,7 @@ static void test_svg_ids(void) {
   CHECK_STR_CONTAINS(html, "clip-path=\"url(#s2-c0)\"");
   CHECK_STR_CONTAINS(html, "href=\"#s2-c0\"");
   CHECK(html && !strstr(html, "id=\"c0\"") && !strstr(html, "alert") && !strstr(html, "1280pt"));
+  CHECK(html && !strstr(html, "example.org") && !strstr(html, "javascript")); /* nothing out of the page */
   free(html);
   g_free(a), g_free(b), g_free(out);
 }

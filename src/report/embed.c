@@ -28,11 +28,21 @@ static char *prefix_urls(const char *value, const char *prefix) {
   return g_string_free(s, FALSE);
 }
 
+/* Whether value has a url(...) that is not a reference into the document itself. */
+static int outside_url(const char *value) {
+  for (const char *p = value; (p = strstr(p, "url(")); p += 4) {
+    const char *q = p + 4;
+    while (*q == ' ' || *q == '\'' || *q == '"') q++;
+    if (*q != '#') return 1;
+  }
+  return 0;
+}
+
 /* Makes the subtree's ids page-unique (id, href="#...", url(#...)) and drops what could run. */
 static void sanitise(xmlNodePtr n, const char *prefix) {
   for (xmlNodePtr c = n->children, next; c; c = next) {
     next = c->next;
-    if (c->type == XML_ELEMENT_NODE && (!xmlStrcasecmp(c->name, BAD_CAST "script") ||
+    if (c->type == XML_ELEMENT_NODE && (!xmlStrcasecmp(c->name, BAD_CAST "script") || !xmlStrcasecmp(c->name, BAD_CAST "style") ||
                                         !xmlStrcasecmp(c->name, BAD_CAST "foreignObject"))) {
       xmlUnlinkNode(c);
       xmlFreeNode(c);
@@ -49,6 +59,11 @@ static void sanitise(xmlNodePtr n, const char *prefix) {
     xmlChar *v = xmlNodeGetContent((xmlNodePtr)a);
     if (!v) continue;
     const char *value = (const char *)v;
+    if ((!xmlStrcmp(a->name, BAD_CAST "href") && value[0] != '#') || outside_url(value)) { /* javascript:, http: */
+      xmlFree(v);
+      xmlRemoveProp(a);
+      continue;
+    }
     char *fixed = NULL;
     if (!xmlStrcmp(a->name, BAD_CAST "id")) fixed = g_strconcat(prefix, value, NULL);
     else if (!xmlStrcmp(a->name, BAD_CAST "href") && value[0] == '#') fixed = g_strconcat("#", prefix, value + 1, NULL);

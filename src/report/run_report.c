@@ -97,7 +97,10 @@ static void kpi_section(ReportPage *p, ReportNav *nav, json_t *s, json_t *cmp) {
   }
   if (!trusted) report_el_text(sec, "p", "muted", "The run did not finish as a result: these numbers are what it had, not results.");
   static const char *const head[] = {"KPI", "value", "unit", "reference", "check"};
-  xmlNodePtr tb = report_table(p, sec, "kpi", "the run's KPIs (summary.json) and, where the rig's reference has one, its value", 5, head);
+  xmlNodePtr tb = report_table(p, sec, "kpi",
+                               cmp ? "the run's KPIs (summary.json) and, where the rig's reference has one, its value and the check"
+                                   : "the run's KPIs (summary.json)",
+                               cmp ? 5 : 3, head);
   const char *name;
   json_t *v;
   json_object_foreach(kpi, name, v) {
@@ -106,6 +109,7 @@ static void kpi_section(ReportPage *p, ReportNav *nav, json_t *s, json_t *cmp) {
     report_el_text(report_cell(tr, NULL), "code", NULL, name);
     report_cell_num(tr, report_num(json_is_number(v) ? json_number_value(v) : NAN, a, sizeof a));
     report_cell(tr, report_jstr(units, name));
+    if (!cmp) continue;
     json_t *c = kpi_check(cmp, name);
     report_cell_num(tr, c ? report_num(report_jnum(c, "reference"), b, sizeof b) : "");
     xmlNodePtr td = report_cell(tr, c ? (json_is_true(json_object_get(c, "pass")) ? "pass" : "FAIL") : "");
