@@ -8,7 +8,9 @@
  *    contact sheet as an embedded PNG, every plot as inline SVG, the override; it loads nothing
  *    (no http:, no src= but data: URIs); the same rig gives the same bytes;
  *  - a run that does not settle: the badge says not_settled with the point's residual, never ok;
- *  - a study: DIR/report.html with the counts, the found design and the tornado charts;
+ *  - a study: DIR/report.html with the counts, the found design and the tornado charts; a
+ *    study with a design that did not settle is complete_with_failures, its quoted CSV message
+ *    one escaped cell, a KPI's range over the designs that have it;
  *  - in a real headless browser (Debian chromium), one invocation: the page loads without a
  *    console message (checked against a probe page whose console.error must be seen), the DOM
  *    (--dump-dom) has the KPI table with every KPI, a screenshot 1280 px wide (read with libpng)
@@ -244,6 +246,38 @@ static void test_study_report(void) {
   g_free(file), g_free(sj), g_free(dir);
 }
 
+/* A study directory written by hand: a design whose test did not settle makes the study
+ * complete_with_failures, never complete; a quoted message with a comma and markup is one cell,
+ * escaped. */
+static void test_study_status(void) {
+  char *dir = path_in("handmade", NULL), err[512] = "";
+  g_mkdir_with_parents(dir, 0777);
+  char *json = path_in("handmade", "study.json"), *csv = path_in("handmade", "results.csv");
+  write_file(json, "{\"study\": \"hand<made>\", \"file\": \"s.yaml\", \"tests\": [{\"name\": \"t\", \"rig\": \"r.yaml\"}],"
+                   " \"parameters\": [{\"name\": \"wall\", \"unit\": \"mm\", \"base\": 6, \"low\": 5, \"high\": 7}],"
+                   " \"design\": {\"type\": \"full_factorial\", \"levels\": 3}, \"targets\": [],"
+                   " \"counts\": {\"designs\": 3, \"complete\": 3, \"all_tests_ok\": 2, \"met_targets\": 0,"
+                   " \"tests\": {\"ok\": 2, \"not_settled\": 1, \"failed\": 0, \"invalid\": 0}}, \"evaluated_now\": 3,"
+                   " \"resumed\": 0, \"wall_time_s\": 1.5, \"engine\": {\"type\": \"local\"}}\n");
+  write_file(csv, "id,wall [mm],t.status,t.k [N/mm],t.message\n1,5,ok,10.5,\n2,6,not_settled,,\"did not settle, <b>at all</b>\"\n"
+                  "3,7,ok,-12.25,\n");
+  CHECK(report_study(dir, err, sizeof err) == 0);
+  char *file = path_in("handmade", "report.html"), *html = read_file(file);
+  CHECK_STR_CONTAINS(html, "<span class=\"badge complete_with_failures\">complete_with_failures</span>"
+                           "3 of 3 designs complete, 2 with every test ok.");
+  CHECK_STR_CONTAINS(html, "<h1>hand&lt;made&gt;</h1>");
+  CHECK_STR_CONTAINS(html, "<td class=\"fail\">not_settled</td>");
+  /* t.k over the designs that have it: 10.5 and -12.25 (min, max), 2 of 3. */
+  CHECK_STR_CONTAINS(html, "<td><code>t.k</code></td>\n<td>N/mm</td>\n<td class=\"num\">&minus;12.25</td>\n"
+                           "<td class=\"num\">10.5</td>\n<td class=\"num\">2 of 3</td>");
+  CHECK(html && !strstr(html, "wall_time") && !strstr(html, "<b>"));
+  write_file(csv, "id,\"unterminated\n");
+  CHECK(report_study(dir, err, sizeof err) == -1); /* a results.csv libcsv cannot read: named */
+  CHECK_STR_CONTAINS(err, "results.csv: ");
+  free(html);
+  g_free(file), g_free(json), g_free(csv), g_free(dir);
+}
+
 /* ---- in a real browser ---- */
 
 static char *chromium(void) {
@@ -451,6 +485,7 @@ int main(void) {
   test_run_report();
   test_not_settled();
   test_study_report();
+  test_study_status();
   const int browser = test_browser();
   char cmd[256];
   snprintf(cmd, sizeof cmd, "rm -rf %s", tmp);

@@ -51,6 +51,7 @@ static const char STYLE[] =
     "td.pass{color:#1e7d3a;font-weight:600}\n"
     "td.fail{color:#b3261e;font-weight:700}\n"
     ".wide{overflow-x:auto}\n"
+    "td code,th code{word-break:normal;overflow-wrap:anywhere}\n"
     "figure{margin:14px 0 22px;border:1px solid var(--line);border-radius:4px;padding:10px;break-inside:avoid}\n"
     "figure svg,figure img{display:block;width:100%;max-width:880px;height:auto;margin:0 auto}\n"
     "figcaption{font-size:13px;color:var(--muted);margin-top:6px}\n"
@@ -61,6 +62,8 @@ static const char STYLE[] =
     "@page{size:A4;margin:14mm}\n"
     "@media print{body{font-size:11pt}header.top{-webkit-print-color-adjust:exact;print-color-adjust:exact}"
     "main{max-width:none;padding:0 4mm}.grid2{grid-template-columns:1fr}nav.toc{display:none}"
+    ".wide{overflow:visible}table{font-size:8pt}th,td{padding:2px 5px}td code{font-size:7.5pt}"
+    "h2,h3,caption,thead{break-after:avoid}tr{break-inside:avoid}"
     "thead th,.badge{-webkit-print-color-adjust:exact;print-color-adjust:exact}}\n";
 
 /* text as valid UTF-8 (invalid bytes become U+FFFD), g_free'd by the caller. */

@@ -148,7 +148,7 @@ int report_read_csv(const char *dir, const char *name, ReportCsv *t, char *err, 
   }
   struct csv_parser p;
   CsvBuild b = {t, 0, -1, 0};
-  int rc = csv_init(&p, CSV_APPEND_NULL) ? -1 : 0;
+  int rc = csv_init(&p, CSV_STRICT | CSV_STRICT_FINI | CSV_APPEND_NULL) ? -1 : 0; /* ctbarig quotes as RFC 4180 does */
   if (rc == 0 && (csv_parse(&p, buf, len, csv_field, csv_row, &b) != len || csv_fini(&p, csv_field, csv_row, &b) || b.failed))
     rc = -1;
   if (rc) snprintf(err, errlen, "%s: %s", path, b.failed ? "out of memory" : csv_strerror(csv_error(&p)));
