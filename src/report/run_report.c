@@ -2,7 +2,6 @@
  * the header with the status and what it means, the rig and its overrides, the KPI table,
  * the comparison with its overlays, the plots, the contact sheet, the model, the solver and
  * the warnings. */
-#include <dirent.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
