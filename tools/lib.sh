@@ -49,11 +49,12 @@ CTBARIG_PACKAGES=(
   munge
   # Run and study reports (DIR/report.html, src/report/): libxml2 (the HTML tree, SVG
   # embedding), GLib (base64, UTF-8 repair), libcsv (results.csv); chromium to check the page
-  # in a real headless browser (tests/test_report.c).
+  # in a real headless browser (tests/test_report.c), with the page's typeface, DejaVu Sans.
   libxml2-dev
   libglib2.0-dev
   libcsv-dev
   chromium
+  fonts-dejavu-core
   # Add later dependencies here, one per line, and nowhere else.
 )
 
