@@ -8,6 +8,7 @@
  *    contact sheet as an embedded PNG, every plot as inline SVG, the override; it loads nothing
  *    (no http:, no src= but data: URIs); the same rig gives the same bytes;
  *  - a run that does not settle: the badge says not_settled with the point's residual, never ok;
+ *    one that diverges: failed, with summary.json's message;
  *  - a study: DIR/report.html with the counts, the found design and the tornado charts; a
  *    study with a design that did not settle is complete_with_failures, its quoted CSV message
  *    one escaped cell, a KPI's range over the designs that have it;
@@ -213,6 +214,28 @@ static void test_not_settled(void) {
   CHECK(html && !strstr(html, "badge ok") && !strstr(html, "badge pass"));
   free(html);
   g_free(file), g_free(dir);
+}
+
+/* A run that fails: the badge says failed, the header says why, and the page still has the rig. */
+static void test_failed(void) {
+  char cmd[2048];
+  char *dir = path_in("diverged", NULL);
+  snprintf(cmd, sizeof cmd, "%s run %s/rigs/cantilever_table1.yaml --out %s --quiet --set test.solver=dynamic "
+           "--set test.integrator=explicit --set test.step=1e-4 --set model.beams.beam.elements=4 >/dev/null 2>&1",
+           CTBARIG_BINARY, CTBARIG_SOURCE_DIR, dir);
+  CHECK(sh(cmd) == 3);
+  char *file = path_in("diverged", "report.html"), *sum = path_in("diverged", "summary.json"), *html = read_file(file);
+  json_t *s = json_load_file(sum, 0, NULL);
+  const char *msg = json_string_value(json_object_get(s, "message"));
+  CHECK(msg && strstr(msg, "diverged"));
+  char want[1200];
+  snprintf(want, sizeof want, "<span class=\"badge failed\">failed</span>Failed: %s. Its numbers are not results.", msg ? msg : "?");
+  CHECK_STR_CONTAINS(html, want);
+  CHECK_STR_CONTAINS(html, "<code>model.beams.beam.elements=4</code>");
+  CHECK(html && !strstr(html, "badge ok") && !strstr(html, "badge pass"));
+  json_decref(s);
+  free(html);
+  g_free(file), g_free(sum), g_free(dir);
 }
 
 static void test_study_report(void) {
@@ -484,6 +507,7 @@ int main(void) {
   test_svg_ids();
   test_run_report();
   test_not_settled();
+  test_failed();
   test_study_report();
   test_study_status();
   const int browser = test_browser();
