@@ -74,6 +74,7 @@ static void study_section(ReportPage *p, ReportNav *nav, json_t *s) {
   else if (!strcmp(type, "latin_hypercube"))
     snprintf(line, sizeof line, "latin hypercube, %s samples, seed %s", num(design, "samples", a, sizeof a), num(design, "seed", b, sizeof b));
   else if (!strcmp(type, "csv")) snprintf(line, sizeof line, "designs from %.150s", report_jstr(design, "file"));
+  else if (!strcmp(type, "one_at_a_time")) snprintf(line, sizeof line, "one at a time (the base, then each parameter low and high)");
   else snprintf(line, sizeof line, "%.150s", type);
   report_pair(dl, "design of experiments", line);
   json_t *c = json_object_get(s, "counts"), *t = json_object_get(c, "tests");
@@ -180,8 +181,9 @@ static void results_section(ReportPage *p, ReportNav *nav, json_t *s, const Repo
   for (int i = 0; head && i < n; i++) head[i] = t->cell[0][cols[i]];
   const int rows = t->nrow - 1 < FIRST_ROWS ? t->nrow - 1 : FIRST_ROWS;
   char cap[240];
-  snprintf(cap, sizeof cap, "results.csv, %s%d designs: parameters, targets, each test's status%s", rows < t->nrow - 1 ? "the first " : "all ", rows,
-           json_array_size(json_object_get(s, "targets")) ? " and the targeted KPIs" : "");
+  const int aims = json_array_size(json_object_get(s, "targets")) > 0;
+  snprintf(cap, sizeof cap, "results.csv, %s%d designs: parameters, %seach test's status%s", rows < t->nrow - 1 ? "the first " : "all ",
+           rows, aims ? "targets, " : "", aims ? " and the targeted KPIs" : "");
   tb = head ? report_table(p, sec, NULL, cap, n, head) : NULL;
   for (int r = 1; tb && r <= rows; r++) {
     xmlNodePtr tr = report_row(tb);
@@ -311,7 +313,12 @@ static int sensitivity_section(ReportPage *p, ReportNav *nav, const char *dir, c
   ReportCsv t;
   if (report_read_csv(dir, "sensitivity.csv", &t, err, errlen)) return -1;
   xmlNodePtr sec = report_nav_section(p, nav, "sensitivity", "Sensitivities");
-  csv_table(p, sec, &t, "sensitivity.csv: each KPI's sensitivity to each parameter");
+  csv_table(p, sec, &t,
+            report_csv_column(&t, "src") >= 0
+                ? "sensitivity.csv: src is the standardised regression coefficient of the KPI on the parameter (its "
+                  "change in standard deviations per standard deviation of the parameter), r2 the regression's R\xc2\xb2"
+                : "sensitivity.csv, one at a time: the KPI at the parameter's low and high values and its effect, the change "
+                  "from the base in the KPI's unit");
   report_csv_free(&t);
   report_el_text(sec, "h3", NULL, "Tornado charts");
   if (png_figures(p, sec, dir, "tornado_", "tornado chart", 0, err, errlen)) return -1;
