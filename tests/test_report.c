@@ -155,7 +155,7 @@ static void test_run_report(void) {
   char cmd[2048];
   run_dir = path_in("run", NULL);
   snprintf(cmd, sizeof cmd,
-           "%s run %s --out %s --quiet --frames --set test.step=0.002 >%s/run.out 2>&1",
+           "%s run %s --out %s --quiet --frames --set 'render={width: 640, height: 360}' >%s/run.out 2>&1",
            CTBARIG_BINARY, RIG, run_dir, tmp);
   CHECK(sh(cmd) == 0);
   char *file = path_in("run", "report.html"), *sum = path_in("run", "summary.json"), *cmpf = path_in("run", "compare/compare.json");
@@ -169,7 +169,7 @@ static void test_run_report(void) {
   CHECK(nchecks >= 10 && json_integer_value(json_object_get(cmp, "failed")) == 0);
   snprintf(want, sizeof want, "<span class=\"badge pass\">pass</span>The run settled and all %zu checks against its reference", nchecks);
   CHECK_STR_CONTAINS(html, want);
-  CHECK_STR_CONTAINS(html, "<code>test.step=0.002</code>"); /* the overrides */
+  CHECK_STR_CONTAINS(html, "<code>render={width: 640, height: 360}</code>"); /* the overrides */
   CHECK_STR_CONTAINS(html, "<img src=\"data:image/png;base64,iVBORw0KGgo"); /* the PNG signature, base64 */
   CHECK_STR_CONTAINS(html, "alt=\"contact sheet of the rendered frames\"");
   CHECK_STR_CONTAINS(html, "alt=\"overlay of roll_torque on its reference\"");
@@ -191,7 +191,7 @@ static void test_run_report(void) {
   CHECK_STR_CONTAINS(html, "torsion stiffness of the whole beam 26.4757 N m/deg");
   /* The same rig again: the same bytes (the wall time is not on the page). */
   char *again = path_in("again", NULL);
-  snprintf(cmd, sizeof cmd, "%s run %s --out %s --quiet --frames --set test.step=0.002 >/dev/null 2>&1",
+  snprintf(cmd, sizeof cmd, "%s run %s --out %s --quiet --frames --set 'render={width: 640, height: 360}' >/dev/null 2>&1",
            CTBARIG_BINARY, RIG, again);
   CHECK(sh(cmd) == 0);
   char *file2 = path_in("again", "report.html"), *html2 = read_file(file2);
