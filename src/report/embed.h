@@ -1,8 +1,8 @@
 /* embed.h (report): files of a run put into its page, so that the page needs nothing else:
  * an SVG plot inline (parsed with libxml2, every id given the page-unique prefix so that two
  * plots' clip paths do not collide; scripts, style sheets, event attributes and links out of the
- * document dropped), a PNG as a data:
- * URI (base64 by GLib) with its pixel size from its header (libpng). */
+ * document dropped), a PNG as a data: URI (base64 by GLib) with its pixel size from its header
+ * (libpng). */
 #ifndef CTBARIG_REPORT_EMBED_H
 #define CTBARIG_REPORT_EMBED_H
 
