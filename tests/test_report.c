@@ -209,7 +209,7 @@ static void test_not_settled(void) {
   CHECK(sh(cmd) == 3);
   char *file = path_in("unsettled", "report.html"), *html = read_file(file);
   CHECK_STR_CONTAINS(html, "<span class=\"badge not_settled\">not_settled</span>Not settled: ");
-  CHECK_STR_CONTAINS(html, "point 1 of 1 (load factor 1) has force residual ");
+  CHECK_STR_CONTAINS(html, "(load factor 1) did not settle within test.max_time: equilibrium residual ");
   CHECK_STR_CONTAINS(html, "these numbers are what it had, not results");
   CHECK(html && !strstr(html, "badge ok") && !strstr(html, "badge pass"));
   free(html);

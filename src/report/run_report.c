@@ -48,8 +48,8 @@ static void verdict(json_t *summary, json_t *cmp, char *buf, size_t size) {
     snprintf(buf, size, "The run settled and every KPI is a finite number measured in equilibrium. It was not "
                         "compared with a reference: its numbers are not verified.");
   else if (!strcmp(status, "not_settled")) {
-    char pt[160];
-    unsettled_point(summary, pt, sizeof pt);
+    char pt[160] = "";
+    if (!msg[0]) unsettled_point(summary, pt, sizeof pt); /* the message names the point when there is one */
     snprintf(buf, size, "Not settled: %s%s%s. Its numbers are not results.", msg[0] ? msg : "a point did not settle",
              pt[0] ? "; " : "", pt);
   } else if (!strcmp(status, "failed"))
@@ -344,7 +344,8 @@ int report_run(const char *dir, const char *const *sets, int nset, char *err, si
   json_t *s = report_read_json(dir, "summary.json", err, errlen);
   if (!s) return -1;
   json_t *cmp = NULL;
-  if (json_object_get(s, "compare") && !(cmp = report_read_json(dir, "compare/compare.json", err, errlen))) {
+  if (json_object_get(s, "compare") && report_exists(dir, "compare/compare.json") &&
+      !(cmp = report_read_json(dir, "compare/compare.json", err, errlen))) {
     json_decref(s);
     return -1;
   }
