@@ -55,6 +55,8 @@ CTBARIG_PACKAGES=(
   libcsv-dev
   chromium
   fonts-dejavu-core
+  # tools/docs: the KPIs of runs in the Markdown files (summary.json).
+  jq
   # Add later dependencies here, one per line, and nowhere else.
 )
 
