@@ -42,6 +42,8 @@ pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 # Frames (src/render/): PNG files written with libpng (the tests read them back with it too),
 # OpenGL 3.3 core in an off-screen OSMesa context (libosmesa6, llvmpipe: no GPU, no display).
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+# The frames' text (src/render/font.c): FreeType (libfreetype-dev) with DejaVu Sans (fonts-dejavu-core).
+pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 # Meshes from assets/ (src/model/mesh.c), loaded with dlopen: its headers only at build time.
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
@@ -76,7 +78,7 @@ set_source_files_properties(src/render/gl_load.c PROPERTIES
 set_source_files_properties(src/model/mesh.c PROPERTIES
   COMPILE_DEFINITIONS "CTBARIG_ASSIMP_SONAME=\"libassimp.so.${ASSIMP_SOVERSION}\"")
 target_link_libraries(ctbacore PUBLIC PkgConfig::BULLET PkgConfig::YAML PkgConfig::JANSSON PkgConfig::LAPACKE
-  PkgConfig::PLPLOT PkgConfig::PNG PkgConfig::NLOPT Threads::Threads ${CMAKE_DL_LIBS} m)
+  PkgConfig::PLPLOT PkgConfig::PNG PkgConfig::FREETYPE PkgConfig::NLOPT Threads::Threads ${CMAKE_DL_LIBS} m)
 
 if(CTBARIG_FUZZ)
   add_subdirectory(tests/fuzz)

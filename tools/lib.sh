@@ -39,6 +39,10 @@ CTBARIG_PACKAGES=(
   # Frames (ctbarig run --frames): OpenGL 3.3 core off-screen (llvmpipe), meshes in assets/.
   libosmesa6-dev
   libassimp-dev
+  # The frames' text (src/render/font.c) and --video (src/render/video.c, tests/test_render.c).
+  libfreetype-dev
+  fonts-dejavu-core
+  ffmpeg
   # The libFuzzer targets (tools/fuzz, tools/test): clang with its fuzzer and sanitizer runtimes.
   clang
   libclang-rt-14-dev

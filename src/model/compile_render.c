@@ -6,7 +6,7 @@
  *     height: 720
  *     fps: 0                       # frames per second of simulated time; 0 (default): one
  *                                  #   frame per recorded row (per quasi-static point)
- *     camera: rear_three_quarter   # rear_three_quarter, rear, side, top, or a free camera
+ *     camera: front_three_quarter  # front_three_quarter, rear_three_quarter, rear, side, top, or a free camera
  *                                  #   {eye: [x, y, z], target: [x, y, z], fov: 35} (mm, deg)
  *     deformation_scale: 1         # displacements from the design pose drawn this many times
  *     background: [255, 255, 255]  # RGB, 0..255
@@ -22,7 +22,7 @@
 static void render_defaults(ModelRender *r) {
   memset(r, 0, sizeof *r);
   r->width = 1280, r->height = 720;
-  r->camera = CAMERA_REAR_THREE_QUARTER;
+  r->camera = CAMERA_FRONT_THREE_QUARTER;
   r->fov = 35.0 * DEG;
   r->deformation_scale = 1.0;
   v3_set(r->background, 1.0, 1.0, 1.0);
@@ -47,7 +47,7 @@ static int free_camera(Compiler *c, const SpecNode *cam, ModelRender *r) {
 }
 
 static int camera(Compiler *c, const SpecNode *block, ModelRender *r) {
-  static const char *const presets[] = {"rear_three_quarter", "rear", "side", "top", NULL};
+  static const char *const presets[] = {"rear_three_quarter", "rear", "side", "top", "front_three_quarter", NULL};
   const SpecNode *cam = spec_get(block, "camera");
   if (!cam) return 0;
   if (cam->kind == SPEC_MAP) return free_camera(c, cam, r);

@@ -204,7 +204,9 @@ typedef struct {
 } ModelPlot;
 
 /* The rig file's `render:` block: how `ctbarig run --frames` draws the rig (src/render/). */
-typedef enum { CAMERA_REAR_THREE_QUARTER, CAMERA_REAR, CAMERA_SIDE, CAMERA_TOP, CAMERA_FREE } CameraPreset;
+typedef enum {
+  CAMERA_REAR_THREE_QUARTER, CAMERA_REAR, CAMERA_SIDE, CAMERA_TOP, CAMERA_FRONT_THREE_QUARTER, CAMERA_FREE
+} CameraPreset;
 typedef struct {
   int width, height;     /* px */
   double fps;            /* frames per second of simulated time; 0: one frame per recorded row

@@ -19,19 +19,29 @@ Renderer *render_create(const Model *m, const char *dir, char *err, size_t errle
 void render_free(Renderer *r);
 
 /* The frame of the state just recorded (the last row of ch gives the caption), when it is
- * due (Model.render.fps): drawn, and queued to be written to dir/frame_NNNNNN.png (numbered
- * from 1) by the writer thread. 0, or -1 with err (also when an earlier frame could not be
- * written: its file and the reason). Its signature is a ScenarioFrame's (scenario.h). */
+ * due (Model.render.fps): recorded (the bodies' poses, the caption, the contact sheet's label:
+ * the test's input, the channel after "time", e.g. travel_input, and the time), to be drawn by
+ * render_flush, once the twist colour range of the whole run is known. 0, or -1 with err.
+ * Its signature is a ScenarioFrame's (scenario.h). */
 int render_frame(void *renderer, const SimData *d, const Channels *ch, char *err, size_t errlen);
 
-/* Waits until every queued frame is on disk (the wait counts in render_seconds). 0, or -1
- * with the first failed frame's file and reason. */
+/* Draws every recorded frame not drawn yet into dir/frame_NNNNNN.png (numbered from 1), the
+ * beam twist coloured on one range for all of them (scene_twist_scale of the largest extent
+ * recorded, unless render_fix_twist_range set one), each PNG compressed by the writer thread
+ * while the next is drawn; then waits until every frame is on disk (all of it counts in
+ * render_seconds). 0, or -1 with the first failed frame's file and reason. */
 int render_flush(Renderer *r, char *err, size_t errlen);
 
 /* After the last frame: render_flush, then dir/contact_sheet.png of up to six key frames
- * (sheet.h: the first, the last, the main channel's extremes, then evenly between), labelled
- * with their simulated time. Nothing without frames. 0, or -1 with err. */
+ * (sheet.h: the first, the last, the main channel's extremes, then evenly between), each with
+ * a label strip under it: frame number, the test's input and simulated time. Nothing without
+ * frames. 0, or -1 with err. */
 int render_finish(Renderer *r, char *err, size_t errlen);
+
+/* The twist colour range (rad) every frame is drawn with: 0 until render_flush (or
+ * render_fix_twist_range) fixes it, before which each render_image has its own. */
+double render_twist_range(const Renderer *r);
+void render_fix_twist_range(Renderer *r, double range);
 
 /* Draws the bodies at `pose` with the caption of time t and the last row of ch (may be NULL)
  * into memory: *rgba is width x height RGBA, rows bottom-up, valid until the next call. */

@@ -68,7 +68,7 @@ void scene_init(Scene *s) {
 void scene_clear(Scene *s) {
   s->ntri = s->nline = 0;
   s->mesh_lo = s->mesh_hi = 0;
-  s->has_twist = 0, s->twist_range = 0.0, s->oom = 0;
+  s->has_twist = 0, s->twist_range = 0.0, s->oom = 0; /* twist_fixed stays */
   for (int k = 0; k < 3; k++) s->lo[k] = INFINITY, s->hi[k] = -INFINITY;
 }
 
@@ -336,6 +336,25 @@ static double nice_ceil(double x) {
   return x <= p ? p : x <= 2 * p ? 2 * p : x <= 5 * p ? 5 * p : 10 * p;
 }
 
+double scene_twist_scale(double extent) {
+  return nice_ceil(fmax(extent, 0.1 * M_PI / 180) * 180 / M_PI) * M_PI / 180;
+}
+
+double scene_twist_extent(const Model *m, const Pose *pose) {
+  double extent = 0.0;
+  for (int j = 0; j < m->nbeam; j++) {
+    const ModelBeam *b = &m->beam[j];
+    const int nn = b->elements + 1;
+    double mean = 0.0, lo = INFINITY, hi = -INFINITY;
+    for (int i = 0; i < nn; i++) {
+      const double t = node_twist(m, b, pose, b->first_body + i);
+      mean += t / nn, lo = fmin(lo, t), hi = fmax(hi, t);
+    }
+    if (nn > 0) extent = fmax(extent, fmax(hi - mean, mean - lo));
+  }
+  return extent;
+}
+
 /* The frame of a beam at fraction u of element e: Hermite positions along the nodes'
  * axes, normalised-lerp rotations. */
 static void beam_frame(const Model *m, const Pose *pose, int na, int nb, double L, double u, Pose *T) {
@@ -378,7 +397,7 @@ static int beam(const Model *m, const ModelBeam *b, const Pose *real, const Pose
   double mean = 0.0, range = 0.0;
   for (int i = 0; i < nn; i++) mean += (twist[i] = node_twist(m, b, real, b->first_body + i)) / nn;
   for (int i = 0; i < nn; i++) range = fmax(range, fabs(twist[i] - mean));
-  range = nice_ceil(fmax(range, 0.1 * M_PI / 180) * 180 / M_PI) * M_PI / 180; /* >= 0.1 deg, 1-2-5 in deg */
+  range = s->twist_fixed > 0 ? s->twist_fixed : scene_twist_scale(range);
   if (!s->has_twist || range > s->twist_range) s->twist_range = range;
   s->has_twist = 1;
   double s0 = 0.0;
@@ -515,7 +534,11 @@ static void perspective(double fovy, double aspect, double near, double far, dou
 }
 
 void scene_camera(const ModelRender *r, const double lo[3], const double hi[3], SceneCamera *cam) {
-  static const double dirs[4][3] = {{-1.0, 0.85, 0.6}, {-1.0, 0.0, 0.12}, {0.0, 1.0, 0.08}, {0.0, 0.0, 1.0}};
+  /* The presets in CameraPreset's order. front_three_quarter, the default, looks from the front,
+   * above and to the left: the trailing arms lead forward of the wheels, so both are in view
+   * (from rear_three_quarter the left one hides behind its wheel). */
+  static const double dirs[5][3] = {
+      {-1.0, 0.85, 0.6}, {-1.0, 0.0, 0.12}, {0.0, 1.0, 0.08}, {0.0, 0.0, 1.0}, {1.0, 0.35, 0.8}};
   const double aspect = (double)r->width / r->height;
   double target[3], up[3] = {0, 0, 1}, dist, radius = 0.5 * v3_dist(lo, hi);
   if (!(radius > 0)) radius = 1.0;

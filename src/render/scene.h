@@ -33,6 +33,8 @@ typedef struct {
   double lo[3], hi[3];   /* m: bounding box of the triangles */
   int has_twist;         /* a thin-walled beam was drawn with the twist colour map */
   double twist_range;    /* rad: the map runs from -twist_range (blue) to +twist_range (red) */
+  double twist_fixed;    /* rad, > 0: the range of every frame (kept by scene_clear; the
+                          * renderer sets it from the whole run); 0: each frame its own */
   int oom;               /* an allocation failed: the scene is incomplete */
 } Scene;
 
@@ -85,6 +87,14 @@ int scene_project(const SceneCamera *cam, const double p[3], double px[2]);
 
 /* Where wheel w's rim (PART_RIM) is seen from outside: the centre of its outer face, world. */
 void scene_wheel_face(const Model *m, const Pose *pose, double scale, int w, double out[3]);
+
+/* The largest |twist - beam's mean twist| (rad) of any beam's nodes at `pose` (as simulated,
+ * from the design pose), 0 without beams: what the twist colours of that state span. */
+double scene_twist_extent(const Model *m, const Pose *pose);
+
+/* The colour range (rad) for a twist extent (rad): at least 0.1 deg, rounded up to 1, 2 or 5
+ * times a power of ten in deg. */
+double scene_twist_scale(double extent);
 
 /* The diverging twist colour map at v in [-1, 1] (blue, light grey, red). */
 void scene_twist_colour(double v, float rgb[3]);

@@ -1,7 +1,7 @@
 /* sheet.c: the contact sheet. The key frames are read back from the PNGs already written (no
- * frame is kept in memory during the run), box-filtered down to a third and tiled in order;
- * each tile gets a label "#N  t = T s" on a translucent strip. Deterministic: same frames,
- * same bytes. */
+ * frame is kept in memory), box-filtered down to a third and tiled in order; under each tile a
+ * strip of its own (white, outside the tile: nothing of the frame is covered) with its label,
+ * e.g. "#11   travel_input = +50 mm   t = 0.0000 s". Deterministic: same frames, same bytes. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -58,12 +58,23 @@ static void tile_size(int width, int height, int *tw, int *th) {
   *th = height / SHEET_SHRINK > 1 ? height / SHEET_SHRINK : 1;
 }
 
+int sheet_text_size(int tile_height) { return tile_height >= 200 ? 14 : 10; }
+
+int sheet_strip_height(int tile_height) { return font_line(sheet_text_size(tile_height)) + 6; }
+
 void sheet_size(int k, int width, int height, int *sheet_width, int *sheet_height) {
   int tw, th;
   tile_size(width, height, &tw, &th);
   const int cols = k < SHEET_COLUMNS ? k : SHEET_COLUMNS, rows = (k + SHEET_COLUMNS - 1) / SHEET_COLUMNS;
   *sheet_width = cols * tw + (cols + 1) * SHEET_GAP;
-  *sheet_height = rows * th + (rows + 1) * SHEET_GAP;
+  *sheet_height = rows * (th + sheet_strip_height(th)) + (rows + 1) * SHEET_GAP;
+}
+
+void sheet_tile_origin(int i, int width, int height, int *x0, int *y0) {
+  int tw, th;
+  tile_size(width, height, &tw, &th);
+  *x0 = SHEET_GAP + (i % SHEET_COLUMNS) * (tw + SHEET_GAP);
+  *y0 = SHEET_GAP + (i / SHEET_COLUMNS) * (th + sheet_strip_height(th) + SHEET_GAP);
 }
 
 /* The frame (w x h, bottom-up) box-filtered into the tile at (x0, y0) from the sheet's
@@ -89,20 +100,19 @@ static void shrink_into(FontImage *sheet, int x0, int y0, const unsigned char *s
   }
 }
 
-static void label(FontImage *sheet, int x0, int y0, int tw, int th, int frame, double t) {
+/* The label strip under the tile at (x0, y0), tw x th: the text clipped to the tile's width. */
+static void label(FontImage *sheet, int x0, int y0, int tw, int th, const char *text) {
   static const unsigned char strip[3] = {255, 255, 255}, fg[3] = {20, 20, 20};
-  const int sc = th >= 200 ? 2 : 1;
-  char buf[96];
-  snprintf(buf, sizeof buf, "#%d  t = %.4f s", frame, t);
-  const int w = font_width(buf, sc) + 6 * sc;
-  font_fill(sheet, x0, y0, w < tw ? w : tw, FONT_LINE * sc + 3 * sc, strip, 0.75);
-  font_draw(sheet, x0 + 3 * sc, y0 + 2 * sc, sc, buf, fg);
+  const int size = sheet_text_size(th), sh = sheet_strip_height(th);
+  font_fill(sheet, x0, y0 + th, tw, sh, strip, 1.0);
+  FontImage clip = {sheet->px, sheet->width, sheet->height, x0 + tw}; /* nothing right of the tile */
+  font_draw(&clip, x0 + 4, y0 + th + 3, size, text, fg);
 }
 
-int sheet_write(const char *dir, const int *pick, int k, const double *t, const double bg[3], int level, char *err,
-                size_t errlen) {
+int sheet_write(const char *dir, const int *pick, int k, const char *const *labels, const double bg[3], int level,
+                char *err, size_t errlen) {
   char path[1200];
-  FontImage sheet = {NULL, 0, 0};
+  FontImage sheet = {NULL, 0, 0, 0};
   int fw = 0, fh = 0, tw = 0, th = 0, rc = 0;
   for (int i = 0; i < k && rc == 0; i++) {
     unsigned char *px;
@@ -131,9 +141,10 @@ int sheet_write(const char *dir, const int *pick, int k, const double *t, const 
       rc = -1;
     }
     if (!rc) {
-      const int x0 = SHEET_GAP + (i % SHEET_COLUMNS) * (tw + SHEET_GAP), y0 = SHEET_GAP + (i / SHEET_COLUMNS) * (th + SHEET_GAP);
+      int x0, y0;
+      sheet_tile_origin(i, w, h, &x0, &y0);
       shrink_into(&sheet, x0, y0, px, w, h);
-      label(&sheet, x0, y0, tw, th, pick[i] + 1, t[pick[i]]);
+      label(&sheet, x0, y0, tw, th, labels[i]);
     }
     free(px);
   }
