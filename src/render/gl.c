@@ -15,7 +15,8 @@
  * hidden, and skipping them halves llvmpipe's cost per triangle, the largest of a frame; only
  * samples on silhouette edges, where a back face tied a front one in depth, change (with the
  * spring wire's end caps, which close it, about ten pixels of the default rig's frame).
- * Shading: Blinn-Phong in world space, one key light over the camera's left shoulder plus
+ * Shading: Blinn-Phong in world space, one key light over the camera's right shoulder (the
+ * default camera looks from the axle's front left: it lights the near wheel's outer face) plus
  * ambient, normals turned towards the eye (two-sided: the meshes); lines unlit.
  *
  * llvmpipe rasterises in tiles on LP_NUM_THREADS threads; a pixel's value does not depend on
@@ -193,12 +194,12 @@ static void context_free(GlContext *g) {
   free(g);
 }
 
-/* The key light: from behind the camera, above and to its left (world direction, unit). */
+/* The key light: from behind the camera, above and to its right (world direction, unit). */
 static void key_light(const SceneCamera *cam, float light[3]) {
   const double *V = cam->view; /* rows of the rotation: right, up, back */
   double l[3], n = 0.0;
   for (int k = 0; k < 3; k++) {
-    l[k] = -0.45 * V[k * 4 + 0] + 0.75 * V[k * 4 + 1] + 0.65 * V[k * 4 + 2];
+    l[k] = 0.45 * V[k * 4 + 0] + 0.75 * V[k * 4 + 1] + 0.65 * V[k * 4 + 2];
     n += l[k] * l[k];
   }
   n = n > 0 ? 1.0 / sqrt(n) : 0.0;

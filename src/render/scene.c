@@ -538,7 +538,7 @@ void scene_camera(const ModelRender *r, const double lo[3], const double hi[3], 
    * above and to the left: the trailing arms lead forward of the wheels, so both are in view
    * (from rear_three_quarter the left one hides behind its wheel). */
   static const double dirs[5][3] = {
-      {-1.0, 0.85, 0.6}, {-1.0, 0.0, 0.12}, {0.0, 1.0, 0.08}, {0.0, 0.0, 1.0}, {1.0, 0.35, 0.8}};
+      {-1.0, 0.85, 0.6}, {-1.0, 0.0, 0.12}, {0.0, 1.0, 0.08}, {0.0, 0.0, 1.0}, {1.0, 0.75, 0.75}};
   const double aspect = (double)r->width / r->height;
   double target[3], up[3] = {0, 0, 1}, dist, radius = 0.5 * v3_dist(lo, hi);
   if (!(radius > 0)) radius = 1.0;
