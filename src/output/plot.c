@@ -206,58 +206,23 @@ static char *esc_text(const char *s) {
 
 /* ---------------------------------------------------------------- legend */
 
-/* Which corner of the panel the legend covers the fewest points in: PL_POSITION_* flags. */
-static PLINT legend_corner(const PlotSeries *series, int nseries, const double *bx,
-                           const double *blo, const double *bhi, int nband, Range xr, Range yr,
-                           double wfrac, double hfrac) {
-  static const PLINT corners[4] = {
-      PL_POSITION_TOP | PL_POSITION_LEFT, PL_POSITION_TOP | PL_POSITION_RIGHT,
-      PL_POSITION_BOTTOM | PL_POSITION_LEFT, PL_POSITION_BOTTOM | PL_POSITION_RIGHT};
-  long count[4] = {0, 0, 0, 0};
-  double xs = xr.hi - xr.lo, ys = yr.hi - yr.lo;
-  if (wfrac > 0.95)
-    wfrac = 0.95;
-  if (hfrac > 0.95)
-    hfrac = 0.95;
-  /* Every point and the midpoint of every segment, in panel fractions. */
-  for (int k = 0; k < nseries + 2; k++) {
-    const double *x, *y;
-    int n;
-    if (k < nseries) {
-      x = series[k].x;
-      y = series[k].y;
-      n = series[k].n;
-    } else {
-      if (!bx)
-        break;
-      x = bx;
-      y = k == nseries ? blo : bhi;
-      n = nband;
-    }
-    for (int i = 0; i < 2 * n - 1; i++) {
-      int a = i / 2, b = (i + 1) / 2;
-      double u = (0.5 * (x[a] + x[b]) - xr.lo) / xs;
-      double v = (0.5 * (y[a] + y[b]) - yr.lo) / ys;
-      int left = u <= wfrac, right = u >= 1.0 - wfrac;
-      int top = v >= 1.0 - hfrac, bottom = v <= hfrac;
-      count[0] += top && left;
-      count[1] += top && right;
-      count[2] += bottom && left;
-      count[3] += bottom && right;
-    }
-  }
-  int best = 0;
-  for (int c = 1; c < 4; c++)
-    if (count[c] < count[best])
-      best = c;
-  return PL_POSITION_INSIDE | corners[best];
+/* The legend's width in character heights for entries of at most maxlen characters: the
+ * sample line and the text (a sans digit or letter is about 0.55 of the height wide). */
+static double legend_chars(int maxlen) { return 0.6 * maxlen + 6.5; }
+
+/* The longest legend text of the entries (band first when band_label is set). */
+static int legend_maxlen(const PlotSeries *series, int nseries, const char *band_label) {
+  int maxlen = band_label && *band_label ? (int)strlen(band_label) : 0;
+  for (int i = 0; i < nseries; i++)
+    if (series[i].label && (int)strlen(series[i].label) > maxlen)
+      maxlen = (int)strlen(series[i].label);
+  return maxlen;
 }
 
-/* Draws the legend of the given entries (band first when band_label is set). */
+/* Draws the legend of the given entries (band first when band_label is set) outside the
+ * current panel, on its right (centred): it covers no data. */
 static void draw_legend(const PlotSeries *series, int nseries, int first_colour,
-                        const char *band_label, const double *bx, const double *blo,
-                        const double *bhi, int nband, Range xr, Range yr, double vp_w_px,
-                        double vp_h_px, double font_px) {
+                        const char *band_label, const double *bx, double vp_w_px, double font_px) {
   int n = 0, maxlen = 0;
   int nmax = nseries + 1;
   PLINT *opt = calloc((size_t)nmax, sizeof *opt);
@@ -312,14 +277,11 @@ static void draw_legend(const PlotSeries *series, int nseries, int first_colour,
   }
   if (n == 0)
     goto done;
-  /* Approximate extent for the corner choice: sample line + text, entries 1.7 chars apart. */
-  double wfrac = ((0.55 * maxlen + 6.0) * font_px) / vp_w_px;
-  double hfrac = ((1.7 * n + 0.8) * font_px) / vp_h_px;
-  PLINT pos = legend_corner(series, nseries, bx, blo, bhi, nband, xr, yr, wfrac, hfrac);
   PLFLT lgw, lgh;
   plwidth(1.0);
   pllsty(LINE_STYLE_SOLID);
-  pllegend(&lgw, &lgh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, pos, 0.015, 0.025,
+  pllegend(&lgw, &lgh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
+           PL_POSITION_OUTSIDE | PL_POSITION_RIGHT, 0.8 * font_px / vp_w_px, 0.0,
            3.2 * font_px / vp_w_px, COL_BG, COL_FG, LINE_STYLE_SOLID, 0, 0, n, opt, 1.0, 1.0,
            1.7, 0.0, tcol, (const char *const *)text, bcol, bpat, bscale, bwidth, lcol, lsty,
            lwidth, scol, sscale, snum, sym);
@@ -374,11 +336,34 @@ static void draw_axes(const char *xopt, const char *yopt, double ytick) {
   plbox(xopt, 0.0, 0, yopt, ytick, 0);
 }
 
-/* A 1, 2 or 5 x 10^k step giving about two intervals over span: the lower panel is short, and
- * PLplot's automatic ticks there crowd into the main panel's labels. */
-static double coarse_step(double span) {
-  const double raw = span / 2.0, p = pow(10.0, floor(log10(raw))), f = raw / p;
+/* A 1, 2 or 5 x 10^k step giving about `intervals` intervals over span (the lower panel: two,
+ * it is short and PLplot's automatic ticks there crowd into the main panel's labels). */
+static double nice_step(double span, double intervals) {
+  const double raw = span / intervals, p = pow(10.0, floor(log10(raw))), f = raw / p;
   return (f < 1.5 ? 1.0 : f < 3.5 ? 2.0 : f < 7.5 ? 5.0 : 10.0) * p;
+}
+
+/* The widest tick label (characters) of the ticks step apart within r, as PLplot writes them
+ * (fixed point with the step's decimals). */
+static int tick_chars(Range r, double step) {
+  const int decimals = step >= 1.0 ? 0 : (int)ceil(-log10(step) - 1e-9);
+  int widest = 1;
+  for (double t = ceil(r.lo / step) * step; t <= r.hi + 1e-9 * step; t += step) {
+    char buf[64];
+    const int n = snprintf(buf, sizeof buf, "%.*f", decimals, fabs(t) < 0.5 * step ? 0.0 : t);
+    if (n > widest)
+      widest = n;
+  }
+  return widest;
+}
+
+/* The power of ten the lower panel's values are shown in (0: as they are): values below 0.01
+ * or from 1e5 up would get PLplot's own "(x10^n)", which collides with the axis label. */
+static int axis_exponent(Range r) {
+  const double m = fmax(fabs(r.lo), fabs(r.hi));
+  if (!(m > 0) || (m >= 1e-2 && m < 1e5))
+    return 0;
+  return (int)floor(log10(m));
 }
 
 static void draw_band(const PlotSpec *sp, double *px, double *py) {
@@ -530,9 +515,31 @@ int plot_batch_write(PlotBatch *b, const char *path, const PlotSpec *sp, char *e
     return -1;
   }
 
+  /* The lower panel in units of 10^e when its values are very small or large: the data
+   * scaled here, the factor in its axis label ("error [10^-4 deg]"). */
+  const int lexp = sp->lower ? axis_exponent(lr) : 0;
+  const double lscale = pow(10.0, -lexp);
+  double *ly = NULL;
+  PlotSeries lower = sp->lower ? *sp->lower : (PlotSeries){0};
+  if (lexp) {
+    lr.lo *= lscale, lr.hi *= lscale;
+    if ((ly = malloc((size_t)lower.n * sizeof *ly)))
+      for (int i = 0; i < lower.n; i++)
+        ly[i] = lower.y[i] * lscale;
+    lower.y = ly;
+  }
   char *title = esc_text(sp->title), *subtitle = esc_text(sp->subtitle);
   char *xlabel = esc_text(sp->xlabel), *ylabel = esc_text(sp->ylabel);
   char *lylabel = esc_text(sp->lower_ylabel);
+  if (lexp && lylabel) { /* "error [deg]" -> "error [10#u-4#d deg]" (PLplot's superscript) */
+    char *open = strchr(lylabel, '['), *scaled = malloc(strlen(lylabel) + 32);
+    if (scaled && open)
+      snprintf(scaled, strlen(lylabel) + 32, "%.*s[10#u%d#d %s", (int)(open - lylabel + 0), lylabel, lexp, open + 1);
+    else if (scaled)
+      snprintf(scaled, strlen(lylabel) + 32, "%s [10#u%d#d]", lylabel, lexp);
+    free(lylabel);
+    lylabel = scaled;
+  }
   double *px = NULL, *py = NULL;
   if (sp->band_x) {
     px = malloc(2 * (size_t)sp->nband * sizeof *px);
@@ -542,7 +549,8 @@ int plot_batch_write(PlotBatch *b, const char *path, const PlotSpec *sp, char *e
   const size_t npx = png ? (size_t)sp->width * (size_t)sp->height * 3 : 0;
   unsigned char *rgb = png ? malloc(npx) : NULL; /* memcairo's page: RGB, top row first */
   int rc = -1;
-  if (!title || !subtitle || !xlabel || !ylabel || !lylabel || (sp->band_x && (!px || !py)) || (png && !rgb)) {
+  if (!title || !subtitle || !xlabel || !ylabel || !lylabel || (sp->band_x && (!px || !py)) || (png && !rgb) ||
+      (lexp && !ly)) {
     seterr(err, errlen, "plot: out of memory");
     goto out_free;
   }
@@ -613,9 +621,19 @@ int plot_batch_write(PlotBatch *b, const char *path, const PlotSpec *sp, char *e
   plsxax(6, 0);
   plsyax(6, 0);
 
-  /* Layout in page fractions, margins in character heights. */
+  /* Layout in page fractions, margins in character heights: on the left the horizontal y tick
+   * labels (the widest of both panels; PLplot's digit is about 0.8 of its character height) and the axis label; on
+   * the right the legends, outside the panels. */
   double cx = font_px / W, cy = font_px / H;
-  double left = 5.6 * cx, right = 1.0 - 3.2 * cx; /* right: room for an "(x10^n)" */
+  const double ystep = nice_step(yr.hi - yr.lo, 6.0), lstep = sp->lower ? nice_step(lr.hi - lr.lo, 2.0) : 0.0;
+  int ticks = tick_chars(yr, ystep);
+  if (sp->lower && tick_chars(lr, lstep) > ticks)
+    ticks = tick_chars(lr, lstep);
+  const double ydisp = 0.85 * ticks + 1.2; /* the y axis label's distance from the axis */
+  int lmax = legend_maxlen(sp->series, sp->nseries, sp->band_label);
+  if (sp->lower && legend_maxlen(sp->lower, 1, NULL) > lmax)
+    lmax = legend_maxlen(sp->lower, 1, NULL);
+  double left = (ydisp + 1.2) * cx, right = 1.0 - (legend_chars(lmax) + 3.5) * cx;
   double top = 1.0 - (sp->subtitle ? 4.4 : 3.2) * cy;
   double bottom = 4.0 * cy;
   double main_bottom = bottom, lower_top = 0.0;
@@ -624,7 +642,7 @@ int plot_batch_write(PlotBatch *b, const char *path, const PlotSpec *sp, char *e
     lower_top = bottom + 0.28 * plot_h;
     main_bottom = lower_top + 2.2 * cy; /* room for both panels' end tick labels */
   }
-  double vp_w_px = (right - left) * W, vp_h_px = (top - main_bottom) * H;
+  double vp_w_px = (right - left) * W;
 
   /* Main panel. */
   plvpor(left, right, main_bottom, top);
@@ -634,9 +652,9 @@ int plot_batch_write(PlotBatch *b, const char *path, const PlotSpec *sp, char *e
   draw_grid();
   for (int i = 0; i < sp->nseries; i++)
     draw_series(&sp->series[i], i, lw);
-  draw_axes(sp->lower ? "bcst" : "bcnst", "bcnst", 0.0);
+  draw_axes(sp->lower ? "bcst" : "bcnst", "bcnstv", ystep);
   plcol0(COL_FG);
-  plmtex("l", 3.6, 0.5, 0.5, ylabel);
+  plmtex("l", ydisp, 0.5, 0.5, ylabel);
   if (!sp->lower)
     plmtex("b", 2.9, 0.5, 0.5, xlabel);
   if (sp->subtitle) {
@@ -653,8 +671,7 @@ int plot_batch_write(PlotBatch *b, const char *path, const PlotSpec *sp, char *e
     plsfont(PL_FCI_SANS, PL_FCI_UPRIGHT, PL_FCI_MEDIUM);
     plschr(0.0, 1.0);
   }
-  draw_legend(sp->series, sp->nseries, 0, sp->band_label, sp->band_x, sp->band_lo, sp->band_hi,
-              sp->nband, xr, yr, vp_w_px, vp_h_px, font_px);
+  draw_legend(sp->series, sp->nseries, 0, sp->band_label, sp->band_x, vp_w_px, font_px);
 
   /* Lower panel: same x range. */
   if (sp->lower) {
@@ -662,7 +679,7 @@ int plot_batch_write(PlotBatch *b, const char *path, const PlotSpec *sp, char *e
     plwind(xr.lo, xr.hi, lr.lo, lr.hi);
     draw_grid();
     if (sp->lower_limit) {
-      double l = *sp->lower_limit;
+      double l = *sp->lower_limit * lscale;
       double lx[2] = {xr.lo, xr.hi}, ly[2] = {l, l};
       plcol0(COL_LIMIT);
       plwidth(0.75 * lw);
@@ -672,13 +689,12 @@ int plot_batch_write(PlotBatch *b, const char *path, const PlotSpec *sp, char *e
       plline(2, lx, ly);
       pllsty(LINE_STYLE_SOLID);
     }
-    draw_series(sp->lower, sp->nseries, lw);
-    draw_axes("bcnst", "bcnst", coarse_step(lr.hi - lr.lo));
+    draw_series(&lower, sp->nseries, lw);
+    draw_axes("bcnst", "bcnstv", lstep);
     plcol0(COL_FG);
-    plmtex("l", 3.6, 0.5, 0.5, lylabel);
+    plmtex("l", ydisp, 0.5, 0.5, lylabel);
     plmtex("b", 2.9, 0.5, 0.5, xlabel);
-    draw_legend(sp->lower, 1, sp->nseries, NULL, NULL, NULL, NULL, 0, xr, lr,
-                (right - left) * W, (lower_top - bottom) * H, font_px);
+    draw_legend(&lower, 1, sp->nseries, NULL, NULL, (right - left) * W, font_px);
   }
   chomp(plmsg);
   if (plerr) {
@@ -709,5 +725,6 @@ out_free:
   free(px);
   free(py);
   free(rgb);
+  free(ly);
   return rc;
 }

@@ -6,10 +6,12 @@
  * reference, with optional +-limit lines). White background, black axes and text, light grey
  * major grid, the Okabe-Ito colour-blind-safe palette for the series (in order: blue,
  * vermillion, bluish green, reddish purple, orange, sky blue, black), 2 px lines at
- * 1280 x 720 (text and lines scale with the image height), a legend box inside the panel in
- * the corner that covers the fewest data points (top left on a tie), the title and a smaller
+ * 1280 x 720 (text and lines scale with the image height), each panel's legend box outside
+ * it on its right (it covers no data), horizontal y tick labels, the title and a smaller
  * subtitle above the main panel. Axis ranges cover every series and the band with a small
- * margin; constant data get a non-zero range around the value.
+ * margin; constant data get a non-zero range around the value. The lower panel's values are
+ * shown in units of 10^e when they are below 0.01 or from 1e5 up, the factor written into its
+ * axis label ("error [10^-4 deg]", a superscript), never PLplot's own "(x10^n)" beside it.
  *
  * Deterministic: the same spec gives the same bytes (no timestamps in either format).
  * PLplot keeps global state and is not thread-safe: call plot_write from one thread at a

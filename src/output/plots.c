@@ -1,5 +1,7 @@
 /* plots.c: the plots of a run (the rig's `outputs: plots:` or its test type's defaults) as
- * PNG and SVG in DIR/plots/, each titled with the rig name and its first KPI. */
+ * PNG and SVG in DIR/plots/, each titled with the rig name and, as its subtitle, its own KPI:
+ * the one the plot shows (own_kpi below; e.g. the toe plot: roll steer), none if the run has
+ * no KPI of that quantity. */
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,6 +18,25 @@ static void label(const Channels *ch, int c, char *out, size_t len) {
   for (char *p = name; *p; p++)
     if (*p == '_') *p = ' ';
   snprintf(out, len, "%s [%s]", name, ch->def[c].unit);
+}
+
+/* The quantity a plot's KPI names: the plot's name, or the word of its KPI where the two differ
+ * (roll torque over roll angle is the roll stiffness; toe is steer). */
+static const char *kpi_word(const char *plot) {
+  static const char *const words[][2] = {
+      {"roll_torque", "roll_stiffness"}, {"toe", "steer"}, {"wheel_load", "wheel_rate"}, {"frequencies", "frequency"}};
+  for (size_t i = 0; i < sizeof words / sizeof words[0]; i++)
+    if (!strcmp(plot, words[i][0])) return words[i][1];
+  return plot;
+}
+
+/* The plot's own KPI: the first (in the run's order, the test's own KPIs before the K&C
+ * suite's) whose name has the plot's quantity in it, or NULL. */
+static const Kpi *own_kpi(const ModelPlot *p, const KpiSet *kpi) {
+  const char *word = kpi_word(p->name);
+  for (int i = 0; kpi && i < kpi->n; i++)
+    if (strstr(kpi->kpi[i].name, word)) return &kpi->kpi[i];
+  return NULL;
 }
 
 static int one_plot(PlotBatch *batch, const char *dir, const Model *m, const ModelPlot *p, const Channels *ch,
@@ -51,8 +72,9 @@ static int one_plot(PlotBatch *batch, const char *dir, const Model *m, const Mod
   if (rc == 0 && p->ny > 1) /* several curves: the plot's name and the first one's unit */
     snprintf(ylabel, sizeof ylabel, "%s [%s]", p->name, ch->def[channels_find(ch, p->y[0])].unit);
   label(ch, cx, xlabel, sizeof xlabel);
-  if (kpi && kpi->n > 0) snprintf(subtitle, sizeof subtitle, "%s = %.6g %s", kpi->kpi[0].name, kpi->kpi[0].value, kpi->kpi[0].unit);
-  const PlotSpec spec = {.title = m->rig, .subtitle = subtitle, .xlabel = xlabel, .ylabel = ylabel,
+  const Kpi *own = own_kpi(p, kpi);
+  if (own) snprintf(subtitle, sizeof subtitle, "%s = %.6g %s", own->name, own->value, own->unit);
+  const PlotSpec spec = {.title = m->rig, .subtitle = own ? subtitle : NULL, .xlabel = xlabel, .ylabel = ylabel,
                          .width = m->plot_width, .height = m->plot_height, .nseries = p->ny, .series = series};
   char path[8192];
   for (int fmt = 0; rc == 0 && fmt < 2; fmt++) {
