@@ -12,7 +12,14 @@
  *    same run gives the same bytes (also with LP_NUM_THREADS=1: llvmpipe's thread count does
  *    not change a pixel), no --frames writes no frames; a bad render key is FILE:LINE:COL;
  *    frames/contact_sheet.png (its size from the tiling, not blank); --video without ffmpeg on
- *    PATH warns and still succeeds (with ffmpeg: frames/video.mp4);
+ *    PATH warns and still succeeds;
+ *  - the text (FreeType, DejaVu Sans): °, ± and − draw ink (a space none), the minus is wider
+ *    than the hyphen; a font file that cannot be opened fails --frames with its name;
+ *  - the contact sheet: every tile has exactly its frame's shrunk pixels (no label on it), its
+ *    label in a strip of its own under it with dark text; the twist legend has the same pixels
+ *    in every frame of a run (one colour range for the run); the range is the 1-2-5 step over
+ *    the largest twist extent (a node turned 4 deg: extent 4 (n-1)/n deg);
+ *  - --video: an H.264 MP4 that ffprobe reads, 1280 x 720, one frame per frame PNG;
  *  - the PNG writer thread: its files have the bytes of a direct write; an image it cannot
  *    write fails the next put and the wait with the file and the reason, and nothing more is
  *    queued; a run whose frames fill the disk (a small tmpfs, as root) fails with the frame's
@@ -28,6 +35,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "render/font.h"
 #include "render/png.h"
 #include "render/sheet.h"
 #include "files.h"
@@ -293,6 +301,140 @@ static void test_pick(void) {
   CHECK(sheet_pick(NULL, 1, 6, pick) == 1 && pick[0] == 0);
 }
 
+/* --- text ------------------------------------------------------------------------------- */
+
+/* Pixels of a 200 x 60 white image that text drawn at 20 px changes. */
+static long inked(const char *text) {
+  unsigned char *px = malloc(200 * 60 * 4);
+  memset(px, 255, 200 * 60 * 4);
+  FontImage img = {px, 200, 60, 0};
+  static const unsigned char black[3] = {0, 0, 0};
+  font_draw(&img, 10, 10, 20, text, black);
+  long n = 0;
+  for (int i = 0; i < 200 * 60; i++) n += px[4 * i] != 255;
+  free(px);
+  return n;
+}
+
+/* FreeType and DejaVu Sans: °, ± and − (U+2212) are drawn (a space draws nothing; the minus is
+ * longer than the hyphen), widths add up, the line box is taller than the size. */
+static void test_font(void) {
+  char err[512] = "";
+  CHECK(font_init(err, sizeof err) == 0);
+  if (err[0]) fprintf(stderr, "font_init: %s\n", err);
+  const long space = inked(" "), deg = inked("\u00b0"), pm = inked("\u00b1"), minus = inked("\u2212"),
+             hyphen = inked("-"), missing = inked("\u4e00"); /* a CJK ideograph: not in DejaVu Sans */
+  printf("text at 20 px: ' ' %ld, degree %ld, plus-minus %ld, minus %ld, hyphen %ld, CJK (missing) %ld pixels\n",
+         space, deg, pm, minus, hyphen, missing);
+  CHECK(space == 0);
+  CHECK(deg > 10 && pm > deg && minus > hyphen);
+  CHECK(font_width("\u2212", 20) > font_width("-", 20)); /* the minus is as wide as a digit, the hyphen is not */
+  CHECK(font_width("10\u00b0", 20) == font_width("1", 20) + font_width("0", 20) + font_width("\u00b0", 20));
+  CHECK(font_line(20) > 20 && font_line(20) < 30);
+}
+
+/* --- the contact sheet and the fixed twist colours ------------------------------------- */
+
+/* The tile of frame (w x h, bottom-up) as sheet.c shrinks it: each tile pixel the mean of
+ * the frame pixels it covers (rounded). 1 when tile i of the sheet has exactly those pixels. */
+static int tile_is_frame(const unsigned char *sheet, int sw, int sh, int i, const unsigned char *frame, int w, int h) {
+  const int tw = w / SHEET_SHRINK, th = h / SHEET_SHRINK;
+  int x0, y0;
+  sheet_tile_origin(i, w, h, &x0, &y0);
+  for (int ty = 0; ty < th; ty++)
+    for (int tx = 0; tx < tw; tx++) {
+      unsigned sum[3] = {0, 0, 0}, n = 0;
+      for (int y = ty * h / th; y < (ty + 1) * h / th; y++)
+        for (int x = tx * w / tw; x < (tx + 1) * w / tw; x++, n++)
+          for (int k = 0; k < 3; k++) sum[k] += frame[((size_t)(h - 1 - y) * w + x) * 4 + k];
+      const unsigned char *p = sheet + ((size_t)(sh - 1 - (y0 + ty)) * sw + (x0 + tx)) * 4;
+      for (int k = 0; k < 3; k++)
+        if (p[k] != (sum[k] + n / 2) / n) return 0;
+    }
+  return 1;
+}
+
+/* Run "a" (4 points: 0, +43.3, -43.3, 0 mm): every tile of the contact sheet is its frame,
+ * shrunk, untouched by any label (a label strip of its own under each tile, inside the sheet,
+ * holding dark text, above the next row); and the twist legend (bar and range labels) has the
+ * same pixels in every frame: one colour range for the whole run, which reaches +-43 mm of
+ * opposite travel (5 deg of twist: the range is 5 deg or 10 deg, not the 0.1 deg floor of the
+ * design pose), so the frames' beam colours can be compared. */
+static void check_sheet_tiles_and_legend(void) {
+  char path[700], err[512];
+  unsigned char *sheet = NULL, *frame[4] = {NULL, NULL, NULL, NULL};
+  int sw = 0, sh = 0, w = 0, h = 0, ok = 1;
+  snprintf(path, sizeof path, "%s/a/frames/contact_sheet.png", tmpdir);
+  ok &= render_png_read(path, &sheet, &sw, &sh, err, sizeof err) == 0;
+  for (int i = 0; i < 4 && ok; i++) {
+    snprintf(path, sizeof path, "%s/a/frames/frame_%06d.png", tmpdir, i + 1);
+    ok &= render_png_read(path, &frame[i], &w, &h, err, sizeof err) == 0;
+  }
+  if (!ok) fprintf(stderr, "%s\n", err);
+  CHECK(ok && w == 1280 && h == 720);
+  if (ok && w == 1280 && h == 720) {
+    const int th = h / SHEET_SHRINK, strip = sheet_strip_height(th);
+    for (int i = 0; i < 4; i++) {
+      int x0, y0;
+      sheet_tile_origin(i, w, h, &x0, &y0);
+      CHECK(tile_is_frame(sheet, sw, sh, i, frame[i], w, h));
+      CHECK(y0 + th + strip <= sh);
+      if (i + SHEET_COLUMNS < 4) {
+        int nx, ny;
+        sheet_tile_origin(i + SHEET_COLUMNS, w, h, &nx, &ny);
+        CHECK(ny >= y0 + th + strip);
+      }
+      long dark = 0;
+      for (int y = y0 + th; y < y0 + th + strip; y++)
+        for (int x = x0; x < x0 + w / SHEET_SHRINK; x++) dark += sheet[((size_t)(sh - 1 - y) * sw + x) * 4] < 100;
+      printf("contact sheet tile %d: the frame's pixels, %ld dark label pixels in the strip under it\n", i + 1, dark);
+      CHECK(dark > 200);
+    }
+    /* the legend: the top right 260 x 260 px (title, colour bar and its labels) */
+    long differ = 0;
+    for (int i = 1; i < 4; i++)
+      for (int y = 0; y < 260; y++)
+        for (int x = w - 260; x < w; x++)
+          differ += memcmp(frame[0] + ((size_t)(h - 1 - y) * w + x) * 4, frame[i] + ((size_t)(h - 1 - y) * w + x) * 4, 3) != 0;
+    printf("twist legend: %ld pixels differ between frame 1 (design pose) and frames 2-4\n", differ);
+    CHECK(differ == 0);
+  }
+  free(sheet);
+  for (int i = 0; i < 4; i++) free(frame[i]);
+}
+
+/* The colour range: the 1-2-5 step at or above the extent, never below 0.1 deg; a run's range
+ * is that of the largest extent it reached, fixed before its first frame is drawn. */
+static void test_twist_scale(const Model *m) {
+  const double deg = M_PI / 180;
+  CHECK_NEAR(scene_twist_scale(0.0) / deg, 0.1, 1e-12);
+  CHECK_NEAR(scene_twist_scale(3.8 * deg) / deg, 5.0, 1e-12);
+  CHECK_NEAR(scene_twist_scale(5.2 * deg) / deg, 10.0, 1e-12);
+  Pose *p = design(m);
+  CHECK(scene_twist_extent(m, p) < 1e-12);
+  /* one end node of the first beam turned 4 deg about the beam's axis: the mean moves by
+   * 4/(n) deg, the extent is 4 (n - 1)/n deg */
+  const ModelBeam *b = &m->beam[0];
+  const int nn = b->elements + 1, end = b->first_body + b->elements;
+  double ax[3], dq[4], rv[3];
+  q_axis(ax, b->frame.q, 0);
+  v3_scale(rv, ax, 4 * deg);
+  q_from_rotvec(dq, rv);
+  q_mul(p[end].q, dq, m->body[end].pose0.q);
+  CHECK_NEAR(scene_twist_extent(m, p) / deg, 4.0 * (nn - 1) / nn, 1e-9);
+  char err[512];
+  Renderer *r = render_create(m, NULL, err, sizeof err);
+  CHECK(r && render_twist_range(r) == 0.0);
+  if (r) {
+    const unsigned char *px;
+    render_fix_twist_range(r, 10 * deg);
+    CHECK(render_image(r, p, 0.0, NULL, &px, err, sizeof err) == 0);
+    CHECK_NEAR(render_twist_range(r) / deg, 10.0, 1e-12);
+  }
+  render_free(r);
+  free(p);
+}
+
 /* --video: without ffmpeg on PATH a warning (stderr and run.log), the frames and exit 0; with
  * ffmpeg (only if this machine has it) frames/video.mp4. */
 static void test_video(void) {
@@ -308,13 +450,22 @@ static void test_video(void) {
   log = read_file(path);
   CHECK(log && strstr(log, "warning: no video: ffmpeg is not on PATH"));
   free(log);
-  if (system("command -v ffmpeg >/dev/null 2>&1") == 0) {
-    CHECK(run("", "w", "--video") == 0);
-    snprintf(dir, sizeof dir, "%s/w/frames", tmpdir);
-    CHECK(exists(dir, "video.mp4"));
-  } else {
-    printf("no ffmpeg on PATH: the video itself is not tested\n");
-  }
+  /* ffmpeg is in the package list (tools/lib.sh): the video is an H.264 MP4 that ffprobe reads,
+   * one video frame per frame PNG (4), at the frames' size */
+  CHECK(system("command -v ffmpeg >/dev/null 2>&1 && command -v ffprobe >/dev/null 2>&1") == 0);
+  CHECK(run("", "w", "--video") == 0);
+  snprintf(dir, sizeof dir, "%s/w/frames", tmpdir);
+  CHECK(exists(dir, "video.mp4"));
+  char cmd[1200];
+  snprintf(cmd, sizeof cmd,
+           "ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=codec_name,width,height,nb_read_frames "
+           "-of csv=p=0 %s/video.mp4 >%s/probe 2>&1", dir, tmpdir);
+  CHECK(system(cmd) == 0);
+  snprintf(path, sizeof path, "%s/probe", tmpdir);
+  log = read_file(path);
+  printf("ffprobe video.mp4: %s", log ? log : "(nothing)\n");
+  CHECK(log && strncmp(log, "h264,1280,720,4", 15) == 0);
+  free(log);
 }
 
 static void test_cli(void) {
@@ -342,6 +493,13 @@ static void test_cli(void) {
   check_png_size(a, 320, 200);
   check_sheet("a", 4, 1280, 720);
   check_sheet("d", 4, 320, 200);
+  check_sheet_tiles_and_legend();
+  /* a font that cannot be opened fails the run with its file and the reason */
+  CHECK(run("CTBARIG_FONT=/nonexistent.ttf", "f", "--frames") != 0);
+  snprintf(a, sizeof a, "%s/log", tmpdir);
+  log = read_file(a);
+  CHECK(log && strstr(log, "/nonexistent.ttf: FreeType cannot open the font"));
+  free(log);
   test_video();
 }
 
@@ -515,8 +673,10 @@ int main(void) {
     test_scene(m);
     test_frames(m);
     test_golden(m);
+    test_twist_scale(m);
   }
   model_free(m);
+  test_font();
   test_pick();
   test_writer();
   test_frames_full_disk();
