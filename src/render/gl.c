@@ -7,13 +7,10 @@
  * framebuffer, which is the OSMesa buffer itself: its bytes are the frame (bottom-up RGBA),
  * no glReadPixels copy; glBlitFramebuffer does the resolve. (Measured on llvmpipe at
  * 1280 x 720: the resolve costs 7-9 ms whether it is a blit, a texelFetch shader pass or a
- * 2x supersampled render downsampled by a linear fetch; the blit is the least code.) Its cost,
- * and the clear's and the rasteriser's per tile, is per pixel, so each frame is cleared, drawn
- * and resolved only in the rectangle its triangles project into (a scissor: llvmpipe skips the
- * tiles outside it), and the rest of the frame is copied from the background image: the floor
- * grid's lines alone, drawn and resolved once per run (draw_background() below). Outside the
- * rectangle only those lines are drawn, so its pixels are the bytes a whole-frame resolve gives
- * (the default rig: the rectangle is about a third of the frame). Back faces of the model's own
+ * 2x supersampled render downsampled by a linear fetch; the blit is the least code.) Its cost
+ * is per pixel, so only the rectangle the scene's vertices project into is resolved and the
+ * rest of the frame is cleared to the background, which is what the resolve would give there
+ * (resolve() below; the default rig: about 70 % of the frame). Back faces of the model's own
  * parts, closed surfaces (scene.h), are culled when the eye is outside them: they are always
  * hidden, and skipping them halves llvmpipe's cost per triangle, the largest of a frame; only
  * samples on silhouette edges, where a back face tied a front one in depth, change (with the
@@ -45,12 +42,6 @@ struct GlContext {
   GLuint fbo, colour, depth;   /* multisample renderbuffers */
   GLuint program, vao, vbo;
   GLint u_mvp, u_eye, u_light, u_lit;
-  /* The background: the frame of the lines alone (the floor grid), resolved once and reused
-   * while the lines, the camera and the background colour stay those it was drawn with. */
-  unsigned char *bg;
-  SceneVertex *bg_line;
-  int bg_nline, bg_valid;
-  float bg_mvp[16], bg_colour[3];
 };
 
 static const char *const VERTEX_SHADER =
@@ -161,11 +152,6 @@ static GlContext *context_create(int width, int height, char *err, size_t errlen
     return NULL;
   }
   g->width = width, g->height = height;
-  if (!(g->bg = malloc((size_t)width * (size_t)height * 4))) {
-    snprintf(err, errlen, "out of memory for a %d x %d frame", width, height);
-    context_free(g);
-    return NULL;
-  }
   g->ctx = OSMesaCreateContextAttribs(attribs, NULL);
   if (!g->ctx) {
     snprintf(err, errlen, "OSMesa: cannot create an OpenGL 3.3 core context (libosmesa6, llvmpipe)");
@@ -204,8 +190,6 @@ static void context_free(GlContext *g) {
     OSMesaMakeCurrent(NULL, NULL, GL_UNSIGNED_BYTE, 0, 0);
     OSMesaDestroyContext(g->ctx);
   }
-  free(g->bg);
-  free(g->bg_line);
   free(g->buffer);
   free(g);
 }
@@ -249,17 +233,18 @@ static int cover_vertices(const SceneVertex *v, int n, const double M[16], int w
   return 0;
 }
 
-/* The window rectangle the scene's triangles can touch (their vertices' projections, 2 px wider
- * for multisampling, clipped to the frame; the whole frame when a projection is not defined),
- * and whether back faces may be culled: closed surfaces seen from outside them, none cut open by
- * the near plane, show only their front faces (a back face is always behind one). The lines
- * (the floor grid) are left out: outside the rectangle the frame is the background image. */
+/* The window rectangle the scene can touch (its vertices' projections, 2 px wider for lines and
+ * multisampling, clipped to the frame; the whole frame when a projection is not defined), and
+ * whether back faces may be culled: closed surfaces seen from outside them, none cut open by
+ * the near plane, show only their front faces (a back face is always behind one). */
 static void coverage(const GlContext *g, const Scene *s, const double M[16], const double eye[3], Coverage *cv) {
   double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
   double wlo[3] = {INFINITY, INFINITY, INFINITY}, whi[3] = {-INFINITY, -INFINITY, -INFINITY};
   int clipped = 0;
   *cv = (Coverage){0, 0, g->width, g->height, 0};
-  if (cover_vertices(s->tri, s->ntri, M, 1, lo, hi, wlo, whi, &clipped)) return;
+  if (cover_vertices(s->tri, s->ntri, M, 1, lo, hi, wlo, whi, &clipped) ||
+      cover_vertices(s->line, s->nline, M, 0, lo, hi, wlo, whi, &clipped))
+    return;
   int outside = 0;
   for (int k = 0; k < 3; k++) outside |= eye[k] < wlo[k] || eye[k] > whi[k];
   cv->cull = outside && !clipped;
@@ -267,7 +252,7 @@ static void coverage(const GlContext *g, const Scene *s, const double M[16], con
     cv->x1 = cv->y1 = 0;
     return;
   }
-  const double px[2] = {0.5 * (lo[0] + 1.0) * g->width - 2.0, 0.5 * (hi[0] + 1.0) * g->width + 2.0}; /* MSAA edges */
+  const double px[2] = {0.5 * (lo[0] + 1.0) * g->width - 2.0, 0.5 * (hi[0] + 1.0) * g->width + 2.0};
   const double py[2] = {0.5 * (lo[1] + 1.0) * g->height - 2.0, 0.5 * (hi[1] + 1.0) * g->height + 2.0};
   cv->x0 = (int)fmax(0.0, floor(px[0])), cv->x1 = (int)fmin(g->width, ceil(px[1]));
   cv->y0 = (int)fmax(0.0, floor(py[0])), cv->y1 = (int)fmin(g->height, ceil(py[1]));
@@ -281,56 +266,15 @@ static void upload(const SceneVertex *v, int n) {
   glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)((size_t)n * sizeof *v), v, GL_STREAM_DRAW);
 }
 
-/* The lines alone (the floor grid), drawn and resolved over the whole frame into g->bg, unless
- * it already holds them for these lines, this camera and this background colour. */
-static void draw_background(GlContext *g, const Scene *s, const float mvp[16], const float colour[3]) {
-  const size_t bytes = (size_t)s->nline * sizeof *s->line;
-  if (g->bg_valid && g->bg_nline == s->nline && !memcmp(g->bg_mvp, mvp, sizeof g->bg_mvp) &&
-      !memcmp(g->bg_colour, colour, sizeof g->bg_colour) && (bytes == 0 || !memcmp(g->bg_line, s->line, bytes)))
-    return;
-  SceneVertex *copy = realloc(g->bg_line, bytes ? bytes : 1);
-  g->bg_valid = 0;
-  if (!copy) return; /* no cache: this frame is drawn whole */
-  g->bg_line = copy;
-  memcpy(g->bg_line, s->line, bytes);
-  g->bg_nline = s->nline;
-  memcpy(g->bg_mvp, mvp, sizeof g->bg_mvp);
-  memcpy(g->bg_colour, colour, sizeof g->bg_colour);
-  glBindFramebuffer(GL_FRAMEBUFFER, g->fbo);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glUniform1i(g->u_lit, 0);
-  if (s->nline > 0) upload(s->line, s->nline), draw_range(0, s->nline, GL_LINES);
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, g->fbo);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-  glBlitFramebuffer(0, 0, g->width, g->height, 0, 0, g->width, g->height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-  glFinish();
-  memcpy(g->bg, g->buffer, (size_t)g->width * (size_t)g->height * 4);
-  g->bg_valid = 1;
-}
-
-/* Outside the rectangle cv the frame is the background image: only lines are drawn there,
- * the same lines in the same order on the same cleared buffers, so its pixels are those the
- * whole frame's resolve would give. */
-static void paste_background(GlContext *g, const Coverage *cv) {
-  const size_t row = (size_t)g->width * 4;
-  for (int y = 0; y < g->height; y++) {
-    unsigned char *d = g->buffer + (size_t)y * row;
-    const unsigned char *b = g->bg + (size_t)y * row;
-    if (y < cv->y0 || y >= cv->y1 || cv->x1 <= cv->x0) {
-      memcpy(d, b, row);
-      continue;
-    }
-    memcpy(d, b, (size_t)cv->x0 * 4);
-    memcpy(d + (size_t)cv->x1 * 4, b + (size_t)cv->x1 * 4, (size_t)(g->width - cv->x1) * 4);
-  }
-}
-
-/* The resolve of the multisampled frame into OSMesa's buffer, of the rectangle cv only: its cost
- * is per pixel (~9 ms CPU for a whole 1280 x 720 frame on llvmpipe), the costliest step after
- * the drawing. */
+/* The resolve of the multisampled frame into OSMesa's buffer. Only the covered rectangle holds
+ * anything but the background: the rest is cleared to it instead (the same bytes: four samples
+ * of the clear colour resolve to the clear colour), which saves its share of the resolve, the
+ * costliest step after the drawing (~9 ms CPU for a whole 1280 x 720 frame on llvmpipe). */
 static void resolve(const GlContext *g, const Coverage *cv) {
   glBindFramebuffer(GL_READ_FRAMEBUFFER, g->fbo);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+  const int whole = cv->x0 == 0 && cv->y0 == 0 && cv->x1 == g->width && cv->y1 == g->height;
+  if (!whole) glClear(GL_COLOR_BUFFER_BIT);
   if (cv->x1 > cv->x0 && cv->y1 > cv->y0)
     glBlitFramebuffer(cv->x0, cv->y0, cv->x1, cv->y1, cv->x0, cv->y0, cv->x1, cv->y1, GL_COLOR_BUFFER_BIT, GL_NEAREST);
 }
@@ -348,33 +292,23 @@ static int context_draw(GlContext *g, const Scene *s, const SceneCamera *cam, co
     }
   for (int k = 0; k < 3; k++) eye[k] = (float)cam->eye[k];
   key_light(cam, light);
-  const float bg[3] = {(float)background[0], (float)background[1], (float)background[2]};
   Coverage cv;
   coverage(g, s, M, cam->eye, &cv);
 
   glBindFramebuffer(GL_FRAMEBUFFER, g->fbo);
   glViewport(0, 0, g->width, g->height);
-  glDisable(GL_SCISSOR_TEST);
   glEnable(GL_DEPTH_TEST);
   glEnable(GL_MULTISAMPLE);
   glFrontFace(GL_CCW);
   glCullFace(GL_BACK);
-  glClearColor(bg[0], bg[1], bg[2], 1.0f);
+  glClearColor((float)background[0], (float)background[1], (float)background[2], 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glUseProgram(g->program);
   glUniformMatrix4fv(g->u_mvp, 1, GL_FALSE, mvp);
   glUniform3fv(g->u_eye, 1, eye);
   glUniform3fv(g->u_light, 1, light);
   glBindVertexArray(g->vao);
   glBindBuffer(GL_ARRAY_BUFFER, g->vbo);
-  draw_background(g, s, mvp, bg);
-  const int whole = !g->bg_valid || (cv.x0 == 0 && cv.y0 == 0 && cv.x1 == g->width && cv.y1 == g->height);
-  if (whole) cv = (Coverage){0, 0, g->width, g->height, cv.cull};
-  glBindFramebuffer(GL_FRAMEBUFFER, g->fbo);
-  if (!whole) { /* clear, draw and resolve the rectangle only: llvmpipe skips the tiles outside */
-    glEnable(GL_SCISSOR_TEST);
-    glScissor(cv.x0, cv.y0, cv.x1 > cv.x0 ? cv.x1 - cv.x0 : 0, cv.y1 > cv.y0 ? cv.y1 - cv.y0 : 0);
-  }
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glUniform1i(g->u_lit, 0);
   if (s->nline > 0) upload(s->line, s->nline), draw_range(0, s->nline, GL_LINES);
   glUniform1i(g->u_lit, 1);
@@ -388,9 +322,7 @@ static int context_draw(GlContext *g, const Scene *s, const SceneCamera *cam, co
   }
 
   resolve(g, &cv);
-  glDisable(GL_SCISSOR_TEST);
   glFinish();
-  if (!whole) paste_background(g, &cv);
   const GLenum e = glGetError();
   if (e != GL_NO_ERROR) {
     snprintf(err, errlen, "GL error 0x%04x while drawing a frame", (unsigned)e);
