@@ -7,6 +7,10 @@
  *  - the SVG: XML/SVG header, the requested size, the title text; same bytes twice;
  *  - repeated calls in one process keep the caller's PLplot stream current;
  *  - a batch (PNGs compressed on a thread) writes the same bytes as plot_write;
+ *  - an error panel of values about 5e-4 is labelled "error [10^-4 deg]" (no PLplot "(x10^n)"),
+ *    and only the two axis labels are rotated (the y tick labels are horizontal);
+ *  - the default plots of the opposite wheel travel rig each have their own KPI as subtitle
+ *    (toe: roll steer, camber: roll camber, roll torque: roll stiffness);
  *  - constant data (zero y range) plots; text with PLplot's escape character '#';
  *  - the premise of plot.c's PNGs: PLplot's memcairo device drawing over a white buffer gives
  *    exactly the pixels of its pngcairo device (a page with lines, a fill and text);
@@ -20,10 +24,13 @@
 #include <plplot.h>
 #include <stdint.h>
 #include <stdlib.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "check.h"
+#include "output/output.h"
 #include "output/plot.h"
+#include "rig_run.h"
 
 #define NP 61
 #define W 1280
@@ -225,6 +232,79 @@ static void check_svg(const char *path) {
   CHECK(strstr(s, "reference (# 1000 N m/deg)") != NULL);
   CHECK(strstr(s, "</svg>") != NULL);
   free(s);
+}
+
+/* The text of an SVG file with PLplot's character references decoded; NULL if unreadable. */
+static char *svg_text(const char *path) {
+  size_t len = 0;
+  char *s = slurp(path, &len);
+  if (s)
+    decode_char_refs(s);
+  return s;
+}
+
+/* An error panel of values about 5e-4 (an overlay's toe error in deg): drawn in units of
+ * 10^-4, the factor in its axis label ("error [10^-4 deg]" with a superscript), and no
+ * "(x10^-4)" of PLplot's own; tick labels are horizontal, so no text is rotated by 90 deg
+ * except the two axis labels. */
+static void test_lower_exponent(void) {
+  static double e[NP];
+  for (int i = 0; i < NP; i++)
+    e[i] = 5e-4 * sin(ang[i]);
+  const double lim = 5.356e-4;
+  PlotSpec sp = example_spec();
+  PlotSeries low = {.label = "result - reference", .x = ang, .y = e, .n = NP};
+  sp.lower = &low, sp.lower_ylabel = "error [deg]", sp.lower_limit = &lim;
+  char path[512], err[256] = "";
+  path_in(path, sizeof path, "exponent.svg");
+  CHECK(plot_write(path, &sp, err, sizeof err) == 0);
+  char *s = svg_text(path);
+  CHECK(s != NULL);
+  if (s) {
+    CHECK_STR_CONTAINS(s, "error [10");
+    CHECK(strstr(s, "x10") == NULL && strstr(s, "(x") == NULL);
+    const char *at = strstr(s, "error [10"), *deg = at ? strstr(at, " deg]") : NULL;
+    CHECK(deg && strstr(at, "-4") && strstr(at, "-4") < deg); /* the superscript -4 before the unit */
+    long rotated = 0;
+    for (const char *p = s; (p = strstr(p, "transform=\"matrix(")) != NULL; p++)
+      rotated += !strncmp(p + 18, "0.000000 ", 9) || !strncmp(p + 18, "-0.000000 ", 10); /* cos 0: 90 deg */
+    printf("exponent plot: %ld texts rotated by 90 deg (the two y axis labels)\n", rotated);
+    CHECK(rotated <= 2);
+  }
+  free(s);
+}
+
+/* Each default plot of the opposite wheel travel run has its own KPI as subtitle: toe the
+ * roll steer, camber the roll camber, roll torque the roll stiffness, the arm force plot the
+ * arm force's peak to peak (output_plots on an in-memory run, 9 points). */
+static void test_plot_kpis(void) {
+  static const char *const sets[] = {"test.points=9"};
+  Model *m = rig_compile(CTBARIG_SOURCE_DIR "/rigs/ctba_opposite_wheel_travel.yaml", sets, 1);
+  CHECK(m != NULL);
+  if (!m)
+    return;
+  Channels ch;
+  KpiSet kpi = {0};
+  ScenarioResult res = {0};
+  CHECK(rig_run(m, &ch, &kpi, &res));
+  char dir[400], path[600], err[512] = "";
+  path_in(dir, sizeof dir, "run");
+  CHECK(mkdir(dir, 0777) == 0);
+  CHECK(output_plots(dir, m, &ch, &kpi, err, sizeof err) == 0);
+  static const char *const want[][2] = {{"toe", "roll_steer_deg_per_deg = "},
+                                        {"camber", "roll_camber_deg_per_deg = "},
+                                        {"roll_torque", "roll_stiffness_Nm_per_deg = "},
+                                        {"trailing_arm_axial_force", "trailing_arm_axial_force_p2p_N = "}};
+  for (int i = 0; i < 4; i++) {
+    snprintf(path, sizeof path, "%s/plots/%s.svg", dir, want[i][0]);
+    char *s = svg_text(path);
+    CHECK_STR_CONTAINS(s, want[i][1]);
+    if (strcmp(want[i][0], "roll_torque"))
+      CHECK(s && !strstr(s, "roll_stiffness_Nm_per_deg")); /* no longer the roll stiffness on every plot */
+    free(s);
+  }
+  channels_free(&ch);
+  model_free(m);
 }
 
 /* ---------------------------------------------------------------- errors */
@@ -501,6 +581,8 @@ int main(int argc, char **argv) {
 
   check_png(a_png);
   check_svg(a_svg);
+  test_lower_exponent();
+  test_plot_kpis();
   CHECK(same_bytes(a_png, b_png));
   CHECK(same_bytes(a_svg, b_svg));
 
