@@ -272,10 +272,10 @@ static void log_model(FILE *log, const Model *m) {
   if (m->test.type == TEST_MODES)
     fprintf(log, "test: modes, the first %d natural frequencies of the linearised model\n", m->test.modes);
   else if (m->test.type == TEST_WHEEL_TRAVEL)
-    fprintf(log, "test: wheel_travel, %s, %s input, amplitude %.6g mm, period %.6g s, %s, step %.6g s\n",
-            m->test.travel == TRAVEL_OPPOSITE ? "opposite" : m->test.travel == TRAVEL_PARALLEL ? "parallel" : "single",
-            m->test.input == INPUT_SINE ? "sine" : m->test.input == INPUT_RAMP ? "ramp" : "table",
-            m->test.amplitude * 1e3, m->test.period,
+    fprintf(log, "test: wheel_travel, %s, %s input, amplitude %.6g %s, period %.6g s, %s, step %.6g s\n",
+            model_travel_name(&m->test), model_input_name(&m->test),
+            m->test.amplitude * (m->test.travel == TRAVEL_ROLL ? 180.0 / M_PI : 1e3),
+            m->test.travel == TRAVEL_ROLL ? "deg" : "mm", m->test.period,
             m->test.dynamic ? "dynamic" : "quasi-static", m->test.step);
   else
     fprintf(log, "test: static_load, %s solver, %s integrator, step %.6g s, ramp %.6g s, max %.6g s\n",

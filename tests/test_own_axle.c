@@ -234,6 +234,47 @@ static void test_single_wheel(void) {
   channels_free(&r.ch);
 }
 
+/* Roll at constant axle load on the simplified CTBA with its right spring moved forward (d_R =
+ * 300 mm from the pivot, the left's d_L = 530 mm), so that the sides' wheel rates differ and
+ * opposite travel changes the axle load to first order. Per side the wheel rate is
+ * k_w = k_s (d / x_p)^2, the beam couples the sides by k_b = G J / (L_b x_p^2) on z_L - z_R; with
+ * F_L + F_R held the wheels' forces are (f, -f), and
+ *   K_constant_load = T^2 (k_b + k_L k_R / (k_L + k_R)),  K_opposite = T^2 (k_L + k_R + 4 k_b) / 4. */
+static void test_roll_constant_load(void) {
+  static const char *const roll[] = {"model.ctba.right_hardpoints={spring_lower: [150, -550, -40], spring_upper: [150, -550, 230]}",
+                                     "test.travel=roll", "test.amplitude=0.5"};
+  static const char *const opp[] = {"model.ctba.right_hardpoints={spring_lower: [150, -550, -40], spring_upper: [150, -550, 230]}",
+                                    "test.amplitude=4.799777"}; /* T/2 tan(0.5 deg), mm */
+  RigRun r = rig_run_with(SIMPLE, roll, 3), o = rig_run_with(SIMPLE, opp, 2);
+  CHECK(r.ok && o.ok);
+  const double n = 48, rad = 28.5e-3, t = 3e-3, G = 210e9 / 2.6;
+  const double Ap = 0.5 * n * rad * rad * sin(2 * M_PI / n), s = 2 * n * rad * sin(M_PI / n), J = 4 * Ap * Ap / (s / t);
+  const double Lb = 1.1, xp = 0.45, T = 1.1, ks = 25e3, dl = 0.53, dr = 0.30, D = M_PI / 180.0;
+  const double kb = G * J / (Lb * xp * xp), kl = ks * dl * dl / (xp * xp), kr = ks * dr * dr / (xp * xp);
+  const double K_cl = T * T * (kb + kl * kr / (kl + kr)) * D, K_opp = T * T * (kl + kr + 4 * kb) / 4 * D; /* N m/deg */
+  const double got = rig_kpi(&r.kpi, "roll_stiffness_constant_load_Nm_per_deg");
+  const double got_opp = rig_kpi(&o.kpi, "roll_stiffness_Nm_per_deg");
+  const double matrix = rig_kpi(&r.kpi, "roll_rate_compliance_Nm_per_deg");
+  /* opposite travel +-u changes F_L + F_R by (k_L - k_R) u: peak to peak 2 (k_L - k_R) A */
+  double lo = INFINITY, hi = -INFINITY;
+  for (size_t k = 0; o.ok && k < o.ch.rows; k++) {
+    const double sum = rig_channel(&o.ch, k, "actuator_force_L") + rig_channel(&o.ch, k, "actuator_force_R");
+    lo = fmin(lo, sum), hi = fmax(hi, sum);
+  }
+  const double A = 0.5 * T * tan(0.5 * D);
+  printf("roll at constant load: %.6g N m/deg (hand %.6g, %+.3f %%; matrix T^2/(C33-C39-C93+C99) %.6g, %+.3f %%), "
+         "axle load p2p %.3g N, heave p2p %.4g mm; opposite travel %.6g N m/deg (hand %.6g, %+.3f %%), axle load p2p "
+         "%.5g N (hand 2 (k_L - k_R) A = %.5g N)\n",
+         got, K_cl, 100 * (got / K_cl - 1), matrix, 100 * (matrix / K_cl - 1), rig_kpi(&r.kpi, "axle_load_change_p2p_N"),
+         rig_kpi(&r.kpi, "pad_heave_p2p_mm"), got_opp, K_opp, 100 * (got_opp / K_opp - 1), hi - lo, 2 * (kl - kr) * A);
+  CHECK_REL(got, K_cl, 2e-3);
+  CHECK_REL(matrix, K_cl, 2e-3);
+  CHECK_REL(got_opp, K_opp, 2e-3);
+  CHECK_REL(hi - lo, 2 * (kl - kr) * A, 2e-3);
+  CHECK(rig_kpi(&r.kpi, "axle_load_change_p2p_N") < 0.05);
+  channels_free(&r.ch), channels_free(&o.ch);
+}
+
 #define COMPACT(r) CTBARIG_SOURCE_DIR "/rigs/compact_" r ".yaml"
 
 /* The left wheel's response at the last row of a static-load run of `rig` without gravity and
@@ -298,6 +339,7 @@ int main(void) {
   test_tyre();
   test_kc_metrics_closed_form();
   test_single_wheel();
+  test_roll_constant_load();
   test_compliance_agreement();
   test_property_files();
   test_sanity_hints();

@@ -99,6 +99,9 @@ int compile_ctba(Compiler *c, const SpecNode *model);
 /* The path a scalar node of the rig file names, relative to the file that holds the node
  * (the rig file or an included one); absolute paths as they are. */
 void compile_rig_path(const Compiler *c, const SpecNode *node, char *out, size_t len);
+
+/* A wheel_travel test's `file:` (input: file), the load cases, into t (compile_cases.c). */
+int compile_load_cases(Compiler *c, const SpecNode *test, ModelTest *t);
 /* The rig file's `outputs:` and `compare:` blocks (after the test: defaults depend on it). */
 int compile_outputs(Compiler *c, const SpecNode *root);
 int compile_vehicle(Compiler *c, const SpecNode *root);

@@ -173,12 +173,53 @@ static int compile_modes(Compiler *c, const SpecNode *test) {
   return 0;
 }
 
+/* The input of a wheel_travel test: sine or ramp of `amplitude`, a table, or (input: file) a
+ * load-case file with a point per row. Travel roll takes degrees where the others take mm. */
+static int compile_travel_input(Compiler *c, const SpecNode *test, ModelTest *t) {
+  const int roll = t->travel == TRAVEL_ROLL;
+  const double unit = roll ? DEG : MM;
+  const char *what = roll ? "roll deg" : "travel mm";
+  const SpecNode *table = spec_get(test, "table"), *file = spec_get(test, "file");
+  if (t->input != INPUT_FILE && file) return compile_fail_at(c, test, "file", "'file' applies to input: file only");
+  if (t->input == INPUT_FILE) {
+    static const char *const none[] = {"amplitude", "table", "points", "frequency", NULL};
+    for (int k = 0; none[k]; k++)
+      if (spec_get(test, none[k])) {
+        char msg[160];
+        snprintf(msg, sizeof msg, "'%s' does not apply to input: file (a point per row of the file)", none[k]);
+        return compile_fail_at(c, test, none[k], msg);
+      }
+    if (roll) return compile_fail_at(c, test, "input", "travel: roll takes input sine, ramp or table (a roll angle)");
+    return compile_load_cases(c, test, t);
+  }
+  if (t->input == INPUT_TABLE) {
+    if (!table) {
+      char msg[120];
+      snprintf(msg, sizeof msg, "input: table needs a 'table' of [time s, %s] rows", what);
+      return spec_fail(c->err, c->spec, test, "%s", msg);
+    }
+    if (spec_get(test, "amplitude")) return compile_fail_at(c, test, "amplitude", "'amplitude' does not apply to input: table");
+    if (compile_table_node(c, table, 1.0, unit, &t->input_table)) return -1;
+    if (t->input_table.x[0] != 0.0) return spec_fail(c->err, c->spec, table, "the input table must start at time 0");
+    t->period = t->input_table.x[t->input_table.n - 1];
+    for (int i = 0; i < t->input_table.n; i++) t->amplitude = fmax(t->amplitude, fabs(t->input_table.y[i]));
+  } else {
+    if (table) return compile_fail_at(c, test, "table", "'table' applies to input: table only");
+    if (compile_positive(c, test, "amplitude", 1, 0, &t->amplitude)) return -1;
+    t->amplitude *= unit;
+  }
+  if (roll && t->amplitude >= 20.0 * DEG)
+    return compile_fail_at(c, test, roll && t->input == INPUT_TABLE ? "table" : "amplitude",
+                           "a roll angle of 20 deg or more: the roll input is in deg");
+  return 0;
+}
+
 static int compile_wheel_travel(Compiler *c, const SpecNode *test) {
-  static const char *const keys[] = {"type", "travel", "amplitude", "input", "table", "points", "period",
+  static const char *const keys[] = {"type", "travel", "amplitude", "input", "table", "file", "points", "period",
                                      "frequency", "output_step", "step", "settle", "gravity",
                                      "actuator_stiffness", "solver", NULL};
-  static const char *const travels[] = {"opposite", "parallel", "single", NULL};
-  static const char *const inputs[] = {"sine", "ramp", "table", NULL};
+  static const char *const travels[] = {"opposite", "parallel", "single", "roll", NULL};
+  static const char *const inputs[] = {"sine", "ramp", "table", "file", NULL};
   Model *m = c->m;
   ModelTest *t = &m->test;
   if (spec_check_keys(c->spec, test, "test", keys, c->err)) return -1;
@@ -192,19 +233,7 @@ static int compile_wheel_travel(Compiler *c, const SpecNode *test) {
     return -1;
   t->travel = (TravelMode)travel;
   t->input = (InputShape)input;
-  const SpecNode *table = spec_get(test, "table");
-  if (t->input == INPUT_TABLE) {
-    if (!table) return spec_fail(c->err, c->spec, test, "input: table needs a 'table' of [time s, travel mm] rows");
-    if (spec_get(test, "amplitude")) return compile_fail_at(c, test, "amplitude", "'amplitude' does not apply to input: table");
-    if (compile_table_node(c, table, 1.0, MM, &t->input_table)) return -1;
-    if (t->input_table.x[0] != 0.0) return spec_fail(c->err, c->spec, table, "the input table must start at time 0");
-    t->period = t->input_table.x[t->input_table.n - 1];
-    for (int i = 0; i < t->input_table.n; i++) t->amplitude = fmax(t->amplitude, fabs(t->input_table.y[i]));
-  } else {
-    if (table) return compile_fail_at(c, test, "table", "'table' applies to input: table only");
-    if (compile_positive(c, test, "amplitude", 1, 0, &t->amplitude)) return -1;
-    t->amplitude *= MM;
-  }
+  if (compile_travel_input(c, test, t)) return -1;
   double frequency = 0.0;
   const int has_f = compile_positive(c, test, "frequency", 0, 0, &frequency);
   if (has_f < 0) return -1;
@@ -213,15 +242,22 @@ static int compile_wheel_travel(Compiler *c, const SpecNode *test) {
     if (spec_get(test, "period")) return compile_fail_at(c, test, "period", "give 'frequency' (dynamic) or 'period' (quasi-static), not both");
     if (spec_get(test, "points")) return compile_fail_at(c, test, "points", "'points' applies to the quasi-static test (no 'frequency')");
     if (t->input == INPUT_TABLE) return compile_fail_at(c, test, "frequency", "a table input runs at its own times: no 'frequency'");
+    if (t->travel == TRAVEL_ROLL)
+      return compile_fail_at(c, test, "frequency", "a roll at constant axle load is quasi-static: no 'frequency'");
     t->period = 1.0 / frequency;
+  } else if (t->input == INPUT_FILE) { /* the points' times (for a dynamic fallback's moves): 1 s by default */
+    t->period = 1.0;
+    if (compile_positive(c, test, "period", 0, 0, &t->period) < 0) return -1;
   } else if (t->input != INPUT_TABLE) {
     if (compile_positive(c, test, "period", 1, 0, &t->period)) return -1;
   } else if (spec_get(test, "period")) {
     return compile_fail_at(c, test, "period", "a table input's period is its last time");
   }
-  t->points = 41;
-  if (!t->dynamic && spec_int(c->spec, test, "points", 0, &t->points, c->err) < 0) return -1;
-  if (t->points < 3 || t->points > 10001) return compile_fail_at(c, test, "points", "points must be 3 to 10001");
+  if (t->input != INPUT_FILE) {
+    t->points = 41;
+    if (!t->dynamic && spec_int(c->spec, test, "points", 0, &t->points, c->err) < 0) return -1;
+    if (t->points < 3 || t->points > 10001) return compile_fail_at(c, test, "points", "points must be 3 to 10001");
+  }
   if (t->step > t->period / 4) return compile_fail_at(c, test, "step", "step is longer than a quarter of the period");
   double output_step = t->step;
   if (compile_positive(c, test, "output_step", 0, 0, &output_step) < 0) return -1;

@@ -130,8 +130,15 @@ typedef struct {
 } ModelLoad;
 
 typedef enum { TEST_STATIC_LOAD, TEST_MODES, TEST_WHEEL_TRAVEL } TestType;
-typedef enum { TRAVEL_OPPOSITE, TRAVEL_PARALLEL, TRAVEL_SINGLE } TravelMode;
-typedef enum { INPUT_SINE, INPUT_RAMP, INPUT_TABLE } InputShape;
+typedef enum { TRAVEL_OPPOSITE, TRAVEL_PARALLEL, TRAVEL_SINGLE, TRAVEL_ROLL } TravelMode;
+typedef enum { INPUT_SINE, INPUT_RAMP, INPUT_TABLE, INPUT_FILE } InputShape;
+
+/* The columns of a wheel_travel load-case file (test.input: file, model/compile_test.c), SI:
+ * the pads' heights from the design (m), forces (N) at the contact patches (a tyre's) and at
+ * the wheel centres, moments about z on the knuckles (N m). */
+enum { CASE_PAD_L, CASE_PAD_R, CASE_PATCH_FX_L, CASE_PATCH_FY_L, CASE_PATCH_FX_R, CASE_PATCH_FY_R, CASE_CENTRE_FX_L,
+       CASE_CENTRE_FY_L, CASE_CENTRE_FX_R, CASE_CENTRE_FY_R, CASE_MZ_L, CASE_MZ_R, CASE_COLS };
+#define MODEL_MAX_CASES 256
 typedef enum { SOLVER_IMPLICIT, SOLVER_EXPLICIT } SolverMethod;
 
 typedef struct {
@@ -167,6 +174,13 @@ typedef struct {
   int dynamic;
   double settle_time;   /* s, per quasi-static point */
   double actuator_k;    /* N/m */
+  /* TRAVEL_ROLL: the input (amplitude, table values) is the roll angle of the pads (rad): left
+   * +u, right -u with u = T/2 tan(angle), T the wheel centres' design track, plus a common
+   * heave that keeps the pads' total vertical load at its design value. */
+  /* INPUT_FILE: one quasi-static point per load case (row), `points` of them */
+  double cases[MODEL_MAX_CASES][CASE_COLS];
+  int case_body[4];     /* the bodies the forces act on: patch L, patch R, centre L, centre R */
+  double case_at[4][3]; /* m, in those bodies: the points */
 } ModelTest;
 
 /* The rig file's `compare:` block: the run checks itself against a reference (compare/). */
@@ -279,6 +293,10 @@ double model_test_input(const ModelTest *t, double s);
 /* How wheel w (0 left, 1 right) follows the input u: +1, or for the right wheel -1 (opposite),
  * +1 (parallel) or 0 (single: the right pad holds its height). */
 double model_travel_sign(const ModelTest *t, int w);
+
+/* "opposite", "parallel", ... and "sine", "ramp", ...: for run.log. */
+const char *model_travel_name(const ModelTest *t);
+const char *model_input_name(const ModelTest *t);
 
 /* Point id by name ("axle.wheel_centre_L"), or -1. */
 int model_find_point(const Model *m, const char *name);

@@ -1,11 +1,31 @@
-/* test_input.c: the wheel travel test's input profile, u at a fraction of its period. */
+/* test_input.c: the wheel travel test's input profile, u at a fraction of its period, and the
+ * names of its travel modes and inputs. */
 #include <math.h>
 
 #include "model/model.h"
 
 double model_travel_sign(const ModelTest *t, int w) {
   if (w == 0) return 1.0;
-  return t->travel == TRAVEL_OPPOSITE ? -1.0 : t->travel == TRAVEL_PARALLEL ? 1.0 : 0.0;
+  switch (t->travel) {
+    case TRAVEL_OPPOSITE:
+    case TRAVEL_ROLL:
+      return -1.0;
+    case TRAVEL_PARALLEL:
+      return 1.0;
+    case TRAVEL_SINGLE:
+      break;
+  }
+  return 0.0;
+}
+
+const char *model_travel_name(const ModelTest *t) {
+  static const char *const names[] = {"opposite", "parallel", "single", "roll at constant axle load"};
+  return names[t->travel];
+}
+
+const char *model_input_name(const ModelTest *t) {
+  static const char *const names[] = {"sine", "ramp", "table", "load-case file"};
+  return names[t->input];
 }
 
 double model_test_input(const ModelTest *t, double s) {
@@ -21,6 +41,10 @@ double model_test_input(const ModelTest *t, double s) {
     }
     case INPUT_TABLE:
       return table_eval(&t->input_table, s * t->period, NULL, NULL);
+    case INPUT_FILE: { /* the left pad's height of the case at s (s = k / (points - 1)) */
+      const int k = (int)floor(s * (t->points - 1) + 0.5);
+      return t->cases[k < 0 ? 0 : k >= t->points ? t->points - 1 : k][CASE_PAD_L];
+    }
   }
   return 0.0;
 }

@@ -1,4 +1,5 @@
-/* wheel_travel.c: the K&C rig: opposite and parallel wheel travel.
+/* wheel_travel.c: the K&C rig: opposite, parallel and single wheel travel, roll at constant
+ * axle load, and load cases from a file.
  *
  * Two actuators hold the heights of the wheel centres (only z: the centres are free in the
  * other five directions, like a K&C rig's pads). The input u(s), s = 0..1 over the period,
@@ -13,7 +14,17 @@
  * every output_step, no holds. Channels and their sign conventions: channels/wheel_channels.h.
  * KPIs are least-squares slopes over the recorded points (roll torque over roll angle, the
  * half-differences left - right of toe and camber over roll angle; parallel: the mean wheel
- * force, toe and camber over the mean wheel travel) and peak-to-peak ranges. */
+ * force, toe and camber over the mean wheel travel) and peak-to-peak ranges.
+ *
+ * Roll at constant axle load (travel: roll): the input is the pads' roll angle phi_in, the left
+ * pad at +T/2 tan(phi_in), the right at -T/2 tan(phi_in) (T the wheel centres' design track,
+ * where the pads act), both plus a common heave h found at each point by the secant method so
+ * that the pads' total vertical load F_L + F_R stays at its value at the design position (to
+ * CONSTANT_LOAD_TOL). KPIs as opposite travel's, over the wheel centres' roll angle.
+ *
+ * Load cases (input: file): point k holds the pads at the heights of row k and applies its
+ * forces and moments (dead loads, world axes) at the contact patches, the wheel centres and on
+ * the knuckles; the KPIs are those of the travel mode named. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -28,11 +39,26 @@
 
 enum { C_TIME, C_INPUT, C_WHEELS }; /* then the wheel channels (channels/wheel_channels.h) */
 #define W(k) (C_WHEELS + WC_##k)
+/* travel: roll, after the wheel channels: the roll input, the heave, the pads' total load */
+enum { R_ROLL_INPUT, R_HEAVE, R_AXLE_LOAD, R_COUNT };
 
-static int add_channels(const Model *m, Channels *ch, WheelChannels *wc) {
+/* |F_L + F_R - F_design| of a roll point: this much of the pads' forces, at least an absolute
+ * floor (the force the actuator's 1e6 N/mm gives for the static solver's last correction). */
+#define CONSTANT_LOAD_TOL 1e-7
+#define CONSTANT_LOAD_FLOOR 1e-2 /* N */
+#define CONSTANT_LOAD_ITERATIONS 30
+
+static int add_channels(const Model *m, Channels *ch, WheelChannels *wc, int *roll0) {
   channels_add(ch, "time", "s", 1.0);
   channels_add(ch, "travel_input", "mm", 1e3);
-  return wheel_channels_add(m, ch, wc);
+  if (wheel_channels_add(m, ch, wc)) return -1;
+  *roll0 = -1;
+  if (m->test.travel != TRAVEL_ROLL) return 0;
+  *roll0 = ch->nchan;
+  channels_add(ch, "roll_input", "deg", RAD2DEG);
+  channels_add(ch, "pad_heave", "mm", 1e3);
+  channels_add(ch, "axle_load", "N", 1.0);
+  return ch->nchan > CHANNELS_MAX - 1 ? -1 : 0;
 }
 
 static double smoothstep(double x) {
@@ -41,25 +67,103 @@ static double smoothstep(double x) {
   return x * x * (3.0 - 2.0 * x);
 }
 
-static void set_targets(const Model *m, SimData *d, double u) {
-  for (int a = 0; a < 2; a++) /* each pad's point: a wheel centre or a tyre's patch */
-    d->target[a] = m->point[m->actuator[a].point].world0[2] + model_travel_sign(&m->test, a) * u;
+typedef struct {
+  const Model *m;
+  SimData *d;
+  const ScenarioHooks *hooks;
+  double start, last_report, t_end;
+  double speed, turning;
+  SimResidual res;     /* the equilibrium residual at the end of the last hold */
+  double half_track;   /* m, T/2 (roll) */
+  double heave;        /* m: the common pad travel on top of the input (roll) */
+  double load0;        /* N: F_L + F_R at the design position (roll) */
+  int icase;           /* the load case now (input: file), -1 before the first */
+} Run;
+
+/* The pad travel of the input u: u itself, or (roll) T/2 tan(u). */
+static double pad_travel(const Run *r, double u) {
+  return r->m->test.travel == TRAVEL_ROLL ? r->half_track * tan(u) : u;
 }
 
-static void apply_gravity(const Model *m, SimData *d) {
+static void set_targets(const Run *r, double u) {
+  const Model *m = r->m;
+  for (int a = 0; a < 2; a++) { /* each pad's point: a wheel centre or a tyre's pad */
+    const double z0 = m->point[m->actuator[a].point].world0[2];
+    if (m->test.input == INPUT_FILE) /* before the first case: the design height */
+      r->d->target[a] = z0 + (r->icase < 0 ? 0.0 : m->test.cases[r->icase][CASE_PAD_L + a]);
+    else
+      r->d->target[a] = z0 + model_travel_sign(&m->test, a) * pad_travel(r, u) + r->heave;
+  }
+}
+
+/* The loads of load case k (input: file) as forces at world points and moments: calls put
+ * for each non-zero one. */
+static void case_loads(const Model *m, const SimData *d, int k,
+                       void (*put)(void *user, int body, const double at[3], const double f[3], const double mo[3]),
+                       void *user) {
+  if (m->test.input != INPUT_FILE || k < 0) return;
+  const ModelTest *t = &m->test;
+  const double *row = t->cases[k];
+  static const double zero[3] = {0, 0, 0};
+  for (int j = 0; j < 4; j++) { /* patch L, patch R, centre L, centre R */
+    const int col = j < 2 ? CASE_PATCH_FX_L + 2 * j : CASE_CENTRE_FX_L + 2 * (j - 2);
+    const double f[3] = {row[col], row[col + 1], 0.0};
+    if ((f[0] == 0.0 && f[1] == 0.0) || t->case_body[j] < 0) continue;
+    double at[3];
+    pose_apply(at, &d->pose[t->case_body[j]], t->case_at[j]);
+    put(user, t->case_body[j], at, f, zero);
+  }
+  for (int w = 0; w < 2; w++)
+    if (row[CASE_MZ_L + w] != 0.0) {
+      const double mo[3] = {0, 0, row[CASE_MZ_L + w]};
+      put(user, t->case_body[2 + w], d->pose[t->case_body[2 + w]].p, zero, mo);
+    }
+}
+
+typedef struct {
+  SimData *d;
+} ExtSink;
+
+static void put_ext(void *user, int body, const double at[3], const double f[3], const double mo[3]) {
+  SimData *d = ((ExtSink *)user)->d;
+  double r[3], rf[3];
+  v3_sub(r, at, d->pose[body].p);
+  v3_cross(rf, r, f);
+  for (int k = 0; k < 3; k++) d->ext[body][k] += f[k], d->ext[body][3 + k] += mo[k] + rf[k];
+}
+
+static void apply_gravity(const Run *r) {
+  const Model *m = r->m;
+  SimData *d = r->d;
   for (int i = 0; i < m->nbody; i++)
     for (int k = 0; k < 3; k++) {
       d->ext[i][k] = m->body[i].fixed ? 0.0 : m->body[i].mass * m->test.gravity[k];
       d->ext[i][3 + k] = 0.0;
     }
+  ExtSink sink = {d};
+  case_loads(m, d, r->icase, put_ext, &sink);
 }
 
-static void record(const Model *m, const SimData *d, const WheelChannels *wc, Channels *ch, double u) {
+/* The left pad's travel at input u: what travel_input records and the points' input. */
+static double input_travel(const Run *r, double u) {
+  return r->m->test.input == INPUT_FILE ? (r->icase < 0 ? 0.0 : r->m->test.cases[r->icase][CASE_PAD_L]) : pad_travel(r, u);
+}
+
+static double axle_load(const Model *m, const SimData *d) {
+  return d->row_force[d->row0[sim_group_actuator(m, 0)]] + d->row_force[d->row0[sim_group_actuator(m, 1)]];
+}
+
+static void record(const Run *r, const WheelChannels *wc, int roll0, Channels *ch, double u) {
   double *row = channels_append(ch);
   if (!row) return;
-  row[C_TIME] = d->t;
-  row[C_INPUT] = u;
-  wheel_channels_fill(m, d, wc, row);
+  const Model *m = r->m;
+  row[C_TIME] = r->d->t;
+  row[C_INPUT] = input_travel(r, u);
+  wheel_channels_fill(m, r->d, wc, row);
+  if (roll0 < 0) return;
+  row[roll0 + R_ROLL_INPUT] = u;
+  row[roll0 + R_HEAVE] = r->heave;
+  row[roll0 + R_AXLE_LOAD] = axle_load(m, r->d);
 }
 
 /* Least-squares slope of y over x (columns of the channel table). */
@@ -126,7 +230,14 @@ static double peak_to_peak(const Channels *ch, int col) {
 }
 
 static void kpis(const Model *m, const Channels *ch, const WheelChannels *lay, const ScenarioResult *res, KpiSet *kpi) {
-  if (m->test.travel == TRAVEL_OPPOSITE) {
+  if (m->test.travel == TRAVEL_ROLL) { /* the same slopes at constant axle load */
+    kpi_set(kpi, "roll_stiffness_constant_load_Nm_per_deg", "N m/deg", slope(ch, pick_roll_torque));
+    kpi_set(kpi, "roll_steer_constant_load_deg_per_deg", "deg/deg", slope(ch, pick_roll_steer));
+    kpi_set(kpi, "roll_camber_constant_load_deg_per_deg", "deg/deg", slope(ch, pick_roll_camber));
+    const int load = channels_find(ch, "axle_load"), heave = channels_find(ch, "pad_heave");
+    kpi_set(kpi, "axle_load_change_p2p_N", "N", peak_to_peak(ch, load));
+    kpi_set(kpi, "pad_heave_p2p_mm", "mm", 1e3 * peak_to_peak(ch, heave));
+  } else if (m->test.travel == TRAVEL_OPPOSITE) {
     kpi_set(kpi, "roll_stiffness_Nm_per_deg", "N m/deg", slope(ch, pick_roll_torque));
     kpi_set(kpi, "roll_steer_deg_per_deg", "deg/deg", slope(ch, pick_roll_steer));
     kpi_set(kpi, "roll_camber_deg_per_deg", "deg/deg", slope(ch, pick_roll_camber));
@@ -159,18 +270,9 @@ static double wall_clock(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-typedef struct {
-  const Model *m;
-  SimData *d;
-  const ScenarioHooks *hooks;
-  double start, last_report, t_end;
-  double speed, turning;
-  SimResidual res;     /* the equilibrium residual at the end of the last hold */
-} Run;
-
 static int step(Run *r, double u, const char *what, char *err, size_t errlen) {
-  set_targets(r->m, r->d, u);
-  apply_gravity(r->m, r->d);
+  set_targets(r, u);
+  apply_gravity(r);
   if (sim_step(r->m, r->d, err, errlen)) return -1;
   r->speed = sim_max_speed(r->m, r->d, &r->turning);
   const double now = wall_clock();
@@ -206,9 +308,25 @@ static int hold(Run *r, double u, SimPoint *p, double *held, char *err, size_t e
   return settled;
 }
 
-/* The rig's dead loads for the static solver: the weights (the actuators are rows). */
+typedef struct {
+  PhysLoad *out;
+  int n;
+} LoadSink;
+
+static void put_load(void *user, int body, const double at[3], const double f[3], const double mo[3]) {
+  LoadSink *s = user;
+  PhysLoad *l = &s->out[s->n++];
+  memset(l, 0, sizeof *l);
+  l->body = body;
+  v3_copy(l->point, at);
+  v3_copy(l->force, f);
+  v3_copy(l->torque, mo);
+}
+
+/* The rig's dead loads for the static solver: the weights (the actuators are rows) and the
+ * load case's loads (user: the Run). */
 static int weights(const Model *m, const SimData *d, void *user, PhysLoad *out) {
-  (void)user;
+  const Run *r = user;
   int n = 0;
   for (int i = 0; i < m->nbody; i++) {
     if (m->body[i].fixed) continue; /* as apply_gravity */
@@ -218,23 +336,21 @@ static int weights(const Model *m, const SimData *d, void *user, PhysLoad *out) 
     v3_copy(l->point, d->pose[i].p);
     v3_scale(l->force, m->test.gravity, m->body[i].mass);
   }
-  return n;
+  LoadSink sink = {out, n};
+  case_loads(m, d, r->icase, put_load, &sink);
+  return sink.n;
 }
 
 /* The equilibrium at input u, reached from the one at u_prev (the state now): by the static
  * solver, or by moving the input there over move_steps (when move_steps > 0) and holding it;
  * a static solve that does not converge falls back to the second. 1 settled, 0 not, -1 error. */
-static int equilibrium(Run *r, double u_prev, double u, long move_steps, double *held, char *err, size_t errlen) {
-  SimPoint *p = sim_add_point(r->d);
-  if (!p) {
-    snprintf(err, errlen, "out of memory for the points");
-    return -1;
-  }
-  p->input = u;
+static int solve_at(Run *r, SimPoint *p, double u_prev, double u, long move_steps, double *held, char *err,
+                    size_t errlen) {
+  p->input = input_travel(r, u);
   *held = 0.0;
   if (r->m->test.static_solver) {
-    const SimLoads loads = {weights, NULL};
-    set_targets(r->m, r->d, u);
+    const SimLoads loads = {weights, r};
+    set_targets(r, u);
     const int rc = sim_static_solve(r->m, r->d, &loads, p, err, errlen);
     if (rc) return rc;
     p->fallback = 1; /* not converged: the state is back at u_prev */
@@ -245,6 +361,48 @@ static int equilibrium(Run *r, double u_prev, double u, long move_steps, double 
   return hold(r, u, p, held, err, errlen);
 }
 
+/* Roll at constant axle load: the heave that brings F_L + F_R back to the design's, by the
+ * secant method from the last point's heave (its first slope `rate`, N/m, the pads' heave
+ * stiffness estimated from the compliance at the design, then the last secant's). Each trial
+ * is an equilibrium (solve_at). 1 settled and held, 0 not, -1 error. */
+static int constant_load(Run *r, SimPoint *p, double u_prev, double u, long move_steps, double *rate, double *held,
+                         char *err, size_t errlen) {
+  double h0 = r->heave, g0 = 0.0;
+  int ok = 0;
+  for (int it = 0; it < CONSTANT_LOAD_ITERATIONS; it++) {
+    double h_now;
+    ok = solve_at(r, p, u_prev, u, move_steps, &h_now, err, errlen);
+    if (ok <= 0) return ok;
+    *held += h_now;
+    const double FL = r->d->row_force[r->d->row0[sim_group_actuator(r->m, 0)]];
+    const double FR = r->d->row_force[r->d->row0[sim_group_actuator(r->m, 1)]];
+    const double g = FL + FR - r->load0;
+    if (fabs(g) <= fmax(CONSTANT_LOAD_FLOOR, CONSTANT_LOAD_TOL * (fabs(FL) + fabs(FR)))) return 1;
+    if (it > 0 && r->heave != h0 && g != g0) *rate = (g - g0) / (r->heave - h0);
+    h0 = r->heave, g0 = g;
+    u_prev = u; /* the next trial starts from this one's state */
+    if (!(*rate > 0.0)) *rate = 1e5; /* N/m: a start when the compliance gave none */
+    r->heave -= g / *rate;
+  }
+  p->settled = 0;
+  return 0;
+}
+
+/* The equilibrium at input u, in a new point (see solve_at; roll: at constant axle load). */
+static int equilibrium(Run *r, double u_prev, double u, long move_steps, double *rate, double *held, char *err,
+                       size_t errlen) {
+  SimPoint *p = sim_add_point(r->d);
+  if (!p) {
+    snprintf(err, errlen, "out of memory for the points");
+    return -1;
+  }
+  if (r->m->test.travel == TRAVEL_ROLL && rate) {
+    *held = 0.0;
+    return constant_load(r, p, u_prev, u, move_steps, rate, held, err, errlen);
+  }
+  return solve_at(r, p, u_prev, u, move_steps, held, err, errlen);
+}
+
 /* The compliance at the state the actuators hold now, their forces kept as dead loads. */
 static int compliance(Run *r, ScenarioResult *res, char *err, size_t errlen) {
   double load[2];
@@ -252,11 +410,19 @@ static int compliance(Run *r, ScenarioResult *res, char *err, size_t errlen) {
   return scenario_wheel_compliance_tangent(r->m, r->d, load, res->compliance, err, errlen);
 }
 
-static int quasi_static(Run *r, const WheelChannels *lay, Channels *ch, ScenarioResult *res, char *err, size_t errlen) {
+/* The pads' heave stiffness (N/m, both together) from the compliance at the design: equal
+ * forces F on both wheel centres lift them by (C33 + C39) F, the pads by that plus the tyre's. */
+static double heave_rate(const Model *m, const ScenarioResult *res) {
+  const double (*C)[12] = res->compliance;
+  return 2.0 / (0.5 * (C[2][2] + C[2][8] + C[8][8] + C[8][2]) + 0.5 * (m->wheel[0].pad_compliance + m->wheel[1].pad_compliance));
+}
+
+static int quasi_static(Run *r, const WheelChannels *lay, int roll0, Channels *ch, ScenarioResult *res, char *err,
+                        size_t errlen) {
   const ModelTest *t = &r->m->test;
   const long move_steps = (long)fmax(1.0, floor(t->period / (t->points - 1) / t->step + 0.5));
-  double u_prev = 0.0, held, longest = 0.0;
-  int ok = equilibrium(r, 0.0, 0.0, 0, &held, err, errlen); /* the design position */
+  double u_prev = 0.0, held, longest = 0.0, rate = 0.0;
+  int ok = equilibrium(r, 0.0, 0.0, 0, NULL, &held, err, errlen); /* the design position */
   if (ok < 0) return -1;
   res->settled = ok;
   res->force_residual = r->d->point[r->d->npoint - 1].force_residual;
@@ -264,15 +430,18 @@ static int quasi_static(Run *r, const WheelChannels *lay, Channels *ch, Scenario
     res->has_compliance = 1;
   else if (ok)
     return -1;
+  r->load0 = axle_load(r->m, r->d);
+  if (res->has_compliance) rate = heave_rate(r->m, res);
   for (int k = 0; k < t->points && res->settled; k++) {
     const double s = (double)k / (t->points - 1), u = model_test_input(t, s);
-    ok = equilibrium(r, u_prev, u, move_steps, &held, err, errlen);
+    r->icase = t->input == INPUT_FILE ? k : -1;
+    ok = equilibrium(r, u_prev, u, move_steps, &rate, &held, err, errlen);
     if (ok < 0) return -1;
     const SimPoint *p = &r->d->point[r->d->npoint - 1];
     res->settled = ok;
     res->force_residual = fmax(res->force_residual, p->force_residual);
     longest = fmax(longest, held);
-    record(r->m, r->d, lay, ch, u);
+    record(r, lay, roll0, ch, u);
     if (p->method == SIM_POINT_STATIC) /* no time passes: the point's time on the input's path */
       ch->data[(ch->rows - 1) * (size_t)ch->nchan + C_TIME] = s * t->period;
     if (scenario_frame(r->hooks, r->d, ch, err, errlen)) return -1;
@@ -283,10 +452,11 @@ static int quasi_static(Run *r, const WheelChannels *lay, Channels *ch, Scenario
   return 0;
 }
 
-static int dynamic(Run *r, const WheelChannels *lay, Channels *ch, ScenarioResult *res, char *err, size_t errlen) {
+static int dynamic(Run *r, const WheelChannels *lay, int roll0, Channels *ch, ScenarioResult *res, char *err,
+                   size_t errlen) {
   const ModelTest *t = &r->m->test;
   double held;
-  int ok = equilibrium(r, 0.0, 0.0, 0, &held, err, errlen);
+  int ok = equilibrium(r, 0.0, 0.0, 0, NULL, &held, err, errlen);
   if (ok < 0) return -1;
   res->settled = ok;
   res->force_residual = r->d->point[r->d->npoint - 1].force_residual;
@@ -299,7 +469,7 @@ static int dynamic(Run *r, const WheelChannels *lay, Channels *ch, ScenarioResul
     const double u = model_test_input(t, (double)j / steps);
     if (step(r, u, "running", err, errlen)) return -1;
     if (j % t->record_every == 0 || j == steps) {
-      record(r->m, r->d, lay, ch, u);
+      record(r, lay, roll0, ch, u);
       ch->data[(ch->rows - 1) * (size_t)ch->nchan + C_TIME] = r->d->t - t0;
       if (scenario_frame(r->hooks, r->d, ch, err, errlen)) return -1;
     }
@@ -312,14 +482,16 @@ int scenario_wheel_travel(const Model *m, SimData *d, const ScenarioHooks *hooks
   const ModelTest *t = &m->test;
   memset(result, 0, sizeof *result);
   WheelChannels lay;
-  if (add_channels(m, ch, &lay)) {
+  int roll0;
+  if (add_channels(m, ch, &lay, &roll0)) {
     snprintf(err, errlen, "wheel_travel: more than %d channels", CHANNELS_MAX);
     return -1;
   }
-  Run r = {m, d, hooks, wall_clock(), 0.0, 0.0, 0.0, 0.0, {1.0, 0.0, 0.0, -1}};
+  Run r = {m, d, hooks, wall_clock(), 0.0, 0.0, 0.0, 0.0, {1.0, 0.0, 0.0, -1}, 0.5 * lay.track, 0.0, 0.0, -1};
   r.last_report = r.start;
   r.t_end = t->dynamic ? t->period + t->settle_time : t->period + t->points * t->settle_time;
-  const int rc = t->dynamic ? dynamic(&r, &lay, ch, result, err, errlen) : quasi_static(&r, &lay, ch, result, err, errlen);
+  const int rc = t->dynamic ? dynamic(&r, &lay, roll0, ch, result, err, errlen)
+                            : quasi_static(&r, &lay, roll0, ch, result, err, errlen);
   result->wall_time = wall_clock() - r.start;
   result->npoint = d->npoint;
   result->point = d->point;
