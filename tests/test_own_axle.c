@@ -277,6 +277,73 @@ static void test_roll_constant_load(void) {
 
 #define COMPACT(r) CTBARIG_SOURCE_DIR "/rigs/compact_" r ".yaml"
 
+/* `ctbarig check RIG --set test.file=PATH` (input: file) must fail with exit 2 and `want` (with
+ * the file's FILE:LINE:COL) in its one line. */
+static void expect_cases_error(const char *csv, const char *want) {
+  char path[300], set[700], cmd[2000], errp[300];
+  snprintf(path, sizeof path, "%s/cases.csv", tmp);
+  write_file(path, csv);
+  snprintf(set, sizeof set, "test={type: wheel_travel, travel: opposite, input: file, file: %s, step: 0.002, "
+           "settle: {velocity: 0.01, angular_velocity: 0.01, max_time: 2}}", path);
+  snprintf(errp, sizeof errp, "%s/err", tmp);
+  snprintf(cmd, sizeof cmd, "%s check %s --set '%s' >/dev/null 2>%s", CTBARIG_BINARY, SIMPLE, set, errp);
+  const int st = system(cmd);
+  char *err = read_file(errp);
+  char whole[1000];
+  snprintf(whole, sizeof whole, "%s:%s", path, want);
+  const int ok = WIFEXITED(st) && WEXITSTATUS(st) == 2 && err && strstr(err, whole) && strchr(err, '\n') == strrchr(err, '\n');
+  if (!ok) fprintf(stderr, "load cases: want exit 2 and '%s', got: %s\n", whole, err ? err : "");
+  CHECK(ok);
+  free(err);
+}
+
+/* Load cases from a CSV file: the same points as an inline table give the same channels bit for
+ * bit; a case's patch forces give the state of the static-load rig under the same loads; and
+ * every rejection class of a load-case file is FILE:LINE:COL. */
+#define TRAVEL_TEST "type: wheel_travel, travel: opposite, step: 0.002, gravity: [0, 0, -9810], " \
+                    "settle: {velocity: 0.01, angular_velocity: 0.01, steps: 5, max_time: 2.0}"
+
+static void test_load_cases(void) {
+  char path[300], set[700];
+  snprintf(path, sizeof path, "%s/opposite.csv", tmp);
+  write_file(path, "# opposite travel, 5 points\npad_z_L [mm], pad_z_R [mm]\n0,0\n10,-10\n0,0\n-10,10\n0,0\n");
+  snprintf(set, sizeof set, "test={" TRAVEL_TEST ", input: file, file: %s}", path);
+  static const char *const table[] = {"test={" TRAVEL_TEST ", input: table, points: 5, "
+                                      "table: [[0, 0], [0.25, 10], [0.5, 0], [0.75, -10], [1, 0]]}"};
+  const char *const file[] = {set};
+  RigRun a = rig_run_with(COMPACT("opposite_wheel_travel"), table, 1);
+  RigRun b = rig_run_with(COMPACT("opposite_wheel_travel"), file, 1);
+  expect_same_channels(&a, &b, 0.0, "opposite travel: inline table vs load-case file");
+  channels_free(&a.ch), channels_free(&b.ch);
+
+  /* 1 kN lateral at each patch, pads at the design height: the static-load rig's state */
+  snprintf(path, sizeof path, "%s/lateral.csv", tmp);
+  write_file(path, "pad_z_L [mm],pad_z_R [mm],patch_force_y_L [kN],patch_force_y_R [N]\n0,0,0,0\n0,0,1,1000\n");
+  snprintf(set, sizeof set, "test={" TRAVEL_TEST ", input: file, file: %s}", path);
+  RigRun c = rig_run_with(COMPACT("opposite_wheel_travel"), file, 1), d = rig_run_with(COMPACT("lateral_load"), NULL, 0);
+  CHECK(c.ok && d.ok);
+  if (c.ok && d.ok) {
+    static const char *const names[] = {"toe_L", "toe_R", "camber_L", "camber_R", "actuator_force_L", "contact_patch_y_L"};
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+      const double x = rig_channel(&c.ch, 1, names[i]), y = rig_channel(&d.ch, d.ch.rows - 1, names[i]);
+      printf("load case 1 kN lateral vs compact_lateral_load: %-18s %.9g vs %.9g\n", names[i], x, y);
+      CHECK_REL(x, y, 1e-6);
+    }
+  }
+  channels_free(&c.ch), channels_free(&d.ch);
+
+  expect_cases_error("pad_z_L [mm],pad_z_R\n0,0\n1,1\n", "1:14: column pad_z_R has no unit");
+  expect_cases_error("# c\npad_z_L [mm], pad_z_R [in]\n0,0\n1,1\n", "2:15: column pad_z_R is in 'in': want mm or m");
+  expect_cases_error("pad_z_L [mm],pad_z_R [mm],force_y [N]\n0,0,0\n", "1:27: unknown column 'force_y'");
+  expect_cases_error("pad_z_L [mm],pad_z_R [mm],patch_force_y_L [N]\n0,0,0\n1,1,1\n",
+                     "1:27: a patch force needs a contact patch");
+  expect_cases_error("pad_z_L [mm],pad_z_R [mm]\n0,0\n1,x\n", "3:3: expected a finite decimal number");
+  expect_cases_error("pad_z_L [mm],pad_z_R [mm]\n0,0\n1\n", "3:2: row has 1 values, the header 2 columns");
+  expect_cases_error("pad_z_L [mm]\n0\n1\n", "1:1: a load-case file needs the columns pad_z_L [mm] and pad_z_R [mm]");
+  expect_cases_error("pad_z_L [mm],pad_z_R [mm]\n0,0\n", "2:1: a load-case file needs at least 2 rows");
+  expect_cases_error("pad_z_L [mm],moment_z_L [N]\n0,0\n1,1\n", "1:14: column moment_z_L is in 'N': want N mm, N m or kN m");
+}
+
 /* The left wheel's response at the last row of a static-load run of `rig` without gravity and
  * preload (the design position is then the unloaded equilibrium): the loaded point's x and y
  * (m) and the toe and camber changes from toe0, camber0 (rad). */
@@ -340,6 +407,7 @@ int main(void) {
   test_kc_metrics_closed_form();
   test_single_wheel();
   test_roll_constant_load();
+  test_load_cases();
   test_compliance_agreement();
   test_property_files();
   test_sanity_hints();
