@@ -215,6 +215,36 @@ static void test_kc_metrics_closed_form(void) {
   channels_free(&r.ch);
 }
 
+/* The force-based roll centre on the simplified CTBA with tyres: lateral forces F at both
+ * patches, the pads holding their height. The roll moment 2 F h_k of the forces about the
+ * kinematic roll centre (h_k = R (x_p - x_b) / x_p, test_kc_metrics_closed_form) rolls the axle
+ * against the suspension's K_s (test_ctba's hand formula) and the tyres' K_t = k_t T^2 / 2 in
+ * parallel; the pads see the tyres' share: h_force = h_k K_t / (K_s + K_t). */
+static void test_force_roll_centre(void) {
+  static const char *const sets[] = {
+      "model.ctba.tyre={radius: 300, vertical_stiffness: 250}",
+      "test={type: static_load, step: 0.002, ramp: 0.1, max_time: 3.0, settle: {velocity: 0.01, angular_velocity: "
+      "0.01, steps: 5}, loads: [{point: axle.contact_patch_L, force: [0, 100, 0]}, {point: axle.contact_patch_R, "
+      "force: [0, 100, 0]}]}"};
+  RigRun r = rig_run_with(SIMPLE, sets, 2);
+  static const char *const roll[] = {"model.ctba.tyre={radius: 300, vertical_stiffness: 250}", "test.amplitude=1"};
+  RigRun o = rig_run_with(SIMPLE, roll, 2);
+  CHECK(r.ok && o.ok);
+  const double n = 48, rad = 28.5e-3, t = 3e-3, G = 210e9 / 2.6;
+  const double Ap = 0.5 * n * rad * rad * sin(2 * M_PI / n), s = 2 * n * rad * sin(M_PI / n), J = 4 * Ap * Ap / (s / t);
+  const double Lb = 1.1, xp = 0.45, xb = 0.15, T = 1.1, ks = 25e3, ds = 0.53, R = 0.3, kt = 250e3;
+  const double Ks = G * J * T * T / (Lb * xp * xp) + ks * ds * ds * T * T / (2 * xp * xp), Kt = kt * T * T / 2;
+  const double hk = R * (xp - xb) / xp, want = 1e3 * hk * Kt / (Ks + Kt);
+  const double got = rig_kpi(&r.kpi, "roll_centre_height_force_mm");
+  const double matrix = rig_kpi(&o.kpi, "roll_centre_height_force_compliance_mm");
+  printf("roll centre, force-based: lateral test %.6g mm, matrix %.6g mm, closed form h_k K_t / (K_s + K_t) = %.6g mm "
+         "(%+.3f %%, %+.3f %%); kinematic %.6g mm\n", got, matrix, want, 100 * (got / want - 1),
+         100 * (matrix / want - 1), rig_kpi(&o.kpi, "roll_centre_height_kinematic_mm"));
+  CHECK_REL(got, want, 3e-3);
+  CHECK_REL(matrix, want, 3e-3);
+  channels_free(&r.ch), channels_free(&o.ch);
+}
+
 /* Single-wheel travel of a linear axle is half parallel and half opposite travel: the moving
  * wheel's rate is (k_parallel + k_opposite) / 2 and the other pad's load changes by
  * (k_parallel - k_opposite) / 2 per mm, k_opposite = 2 K_roll / T^2 per wheel; both rates from
@@ -349,17 +379,19 @@ static void test_load_cases(void) {
  * (m) and the toe and camber changes from toe0, camber0 (rad). */
 typedef struct {
   double dx, dy, toe, camber;
+  double roll_centre; /* mm, the lateral test's force-based roll centre (NAN for the others) */
 } Response;
 
 static Response static_response(const char *rig, double toe0, double camber0) {
   static const char *const sets[] = {"test.gravity=[0,0,0]", "model.ctba.spring.preload=0"};
   RigRun run = rig_run_with(rig, sets, 2);
-  Response r = {NAN, NAN, NAN, NAN};
+  Response r = {NAN, NAN, NAN, NAN, NAN};
   CHECK(run.ok);
   if (run.ok) {
     const size_t last = run.ch.rows - 1;
     r.dx = rig_channel(&run.ch, last, "tip_dx"), r.dy = rig_channel(&run.ch, last, "tip_dy");
     r.toe = rig_channel(&run.ch, last, "toe_L") - toe0, r.camber = rig_channel(&run.ch, last, "camber_L") - camber0;
+    r.roll_centre = rig_kpi(&run.kpi, "roll_centre_height_force_mm");
   }
   channels_free(&run.ch);
   return r;
@@ -390,6 +422,7 @@ static void test_compliance_agreement(void) {
       {"longitudinal_compliance_mm_per_kN", 1e3 * trc.dx},
       {"traction_force_steer_deg_per_kN", D * trc.toe},
       {"aligning_torque_steer_deg_per_kNm", 10.0 * D * ali.toe}, /* the rig's 100 N m */
+      {"roll_centre_height_force_compliance_mm", lat.roll_centre},
   };
   for (size_t i = 0; i < sizeof pairs / sizeof pairs[0]; i++) {
     const double matrix = rig_kpi(k, pairs[i].kpi);
@@ -406,6 +439,7 @@ int main(void) {
   test_tyre();
   test_kc_metrics_closed_form();
   test_single_wheel();
+  test_force_roll_centre();
   test_roll_constant_load();
   test_load_cases();
   test_compliance_agreement();

@@ -75,6 +75,16 @@ static void hold_pads(const double C[12][12], const double s[2], double H[12][12
     }
 }
 
+/* The pads' vertical forces on the wheel centres (N, upward) under the load f with the pads
+ * holding their height through the compliance s: R = -(C_zz + s I)^-1 C[z, :] f. */
+static void pad_reactions(const double C[12][12], const double s[2], const double f[12], double R[2]) {
+  const double a = C[2][2] + s[0], b = C[2][8], c = C[8][2], d = C[8][8] + s[1], det = a * d - b * c;
+  double u[2] = {0, 0};
+  for (int j = 0; j < 12; j++) u[0] += C[2][j] * f[j], u[1] += C[8][j] * f[j];
+  R[0] = -(d * u[0] - b * u[1]) / det;
+  R[1] = -(-c * u[0] + a * u[1]) / det;
+}
+
 /* Displacement row `row` of H under the load vector f (12, SI). */
 static double respond(const double H[12][12], int row, const double f[12]) {
   double s = 0.0;
@@ -128,6 +138,12 @@ void kc_compliance_metrics(const Model *m, const double C[12][12], KpiSet *kpi) 
   /* the left patch's lateral motion: the centre's plus (theta x r)_y */
   const double th_patch = respond(H, 5, f) * r[0][0] - respond(H, RX_L, f) * r[0][2];
   kpi_set(kpi, "lateral_stiffness_N_per_mm", "N/mm", 1e-3 * kN / (respond(H, Y_L, f) + th_patch));
+  if (m->wheel[0].patch_point >= 0 && m->wheel[1].patch_point >= 0) { /* the lateral test's load transfer */
+    double R[2];
+    pad_reactions(C, series, f, R);
+    const double T = m->point[m->wheel[0].centre].world0[1] - m->point[m->wheel[1].centre].world0[1];
+    kpi_set(kpi, "roll_centre_height_force_compliance_mm", "mm", 1e3 * -(R[0] - R[1]) * T / (2.0 * 2.0 * kN));
+  }
   memset(f, 0, sizeof f);
   load_at(f, 0, lat, r[0]), load_at(f, 1, lat_r, r[1]);
   toe_camber_change(m, H, f, &toe, &camber);

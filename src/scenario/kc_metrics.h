@@ -35,6 +35,9 @@ void kc_metrics(const Model *m, const Channels *ch, KpiSet *kpi);
  * about the centre) where a K&C machine applies them:
  *   lateral_force_steer_deg_per_kN, lateral_force_camber_deg_per_kN   lateral force at the patches
  *   lateral_force_steer_opposite_deg_per_kN                           left +y, right -y
+ *   roll_centre_height_force_compliance_mm  (tyres) the force-based roll centre of the lateral
+ *                                        test: h = -(R_L - R_R) T / (2 sum F_y), R the pads' forces
+ *                                        (static_load.c's roll_centre_height_force_mm, README)
  *   lateral_stiffness_N_per_mm           the left patch's lateral motion (the wheel's, plus R
  *                                        times its roll; a tyre's own lateral compliance is not
  *                                        in C and not included)

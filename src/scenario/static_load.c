@@ -4,13 +4,16 @@
  * coordinate's loads and elastic forces at rest in balance, sim/equilibrium.c) and the balance
  * of the loads and the support reactions are below settle.force (relative).
  * Channels: the probe node's displacement and rotation, the load factor, the reactions and
- * the residuals. KPI: the probe's displacement along its load (or rotation about it). */
+ * the residuals. KPI: the probe's displacement along its load (or rotation about it); on a K&C
+ * rig's pads under lateral forces in phase at the contact patches, also the force-based roll
+ * centre height (force_roll_centre below). */
 #include <math.h>
 #include <string.h>
 #include <time.h>
 
 #include "channels/wheel_channels.h"
 #include "scenario/scenario.h"
+#include "util/fit.h"
 
 #define RAD2DEG (180.0 / M_PI)
 
@@ -241,6 +244,41 @@ static int solve_static(Rig *g, ScenarioResult *result, char *err, size_t errlen
   return 1;
 }
 
+/* The loads are lateral forces at the two contact patches, in phase (the lateral test): 1. */
+static int lateral_at_patches(const Model *m) {
+  if (m->nwheel != 2 || m->nload < 2 || m->wheel[0].patch_point < 0 || m->wheel[1].patch_point < 0) return 0;
+  int side_seen[2] = {0, 0};
+  for (int l = 0; l < m->nload; l++) {
+    const ModelLoad *ld = &m->load[l];
+    if (ld->force[0] != 0.0 || ld->force[2] != 0.0 || v3_norm(ld->moment) != 0.0 || ld->force[1] <= 0.0) return 0;
+    int side = -1;
+    for (int w = 0; w < 2; w++) {
+      const ModelPoint *p = &m->point[m->wheel[w].patch_point];
+      if (p->body == ld->body && v3_dist(p->p, ld->at) < 1e-9) side = w;
+    }
+    if (side < 0) return 0;
+    side_seen[side] = 1;
+  }
+  return side_seen[0] && side_seen[1];
+}
+
+/* The force-based roll centre height (m, above the contact patches) of the lateral test: the
+ * pads hold the axle, so the roll moment of the lateral forces about the roll centre comes out
+ * as the pads' vertical load transfer: h = -T d((F_L - F_R) / 2) / d(sum F_y), T the pads'
+ * track (the wheel centres'), a least-squares slope over the load steps (the static solver's
+ * equilibria; the dynamic solver's rows are not, so NAN). */
+static double force_roll_centre(const Model *m, const Channels *ch, const WheelChannels *wc) {
+  if (!m->test.static_solver || ch->rows < 2) return NAN;
+  double total = 0.0;
+  for (int l = 0; l < m->nload; l++) total += m->load[l].force[1];
+  Fit f = {0, 0, 0, 0, 0};
+  for (size_t r = 0; r < ch->rows; r++) {
+    const double *row = ch->data + r * (size_t)ch->nchan;
+    fit_add(&f, row[C_LOAD] * total, 0.5 * (row[wc->first + WC_FL] - row[wc->first + WC_FR]));
+  }
+  return -wc->track * fit_slope(&f);
+}
+
 int scenario_static_load(const Model *m, SimData *d, const ScenarioHooks *hooks, Channels *ch,
                          KpiSet *kpi, ScenarioResult *result, char *err, size_t errlen) {
   const ModelTest *t = &m->test;
@@ -285,6 +323,10 @@ int scenario_static_load(const Model *m, SimData *d, const ScenarioHooks *hooks,
   else
     kpi_set(kpi, "tip_displacement_mm", "mm", last[C_DISP] * 1e3);
   if (result->settled && result->settle_time > 0.0) kpi_set(kpi, "settle_time_s", "s", result->settle_time);
+  if (lateral_at_patches(m)) {
+    const double h = force_roll_centre(m, ch, &wc);
+    if (isfinite(h)) kpi_set(kpi, "roll_centre_height_force_mm", "mm", 1e3 * h);
+  }
   if (hooks && hooks->log) {
     for (int k = 0; k < d->npoint; k++) scenario_log_point(hooks->log, k, "load factor", "", 1.0, &d->point[k]);
     fprintf(hooks->log, "static_load: %s, %s solver, %ld steps (%.6g s), max speed %.3g mm/s, largest equilibrium "
