@@ -22,7 +22,7 @@
  * position: camber of each wheel and the lateral displacement within 3 %, the pad forces within
  * 0.5 % (statics); toe printed (+8.6 %, as above). Also: the decks' bytes the same twice, the
  * bump stops out of contact, what the deck refuses (a load on the torsion beam between its
- * ends, a CTBA with tyres), and the command line on the shipped rig (the linear deck's note). */
+ * ends, a CTBA with tyres in the NLGEOM deck), and the command line on the shipped rig (the linear deck's note). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -215,9 +215,9 @@ static void refusals(void) {
   }
   m = rig_compile(CTBARIG_SOURCE_DIR "/rigs/compact_parallel_wheel_travel.yaml", NULL, 0);
   CHECK(m != NULL);
-  if (m) {
-    CHECK(export_ccx_ctba_job(m, MESH, 0, &x, err, sizeof err) != 0);
-    CHECK_STR_CONTAINS(err, "no tyres");
+  if (m) { /* tyres: the linear deck only (tests/test_own_axle_ccx.c) */
+    CHECK(export_ccx_ctba_job(m, MESH, 1, &x, err, sizeof err) != 0);
+    CHECK_STR_CONTAINS(err, "a ctba with 'tyre' takes the linear deck");
     model_free(m);
   }
 }

@@ -88,6 +88,10 @@ static int check_side(const CcxCtbaSide *s, int k, char *err, size_t errlen) {
                s->bush_k[i]);
       return -1;
     }
+  if (!(s->support_k >= 0.0) || !isfinite(s->support_k)) {
+    snprintf(err, errlen, "ccx_ctba: %s side: the support stiffness must be finite and >= 0, is %g N/m", tag, s->support_k);
+    return -1;
+  }
   if (!(s->spring_k > 0.0) || !isfinite(s->spring_k)) {
     snprintf(err, errlen, "ccx_ctba: %s side: the spring stiffness must be > 0, is %g N/m", tag, s->spring_k);
     return -1;
@@ -257,8 +261,9 @@ static void write_side(FILE *f, const CcxCtbaJob *job, int k, const SideIds *id,
   fprintf(f, "*SPRING, ELSET=ESPRING_%s, ORIENTATION=OSPRING_%s\n1, 1\n", t, t);
   num(f, s->spring_k);
   fputc('\n', f);
-  fprintf(f, "** actuator: a truss from the driver node %g m below the wheel centre\n", CCX_CTBA_ACTUATOR_LENGTH);
-  fprintf(f, "*ELEMENT, TYPE=T3D2, ELSET=EACT\n%d, %d, %d\n", id->e_act, id->driver, id->ref);
+  fprintf(f, "** actuator: a truss from the driver node %g m below the wheel centre%s\n", CCX_CTBA_ACTUATOR_LENGTH,
+          s->support_k > 0.0 ? " (the tyre's vertical rate in series with the rig's actuator)" : "");
+  fprintf(f, "*ELEMENT, TYPE=T3D2, ELSET=EACT_%s\n%d, %d, %d\n", t, id->e_act, id->driver, id->ref);
 }
 
 /* ---------------------------------------------------------------- the NLGEOM deck
@@ -534,6 +539,10 @@ static int nl_write(FILE *f, const CcxCtbaJob *job, CcxCtbaInfo *info, char *err
   const double a = CCX_CTBA_LEVER;
   for (int k = 0; k < 2; k++)
     if (nl_check_side(&job->side[k], k, a, err, errlen)) return -1;
+  if (job->side[0].support_k > 0.0 || job->side[1].support_k > 0.0) {
+    snprintf(err, errlen, "ccx_ctba: the NLGEOM deck holds the wheel centres rigidly: no tyres (use the linear deck)");
+    return -1;
+  }
   if (!v3_finite(job->gravity)) {
     snprintf(err, errlen, "ccx_ctba: gravity must be finite");
     return -1;
@@ -650,9 +659,12 @@ int ccx_write_ctba(FILE *f, const CcxCtbaJob *job, CcxCtbaInfo *info, char *err,
   const double fac = job->beam.spoke_stiffness_factor > 0.0 ? job->beam.spoke_stiffness_factor : CCX_SPOKE_FACTOR_DEFAULT;
   fprintf(f, "** hub crosses: modulus = %.10g x E, massless\n*MATERIAL, NAME=CROSS\n*ELASTIC\n%.10g, %.10g\n", fac,
           fac * job->beam.E, job->beam.nu);
-  fprintf(f, "** actuator truss: EA = %.10g N/m x its length\n*MATERIAL, NAME=ACT\n*ELASTIC\n%.10g, 0.\n",
-          CCX_CTBA_ACTUATOR_K, CCX_CTBA_ACTUATOR_K * CCX_CTBA_ACTUATOR_LENGTH);
-  fprintf(f, "*SOLID SECTION, ELSET=EACT, MATERIAL=ACT\n1.\n");
+  for (int k = 0; k < 2; k++) {
+    const double ka = job->side[k].support_k > 0.0 ? job->side[k].support_k : CCX_CTBA_ACTUATOR_K;
+    fprintf(f, "** actuator truss: EA = %.10g N/m x its length\n*MATERIAL, NAME=ACT_%s\n*ELASTIC\n%.10g, 0.\n", ka,
+            TAG[k], ka * CCX_CTBA_ACTUATOR_LENGTH);
+    fprintf(f, "*SOLID SECTION, ELSET=EACT_%s, MATERIAL=ACT_%s\n1.\n", TAG[k], TAG[k]);
+  }
   fprintf(f, "*NSET, NSET=NKIN\n%d, %d, %d, %d, %d, %d\n", id[0].ref, id[1].ref, id[0].rot, id[1].rot, id[0].pivot,
           id[1].pivot);
   fprintf(f, "*NSET, NSET=NREACT\n%d, %d, %d, %d, %d, %d\n", id[0].ground_t, id[1].ground_t, id[0].ground_r,

@@ -14,7 +14,9 @@
  *     axis), its stiffness at the design length;
  *   - the actuator: a stiff T3D2 truss from a driver node 1 m below the wheel centre to the
  *     REF NODE; the driver's x, y are fixed and its z is the travel, so the wheel centre is
- *     held in z only;
+ *     held in z only; with a tyre (side.support_k) the truss is the tyre's vertical spring in
+ *     series with the rig's actuator instead (the rig's tyre: a bush at the wheel centre to a
+ *     pad body the pad holds in z only, so only its vertical rate carries a load);
  *   - one linear *STEP per travel value (values are totals; step k ends at time k);
  *   - a static-load case (a K&C rig's loads, the pads at the design height): the loads at
  *     their points, each a member node of its arm's rigid body carrying a dead *CLOAD force,
@@ -48,6 +50,9 @@ typedef struct {
   double bush_axes[3][3];        /* rows: the bush frame's x, y, z in world axes (orthonormal) */
   double bush_k[6];              /* N/m along x, y, z; N m/rad about x, y, z of the bush frame; >= 0 */
   double spring_k;               /* N/m, the coil spring's stiffness at the design length, > 0 */
+  double support_k;              /* N/m, the actuator truss's axial stiffness: 0 for a rigid one
+                                    (CCX_CTBA_ACTUATOR_K), a tyre's vertical rate in series with
+                                    the rig's actuator otherwise (linear deck only) */
   /* NLGEOM deck only: */
   double spring_free_length;     /* m, the coil spring's length at zero force (> 0); its
                                     preload is k (free length - design length) */

@@ -14,7 +14,10 @@
  * loads on the arms' rigid parts at their points, in one step at the design height (NLGEOM:
  * after the step of the preload and gravity); its state is compared from the design position,
  * CalculiX's from the step and the rig's from its channels' last row, with the same toe and
- * camber definitions (less their design values). */
+ * camber definitions (less their design values). A tyre (the rig's pad holding a pad body tied
+ * to the knuckle at the wheel centre by the tyre's bush) becomes the actuator truss's stiffness:
+ * the tyre's vertical rate in series with the rig's actuator (the pad body is free in x, y and
+ * the rotations, so no other rate of the tyre carries a load); linear deck only. */
 #include "output/export_ccx_ctba.h"
 
 #include "util/fit.h"
@@ -132,8 +135,13 @@ static int travel_steps(const Model *m, CcxCtbaExport *x, char *err, size_t errl
     snprintf(err, errlen, "export-ccx: the whole-axle deck is static: the wheel_travel test must be quasi-static");
     return -1;
   }
-  if (m->test.travel == TRAVEL_SINGLE) {
-    snprintf(err, errlen, "export-ccx: the whole-axle deck has the opposite and parallel travel cases, not single");
+  if (m->test.travel != TRAVEL_OPPOSITE && m->test.travel != TRAVEL_PARALLEL) {
+    snprintf(err, errlen, "export-ccx: the whole-axle deck has the opposite and parallel travel cases, not %s",
+             model_travel_name(&m->test));
+    return -1;
+  }
+  if (m->test.input == INPUT_FILE) {
+    snprintf(err, errlen, "export-ccx: the whole-axle deck takes a sine, ramp or table input, not a load-case file");
     return -1;
   }
   const double sign = model_travel_sign(&m->test, 1);
@@ -204,9 +212,17 @@ int export_ccx_ctba_job(const Model *m, double mesh_size, int nlgeom, CcxCtbaExp
   }
   for (int w = 0; w < 2; w++)
     if (m->wheel[w].pad_point != m->wheel[w].centre) {
-      snprintf(err, errlen, "export-ccx: the whole-axle deck has no tyres: the rig's pads must hold the wheel centres "
-               "(a ctba without 'tyre')");
-      return -1;
+      const int pad = m->point[m->wheel[w].pad_point].body;
+      if (nlgeom) {
+        snprintf(err, errlen, "export-ccx: the NLGEOM deck holds the wheel centres: a ctba with 'tyre' takes the linear "
+                 "deck (no --nlgeom)");
+        return -1;
+      }
+      if (!(m->wheel[w].pad_compliance > 0.0) || v3_dist(m->body[pad].pose0.p, m->point[m->wheel[w].centre].world0) > 1e-9) {
+        snprintf(err, errlen, "export-ccx: the %s pad is neither at the wheel centre nor a tyre's pad body under it",
+                 w ? "right" : "left");
+        return -1;
+      }
     }
   int beam = -1;
   for (int b = 0; b < m->nbeam && beam < 0; b++)
@@ -215,8 +231,13 @@ int export_ccx_ctba_job(const Model *m, double mesh_size, int nlgeom, CcxCtbaExp
     snprintf(err, errlen, "export-ccx: the model has no torsion beam");
     return -1;
   }
-  for (int w = 0; w < 2; w++)
+  for (int w = 0; w < 2; w++) {
     if (make_side(m, w, x, err, errlen)) return -1;
+    if (m->wheel[w].pad_point != m->wheel[w].centre) { /* a tyre in series with the rig's actuator */
+      x->job.side[w].support_k = 1.0 / (m->wheel[w].pad_compliance + 1.0 / m->actuator[w].k);
+      x->tyres = 1;
+    }
+  }
   const ModelBeam *b = &m->beam[beam];
   const int start = b->first_body, end = b->first_body + b->elements;
   const int arm[2] = {model_root(m, m->force[m->wheel[0].pivot].bush.body_b),

@@ -30,11 +30,13 @@ typedef struct {
   int spring_tangent;        /* a coil spring's law is a table: its tangent at the design length was used */
   double beam_mass;          /* kg, the torsion beam's node bodies in the model (NLGEOM deck:
                                 the shell's own weight stands for them) */
+  int tyres;                 /* the wheels stand on tyres: the actuator trusses are their vertical
+                                rates in series with the rig's actuators (job.side[].support_k) */
   int static_load;           /* the rig's test is static_load: one step, the pads at the design
                                 height, the rig's loads at their points (job.load) */
 } CcxCtbaExport;
 
-/* The model (a CTBA without tyres: two wheels with pivot bushes, one coil spring per arm, a
+/* The model (a CTBA, with or without tyres (linear deck only): two wheels with pivot bushes, one coil spring per arm, a
  * torsion beam welded to both arms) with a quasi-static wheel_travel test, or a static_load
  * test on the pads (loads on the arms' parts, none turning a wheel on its bearing), as a job:
  * linear, or with nlgeom the geometrically nonlinear deck. Dampers carry no force at the settled points and are left
