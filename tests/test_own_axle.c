@@ -177,6 +177,10 @@ static void test_tyre(void) {
          wheel * 1e-3, rig_kpi(&kpi, "wheel_rate_compliance_N_per_mm"), ride * 1e-3, series * 1e-3, ride / series - 1);
   CHECK_REL(ride, series, 1e-3);
   CHECK_REL(wheel * 1e-3, rig_kpi(&kpi, "wheel_rate_compliance_N_per_mm"), 1e-3);
+  printf("tyre: ride rate KPI %.6g, its series check %.6g, the matrix's %.6g N/mm\n", rig_kpi(&kpi, "ride_rate_N_per_mm"),
+         rig_kpi(&kpi, "ride_rate_series_N_per_mm"), rig_kpi(&kpi, "ride_rate_compliance_N_per_mm"));
+  CHECK_REL(rig_kpi(&kpi, "ride_rate_series_N_per_mm"), series * 1e-3, 1e-9);
+  CHECK_REL(rig_kpi(&kpi, "ride_rate_compliance_N_per_mm"), series * 1e-3, 1e-3);
   channels_free(&ch);
   model_free(m);
 }
@@ -199,6 +203,9 @@ static void test_kc_metrics_closed_form(void) {
   const double rc = rig_kpi(&r.kpi, "roll_centre_height_kinematic_mm");
   printf("roll centre, kinematic: %.6g mm, closed form R (x_p - x_b) / x_p = %.6g mm\n", rc, 1e3 * R * (xp - xb) / xp);
   CHECK_REL(rc, 1e3 * R * (xp - xb) / xp, 2e-3);
+  const double rc_matrix = rig_kpi(&r.kpi, "roll_centre_height_kinematic_compliance_mm");
+  printf("roll centre, kinematic from the matrix (reciprocity with the force-based one): %.6g mm\n", rc_matrix);
+  CHECK_REL(rc_matrix, 1e3 * R * (xp - xb) / xp, 2e-3);
   channels_free(&r.ch);
   static const char *const ride_sets[] = {"model.ctba.tyre={radius: 300, vertical_stiffness: 250}", "test.amplitude=1",
                                           "test.travel=parallel",
@@ -261,6 +268,9 @@ static void test_single_wheel(void) {
          0.5 * (k_par + k_opp), coupling, 0.5 * (k_par - k_opp));
   CHECK_REL(rate, 0.5 * (k_par + k_opp), 1e-3);
   CHECK_REL(coupling, 0.5 * (k_par - k_opp), 1e-3);
+  /* the matrix's own single-wheel KPIs: the same superposition exactly (no tyre: P = C_zz^-1) */
+  CHECK_REL(rig_kpi(kpi, "single_wheel_rate_compliance_N_per_mm"), 0.5 * (k_par + k_opp), 1e-9);
+  CHECK_REL(rig_kpi(kpi, "single_wheel_coupling_compliance_N_per_mm"), 0.5 * (k_par - k_opp), 1e-9);
   channels_free(&r.ch);
 }
 

@@ -39,7 +39,12 @@ static void ride_metrics(const Model *m, const Channels *ch, KpiSet *kpi) {
   const int xl = col(ch, "wheel_centre_x_L"), xr = col(ch, "wheel_centre_x_R");
   if (u < 0 || fl < 0 || fr < 0 || zl < 0 || zr < 0 || xl < 0 || xr < 0) return;
   const int tyre = m->wheel[0].patch_point >= 0;
-  if (tyre) kpi_set(kpi, "ride_rate_N_per_mm", "N/mm", 1e-3 * slope_lr(ch, u, u, fl, fr));
+  if (tyre) {
+    kpi_set(kpi, "ride_rate_N_per_mm", "N/mm", 1e-3 * slope_lr(ch, u, u, fl, fr));
+    /* the series formula on the fitted wheel rate (pad force over wheel-centre travel) */
+    const double k_wheel = slope_lr(ch, zl, zr, fl, fr), s = 0.5 * (m->wheel[0].pad_compliance + m->wheel[1].pad_compliance);
+    kpi_set(kpi, "ride_rate_series_N_per_mm", "N/mm", 1e-3 / (1.0 / k_wheel + s));
+  }
   const double tan_centre = -slope_lr(ch, zl, zr, xl, xr); /* the centre's side-view swing arm */
   kpi_set(kpi, "wheel_recession_mm_per_mm", "mm/mm", tan_centre);
   const ModelVehicle *v = &m->vehicle;
@@ -83,6 +88,34 @@ static void pad_reactions(const double C[12][12], const double s[2], const doubl
   for (int j = 0; j < 12; j++) u[0] += C[2][j] * f[j], u[1] += C[8][j] * f[j];
   R[0] = -(d * u[0] - b * u[1]) / det;
   R[1] = -(-c * u[0] + a * u[1]) / det;
+}
+
+/* The pads' stiffness P = (C_zz + s I)^-1 (N/m, pad travel -> pad forces on the wheel centres)
+ * and the wheel centres' z per pad travel, Z = C_zz P. */
+static void pad_stiffness(const double C[12][12], const double s[2], double P[2][2], double Z[2][2]) {
+  const double a = C[2][2] + s[0], b = C[2][8], c = C[8][2], d = C[8][8] + s[1], det = a * d - b * c;
+  P[0][0] = d / det, P[0][1] = -b / det, P[1][0] = -c / det, P[1][1] = a / det;
+  const double Czz[2][2] = {{C[2][2], C[2][8]}, {C[8][2], C[8][8]}};
+  for (int i = 0; i < 2; i++)
+    for (int j = 0; j < 2; j++) Z[i][j] = Czz[i][0] * P[0][j] + Czz[i][1] * P[1][j];
+}
+
+/* The matrix's twins of the travel tests' fitted rates: single-wheel travel (the left pad
+ * moves, the right holds: the left pad's force and the right's per mm of the left centre) and,
+ * with tyres, the ride rate (both pads alike: force per pad travel) and the kinematic roll
+ * centre by reciprocity (Maxwell-Betti: the patches' lateral motion per pad roll is the pads'
+ * load transfer per lateral force, so h_kinematic = h_force x pad roll / centre roll). */
+static void rate_metrics(const Model *m, const double C[12][12], const double s[2], double h_force, KpiSet *kpi) {
+  double P[2][2], Z[2][2];
+  pad_stiffness(C, s, P, Z);
+  kpi_set(kpi, "single_wheel_rate_compliance_N_per_mm", "N/mm", 1e-3 * P[0][0] / Z[0][0]);
+  kpi_set(kpi, "single_wheel_coupling_compliance_N_per_mm", "N/mm", 1e-3 * P[1][0] / Z[0][0]);
+  if (m->wheel[0].patch_point < 0 || m->wheel[1].patch_point < 0) return;
+  kpi_set(kpi, "ride_rate_compliance_N_per_mm", "N/mm", 1e-3 * 0.5 * (P[0][0] + P[0][1] + P[1][0] + P[1][1]));
+  /* opposite pad travel +-1: the centres' roll over the pads' */
+  const double centre = 0.5 * ((Z[0][0] - Z[0][1]) - (Z[1][0] - Z[1][1]));
+  if (isfinite(h_force) && centre != 0.0)
+    kpi_set(kpi, "roll_centre_height_kinematic_compliance_mm", "mm", 1e3 * h_force / centre);
 }
 
 /* Displacement row `row` of H under the load vector f (12, SI). */
@@ -138,12 +171,15 @@ void kc_compliance_metrics(const Model *m, const double C[12][12], KpiSet *kpi) 
   /* the left patch's lateral motion: the centre's plus (theta x r)_y */
   const double th_patch = respond(H, 5, f) * r[0][0] - respond(H, RX_L, f) * r[0][2];
   kpi_set(kpi, "lateral_stiffness_N_per_mm", "N/mm", 1e-3 * kN / (respond(H, Y_L, f) + th_patch));
+  double h_force = NAN;
   if (m->wheel[0].patch_point >= 0 && m->wheel[1].patch_point >= 0) { /* the lateral test's load transfer */
     double R[2];
     pad_reactions(C, series, f, R);
     const double T = m->point[m->wheel[0].centre].world0[1] - m->point[m->wheel[1].centre].world0[1];
-    kpi_set(kpi, "roll_centre_height_force_compliance_mm", "mm", 1e3 * -(R[0] - R[1]) * T / (2.0 * 2.0 * kN));
+    h_force = -(R[0] - R[1]) * T / (2.0 * 2.0 * kN);
+    kpi_set(kpi, "roll_centre_height_force_compliance_mm", "mm", 1e3 * h_force);
   }
+  rate_metrics(m, C, series, h_force, kpi);
   memset(f, 0, sizeof f);
   load_at(f, 0, lat, r[0]), load_at(f, 1, lat_r, r[1]);
   toe_camber_change(m, H, f, &toe, &camber);

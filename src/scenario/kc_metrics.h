@@ -8,6 +8,8 @@
  *   parallel travel:
  *     ride_rate_N_per_mm (tyres)       d(mean pad force)/d(pad travel): the wheel rate in
  *                                      series with the tyre
+ *     ride_rate_series_N_per_mm        1 / (1 / k_wheel + 1 / k_tyre), k_wheel the fitted
+ *                                      d(mean pad force)/d(mean wheel-centre z): its check
  *     wheel_recession_mm_per_mm        -d(mean wheel-centre x)/d(mean wheel-centre z):
  *                                      rearward motion per bump; also tan of the wheel
  *                                      centre's side-view swing-arm angle
@@ -38,6 +40,12 @@ void kc_metrics(const Model *m, const Channels *ch, KpiSet *kpi);
  *   roll_centre_height_force_compliance_mm  (tyres) the force-based roll centre of the lateral
  *                                        test: h = -(R_L - R_R) T / (2 sum F_y), R the pads' forces
  *                                        (static_load.c's roll_centre_height_force_mm, README)
+ *   single_wheel_rate_compliance_N_per_mm, single_wheel_coupling_compliance_N_per_mm
+ *                                        P = (C_zz + s I)^-1, Z = C_zz P: P00 / Z00 and P10 / Z00
+ *                                        (the left pad moves, the right holds)
+ *   ride_rate_compliance_N_per_mm        (tyres) (P00 + P01 + P10 + P11) / 2
+ *   roll_centre_height_kinematic_compliance_mm  (tyres) h_force x pad roll / centre roll
+ *                                        (opposite pad travel, from Z): reciprocity
  *   lateral_stiffness_N_per_mm           the left patch's lateral motion (the wheel's, plus R
  *                                        times its roll; a tyre's own lateral compliance is not
  *                                        in C and not included)
