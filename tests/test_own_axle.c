@@ -302,16 +302,18 @@ static void test_roll_constant_load(void) {
     lo = fmin(lo, sum), hi = fmax(hi, sum);
   }
   const double A = 0.5 * T * tan(0.5 * D);
+  double load_lo = INFINITY, load_hi = -INFINITY; /* the roll's axle load, held */
+  for (size_t k = 0; r.ok && k < r.ch.rows; k++)
+    load_lo = fmin(load_lo, rig_channel(&r.ch, k, "axle_load")), load_hi = fmax(load_hi, rig_channel(&r.ch, k, "axle_load"));
   printf("roll at constant load: %.6g N m/deg (hand %.6g, %+.3f %%; matrix T^2/(C33-C39-C93+C99) %.6g, %+.3f %%), "
          "axle load p2p %.3g N, heave p2p %.4g mm; opposite travel %.6g N m/deg (hand %.6g, %+.3f %%), axle load p2p "
          "%.5g N (hand 2 (k_L - k_R) A = %.5g N)\n",
-         got, K_cl, 100 * (got / K_cl - 1), matrix, 100 * (matrix / K_cl - 1), rig_kpi(&r.kpi, "axle_load_change_p2p_N"),
-         rig_kpi(&r.kpi, "pad_heave_p2p_mm"), got_opp, K_opp, 100 * (got_opp / K_opp - 1), hi - lo, 2 * (kl - kr) * A);
+         got, K_cl, 100 * (got / K_cl - 1), matrix, 100 * (matrix / K_cl - 1), load_hi - load_lo, rig_kpi(&r.kpi, "pad_heave_p2p_mm"), got_opp, K_opp, 100 * (got_opp / K_opp - 1), hi - lo, 2 * (kl - kr) * A);
   CHECK_REL(got, K_cl, 2e-3);
   CHECK_REL(matrix, K_cl, 2e-3);
   CHECK_REL(got_opp, K_opp, 2e-3);
   CHECK_REL(hi - lo, 2 * (kl - kr) * A, 2e-3);
-  CHECK(rig_kpi(&r.kpi, "axle_load_change_p2p_N") < 0.05);
+  CHECK(load_hi - load_lo < 0.05);
   channels_free(&r.ch), channels_free(&o.ch);
 }
 

@@ -20,7 +20,8 @@
  * pad at +T/2 tan(phi_in), the right at -T/2 tan(phi_in) (T the wheel centres' design track,
  * where the pads act), both plus a common heave h found at each point by the secant method so
  * that the pads' total vertical load F_L + F_R stays at its value at the design position (to
- * CONSTANT_LOAD_TOL). KPIs as opposite travel's, over the wheel centres' roll angle.
+ * CONSTANT_LOAD_TOL; the channel axle_load shows it). KPIs as opposite travel's, over the wheel
+ * centres' roll angle, and the heave's range.
  *
  * Load cases (input: file): point k holds the pads at the heights of row k and applies its
  * forces and moments (dead loads, world axes) at the contact patches, the wheel centres and on
@@ -234,9 +235,7 @@ static void kpis(const Model *m, const Channels *ch, const WheelChannels *lay, c
     kpi_set(kpi, "roll_stiffness_constant_load_Nm_per_deg", "N m/deg", slope(ch, pick_roll_torque));
     kpi_set(kpi, "roll_steer_constant_load_deg_per_deg", "deg/deg", slope(ch, pick_roll_steer));
     kpi_set(kpi, "roll_camber_constant_load_deg_per_deg", "deg/deg", slope(ch, pick_roll_camber));
-    const int load = channels_find(ch, "axle_load"), heave = channels_find(ch, "pad_heave");
-    kpi_set(kpi, "axle_load_change_p2p_N", "N", peak_to_peak(ch, load));
-    kpi_set(kpi, "pad_heave_p2p_mm", "mm", 1e3 * peak_to_peak(ch, heave));
+    kpi_set(kpi, "pad_heave_p2p_mm", "mm", 1e3 * peak_to_peak(ch, channels_find(ch, "pad_heave")));
   } else if (m->test.travel == TRAVEL_OPPOSITE) {
     kpi_set(kpi, "roll_stiffness_Nm_per_deg", "N m/deg", slope(ch, pick_roll_torque));
     kpi_set(kpi, "roll_steer_deg_per_deg", "deg/deg", slope(ch, pick_roll_steer));
