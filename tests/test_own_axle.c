@@ -375,7 +375,8 @@ static void test_load_cases(void) {
   channels_free(&c.ch), channels_free(&d.ch);
 
   expect_cases_error("pad_z_L [mm],pad_z_R\n0,0\n1,1\n", "1:14: column pad_z_R has no unit");
-  expect_cases_error("# c\npad_z_L [mm], pad_z_R [in]\n0,0\n1,1\n", "2:15: column pad_z_R is in 'in': want mm or m");
+  expect_cases_error("# c\npad_z_L [mm], pad_z_R [s]\n0,0\n1,1\n", "2:15: column pad_z_R is in 's': want a length");
+  expect_cases_error("pad_z_L [mm];pad_z_R [furlong]\n0;0\n1;1\n", "1:14: column pad_z_R is in 'furlong': want a length");
   expect_cases_error("pad_z_L [mm],pad_z_R [mm],force_y [N]\n0,0,0\n", "1:27: unknown column 'force_y'");
   expect_cases_error("pad_z_L [mm],pad_z_R [mm],patch_force_y_L [N]\n0,0,0\n1,1,1\n",
                      "1:27: a patch force needs a contact patch");
@@ -383,7 +384,7 @@ static void test_load_cases(void) {
   expect_cases_error("pad_z_L [mm],pad_z_R [mm]\n0,0\n1\n", "3:2: row has 1 values, the header 2 columns");
   expect_cases_error("pad_z_L [mm]\n0\n1\n", "1:1: a load-case file needs the columns pad_z_L [mm] and pad_z_R [mm]");
   expect_cases_error("pad_z_L [mm],pad_z_R [mm]\n0,0\n", "2:1: a load-case file needs at least 2 rows");
-  expect_cases_error("pad_z_L [mm],moment_z_L [N]\n0,0\n1,1\n", "1:14: column moment_z_L is in 'N': want N mm, N m or kN m");
+  expect_cases_error("pad_z_L [mm],moment_z_L [N]\n0,0\n1,1\n", "1:14: column moment_z_L is in 'N': want a moment");
 }
 
 /* The left wheel's response at the last row of a static-load run of `rig` without gravity and

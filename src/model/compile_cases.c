@@ -1,8 +1,8 @@
 /* compile_cases.c: a wheel_travel test's load-case file (`input: file`, `file: CASES.csv`):
  * one quasi-static point per row, the pads' heights and the loads at the wheels, read with the
  * project's CSV reader (compare/table.c: a header of "name [unit]" cells, '#' comments,
- * decimal numbers, FILE:LINE:COL on a bad line) and checked here against the columns and units
- * a load case has (README, "Load-case files"). */
+ * decimal numbers, FILE:LINE:COL on a bad line) and checked here against the columns a load
+ * case has and the kind of their units (converted by util/units.c; README, "Load-case files"). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -11,6 +11,7 @@
 #include "compare/table.h"
 #include "model/compile.h"
 #include "util/file.h"
+#include "util/units.h"
 
 typedef struct {
   const char *name;
@@ -22,15 +23,10 @@ static const CaseColumn columns[CASE_COLS] = {
     {"patch_force_x_R", 1},  {"patch_force_y_R", 1},  {"centre_force_x_L", 1}, {"centre_force_y_L", 1},
     {"centre_force_x_R", 1}, {"centre_force_y_R", 1}, {"moment_z_L", 2},       {"moment_z_R", 2}};
 
-/* The units each kind takes and their SI factors. */
-static const struct {
-  int kind;
-  const char *unit;
-  double si;
-} units[] = {{0, "mm", 1e-3}, {0, "m", 1.0},   {1, "N", 1.0},      {1, "kN", 1e3},
-             {2, "N mm", 1e-3}, {2, "N m", 1.0}, {2, "kN m", 1e3}};
-
-static const char *const kind_units[3] = {"mm or m", "N or kN", "N mm, N m or kN m"};
+/* Each kind's SI unit (util/units.c converts any compatible one: mm, kN, N-mm, lbf ...) and
+ * what a message names. */
+static const char *const kind_si[3] = {"m", "N", "N m"};
+static const char *const kind_units[3] = {"a length (mm, m, ...)", "a force (N, kN, ...)", "a moment (N mm, N m, kN m, ...)"};
 
 /* Where the header's cells and the rows are in the file (the reader's own rules: blank and '#'
  * lines skipped, the first other line the header). */
@@ -62,9 +58,12 @@ static int layout(const char *path, CaseLayout *lay) {
       const char *s = line;
       while (s < end && (*s == ' ' || *s == '\t')) s++;
       const char *start = s;
+      int count[3] = {0, 0, 0};
+      for (const char *q = s; q < end; q++) count[0] += *q == ',', count[1] += *q == ';', count[2] += *q == '\t';
+      const char delim = count[1] > count[0] && count[1] >= count[2] ? ';' : count[2] > count[0] ? '\t' : ',';
       lay->cell_col[cell++] = 1;
       for (; s < end && cell < 64; s++)
-        if (*s == ',') {
+        if (*s == delim) {
           const char *t = s + 1;
           while (t < end && (*t == ' ' || *t == '\t')) t++;
           lay->cell_col[cell++] = (int)(t - start) + 1;
@@ -93,11 +92,7 @@ static int column_scale(Compiler *c, const char *path, const CaseLayout *lay, in
              columns[k].kind == 0 ? "mm" : columns[k].kind == 1 ? "N" : "N mm", kind_units[columns[k].kind]);
     return fail(c, path, lay->header_line, at, msg);
   }
-  for (size_t u = 0; u < sizeof units / sizeof units[0]; u++)
-    if (units[u].kind == columns[k].kind && strcmp(units[u].unit, col->unit) == 0) {
-      *si = units[u].si;
-      return 0;
-    }
+  if (unit_conversion(col->unit, kind_si[columns[k].kind], si) == 0) return 0;
   snprintf(msg, sizeof msg, "column %s is in '%s': want %s", col->name, col->unit, kind_units[columns[k].kind]);
   return fail(c, path, lay->header_line, at, msg);
 }

@@ -73,6 +73,8 @@ typedef struct {
   SimData *d;
   const ScenarioHooks *hooks;
   double start, last_report, t_end;
+  int point;           /* the quasi-static point being solved (1-based), 0: the design position */
+  double t0;           /* s: the start of the dynamic cycle (-1 before it) */
   double speed, turning;
   SimResidual res;     /* the equilibrium residual at the end of the last hold */
   double half_track;   /* m, T/2 (roll) */
@@ -276,7 +278,12 @@ static int step(Run *r, double u, const char *what, char *err, size_t errlen) {
   r->speed = sim_max_speed(r->m, r->d, &r->turning);
   const double now = wall_clock();
   if (r->hooks && r->hooks->progress && now - r->last_report > 0.5) {
-    r->hooks->progress(r->hooks->user, r->d->t, r->t_end, what);
+    const int cycle = r->t0 >= 0.0;
+    const ScenarioProgressInfo info = {what, r->point, r->m->test.dynamic ? 0 : r->m->test.points, "travel",
+                                       1e3 * input_travel(r, u), "mm",
+                                       cycle ? r->d->t - r->t0 : r->d->t, cycle ? r->m->test.period : r->t_end,
+                                       r->res.force, 0.0};
+    r->hooks->progress(r->hooks->user, &info);
     r->last_report = now;
   }
   return 0;
@@ -434,6 +441,7 @@ static int quasi_static(Run *r, const WheelChannels *lay, int roll0, Channels *c
   for (int k = 0; k < t->points && res->settled; k++) {
     const double s = (double)k / (t->points - 1), u = model_test_input(t, s);
     r->icase = t->input == INPUT_FILE ? k : -1;
+    r->point = k + 1;
     ok = equilibrium(r, u_prev, u, move_steps, &rate, &held, err, errlen);
     if (ok < 0) return -1;
     const SimPoint *p = &r->d->point[r->d->npoint - 1];
@@ -463,6 +471,7 @@ static int dynamic(Run *r, const WheelChannels *lay, int roll0, Channels *ch, Sc
   if (compliance(r, res, err, errlen)) return -1;
   res->has_compliance = 1;
   const double t0 = r->d->t;
+  r->t0 = t0;
   const long steps = (long)floor(t->period / t->step + 0.5);
   for (long j = 1; j <= steps; j++) {
     const double u = model_test_input(t, (double)j / steps);
@@ -486,7 +495,7 @@ int scenario_wheel_travel(const Model *m, SimData *d, const ScenarioHooks *hooks
     snprintf(err, errlen, "wheel_travel: more than %d channels", CHANNELS_MAX);
     return -1;
   }
-  Run r = {m, d, hooks, wall_clock(), 0.0, 0.0, 0.0, 0.0, {1.0, 0.0, 0.0, -1}, 0.5 * lay.track, 0.0, 0.0, -1};
+  Run r = {m, d, hooks, wall_clock(), 0.0, 0.0, 0, -1.0, 0.0, 0.0, {1.0, 0.0, 0.0, -1}, 0.5 * lay.track, 0.0, 0.0, -1};
   r.last_report = r.start;
   r.t_end = t->dynamic ? t->period + t->settle_time : t->period + t->points * t->settle_time;
   const int rc = t->dynamic ? dynamic(&r, &lay, roll0, ch, result, err, errlen)
