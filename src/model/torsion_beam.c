@@ -251,6 +251,39 @@ static int warping_at(const ModelBeam *b, double s, Warping *w, char *msg, size_
   return b->warping_taper && !p.closed ? taper_terms(b, s, &p, &pp, w, msg, len) : 0;
 }
 
+/* warping_at of the grid point s, or of the point before when the sections there (and at
+ * s +- ds, which the taper terms read) are the same: along a constant region the same
+ * numbers, not computed again at every millimetre. */
+typedef struct {
+  int valid, taper;
+  Profile p, pm, pq;
+  Warping w;
+} WarpingMemo;
+
+static int identical_profile(const Profile *a, const Profile *b) { /* bit for bit: the same props */
+  if (a->n != b->n || a->closed != b->closed) return 0;
+  for (int i = 0; i < a->n; i++)
+    if (a->y[i] != b->y[i] || a->z[i] != b->z[i] || a->t[i] != b->t[i]) return 0;
+  return 1;
+}
+
+static int warping_memo(const ModelBeam *b, double s, Warping *w, WarpingMemo *m, char *msg, size_t len) {
+  const double ds = 1e-3 * GRID_STEP;
+  Profile p, pm, pq;
+  model_profile_at(b, s, &p);
+  const int taper = b->warping_restrained && b->warping_taper && !p.closed;
+  if (taper) model_profile_at(b, s - ds, &pm), model_profile_at(b, s + ds, &pq);
+  if (m->valid && m->taper == taper && identical_profile(&p, &m->p) &&
+      (!taper || (identical_profile(&pm, &m->pm) && identical_profile(&pq, &m->pq)))) {
+    *w = m->w;
+    return 0;
+  }
+  if (warping_at(b, s, w, msg, len)) return -1;
+  m->valid = 1, m->taper = taper, m->p = p, m->w = *w;
+  if (taper) m->pm = pm, m->pq = pq;
+  return 0;
+}
+
 /* Banded Cholesky in place: a[i][k] = A(i, i - k), k = 0..BAND; then solves A x = r. */
 #define BAND 3
 static int band_solve(double (*a)[BAND + 1], double *r, int n) {
@@ -286,10 +319,11 @@ static int band_solve(double (*a)[BAND + 1], double *r, int n) {
  *   1/2 int [GJ phi^2 + G Kw (phi - psi)^2 + E Cw psi'^2 + taper terms] ds - int phi ds,
  * with psi = 0 at welded ends; without restraint phi = 1 / GJ. */
 static int twist_rate(const ModelBeam *b, int n, double h, double *phi, double *psi, char *msg, size_t len) {
+  WarpingMemo memo = {0};
   if (!b->warping_restrained) {
     for (int i = 0; i <= n; i++) {
       Warping w;
-      if (warping_at(b, i * h, &w, msg, len)) return -1;
+      if (warping_memo(b, i * h, &w, &memo, msg, len)) return -1;
       phi[i] = 1.0 / w.gj;
       if (psi) psi[i] = 0.0;
     }
@@ -301,7 +335,7 @@ static int twist_rate(const ModelBeam *b, int n, double h, double *phi, double *
   if (rc) snprintf(msg, len, "out of memory");
   for (int e = 0; rc == 0 && e < n; e++) {
     Warping w;
-    if ((rc = warping_at(b, (e + 0.5) * h, &w, msg, len))) break;
+    if ((rc = warping_memo(b, (e + 0.5) * h, &w, &memo, msg, len))) break;
     /* density in (psi, psi', phi) */
     const double Q[3][3] = {{w.edgg + w.gkw, w.ehg, -w.edgf - w.gkw},
                             {w.ehg, w.ecw, -w.ehf},
