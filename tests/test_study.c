@@ -371,6 +371,37 @@ static void test_failing_design(void) {
   free(csv);
 }
 
+/* A design that runs away (a dynamic run of 1e5 s that cannot settle: hours) is stopped at
+ * the timeout and fails with why; the other designs (the same rig, settling in well under a
+ * second) complete; a bad timeout: is FILE:LINE:COL. */
+static void test_timeout(void) {
+  char text[2048];
+  snprintf(text, sizeof text,
+           "study: runaway\n"
+           "tests:\n  - {rig: %s/rigs/cantilever_table1.yaml, name: tip, set: [test.solver=dynamic]}\n"
+           "parameters:\n"
+           "  - {name: max_time, path: test.max_time, unit: s, levels: [2, 100000]}\n"
+           "  - {name: velocity, path: test.settle.velocity, unit: mm/s, levels: [0.1, 1e-300]}\n"
+           "design: {type: full_factorial}\n"
+           "timeout: 1e6\n", CTBARIG_SOURCE_DIR);
+  write_file(path_in("run.yaml"), text);
+  char *err = NULL;
+  CHECK(ctbarig("study run.yaml --out run --jobs 2 --timeout 4", &err) == 0); /* --timeout overrides the file's */
+  char *csv = read_file(path_in("run/results.csv"));
+  CHECK_STR_CONTAINS(csv, "\n1,2,0.1,ok,");
+  CHECK_STR_CONTAINS(csv, "\n2,2,1e-300,not_settled,"); /* 1e-300 mm/s is never reached: 2 s of simulated time */
+  CHECK_STR_CONTAINS(csv, "\n3,100000,0.1,ok,");        /* settles long before its max_time */
+  CHECK_STR_CONTAINS(csv, "\n4,100000,1e-300,failed,,,timed out after 4 s (the study's timeout; its worker was stopped)\n");
+  free(csv), free(err);
+  char *p = strstr(text, "timeout: 1e6");
+  snprintf(p, sizeof text - (size_t)(p - text), "timeout: -2\n");
+  write_file(path_in("run.yaml"), text);
+  CHECK(ctbarig("study run.yaml --out run_bad", &err) == 2);
+  CHECK_STR_CONTAINS(err, "run.yaml:8:10: timeout must be 0 (none) to 1e6 s, got -2");
+  CHECK(!exists(path_in("run_bad")));
+  free(err);
+}
+
 /* A child process of pid (from /proc/N/stat), or 0. */
 static int child_of(pid_t pid) {
   DIR *d = opendir("/proc");
@@ -550,6 +581,7 @@ int main(void) {
   test_small_study();
   test_failing_design();
   test_worker_dies();
+  test_timeout();
   test_optimise();
   test_verify_fe();
   test_slurm();

@@ -35,7 +35,7 @@
 static const char *const USAGE =
     "usage: ctbarig study STUDY.yaml [--out DIR] [--jobs N] [--shard I/N] [--keep-runs]\n"
     "                     [--set [TEST:]PATH=VALUE ...] [--verify-fe [--nlgeom] [--mesh-size MM]]\n"
-    "                     [--include-root DIR]\n"
+    "                     [--include-root DIR] [--timeout S]\n"
     "       ctbarig study STUDY.yaml --slurm [--shards N] [--submit] [--out DIR] [--jobs N]\n"
     "       ctbarig study merge SHARD_DIR... --out DIR\n"
     "\n"
@@ -55,6 +55,9 @@ static const char *const USAGE =
     "  --set PATH=VALUE   override every test's rig (TEST:PATH=VALUE: only that test's), after\n"
     "                     the test's own set: e.g. --set opposite:test.points=9 for a quick look\n"
     "  --shard I/N        only the designs whose id - 1 is I - 1 modulo N (1 <= I <= N)\n"
+    "  --timeout S        the most one test of a design may take, in s (default: the study's\n"
+    "                     timeout:, else 600; 0: no limit): past it the test is stopped and\n"
+    "                     fails with why, the other designs go on\n"
     "  --keep-runs        also keep every design's run directories (DIR/runs/ID/TEST/, each\n"
     "                     run by `ctbarig run` in a process of its own, with its rig file)\n"
     "  --verify-fe        run the whole-axle CalculiX deck (export-ccx --run) of the base and\n"
@@ -77,6 +80,7 @@ typedef struct {
   int keep_runs;
   int verify_fe, nlgeom;
   double mesh_size;
+  double timeout;              /* --timeout, or < 0: the study file's */
   int slurm, shards, submit;
   int merge;
   const char **dirs;
@@ -115,6 +119,7 @@ static int parse_shard(const char *text, StudyArgs *a) {
 static int parse(int argc, char **argv, StudyArgs *a) {
   memset(a, 0, sizeof *a);
   a->mesh_size = 20.0;
+  a->timeout = -1.0;
   a->shards = 16;
   const long cores = sysconf(_SC_NPROCESSORS_ONLN);
   a->jobs = cores > 0 ? (int)cores : 1;
@@ -127,7 +132,7 @@ static int parse(int argc, char **argv, StudyArgs *a) {
     const char *arg = argv[i], *value = i + 1 < argc ? argv[i + 1] : NULL;
     const int takes = !strcmp(arg, "--out") || !strcmp(arg, "--jobs") || !strcmp(arg, "--shard") ||
                       !strcmp(arg, "--shards") || !strcmp(arg, "--mesh-size") || !strcmp(arg, "--include-root") ||
-                      !strcmp(arg, "--set");
+                      !strcmp(arg, "--set") || !strcmp(arg, "--timeout");
     if (!strcmp(arg, "--help") || !strcmp(arg, "-h")) {
       fputs(USAGE, stdout);
       exit(0);
@@ -149,6 +154,10 @@ static int parse(int argc, char **argv, StudyArgs *a) {
       double v = 0.0;
       if (number_parse(argv[++i], &v) || !(v > 0) || v > 1e4) return usage_error("--mesh-size needs a size in mm, got '%s'", argv[i]);
       a->mesh_size = v;
+    } else if (!strcmp(arg, "--timeout")) {
+      double v = 0.0;
+      if (number_parse(argv[++i], &v) || !(v >= 0) || v > 1e6) return usage_error("--timeout needs seconds from 0 (no limit) to 1e6, got '%s'", argv[i]);
+      a->timeout = v;
     } else if (!strcmp(arg, "--keep-runs")) a->keep_runs = 1;
     else if (!strcmp(arg, "--verify-fe")) a->verify_fe = 1;
     else if (!strcmp(arg, "--nlgeom")) a->nlgeom = 1;
@@ -615,6 +624,7 @@ int study_main(int argc, char **argv) {
     free(a.dirs), free(a.sets);
     return st ? EXIT_INPUT : EXIT_RUN;
   }
+  if (a.timeout >= 0) st->timeout = a.timeout;
   const ssize_t len = readlink("/proc/self/exe", st->exe, sizeof st->exe - 1);
   st->exe[len > 0 ? len : 0] = '\0';
   char *default_out = NULL;

@@ -13,7 +13,7 @@
 #include "util/number.h"
 
 static const char *const TOP_KEYS[] = {"study", "description", "tests", "parameters", "design", "targets",
-                                       "optimise", "plots", NULL};
+                                       "optimise", "plots", "timeout", NULL};
 
 const SpecNode *study_lookup(const SpecNode *root, const char *path) {
   const SpecNode *cur = root;
@@ -469,6 +469,10 @@ int study_compile(const char *path, const char *include_root, const char *const 
        compile_list(st, s, "targets", STUDY_TARGET_MAX, err, one_target) || compile_list(st, s, "plots", 64, err, one_plot);
   const SpecNode *design = spec_get(root, "design"), *opt = spec_get(root, "optimise");
   if (!rc && !design && !opt) rc = spec_fail(err, s, root, "a study needs design: (its designs) or optimise: or both");
+  st->timeout = STUDY_TIMEOUT_DEFAULT;
+  if (!rc && spec_number(s, root, "timeout", 0, &st->timeout, err) < 0) rc = -1;
+  if (!rc && !(st->timeout >= 0 && st->timeout <= 1e6))
+    rc = spec_fail(err, s, spec_get(root, "timeout"), "timeout must be 0 (none) to 1e6 s, got %g", st->timeout);
   if (!rc && design) rc = compile_design(st, s, design, err);
   if (!rc && opt) rc = compile_optimise(st, s, opt, err);
   if (!rc) rc = study_make_designs(st, err) || fingerprint(st, s, err);

@@ -86,13 +86,13 @@ static Model *load_design(const Study *st, int t, const double *x, TestResult *r
   return m;
 }
 
-void study_evaluate(const Study *st, int t, const double *x, int run, TestResult *r) {
+Model *study_compile_design(const Study *st, int t, const double *x, TestResult *r) {
   memset(r, 0, sizeof *r);
-  Model *m = load_design(st, t, x, r);
-  if (!m || !run) {
-    model_free(m);
-    return;
-  }
+  return load_design(st, t, x, r);
+}
+
+void study_run_model(const Model *m, TestResult *r) {
+  memset(r, 0, sizeof *r);
   char err[1024] = "";
   Channels ch;
   KpiSet kpi = {0};
@@ -117,6 +117,11 @@ void study_evaluate(const Study *st, int t, const double *x, int run, TestResult
   }
   sim_free(d);
   channels_free(&ch);
+}
+
+void study_evaluate(const Study *st, int t, const double *x, int run, TestResult *r) {
+  Model *m = study_compile_design(st, t, x, r);
+  if (m && run) study_run_model(m, r);
   model_free(m);
 }
 

@@ -18,6 +18,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "model/model.h"
 #include "spec/spec.h"
 
 #define STUDY_NAME 64
@@ -30,6 +31,9 @@
 #define STUDY_KPI_NAME 48
 #define STUDY_KPI_MAX 64       /* KPIs of one test (KPI_MAX) */
 #define STUDY_MSG 512          /* the message of a failed test */
+#define STUDY_TIMEOUT_DEFAULT 600.0 /* s per test: a design that hangs fails, the study goes on */
+#define STUDY_CACHE_BYTES (1024.0 * 1024 * 1024) /* compiled models the workers keep from the check
+                                * for the run, all workers together */
 
 typedef struct {
   char name[STUDY_NAME];       /* the results.csv column */
@@ -103,6 +107,8 @@ typedef struct {
   char cli_set[16][512];
   char exe[4096];              /* the ctbarig executable, for runs kept on disk (--keep-runs) */
   char keep_dir[4096];         /* --keep-runs: DIR/runs; "" otherwise */
+  double timeout;              /* s, the most one test of a design may take (timeout:, --timeout);
+                                * 0: no limit. A test past it is stopped and fails with why. */
 } Study;
 
 /* ---- compile.c: the study file -------------------------------------------------------------- */
@@ -157,6 +163,11 @@ void study_sets_free(char **sets, int n);
 /* Loads test t's rig with design x applied and compiles it (check only: run = 0) or also runs
  * it (run = 1). Fills r; a design that does not compile is TEST_INVALID with the message. */
 void study_evaluate(const Study *st, int t, const double *x, int run, TestResult *r);
+/* The two halves of study_evaluate: the compiled model of test t with design x (NULL with r
+ * TEST_INVALID and the message), and one run of it into r (the model is not changed: a run
+ * leaves it as it was, so a worker compiles a design once for its check and its run). */
+Model *study_compile_design(const Study *st, int t, const double *x, TestResult *r);
+void study_run_model(const Model *m, TestResult *r);
 /* The same run kept on disk (--keep-runs): the design's rig file KEEP/ID/TEST.yaml
  * (study_write_rig) run by `ctbarig run ... --out KEEP/ID/TEST --no-compare --quiet` in a
  * process of its own, the result read back from its summary.json (exact values). */
