@@ -520,6 +520,59 @@ static void test_optimise(void) {
   json_decref(j);
 }
 
+/* Lines in a file (0 if there is none). */
+static int count_lines(const char *path) {
+  char *text = read_file(path);
+  int lines = 0;
+  for (const char *c = text; c && *c; c++) lines += *c == '\n';
+  free(text);
+  return lines;
+}
+
+/* The optimisation of seek.yaml killed (SIGKILL, the whole study) after its third journalled
+ * evaluation, then run again into the same directory: it takes those from the journal, runs the
+ * rest, and writes the same optimise.csv bytes as the run that was never stopped (seek/). */
+static void test_optimise_resume(void) {
+  char journal[600];
+  snprintf(journal, sizeof journal, "%s/seek_killed/optimise.jsonl", tmp);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (chdir(tmp) == 0 && freopen("seek_killed.out", "w", stdout) && freopen("seek_killed.err", "w", stderr))
+      execl(CTBARIG_BINARY, CTBARIG_BINARY, "study", "seek.yaml", "--out", "seek_killed", "--jobs", "1", (char *)NULL);
+    _exit(127);
+  }
+  int killed = 0, status = 0, ended = 0, lines = 0;
+  for (int tries = 0; tries < 6000 && !killed && !ended; tries++) { /* at most 2 min (ASan, a loaded machine) */
+    usleep(20000);
+    ended = waitpid(pid, &status, WNOHANG) == pid;
+    if (!ended && (lines = count_lines(journal)) >= 4) killed = kill(pid, SIGKILL) == 0; /* the header and 3 evaluations */
+  }
+  if (!ended) waitpid(pid, &status, 0);
+  CHECK(killed && WIFSIGNALED(status));
+  CHECK(!exists(path_in("seek_killed/optimise.csv"))); /* it was stopped before its end */
+  CHECK(ctbarig("study seek.yaml --out seek_killed --jobs 2", NULL) == 0);
+  CHECK(same_file(path_in("seek/optimise.csv"), path_in("seek_killed/optimise.csv")));
+  json_error_t je;
+  json_t *a = json_load_file(path_in("seek/study.json"), 0, &je), *b = json_load_file(path_in("seek_killed/study.json"), 0, &je);
+  json_t *oa = json_object_get(a, "optimise"), *ob = json_object_get(b, "optimise");
+  const int total = (int)json_integer_value(json_object_get(oa, "evaluations"));
+  const int kept = (int)json_integer_value(json_object_get(ob, "from_journal"));
+  CHECK(total > 5 && (int)json_integer_value(json_object_get(ob, "evaluations")) == total);
+  CHECK(kept >= 3 && kept < total); /* those journalled before the kill (one more may have been written) */
+  CHECK(json_equal(json_object_get(oa, "best"), json_object_get(ob, "best")));
+  CHECK(json_equal(json_object_get(oa, "best_kpis"), json_object_get(ob, "best_kpis")));
+  CHECK(count_lines(journal) == total + 1);
+  /* and again: every evaluation from the journal, nothing run */
+  CHECK(ctbarig("study seek.yaml --out seek_killed --jobs 2", NULL) == 0);
+  json_decref(b);
+  b = json_load_file(path_in("seek_killed/study.json"), 0, &je);
+  CHECK((int)json_integer_value(json_object_get(json_object_get(b, "optimise"), "from_journal")) == total);
+  CHECK(same_file(path_in("seek/optimise.csv"), path_in("seek_killed/optimise.csv")));
+  printf("optimiser resumed: killed after %d of %d evaluations, %d taken from the journal, optimise.csv identical\n", lines - 1,
+         total, kept);
+  json_decref(a), json_decref(b);
+}
+
 /* --verify-fe: the whole-axle CalculiX deck of the base and of the best design, beside the beam
  * model (the linear +-2 mm rig, 40 mm shells: a few seconds of ccx). */
 static void test_verify_fe(void) {
@@ -583,6 +636,7 @@ int main(void) {
   test_worker_dies();
   test_timeout();
   test_optimise();
+  test_optimise_resume();
   test_verify_fe();
   test_slurm();
   char cmd[400];
