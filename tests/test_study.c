@@ -609,6 +609,48 @@ static void test_verify_fe(void) {
   free(csv);
 }
 
+/* The beam and shell roll stiffness of fe.csv's row of design `label` (base, best). */
+static int fe_row(const char *csv, const char *label, const char *test, double *beam, double *shell) {
+  char key[128];
+  snprintf(key, sizeof key, "\n%s,%s,roll_stiffness_Nm_per_deg,", label, test);
+  const char *p = csv ? strstr(csv, key) : NULL;
+  return p && sscanf(p + strlen(key), "%lf,%lf", beam, shell) == 2 ? 0 : -1;
+}
+
+/* --verify-fe --nlgeom: the geometrically nonlinear whole-axle deck of the base and of the best
+ * design (the same study as test_verify_fe, 5 points, 40 mm shells: two ccx runs of some 6 s).
+ * At +-2 mm the axle is linear, so the NLGEOM shells must give the linear deck's roll stiffness
+ * (test_verify_fe's fe.csv) within 0.2 %; the beam model's KPIs stand beside them in fe.csv,
+ * study.json and the plot, and the decks are NLGEOM ones. */
+static void test_verify_fe_nlgeom(void) {
+  CHECK(ctbarig("study fe.yaml --out fe_nl --verify-fe --nlgeom --mesh-size 40 --jobs 2 --set linear:test.points=5", NULL) == 0);
+  char *nl = read_file(path_in("fe_nl/fe.csv")), *lin = read_file(path_in("fe/fe.csv"));
+  double beam[2], shell[2], beam_lin[2], shell_lin[2];
+  CHECK(fe_row(nl, "base", "linear", &beam[0], &shell[0]) == 0 && fe_row(nl, "best", "linear", &beam[1], &shell[1]) == 0);
+  CHECK(fe_row(lin, "base", "linear", &beam_lin[0], &shell_lin[0]) == 0 && fe_row(lin, "best", "linear", &beam_lin[1], &shell_lin[1]) == 0);
+  const double single = single_run(CTBARIG_SOURCE_DIR "/rigs/ctba_opposite_wheel_travel_linear.yaml", "--set test.points=5",
+                                   "roll_stiffness_Nm_per_deg");
+  CHECK_REL(beam[0], single, 1e-9);      /* the base row's beam KPI is the rig's own (5 points) */
+  CHECK_REL(beam[1], 1000.0, 2e-3);      /* the best design's: the target */
+  CHECK_REL(shell[0], shell_lin[0], 2e-3); /* NLGEOM = linear at +-2 mm */
+  CHECK_REL(shell[1], shell_lin[1], 2e-3);
+  CHECK_REL(shell[0], beam[0], 0.02);    /* and the beam model within 2 % of the shells */
+  CHECK(shell[1] > shell[0]);
+  char *inp = read_file(path_in("fe_nl/fe/best/linear/ctba_opposite_wheel_travel_linear.inp"));
+  CHECK_STR_CONTAINS(inp, "NLGEOM");
+  free(inp);
+  json_error_t je;
+  json_t *j = json_load_file(path_in("fe_nl/study.json"), 0, &je), *fe = json_object_get(j, "verify_fe");
+  CHECK(!strcmp(json_string_value(json_object_get(fe, "deck")) ? json_string_value(json_object_get(fe, "deck")) : "", "nlgeom"));
+  CHECK(json_array_size(json_object_get(fe, "kpis")) == 10); /* 5 KPIs of the base and of the best, beam beside shells */
+  json_decref(j);
+  CHECK(exists(path_in("fe_nl/plots/fe_linear.png")));
+  printf("verify-fe --nlgeom (40 mm shells, 5 points): roll stiffness base %.6g / %.6g, best %.6g / %.6g N m/deg (beam / shells); "
+         "the linear deck's shells %.6g / %.6g (NLGEOM - linear %+.3f %% / %+.3f %%)\n", beam[0], shell[0], beam[1], shell[1],
+         shell_lin[0], shell_lin[1], 100 * (shell[0] / shell_lin[0] - 1), 100 * (shell[1] / shell_lin[1] - 1));
+  free(nl), free(lin);
+}
+
 static void test_slurm(void) {
   write_study("sl.yaml", "{type: one_at_a_time}", "");
   CHECK(ctbarig("study sl.yaml --slurm --shards 4 --jobs 2 --out slurm_out --set opposite:test.points=11", NULL) == 0);
@@ -638,6 +680,7 @@ int main(void) {
   test_optimise();
   test_optimise_resume();
   test_verify_fe();
+  test_verify_fe_nlgeom();
   test_slurm();
   char cmd[400];
   snprintf(cmd, sizeof cmd, "rm -rf %s", tmp);

@@ -335,7 +335,8 @@ static void print_summary(const Study *st, const DesignResult *res, const char *
 
 /* export-ccx --run of one design's rig for test t into DIR/fe/LABEL/TEST; KPIs beside. */
 static int fe_one(const Study *st, const StudyArgs *a, const char *dir, const char *label, int t, const double *x,
-                  json_t *rows, FILE *csv, char names[][STUDY_KPI_NAME], double *diff, int *n, char *err, size_t errlen) {
+                  json_t *rows, FILE *csv, char names[][STUDY_KPI_NAME], double *beam_kpi, double *shell_kpi, int *n, char *err,
+                  size_t errlen) {
   char base[4200], rig[4400], out[4400], log[4400], mesh[32], ccx_json[4600];
   snprintf(base, sizeof base, "%s/fe/%s", dir, label);
   snprintf(rig, sizeof rig, "%s/%s.yaml", base, st->test[t].name);
@@ -371,7 +372,7 @@ static int fe_one(const Study *st, const StudyArgs *a, const char *dir, const ch
     const double shell = json_number_value(v), b = study_kpi_value(beam, key);
     if (*n < STUDY_KPI_MAX) {
       snprintf(names[*n], STUDY_KPI_NAME, "%s", key);
-      diff[(*n)++] = 100.0 * (b / shell - 1.0);
+      beam_kpi[*n] = b, shell_kpi[(*n)++] = shell;
     }
     fprintf(csv, "%s,%s,%s,%.10g,%.10g,%.6g\n", label, st->test[t].name, key, b, shell, 100.0 * (b / shell - 1.0));
     json_array_append_new(rows, json_pack("{s:s, s:s, s:s, s:o, s:f, s:o}", "design", label, "test", st->test[t].name, "kpi", key,
@@ -411,17 +412,19 @@ static int verify_fe(const Study *st, const StudyArgs *a, const char *dir, const
     n++;
     fprintf(stderr, "ctbarig study: CalculiX, whole axle, test %s: base%s\n", st->test[t].name, best ? " and best" : "");
     static char names[2][STUDY_KPI_MAX][STUDY_KPI_NAME];
-    double diff[2][STUDY_KPI_MAX];
+    double beam[2][STUDY_KPI_MAX], shell[2][STUDY_KPI_MAX];
     int nk[2] = {0, 0};
-    rc = fe_one(st, a, dir, "base", t, base, rows, csv, names[0], diff[0], &nk[0], err, errlen);
-    if (rc == 0 && best) rc = fe_one(st, a, dir, "best", t, best, rows, csv, names[1], diff[1], &nk[1], err, errlen);
+    rc = fe_one(st, a, dir, "base", t, base, rows, csv, names[0], beam[0], shell[0], &nk[0], err, errlen);
+    if (rc == 0 && best) rc = fe_one(st, a, dir, "best", t, best, rows, csv, names[1], beam[1], shell[1], &nk[1], err, errlen);
     char file[STUDY_NAME + 32], title[256], *plots = output_join(dir, "plots"), *path = NULL;
     snprintf(file, sizeof file, "plots/fe_%s.png", st->test[t].name);
     snprintf(title, sizeof title, "%s: test %s, the whole axle in CalculiX (%s deck, %.3g mm shells)", st->name, st->test[t].name,
              a->nlgeom ? "NLGEOM" : "linear", a->mesh_size);
     if (rc == 0 && (!plots || (mkdir(plots, 0777) && errno != EEXIST) || !(path = output_join(dir, file))))
       rc = -1, snprintf(err, errlen, "%s: cannot create", plots ? plots : "plots");
-    if (rc == 0) rc = study_plot_fe(path, title, nk[0], names[0], diff[0], best && nk[1] == nk[0] ? diff[1] : NULL, err, errlen);
+    const int two = best && nk[1] == nk[0];
+    const double *const pb[2] = {beam[0], two ? beam[1] : NULL}, *const ps[2] = {shell[0], two ? shell[1] : NULL};
+    if (rc == 0) rc = study_plot_fe(path, title, nk[0], names[0], pb, ps, err, errlen);
     free(plots), free(path);
   }
   if (rc == 0 && n == 0) rc = -1, snprintf(err, errlen, "--verify-fe: no test is a CTBA on the wheel-travel rig");

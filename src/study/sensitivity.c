@@ -222,24 +222,33 @@ static int scatter(const char *path, const char *title, const char *ylabel, cons
   return page_end(path, prev, err, errlen);
 }
 
-int study_plot_fe(const char *path, const char *title, int n, char names[][STUDY_KPI_NAME], const double *base,
-                  const double *best, char *err, size_t errlen) {
+int study_plot_fe(const char *path, const char *title, int n, char names[][STUDY_KPI_NAME], const double *const beam[2],
+                  const double *const shell[2], char *err, size_t errlen) {
   PLINT prev;
-  double lo = 0.0, hi = 0.0;
-  for (int i = 0; i < n; i++) {
-    if (isfinite(base[i])) lo = fmin(lo, base[i]), hi = fmax(hi, base[i]);
-    if (best && isfinite(best[i])) lo = fmin(lo, best[i]), hi = fmax(hi, best[i]);
-  }
+  double lo = 0.0, hi = 0.0, diff[2][STUDY_KPI_MAX];
+  const int designs = beam[1] && shell[1] ? 2 : 1;
+  for (int d = 0; d < designs; d++)
+    for (int i = 0; i < n && i < STUDY_KPI_MAX; i++) {
+      diff[d][i] = 100.0 * (beam[d][i] / shell[d][i] - 1.0);
+      if (isfinite(diff[d][i])) lo = fmin(lo, diff[d][i]), hi = fmax(hi, diff[d][i]);
+    }
   if (!(hi > lo)) lo = -1.0, hi = 1.0;
   const double pad = 0.08 * (hi - lo);
   if (page_begin(path, 1280, 160 + 56 * (n < 5 ? 5 : n), &prev, err, errlen)) return -1;
-  plvpor(0.28, 0.96, 0.14, 0.86);
+  plvpor(0.28, 0.70, 0.14, 0.86);
   plwind(lo - pad, hi + pad, 0.0, n);
   frame("bcnst", "bc");
-  for (int i = 0; i < n; i++) {
+  for (int i = 0; i < n && i < STUDY_KPI_MAX; i++) {
     const int k = n - 1 - i; /* the first KPI on top */
-    if (isfinite(base[k])) bar(0.0, base[k], i + 0.52, i + 0.85, C_LOW);
-    if (best && isfinite(best[k])) bar(0.0, best[k], i + 0.15, i + 0.48, C_HIGH);
+    for (int d = 0; d < designs; d++) {
+      const double y0 = d ? i + 0.15 : i + 0.52, y1 = d ? i + 0.48 : i + 0.85;
+      char text[160];
+      if (isfinite(diff[d][k])) bar(0.0, diff[d][k], y0, y1, d ? C_HIGH : C_LOW);
+      /* the numbers beside the bars: the beam model's KPI, the shells', the difference */
+      snprintf(text, sizeof text, "%s %.6g / %.6g (%+.2f %%)", d ? "best" : "base", beam[d][k], shell[d][k], diff[d][k]);
+      plcol0(d ? C_HIGH : C_LOW);
+      plmtex("rv", 1.0, 0.5 * (y0 + y1) / n, 0.0, text);
+    }
     plcol0(C_FG);
     plmtex("lv", 0.8, (i + 0.5) / n, 1.0, names[k]);
   }
@@ -248,7 +257,9 @@ int study_plot_fe(const char *path, const char *title, int n, char names[][STUDY
   plline(2, zx, zy);
   plmtex("b", 3.0, 0.5, 0.5, "beam model against CalculiX's shells [%]");
   plmtex("t", 2.4, 0.5, 0.5, title);
-  plmtex("t", 0.8, 0.5, 0.5, best ? "blue: the base design, vermillion: the best design" : "the base design");
+  plmtex("t", 0.8, 0.5, 0.5,
+         designs == 2 ? "blue: the base design, vermillion: the best design; right: beam / shells (difference)"
+                      : "the base design; right: beam / shells (difference)");
   return page_end(path, prev, err, errlen);
 }
 

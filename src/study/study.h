@@ -257,10 +257,11 @@ int study_sensitivity(const char *dir, const Study *st, const DesignResult *res,
 /* Standardised regression coefficients of y on the columns of x (n rows, p columns, row-major):
  * src[j] = b_j sd(x_j) / sd(y), and R^2. 0, or -1 (too few rows, a constant column). */
 int study_src(int n, int p, const double *x, const double *y, double *src, double *r2);
-/* DIR/plots/fe_TEST.png: per KPI the beam model's difference from the shells in %, for the base
- * (and the best design, best may be NULL). 0, or -1 with err. */
-int study_plot_fe(const char *path, const char *title, int n, char names[][STUDY_KPI_NAME], const double *base,
-                  const double *best, char *err, size_t errlen);
+/* DIR/plots/fe_TEST.png: per KPI the beam model's difference from the shells in %, and both
+ * values beside it, for the base (beam[0], shell[0]) and the best design (beam[1], shell[1];
+ * NULL when there is none). 0, or -1 with err. */
+int study_plot_fe(const char *path, const char *title, int n, char names[][STUDY_KPI_NAME], const double *const beam[2],
+                  const double *const shell[2], char *err, size_t errlen);
 
 /* ---- optimise.c --------------------------------------------------------------------------------- */
 /* The optimiser's objective for one design: the sum of the squared misses of the targets, in
