@@ -653,12 +653,13 @@ static void test_verify_fe_nlgeom(void) {
 
 static void test_slurm(void) {
   write_study("sl.yaml", "{type: one_at_a_time}", "");
-  CHECK(ctbarig("study sl.yaml --slurm --shards 4 --jobs 2 --out slurm_out --set opposite:test.points=11", NULL) == 0);
+  CHECK(ctbarig("study sl.yaml --slurm --shards 4 --jobs 2 --out slurm_out --set opposite:test.points=11 --timeout 90", NULL) == 0);
   char *array = read_file(path_in("slurm_out/slurm/array.sbatch")), *merge = read_file(path_in("slurm_out/slurm/merge.sbatch"));
   char *submit = read_file(path_in("slurm_out/slurm/submit.sh"));
   CHECK_STR_CONTAINS(array, "#SBATCH --array=1-4\n");
   CHECK_STR_CONTAINS(array, "#SBATCH --cpus-per-task=2\n");
   CHECK_STR_CONTAINS(array, " --set 'opposite:test.points=11' --shard \"${SLURM_ARRAY_TASK_ID}/4\" --out '");
+  CHECK_STR_CONTAINS(array, "--jobs \"${SLURM_CPUS_PER_TASK:-2}\" --timeout 90\n"); /* each shard stops a runaway test as the local run does */
   CHECK_STR_CONTAINS(merge, "for ((i = 1; i <= 4; i++)); do shards+=(");
   CHECK_STR_CONTAINS(merge, " study merge \"${shards[@]}\" --out '");
   CHECK_STR_CONTAINS(submit, "sbatch --parsable --dependency=afterok:\"$array\" ");

@@ -81,8 +81,8 @@ int study_write_slurm(const Study *st, const char *exe, const char *dir, int nsh
            "#SBATCH --output=%s/slurm/shard_%%a.log\n"
            "set -euo pipefail\n"
            "exec %s study %s%s --shard \"${SLURM_ARRAY_TASK_ID}/%d\" --out %s/shards/\"${SLURM_ARRAY_TASK_ID}\" "
-           "--jobs \"${SLURM_CPUS_PER_TASK:-%d}\"\n",
-           st->name, st->ndesign, st->name, nshard, jobs, abs, q_exe, q_file, q_sets, nshard, q_dir, jobs);
+           "--jobs \"${SLURM_CPUS_PER_TASK:-%d}\" --timeout %.17g\n",
+           st->name, st->ndesign, st->name, nshard, jobs, abs, q_exe, q_file, q_sets, nshard, q_dir, jobs, st->timeout);
   int rc = write_script(sdir, "array.sbatch", text, err, errlen);
   snprintf(text, size,
            "#!/bin/bash\n"
