@@ -283,6 +283,17 @@ static void test_small_study(void) {
   CHECK(exists(path_in("j2/plots/tornado_opposite.roll_stiffness_Nm_per_deg.png")));
   CHECK(exists(path_in("j2/plots/scatter_opposite.roll_stiffness_Nm_per_deg.png")));
   CHECK(!exists(path_in("j2/plots/tornado_lateral.tip_displacement_mm.png"))); /* plots: chose one */
+  /* every test of every design compiled once: one job runs the models its checks kept; with
+   * two, a worker may take one of the other's and compile it again (its result is the same) */
+  json_error_t je;
+  for (int jobs = 1; jobs <= 2; jobs++) {
+    json_t *j = json_load_file(path_in(jobs == 1 ? "j1/study.json" : "j2/study.json"), 0, &je), *e = json_object_get(j, "engine");
+    const json_int_t kept = json_integer_value(json_object_get(e, "runs_of_checked_models"));
+    const json_int_t again = json_integer_value(json_object_get(e, "runs_compiled_again"));
+    CHECK(kept + again == 10); /* 5 designs x 2 tests */
+    CHECK(jobs == 2 ? kept > 0 : kept == 10);
+    json_decref(j);
+  }
   char *csv = read_file(path_in("j1/results.csv"));
   CHECK_STR_CONTAINS(csv, "id,wall [mm],pivot_z [mm],targets,opposite.status,opposite.roll_stiffness_Nm_per_deg [N m/deg],");
   CHECK_STR_CONTAINS(csv, "\n1,6,40,met,ok,");

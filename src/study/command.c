@@ -522,7 +522,7 @@ static int run_study(Study *st, const StudyArgs *a, const char *dir) {
     free(x0);
   }
   if (rc == 0 && a->verify_fe && verify_fe(st, a, sd.dir, optimised ? best : NULL, &fe_json, err, sizeof err)) rc = EXIT_RUN;
-  StudyRunInfo info = {"local", a->jobs, a->shard, a->nshard, now() - t0, p.done, resumed, opt_json, fe_json};
+  StudyRunInfo info = {"local", a->jobs, a->shard, a->nshard, now() - t0, p.done, resumed, opt_json, fe_json, engine_stats(e)};
   if (rc == 0) {
     const int w = write_outputs(sd.dir, st, res, &info, !a->nshard, err, sizeof err);
     if (w) rc = w == EXIT_INPUT ? EXIT_INPUT : EXIT_RUN;
@@ -582,7 +582,7 @@ static int merge_command(Study *st, const StudyArgs *a) {
     }
     missing += !res[d].done;
   }
-  StudyRunInfo info = {"merge", 0, 0, 0, now() - t0, added, before, NULL, NULL};
+  StudyRunInfo info = {"merge", 0, 0, 0, now() - t0, added, before, NULL, NULL, {0, 0}};
   if (rc == 0) {
     const int w = write_outputs(sd.dir, st, res, &info, 1, err, sizeof err);
     if (w) rc = w == EXIT_INPUT ? EXIT_INPUT : EXIT_RUN;

@@ -13,8 +13,8 @@
  *
  * One job is one test of one design: "R t id x1 ... xp" (R run, C check only; id names the
  * run directory of --keep-runs; the values %.17g, exact) on the worker's request pipe; the
- * answer is one line on its result pipe: 'K' (a check whose compiled model the worker kept)
- * or '-', then the result as JSON (study_test_json). The main process hands out jobs in design
+ * answer is one line on its result pipe: 'K' (a check whose compiled model the worker kept, or
+ * a run of a kept model) or '-', then the result as JSON (study_test_json). The main process hands out jobs in design
  * order and polls the result pipes; it alone writes files and draws plots.
  *
  * A design is compiled once: the worker that checked a test of a design keeps its model (up
@@ -59,6 +59,7 @@ struct Engine {
   Worker *w;
   pid_t *holder;     /* per design test ((id - 1) * ntest + t): the worker that keeps its model, or 0 */
   long nkey;
+  EngineStats stats;
 };
 
 static double now(void) {
@@ -113,6 +114,8 @@ static void worker_job(const Study *st, Kept *k, int run, long t, long id, const
     study_run_model(*slot, r);
     model_free(*slot);
     *slot = NULL;
+    worker_answer(out, r, 1);
+    return;
   } else if (run) {
     study_evaluate(st, (int)t, x, 1, r);
   } else {
@@ -390,6 +393,8 @@ static int read_worker(Engine *e, int i, Batch *b, char *err, size_t errlen) {
   }
   const long key = key_of(e, b, w->job);
   if (!b->run && key >= 0) e->holder[key] = w->buf[0] == 'K' ? w->pid : 0;
+  if (b->run && w->buf[0] == 'K') e->stats.runs_of_kept++;
+  else if (b->run) e->stats.runs_compiled++;
   return 1;
 }
 
@@ -461,3 +466,5 @@ int engine_run(Engine *e, int n, const int *ids, const double *x, int run, TestR
   free(who);
   return rc;
 }
+
+EngineStats engine_stats(const Engine *e) { return e->stats; }

@@ -451,8 +451,10 @@ int study_write_json(const char *path, const Study *st, const DesignResult *res,
   json_object_set_new(root, "evaluated_now", json_integer(info->evaluated));
   json_object_set_new(root, "resumed", json_integer(info->resumed));
   json_object_set_new(root, "wall_time_s", json_real(info->wall_time));
-  json_object_set_new(root, "engine", json_pack("{s:s, s:i, s:o}", "type", info->engine, "jobs", info->jobs, "shard",
-                                                info->nshard ? json_string(shard) : json_null()));
+  json_object_set_new(root, "engine", json_pack("{s:s, s:i, s:o, s:I, s:I}", "type", info->engine, "jobs", info->jobs, "shard",
+                                                info->nshard ? json_string(shard) : json_null(), "runs_of_checked_models",
+                                                (json_int_t)info->stats.runs_of_kept, "runs_compiled_again",
+                                                (json_int_t)info->stats.runs_compiled));
   add_text(root, "optimise", info->optimise_json);
   add_text(root, "verify_fe", info->fe_json);
   char *text = json_dumps(root, JSON_INDENT(2) | JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(17));

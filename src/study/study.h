@@ -193,6 +193,12 @@ typedef int (*EngineDone)(void *user, int d, const TestResult *r, char *err, siz
 int engine_run(Engine *e, int n, const int *ids, const double *x, int run, TestResult *r, EngineDone done, void *user,
                char *err, size_t errlen);
 void engine_stop(Engine *e);
+/* How the runs so far were made: of a model kept from the check, or compiled for the run (a
+ * job taken from another worker's list, a replaced worker, the optimiser's evaluations). */
+typedef struct {
+  long runs_of_kept, runs_compiled;
+} EngineStats;
+EngineStats engine_stats(const Engine *e);
 
 /* ---- results.c: the study directory ---------------------------------------------------------- */
 /* One design's complete result (what the journal keeps). */
@@ -243,6 +249,7 @@ typedef struct {
   int evaluated, resumed;      /* designs run now, designs skipped (complete before) */
   const char *optimise_json;   /* NULL or the "optimise" member, as JSON text */
   const char *fe_json;         /* NULL or the "verify_fe" member, as JSON text */
+  EngineStats stats;           /* the local engine's runs */
 } StudyRunInfo;
 int study_write_json(const char *path, const Study *st, const DesignResult *res, int n, const StudyRunInfo *info,
                      char *err, size_t errlen);
