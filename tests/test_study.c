@@ -579,7 +579,7 @@ static void test_optimise_resume(void) {
   b = json_load_file(path_in("seek_killed/study.json"), 0, &je);
   CHECK((int)json_integer_value(json_object_get(json_object_get(b, "optimise"), "from_journal")) == total);
   CHECK(same_file(path_in("seek/optimise.csv"), path_in("seek_killed/optimise.csv")));
-  printf("optimiser resumed: killed after %d of %d evaluations, %d taken from the journal, optimise.csv identical\n", lines - 1,
+  printf("resumed optimisation: killed after %d of %d evaluations, %d taken from the journal, optimise.csv identical\n", lines - 1,
          total, kept);
   json_decref(a), json_decref(b);
 }
