@@ -441,6 +441,7 @@ static void test_worker_dies(void) {
            "design: {type: latin_hypercube, samples: 24, seed: 5}\n", OPP);
   write_file(path_in("crash.yaml"), text);
   snprintf(journal, sizeof journal, "%s/crash/designs.jsonl", tmp);
+  fflush(NULL); /* the child must not write this process's buffered output again */
   const pid_t pid = fork();
   if (pid == 0) {
     if (chdir(tmp) == 0 && freopen("crash.out", "w", stdout) && freopen("crash.err", "w", stderr))
@@ -546,6 +547,7 @@ static int count_lines(const char *path) {
 static void test_optimise_resume(void) {
   char journal[600];
   snprintf(journal, sizeof journal, "%s/seek_killed/optimise.jsonl", tmp);
+  fflush(NULL); /* the child must not write this process's buffered output again */
   const pid_t pid = fork();
   if (pid == 0) {
     if (chdir(tmp) == 0 && freopen("seek_killed.out", "w", stdout) && freopen("seek_killed.err", "w", stderr))
