@@ -251,11 +251,12 @@ static int warping_at(const ModelBeam *b, double s, Warping *w, char *msg, size_
   return b->warping_taper && !p.closed ? taper_terms(b, s, &p, &pp, w, msg, len) : 0;
 }
 
-/* warping_at of the grid point s, or of the point before when the sections there (and at
- * s +- ds, which the taper terms read) are the same: along a constant region the same
- * numbers, not computed again at every millimetre. */
+/* warping_at of the grid point s, or of the point before when the sections at s and at
+ * s +- ds (which the taper terms read) are bit for bit the same as there: along a constant
+ * region the same numbers, not computed again at every millimetre. warping_at reads nothing
+ * else that changes along the beam. */
 typedef struct {
-  int valid, taper;
+  int valid;
   Profile p, pm, pq;
   Warping w;
 } WarpingMemo;
@@ -268,19 +269,17 @@ static int identical_profile(const Profile *a, const Profile *b) { /* bit for bi
 }
 
 static int warping_memo(const ModelBeam *b, double s, Warping *w, WarpingMemo *m, char *msg, size_t len) {
-  const double ds = 1e-3 * GRID_STEP;
+  const double ds = 1e-3 * GRID_STEP; /* taper_terms' */
   Profile p, pm, pq;
   model_profile_at(b, s, &p);
-  const int taper = b->warping_restrained && b->warping_taper && !p.closed;
-  if (taper) model_profile_at(b, s - ds, &pm), model_profile_at(b, s + ds, &pq);
-  if (m->valid && m->taper == taper && identical_profile(&p, &m->p) &&
-      (!taper || (identical_profile(&pm, &m->pm) && identical_profile(&pq, &m->pq)))) {
+  model_profile_at(b, s - ds, &pm);
+  model_profile_at(b, s + ds, &pq);
+  if (m->valid && identical_profile(&p, &m->p) && identical_profile(&pm, &m->pm) && identical_profile(&pq, &m->pq)) {
     *w = m->w;
     return 0;
   }
   if (warping_at(b, s, w, msg, len)) return -1;
-  m->valid = 1, m->taper = taper, m->p = p, m->w = *w;
-  if (taper) m->pm = pm, m->pq = pq;
+  m->valid = 1, m->p = p, m->pm = pm, m->pq = pq, m->w = *w;
   return 0;
 }
 
