@@ -39,6 +39,10 @@ CTBARIG_PACKAGES=(
   # Frames (ctbarig run --frames): OpenGL 3.3 core off-screen (llvmpipe), meshes in assets/.
   libosmesa6-dev
   libassimp-dev
+  # The frames' text (src/render/font.c) and --video (src/render/video.c, tests/test_render.c).
+  libfreetype-dev
+  fonts-dejavu-core
+  ffmpeg
   # The libFuzzer targets (tools/fuzz, tools/test): clang with its fuzzer and sanitizer runtimes.
   clang
   libclang-rt-14-dev
@@ -47,6 +51,14 @@ CTBARIG_PACKAGES=(
   libnlopt-dev
   slurm-wlm
   munge
+  # Run and study reports (DIR/report.html, src/report/): libxml2 (the HTML tree, SVG
+  # embedding), GLib (base64, UTF-8 repair), libcsv (results.csv); chromium to check the page
+  # in a real headless browser (tests/test_report.c), with the page's typeface, DejaVu Sans.
+  libxml2-dev
+  libglib2.0-dev
+  libcsv-dev
+  chromium
+  fonts-dejavu-core
   # tools/docs: the KPIs of runs in the Markdown files (summary.json).
   jq
   # Add later dependencies here, one per line, and nowhere else.
