@@ -18,6 +18,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "model/model.h"
 #include "spec/spec.h"
 
 #define STUDY_NAME 64
@@ -30,6 +31,9 @@
 #define STUDY_KPI_NAME 48
 #define STUDY_KPI_MAX 64       /* KPIs of one test (KPI_MAX) */
 #define STUDY_MSG 512          /* the message of a failed test */
+#define STUDY_TIMEOUT_DEFAULT 600.0 /* s per test: a design that hangs fails, the study goes on */
+#define STUDY_CACHE_BYTES (1024.0 * 1024 * 1024) /* compiled models the workers keep from the check
+                                * for the run, all workers together */
 
 typedef struct {
   char name[STUDY_NAME];       /* the results.csv column */
@@ -103,6 +107,8 @@ typedef struct {
   char cli_set[16][512];
   char exe[4096];              /* the ctbarig executable, for runs kept on disk (--keep-runs) */
   char keep_dir[4096];         /* --keep-runs: DIR/runs; "" otherwise */
+  double timeout;              /* s, the most one test of a design may take (timeout:, --timeout);
+                                * 0: no limit. A test past it is stopped and fails with why. */
 } Study;
 
 /* ---- compile.c: the study file -------------------------------------------------------------- */
@@ -157,6 +163,11 @@ void study_sets_free(char **sets, int n);
 /* Loads test t's rig with design x applied and compiles it (check only: run = 0) or also runs
  * it (run = 1). Fills r; a design that does not compile is TEST_INVALID with the message. */
 void study_evaluate(const Study *st, int t, const double *x, int run, TestResult *r);
+/* The two halves of study_evaluate: the compiled model of test t with design x (NULL with r
+ * TEST_INVALID and the message), and one run of it into r (the model is not changed: a run
+ * leaves it as it was, so a worker compiles a design once for its check and its run). */
+Model *study_compile_design(const Study *st, int t, const double *x, TestResult *r);
+void study_run_model(const Model *m, TestResult *r);
 /* The same run kept on disk (--keep-runs): the design's rig file KEEP/ID/TEST.yaml
  * (study_write_rig) run by `ctbarig run ... --out KEEP/ID/TEST --no-compare --quiet` in a
  * process of its own, the result read back from its summary.json (exact values). */
@@ -182,6 +193,12 @@ typedef int (*EngineDone)(void *user, int d, const TestResult *r, char *err, siz
 int engine_run(Engine *e, int n, const int *ids, const double *x, int run, TestResult *r, EngineDone done, void *user,
                char *err, size_t errlen);
 void engine_stop(Engine *e);
+/* How the runs so far were made: of a model kept from the check, or compiled for the run (a
+ * job taken from another worker's list, a replaced worker, the optimiser's evaluations). */
+typedef struct {
+  long runs_of_kept, runs_compiled;
+} EngineStats;
+EngineStats engine_stats(const Engine *e);
 
 /* ---- results.c: the study directory ---------------------------------------------------------- */
 /* One design's complete result (what the journal keeps). */
@@ -232,6 +249,7 @@ typedef struct {
   int evaluated, resumed;      /* designs run now, designs skipped (complete before) */
   const char *optimise_json;   /* NULL or the "optimise" member, as JSON text */
   const char *fe_json;         /* NULL or the "verify_fe" member, as JSON text */
+  EngineStats stats;           /* the local engine's runs */
 } StudyRunInfo;
 int study_write_json(const char *path, const Study *st, const DesignResult *res, int n, const StudyRunInfo *info,
                      char *err, size_t errlen);
@@ -246,10 +264,11 @@ int study_sensitivity(const char *dir, const Study *st, const DesignResult *res,
 /* Standardised regression coefficients of y on the columns of x (n rows, p columns, row-major):
  * src[j] = b_j sd(x_j) / sd(y), and R^2. 0, or -1 (too few rows, a constant column). */
 int study_src(int n, int p, const double *x, const double *y, double *src, double *r2);
-/* DIR/plots/fe_TEST.png: per KPI the beam model's difference from the shells in %, for the base
- * (and the best design, best may be NULL). 0, or -1 with err. */
-int study_plot_fe(const char *path, const char *title, int n, char names[][STUDY_KPI_NAME], const double *base,
-                  const double *best, char *err, size_t errlen);
+/* DIR/plots/fe_TEST.png: per KPI the beam model's difference from the shells in %, and both
+ * values beside it, for the base (beam[0], shell[0]) and the best design (beam[1], shell[1];
+ * NULL when there is none). 0, or -1 with err. */
+int study_plot_fe(const char *path, const char *title, int n, char names[][STUDY_KPI_NAME], const double *const beam[2],
+                  const double *const shell[2], char *err, size_t errlen);
 
 /* ---- optimise.c --------------------------------------------------------------------------------- */
 /* The optimiser's objective for one design: the sum of the squared misses of the targets, in
