@@ -159,10 +159,17 @@ static int input_channel(const Channels *ch) {
   return ch && ch->rows && ch->nchan > 1 && !strcmp(ch->def[0].name, "time") ? 1 : -1;
 }
 
+/* The time a frame shows: the recorded row's `time` channel where there is one (a static
+ * solver's point is on the input's path: the world's clock does not move), else the world's. */
+static double frame_time(double t, const Channels *ch) {
+  return input_channel(ch) >= 0 ? last_value(ch, 0) : t;
+}
+
 /* The caption's second line: time, the test's input and the first plot's x and first y. */
 static void caption_line(const Renderer *r, double t, const Channels *ch, char *out, size_t len) {
   const Model *m = r->m;
   const int in = input_channel(ch);
+  t = frame_time(t, ch);
   char is[160] = "", xs[160] = "", ys[160] = "";
   if (in >= 0) channel_text(ch, ch->def[in].name, 1, is, sizeof is);
   if (m->nplot > 0) {
@@ -177,7 +184,7 @@ static void sheet_label(double t, const Channels *ch, int n, char *out, size_t l
   const int in = input_channel(ch);
   char is[160] = "";
   if (in >= 0) channel_text(ch, ch->def[in].name, 1, is, sizeof is);
-  snprintf(out, len, "#%d   %s%st = %.4f s", n, is, is[0] ? "   " : "", t);
+  snprintf(out, len, "#%d   %s%st = %.4f s", n, is, is[0] ? "   " : "", frame_time(t, ch));
 }
 
 static void caption(Renderer *r, FontImage *img, const char *line) {
