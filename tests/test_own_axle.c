@@ -177,6 +177,10 @@ static void test_tyre(void) {
          wheel * 1e-3, rig_kpi(&kpi, "wheel_rate_compliance_N_per_mm"), ride * 1e-3, series * 1e-3, ride / series - 1);
   CHECK_REL(ride, series, 1e-3);
   CHECK_REL(wheel * 1e-3, rig_kpi(&kpi, "wheel_rate_compliance_N_per_mm"), 1e-3);
+  printf("tyre: ride rate KPI %.6g, its series check %.6g, the matrix's %.6g N/mm\n", rig_kpi(&kpi, "ride_rate_N_per_mm"),
+         rig_kpi(&kpi, "ride_rate_series_N_per_mm"), rig_kpi(&kpi, "ride_rate_compliance_N_per_mm"));
+  CHECK_REL(rig_kpi(&kpi, "ride_rate_series_N_per_mm"), series * 1e-3, 1e-9);
+  CHECK_REL(rig_kpi(&kpi, "ride_rate_compliance_N_per_mm"), series * 1e-3, 1e-3);
   channels_free(&ch);
   model_free(m);
 }
@@ -199,6 +203,9 @@ static void test_kc_metrics_closed_form(void) {
   const double rc = rig_kpi(&r.kpi, "roll_centre_height_kinematic_mm");
   printf("roll centre, kinematic: %.6g mm, closed form R (x_p - x_b) / x_p = %.6g mm\n", rc, 1e3 * R * (xp - xb) / xp);
   CHECK_REL(rc, 1e3 * R * (xp - xb) / xp, 2e-3);
+  const double rc_matrix = rig_kpi(&r.kpi, "roll_centre_height_kinematic_compliance_mm");
+  printf("roll centre, kinematic from the matrix (reciprocity with the force-based one): %.6g mm\n", rc_matrix);
+  CHECK_REL(rc_matrix, 1e3 * R * (xp - xb) / xp, 2e-3);
   channels_free(&r.ch);
   static const char *const ride_sets[] = {"model.ctba.tyre={radius: 300, vertical_stiffness: 250}", "test.amplitude=1",
                                           "test.travel=parallel",
@@ -213,6 +220,36 @@ static void test_kc_metrics_closed_form(void) {
   CHECK_NEAR(rig_kpi(kpi, "anti_squat_pct"), 0.0, 0.05);
   CHECK_NEAR(rig_kpi(kpi, "wheel_recession_mm_per_mm"), 0.0, 1e-4);
   channels_free(&r.ch);
+}
+
+/* The force-based roll centre on the simplified CTBA with tyres: lateral forces F at both
+ * patches, the pads holding their height. The roll moment 2 F h_k of the forces about the
+ * kinematic roll centre (h_k = R (x_p - x_b) / x_p, test_kc_metrics_closed_form) rolls the axle
+ * against the suspension's K_s (test_ctba's hand formula) and the tyres' K_t = k_t T^2 / 2 in
+ * parallel; the pads see the tyres' share: h_force = h_k K_t / (K_s + K_t). */
+static void test_force_roll_centre(void) {
+  static const char *const sets[] = {
+      "model.ctba.tyre={radius: 300, vertical_stiffness: 250}",
+      "test={type: static_load, step: 0.002, ramp: 0.1, max_time: 3.0, settle: {velocity: 0.01, angular_velocity: "
+      "0.01, steps: 5}, loads: [{point: axle.contact_patch_L, force: [0, 100, 0]}, {point: axle.contact_patch_R, "
+      "force: [0, 100, 0]}]}"};
+  RigRun r = rig_run_with(SIMPLE, sets, 2);
+  static const char *const roll[] = {"model.ctba.tyre={radius: 300, vertical_stiffness: 250}", "test.amplitude=1"};
+  RigRun o = rig_run_with(SIMPLE, roll, 2);
+  CHECK(r.ok && o.ok);
+  const double n = 48, rad = 28.5e-3, t = 3e-3, G = 210e9 / 2.6;
+  const double Ap = 0.5 * n * rad * rad * sin(2 * M_PI / n), s = 2 * n * rad * sin(M_PI / n), J = 4 * Ap * Ap / (s / t);
+  const double Lb = 1.1, xp = 0.45, xb = 0.15, T = 1.1, ks = 25e3, ds = 0.53, R = 0.3, kt = 250e3;
+  const double Ks = G * J * T * T / (Lb * xp * xp) + ks * ds * ds * T * T / (2 * xp * xp), Kt = kt * T * T / 2;
+  const double hk = R * (xp - xb) / xp, want = 1e3 * hk * Kt / (Ks + Kt);
+  const double got = rig_kpi(&r.kpi, "roll_centre_height_force_mm");
+  const double matrix = rig_kpi(&o.kpi, "roll_centre_height_force_compliance_mm");
+  printf("roll centre, force-based: lateral test %.6g mm, matrix %.6g mm, closed form h_k K_t / (K_s + K_t) = %.6g mm "
+         "(%+.3f %%, %+.3f %%); kinematic %.6g mm\n", got, matrix, want, 100 * (got / want - 1),
+         100 * (matrix / want - 1), rig_kpi(&o.kpi, "roll_centre_height_kinematic_mm"));
+  CHECK_REL(got, want, 3e-3);
+  CHECK_REL(matrix, want, 3e-3);
+  channels_free(&r.ch), channels_free(&o.ch);
 }
 
 /* Single-wheel travel of a linear axle is half parallel and half opposite travel: the moving
@@ -231,27 +268,143 @@ static void test_single_wheel(void) {
          0.5 * (k_par + k_opp), coupling, 0.5 * (k_par - k_opp));
   CHECK_REL(rate, 0.5 * (k_par + k_opp), 1e-3);
   CHECK_REL(coupling, 0.5 * (k_par - k_opp), 1e-3);
+  /* the matrix's own single-wheel KPIs: the same superposition exactly (no tyre: P = C_zz^-1) */
+  CHECK_REL(rig_kpi(kpi, "single_wheel_rate_compliance_N_per_mm"), 0.5 * (k_par + k_opp), 1e-9);
+  CHECK_REL(rig_kpi(kpi, "single_wheel_coupling_compliance_N_per_mm"), 0.5 * (k_par - k_opp), 1e-9);
   channels_free(&r.ch);
 }
 
+/* Roll at constant axle load on the simplified CTBA with its right spring moved forward (d_R =
+ * 300 mm from the pivot, the left's d_L = 530 mm), so that the sides' wheel rates differ and
+ * opposite travel changes the axle load to first order. Per side the wheel rate is
+ * k_w = k_s (d / x_p)^2, the beam couples the sides by k_b = G J / (L_b x_p^2) on z_L - z_R; with
+ * F_L + F_R held the wheels' forces are (f, -f), and
+ *   K_constant_load = T^2 (k_b + k_L k_R / (k_L + k_R)),  K_opposite = T^2 (k_L + k_R + 4 k_b) / 4. */
+static void test_roll_constant_load(void) {
+  static const char *const roll[] = {"model.ctba.right_hardpoints={spring_lower: [150, -550, -40], spring_upper: [150, -550, 230]}",
+                                     "test.travel=roll", "test.amplitude=0.5"};
+  static const char *const opp[] = {"model.ctba.right_hardpoints={spring_lower: [150, -550, -40], spring_upper: [150, -550, 230]}",
+                                    "test.amplitude=4.799777"}; /* T/2 tan(0.5 deg), mm */
+  RigRun r = rig_run_with(SIMPLE, roll, 3), o = rig_run_with(SIMPLE, opp, 2);
+  CHECK(r.ok && o.ok);
+  const double n = 48, rad = 28.5e-3, t = 3e-3, G = 210e9 / 2.6;
+  const double Ap = 0.5 * n * rad * rad * sin(2 * M_PI / n), s = 2 * n * rad * sin(M_PI / n), J = 4 * Ap * Ap / (s / t);
+  const double Lb = 1.1, xp = 0.45, T = 1.1, ks = 25e3, dl = 0.53, dr = 0.30, D = M_PI / 180.0;
+  const double kb = G * J / (Lb * xp * xp), kl = ks * dl * dl / (xp * xp), kr = ks * dr * dr / (xp * xp);
+  const double K_cl = T * T * (kb + kl * kr / (kl + kr)) * D, K_opp = T * T * (kl + kr + 4 * kb) / 4 * D; /* N m/deg */
+  const double got = rig_kpi(&r.kpi, "roll_stiffness_constant_load_Nm_per_deg");
+  const double got_opp = rig_kpi(&o.kpi, "roll_stiffness_Nm_per_deg");
+  const double matrix = rig_kpi(&r.kpi, "roll_rate_compliance_Nm_per_deg");
+  /* opposite travel +-u changes F_L + F_R by (k_L - k_R) u: peak to peak 2 (k_L - k_R) A */
+  double lo = INFINITY, hi = -INFINITY;
+  for (size_t k = 0; o.ok && k < o.ch.rows; k++) {
+    const double sum = rig_channel(&o.ch, k, "actuator_force_L") + rig_channel(&o.ch, k, "actuator_force_R");
+    lo = fmin(lo, sum), hi = fmax(hi, sum);
+  }
+  const double A = 0.5 * T * tan(0.5 * D);
+  double load_lo = INFINITY, load_hi = -INFINITY; /* the roll's axle load, held */
+  for (size_t k = 0; r.ok && k < r.ch.rows; k++)
+    load_lo = fmin(load_lo, rig_channel(&r.ch, k, "axle_load")), load_hi = fmax(load_hi, rig_channel(&r.ch, k, "axle_load"));
+  printf("roll at constant load: %.6g N m/deg (hand %.6g, %+.3f %%; matrix T^2/(C33-C39-C93+C99) %.6g, %+.3f %%), "
+         "axle load p2p %.3g N, heave p2p %.4g mm; opposite travel %.6g N m/deg (hand %.6g, %+.3f %%), axle load p2p "
+         "%.5g N (hand 2 (k_L - k_R) A = %.5g N)\n",
+         got, K_cl, 100 * (got / K_cl - 1), matrix, 100 * (matrix / K_cl - 1), load_hi - load_lo, rig_kpi(&r.kpi, "pad_heave_p2p_mm"), got_opp, K_opp, 100 * (got_opp / K_opp - 1), hi - lo, 2 * (kl - kr) * A);
+  CHECK_REL(got, K_cl, 2e-3);
+  CHECK_REL(matrix, K_cl, 2e-3);
+  CHECK_REL(got_opp, K_opp, 2e-3);
+  CHECK_REL(hi - lo, 2 * (kl - kr) * A, 2e-3);
+  CHECK(load_hi - load_lo < 0.05);
+  channels_free(&r.ch), channels_free(&o.ch);
+}
+
 #define COMPACT(r) CTBARIG_SOURCE_DIR "/rigs/compact_" r ".yaml"
+
+/* `ctbarig check RIG --set test.file=PATH` (input: file) must fail with exit 2 and `want` (with
+ * the file's FILE:LINE:COL) in its one line. */
+static void expect_cases_error(const char *csv, const char *want) {
+  char path[300], set[700], cmd[2000], errp[300];
+  snprintf(path, sizeof path, "%s/cases.csv", tmp);
+  write_file(path, csv);
+  snprintf(set, sizeof set, "test={type: wheel_travel, travel: opposite, input: file, file: %s, step: 0.002, "
+           "settle: {velocity: 0.01, angular_velocity: 0.01, max_time: 2}}", path);
+  snprintf(errp, sizeof errp, "%s/err", tmp);
+  snprintf(cmd, sizeof cmd, "%s check %s --set '%s' >/dev/null 2>%s", CTBARIG_BINARY, SIMPLE, set, errp);
+  const int st = system(cmd);
+  char *err = read_file(errp);
+  char whole[1000];
+  snprintf(whole, sizeof whole, "%s:%s", path, want);
+  const int ok = WIFEXITED(st) && WEXITSTATUS(st) == 2 && err && strstr(err, whole) && strchr(err, '\n') == strrchr(err, '\n');
+  if (!ok) fprintf(stderr, "load cases: want exit 2 and '%s', got: %s\n", whole, err ? err : "");
+  CHECK(ok);
+  free(err);
+}
+
+/* Load cases from a CSV file: the same points as an inline table give the same channels bit for
+ * bit; a case's patch forces give the state of the static-load rig under the same loads; and
+ * every rejection class of a load-case file is FILE:LINE:COL. */
+#define TRAVEL_TEST "type: wheel_travel, travel: opposite, step: 0.002, gravity: [0, 0, -9810], " \
+                    "settle: {velocity: 0.01, angular_velocity: 0.01, steps: 5, max_time: 2.0}"
+
+static void test_load_cases(void) {
+  char path[300], set[700];
+  snprintf(path, sizeof path, "%s/opposite.csv", tmp);
+  write_file(path, "# opposite travel, 5 points\npad_z_L [mm], pad_z_R [mm]\n0,0\n10,-10\n0,0\n-10,10\n0,0\n");
+  snprintf(set, sizeof set, "test={" TRAVEL_TEST ", input: file, file: %s}", path);
+  static const char *const table[] = {"test={" TRAVEL_TEST ", input: table, points: 5, "
+                                      "table: [[0, 0], [0.25, 10], [0.5, 0], [0.75, -10], [1, 0]]}"};
+  const char *const file[] = {set};
+  RigRun a = rig_run_with(COMPACT("opposite_wheel_travel"), table, 1);
+  RigRun b = rig_run_with(COMPACT("opposite_wheel_travel"), file, 1);
+  expect_same_channels(&a, &b, 0.0, "opposite travel: inline table vs load-case file");
+  channels_free(&a.ch), channels_free(&b.ch);
+
+  /* 1 kN lateral at each patch, pads at the design height: the static-load rig's state */
+  snprintf(path, sizeof path, "%s/lateral.csv", tmp);
+  write_file(path, "pad_z_L [mm],pad_z_R [mm],patch_force_y_L [kN],patch_force_y_R [N]\n0,0,0,0\n0,0,1,1000\n");
+  snprintf(set, sizeof set, "test={" TRAVEL_TEST ", input: file, file: %s}", path);
+  RigRun c = rig_run_with(COMPACT("opposite_wheel_travel"), file, 1), d = rig_run_with(COMPACT("lateral_load"), NULL, 0);
+  CHECK(c.ok && d.ok);
+  if (c.ok && d.ok) {
+    static const char *const names[] = {"toe_L", "toe_R", "camber_L", "camber_R", "actuator_force_L", "contact_patch_y_L"};
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+      const double x = rig_channel(&c.ch, 1, names[i]), y = rig_channel(&d.ch, d.ch.rows - 1, names[i]);
+      printf("load case 1 kN lateral vs compact_lateral_load: %-18s %.9g vs %.9g\n", names[i], x, y);
+      CHECK_REL(x, y, 1e-6);
+    }
+  }
+  channels_free(&c.ch), channels_free(&d.ch);
+
+  expect_cases_error("pad_z_L [mm],pad_z_R\n0,0\n1,1\n", "1:14: column pad_z_R has no unit");
+  expect_cases_error("# c\npad_z_L [mm], pad_z_R [s]\n0,0\n1,1\n", "2:15: column pad_z_R is in 's': want a length");
+  expect_cases_error("pad_z_L [mm];pad_z_R [furlong]\n0;0\n1;1\n", "1:14: column pad_z_R is in 'furlong': want a length");
+  expect_cases_error("pad_z_L [mm],pad_z_R [mm],force_y [N]\n0,0,0\n", "1:27: unknown column 'force_y'");
+  expect_cases_error("pad_z_L [mm],pad_z_R [mm],patch_force_y_L [N]\n0,0,0\n1,1,1\n",
+                     "1:27: a patch force needs a contact patch");
+  expect_cases_error("pad_z_L [mm],pad_z_R [mm]\n0,0\n1,x\n", "3:3: expected a finite decimal number");
+  expect_cases_error("pad_z_L [mm],pad_z_R [mm]\n0,0\n1\n", "3:2: row has 1 values, the header 2 columns");
+  expect_cases_error("pad_z_L [mm]\n0\n1\n", "1:1: a load-case file needs the columns pad_z_L [mm] and pad_z_R [mm]");
+  expect_cases_error("pad_z_L [mm],pad_z_R [mm]\n0,0\n", "2:1: a load-case file needs at least 2 rows");
+  expect_cases_error("pad_z_L [mm],moment_z_L [N]\n0,0\n1,1\n", "1:14: column moment_z_L is in 'N': want a moment");
+}
 
 /* The left wheel's response at the last row of a static-load run of `rig` without gravity and
  * preload (the design position is then the unloaded equilibrium): the loaded point's x and y
  * (m) and the toe and camber changes from toe0, camber0 (rad). */
 typedef struct {
   double dx, dy, toe, camber;
+  double roll_centre; /* mm, the lateral test's force-based roll centre (NAN for the others) */
 } Response;
 
 static Response static_response(const char *rig, double toe0, double camber0) {
   static const char *const sets[] = {"test.gravity=[0,0,0]", "model.ctba.spring.preload=0"};
   RigRun run = rig_run_with(rig, sets, 2);
-  Response r = {NAN, NAN, NAN, NAN};
+  Response r = {NAN, NAN, NAN, NAN, NAN};
   CHECK(run.ok);
   if (run.ok) {
     const size_t last = run.ch.rows - 1;
     r.dx = rig_channel(&run.ch, last, "tip_dx"), r.dy = rig_channel(&run.ch, last, "tip_dy");
     r.toe = rig_channel(&run.ch, last, "toe_L") - toe0, r.camber = rig_channel(&run.ch, last, "camber_L") - camber0;
+    r.roll_centre = rig_kpi(&run.kpi, "roll_centre_height_force_mm");
   }
   channels_free(&run.ch);
   return r;
@@ -282,6 +435,7 @@ static void test_compliance_agreement(void) {
       {"longitudinal_compliance_mm_per_kN", 1e3 * trc.dx},
       {"traction_force_steer_deg_per_kN", D * trc.toe},
       {"aligning_torque_steer_deg_per_kNm", 10.0 * D * ali.toe}, /* the rig's 100 N m */
+      {"roll_centre_height_force_compliance_mm", lat.roll_centre},
   };
   for (size_t i = 0; i < sizeof pairs / sizeof pairs[0]; i++) {
     const double matrix = rig_kpi(k, pairs[i].kpi);
@@ -298,6 +452,9 @@ int main(void) {
   test_tyre();
   test_kc_metrics_closed_form();
   test_single_wheel();
+  test_force_roll_centre();
+  test_roll_constant_load();
+  test_load_cases();
   test_compliance_agreement();
   test_property_files();
   test_sanity_hints();

@@ -283,6 +283,17 @@ static void test_small_study(void) {
   CHECK(exists(path_in("j2/plots/tornado_opposite.roll_stiffness_Nm_per_deg.png")));
   CHECK(exists(path_in("j2/plots/scatter_opposite.roll_stiffness_Nm_per_deg.png")));
   CHECK(!exists(path_in("j2/plots/tornado_lateral.tip_displacement_mm.png"))); /* plots: chose one */
+  /* every test of every design compiled once: one job runs the models its checks kept; with
+   * two, a worker may take one of the other's and compile it again (its result is the same) */
+  json_error_t je;
+  for (int jobs = 1; jobs <= 2; jobs++) {
+    json_t *j = json_load_file(path_in(jobs == 1 ? "j1/study.json" : "j2/study.json"), 0, &je), *e = json_object_get(j, "engine");
+    const json_int_t kept = json_integer_value(json_object_get(e, "runs_of_checked_models"));
+    const json_int_t again = json_integer_value(json_object_get(e, "runs_compiled_again"));
+    CHECK(kept + again == 10); /* 5 designs x 2 tests */
+    CHECK(jobs == 2 ? kept > 0 : kept == 10);
+    json_decref(j);
+  }
   char *csv = read_file(path_in("j1/results.csv"));
   CHECK_STR_CONTAINS(csv, "id,wall [mm],pivot_z [mm],targets,opposite.status,opposite.roll_stiffness_Nm_per_deg [N m/deg],");
   CHECK_STR_CONTAINS(csv, "\n1,6,40,met,ok,");
@@ -373,6 +384,37 @@ static void test_failing_design(void) {
   free(csv);
 }
 
+/* A design that runs away (a dynamic run of 1e5 s that cannot settle: hours) is stopped at
+ * the timeout and fails with why; the other designs (the same rig, settling in well under a
+ * second) complete; a bad timeout: is FILE:LINE:COL. */
+static void test_timeout(void) {
+  char text[2048];
+  snprintf(text, sizeof text,
+           "study: runaway\n"
+           "tests:\n  - {rig: %s/rigs/cantilever_table1.yaml, name: tip, set: [test.solver=dynamic]}\n"
+           "parameters:\n"
+           "  - {name: max_time, path: test.max_time, unit: s, levels: [2, 100000]}\n"
+           "  - {name: velocity, path: test.settle.velocity, unit: mm/s, levels: [0.1, 1e-300]}\n"
+           "design: {type: full_factorial}\n"
+           "timeout: 1e6\n", CTBARIG_SOURCE_DIR);
+  write_file(path_in("run.yaml"), text);
+  char *err = NULL;
+  CHECK(ctbarig("study run.yaml --out run --jobs 2 --timeout 4", &err) == 0); /* --timeout overrides the file's */
+  char *csv = read_file(path_in("run/results.csv"));
+  CHECK_STR_CONTAINS(csv, "\n1,2,0.1,ok,");
+  CHECK_STR_CONTAINS(csv, "\n2,2,1e-300,not_settled,"); /* 1e-300 mm/s is never reached: 2 s of simulated time */
+  CHECK_STR_CONTAINS(csv, "\n3,100000,0.1,ok,");        /* settles long before its max_time */
+  CHECK_STR_CONTAINS(csv, "\n4,100000,1e-300,failed,,,timed out after 4 s (the study's timeout; its worker was stopped)\n");
+  free(csv), free(err);
+  char *p = strstr(text, "timeout: 1e6");
+  snprintf(p, sizeof text - (size_t)(p - text), "timeout: -2\n");
+  write_file(path_in("run.yaml"), text);
+  CHECK(ctbarig("study run.yaml --out run_bad", &err) == 2);
+  CHECK_STR_CONTAINS(err, "run.yaml:8:10: timeout must be 0 (none) to 1e6 s, got -2");
+  CHECK(!exists(path_in("run_bad")));
+  free(err);
+}
+
 /* A child process of pid (from /proc/N/stat), or 0. */
 static int child_of(pid_t pid) {
   DIR *d = opendir("/proc");
@@ -401,6 +443,7 @@ static void test_worker_dies(void) {
            "design: {type: latin_hypercube, samples: 24, seed: 5}\n", OPP);
   write_file(path_in("crash.yaml"), text);
   snprintf(journal, sizeof journal, "%s/crash/designs.jsonl", tmp);
+  fflush(NULL); /* the child must not write this process's buffered output again */
   const pid_t pid = fork();
   if (pid == 0) {
     if (chdir(tmp) == 0 && freopen("crash.out", "w", stdout) && freopen("crash.err", "w", stderr))
@@ -491,6 +534,60 @@ static void test_optimise(void) {
   json_decref(j);
 }
 
+/* Lines in a file (0 if there is none). */
+static int count_lines(const char *path) {
+  char *text = read_file(path);
+  int lines = 0;
+  for (const char *c = text; c && *c; c++) lines += *c == '\n';
+  free(text);
+  return lines;
+}
+
+/* The optimisation of seek.yaml killed (SIGKILL, the whole study) after its third journalled
+ * evaluation, then run again into the same directory: it takes those from the journal, runs the
+ * rest, and writes the same optimise.csv bytes as the run that was never stopped (seek/). */
+static void test_optimise_resume(void) {
+  char journal[600];
+  snprintf(journal, sizeof journal, "%s/seek_killed/optimise.jsonl", tmp);
+  fflush(NULL); /* the child must not write this process's buffered output again */
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (chdir(tmp) == 0 && freopen("seek_killed.out", "w", stdout) && freopen("seek_killed.err", "w", stderr))
+      execl(CTBARIG_BINARY, CTBARIG_BINARY, "study", "seek.yaml", "--out", "seek_killed", "--jobs", "1", (char *)NULL);
+    _exit(127);
+  }
+  int killed = 0, status = 0, ended = 0, lines = 0;
+  for (int tries = 0; tries < 6000 && !killed && !ended; tries++) { /* at most 2 min (ASan, a loaded machine) */
+    usleep(20000);
+    ended = waitpid(pid, &status, WNOHANG) == pid;
+    if (!ended && (lines = count_lines(journal)) >= 4) killed = kill(pid, SIGKILL) == 0; /* the header and 3 evaluations */
+  }
+  if (!ended) waitpid(pid, &status, 0);
+  CHECK(killed && WIFSIGNALED(status));
+  CHECK(!exists(path_in("seek_killed/optimise.csv"))); /* it was stopped before its end */
+  CHECK(ctbarig("study seek.yaml --out seek_killed --jobs 2", NULL) == 0);
+  CHECK(same_file(path_in("seek/optimise.csv"), path_in("seek_killed/optimise.csv")));
+  json_error_t je;
+  json_t *a = json_load_file(path_in("seek/study.json"), 0, &je), *b = json_load_file(path_in("seek_killed/study.json"), 0, &je);
+  json_t *oa = json_object_get(a, "optimise"), *ob = json_object_get(b, "optimise");
+  const int total = (int)json_integer_value(json_object_get(oa, "evaluations"));
+  const int kept = (int)json_integer_value(json_object_get(ob, "from_journal"));
+  CHECK(total > 5 && (int)json_integer_value(json_object_get(ob, "evaluations")) == total);
+  CHECK(kept >= 3 && kept < total); /* those journalled before the kill (one more may have been written) */
+  CHECK(json_equal(json_object_get(oa, "best"), json_object_get(ob, "best")));
+  CHECK(json_equal(json_object_get(oa, "best_kpis"), json_object_get(ob, "best_kpis")));
+  CHECK(count_lines(journal) == total + 1);
+  /* and again: every evaluation from the journal, nothing run */
+  CHECK(ctbarig("study seek.yaml --out seek_killed --jobs 2", NULL) == 0);
+  json_decref(b);
+  b = json_load_file(path_in("seek_killed/study.json"), 0, &je);
+  CHECK((int)json_integer_value(json_object_get(json_object_get(b, "optimise"), "from_journal")) == total);
+  CHECK(same_file(path_in("seek/optimise.csv"), path_in("seek_killed/optimise.csv")));
+  printf("resumed optimisation: killed after %d of %d evaluations, %d taken from the journal, optimise.csv identical\n", lines - 1,
+         total, kept);
+  json_decref(a), json_decref(b);
+}
+
 /* --verify-fe: the whole-axle CalculiX deck of the base and of the best design, beside the beam
  * model (the linear +-2 mm rig, 40 mm shells: a few seconds of ccx). */
 static void test_verify_fe(void) {
@@ -527,14 +624,57 @@ static void test_verify_fe(void) {
   free(csv);
 }
 
+/* The beam and shell roll stiffness of fe.csv's row of design `label` (base, best). */
+static int fe_row(const char *csv, const char *label, const char *test, double *beam, double *shell) {
+  char key[128];
+  snprintf(key, sizeof key, "\n%s,%s,roll_stiffness_Nm_per_deg,", label, test);
+  const char *p = csv ? strstr(csv, key) : NULL;
+  return p && sscanf(p + strlen(key), "%lf,%lf", beam, shell) == 2 ? 0 : -1;
+}
+
+/* --verify-fe --nlgeom: the geometrically nonlinear whole-axle deck of the base and of the best
+ * design (the same study as test_verify_fe, 5 points, 40 mm shells: two ccx runs of some 6 s).
+ * At +-2 mm the axle is linear, so the NLGEOM shells must give the linear deck's roll stiffness
+ * (test_verify_fe's fe.csv) within 0.2 %; the beam model's KPIs stand beside them in fe.csv,
+ * study.json and the plot, and the decks are NLGEOM ones. */
+static void test_verify_fe_nlgeom(void) {
+  CHECK(ctbarig("study fe.yaml --out fe_nl --verify-fe --nlgeom --mesh-size 40 --jobs 2 --set linear:test.points=5", NULL) == 0);
+  char *nl = read_file(path_in("fe_nl/fe.csv")), *lin = read_file(path_in("fe/fe.csv"));
+  double beam[2], shell[2], beam_lin[2], shell_lin[2];
+  CHECK(fe_row(nl, "base", "linear", &beam[0], &shell[0]) == 0 && fe_row(nl, "best", "linear", &beam[1], &shell[1]) == 0);
+  CHECK(fe_row(lin, "base", "linear", &beam_lin[0], &shell_lin[0]) == 0 && fe_row(lin, "best", "linear", &beam_lin[1], &shell_lin[1]) == 0);
+  const double single = single_run(CTBARIG_SOURCE_DIR "/rigs/ctba_opposite_wheel_travel_linear.yaml", "--set test.points=5",
+                                   "roll_stiffness_Nm_per_deg");
+  CHECK_REL(beam[0], single, 1e-9);      /* the base row's beam KPI is the rig's own (5 points) */
+  CHECK_REL(beam[1], 1000.0, 2e-3);      /* the best design's: the target */
+  CHECK_REL(shell[0], shell_lin[0], 2e-3); /* NLGEOM = linear at +-2 mm */
+  CHECK_REL(shell[1], shell_lin[1], 2e-3);
+  CHECK_REL(shell[0], beam[0], 0.02);    /* and the beam model within 2 % of the shells */
+  CHECK(shell[1] > shell[0]);
+  char *inp = read_file(path_in("fe_nl/fe/best/linear/ctba_opposite_wheel_travel_linear.inp"));
+  CHECK_STR_CONTAINS(inp, "NLGEOM");
+  free(inp);
+  json_error_t je;
+  json_t *j = json_load_file(path_in("fe_nl/study.json"), 0, &je), *fe = json_object_get(j, "verify_fe");
+  CHECK(!strcmp(json_string_value(json_object_get(fe, "deck")) ? json_string_value(json_object_get(fe, "deck")) : "", "nlgeom"));
+  CHECK(json_array_size(json_object_get(fe, "kpis")) == 10); /* 5 KPIs of the base and of the best, beam beside shells */
+  json_decref(j);
+  CHECK(exists(path_in("fe_nl/plots/fe_linear.png")));
+  printf("verify-fe --nlgeom (40 mm shells, 5 points): roll stiffness base %.6g / %.6g, best %.6g / %.6g N m/deg (beam / shells); "
+         "the linear deck's shells %.6g / %.6g (NLGEOM - linear %+.3f %% / %+.3f %%)\n", beam[0], shell[0], beam[1], shell[1],
+         shell_lin[0], shell_lin[1], 100 * (shell[0] / shell_lin[0] - 1), 100 * (shell[1] / shell_lin[1] - 1));
+  free(nl), free(lin);
+}
+
 static void test_slurm(void) {
   write_study("sl.yaml", "{type: one_at_a_time}", "");
-  CHECK(ctbarig("study sl.yaml --slurm --shards 4 --jobs 2 --out slurm_out --set opposite:test.points=11", NULL) == 0);
+  CHECK(ctbarig("study sl.yaml --slurm --shards 4 --jobs 2 --out slurm_out --set opposite:test.points=11 --timeout 90", NULL) == 0);
   char *array = read_file(path_in("slurm_out/slurm/array.sbatch")), *merge = read_file(path_in("slurm_out/slurm/merge.sbatch"));
   char *submit = read_file(path_in("slurm_out/slurm/submit.sh"));
   CHECK_STR_CONTAINS(array, "#SBATCH --array=1-4\n");
   CHECK_STR_CONTAINS(array, "#SBATCH --cpus-per-task=2\n");
   CHECK_STR_CONTAINS(array, " --set 'opposite:test.points=11' --shard \"${SLURM_ARRAY_TASK_ID}/4\" --out '");
+  CHECK_STR_CONTAINS(array, "--jobs \"${SLURM_CPUS_PER_TASK:-2}\" --timeout 90\n"); /* each shard stops a runaway test as the local run does */
   CHECK_STR_CONTAINS(merge, "for ((i = 1; i <= 4; i++)); do shards+=(");
   CHECK_STR_CONTAINS(merge, " study merge \"${shards[@]}\" --out '");
   CHECK_STR_CONTAINS(submit, "sbatch --parsable --dependency=afterok:\"$array\" ");
@@ -552,8 +692,11 @@ int main(void) {
   test_small_study();
   test_failing_design();
   test_worker_dies();
+  test_timeout();
   test_optimise();
+  test_optimise_resume();
   test_verify_fe();
+  test_verify_fe_nlgeom();
   test_slurm();
   char cmd[400];
   snprintf(cmd, sizeof cmd, "rm -rf %s", tmp);
