@@ -68,6 +68,8 @@ void beam_init(BeamElement *e, const BeamProps *p, double L) {
   e->centroid[0] = e->centroid[1] = 0.0;
   e->shear_centre[0] = e->shear_centre[1] = 0.0;
   e->twist_coupling[0] = e->twist_coupling[1] = e->twist_coupling[2] = 0.0;
+  memset(e->shear_coupling, 0, sizeof e->shear_coupling);
+  memset(e->coupled_k, 0, sizeof e->coupled_k);
 }
 
 /* Mid-points of the line at section offset (y, z), carried by a (at +L/2) and by b (at -L/2). */
@@ -127,4 +129,22 @@ void beam_rows(const BeamElement *e, const Pose *Ta, const Pose *Tb, PhysRow row
     for (int c = 0; c < 3; c++) r->ang[c] += a * jtw[c];
     r->mix[0] += a;
   }
+  /* the shear rows' coupling to the bending of their plane and to the twist (beam.h) */
+  for (int p = 0; p < 2; p++) {
+    const double *sc = e->shear_coupling[p];
+    if (sc[0] == 0.0 && sc[1] == 0.0) continue;
+    const int bend = p == 0 ? 2 : 1; /* theta_z for the shear along y, theta_y along z */
+    double jb[3];
+    q_rotate(jb, A.q, Jinv[bend]);
+    PhysRow *r = &rows[1 + p];
+    r->C += sc[0] * th[bend] + sc[1] * th[0];
+    for (int c = 0; c < 3; c++) r->ang[c] += sc[0] * jb[c] + sc[1] * jtw[c];
+    r->mix[bend] += sc[0];
+    r->mix[0] += sc[1];
+  }
+  for (int i = 0; i < 6; i++)
+    if (e->coupled_k[i] > 0.0) {
+      rows[i].k = e->coupled_k[i];
+      rows[i].c = e->beta * rows[i].k;
+    }
 }

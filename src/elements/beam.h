@@ -55,14 +55,23 @@ typedef struct {
    * time-domain rows, which have no warping coordinate (zero otherwise, and exactly zero for a
    * uniform section): the constraint values of the axial row and of the bending rows about y
    * and z become
-   *   C_0 = dc . x + a[0] theta_x,  C_4 = theta_y + a[1] theta_x,  C_5 = theta_z + a[2] theta_x
-   * (their Jacobians likewise: ang += a J_twist), so each row is still the gradient of
-   * 1/2 k C^2 and rigid motion gives no force. a is the taper strain's parts in 1, y, z per
-   * unit twist of the element under an end torque in the static model (torsion_beam.c): m/rad,
-   * rad/rad, rad/rad. Where extension and bending are free the rows relax to C = 0, so the
-   * end-torque twist is the equivalent-GJ one and the element extends and bends by
-   * -a theta_x. The modal analysis leaves a out: its warping coordinate does this itself. */
+   *   C_0 = dc . x + a[0] theta_x,  C_4 = theta_y + a[1] theta_x,  C_5 = theta_z + a[2] theta_x,
+   * and of the shear rows along y and z (shear_coupling b)
+   *   C_1 = ds . y + b[0][0] theta_z + b[0][1] theta_x,  C_2 = ds . z + b[1][0] theta_y + b[1][1] theta_x
+   * (their Jacobians likewise: ang += a J_twist ...), with the stiffness coupled_k[i] instead of
+   * k[i] where it is not zero; so each row is still the gradient of 1/2 k C^2 and rigid motion
+   * gives no force. These are the L D L^T factors of the element's stiffness per plane (shear,
+   * bending, twist; axial, twist), the inverse of its compliance under its own resultants in the
+   * static warping model, the taper strain's parts in 1, y, z included (torsion_beam.c
+   * taper_coupling): under an end torque with extension and bending free the element twists as
+   * with k[3] alone and extends and bends by its share of the warping model's; under a bending
+   * moment it bends by the warping model's, which relieves the moment through the warping and
+   * twist along the beam (lateral bending of the reference beam: CalculiX within 2 %). m/rad,
+   * rad/rad; b: m/rad. The modal analysis leaves a and b out: its warping coordinate does this
+   * itself (and it uses k). */
   double twist_coupling[3];
+  double shear_coupling[2][2];
+  double coupled_k[6];
 } BeamElement;
 
 /* Shear factors P_y = 12 EIzz / (kGAy L^2), P_z = 12 EIyy / (kGAz L^2); zero for EB. */

@@ -165,9 +165,32 @@ typedef struct {
   double ehg, ehf;         /* E Hg, E Hf, N m^3 */
   double edgg, edgf, edff; /* N m^2 */
   double mg[3], mf[3];     /* int g {1, y - yc, z - zc} t ds, the same of f (the parts in 1, y, z) */
+  /* those parts as offsets of the beam's strain measures per unit warping psi and per unit
+   * twist rate phi, in the beam frame: (extension, curvature about y, curvature about z), the
+   * strain a + b (y - yc) + c (z - zc) of the taper giving (a, c, -b); per m, 1, 1 for psi and
+   * m^2, m, m for phi (bending_relief) */
+  double off_psi[3], off_phi[3];
 } Warping;
 
 #define TAPER_SAMPLES (3 * PROFILE_MAX_POINTS)
+
+/* The parts m = int e {1, y - yc, z - zc} t ds of a strain sign * e as offsets (a, c, -b) of
+ * (extension, curvature about y, curvature about z): the least-squares fit a + b (y - yc)
+ * + c (z - zc) of e, [Izz Iyz; Iyz Iyy] (b, c) = (m1, m2), a = m0 / A. */
+static void taper_offsets(const ProfileProps *pp, const double m[3], double sign, double off[3]) {
+  const double tr = pp->Izz + pp->Iyy, det = pp->Izz * pp->Iyy - pp->Iyz * pp->Iyz;
+  double bb, cc;
+  if (det > 1e-12 * tr * tr) {
+    bb = (pp->Iyy * m[1] - pp->Iyz * m[2]) / det;
+    cc = (pp->Izz * m[2] - pp->Iyz * m[1]) / det;
+  } else { /* a straight section, I = tr d d^T, bends one way only: the pseudo-inverse I / tr^2 */
+    bb = (pp->Izz * m[1] + pp->Iyz * m[2]) / (tr * tr);
+    cc = (pp->Iyz * m[1] + pp->Iyy * m[2]) / (tr * tr);
+  }
+  off[0] = sign * m[0] / pp->A;
+  off[1] = sign * cc;
+  off[2] = -sign * bb;
+}
 
 static int taper_terms(const ModelBeam *b, double s, const Profile *p, const ProfileProps *pp, Warping *w,
                        char *msg, size_t len) {
@@ -210,6 +233,8 @@ static int taper_terms(const ModelBeam *b, double s, const Profile *p, const Pro
       w->mg[j] += v[0][n] * v[5][n] * basis;
       w->mf[j] += v[0][n] * v[6][n] * basis;
     }
+  taper_offsets(pp, w->mg, -1.0, w->off_psi); /* the strain -psi g + phi f */
+  taper_offsets(pp, w->mf, 1.0, w->off_phi);
   /* Gram-Schmidt: 1, y, z orthonormal (a straight section drops one), then omega, g, f
    * made orthogonal to them */
   for (int i = 1; i <= 6; i++) {
@@ -284,15 +309,24 @@ static int band_solve(double (*a)[BAND + 1], double *r, int n) {
  * elements for the warping amplitude psi and the twist rate phi (unknowns psi_0, phi_0,
  * psi_1, ...; two-point Gauss, the coefficients of each interval at its middle) minimising
  *   1/2 int [GJ phi^2 + G Kw (phi - psi)^2 + E Cw psi'^2 + taper terms] ds - int phi ds,
- * with psi = 0 at welded ends; without restraint phi = 1 / GJ. */
-static int twist_rate(const ModelBeam *b, int n, double h, double *phi, double *psi, char *msg, size_t len) {
+ * with psi = 0 at welded ends; without restraint phi = 1 / GJ.
+ * With `load` instead of the torque, the resultants (N, My, Mz) in the beam frame, load[0..2]
+ * + s load[3..5] at s: the warping and twist an axial force or a bending moment brings through
+ * the taper strain's parts in 1, y, z (Warping off_psi, off_phi): with the extension and
+ * bending eliminated (their resultants are the load), the energy's load term is
+ * int load . (off_psi psi + off_phi phi) ds (element_relief). `off`, unless NULL, gets each
+ * interval's off_psi, off_phi (n x 6). wg, unless NULL, holds each interval's Warping (at its
+ * middle; warping_grid), which the solve computes otherwise. */
+static int twist_response(const ModelBeam *b, int n, double h, const Warping *wg, const double *load, double *phi,
+                          double *psi, double (*off)[6], char *msg, size_t len) {
   if (!b->warping_restrained) {
     for (int i = 0; i <= n; i++) {
       Warping w;
       if (warping_at(b, i * h, &w, msg, len)) return -1;
-      phi[i] = 1.0 / w.gj;
+      phi[i] = load ? 0.0 : 1.0 / w.gj;
       if (psi) psi[i] = 0.0;
     }
+    if (off) memset(off, 0, (size_t)n * sizeof *off);
     return 0;
   }
   const int nu = 2 * (n + 1);
@@ -301,7 +335,10 @@ static int twist_rate(const ModelBeam *b, int n, double h, double *phi, double *
   if (rc) snprintf(msg, len, "out of memory");
   for (int e = 0; rc == 0 && e < n; e++) {
     Warping w;
-    if ((rc = warping_at(b, (e + 0.5) * h, &w, msg, len))) break;
+    if (wg)
+      w = wg[e];
+    else if ((rc = warping_at(b, (e + 0.5) * h, &w, msg, len)))
+      break;
     /* density in (psi, psi', phi) */
     const double Q[3][3] = {{w.edgg + w.gkw, w.ehg, -w.edgf - w.gkw},
                             {w.ehg, w.ecw, -w.ehf},
@@ -319,8 +356,18 @@ static int twist_rate(const ModelBeam *b, int n, double h, double *phi, double *
     }
     for (int i = 0; i < 4; i++)
       for (int j = 0; j <= i; j++) a[2 * e + i][i - j] += k[i][j];
-    r[2 * e + 1] += 0.5 * h;
-    r[2 * e + 3] += 0.5 * h;
+    if (off) {
+      memcpy(off[e], w.off_psi, sizeof w.off_psi);
+      memcpy(off[e] + 3, w.off_phi, sizeof w.off_phi);
+    }
+    double at[3] = {0, 0, 0};
+    if (load)
+      for (int k = 0; k < 3; k++) at[k] = load[k] + (e + 0.5) * h * load[3 + k];
+    const double fpsi = load ? -v3_dot(at, w.off_psi) : 0.0, fphi = load ? -v3_dot(at, w.off_phi) : 1.0;
+    r[2 * e] += 0.5 * h * fpsi;
+    r[2 * e + 1] += 0.5 * h * fphi;
+    r[2 * e + 2] += 0.5 * h * fpsi;
+    r[2 * e + 3] += 0.5 * h * fphi;
   }
   if (rc == 0) { /* psi = 0 at the welded ends */
     for (int end = 0; end < 2; end++) {
@@ -346,6 +393,21 @@ static int twist_rate(const ModelBeam *b, int n, double h, double *phi, double *
   return rc;
 }
 
+static int twist_rate(const ModelBeam *b, int n, double h, const Warping *wg, double *phi, double *psi, char *msg,
+                      size_t len) {
+  return twist_response(b, n, h, wg, NULL, phi, psi, NULL, msg, len);
+}
+
+/* The Warping of each of the n intervals at its middle, for the solves that share them; NULL
+ * (message) on error. */
+static Warping *warping_grid(const ModelBeam *b, int n, double h, char *msg, size_t len) {
+  Warping *wg = malloc((size_t)n * sizeof *wg);
+  if (!wg) return snprintf(msg, len, "out of memory"), NULL;
+  for (int e = 0; e < n; e++)
+    if (warping_at(b, (e + 0.5) * h, &wg[e], msg, len)) return free(wg), NULL;
+  return wg;
+}
+
 /* Integral of phi over [s0, s1] (trapezoid on the grid, linear in between). */
 static double integrate(const double *phi, int n, double h, double s0, double s1) {
   const int steps = 64;
@@ -360,6 +422,145 @@ static double integrate(const double *phi, int n, double h, double s0, double s1
     sum += (phi[i] * (1.0 - u) + phi[i + 1] * u) * (s1 - s0) / steps;
   }
   return sum;
+}
+
+/* The grid's answers to the resultants the taper strain couples (twist_response): the unit
+ * end torque (phi, psi: the static model's) and the unit axial force and bending moments,
+ * uniform (N, My, Mz) and growing as s (My s, Mz s), beam frame; the offsets per interval. */
+enum { RELIEF_LOADS = 5 };
+typedef struct {
+  int n;
+  double h;
+  const double *phi_t, *psi_t;
+  double *phi[RELIEF_LOADS], *psi[RELIEF_LOADS];
+  double (*off)[6];
+} Relief;
+
+static void relief_free(Relief *r) {
+  for (int k = 0; k < RELIEF_LOADS; k++) free(r->phi[k]), free(r->psi[k]);
+  free(r->off);
+}
+
+static int relief_solve(const ModelBeam *b, Relief *r, const Warping *wg, char *msg, size_t len) {
+  static const double loads[RELIEF_LOADS][6] = {{1, 0, 0, 0, 0, 0}, {0, 1, 0, 0, 0, 0}, {0, 0, 1, 0, 0, 0},
+                                                {0, 0, 0, 0, 1, 0}, {0, 0, 0, 0, 0, 1}};
+  r->off = calloc((size_t)r->n, sizeof *r->off);
+  if (!r->off) return snprintf(msg, len, "out of memory"), -1;
+  for (int k = 0; k < RELIEF_LOADS; k++) {
+    r->phi[k] = calloc((size_t)r->n + 1, sizeof *r->phi[k]);
+    r->psi[k] = calloc((size_t)r->n + 1, sizeof *r->psi[k]);
+    if (!r->phi[k] || !r->psi[k]) return snprintf(msg, len, "out of memory"), -1;
+    if (twist_response(b, r->n, r->h, wg, loads[k], r->phi[k], r->psi[k], r->off, msg, len)) return -1;
+  }
+  return 0;
+}
+
+/* What a load case does to element [s0, s1] through the taper strain: with the grid's warping
+ * and twist (psi, phi: the combination c of the unit loads, or the end torque when c is NULL)
+ * the element's bending and extension measures along its resultant dir (N, My, Mz, beam frame)
+ * get the offset o = dir . (off_psi psi + off_phi phi) per length; m[0] = -sgn int o (s - sm) ds
+ * (the shear row's measure: the mid-points' relative displacement, sm the middle; sgn = -1 in
+ * the element's x-y plane, +1 in x-z, 0 for the axial row, which has no shear row),
+ * m[1] = -int o ds (the bending or axial row's), m[2] = int phi ds (the twist). */
+static void element_relief(const Relief *r, const double *c, const double dir[3], double sgn, double s0, double s1,
+                           double m[3]) {
+  m[0] = m[1] = m[2] = 0.0;
+  const double sm = 0.5 * (s0 + s1);
+  for (int i = (int)floor(s0 / r->h); i < r->n && i * r->h < s1; i++) {
+    const double a = fmax(s0, i * r->h), z = fmin(s1, (i + 1) * r->h);
+    if (z <= a) continue;
+    const double u = 0.5 * (a + z) / r->h - i; /* where in the interval, 0..1 */
+    double ps = 0.0, ph = 0.0;
+    for (int k = 0; k < (c ? RELIEF_LOADS : 1); k++) {
+      const double *p = c ? r->phi[k] : r->phi_t, *q = c ? r->psi[k] : r->psi_t, w = c ? c[k] : 1.0;
+      if (w == 0.0) continue;
+      ph += w * (p[i] * (1 - u) + p[i + 1] * u);
+      ps += w * (q[i] * (1 - u) + q[i + 1] * u);
+    }
+    const double o = v3_dot(dir, r->off[i]) * ps + v3_dot(dir, r->off[i] + 3) * ph, ds = z - a;
+    m[0] -= sgn * o * (0.5 * (a + z) - sm) * ds;
+    m[1] -= o * ds;
+    m[2] += ph * ds;
+  }
+}
+
+/* LDL^T of the symmetric positive definite n x n (n <= 3) K: L unit lower (below the
+ * diagonal), d the pivots. -1 if a pivot is not positive. */
+static int ldlt(int n, const double K[3][3], double L[3][3], double d[3]) {
+  for (int j = 0; j < n; j++) {
+    d[j] = K[j][j];
+    for (int k = 0; k < j; k++) d[j] -= L[j][k] * L[j][k] * d[k];
+    if (!(d[j] > 0.0)) return -1;
+    for (int i = j + 1; i < n; i++) {
+      L[i][j] = K[i][j];
+      for (int k = 0; k < j; k++) L[i][j] -= L[i][k] * L[j][k] * d[k];
+      L[i][j] /= d[j];
+    }
+  }
+  return 0;
+}
+
+/* The taper coupling of element e (BeamElement twist_coupling, shear_coupling, coupled_k) from
+ * the grid. Per plane of the element (x-y: shear row 1, bending row 5; x-z: 2 and 4; the axial
+ * row 0 alone) the compliance S of its measures (shear, bending, twist) under its resultants
+ * (shear force, bending moment at the middle, torque), each a load of the whole beam (the
+ * moment uniform; the shear force with the moment growing along the beam as it does): the
+ * rows' own plus what the taper strain adds (element_relief), the twist under the torque the
+ * element's own k[3]. The grid's S is not quite symmetric (the warping is not local to the
+ * element: the bending a torque brings is not the twist a moment brings); a row model is, so
+ * its cross terms are taken from the later load's column: the torque's (the twist's coupling
+ * to bending and shear, exact for end torques: roll steer) and the moment's (the shear's
+ * coupling to bending). Where the bending under a moment is then smaller than the bending
+ * under the coupled torque allows (S_bb < S_bt^2 / S_tt: the end elements of a transition,
+ * where the warping the moment brings lies mostly beyond the element), S_bb is raised to
+ * S_bt^2 / S_tt + MIN_RESIDUAL / k: the row's stiffness at most 1 / MIN_RESIDUAL times its
+ * own. Then K = S^-1 = L D L^T (L unit lower), which are the rows: the shear row measures
+ * C + L10 theta_bend + L20 theta_x, the bending (or axial) row C + L21 theta_x (L10), with the
+ * stiffnesses D (D_tt = k[3]). A plane the taper does not couple keeps its rows. */
+#define MIN_RESIDUAL 0.02
+static void taper_coupling(const Relief *r, BeamElement *el, double ct, double st, double s0, double s1) {
+  const double sm = 0.5 * (s0 + s1), d33 = 1.0 / el->k[3];
+  for (int p = 0; p < 3; p++) {
+    const int lin = p == 0 ? 1 : 2, bend = p == 0 ? 5 : p == 1 ? 4 : 0, n = p == 2 ? 2 : 3, o = 3 - n;
+    const double sgn = p == 0 ? -1.0 : p == 1 ? 1.0 : 0.0;
+    const double dir[3] = {p == 2, p == 1 ? ct : p == 0 ? -st : 0, p == 1 ? st : p == 0 ? ct : 0};
+    /* the bending moment along dir uniform; the shear force: the moment sgn (s - sm) dir */
+    const double cm[RELIEF_LOADS] = {dir[0], dir[1], dir[2], 0, 0};
+    const double cv[RELIEF_LOADS] = {0, -sgn * sm * dir[1], -sgn * sm * dir[2], sgn * dir[1], sgn * dir[2]};
+    double mt[3], mm[3], mv[3];
+    element_relief(r, NULL, dir, sgn, s0, s1, mt);
+    element_relief(r, cm, dir, sgn, s0, s1, mm);
+    element_relief(r, cv, dir, sgn, s0, s1, mv);
+    /* S over (shear, bending, twist); the axial plane (axial, twist) is its lower 2 x 2 */
+    double S[3][3] = {{1.0 / el->k[lin] + mv[0], mm[0], mt[0]},
+                      {mm[0], 1.0 / el->k[bend] + mm[1], mt[1]},
+                      {mt[0], mt[1], d33}};
+    if (!(fabs(S[1][2]) > 1e-9 * sqrt(S[1][1] * S[2][2]))) continue; /* no coupling in this plane */
+    S[1][1] = fmax(S[1][1], S[1][2] * S[1][2] / S[2][2] + MIN_RESIDUAL / el->k[bend]);
+    /* K = S^-1 (the 3 x 3 by cofactors, the 2 x 2 of the axial plane directly) */
+    double K[3][3] = {{0}}, L[3][3] = {{0}}, d[3];
+    if (n == 2) {
+      const double det = S[1][1] * S[2][2] - S[1][2] * S[1][2];
+      K[0][0] = S[2][2] / det, K[1][1] = S[1][1] / det, K[0][1] = K[1][0] = -S[1][2] / det;
+    } else {
+      for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+          const int i1 = (i + 1) % 3, i2 = (i + 2) % 3, j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+          K[j][i] = S[i1][j1] * S[i2][j2] - S[i1][j2] * S[i2][j1];
+        }
+      const double det = S[0][0] * K[0][0] + S[0][1] * K[1][0] + S[0][2] * K[2][0];
+      for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) K[i][j] /= det;
+    }
+    if (ldlt(n, K, L, d)) continue; /* not positive definite: the plane keeps its rows */
+    el->coupled_k[bend] = d[1 - o];
+    el->twist_coupling[p == 0 ? 2 : p == 1 ? 1 : 0] = L[2 - o][1 - o];
+    if (n == 3) {
+      el->coupled_k[lin] = d[0];
+      el->shear_coupling[p][0] = L[1][0];
+      el->shear_coupling[p][1] = L[2][0];
+    }
+  }
 }
 
 /* Puts every node body of the beam at its centre of mass (its sections' centroids lie off the
@@ -399,12 +600,18 @@ static int expand(Compiler *c, const SpecNode *item, ModelBeam *b, double beta) 
   const double h = b->length / ngrid;
   double *phi = calloc((size_t)ngrid + 1, sizeof *phi), *psi = calloc((size_t)ngrid + 1, sizeof *psi);
   char msg[256];
-  int rc = twist_rate(b, ngrid, h, phi, psi, msg, sizeof msg);
+  Warping *wg = b->warping_restrained ? warping_grid(b, ngrid, h, msg, sizeof msg) : NULL;
+  int rc = b->warping_restrained && !wg ? -1 : twist_rate(b, ngrid, h, wg, phi, psi, msg, sizeof msg);
   const int warping = b->warping_restrained;
   b->warping_restrained = 0;
   double *phi_free = calloc((size_t)ngrid + 1, sizeof *phi_free);
-  if (rc == 0) rc = twist_rate(b, ngrid, h, phi_free, NULL, msg, sizeof msg);
+  if (rc == 0) rc = twist_rate(b, ngrid, h, NULL, phi_free, NULL, msg, sizeof msg);
   b->warping_restrained = warping;
+  /* the warping and twist under axial forces and bending moments (taper_coupling) */
+  Relief relief = {.n = ngrid, .h = h, .phi_t = phi, .psi_t = psi};
+  const int coupled = warping && b->warping_taper;
+  if (rc == 0 && coupled) rc = relief_solve(b, &relief, wg, msg, sizeof msg);
+  free(wg);
   if (rc == 0) {
     b->torsion_Nm_rad = 1.0 / integrate(phi, ngrid, h, 0.0, b->length);
     b->torsion_free_Nm_rad = 1.0 / integrate(phi_free, ngrid, h, 0.0, b->length);
@@ -460,6 +667,7 @@ static int expand(Compiler *c, const SpecNode *item, ModelBeam *b, double beta) 
       const double psi_per_twist = integrate(psi, ngrid, h, s[e], s[e + 1]) / (L * twist);
       for (int j = 0; j < 3; j++)
         el->twist_coupling[j] = el->warping_rows_psi[j] * psi_per_twist + el->warping_rows_phi[j] / L;
+      if (coupled) taper_coupling(&relief, el, ct, st, s[e], s[e + 1]);
     }
     el->body_a = b->first_body + e;
     el->body_b = b->first_body + e + 1;
@@ -480,6 +688,7 @@ static int expand(Compiler *c, const SpecNode *item, ModelBeam *b, double beta) 
   free(phi);
   free(psi);
   free(phi_free);
+  relief_free(&relief);
   if (rc) return spec_fail(c->err, c->spec, item, "bad section along the beam: %s", msg);
   return 0;
 }

@@ -40,7 +40,10 @@ static void element_rows(const Model *m, int e, int moved, const double dq[6], P
   Pose a = m->body[el.body_a].pose0, b = m->body[el.body_b].pose0;
   if (moved == el.body_a) a = pose_perturbed(&a, dq);
   if (moved == el.body_b) b = pose_perturbed(&b, dq);
-  if (el.warping_ECw > 0.0) el.twist_coupling[0] = el.twist_coupling[1] = el.twist_coupling[2] = 0.0;
+  if (el.warping_ECw > 0.0) {
+    el.twist_coupling[0] = el.twist_coupling[1] = el.twist_coupling[2] = 0.0;
+    memset(el.shear_coupling, 0, sizeof el.shear_coupling);
+  }
   beam_rows(&el, &a, &b, rows);
 }
 
