@@ -109,7 +109,10 @@ static void reference_axle(const char *root) {
     printf("| pad force, left / right [N] | %.6g / %.6g | %.6g / %.6g | %+.2f %% / %+.2f %% |\n", o.actuator_force[0],
            o.actuator_force[1], c.actuator_force[0], c.actuator_force[1], pct(o.actuator_force[0], c.actuator_force[0]),
            pct(o.actuator_force[1], c.actuator_force[1]));
-    for (int w = 0; w < 2; w++) CHECK_REL(ct[w], cc[w], 0.03);
+    for (int w = 0; w < 2; w++) {
+      CHECK_REL(st[w], sc[w], 0.03);
+      CHECK_REL(ct[w], cc[w], 0.03);
+    }
     CHECK_REL(o.probe_u[1], c.probe_u[1], 0.03);
     CHECK_REL(o.probe_along, o.probe_u[1], 1e-12); /* the KPI is the lateral displacement */
     CHECK_REL(c.toe[0], -c.toe[1], 0.001);         /* CalculiX's axle is symmetric */
