@@ -6,21 +6,22 @@
  * design position (its channels' last row, toe and camber less their design values) is the
  * loads' effect, which is what the deck's step gives.
  *
- * Asserted on the reference axle, 1 kN lateral at each wheel centre in phase: the lateral
- * force camber (camber change per kN, each wheel) within 3 % and the left wheel centre's
- * lateral displacement within 3 % (the whole-axle KPIs' tolerance). Printed, NOT asserted: the
- * lateral force steer (toe per kN), which misses 3 % (+8.6 %): the torsion beam's in-plane
- * bending, where the twist coupling of the tapered elements makes the 1-D beam too soft (the
- * tapered beam alone, a lateral end force: +8.9 % against CalculiX, README "Tapered
- * transitions"); with the beam 100 x stiffer the two toes agree within 0.04 %.
+ * Asserted on the reference axle, 1 kN lateral at each wheel centre in phase: the lateral force
+ * steer (toe change per kN) and camber (each wheel) within 3 % and the left wheel centre's
+ * lateral displacement within 3 % (the whole-axle KPIs' tolerance); measured +0.96 / +0.92 %,
+ * -1.19 / -0.47 %, +0.14 %. The steer is the torsion beam's in-plane bending, where the twist
+ * coupling of the tapered elements decides it: +8.6 % while that coupling came from the end
+ * torque alone (the tapered beam alone, a lateral end force, +8.9 % against CalculiX; now
+ * -0.10 %, test_ccx_taper_lateral.c); with the beam 100 x stiffer the two toes agree within
+ * 0.04 %.
  * Asserted on the same axle with a uniform beam (the centre profile all along: no taper), for
  * the four cases the K&C suite uses (lateral in phase, lateral in opposite phase, longitudinal
  * at the left wheel centre, a moment about z there): toe of each wheel and the rig's KPI (the
  * loaded point's displacement along its load, or its rotation about the moment) within 1 %,
  * camber within 3 %. The shipped rig as it is (spring preload, gravity) against the NLGEOM deck
  * (40 mm shells; step 1 the preload and gravity, step 2 the loads), both from the design
- * position: camber of each wheel and the lateral displacement within 3 %, the pad forces within
- * 0.5 % (statics); toe printed (+8.6 %, as above). Also: the decks' bytes the same twice, the
+ * position: toe and camber of each wheel and the lateral displacement within 3 %, the pad forces
+ * within 0.5 % (statics); toe +1.06 / +1.06 % (+8.6 % before, as above). Also: the decks' bytes the same twice, the
  * bump stops out of contact, what the deck refuses (a load on the torsion beam between its
  * ends, a CTBA with tyres), and the command line on the shipped rig (the linear deck's note). */
 #include <math.h>
@@ -175,6 +176,7 @@ static void shipped_rig_nlgeom(const char *root) {
            c.actuator_force[0], c.actuator_force[1], pct(o.actuator_force[0], c.actuator_force[0]),
            pct(o.actuator_force[1], c.actuator_force[1]));
     for (int w = 0; w < 2; w++) {
+      CHECK_REL(o.toe[w], c.toe[w], 0.03);
       CHECK_REL(o.camber[w], c.camber[w], 0.03);
       CHECK_REL(o.actuator_force[w], c.actuator_force[w], 0.005); /* statics: the preload and the weights */
     }
