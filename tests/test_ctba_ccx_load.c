@@ -21,9 +21,10 @@
  * camber within 3 %. The shipped rig as it is (spring preload, gravity) against the NLGEOM deck
  * (40 mm shells; step 1 the preload and gravity, step 2 the loads), both from the design
  * position: toe and camber of each wheel and the lateral displacement within 3 %, the pad forces
- * within 0.5 % (statics); toe +1.06 / +1.06 % (+8.6 % before, as above). Also: the decks' bytes the same twice, the
- * bump stops out of contact, what the deck refuses (a load on the torsion beam between its
- * ends, a CTBA with tyres), and the command line on the shipped rig (the linear deck's note). */
+ * within 0.5 % (statics); toe +1.06 / +1.06 % (+8.6 % before, as above). Also: the decks'
+ * bytes the same twice, the bump stops out of contact, what the deck refuses (a load on the
+ * torsion beam between its ends, a CTBA with tyres), and the command line on the shipped rig
+ * (the linear deck's note). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
