@@ -279,9 +279,10 @@ static int warping_at(const ModelBeam *b, double s, Warping *w, char *msg, size_
   return b->warping_taper && !p.closed ? taper_terms(b, s, &p, &pp, w, msg, len) : 0;
 }
 
-/* Banded Cholesky in place: a[i][k] = A(i, i - k), k = 0..BAND; then solves A x = r. */
+/* Banded Cholesky in place: a[i][k] = A(i, i - k), k = 0..BAND; then solves A x = r for nr
+ * right-hand sides r, r + n, ... */
 #define BAND 3
-static int band_solve(double (*a)[BAND + 1], double *r, int n) {
+static int band_solve(double (*a)[BAND + 1], double *r, int n, int nr) {
   for (int i = 0; i < n; i++) {
     for (int k = BAND; k >= 0; k--) {
       const int j = i - k; /* L(i, j) */
@@ -296,13 +297,15 @@ static int band_solve(double (*a)[BAND + 1], double *r, int n) {
       }
     }
   }
-  for (int i = 0; i < n; i++) {
-    for (int k = 1; k <= BAND && i - k >= 0; k++) r[i] -= a[i][k] * r[i - k];
-    r[i] /= a[i][0];
-  }
-  for (int i = n - 1; i >= 0; i--) {
-    for (int k = 1; k <= BAND && i + k < n; k++) r[i] -= a[i + k][k] * r[i + k];
-    r[i] /= a[i][0];
+  for (int q = 0; q < nr; q++, r += n) {
+    for (int i = 0; i < n; i++) {
+      for (int k = 1; k <= BAND && i - k >= 0; k++) r[i] -= a[i][k] * r[i - k];
+      r[i] /= a[i][0];
+    }
+    for (int i = n - 1; i >= 0; i--) {
+      for (int k = 1; k <= BAND && i + k < n; k++) r[i] -= a[i + k][k] * r[i + k];
+      r[i] /= a[i][0];
+    }
   }
   return 0;
 }
@@ -320,20 +323,22 @@ static int band_solve(double (*a)[BAND + 1], double *r, int n) {
  * int load . (off_psi psi + off_phi phi) ds (element_relief). `off`, unless NULL, gets each
  * interval's off_psi, off_phi (n x 6). wg, unless NULL, holds each interval's Warping (at its
  * middle; warping_grid), which the solve computes otherwise. */
-static int twist_response(const ModelBeam *b, int n, double h, const Warping *wg, const double *load, double *phi,
-                          double *psi, double (*off)[6], char *msg, size_t len) {
+static int twist_response(const ModelBeam *b, int n, double h, const Warping *wg, int nr, const double *const *load,
+                          double *const *phi, double *const *psi, double (*off)[6], char *msg, size_t len) {
   if (!b->warping_restrained) {
     for (int i = 0; i <= n; i++) {
       Warping w;
       if (warping_at(b, i * h, &w, msg, len)) return -1;
-      phi[i] = load ? 0.0 : 1.0 / w.gj;
-      if (psi) psi[i] = 0.0;
+      for (int q = 0; q < nr; q++) {
+        phi[q][i] = load[q] ? 0.0 : 1.0 / w.gj;
+        if (psi[q]) psi[q][i] = 0.0;
+      }
     }
     if (off) memset(off, 0, (size_t)n * sizeof *off);
     return 0;
   }
   const int nu = 2 * (n + 1);
-  double (*a)[BAND + 1] = calloc((size_t)nu, sizeof *a), *r = calloc((size_t)nu, sizeof *r);
+  double (*a)[BAND + 1] = calloc((size_t)nu, sizeof *a), *r = calloc((size_t)nu * nr, sizeof *r);
   int rc = a && r ? 0 : -1;
   if (rc) snprintf(msg, len, "out of memory");
   for (int e = 0; rc == 0 && e < n; e++) {
@@ -363,14 +368,16 @@ static int twist_response(const ModelBeam *b, int n, double h, const Warping *wg
       memcpy(off[e], w.off_psi, sizeof w.off_psi);
       memcpy(off[e] + 3, w.off_phi, sizeof w.off_phi);
     }
-    double at[3] = {0, 0, 0};
-    if (load)
-      for (int k = 0; k < 3; k++) at[k] = load[k] + (e + 0.5) * h * load[3 + k];
-    const double fpsi = load ? -v3_dot(at, w.off_psi) : 0.0, fphi = load ? -v3_dot(at, w.off_phi) : 1.0;
-    r[2 * e] += 0.5 * h * fpsi;
-    r[2 * e + 1] += 0.5 * h * fphi;
-    r[2 * e + 2] += 0.5 * h * fpsi;
-    r[2 * e + 3] += 0.5 * h * fphi;
+    for (int q = 0; q < nr; q++) {
+      double at[3] = {0, 0, 0}, *rq = r + (size_t)q * nu;
+      if (load[q])
+        for (int k = 0; k < 3; k++) at[k] = load[q][k] + (e + 0.5) * h * load[q][3 + k];
+      const double fpsi = load[q] ? -v3_dot(at, w.off_psi) : 0.0, fphi = load[q] ? -v3_dot(at, w.off_phi) : 1.0;
+      rq[2 * e] += 0.5 * h * fpsi;
+      rq[2 * e + 1] += 0.5 * h * fphi;
+      rq[2 * e + 2] += 0.5 * h * fpsi;
+      rq[2 * e + 3] += 0.5 * h * fphi;
+    }
   }
   if (rc == 0) { /* psi = 0 at the welded ends */
     for (int end = 0; end < 2; end++) {
@@ -380,17 +387,18 @@ static int twist_response(const ModelBeam *b, int n, double h, const Warping *wg
         if (i + k < nu) a[i + k][k] = 0.0;
       }
       a[i][0] = 1.0;
-      r[i] = 0.0;
+      for (int q = 0; q < nr; q++) r[(size_t)q * nu + i] = 0.0;
     }
-    if (band_solve(a, r, nu)) {
+    if (band_solve(a, r, nu, nr)) {
       snprintf(msg, len, "the restrained-warping torsion is not positive definite");
       rc = -1;
     }
   }
-  for (int i = 0; rc == 0 && i <= n; i++) {
-    phi[i] = r[2 * i + 1];
-    if (psi) psi[i] = r[2 * i];
-  }
+  for (int q = 0; q < nr; q++)
+    for (int i = 0; rc == 0 && i <= n; i++) {
+      phi[q][i] = r[(size_t)q * nu + 2 * i + 1];
+      if (psi[q]) psi[q][i] = r[(size_t)q * nu + 2 * i];
+    }
   free(a);
   free(r);
   return rc;
@@ -398,7 +406,8 @@ static int twist_response(const ModelBeam *b, int n, double h, const Warping *wg
 
 static int twist_rate(const ModelBeam *b, int n, double h, const Warping *wg, double *phi, double *psi, char *msg,
                       size_t len) {
-  return twist_response(b, n, h, wg, NULL, phi, psi, NULL, msg, len);
+  const double *load[1] = {NULL};
+  return twist_response(b, n, h, wg, 1, load, &phi, &psi, NULL, msg, len);
 }
 
 /* The Warping of each of the n intervals at its middle, for the solves that share them; NULL
@@ -427,14 +436,15 @@ static double integrate(const double *phi, int n, double h, double s0, double s1
   return sum;
 }
 
-/* The grid's answers to the resultants the taper strain couples (twist_response): the unit
- * end torque (phi, psi: the static model's) and the unit axial force and bending moments,
- * uniform (N, My, Mz) and growing as s (My s, Mz s), beam frame; the offsets per interval. */
+/* The grid's answers to the resultants the taper strain couples (twist_response, one
+ * factorisation for all): the unit end torque (phi_t, psi_t: the static model's, the caller's
+ * arrays) and the unit axial force and bending moments, uniform (N, My, Mz) and growing as s
+ * (My s, Mz s), beam frame; the offsets per interval. */
 enum { RELIEF_LOADS = 5 };
 typedef struct {
   int n;
   double h;
-  const double *phi_t, *psi_t;
+  double *phi_t, *psi_t;
   double *phi[RELIEF_LOADS], *psi[RELIEF_LOADS];
   double (*off)[6];
 } Relief;
@@ -447,15 +457,19 @@ static void relief_free(Relief *r) {
 static int relief_solve(const ModelBeam *b, Relief *r, const Warping *wg, char *msg, size_t len) {
   static const double loads[RELIEF_LOADS][6] = {{1, 0, 0, 0, 0, 0}, {0, 1, 0, 0, 0, 0}, {0, 0, 1, 0, 0, 0},
                                                 {0, 0, 0, 0, 1, 0}, {0, 0, 0, 0, 0, 1}};
+  const double *load[RELIEF_LOADS + 1] = {NULL}; /* the last: the end torque, into phi_t, psi_t */
+  double *phi[RELIEF_LOADS + 1], *psi[RELIEF_LOADS + 1];
   r->off = calloc((size_t)r->n, sizeof *r->off);
   if (!r->off) return snprintf(msg, len, "out of memory"), -1;
   for (int k = 0; k < RELIEF_LOADS; k++) {
-    r->phi[k] = calloc((size_t)r->n + 1, sizeof *r->phi[k]);
-    r->psi[k] = calloc((size_t)r->n + 1, sizeof *r->psi[k]);
+    load[k] = loads[k];
+    phi[k] = r->phi[k] = calloc((size_t)r->n + 1, sizeof *r->phi[k]);
+    psi[k] = r->psi[k] = calloc((size_t)r->n + 1, sizeof *r->psi[k]);
     if (!r->phi[k] || !r->psi[k]) return snprintf(msg, len, "out of memory"), -1;
-    if (twist_response(b, r->n, r->h, wg, loads[k], r->phi[k], r->psi[k], r->off, msg, len)) return -1;
   }
-  return 0;
+  phi[RELIEF_LOADS] = r->phi_t;
+  psi[RELIEF_LOADS] = r->psi_t;
+  return twist_response(b, r->n, r->h, wg, RELIEF_LOADS + 1, load, phi, psi, r->off, msg, len);
 }
 
 /* What a load case does to element [s0, s1] through the taper strain: with the grid's warping
@@ -603,18 +617,19 @@ static int expand(Compiler *c, const SpecNode *item, ModelBeam *b, double beta) 
   const double h = b->length / ngrid;
   double *phi = calloc((size_t)ngrid + 1, sizeof *phi), *psi = calloc((size_t)ngrid + 1, sizeof *psi);
   char msg[256];
-  Warping *wg = b->warping_restrained ? warping_grid(b, ngrid, h, msg, sizeof msg) : NULL;
-  int rc = b->warping_restrained && !wg ? -1 : twist_rate(b, ngrid, h, wg, phi, psi, msg, sizeof msg);
-  const int warping = b->warping_restrained;
+  /* the twist under an end torque, and with the taper the warping and twist under axial forces
+   * and bending moments (taper_coupling) */
+  const int warping = b->warping_restrained, coupled = warping && b->warping_taper;
+  Relief relief = {.n = ngrid, .h = h, .phi_t = phi, .psi_t = psi};
+  Warping *wg = warping ? warping_grid(b, ngrid, h, msg, sizeof msg) : NULL;
+  int rc = warping && !wg ? -1
+           : coupled  ? relief_solve(b, &relief, wg, msg, sizeof msg)
+                      : twist_rate(b, ngrid, h, wg, phi, psi, msg, sizeof msg);
+  free(wg);
   b->warping_restrained = 0;
   double *phi_free = calloc((size_t)ngrid + 1, sizeof *phi_free);
   if (rc == 0) rc = twist_rate(b, ngrid, h, NULL, phi_free, NULL, msg, sizeof msg);
   b->warping_restrained = warping;
-  /* the warping and twist under axial forces and bending moments (taper_coupling) */
-  Relief relief = {.n = ngrid, .h = h, .phi_t = phi, .psi_t = psi};
-  const int coupled = warping && b->warping_taper;
-  if (rc == 0 && coupled) rc = relief_solve(b, &relief, wg, msg, sizeof msg);
-  free(wg);
   if (rc == 0) {
     b->torsion_Nm_rad = 1.0 / integrate(phi, ngrid, h, 0.0, b->length);
     b->torsion_free_Nm_rad = 1.0 / integrate(phi_free, ngrid, h, 0.0, b->length);
