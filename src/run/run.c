@@ -9,6 +9,7 @@
 
 #include "cli/cli.h"
 #include "output/plot.h"
+#include "report/report.h"
 #include "run/run.h"
 #include "sim/sim.h"
 
@@ -149,8 +150,7 @@ static void compare_outputs(Run *r) {
  * here: after every output, the comparison and summary.json, before the commit. 1 written (or
  * nothing to write), 0 with r->werr. */
 static int write_reports(Run *r) {
-  (void)r;
-  return 1;
+  return report_run(r->rd.partial, r->o->sets, r->o->nset, r->werr, sizeof r->werr) == 0; /* DIR/report.html */
 }
 
 /* run.log closed, summary.json written, the reports, DIR.partial renamed to DIR: 1, or 0. */
