@@ -36,7 +36,7 @@
 static const char *const USAGE =
     "usage: ctbarig study STUDY.yaml [--out DIR] [--jobs N] [--shard I/N] [--keep-runs]\n"
     "                     [--set [TEST:]PATH=VALUE ...] [--verify-fe [--nlgeom] [--mesh-size MM]]\n"
-    "                     [--include-root DIR]\n"
+    "                     [--include-root DIR] [--timeout S]\n"
     "       ctbarig study STUDY.yaml --slurm [--shards N] [--submit] [--out DIR] [--jobs N]\n"
     "       ctbarig study merge SHARD_DIR... --out DIR\n"
     "\n"
@@ -56,6 +56,9 @@ static const char *const USAGE =
     "  --set PATH=VALUE   override every test's rig (TEST:PATH=VALUE: only that test's), after\n"
     "                     the test's own set: e.g. --set opposite:test.points=9 for a quick look\n"
     "  --shard I/N        only the designs whose id - 1 is I - 1 modulo N (1 <= I <= N)\n"
+    "  --timeout S        the most one test of a design may take, in s (default: the study's\n"
+    "                     timeout:, else 600; 0: no limit): past it the test is stopped and\n"
+    "                     fails with why, the other designs go on\n"
     "  --keep-runs        also keep every design's run directories (DIR/runs/ID/TEST/, each\n"
     "                     run by `ctbarig run` in a process of its own, with its rig file)\n"
     "  --verify-fe        run the whole-axle CalculiX deck (export-ccx --run) of the base and\n"
@@ -78,6 +81,7 @@ typedef struct {
   int keep_runs;
   int verify_fe, nlgeom;
   double mesh_size;
+  double timeout;              /* --timeout, or < 0: the study file's */
   int slurm, shards, submit;
   int merge;
   const char **dirs;
@@ -116,6 +120,7 @@ static int parse_shard(const char *text, StudyArgs *a) {
 static int parse(int argc, char **argv, StudyArgs *a) {
   memset(a, 0, sizeof *a);
   a->mesh_size = 20.0;
+  a->timeout = -1.0;
   a->shards = 16;
   const long cores = sysconf(_SC_NPROCESSORS_ONLN);
   a->jobs = cores > 0 ? (int)cores : 1;
@@ -128,7 +133,7 @@ static int parse(int argc, char **argv, StudyArgs *a) {
     const char *arg = argv[i], *value = i + 1 < argc ? argv[i + 1] : NULL;
     const int takes = !strcmp(arg, "--out") || !strcmp(arg, "--jobs") || !strcmp(arg, "--shard") ||
                       !strcmp(arg, "--shards") || !strcmp(arg, "--mesh-size") || !strcmp(arg, "--include-root") ||
-                      !strcmp(arg, "--set");
+                      !strcmp(arg, "--set") || !strcmp(arg, "--timeout");
     if (!strcmp(arg, "--help") || !strcmp(arg, "-h")) {
       fputs(USAGE, stdout);
       exit(0);
@@ -150,6 +155,10 @@ static int parse(int argc, char **argv, StudyArgs *a) {
       double v = 0.0;
       if (number_parse(argv[++i], &v) || !(v > 0) || v > 1e4) return usage_error("--mesh-size needs a size in mm, got '%s'", argv[i]);
       a->mesh_size = v;
+    } else if (!strcmp(arg, "--timeout")) {
+      double v = 0.0;
+      if (number_parse(argv[++i], &v) || !(v >= 0) || v > 1e6) return usage_error("--timeout needs seconds from 0 (no limit) to 1e6, got '%s'", argv[i]);
+      a->timeout = v;
     } else if (!strcmp(arg, "--keep-runs")) a->keep_runs = 1;
     else if (!strcmp(arg, "--verify-fe")) a->verify_fe = 1;
     else if (!strcmp(arg, "--nlgeom")) a->nlgeom = 1;
@@ -328,7 +337,8 @@ static void print_summary(const Study *st, const DesignResult *res, const char *
 
 /* export-ccx --run of one design's rig for test t into DIR/fe/LABEL/TEST; KPIs beside. */
 static int fe_one(const Study *st, const StudyArgs *a, const char *dir, const char *label, int t, const double *x,
-                  json_t *rows, FILE *csv, char names[][STUDY_KPI_NAME], double *diff, int *n, char *err, size_t errlen) {
+                  json_t *rows, FILE *csv, char names[][STUDY_KPI_NAME], double *beam_kpi, double *shell_kpi, int *n, char *err,
+                  size_t errlen) {
   char base[4200], rig[4400], out[4400], log[4400], mesh[32], ccx_json[4600];
   snprintf(base, sizeof base, "%s/fe/%s", dir, label);
   snprintf(rig, sizeof rig, "%s/%s.yaml", base, st->test[t].name);
@@ -364,7 +374,7 @@ static int fe_one(const Study *st, const StudyArgs *a, const char *dir, const ch
     const double shell = json_number_value(v), b = study_kpi_value(beam, key);
     if (*n < STUDY_KPI_MAX) {
       snprintf(names[*n], STUDY_KPI_NAME, "%s", key);
-      diff[(*n)++] = 100.0 * (b / shell - 1.0);
+      beam_kpi[*n] = b, shell_kpi[(*n)++] = shell;
     }
     fprintf(csv, "%s,%s,%s,%.10g,%.10g,%.6g\n", label, st->test[t].name, key, b, shell, 100.0 * (b / shell - 1.0));
     json_array_append_new(rows, json_pack("{s:s, s:s, s:s, s:o, s:f, s:o}", "design", label, "test", st->test[t].name, "kpi", key,
@@ -404,17 +414,19 @@ static int verify_fe(const Study *st, const StudyArgs *a, const char *dir, const
     n++;
     fprintf(stderr, "ctbarig study: CalculiX, whole axle, test %s: base%s\n", st->test[t].name, best ? " and best" : "");
     static char names[2][STUDY_KPI_MAX][STUDY_KPI_NAME];
-    double diff[2][STUDY_KPI_MAX];
+    double beam[2][STUDY_KPI_MAX], shell[2][STUDY_KPI_MAX];
     int nk[2] = {0, 0};
-    rc = fe_one(st, a, dir, "base", t, base, rows, csv, names[0], diff[0], &nk[0], err, errlen);
-    if (rc == 0 && best) rc = fe_one(st, a, dir, "best", t, best, rows, csv, names[1], diff[1], &nk[1], err, errlen);
+    rc = fe_one(st, a, dir, "base", t, base, rows, csv, names[0], beam[0], shell[0], &nk[0], err, errlen);
+    if (rc == 0 && best) rc = fe_one(st, a, dir, "best", t, best, rows, csv, names[1], beam[1], shell[1], &nk[1], err, errlen);
     char file[STUDY_NAME + 32], title[256], *plots = output_join(dir, "plots"), *path = NULL;
     snprintf(file, sizeof file, "plots/fe_%s.png", st->test[t].name);
     snprintf(title, sizeof title, "%s: test %s, the whole axle in CalculiX (%s deck, %.3g mm shells)", st->name, st->test[t].name,
              a->nlgeom ? "NLGEOM" : "linear", a->mesh_size);
     if (rc == 0 && (!plots || (mkdir(plots, 0777) && errno != EEXIST) || !(path = output_join(dir, file))))
       rc = -1, snprintf(err, errlen, "%s: cannot create", plots ? plots : "plots");
-    if (rc == 0) rc = study_plot_fe(path, title, nk[0], names[0], diff[0], best && nk[1] == nk[0] ? diff[1] : NULL, err, errlen);
+    const int two = best && nk[1] == nk[0];
+    const double *const pb[2] = {beam[0], two ? beam[1] : NULL}, *const ps[2] = {shell[0], two ? shell[1] : NULL};
+    if (rc == 0) rc = study_plot_fe(path, title, nk[0], names[0], pb, ps, err, errlen);
     free(plots), free(path);
   }
   if (rc == 0 && n == 0) rc = -1, snprintf(err, errlen, "--verify-fe: no test is a CTBA on the wheel-travel rig");
@@ -512,7 +524,7 @@ static int run_study(Study *st, const StudyArgs *a, const char *dir) {
     free(x0);
   }
   if (rc == 0 && a->verify_fe && verify_fe(st, a, sd.dir, optimised ? best : NULL, &fe_json, err, sizeof err)) rc = EXIT_RUN;
-  StudyRunInfo info = {"local", a->jobs, a->shard, a->nshard, now() - t0, p.done, resumed, opt_json, fe_json};
+  StudyRunInfo info = {"local", a->jobs, a->shard, a->nshard, now() - t0, p.done, resumed, opt_json, fe_json, engine_stats(e)};
   if (rc == 0) {
     const int w = write_outputs(sd.dir, st, res, &info, !a->nshard, err, sizeof err);
     if (w) rc = w == EXIT_INPUT ? EXIT_INPUT : EXIT_RUN;
@@ -572,7 +584,7 @@ static int merge_command(Study *st, const StudyArgs *a) {
     }
     missing += !res[d].done;
   }
-  StudyRunInfo info = {"merge", 0, 0, 0, now() - t0, added, before, NULL, NULL};
+  StudyRunInfo info = {"merge", 0, 0, 0, now() - t0, added, before, NULL, NULL, {0, 0}};
   if (rc == 0) {
     const int w = write_outputs(sd.dir, st, res, &info, 1, err, sizeof err);
     if (w) rc = w == EXIT_INPUT ? EXIT_INPUT : EXIT_RUN;
@@ -617,6 +629,7 @@ int study_main(int argc, char **argv) {
     free(a.dirs), free(a.sets);
     return st ? EXIT_INPUT : EXIT_RUN;
   }
+  if (a.timeout >= 0) st->timeout = a.timeout;
   const ssize_t len = readlink("/proc/self/exe", st->exe, sizeof st->exe - 1);
   st->exe[len > 0 ? len : 0] = '\0';
   char *default_out = NULL;
