@@ -238,6 +238,19 @@ static void progress(void *user, double t, double t_end, const char *what) {
   }
 }
 
+/* "restrained at both ends", "restrained at the start, free at the end", ... plus the welds. */
+static const char *warping_text(const ModelBeam *b, char *buf, size_t len) {
+  static const char *const word[2] = {"free", "restrained"};
+  if (b->warping_end[0] == b->warping_end[1])
+    snprintf(buf, len, "%s at both ends", word[b->warping_end[0]]);
+  else
+    snprintf(buf, len, "%s at the start, %s at the end", word[b->warping_end[0]], word[b->warping_end[1]]);
+  if (b->warping_welds)
+    snprintf(buf + strlen(buf), len - strlen(buf), ", restrained at %d welded or clamped interior node%s",
+             b->warping_welds, b->warping_welds > 1 ? "s" : "");
+  return buf;
+}
+
 static void log_model(FILE *log, const Model *m) {
   fprintf(log, "rig %s (%s)\n", m->rig, m->file);
   fprintf(log, "model: %d bodies, %d beam elements, %d force elements, %d loads\n", m->nbody, m->nelem, m->nforce,
@@ -255,11 +268,12 @@ static void log_model(FILE *log, const Model *m) {
     const ModelBeam *beam = &m->beam[b];
     const char *theory = beam->theory_eb ? "Euler-Bernoulli" : "Timoshenko";
     if (beam->thin_walled) {
+      char wt[160];
       fprintf(log,
               "torsion beam %s: L = %.6g mm, %d regions, %d elements, %s, warping %s, torsion stiffness "
               "%.6g N m/deg (St-Venant only %.6g); per element: ctbarig section\n",
               beam->name, beam->length * 1e3, beam->nregion, beam->elements, theory,
-              beam->warping_restrained ? "restrained at both ends" : "free", beam->torsion_Nm_rad * M_PI / 180,
+              warping_text(beam, wt, sizeof wt), beam->torsion_Nm_rad * M_PI / 180,
               beam->torsion_free_Nm_rad * M_PI / 180);
       continue;
     }
@@ -298,9 +312,10 @@ static int command_section(const Model *m) {
   }
   for (int b = 0; b < m->nbeam; b++) {
     const ModelBeam *beam = &m->beam[b];
-    printf("beam %s: L = %.6g mm, %d elements, %s%s\n", beam->name, beam->length * 1e3, beam->elements,
-           beam->theory_eb ? "Euler-Bernoulli" : "Timoshenko",
-           beam->thin_walled ? (beam->warping_restrained ? ", warping restrained at both ends" : ", warping free") : "");
+    char wt[160];
+    printf("beam %s: L = %.6g mm, %d elements, %s%s%s\n", beam->name, beam->length * 1e3, beam->elements,
+           beam->theory_eb ? "Euler-Bernoulli" : "Timoshenko", beam->thin_walled ? ", warping " : "",
+           beam->thin_walled ? warping_text(beam, wt, sizeof wt) : "");
     if (beam->thin_walled)
       printf("  torsion stiffness of the whole beam: %.6g N m/deg with warping as modelled, %.6g N m/deg "
              "St-Venant only (x %.4f)\n",

@@ -238,7 +238,8 @@ Model *model_compile(const Spec *spec, SpecError *err) {
   if (rc == 0)
     rc = spec_check_keys(spec, model, "model", model_keys, err) || compile_library(&c, model) ||
          compile_profiles(&c, model) || compile_beams(&c, model) || compile_torsion_beams(&c, model) ||
-         compile_ctba(&c, model) || compile_no_beams(&c, model) || compile_supports(&c, model) || compile_test(&c, root) || compile_mass_check(&c) ||
+         compile_ctba(&c, model) || compile_no_beams(&c, model) || compile_supports(&c, model) ||
+         compile_torsion_beam_warping(&c, model) || compile_test(&c, root) || compile_mass_check(&c) ||
          compile_vehicle(&c, root) || compile_outputs(&c, root) || compile_render(&c, root);
   free(c.mat);
   free(c.sec);

@@ -88,6 +88,8 @@ int compile_profiles(Compiler *c, const SpecNode *model);
 int compile_torsion_beams(Compiler *c, const SpecNode *model);
 /* One torsion beam from its item; `ends` (m) as in compile_axis. */
 int compile_torsion_beam(Compiler *c, const SpecNode *item, const double *ends, ModelBeam *b);
+/* The thin-walled beams' restrained torsion, once welds and supports are known (torsion_beam.c). */
+int compile_torsion_beam_warping(Compiler *c, const SpecNode *model);
 /* A law at map[key]: a number (a coefficient, y_scale / x_scale SI per file unit) or a table
  * [[x, y], ...] (x_scale, y_scale SI per file unit). */
 int compile_law(Compiler *c, const SpecNode *map, const char *key, double x_scale, double y_scale, Law *law);

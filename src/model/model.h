@@ -34,6 +34,8 @@ typedef struct {
                           * Featherstone multibody), or -1: the base of its own */
   int hinge;             /* 1: not welded but on a revolute joint to `weld` (a real joint) ... */
   double hinge_pivot[3], hinge_axis[3]; /* ... through this point, about this axis (world, design) */
+  int warping_free;      /* a thin-walled beam's node whose section is free to warp (the modes give
+                          * it a warping coordinate); 0 where it is restrained, or not such a node */
 } ModelBody;
 
 /* A force element between two bodies (spring, damper, bump stop: one row along their line;
@@ -105,7 +107,9 @@ typedef struct {
   Pose frame;      /* origin at `from`, x along the beam, z the section's z */
   int nregion;
   ModelRegion *region;
-  int warping_restrained; /* thin-walled: both ends welded, warping restrained */
+  int warping_end[2];    /* thin-walled: 1 where the start / end is warping-restrained (the
+                          * `warping` key); interior nodes are restrained where welded or clamped */
+  int warping_welds;     /* thin-walled: interior nodes restrained by a weld or a clamp */
   int shear_centre_offset; /* thin-walled: honour the shear-centre offset (else at the centroid) */
   int warping_shear;     /* thin-walled: shear deformation of the warping torsion (else Vlasov) */
   int warping_taper;     /* thin-walled: the taper terms of the warping strain (torsion_beam.c) */

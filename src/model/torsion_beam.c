@@ -5,18 +5,23 @@
  * element with the section of its mid-station:
  *  - its frame turned to the section's principal axes;
  *  - the axial row on the centroid line, the shear rows on the shear-centre line;
- *  - the torsion stiffness of restrained torsion: the ends are welded, so warping is
- *    restrained there. Along the beam, under an end torque T, the warping amplitude psi and
- *    the twist rate phi = theta' solve (Vlasov, with the shear deformation of the warping
- *    torsion, G Kw, see profile.h)
+ *  - the torsion stiffness of restrained torsion. Along the beam, under an end torque T, the
+ *    warping amplitude psi and the twist rate phi = theta' solve (Vlasov, with the shear
+ *    deformation of the warping torsion, G Kw, see profile.h)
  *        GJ phi + G Kw (phi - psi) = T,   (E Cw psi')' + G Kw (phi - psi) = 0,
- *        psi(0) = psi(L) = 0,
+ *    with psi = 0 at every restrained node: an end the `warping` key restrains (`warping:
+ *    restrained|free`, or per end `{start: .., end: ..}`; restrained by default, the welded
+ *    ends of a CTBA), and every interior node that is welded to a part or clamped; at a free
+ *    end the natural condition E Cw psi' = 0 (no bimoment). An end the key makes free stays
+ *    free even where it is clamped or welded (the St-Venant comparison of a modeller). Welds
+ *    and clamps are known only after the whole model is compiled, so the torsion stiffness is
+ *    set by compile_torsion_beam_warping, after the supports;
  *    plus, where the profile changes along the beam, the taper terms of the warping strain
  *    (taper_terms below: the fibres of the tapered walls), by linear finite elements on a
  *    1 mm grid (G Kw -> infinity is Vlasov's GJ phi - (E Cw phi')' = T);
  *    element e then gets GJ_e = T L_e / (integral of phi over e), which gives the exact twist
- *    of every element for end torques. With `warping: free` (Cw = 0) that is the harmonic
- *    mean of GJ over the element. This is an equivalent stiffness, exact for the static
+ *    of every element for end torques. A uniform beam free at both ends has phi = T / GJ
+ *    (psi = phi), St-Venant's torsion. This is an equivalent stiffness, exact for the static
  *    end-torque case; within an element the warping stiffness of a mode shape is not
  *    modelled. */
 #include <math.h>
@@ -245,7 +250,6 @@ static int warping_at(const ModelBeam *b, double s, Warping *w, char *msg, size_
   model_profile_at(b, s, &p);
   if (profile_props(&p, &pp, msg, len)) return -1;
   w->gj = b->G * pp.J;
-  if (!b->warping_restrained) return 0;
   w->ecw = b->E * pp.Cw;
   w->gkw = warping_shear_stiffness(b, &pp);
   return b->warping_taper && !p.closed ? taper_terms(b, s, &p, &pp, w, msg, len) : 0;
@@ -280,13 +284,15 @@ static int band_solve(double (*a)[BAND + 1], double *r, int n) {
 }
 
 /* Twist rate phi (and, unless psi is NULL, the warping amplitude psi) per unit end torque at
- * the grid nodes s_i = i h, i = 0..n: linear finite
+ * the grid nodes s_i = i h, i = 0..n, psi = 0 at the grid nodes with fixed[i] set (fixed NULL:
+ * St-Venant only, phi = 1 / GJ): linear finite
  * elements for the warping amplitude psi and the twist rate phi (unknowns psi_0, phi_0,
  * psi_1, ...; two-point Gauss, the coefficients of each interval at its middle) minimising
  *   1/2 int [GJ phi^2 + G Kw (phi - psi)^2 + E Cw psi'^2 + taper terms] ds - int phi ds,
- * with psi = 0 at welded ends; without restraint phi = 1 / GJ. */
-static int twist_rate(const ModelBeam *b, int n, double h, double *phi, double *psi, char *msg, size_t len) {
-  if (!b->warping_restrained) {
+ * with psi = 0 where restrained. */
+static int twist_rate(const ModelBeam *b, int n, double h, const unsigned char *fixed, double *phi, double *psi,
+                      char *msg, size_t len) {
+  if (!fixed) {
     for (int i = 0; i <= n; i++) {
       Warping w;
       if (warping_at(b, i * h, &w, msg, len)) return -1;
@@ -322,9 +328,10 @@ static int twist_rate(const ModelBeam *b, int n, double h, double *phi, double *
     r[2 * e + 1] += 0.5 * h;
     r[2 * e + 3] += 0.5 * h;
   }
-  if (rc == 0) { /* psi = 0 at the welded ends */
-    for (int end = 0; end < 2; end++) {
-      const int i = end ? 2 * n : 0;
+  if (rc == 0) { /* psi = 0 where restrained */
+    for (int node = 0; node <= n; node++) {
+      if (!fixed[node]) continue;
+      const int i = 2 * node;
       for (int k = 1; k <= BAND; k++) {
         if (i - k >= 0) a[i][k] = 0.0;
         if (i + k < nu) a[i + k][k] = 0.0;
@@ -384,31 +391,23 @@ static void centre_nodes(Compiler *c, const ModelBeam *b) {
   }
 }
 
-static int expand(Compiler *c, const SpecNode *item, ModelBeam *b, double beta) {
-  int n = 0;
-  for (int r = 0; r < b->nregion; r++) n += b->region[r].elements;
-  double *s = calloc((size_t)n + 1, sizeof *s);
+/* The nodes' positions along the beam, s[0..n]. */
+static void node_positions(const ModelBeam *b, double *s) {
   int k = 0;
   for (int r = 0; r < b->nregion; r++)
     for (int i = 0; i < b->region[r].elements; i++, k++)
       s[k] = b->region[r].s0 + (b->region[r].s1 - b->region[r].s0) * i / b->region[r].elements;
-  s[n] = b->length;
-  compile_beam_nodes(c, b, n, s);
+  s[k] = b->length;
+}
 
-  const int ngrid = (int)ceil(b->length / GRID_STEP);
-  const double h = b->length / ngrid;
-  double *phi = calloc((size_t)ngrid + 1, sizeof *phi), *psi = calloc((size_t)ngrid + 1, sizeof *psi);
+static int expand(Compiler *c, const SpecNode *item, ModelBeam *b, double beta) {
+  int n = 0;
+  for (int r = 0; r < b->nregion; r++) n += b->region[r].elements;
+  double *s = calloc((size_t)n + 1, sizeof *s);
+  node_positions(b, s);
+  compile_beam_nodes(c, b, n, s);
   char msg[256];
-  int rc = twist_rate(b, ngrid, h, phi, psi, msg, sizeof msg);
-  const int warping = b->warping_restrained;
-  b->warping_restrained = 0;
-  double *phi_free = calloc((size_t)ngrid + 1, sizeof *phi_free);
-  if (rc == 0) rc = twist_rate(b, ngrid, h, phi_free, NULL, msg, sizeof msg);
-  b->warping_restrained = warping;
-  if (rc == 0) {
-    b->torsion_Nm_rad = 1.0 / integrate(phi, ngrid, h, 0.0, b->length);
-    b->torsion_free_Nm_rad = 1.0 / integrate(phi_free, ngrid, h, 0.0, b->length);
-  }
+  int rc = 0;
   for (int e = 0; rc == 0 && e < n; e++) {
     ProfileProps pp;
     const double L = s[e + 1] - s[e];
@@ -421,46 +420,10 @@ static int expand(Compiler *c, const SpecNode *item, ModelBeam *b, double beta) 
     const double Iz = pp.Iyy * st * st + pp.Izz * ct * ct + pp.Iyz * 2 * st * ct;
     const double ky = pp.kappa_y * ct * ct + pp.kappa_z * st * st;
     const double kz = pp.kappa_y * st * st + pp.kappa_z * ct * ct;
+    /* GJ here is St-Venant's; compile_torsion_beam_warping sets the restrained one */
     BeamProps bp = {b->E * pp.A, b->G * pp.J, b->E * Iy, b->E * Iz, ky * b->G * pp.A, kz * b->G * pp.A, b->theory_eb};
-    const double twist = integrate(phi, ngrid, h, s[e], s[e + 1]); /* rad per N m of end torque */
-    bp.GJ = L / twist;
     BeamElement *el = compile_push_element(c);
     beam_init(el, &bp, L);
-    if (b->warping_restrained) { /* at the mid-station, as the static model's grid */
-      Warping w;
-      if ((rc = warping_at(b, 0.5 * (s[e] + s[e + 1]), &w, msg, sizeof msg))) break;
-      el->warping_GJ = w.gj;
-      el->warping_ECw = w.ecw;
-      el->warping_GKw = w.gkw;
-      el->warping_rhoCw = b->density * pp.Cw;
-      el->warping_EHg = w.ehg;
-      el->warping_EHf = w.ehf;
-      el->warping_EDgg = w.edgg;
-      el->warping_EDgf = w.edgf;
-      el->warping_EDff = w.edff;
-      /* the parts of the taper strain -psi g + phi f in 1, y', z' (element axes: y' = ct y
-       * + st z): a + b y' + c z' adds L a to the axial row, L c to the rotation about y
-       * (strain z' theta_y') and -L b to the rotation about z (strain -y' theta_z') */
-      const double my = ct * w.mg[1] + st * w.mg[2], mz = -st * w.mg[1] + ct * w.mg[2];
-      const double fy = ct * w.mf[1] + st * w.mf[2], fz = -st * w.mf[1] + ct * w.mf[2];
-      const double tiny = 1e-12 * (Iy + Iz); /* a straight section has no bending one way */
-      el->warping_rows_psi[0] = -L * w.mg[0] / pp.A;
-      el->warping_rows_phi[0] = L * w.mf[0] / pp.A;
-      el->warping_rows_psi[1] = Iy > tiny ? -L * mz / Iy : 0.0;
-      el->warping_rows_phi[1] = Iy > tiny ? L * fz / Iy : 0.0;
-      el->warping_rows_psi[2] = Iz > tiny ? L * my / Iz : 0.0;
-      el->warping_rows_phi[2] = Iz > tiny ? -L * fy / Iz : 0.0;
-      /* The time-domain rows have no warping coordinate: there the twist carries those parts
-       * (BeamElement twist_coupling). Under an end torque the static model gives the element
-       * the twist theta = int_e phi ds and the mean warping psi_m = int_e psi ds / L, which
-       * offset the rows by rows_psi psi_m + rows_phi theta / L = a theta: the element
-       * extends and bends by -a theta where that is free, as the modal model's element does
-       * with the same psi_m and phi, and it is resisted where it is not (the trailing arms of
-       * a CTBA restrain the beam's lateral bending). Zero for a uniform section (mg = mf = 0). */
-      const double psi_per_twist = integrate(psi, ngrid, h, s[e], s[e + 1]) / (L * twist);
-      for (int j = 0; j < 3; j++)
-        el->twist_coupling[j] = el->warping_rows_psi[j] * psi_per_twist + el->warping_rows_phi[j] / L;
-    }
     el->body_a = b->first_body + e;
     el->body_b = b->first_body + e + 1;
     const double rv[3] = {turn, 0, 0};
@@ -477,10 +440,138 @@ static int expand(Compiler *c, const SpecNode *item, ModelBeam *b, double beta) 
   }
   if (rc == 0) centre_nodes(c, b);
   free(s);
+  if (rc) return spec_fail(c->err, c->spec, item, "bad section along the beam: %s", msg);
+  return 0;
+}
+
+/* 1 where node i of the beam is restrained against warping (see the top of the file). */
+static int node_restrained(const Model *m, const ModelBeam *b, int i) {
+  if (i == 0) return b->warping_end[0];
+  if (i == b->elements) return b->warping_end[1];
+  const int body = b->first_body + i;
+  if (m->body[body].fixed || m->body[body].weld >= 0) return 1;
+  for (int k = 0; k < m->nbody; k++)
+    if (m->body[k].weld == body) return 1;
+  return 0;
+}
+
+/* The restrained torsion of one thin-walled beam: the twist rate on the grid with psi = 0 at
+ * the restrained nodes, each element's equivalent GJ and its warping terms (the modes' and
+ * the time-domain rows'). */
+static int beam_warping(Compiler *c, ModelBeam *b, char *msg, size_t len) {
+  Model *m = c->m;
+  const int n = b->elements;
+  const int ngrid = (int)ceil(b->length / GRID_STEP - 1e-9);
+  const double h = b->length / ngrid;
+  double *s = calloc((size_t)n + 1, sizeof *s);
+  double *phi = calloc((size_t)ngrid + 1, sizeof *phi), *psi = calloc((size_t)ngrid + 1, sizeof *psi);
+  double *phi_free = calloc((size_t)ngrid + 1, sizeof *phi_free);
+  unsigned char *fixed = calloc((size_t)ngrid + 1, 1);
+  int rc = s && phi && psi && phi_free && fixed ? 0 : -1;
+  if (rc) snprintf(msg, len, "out of memory");
+  if (rc == 0) {
+    node_positions(b, s);
+    b->warping_welds = 0;
+    for (int i = 0; i <= n; i++) {
+      const int r = node_restrained(m, b, i);
+      m->body[b->first_body + i].warping_free = !r;
+      b->warping_welds += r && i > 0 && i < n;
+      if (r) fixed[(int)floor(s[i] / h + 0.5)] = 1; /* the nearest grid node, within h/2 */
+    }
+    rc = twist_rate(b, ngrid, h, fixed, phi, psi, msg, len);
+  }
+  if (rc == 0) rc = twist_rate(b, ngrid, h, NULL, phi_free, NULL, msg, len);
+  if (rc == 0) {
+    b->torsion_Nm_rad = 1.0 / integrate(phi, ngrid, h, 0.0, b->length);
+    b->torsion_free_Nm_rad = 1.0 / integrate(phi_free, ngrid, h, 0.0, b->length);
+  }
+  for (int e = 0; rc == 0 && e < n; e++) {
+    BeamElement *el = &m->elem[b->first_elem + e];
+    const double L = s[e + 1] - s[e];
+    ProfileProps pp;
+    if ((rc = props_at(b, 0.5 * (s[e] + s[e + 1]), &pp, msg, len))) break;
+    const double q = M_PI / 2; /* the principal axes, as expand() turned the element */
+    const double turn = pp.alpha - q * floor(pp.alpha / q + 0.5);
+    const double ct = cos(turn), st = sin(turn);
+    const double Iy = pp.Iyy * ct * ct + pp.Izz * st * st - pp.Iyz * 2 * st * ct;
+    const double Iz = pp.Iyy * st * st + pp.Izz * ct * ct + pp.Iyz * 2 * st * ct;
+    const double twist = integrate(phi, ngrid, h, s[e], s[e + 1]); /* rad per N m of end torque */
+    el->k[3] = 1.0 / twist;                                          /* GJ_e / L = L / twist / L */
+    /* at the mid-station, as the static model's grid */
+    Warping w;
+    if ((rc = warping_at(b, 0.5 * (s[e] + s[e + 1]), &w, msg, len))) break;
+    el->warping_GJ = w.gj;
+    el->warping_ECw = w.ecw;
+    el->warping_GKw = w.gkw;
+    el->warping_rhoCw = b->density * pp.Cw;
+    el->warping_EHg = w.ehg;
+    el->warping_EHf = w.ehf;
+    el->warping_EDgg = w.edgg;
+    el->warping_EDgf = w.edgf;
+    el->warping_EDff = w.edff;
+    /* the parts of the taper strain -psi g + phi f in 1, y', z' (element axes: y' = ct y
+     * + st z): a + b y' + c z' adds L a to the axial row, L c to the rotation about y
+     * (strain z' theta_y') and -L b to the rotation about z (strain -y' theta_z') */
+    const double my = ct * w.mg[1] + st * w.mg[2], mz = -st * w.mg[1] + ct * w.mg[2];
+    const double fy = ct * w.mf[1] + st * w.mf[2], fz = -st * w.mf[1] + ct * w.mf[2];
+    const double tiny = 1e-12 * (Iy + Iz); /* a straight section has no bending one way */
+    el->warping_rows_psi[0] = -L * w.mg[0] / pp.A;
+    el->warping_rows_phi[0] = L * w.mf[0] / pp.A;
+    el->warping_rows_psi[1] = Iy > tiny ? -L * mz / Iy : 0.0;
+    el->warping_rows_phi[1] = Iy > tiny ? L * fz / Iy : 0.0;
+    el->warping_rows_psi[2] = Iz > tiny ? L * my / Iz : 0.0;
+    el->warping_rows_phi[2] = Iz > tiny ? -L * fy / Iz : 0.0;
+    /* The time-domain rows have no warping coordinate: there the twist carries those parts
+     * (BeamElement twist_coupling). Under an end torque the static model gives the element
+     * the twist theta = int_e phi ds and the mean warping psi_m = int_e psi ds / L, which
+     * offset the rows by rows_psi psi_m + rows_phi theta / L = a theta: the element
+     * extends and bends by -a theta where that is free, as the modal model's element does
+     * with the same psi_m and phi, and it is resisted where it is not (the trailing arms of
+     * a CTBA restrain the beam's lateral bending). Zero for a uniform section (mg = mf = 0). */
+    const double psi_per_twist = integrate(psi, ngrid, h, s[e], s[e + 1]) / (L * twist);
+    for (int j = 0; j < 3; j++)
+      el->twist_coupling[j] = el->warping_rows_psi[j] * psi_per_twist + el->warping_rows_phi[j] / L;
+  }
+  free(s);
   free(phi);
   free(psi);
   free(phi_free);
-  if (rc) return spec_fail(c->err, c->spec, item, "bad section along the beam: %s", msg);
+  free(fixed);
+  return rc;
+}
+
+int compile_torsion_beam_warping(Compiler *c, const SpecNode *model) {
+  for (int i = 0; i < c->m->nbeam; i++) {
+    ModelBeam *b = &c->m->beam[i];
+    char msg[256];
+    if (b->thin_walled && beam_warping(c, b, msg, sizeof msg))
+      return spec_fail(c->err, c->spec, model, "torsion beam %s: %s", b->name, msg);
+  }
+  return 0;
+}
+
+/* `warping: restrained|free` (both ends) or `warping: {start: .., end: ..}` (each restrained
+ * unless given). */
+static int compile_warping(Compiler *c, const SpecNode *item, ModelBeam *b) {
+  static const char *const keys[] = {"start", "end", NULL};
+  static const char *const warpings[] = {"restrained", "free", NULL};
+  const SpecNode *w = spec_get(item, "warping");
+  b->warping_end[0] = b->warping_end[1] = 1;
+  if (!w) return 0;
+  if (w->kind == SPEC_SCALAR) {
+    int v = 0;
+    if (spec_enum(c->spec, item, "warping", 1, warpings, &v, c->err) < 0) return -1;
+    b->warping_end[0] = b->warping_end[1] = v == 0;
+    return 0;
+  }
+  if (w->kind != SPEC_MAP)
+    return spec_fail(c->err, c->spec, w, "expected restrained, free or {start: restrained|free, end: restrained|free}");
+  if (spec_check_keys(c->spec, w, "warping", keys, c->err)) return -1;
+  for (int e = 0; e < 2; e++) {
+    int v = 0;
+    if (spec_enum(c->spec, w, keys[e], 0, warpings, &v, c->err) < 0) return -1;
+    b->warping_end[e] = v == 0;
+  }
   return 0;
 }
 
@@ -489,22 +580,18 @@ int compile_torsion_beam(Compiler *c, const SpecNode *item, const double *ends, 
                                      "warping", "warping_shear", "warping_taper", "shear_centre_offset", "regions", NULL};
   static const char *const placed_keys[] = {"z_axis", "material", "theory", "damping", "warping",
                                             "warping_shear", "warping_taper", "shear_centre_offset", "regions", NULL};
-  static const char *const warpings[] = {"restrained", "free", NULL};
   if (spec_check_keys(c->spec, item, "torsion beam", ends ? placed_keys : keys, c->err)) return -1;
-  int warping = 0;
   double beta;
   b->shear_centre_offset = 1;
   b->warping_shear = 1;
   b->warping_taper = 1;
-  if (compile_beam_common(c, item, ends, b, &beta) ||
-      spec_enum(c->spec, item, "warping", 0, warpings, &warping, c->err) < 0 ||
+  if (compile_beam_common(c, item, ends, b, &beta) || compile_warping(c, item, b) ||
       spec_bool(c->spec, item, "warping_shear", 0, &b->warping_shear, c->err) < 0 ||
       spec_bool(c->spec, item, "warping_taper", 0, &b->warping_taper, c->err) < 0 ||
       spec_bool(c->spec, item, "shear_centre_offset", 0, &b->shear_centre_offset, c->err) < 0 ||
       compile_regions(c, item, b))
     return -1;
   b->thin_walled = 1;
-  b->warping_restrained = warping == 0;
   return expand(c, item, b, beta);
 }
 
