@@ -146,6 +146,7 @@ static int compile_beam(Compiler *c, const SpecNode *item, ModelBeam *b) {
     snprintf(msg, sizeof msg, "elements must be 1 to %d, got %d", MAX_ELEMENTS, b->elements);
     return compile_fail_at(c, item, "elements", msg);
   }
+  if (c->element_factor > 1) b->elements *= c->element_factor;
   b->section = c->sec[is].props;
   SectionProps *s = &b->section;
   if (s->kappa_y == 0.0) {
@@ -218,12 +219,12 @@ static int compile_supports(Compiler *c, const SpecNode *model) {
 
 /* --- entry points ----------------------------------------------------------------------- */
 
-Model *model_compile(const Spec *spec, SpecError *err) {
+static Model *compile_with(const Spec *spec, int element_factor, SpecError *err) {
   static const char *const root_keys[] = {"rig", "description", "model", "set", "test",
                                           "vehicle", "outputs", "compare", "render", NULL};
   static const char *const model_keys[] = {"materials", "sections", "profiles", "beams",
                                            "torsion_beams", "supports", "ctba", NULL};
-  Compiler c = {spec, err, calloc(1, sizeof(Model)), 0, 0, NULL, NULL, 0, 0, 0, 0, 0, NULL, 0, NULL};
+  Compiler c = {spec, err, calloc(1, sizeof(Model)), 0, 0, NULL, NULL, 0, 0, 0, 0, 0, NULL, 0, NULL, element_factor};
   Model *m = c.m;
   const SpecNode *root = spec_root(spec);
   const char *rig, *description;
@@ -253,8 +254,19 @@ Model *model_compile(const Spec *spec, SpecError *err) {
   return m;
 }
 
+Model *model_compile(const Spec *spec, SpecError *err) {
+  Model *m = compile_with(spec, 1, err);
+  if (m && m->test.type == TEST_MODES) { /* the refinement check's model (scenario/modes.c) */
+    SpecError e2;
+    m->refined = compile_with(spec, 2, &e2);
+    if (!m->refined) snprintf(m->refine_error, sizeof m->refine_error, "%.200s", e2.msg);
+  }
+  return m;
+}
+
 void model_free(Model *m) {
   if (!m) return;
+  model_free(m->refined);
   free(m->body);
   for (int b = 0; m->beam && b < m->nbeam; b++) free(m->beam[b].region);
   free(m->beam);

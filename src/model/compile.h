@@ -40,6 +40,7 @@ typedef struct {
   BodySource *src;       /* per body (src_cap allocated) */
   int src_cap;
   const SpecNode *density_at; /* the material of the beam being compiled: its nodes' mass source */
+  int element_factor;    /* 0 or 1: the elements as written; 2: doubled (the modes' refinement check) */
 } Compiler;
 
 /* Fails at map[key] (or at map when key is NULL or absent) with msg; returns -1. */

@@ -235,7 +235,7 @@ typedef struct ModelMesh {
 #define MODEL_MAX_WARNINGS 8
 #define MODEL_WARNING 800
 
-typedef struct {
+typedef struct Model {
   char rig[MODEL_NAME];  /* rig name */
   char file[512];        /* rig file path */
   int nbody;
@@ -265,6 +265,10 @@ typedef struct {
   ModelRender render;
   int nwarning;          /* what the compiler accepted but the run should say: "FILE:LINE:COL: warning: ..." */
   char warning[MODEL_MAX_WARNINGS][MODEL_WARNING];
+  struct Model *refined; /* TEST_MODES: the same rig with every beam's and region's elements
+                          * doubled, for the modes' refinement check; NULL if it cannot be made
+                          * (refine_error says why) */
+  char refine_error[256];
 } Model;
 
 /* Compiles a rig. NULL with err filled ("FILE:LINE:COL: ...") on any invalid input. */

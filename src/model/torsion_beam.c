@@ -76,6 +76,7 @@ static int compile_region(Compiler *c, const SpecNode *item, ModelRegion *g, dou
   g->elements = g->transition ? 5 : 1; /* the paper's 5 + 1 + 5 */
   if (spec_int(c->spec, item, "elements", 0, &g->elements, c->err) < 0) return -1;
   if (g->elements < 1 || g->elements > 400) return compile_fail_at(c, item, "elements", "elements must be 1 to 400");
+  if (c->element_factor > 1) g->elements *= c->element_factor;
   const SpecNode *st = spec_get(item, "stations");
   if (!st) return spec_fail(c->err, c->spec, item, "missing required key 'stations' (profile names)");
   if (st->kind != SPEC_SEQ) return spec_fail(c->err, c->spec, st, "expected a list of profile names");

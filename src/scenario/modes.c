@@ -7,9 +7,9 @@
  * matrix is diagonal (m, m, m, Ixx, Iyy, Izz). K phi = w^2 M phi is solved with LAPACK
  * (dsygv). Fixed bodies carry no coordinates.
  *
- * Thin-walled elements with restrained warping get what the time-domain model replaces by an
- * equivalent torsion stiffness: a warping degree of freedom psi at every interior node (the
- * beam's welded ends keep psi = 0) and per element the energy
+ * Thin-walled elements get what the time-domain model replaces by an equivalent torsion
+ * stiffness: a warping degree of freedom psi at every node whose warping is free (a free end
+ * too, fixed or not; restrained nodes, torsion_beam.c, keep psi = 0) and per element the energy
  *   1/2 GJ/L dtheta^2 + 1/2 E Cw/L dpsi^2 + 1/2 G Kw/L (dtheta - L (psi_a + psi_b)/2)^2
  * (the torsion analogue of a Timoshenko beam: theta ~ deflection, psi ~ rotation), with the
  * warping inertia rho Cw. So the warping stiffness of a mode shape is in the modes. Where the
@@ -44,7 +44,8 @@ static void element_rows(const Model *m, int e, int moved, const double dq[6], P
   beam_rows(&el, &a, &b, rows);
 }
 
-/* Warping coordinate of each body: -1 unless it is free and joins two warping elements. */
+/* Warping coordinate of each body: -1 unless it is a node of a warping element and its warping
+ * is free (ModelBody warping_free; a clamped node can be free to warp). */
 static int *warping_dofs(const Model *m, int *n) {
   int *count = calloc((size_t)m->nbody, sizeof *count), *w = malloc((size_t)m->nbody * sizeof *w);
   for (int e = 0; e < m->nelem; e++)
@@ -52,7 +53,7 @@ static int *warping_dofs(const Model *m, int *n) {
       count[m->elem[e].body_a]++;
       count[m->elem[e].body_b]++;
     }
-  for (int i = 0; i < m->nbody; i++) w[i] = (!m->body[i].fixed && count[i] >= 2) ? (*n)++ : -1;
+  for (int i = 0; i < m->nbody; i++) w[i] = (count[i] >= 1 && m->body[i].warping_free) ? (*n)++ : -1;
   free(count);
   return w;
 }
@@ -202,14 +203,58 @@ int scenario_linear_modes(const Model *m, int count, double *hz, double (*share)
   return rc;
 }
 
-/* The direction that carries most of a mode's kinetic energy, as a word. */
-static const char *mode_kind(const double share[6]) {
+/* A mode whose torsion and a transverse direction both carry at least this share of its
+ * kinetic energy is "lateral-torsional" (coupled by the shear-centre offset or the taper). */
+#define COUPLED_SHARE 0.2
+/* The refinement check: the highest requested frequency may move this much on doubling the
+ * elements. */
+#define REFINE_LIMIT 0.01
+
+/* What a mode is, from its kinetic energy shares (tx, ty, tz, rx, ry, rz): the direction
+ * that carries most of it, or "lateral-torsional (y)" / "(z)" when torsion and a transverse
+ * direction both carry COUPLED_SHARE or more. */
+const char *scenario_mode_kind(const double share[6]) {
   static const char *const names[6] = {"axial (x)", "transverse y", "transverse z",
                                        "torsion (about x)", "rotation about y", "rotation about z"};
+  const int lateral = share[1] >= share[2] ? 1 : 2;
+  if (share[3] >= COUPLED_SHARE && share[lateral] >= COUPLED_SHARE)
+    return lateral == 1 ? "lateral-torsional (y)" : "lateral-torsional (z)";
   int best = 0;
   for (int d = 1; d < 6; d++)
     if (share[d] > share[best]) best = d;
   return names[best];
+}
+
+/* The refinement check: the highest requested frequency of m against that of m->refined
+ * (every beam's elements doubled). *change is the relative change (NAN when it cannot be
+ * made); a warning goes to log when it is REFINE_LIMIT or more. */
+static int refinement_check(const Model *m, int count, double f, double *change, FILE *log, char *err,
+                            size_t errlen) {
+  *change = NAN;
+  if (!m->refined) {
+    if (log) fprintf(log, "warning: no refinement check of the modes (the model with the elements doubled: %s)\n",
+                     m->refine_error);
+    return 0;
+  }
+  double *hz = calloc((size_t)count, sizeof *hz);
+  if (!hz) {
+    snprintf(err, errlen, "out of memory");
+    return -1;
+  }
+  int rc = scenario_linear_modes(m->refined, count, hz, NULL, err, errlen);
+  if (rc == 0) {
+    *change = (hz[count - 1] - f) / f;
+    if (log && fabs(*change) >= REFINE_LIMIT)
+      fprintf(log,
+              "warning: too few elements for %d modes: mode %d moves %+.2f %% (%.6g -> %.6g Hz) when every beam's "
+              "elements are doubled (limit %.0f %%); refine the beams' or regions' elements\n",
+              count, count, 100.0 * *change, f, hz[count - 1], 100.0 * REFINE_LIMIT);
+    else if (log)
+      fprintf(log, "refinement check: mode %d moves %+.3f %% when the elements are doubled (limit %.0f %%)\n", count,
+              100.0 * *change, 100.0 * REFINE_LIMIT);
+  }
+  free(hz);
+  return rc;
 }
 
 int scenario_modes(const Model *m, SimData *d, const ScenarioHooks *hooks, Channels *ch,
@@ -236,8 +281,17 @@ int scenario_modes(const Model *m, SimData *d, const ScenarioHooks *hooks, Chann
       char name[48];
       snprintf(name, sizeof name, "frequency_%d_Hz", k + 1);
       kpi_set(kpi, name, "Hz", hz[k]);
-      if (hooks && hooks->log) fprintf(hooks->log, "mode %d: %.6g Hz, mostly %s\n", k + 1, hz[k], mode_kind(share[k]));
+      if (hooks && hooks->log) {
+        static const char *const tag[6] = {"tx", "ty", "tz", "rx", "ry", "rz"};
+        fprintf(hooks->log, "mode %d: %.6g Hz, %s; energy shares", k + 1, hz[k], scenario_mode_kind(share[k]));
+        for (int s = 0; s < 6; s++)
+          if (share[k][s] >= 0.005) fprintf(hooks->log, " %s %.2f", tag[s], share[k][s]);
+        fprintf(hooks->log, "\n");
+      }
     }
+    double change = NAN;
+    if (count > 0) rc = refinement_check(m, count, hz[count - 1], &change, hooks ? hooks->log : NULL, err, errlen);
+    if (rc == 0 && isfinite(change)) kpi_set(kpi, "refinement_change_pct", "%", 100.0 * change);
     result->settled = 1; /* nothing to settle: the answer is exact for the linear model */
   }
   free(hz);

@@ -83,6 +83,10 @@ int scenario_wheel_compliance_tangent(const Model *m, SimData *d, const double w
  * Fills hz[0..count-1] in ascending order and, when share is not NULL, the kinetic-energy
  * share of each mode in the six body-frame directions (tx, ty, tz, rx, ry, rz) of its nodes.
  * 0, or -1 with err. */
+/* What a mode is, from its kinetic energy shares (tx, ty, tz, rx, ry, rz; modes.c): "transverse
+ * y", "torsion (about x)", ..., or "lateral-torsional (y)" / "(z)" when torsion and a transverse
+ * direction each carry 20 % or more. */
+const char *scenario_mode_kind(const double share[6]);
 int scenario_linear_modes(const Model *m, int count, double *hz, double (*share)[6], char *err,
                           size_t errlen);
 
