@@ -585,8 +585,13 @@ static int command_export_ccx(const Args *a, const Model *m) {
     fprintf(stderr, "ctbarig: %s\n", err);
     return EXIT_RUN;
   }
-  printf("%s/%s.inp: %d nodes, %d elements (%d x %d S8R shells, mesh size %g mm), hub node %d\n", a->dir, job,
-         info.nodes, info.elements, info.axial_divisions, info.profile_divisions, a->mesh_size, info.hub_node);
+  if (info.free_end)
+    printf("%s/%s.inp: %d nodes, %d elements (%d x %d S8R shells, mesh size %g mm), the s = L end free to warp "
+           "(no spider)\n", a->dir, job, info.nodes, info.elements, info.axial_divisions, info.profile_divisions,
+           a->mesh_size);
+  else
+    printf("%s/%s.inp: %d nodes, %d elements (%d x %d S8R shells, mesh size %g mm), hub node %d\n", a->dir, job,
+           info.nodes, info.elements, info.axial_divisions, info.profile_divisions, a->mesh_size, info.hub_node);
   if (!a->run_ccx) return 0;
   char dat[1200];
   snprintf(dat, sizeof dat, "%s/%s.dat", a->dir, job);

@@ -167,7 +167,11 @@ static void test_rectangle(void) {
   CHECK_REL(pp.kappa_z, 5.0 / 6.0, 1e-12); /* across: solid rectangle by definition */
   CHECK_NEAR(pp.ys, 0.0, 1e-15);
   CHECK_NEAR(pp.zs, 0.0, 1e-15);
-  CHECK_NEAR(pp.Cw, 0.0, 1e-30);
+  /* no sectorial warping: the strip's own thickness warping, b^3 h^3 / 144 (Vlasov; the
+   * strip twists about its middle); J less 0.21 h^4 for its two free ends (Roark) */
+  CHECK_REL(pp.Cw, b * b * b * h * h * h / 144.0, 1e-12);
+  CHECK(pp.Cw_t_in);
+  CHECK_REL(pp.J_edge, b * h * h * h / 3.0 - 0.21 * pow(h, 4), 1e-12);
   CHECK_NEAR(pp.Am, 0.0, 0.0);
   check_invariance(&p);
 
@@ -219,6 +223,12 @@ static void test_channel(void) {
   CHECK_REL(pp.zs, -3.0 * b * b / (h + 6.0 * b), 1e-12); /* on the side away from the flanges */
   CHECK_REL(pp.Cw, t * b * b * b * h * h * (3.0 * b + 2.0 * h) / (12.0 * (6.0 * b + h)), 1e-12);
   CHECK_REL(pp.J, (2.0 * b + h) * t * t * t / 3.0, 1e-12);
+  /* the thickness warping, t^3/12 int q^2 ds with q along each wall from the shear centre's
+   * foot (web: -h/2..h/2; flanges: -zs..b - zs), reported but not in Cw (sectorial warping) */
+  const double e = -pp.zs;
+  CHECK_REL(pp.Cw_t, t * t * t / 12.0 * (h * h * h / 12.0 + 2.0 * (pow(b + e, 3) - pow(e, 3)) / 3.0), 1e-12);
+  CHECK(!pp.Cw_t_in);
+  CHECK_REL(pp.J_edge, (2.0 * b + h) * t * t * t / 3.0 - 0.21 * pow(t, 4), 1e-12);
   CHECK_NEAR(pp.Am, 0.0, 0.0);
   CHECK(pp.kappa_y > 0.0 && pp.kappa_y < 1.0);
   CHECK(pp.kappa_z > 0.0 && pp.kappa_z < 1.0);
@@ -256,15 +266,17 @@ static void test_v(void) {
   CHECK_REL(pp.I2, fmin(Iyy, Izz), 1e-12);
   CHECK_NEAR(pp.ys, 0.0, 1e-14);
   CHECK_NEAR(pp.zs, 0.0, 1e-14); /* the apex */
-  CHECK_NEAR(pp.Cw, 0.0, 1e-12 * t * pow(L, 5));
+  /* no sectorial warping; the thickness warping of two legs from the shear centre, 2 L^3 t^3 / 36 */
+  CHECK_REL(pp.Cw, 2.0 * pow(L * t, 3) / 36.0, 1e-12);
   CHECK_REL(pp.J, 2.0 * L * t * t * t / 3.0, 1e-12);
+  CHECK_REL(pp.J_edge, 2.0 * L * t * t * t / 3.0 - 2.0 * 0.105 * pow(t, 4), 1e-12);
   check_invariance(&p);
   /* A narrow V (0.5 rad): Iyy > Izz, the strong axis is y. */
   profile_v(&p, L, 0.5, t);
   const ProfileProps wide = props(&p);
   CHECK_NEAR(wide.alpha, 0.0, 1e-12);
   CHECK_NEAR(wide.zs, 0.0, 1e-14);
-  CHECK_NEAR(wide.Cw, 0.0, 1e-12 * t * pow(L, 5));
+  CHECK_REL(wide.Cw, 2.0 * pow(L * t, 3) / 36.0, 1e-12);
 }
 
 /* Unequal angle, legs a (along y) and b (along z) from the corner, uniform t. */
@@ -294,7 +306,7 @@ static void test_angle(void) {
   CHECK(pp.alpha > 0.0); /* material spread along (-a, b): the strong axis is about (b, a) */
   CHECK_NEAR(pp.ys, 0.0, 1e-14);
   CHECK_NEAR(pp.zs, 0.0, 1e-14);
-  CHECK_NEAR(pp.Cw, 0.0, 1e-12 * t * pow(a, 5));
+  CHECK_REL(pp.Cw, (a * a * a + b * b * b) * t * t * t / 36.0, 1e-12); /* the legs' thickness warping */
   CHECK_REL(pp.J, (a + b) * t * t * t / 3.0, 1e-12);
   check_invariance(&p);
 

@@ -103,6 +103,70 @@ static void test_offset_twist(void) {
   model_free(m);
 }
 
+/* Warping per end against Vlasov's closed forms (rigid warping shear, warping_shear: false):
+ * a uniform channel (web h = 60 mm, flanges b = 40 mm, t = 4 mm, L = 1000 mm), root clamped
+ * and restrained, 200 N m at the tip, lambda = sqrt(G J / (E Cw)),
+ *   tip free:        theta(x) = T/(G J) [x - (sinh(lambda L) - sinh(lambda (L - x))) / (lambda cosh(lambda L))]
+ *   tip restrained:  theta(L) = T/(G J) [L - 2 tanh(lambda L / 2) / lambda],
+ *                    theta(L/2) = theta(L) / 2 (symmetry),
+ * with J = (h + 2 b) t^3 / 3 and Cw = t b^3 h^2 (3 b + 2 h) / (12 (6 b + h)) (Timoshenko &
+ * Gere) by hand. The whole beam's stiffness, the twist at mid-span from the elements'
+ * equivalent GJ in series, and the time-domain run's tip twist, each within 0.5 %. */
+static void test_warping_per_end(void) {
+  const double h = 0.060, b = 0.040, t = 0.004, L = 1.0, T = 200.0, E = 210e9, G = E / 2.6;
+  const double J = (h + 2 * b) * t * t * t / 3, Cw = t * b * b * b * h * h * (3 * b + 2 * h) / (12 * (6 * b + h));
+  const double lam = sqrt(G * J / (E * Cw));
+  const double free_L = T / (G * J) * (L - tanh(lam * L) / lam);
+  const double free_half = T / (G * J) * (L / 2 - (sinh(lam * L) - sinh(lam * L / 2)) / (lam * cosh(lam * L)));
+  const double both_L = T / (G * J) * (L - 2 * tanh(lam * L / 2) / lam);
+  static const char *const ends[2] = {"model.torsion_beams.tb.warping={start: restrained, end: free}",
+                                      "model.torsion_beams.tb.warping=restrained"};
+  const double want_L[2] = {free_L, both_L}, want_half[2] = {free_half, both_L / 2};
+  for (int c = 0; c < 2; c++) {
+    const char *sets[] = {"model.profiles=[{name: c, shape: channel, web: 60, flange: 40, thickness: 4}]",
+                          "model.torsion_beams.tb.to=[0, -450, 0]",
+                          "model.torsion_beams.tb.regions=[{type: constant, length: 1000, elements: 10, stations: [c]}]",
+                          "model.torsion_beams.tb.warping_shear=false", ends[c]};
+    Model *m = compile(RIGS "torsion_beam_torsion.yaml", sets, 5);
+    CHECK(m != NULL);
+    if (!m) continue;
+    const ModelBeam *beam = &m->beam[0];
+    CHECK(beam->warping_end[0] == 1 && beam->warping_end[1] == (c == 1));
+    CHECK(m->body[beam->first_body + beam->elements].warping_free == (c == 0));
+    double half = 0.0; /* rad per N m over the first five elements */
+    for (int e = 0; e < 5; e++) half += 1.0 / m->elem[beam->first_elem + e].k[3];
+    const double tip = run_kpi(m, "twist_angle_deg") * M_PI / 180;
+    printf("channel, root restrained, tip %s: tip twist %.6f rad (Vlasov %.6f, %+.3f %%), beam %.6f rad, "
+           "mid-span %.6f rad (Vlasov %.6f, %+.3f %%); free warping T L / G J = %.6f rad\n",
+           c ? "restrained" : "free", tip, want_L[c], 100 * (tip / want_L[c] - 1), T / beam->torsion_Nm_rad,
+           T * half, want_half[c], 100 * (T * half / want_half[c] - 1), T * L / (G * J));
+    CHECK_REL(T / beam->torsion_Nm_rad, want_L[c], 0.005);
+    CHECK_REL(T * half, want_half[c], 0.005);
+    CHECK_REL(tip, want_L[c], 0.005);
+    model_free(m);
+  }
+  /* a clamp at mid-span welds the section there: its warping is restrained too (the tip free) */
+  const char *sets[] = {"model.profiles=[{name: c, shape: channel, web: 60, flange: 40, thickness: 4}]",
+                        "model.torsion_beams.tb.to=[0, -450, 0]",
+                        "model.torsion_beams.tb.regions=[{type: constant, length: 1000, elements: 10, stations: [c]}]",
+                        "model.torsion_beams.tb.warping_shear=false", ends[0],
+                        "model.supports=[{type: clamp, node: tb.start}, {type: clamp, node: tb.node5}]"};
+  Model *m = compile(RIGS "torsion_beam_torsion.yaml", sets, 6);
+  CHECK(m != NULL);
+  if (m) {
+    const ModelBeam *beam = &m->beam[0];
+    CHECK(beam->warping_welds == 1 && !m->body[beam->first_body + 5].warping_free);
+    /* the outer half is a root-restrained, tip-free cantilever of L/2 */
+    double outer = 0.0;
+    for (int e = 5; e < 10; e++) outer += 1.0 / m->elem[beam->first_elem + e].k[3];
+    const double want = T / (G * J) * (L / 2 - tanh(lam * L / 2) / lam);
+    printf("clamped at mid-span: the outer half twists %.6f rad (Vlasov %.6f, %+.3f %%)\n", T * outer, want,
+           100 * (T * outer / want - 1));
+    CHECK_REL(T * outer, want, 0.005);
+    model_free(m);
+  }
+}
+
 typedef struct {
   const char *yaml_profile; /* the profiles list */
   const char *regions;
@@ -347,6 +411,7 @@ static void test_modes_against_calculix(void) {
 int main(void) {
   test_template();
   test_offset_twist();
+  test_warping_per_end();
   test_bad_profiles();
   test_against_calculix();
   test_modes_against_calculix();

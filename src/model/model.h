@@ -113,6 +113,7 @@ typedef struct {
   int shear_centre_offset; /* thin-walled: honour the shear-centre offset (else at the centroid) */
   int warping_shear;     /* thin-walled: shear deformation of the warping torsion (else Vlasov) */
   int warping_taper;     /* thin-walled: the taper terms of the warping strain (torsion_beam.c) */
+  int free_edge_J;       /* thin-walled: J with the free-edge correction (ProfileProps J_edge) */
   double nu;
   double torsion_free_Nm_rad;   /* thin-walled: T / twist of the whole beam, St-Venant only */
   double torsion_Nm_rad;        /* the same with warping as modelled */

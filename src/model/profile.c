@@ -24,6 +24,19 @@
  *    with the closed-section warping function d omega = (h - psi/t) ds, psi = 2 Am / oint ds/t
  *    (Benscoter, J. Appl. Mech. 1954; Kollbrunner & Basler, "Torsion in Structures"), omega_n = omega
  *    minus its mean. For a b x h box this gives t b^2 h^2 (b - h)^2 / (24 (b + h)).
+ *  - The thickness (secondary) warping of open sections, omega = -n q(s), n across the wall
+ *    and q = (P - S) . t_wall the distance along the wall from the shear centre's foot, adds
+ *    Cw_t = sum over the walls of t^3/12 int q^2 ds to Cw (Vlasov; for legs meeting at the
+ *    shear centre, a V, an angle or a T, whose sectorial warping is zero, b^3 t^3 / 36 each).
+ *    It is added only to sections without sectorial warping (every wall through the shear
+ *    centre): for a wall far from the shear centre (a channel's flange) q^2 is mostly the
+ *    wall's out-of-plane bending as the rigid section turns about a distant point, which a real
+ *    section relieves by distorting; measured on the reference beam (tests/test_torsion_beam.c),
+ *    its centre profile's 1.29e7 mm^6 (35 % of its Cw) would stiffen the beam's torsion by
+ *    3.0 %, away from the CalculiX shells, which it already is stiffer than by 3.8 %.
+ *  - J with the free-edge correction (J_edge, used by a torsion beam with free_edge_correction:
+ *    true): each free edge of an open wall takes 0.105 t^4 off L t^3 / 3, half of the
+ *    0.21 t^4 = 0.63 t/b x b t^3/3 of a thin rectangle's two ends (Roark, Table 10.7 case 4).
  *  - Shear factors by the energy method: kappa = A_s / A with A_s = V^2 / int q^2/t ds
  *    (Timoshenko & Gere / Cowper's thin-walled limit: rectangle 5/6, thin tube 1/2).
  * A straight (all segments collinear) section has a singular midline inertia: the shear flow
@@ -370,6 +383,24 @@ static double warping_constant(const Profile *p, double ys, double zs, double ps
   return Cw;
 }
 
+/* Open sections: the thickness warping about the pole (ys, zs), sum t^3/12 int q^2 ds with q
+ * the wall-tangent coordinate from the pole's foot (linear along the wall: exact). */
+static double thickness_warping(const Profile *p, double ys, double zs) {
+  double Cw = 0.0;
+  for (int k = 0; k < seg_count(p); k++) {
+    const Seg s = seg_at(p, k);
+    const double q0 = (s.y0 - ys) * s.cy + (s.z0 - zs) * s.cz, q1 = q0 + s.L;
+    Cw += s.t * s.t * s.t / 12.0 * lin_lin(s.L, q0, q1, q0, q1);
+  }
+  return Cw;
+}
+
+/* Open sections: J less 0.105 t^4 at each of the two free edges (see the top). */
+static double free_edge_J(const Profile *p, double J) {
+  const double t0 = p->t[0], t1 = p->t[p->n - 2];
+  return J - 0.105 * (t0 * t0 * t0 * t0 + t1 * t1 * t1 * t1);
+}
+
 /* Open sections: Cw^2 / int S_w^2 / t ds, with S_w the running integral of omega_n t from the
  * first free edge (it returns to zero at the other). On a segment S_w is quadratic in the
  * local coordinate, so 3-point Gauss integrates S_w^2 exactly. */
@@ -405,10 +436,20 @@ int profile_props(const Profile *p, ProfileProps *out, char *msg, size_t len) {
   if (p->closed) {
     shear_centre_closed(p, &mid, &out->ys, &out->zs);
     out->Cw = warping_constant(p, out->ys, out->zs, 2.0 * Am_signed / oint_ds_over_t(p));
+    out->J_edge = out->J;
   } else {
     shear_centre_open(p, &mid, &out->ys, &out->zs);
     out->Cw = warping_constant(p, out->ys, out->zs, 0.0);
+    /* the shear of the sectorial warping only: the thickness warping's is across the wall */
     out->Kw = warping_shear_constant(p, out->ys, out->zs, out->Cw);
+    out->Cw_t = thickness_warping(p, out->ys, out->zs);
+    out->Cw_t_in = out->Cw <= 1e-9 * out->Cw_t;
+    if (out->Cw_t_in) { /* no sectorial warping (see the top); the thickness warping's shear is
+                         * across the wall, not modelled: Kw 0 (rigid, Vlasov) */
+      out->Cw += out->Cw_t;
+      out->Kw = 0.0;
+    }
+    out->J_edge = free_edge_J(p, out->J);
   }
   out->kappa_y = 1.0 / (out->A * shear_flow(p, &mid, 1.0, 0.0).energy);
   out->kappa_z = 1.0 / (out->A * shear_flow(p, &mid, 0.0, 1.0).energy);
@@ -516,8 +557,12 @@ void profile_print(FILE *f, const char *name, const Profile *p, const ProfilePro
   fprintf(f, "  I1, I2  = %.6g, %.6g mm^4 (principal; I1 about the axis at alpha = %.6g deg from y)\n",
           pp->I1 * mm4, pp->I2 * mm4, pp->alpha * 180.0 / M_PI);
   fprintf(f, "  J       = %.6g mm^4 (St-Venant)\n", pp->J * mm4);
+  if (!p->closed) fprintf(f, "  J_edge  = %.6g mm^4 (St-Venant with the free-edge correction, 0.105 t^4 per free edge)\n", pp->J_edge * mm4);
   fprintf(f, "  ys, zs  = %.6g, %.6g mm (shear centre)\n", clean(pp->ys, L) * mm, clean(pp->zs, L) * mm);
   fprintf(f, "  Cw      = %.6g mm^6 (warping, about the shear centre)\n", clean(pp->Cw, I * L * L) * mm6);
+  if (!p->closed)
+    fprintf(f, "  Cw_t    = %.6g mm^6 (the thickness warping, sum t^3/12 int q^2 ds; %s)\n", pp->Cw_t * mm6,
+            pp->Cw_t_in ? "in Cw: no sectorial warping" : "not in Cw: the section has sectorial warping");
   if (!p->closed) fprintf(f, "  Kw      = %.6g mm^4 (warping shear)\n", pp->Kw * mm4);
   fprintf(f, "  kappa_y = %.6g (shear factor, shear along y)\n", pp->kappa_y);
   fprintf(f, "  kappa_z = %.6g (shear factor, shear along z)\n", pp->kappa_z);

@@ -51,7 +51,14 @@ typedef struct {
                              Open: omega = sectorial coordinate about the shear centre; closed:
                              the closed-section warping function, d omega = (h - psi/t) ds with
                              psi = 2 Am / oint ds/t (Bredt flow per unit twist); both
-                             normalized to int omega_n t ds = 0. */
+                             normalized to int omega_n t ds = 0. Open: plus Cw_t where
+                             the sectorial part is zero (Cw_t_in). */
+  double Cw_t;            /* m^6, open: the thickness warping in Cw, sum t^3/12 int q^2 ds, q
+                             the distance along the wall from the shear centre's foot (b^3 t^3/36
+                             per leg of a V, angle or T, whose sectorial Cw is zero); closed 0 */
+  int Cw_t_in;            /* 1: Cw_t is in Cw (the sectorial Cw is zero; profile.c says why only then) */
+  double J_edge;          /* m^4, open: J less 0.105 t^4 per free edge (Roark's end correction of
+                             a thin rectangle, 0.21 t^4 for its two ends); closed: J */
   double kappa_y, kappa_z;/* shear correction factors (shear area / A) for a shear force along y
                              and along z, energy method: A_s = V^2 / int q^2/t ds with the
                              thin-walled shear flow (closed: plus q0 from zero twist). For a
@@ -62,7 +69,8 @@ typedef struct {
   double Kw;              /* m^4, open sections: the warping shear constant Cw^2 / int S_w^2/t ds,
                              S_w(s) = int_0^s omega_n t ds the sectorial first moment: the shear
                              stiffness G Kw of the secondary (warping) shear flow, by the energy
-                             method like a shear area. 0 for closed sections (not modelled). */
+                             method like a shear area. 0 for closed sections (not modelled) and
+                             for open ones without sectorial warping (Cw_t_in). */
 } ProfileProps;
 
 /* Validates, in this order: n in range (2..PROFILE_MAX_POINTS, closed >= 3), finite coordinates,

@@ -141,10 +141,13 @@ static double warping_shear_stiffness(const ModelBeam *b, const ProfileProps *pp
   return pp->Kw > 0.0 && b->warping_shear ? b->G * pp->Kw : 1e6 * b->G * pp->J;
 }
 
+/* The section at s; with free_edge_correction its J is the corrected one (J_edge). */
 static int props_at(const ModelBeam *b, double s, ProfileProps *pp, char *msg, size_t len) {
   Profile p;
   model_profile_at(b, s, &p);
-  return profile_props(&p, pp, msg, len);
+  if (profile_props(&p, pp, msg, len)) return -1;
+  if (b->free_edge_J) pp->J = pp->J_edge;
+  return 0;
 }
 
 /* The taper terms of the section at s (open sections; see the top of the file). Along the
@@ -249,7 +252,7 @@ static int warping_at(const ModelBeam *b, double s, Warping *w, char *msg, size_
   ProfileProps pp;
   memset(w, 0, sizeof *w);
   model_profile_at(b, s, &p);
-  if (profile_props(&p, &pp, msg, len)) return -1;
+  if (props_at(b, s, &pp, msg, len)) return -1;
   w->gj = b->G * pp.J;
   w->ecw = b->E * pp.Cw;
   w->gkw = warping_shear_stiffness(b, &pp);
@@ -578,9 +581,11 @@ static int compile_warping(Compiler *c, const SpecNode *item, ModelBeam *b) {
 
 int compile_torsion_beam(Compiler *c, const SpecNode *item, const double *ends, ModelBeam *b) {
   static const char *const keys[] = {"name", "from", "to", "z_axis", "material", "theory", "damping",
-                                     "warping", "warping_shear", "warping_taper", "shear_centre_offset", "regions", NULL};
+                                     "warping", "warping_shear", "warping_taper", "shear_centre_offset",
+                                     "free_edge_correction", "regions", NULL};
   static const char *const placed_keys[] = {"z_axis", "material", "theory", "damping", "warping",
-                                            "warping_shear", "warping_taper", "shear_centre_offset", "regions", NULL};
+                                            "warping_shear", "warping_taper", "shear_centre_offset",
+                                            "free_edge_correction", "regions", NULL};
   if (spec_check_keys(c->spec, item, "torsion beam", ends ? placed_keys : keys, c->err)) return -1;
   double beta;
   b->shear_centre_offset = 1;
@@ -590,6 +595,7 @@ int compile_torsion_beam(Compiler *c, const SpecNode *item, const double *ends, 
       spec_bool(c->spec, item, "warping_shear", 0, &b->warping_shear, c->err) < 0 ||
       spec_bool(c->spec, item, "warping_taper", 0, &b->warping_taper, c->err) < 0 ||
       spec_bool(c->spec, item, "shear_centre_offset", 0, &b->shear_centre_offset, c->err) < 0 ||
+      spec_bool(c->spec, item, "free_edge_correction", 0, &b->free_edge_J, c->err) < 0 ||
       compile_regions(c, item, b))
     return -1;
   b->thin_walled = 1;

@@ -7,7 +7,9 @@
  * which makes ccx tie each expanded shell node rigidly); the s = L row is made rigid by a
  * spider of stiff, massless B32 beams from one hub node to every node of that row, and the
  * load goes on the hub as *CLOAD. DESIGN.md ("CalculiX facts") says why not *RIGID BODY or
- * *COUPLING. The .dat is read back: displacements of node sets, eigenfrequencies.
+ * *COUPLING. A free end (job->free_end: free to warp, as a cantilever's tip is) has no spider:
+ * its load is written as consistent nodal forces on the end row (end_loads). The .dat is read
+ * back: displacements of node sets, eigenfrequencies.
  *
  * Everything is printed with %.10g from values computed in a fixed order, so one job always
  * gives the same deck bytes. */
@@ -15,6 +17,7 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <lapacke.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -454,6 +457,113 @@ static void write_step(FILE *f, const CcxBeamJob *job, int hub) {
   fprintf(f, "*END STEP\n");
 }
 
+/* The end row's nodes, positions and consistent edge weights t ds (Simpson: 1/6, 4/6, 1/6 of
+ * each S8R edge's t l) into info. */
+static int end_row(const Mesh *m, CcxMeshInfo *info, char *err, size_t errlen) {
+  const int r = m->nr - 1, n = m->nc;
+  if (n > CCX_MAX_END_NODES) {
+    snprintf(err, errlen, "ccx: %d nodes on the free end (at most %d): use a coarser mesh", n, CCX_MAX_END_NODES);
+    return -1;
+  }
+  const CcxStation *last = &m->job->station[m->job->nstation - 1];
+  info->nend = n;
+  for (int c = 0; c < n; c++) {
+    info->end_node[c] = node_at(m, r, c);
+    point_at(m, r, c, info->end_xyz[c]);
+    info->end_w[c] = 0.0;
+  }
+  for (int b = 0; b < m->np; b++) {
+    const int c0 = 2 * b, c2 = (2 * b + 2) % (m->closed ? m->nc : m->nc + 1);
+    double d[3];
+    for (int k = 0; k < 3; k++) d[k] = info->end_xyz[c2][k] - info->end_xyz[c0][k];
+    const double tl = last->t[m->col_seg[2 * b + 1]] * norm3(d);
+    info->end_w[c0] += tl / 6.0;
+    info->end_w[2 * b + 1] += 4.0 * tl / 6.0;
+    info->end_w[c2] += tl / 6.0;
+  }
+  return 0;
+}
+
+/* The hub's force and moment as consistent nodal forces on the free end row (see ccx.h). */
+static int end_loads(FILE *f, const CcxBeamJob *job, const CcxMeshInfo *info, char *err, size_t errlen) {
+  const int n = info->nend;
+  double A = 0.0, C[3] = {0, 0, 0};
+  for (int i = 0; i < n; i++) {
+    A += info->end_w[i];
+    for (int k = 0; k < 3; k++) C[k] += info->end_w[i] * info->end_xyz[i][k];
+  }
+  for (int k = 0; k < 3; k++) C[k] /= A;
+  double Syy = 0, Szz = 0, Syz = 0;
+  for (int i = 0; i < n; i++) {
+    double r[3];
+    for (int k = 0; k < 3; k++) r[k] = info->end_xyz[i][k] - C[k];
+    const double y = dot3(r, job->ey), z = dot3(r, job->ez), w = info->end_w[i];
+    Syy += w * y * y, Szz += w * z * z, Syz += w * y * z;
+  }
+  /* the moment about C: M + (hub - C) x F */
+  double d[3], MC[3];
+  for (int k = 0; k < 3; k++) d[k] = job->hub[k] - C[k];
+  MC[0] = job->moment[0] + d[1] * job->force[2] - d[2] * job->force[1];
+  MC[1] = job->moment[1] + d[2] * job->force[0] - d[0] * job->force[2];
+  MC[2] = job->moment[2] + d[0] * job->force[1] - d[1] * job->force[0];
+  /* axial stress a + b y + c z: its moment about C is (b Syz + c Szz) ey - (b Syy + c Syz) ez */
+  const double my = dot3(MC, job->ey), mz = -dot3(MC, job->ez), det = Syy * Szz - Syz * Syz;
+  if (!(det > 0.0)) {
+    snprintf(err, errlen, "ccx: the free end's section has no bending stiffness one way: cannot place a moment on it");
+    return -1;
+  }
+  const double a = dot3(job->force, job->ex) / A;
+  const double b = (mz * Szz - my * Syz) / det, c = (my * Syy - mz * Syz) / det;
+  const double fx = dot3(job->force, job->ex);
+  double Fp[3];
+  for (int k = 0; k < 3; k++) Fp[k] = job->force[k] - fx * job->ex[k];
+  const double kt = dot3(MC, job->ex) / (Syy + Szz);
+  fprintf(f, "** the load on the free end: consistent nodal forces of Navier's axial stress, a uniform shear\n"
+             "** and a rigid rotation's field about the centroid (%.10g, %.10g, %.10g)\n",
+          nz(C[0]), nz(C[1]), nz(C[2]));
+  for (int i = 0; i < n; i++) {
+    double r[3], t[3];
+    for (int k = 0; k < 3; k++) r[k] = info->end_xyz[i][k] - C[k];
+    const double y = dot3(r, job->ey), z = dot3(r, job->ez), sx = a + b * y + c * z;
+    const double rot[3] = {job->ex[1] * r[2] - job->ex[2] * r[1], job->ex[2] * r[0] - job->ex[0] * r[2],
+                           job->ex[0] * r[1] - job->ex[1] * r[0]};
+    for (int k = 0; k < 3; k++) t[k] = info->end_w[i] * (sx * job->ex[k] + Fp[k] / A + kt * rot[k]);
+    for (int k = 0; k < 3; k++)
+      if (t[k] != 0.0) fprintf(f, "%d, %d, %.10g\n", info->end_node[i], k + 1, t[k]);
+  }
+  return 0;
+}
+
+/* The deck of a beam whose s = L end is free (job->free_end): no hub, no spider. */
+static int write_free_end_beam(FILE *f, const CcxBeamJob *job, const Mesh *m, CcxMeshInfo *info, char *err,
+                               size_t errlen) {
+  info->free_end = 1;
+  info->hub_node = 0;
+  memcpy(info->hub_xyz, job->hub, sizeof info->hub_xyz);
+  if (end_row(m, info, err, errlen)) return -1;
+  fprintf(f, "*HEADING\nctbarig torsion beam, S8R shell cross-check\n");
+  fprintf(f, "** %d axial x %d profile S8R elements, the s = L end free (free to warp: no spider)\n", m->na, m->np);
+  write_nodes(f, m);
+  write_shells(f, m);
+  info->nodes = m->nshell;
+  info->elements = m->na * m->np;
+  write_row_set(f, m, "NCLAMP", 0);
+  write_row_set(f, m, "NEND", m->nr - 1);
+  fprintf(f, "*NSET, NSET=NOUT\nNSHELL\n*NSET, NSET=NPROBE\nNEND\n");
+  write_materials(f, job);
+  if (write_shell_sections(f, m, err, errlen)) return -1;
+  fprintf(f, "*BOUNDARY\nNCLAMP, 1, 6\n*STEP\n");
+  if (job->nmodes > 0) {
+    fprintf(f, "*FREQUENCY\n%d\n*NODE PRINT, NSET=NPROBE\nU\n", job->nmodes);
+  } else {
+    fprintf(f, "*STATIC\n*CLOAD\n");
+    if (end_loads(f, job, info, err, errlen)) return -1;
+    fprintf(f, "*NODE PRINT, NSET=NOUT\nU\n");
+  }
+  fprintf(f, "*END STEP\n");
+  return 0;
+}
+
 int ccx_write_beam(FILE *f, const CcxBeamJob *job, CcxMeshInfo *info, char *err, size_t errlen) {
   Mesh m;
   CcxMeshInfo local;
@@ -463,6 +573,18 @@ int ccx_write_beam(FILE *f, const CcxBeamJob *job, CcxMeshInfo *info, char *err,
   if (mesh_build(&m, job, err, errlen)) {
     mesh_free(&m);
     return -1;
+  }
+  info->axial_divisions = m.na;
+  info->profile_divisions = m.np;
+  pick_probes(&m, info);
+  if (job->free_end) {
+    int rc = write_free_end_beam(f, job, &m, info, err, errlen);
+    mesh_free(&m);
+    if (!rc && ferror(f)) {
+      snprintf(err, errlen, "ccx: write failed");
+      rc = -1;
+    }
+    return rc;
   }
   const int skip = hub_column(&m, m.nr - 1, job->hub), hub = skip >= 0 ? node_at(&m, m.nr - 1, skip) : m.nshell + 1;
   info->hub_node = hub;
@@ -909,8 +1031,41 @@ int ccx_read_beam_result(const char *dat_path, const CcxBeamJob *job, const CcxM
   return ccx_read_beam_block(dat_path, -1, job, info, hub_u, twist, err, errlen);
 }
 
+/* The free end's rigid-body fit (see ccx.h): normal equations of u_i = u + w x (x_i - hub),
+ * weights end_w, solved by LAPACK. */
+static int free_end_motion(const char *dat_path, int which, const CcxBeamJob *job, const CcxMeshInfo *info,
+                           double hub_u[3], double *twist, char *err, size_t errlen) {
+  double (*u)[3] = malloc((size_t)info->nend * sizeof *u);
+  if (!u) {
+    snprintf(err, errlen, "ccx: out of memory");
+    return -1;
+  }
+  int rc = ccx_read_displacement_block(dat_path, which, info->nend, info->end_node, u, err, errlen);
+  double N[36] = {0}, rhs[6] = {0};
+  for (int i = 0; rc == 0 && i < info->nend; i++) {
+    double r[3];
+    for (int k = 0; k < 3; k++) r[k] = info->end_xyz[i][k] - info->hub_xyz[k];
+    /* u_i = B q, q = (u, w): B = [I, -[r]x] */
+    const double B[3][6] = {{1, 0, 0, 0, r[2], -r[1]}, {0, 1, 0, -r[2], 0, r[0]}, {0, 0, 1, r[1], -r[0], 0}};
+    for (int a = 0; a < 6; a++) {
+      for (int k = 0; k < 3; k++) rhs[a] += info->end_w[i] * B[k][a] * u[i][k];
+      for (int b = 0; b < 6; b++)
+        for (int k = 0; k < 3; k++) N[a * 6 + b] += info->end_w[i] * B[k][a] * B[k][b];
+    }
+  }
+  free(u);
+  if (rc == 0 && LAPACKE_dposv(LAPACK_ROW_MAJOR, 'U', 6, 1, N, 6, rhs, 1) != 0) {
+    snprintf(err, errlen, "ccx: the free end's nodes do not span a section (rigid-body fit singular)");
+    rc = -1;
+  }
+  if (rc == 0 && hub_u) memcpy(hub_u, rhs, 3 * sizeof *rhs);
+  if (rc == 0 && twist) *twist = dot3(rhs + 3, job->ex);
+  return rc;
+}
+
 int ccx_read_beam_block(const char *dat_path, int which, const CcxBeamJob *job, const CcxMeshInfo *info,
                         double hub_u[3], double *twist, char *err, size_t errlen) {
+  if (info->free_end) return free_end_motion(dat_path, which, job, info, hub_u, twist, err, errlen);
   const int nodes[3] = {info->hub_node, info->probe_nodes[0], info->probe_nodes[1]};
   double u[3][3];
   if (ccx_read_displacement_block(dat_path, which, 3, nodes, u, err, errlen)) return -1;

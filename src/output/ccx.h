@@ -40,6 +40,10 @@ typedef struct {
                                     (e.g. a V's apex) the hub IS that node (no spoke to it) */
   double force[3], moment[3];    /* N, N m at the hub, world (static analysis) */
   int nmodes;                    /* 0: one static step; > 0: *FREQUENCY with this many modes, no load */
+  int free_end;                  /* ccx_write_beam: 1 leaves the s = L end free (free to warp): no
+                                    spider, no hub node; the load at the hub goes on the end row as
+                                    consistent nodal forces (see ccx_write_beam), and the end's
+                                    motion is the section's rigid-body fit (ccx_read_beam_block) */
   int bare_ends;                 /* ccx_write_shell_beam only: 1 writes neither hubs nor spiders and
                                     lists the end rows' nodes in CcxShellParts.end_node, for the
                                     caller to tie (the NLGEOM whole-axle deck, ccx_ctba.c) */
@@ -51,6 +55,7 @@ typedef struct {
                                     the solve starts to lose digits */
 } CcxBeamJob;
 
+#define CCX_MAX_END_NODES 1024
 typedef struct {
   int nodes, elements;           /* counts of the written mesh (shell + hub + spokes) */
   int hub_node;                  /* node id of the hub */
@@ -58,6 +63,14 @@ typedef struct {
   double probe_xyz[2][3];        /* their undeformed world positions, m */
   int axial_divisions;           /* S8R elements along the beam */
   int profile_divisions;         /* S8R elements around the profile */
+  int free_end;                  /* the job's free_end: no hub node (hub_node 0); the end row's nodes,
+                                    their undeformed world positions and edge weights (m^2, the
+                                    consistent weights t ds) follow, for the section fit */
+  int nend;
+  int end_node[CCX_MAX_END_NODES];
+  double end_xyz[CCX_MAX_END_NODES][3];
+  double end_w[CCX_MAX_END_NODES];
+  double hub_xyz[3];             /* the hub point (job->hub) */
 } CcxMeshInfo;
 
 /* Writes the deck: S8R shells on the profile midlines (structured mesh: axial divisions x
@@ -67,6 +80,15 @@ typedef struct {
  * beams from the hub node to every node of that end section, the load as *CLOAD on the hub
  * (dofs 1-3 forces, 4-6 moments, world axes) and *NODE PRINT U for the node set NOUT (the hub
  * and every shell node); for nmodes > 0 a *FREQUENCY step instead (eigenvalues go to the .dat).
+ * With job->free_end the s = L end is left free (a free end is free to warp): no spider and
+ * no hub; the hub's force F and moment M are moved to the end section's centroid C (of the
+ * edge weights t ds) and written as *CLOAD on every node of the end row, f_i = w_i sigma_i
+ * with the consistent (Simpson) weights w_i of the S8R edges and the traction
+ *   sigma = ex (a + b y + c z) + F_perp / A + k ex x (x - C)
+ * (Navier's axial stress of F . ex and the bending moments, which has no bimoment; the
+ * transverse force as a uniform shear; the torque about the axis through C as a rigid
+ * rotation's field), whose resultant is exactly F and M; the node sets NOUT and NPROBE are
+ * then the shell nodes and the end row.
  * The same job always gives the same bytes. info may be NULL. 0, or -1 with a message. */
 int ccx_write_beam(FILE *f, const CcxBeamJob *job, CcxMeshInfo *info, char *err, size_t errlen);
 
@@ -85,7 +107,6 @@ int ccx_write_beam_file(const char *dir, const char *job, const CcxBeamJob *bj, 
  * s = 0 end), hub[1] at job->hub (s = L); then the materials SHEET and SPOKE and the shell
  * sections. No boundary conditions, no step, no load (job->force, moment and nmodes are not
  * used). Shell elements are the set ESHELL. Neither hub may lie on a shell node. */
-#define CCX_MAX_END_NODES 1024
 typedef struct {
   int hub[2];                    /* node ids of the hubs at s = 0 and s = L (0 with bare_ends) */
   int nend;                      /* bare_ends: nodes per end row, and their ids at s = 0 and s = L */
@@ -132,7 +153,9 @@ int ccx_read_beam_result(const char *dat_path, const CcxBeamJob *job, const CcxM
                          double hub_u[3], double *twist, char *err, size_t errlen);
 
 /* The same from displacement block `which` (0-based, -1 the last): with *FREQUENCY, the shape
- * of mode which + 1 at the free end. */
+ * of mode which + 1 at the free end. With info->free_end (no hub node) the end's motion is the
+ * weighted least-squares rigid-body fit of the end row's displacements, u_i = u_hub + w x
+ * (x_i - hub) (the warping, orthogonal to 1, y, z, drops out): hub_u = u_hub, twist = w . ex. */
 int ccx_read_beam_block(const char *dat_path, int which, const CcxBeamJob *job, const CcxMeshInfo *info,
                         double hub_u[3], double *twist, char *err, size_t errlen);
 

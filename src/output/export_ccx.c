@@ -75,6 +75,13 @@ int export_ccx_job(const Model *m, int nmodes, double mesh_size, CcxExport *x, c
   CcxBeamJob *j = &x->job;
   if (export_ccx_beam_shell(b, mesh_size, x->station, j, err, errlen)) return -1;
   pose_apply(j->hub, &m->body[end].pose0, m->body[end].anchor); /* on the axis */
+  /* the deck clamps the start (all dofs: warping restrained) and leaves a warping-free end free */
+  if (m->body[start].warping_free) {
+    snprintf(err, errlen, "export-ccx: the deck clamps %s.start, which restrains its warping, but the model leaves it "
+             "free to warp (warping: {start: free})", b->name);
+    return -1;
+  }
+  j->free_end = m->body[end].warping_free;
   j->nmodes = nmodes;
   if (nmodes > 0) return 0;
   if (m->test.type != TEST_STATIC_LOAD || m->nload == 0) {
