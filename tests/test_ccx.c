@@ -283,6 +283,109 @@ static void test_vee(void) {
   CHECK_REL(tw, th_free, 0.05);
 }
 
+/* A free end (job.free_end): no spider, the load as consistent nodal forces on the end row.
+ * Their resultant, summed here from the deck's *CLOAD lines and the end row's positions, is
+ * exactly the hub's force and moment (a channel, the hub off the section, every component). */
+static void test_free_end_loads(void) {
+  const double L = 0.5, h = 0.08, b = 0.04, t = 0.004;
+  CcxStation st[2];
+  const double y[4] = {b, 0.0, 0.0, b}, z[4] = {h / 2, h / 2, -h / 2, -h / 2};
+  for (int k = 0; k < 2; k++) open_station(&st[k], k * L, 4, y, z, t);
+  CcxBeamJob job = base_job(st, 2, L, 0.01);
+  job.free_end = 1;
+  job.hub[1] = -0.013, job.hub[2] = 0.021;
+  const double F[3] = {120.0, -250.0, 310.0}, M[3] = {17.0, -9.0, 4.0};
+  memcpy(job.force, F, sizeof F);
+  memcpy(job.moment, M, sizeof M);
+  static CcxMeshInfo info;
+  char *buf = NULL, err[256];
+  size_t len;
+  FILE *f = open_memstream(&buf, &len);
+  CHECK(f && ccx_write_beam(f, &job, &info, err, sizeof err) == 0);
+  if (f) fclose(f);
+  CHECK(info.free_end && info.hub_node == 0 && info.nend == 2 * info.profile_divisions + 1);
+  CHECK(buf && !strstr(buf, "B32") && strstr(buf, "no spider"));
+  double sf[3] = {0, 0, 0}, sm[3] = {0, 0, 0};
+  int lines = 0;
+  const char *p = buf ? strstr(buf, "*CLOAD\n") : NULL;
+  while (p && (p = strchr(p, '\n')) && p[1] == '*' && p[2] == '*') p++; /* the comment lines */
+  for (; p && p[1] != '*'; p = strchr(p, '\n'), lines++) {
+    int node, dof;
+    double v;
+    if (sscanf(p + 1, "%d, %d, %lf", &node, &dof, &v) != 3) break;
+    int i = 0;
+    while (i < info.nend && info.end_node[i] != node) i++;
+    CHECK(i < info.nend && dof >= 1 && dof <= 3);
+    if (i == info.nend) break;
+    double fv[3] = {0, 0, 0}, r[3];
+    fv[dof - 1] = v;
+    for (int k = 0; k < 3; k++) r[k] = info.end_xyz[i][k] - job.hub[k], sf[k] += fv[k];
+    sm[0] += r[1] * fv[2] - r[2] * fv[1];
+    sm[1] += r[2] * fv[0] - r[0] * fv[2];
+    sm[2] += r[0] * fv[1] - r[1] * fv[0];
+    p++;
+  }
+  printf("  free end: %d nodal loads, resultant (%.6g, %.6g, %.6g) N, (%.6g, %.6g, %.6g) N m\n", lines, sf[0], sf[1],
+         sf[2], sm[0], sm[1], sm[2]);
+  CHECK(lines > 3 * info.nend / 2);
+  for (int k = 0; k < 3; k++) {
+    CHECK_NEAR(sf[k], F[k], 1e-9 * 400.0);
+    CHECK_NEAR(sm[k], M[k], 1e-9 * 400.0);
+  }
+  free(buf);
+}
+
+/* Torsion of open sections with the tip free to warp (no spider; the torque as nodal forces):
+ *  - a channel (h 80, b 40, t 4 mm, 1 m) against Vlasov's root-restrained, tip-free
+ *    T/(G J) (L - tanh(lambda L) / lambda) (it lies between the both-restrained spider deck
+ *    of test_channel and free warping);
+ *  - a V (two 50 mm legs at 90 deg, 4 mm, 0.5 m), whose only warping is the thickness warping
+ *    Cw = 2 b^3 t^3 / 36: against the same closed form with J = sum b t^3 / 3 and with J less
+ *    0.105 t^4 per free edge (profile.h J_edge): the shells lie nearer the corrected J, which
+ *    is why a torsion beam can take it (free_edge_correction). */
+static void test_free_end_torsion(void) {
+  {
+    const double L = 1.0, h = 0.08, b = 0.04, t = 0.004, T = 20.0;
+    CcxStation st[2];
+    const double y[4] = {b, 0.0, 0.0, b}, z[4] = {h / 2, h / 2, -h / 2, -h / 2};
+    for (int k = 0; k < 2; k++) open_station(&st[k], k * L, 4, y, z, t);
+    CcxBeamJob job = base_job(st, 2, L, 0.02);
+    job.free_end = 1;
+    job.hub[1] = -3.0 * b * b / (h + 6.0 * b);
+    job.moment[0] = T;
+    double u[3], tw;
+    if (run_static("channel_free", &job, u, &tw)) return;
+    const double J = (h + 2.0 * b) * t * t * t / 3.0;
+    const double Gamma = t * b * b * b * h * h * (3.0 * b + 2.0 * h) / (12.0 * (6.0 * b + h));
+    const double lam = sqrt(G_MOD * J / (E * Gamma));
+    const double th = T / (G_MOD * J) * (L - tanh(lam * L) / lam);
+    printf("  channel, tip free: twist %.6e rad, Vlasov root-restrained tip-free %.6e (%+.3f %%), free warping %.6e\n",
+           tw, th, 100.0 * (tw / th - 1.0), T * L / (G_MOD * J));
+    CHECK_REL(tw, th, 0.05); /* the spider deck against both-restrained Vlasov: +3.1 % (test_channel) */
+    CHECK(tw > 0.03284 && tw < T * L / (G_MOD * J)); /* between both restrained and free warping */
+  }
+  {
+    const double L = 0.5, leg = 0.05, t = 0.004, T = 20.0, q = leg * sqrt(0.5);
+    CcxStation st[2];
+    const double y[3] = {-q, 0.0, q}, z[3] = {q, 0.0, q};
+    for (int k = 0; k < 2; k++) open_station(&st[k], k * L, 3, y, z, t);
+    CcxBeamJob job = base_job(st, 2, L, 0.01);
+    job.free_end = 1;
+    job.moment[0] = T;
+    double u[3], tw;
+    if (run_static("vee_free", &job, u, &tw)) return;
+    const double Cw = 2.0 * pow(leg * t, 3) / 36.0, J = 2.0 * leg * t * t * t / 3.0, Je = J - 2.0 * 0.105 * pow(t, 4);
+    const double lam = sqrt(G_MOD * J / (E * Cw)), lame = sqrt(G_MOD * Je / (E * Cw));
+    const double th = T / (G_MOD * J) * (L - tanh(lam * L) / lam), the = T / (G_MOD * Je) * (L - tanh(lame * L) / lame);
+    printf("  vee, tip free: twist %.6e rad; Vlasov with the thickness warping %.6e (%+.3f %%), with J_edge %.6e "
+           "(%+.3f %%); St Venant %.6e (%+.3f %%)\n",
+           tw, th, 100.0 * (th / tw - 1.0), the, 100.0 * (the / tw - 1.0), T * L / (G_MOD * J),
+           100.0 * (T * L / (G_MOD * J) / tw - 1.0));
+    CHECK(fabs(the / tw - 1.0) < fabs(th / tw - 1.0));
+    CHECK_REL(the, tw, 0.035);
+  }
+}
+
 /* ---------------------------------------------------------------- writer, rejection, readers */
 
 static char *write_mem(const CcxBeamJob *job, size_t *len, char *err, size_t errlen, int *rc) {
@@ -472,6 +575,8 @@ int main(void) {
   test_hub_offset();
   test_channel();
   test_vee();
+  test_free_end_loads();
+  test_free_end_torsion();
   clock_gettime(CLOCK_MONOTONIC, &t1);
   printf("  ccx runs took %.1f s\n", (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec));
   if (!getenv("CTBARIG_KEEP_CCX")) remove_tmpdir();

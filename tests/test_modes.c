@@ -3,11 +3,93 @@
  *   bending  f = lambda^2 / (2 pi) sqrt(EI / (rho A L^4)), lambda = 1.8751, 4.6941, 7.8548
  *   torsion  f = 1 / (4 L) sqrt(G J / (rho Ip))  (J: Roark's series for the rectangle). */
 #include <stdio.h>
+#include <string.h>
 
 #include "check.h"
 #include "model/model.h"
 #include "scenario/scenario.h"
 #include "spec/spec.h"
+
+/* The modes of a rig (its own `set:` and then `set`) with its log in buf: the KPI
+ * refinement_change_pct (NAN if absent), 1 when ok. */
+static int modes_logged(const char *rig, const char *set, char *buf, size_t len, double *change) {
+  SpecError err;
+  Spec *spec = spec_load(rig, &err);
+  if (!spec || spec_apply_sets(spec, "set", &err) || (set && spec_set(spec, set, &err))) {
+    fprintf(stderr, "%s\n", err.msg);
+    spec_free(spec);
+    return 0;
+  }
+  Model *m = model_compile(spec, &err);
+  spec_free(spec);
+  if (!m) {
+    fprintf(stderr, "%s\n", err.msg);
+    return 0;
+  }
+  FILE *log = fmemopen(buf, len, "w");
+  ScenarioHooks hooks = {0};
+  hooks.log = log;
+  Channels ch;
+  channels_init(&ch);
+  KpiSet kpi = {0};
+  ScenarioResult res;
+  char e[256];
+  const int ok = log && scenario_modes(m, NULL, &hooks, &ch, &kpi, &res, e, sizeof e) == 0;
+  if (log) fclose(log);
+  const Kpi *k = kpi_find(&kpi, "refinement_change_pct");
+  *change = k ? k->value : NAN;
+  channels_free(&ch);
+  model_free(m);
+  return ok;
+}
+
+/* The refinement check: the reference torsion beam with the paper's 5 + 1 + 5 elements (its
+ * 600 mm middle element carries no mass between its ends) moves its sixth mode by more than
+ * 1 % when the elements are doubled, and says so; the shipped modes rig (10 + 24 + 10) passes.
+ * The change is checked against an independent doubling: the rig compiled with twice the
+ * elements written in. */
+static void test_refinement(void) {
+  char buf[8192];
+  double coarse, fine;
+  const char *paper = "model.torsion_beams.tb.regions=[{type: transition, length: 250, elements: 5, stations: [end, "
+                      "centre]}, {type: constant, length: 600, elements: 1, stations: [centre]}, {type: transition, "
+                      "length: 250, elements: 5, stations: [centre, end]}]";
+  CHECK(modes_logged(CTBARIG_SOURCE_DIR "/rigs/torsion_beam_modes.yaml", paper, buf, sizeof buf, &coarse));
+  printf("5 + 1 + 5 elements: refinement change %.3f %%\n%s", coarse, buf);
+  CHECK(fabs(coarse) > 1.0);
+  CHECK(strstr(buf, "warning: too few elements for 6 modes") != NULL);
+  /* the same change by hand: 10 + 2 + 10 elements written in */
+  SpecError err;
+  Spec *spec = spec_load(CTBARIG_SOURCE_DIR "/rigs/torsion_beam_modes.yaml", &err);
+  CHECK(spec && spec_set(spec, paper, &err) == 0);
+  Model *m1 = spec ? model_compile(spec, &err) : NULL;
+  CHECK(spec && spec_set(spec, "model.torsion_beams.tb.regions.0.elements=10", &err) == 0 &&
+        spec_set(spec, "model.torsion_beams.tb.regions.1.elements=2", &err) == 0 &&
+        spec_set(spec, "model.torsion_beams.tb.regions.2.elements=10", &err) == 0);
+  Model *m2 = spec ? model_compile(spec, &err) : NULL;
+  double h1[6], h2[6];
+  char e[256];
+  CHECK(m1 && m2 && scenario_linear_modes(m1, 6, h1, NULL, e, sizeof e) == 0 &&
+        scenario_linear_modes(m2, 6, h2, NULL, e, sizeof e) == 0);
+  if (m1 && m2) CHECK_REL(coarse, 100.0 * (h2[5] / h1[5] - 1), 1e-9);
+  model_free(m1);
+  model_free(m2);
+  spec_free(spec);
+  CHECK(modes_logged(CTBARIG_SOURCE_DIR "/rigs/torsion_beam_modes.yaml", NULL, buf, sizeof buf, &fine));
+  printf("the shipped modes rig: refinement change %.3f %%\n", fine);
+  CHECK(fabs(fine) < 1.0);
+  CHECK(strstr(buf, "warning") == NULL);
+}
+
+/* Mode labels from the energy shares: coupled modes are named as such. */
+static void test_labels(void) {
+  const double bending[6] = {0, 0.97, 0, 0.02, 0, 0.01}, coupled[6] = {0, 0.49, 0, 0.51, 0, 0};
+  const double vertical[6] = {0, 0, 0.25, 0.7, 0.05, 0}, torsion[6] = {0, 0.1, 0, 0.9, 0, 0};
+  CHECK(strcmp(scenario_mode_kind(bending), "transverse y") == 0);
+  CHECK(strcmp(scenario_mode_kind(coupled), "lateral-torsional (y)") == 0);
+  CHECK(strcmp(scenario_mode_kind(vertical), "lateral-torsional (z)") == 0);
+  CHECK(strcmp(scenario_mode_kind(torsion), "torsion (about x)") == 0);
+}
 
 int main(void) {
   SpecError err;
@@ -49,5 +131,7 @@ int main(void) {
   CHECK(share[4][2] > 0.9);
   model_free(m);
   spec_free(spec);
+  test_refinement();
+  test_labels();
   return check_report("test_modes");
 }

@@ -408,6 +408,53 @@ static void test_modes_against_calculix(void) {
   if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);
 }
 
+/* A clamped-free channel (web 60, flanges 40, t 4 mm, 1000 mm, 40 elements) against CalculiX
+ * shells with the tip free (no spider: the deck built as the physical case is). With the tip
+ * free to warp in ctbarig's modal model too, all six modes in order within 2 %; with the tip
+ * held (what the modal model did before a free end had a warping coordinate) the coupled
+ * lateral-torsional modes are far too high. */
+static void test_free_tip_modes(void) {
+  char dir[] = "/tmp/ctbarig_test_tbf_XXXXXX";
+  if (!mkdtemp(dir)) return;
+  const char *sets[] = {"model.profiles=[{name: c, shape: channel, web: 60, flange: 40, thickness: 4}]",
+                        "model.torsion_beams.tb.to=[0, -450, 0]",
+                        "model.torsion_beams.tb.regions=[{type: constant, length: 1000, elements: 40, stations: [c]}]",
+                        "model.torsion_beams.tb.warping={start: restrained, end: free}"};
+  Model *m = compile(RIGS "torsion_beam_modes.yaml", sets, 4);
+  Modes r;
+  CHECK(m != NULL);
+  if (m && modes_both(m, dir, &r)) {
+    for (int k = 0; k < N; k++) {
+      printf("free-tip channel mode %d (%s): ctbarig %.4f Hz, CalculiX without the spider %.4f Hz, %+.2f %%\n", k + 1,
+             scenario_mode_kind(r.share[k]), r.hz[k], r.fe[k], 100 * (r.hz[k] / r.fe[k] - 1));
+      CHECK_REL(r.hz[k], r.fe[k], 0.02);
+    }
+    /* the tip held in ctbarig: its lateral-torsional modes against the same free-tip shells */
+    const char *held[] = {sets[0], sets[1], sets[2], "model.torsion_beams.tb.warping=restrained"};
+    Model *h = compile(RIGS "torsion_beam_modes.yaml", held, 4);
+    double hz[N], share[N][6];
+    char err[256];
+    CHECK(h && scenario_linear_modes(h, N, hz, share, err, sizeof err) == 0);
+    /* the held tip's modes 2, 3, 5, 6 are the free tip's lateral-torsional 2, 3, 4, 6 */
+    static const int held_k[4] = {1, 2, 4, 5}, free_k[4] = {1, 2, 3, 5};
+    double worst = 0.0;
+    for (int i = 0; h && i < 4; i++) {
+      const double err_held = hz[held_k[i]] / r.fe[free_k[i]] - 1;
+      printf("  tip held: %s %.4f Hz against the shells' %.4f Hz, %+.2f %%\n", scenario_mode_kind(share[held_k[i]]),
+             hz[held_k[i]], r.fe[free_k[i]], 100 * err_held);
+      worst = fmax(worst, err_held);
+    }
+    CHECK(worst > 0.05); /* what a held tip costs */
+    model_free(h);
+  } else {
+    CHECK(0);
+  }
+  model_free(m);
+  char cmd[300];
+  snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+  if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);
+}
+
 int main(void) {
   test_template();
   test_offset_twist();
@@ -415,5 +462,6 @@ int main(void) {
   test_bad_profiles();
   test_against_calculix();
   test_modes_against_calculix();
+  test_free_tip_modes();
   return check_report("test_torsion_beam");
 }
