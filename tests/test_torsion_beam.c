@@ -212,6 +212,16 @@ static void test_bad_profiles(void) {
       {"  profiles:\n    - {name: p, shape: channel, web: 60, flange: 40, thickness: 4}\n",
        "      regions: [{type: constant, length: 250, stations: [p]}]\n", 12, 16,
        "the region lengths add up to 250 mm"},
+      /* the warping key: per end, each restrained or free */
+      {"  profiles:\n    - {name: p, shape: channel, web: 60, flange: 40, thickness: 4}\n",
+       "      warping: {start: restrained, tip: free}\n      regions: [{type: constant, length: 300, stations: [p]}]\n",
+       12, 36, "unknown key 'tip'"},
+      {"  profiles:\n    - {name: p, shape: channel, web: 60, flange: 40, thickness: 4}\n",
+       "      warping: {end: loose}\n      regions: [{type: constant, length: 300, stations: [p]}]\n", 12, 22,
+       "loose"},
+      {"  profiles:\n    - {name: p, shape: channel, web: 60, flange: 40, thickness: 4}\n",
+       "      warping: [free]\n      regions: [{type: constant, length: 300, stations: [p]}]\n", 12, 16,
+       "expected restrained, free or {start: restrained|free, end: restrained|free}"},
   };
   for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
     char yaml[2048], body[1024], where[64];
