@@ -955,6 +955,10 @@ static int command_run(const Args *a, Model *m) {
   printf("\noutputs in %s/ (channels.csv, summary.json, run.log%s)\n", rd.dir, a->frames ? ", frames/" : "");
   if (failed) fprintf(stderr, "ctbarig: run failed: %s\n", err);
   else if (!result.settled) fprintf(stderr, "ctbarig: %s\n", info.message);
+  const Kpi *refine = kpi_find(&kpi, "refinement_change_pct"); /* the modes' refinement check */
+  if (refine && fabs(refine->value) >= 1.0)
+    fprintf(stderr, "ctbarig: warning: too few elements for the modes: mode %d moves %+.2f %% when every beam's "
+                    "elements are doubled (limit 1 %%; %s/run.log)\n", m->test.modes, refine->value, rd.dir);
   const int compare_failed = cmp && cmp->failed;
   if (compare_failed)
     fprintf(stderr, "ctbarig: %d checks outside the tolerance of the reference: %s/compare/\n", cmp->failed, rd.dir);

@@ -110,6 +110,8 @@ typedef struct {
   int warping_end[2];    /* thin-walled: 1 where the start / end is warping-restrained (the
                           * `warping` key); interior nodes are restrained where welded or clamped */
   int warping_welds;     /* thin-walled: interior nodes restrained by a weld or a clamp */
+  int warping_restrained; /* thin-walled: both ends restrained (warping_end[0] && warping_end[1]);
+                           * kept for callers that print it: the model reads warping_end */
   int shear_centre_offset; /* thin-walled: honour the shear-centre offset (else at the centroid) */
   int warping_shear;     /* thin-walled: shear deformation of the warping torsion (else Vlasov) */
   int warping_taper;     /* thin-walled: the taper terms of the warping strain (torsion_beam.c) */

@@ -599,6 +599,7 @@ int compile_torsion_beam(Compiler *c, const SpecNode *item, const double *ends, 
       compile_regions(c, item, b))
     return -1;
   b->thin_walled = 1;
+  b->warping_restrained = b->warping_end[0] && b->warping_end[1];
   return expand(c, item, b, beta);
 }
 
