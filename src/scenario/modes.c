@@ -20,7 +20,12 @@
  * (the same as the static model's, so an end torque on this K twists the beam as the static
  * model does), and their parts in 1, y, z shift the axial and bending rows by psi_m and phi:
  * the strain -psi g + phi f of a tapered wall bends the beam, so lateral bending and torsion
- * couple beyond the shear-centre offset. */
+ * couple beyond the shear-centre offset.
+ *
+ * The run names each mode by its kinetic-energy shares ("lateral-torsional" when torsion and a
+ * transverse direction both carry 20 % or more) and checks the discretisation: the same rig
+ * with every beam's elements doubled (Model refined, compiled by model_compile) must move the
+ * highest requested frequency by less than 1 %, else the log warns (KPI refinement_change_pct). */
 #include <lapacke.h>
 #include <math.h>
 #include <stdio.h>
