@@ -277,6 +277,9 @@ typedef struct Model {
 /* Compiles a rig. NULL with err filled ("FILE:LINE:COL: ...") on any invalid input. */
 Model *model_compile(const Spec *spec, SpecError *err);
 void model_free(Model *m);
+/* A thin-walled beam's warping conditions in words ("restrained at both ends", "restrained at the
+ * start, free at the end", plus the welded or clamped interior nodes) into buf (torsion_beam.c). */
+const char *model_warping_text(const ModelBeam *b, char *buf, size_t len);
 
 /* The profile of a thin-walled beam at axial position s (m). */
 void model_profile_at(const ModelBeam *b, double s, Profile *out);

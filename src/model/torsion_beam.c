@@ -554,6 +554,19 @@ int compile_torsion_beam_warping(Compiler *c, const SpecNode *model) {
   return 0;
 }
 
+const char *model_warping_text(const ModelBeam *b, char *buf, size_t len) {
+  static const char *const word[2] = {"free", "restrained"};
+  if (b->warping_end[0] == b->warping_end[1])
+    snprintf(buf, len, "%s at both ends", word[b->warping_end[0]]);
+  else
+    snprintf(buf, len, "%s at the start, %s at the end", word[b->warping_end[0]], word[b->warping_end[1]]);
+  const size_t n = strlen(buf);
+  if (b->warping_welds && n < len)
+    snprintf(buf + n, len - n, ", restrained at %d welded or clamped interior node%s", b->warping_welds,
+             b->warping_welds > 1 ? "s" : "");
+  return buf;
+}
+
 /* `warping: restrained|free` (both ends) or `warping: {start: .., end: ..}` (each restrained
  * unless given). */
 static int compile_warping(Compiler *c, const SpecNode *item, ModelBeam *b) {
