@@ -99,7 +99,8 @@ static json_t *model_json(const Model *m) {
     json_object_set_new(j, "length_mm", number(beam->length * 1e3));
     json_object_set_new(j, "theory", json_string(beam->theory_eb ? "Euler-Bernoulli" : "Timoshenko"));
     if (beam->thin_walled) {
-      json_object_set_new(j, "warping", json_string(beam->warping_restrained ? "restrained at both ends" : "free"));
+      char wt[160];
+      json_object_set_new(j, "warping", json_string(model_warping_text(beam, wt, sizeof wt)));
       json_object_set_new(j, "torsion_stiffness_Nm_per_deg", number(beam->torsion_Nm_rad * M_PI / 180));
       json_object_set_new(j, "torsion_stiffness_st_venant_Nm_per_deg", number(beam->torsion_free_Nm_rad * M_PI / 180));
     }
