@@ -36,9 +36,11 @@ static int print_sections(const Model *m) {
   }
   for (int b = 0; b < m->nbeam; b++) {
     const ModelBeam *beam = &m->beam[b];
-    printf("beam %s: L = %.6g mm, %d elements, %s%s\n", beam->name, beam->length * 1e3, beam->elements,
-           beam->theory_eb ? "Euler-Bernoulli" : "Timoshenko",
-           beam->thin_walled ? (beam->warping_restrained ? ", warping restrained at both ends" : ", warping free") : "");
+    char wt[160];
+    printf("beam %s: L = %.6g mm, %d elements, %s%s%s%s\n", beam->name, beam->length * 1e3, beam->elements,
+           beam->theory_eb ? "Euler-Bernoulli" : "Timoshenko", beam->thin_walled ? ", warping " : "",
+           beam->thin_walled ? model_warping_text(beam, wt, sizeof wt) : "",
+           beam->thin_walled && beam->free_edge_J ? ", J with the free-edge correction" : "");
     if (beam->thin_walled)
       printf("  torsion stiffness of the whole beam: %.6g N m/deg with warping as modelled, %.6g N m/deg "
              "St-Venant only (x %.4f)\n",

@@ -34,6 +34,8 @@ typedef struct {
                           * Featherstone multibody), or -1: the base of its own */
   int hinge;             /* 1: not welded but on a revolute joint to `weld` (a real joint) ... */
   double hinge_pivot[3], hinge_axis[3]; /* ... through this point, about this axis (world, design) */
+  int warping_free;      /* a thin-walled beam's node whose section is free to warp (the modes give
+                          * it a warping coordinate); 0 where it is restrained, or not such a node */
 } ModelBody;
 
 /* A force element between two bodies (spring, damper, bump stop: one row along their line;
@@ -105,10 +107,15 @@ typedef struct {
   Pose frame;      /* origin at `from`, x along the beam, z the section's z */
   int nregion;
   ModelRegion *region;
-  int warping_restrained; /* thin-walled: both ends welded, warping restrained */
+  int warping_end[2];    /* thin-walled: 1 where the start / end is warping-restrained (the
+                          * `warping` key); interior nodes are restrained where welded or clamped */
+  int warping_welds;     /* thin-walled: interior nodes restrained by a weld or a clamp */
+  int warping_restrained; /* thin-walled: both ends restrained (warping_end[0] && warping_end[1]);
+                           * kept for callers that print it: the model reads warping_end */
   int shear_centre_offset; /* thin-walled: honour the shear-centre offset (else at the centroid) */
   int warping_shear;     /* thin-walled: shear deformation of the warping torsion (else Vlasov) */
   int warping_taper;     /* thin-walled: the taper terms of the warping strain (torsion_beam.c) */
+  int free_edge_J;       /* thin-walled: J with the free-edge correction (ProfileProps J_edge) */
   double nu;
   double torsion_free_Nm_rad;   /* thin-walled: T / twist of the whole beam, St-Venant only */
   double torsion_Nm_rad;        /* the same with warping as modelled */
@@ -247,7 +254,7 @@ typedef struct ModelMesh {
 #define MODEL_MAX_WARNINGS 8
 #define MODEL_WARNING 800
 
-typedef struct {
+typedef struct Model {
   char rig[MODEL_NAME];  /* rig name */
   char file[512];        /* rig file path */
   int nbody;
@@ -277,11 +284,18 @@ typedef struct {
   ModelRender render;
   int nwarning;          /* what the compiler accepted but the run should say: "FILE:LINE:COL: warning: ..." */
   char warning[MODEL_MAX_WARNINGS][MODEL_WARNING];
+  struct Model *refined; /* TEST_MODES: the same rig with every beam's and region's elements
+                          * doubled, for the modes' refinement check; NULL if it cannot be made
+                          * (refine_error says why) */
+  char refine_error[256];
 } Model;
 
 /* Compiles a rig. NULL with err filled ("FILE:LINE:COL: ...") on any invalid input. */
 Model *model_compile(const Spec *spec, SpecError *err);
 void model_free(Model *m);
+/* A thin-walled beam's warping conditions in words ("restrained at both ends", "restrained at the
+ * start, free at the end", plus the welded or clamped interior nodes) into buf (torsion_beam.c). */
+const char *model_warping_text(const ModelBeam *b, char *buf, size_t len);
 
 /* The profile of a thin-walled beam at axial position s (m). */
 void model_profile_at(const ModelBeam *b, double s, Profile *out);

@@ -22,11 +22,12 @@ void run_log_model(FILE *log, const Model *m) {
     const ModelBeam *beam = &m->beam[b];
     const char *theory = beam->theory_eb ? "Euler-Bernoulli" : "Timoshenko";
     if (beam->thin_walled) {
+      char wt[160];
       fprintf(log,
               "torsion beam %s: L = %.6g mm, %d regions, %d elements, %s, warping %s, torsion stiffness "
               "%.6g N m/deg (St-Venant only %.6g); per element: ctbarig section\n",
               beam->name, beam->length * 1e3, beam->nregion, beam->elements, theory,
-              beam->warping_restrained ? "restrained at both ends" : "free", beam->torsion_Nm_rad * M_PI / 180,
+              model_warping_text(beam, wt, sizeof wt), beam->torsion_Nm_rad * M_PI / 180,
               beam->torsion_free_Nm_rad * M_PI / 180);
       continue;
     }

@@ -2,6 +2,7 @@
  * the run directory and run.log, the simulation with its progress line and frames, the
  * outputs, the comparison, summary.json, the commit and the one-line result. */
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -206,6 +207,10 @@ int run_rig(const RunOptions *o, const Model *m) {
     printf("\noutputs in %s/ (channels.csv, summary.json, run.log%s)\n", r->rd.dir, o->frames ? ", frames/" : "");
     if (r->failed) fprintf(stderr, "ctbarig: run failed: %s\n", r->err);
     else if (!r->result.settled) fprintf(stderr, "ctbarig: not settled: %s\n", r->unsettled);
+    const Kpi *refine = kpi_find(&r->kpi, "refinement_change_pct"); /* the modes' refinement check */
+    if (refine && fabs(refine->value) >= 1.0)
+      fprintf(stderr, "ctbarig: warning: too few elements for the modes: mode %d moves %+.2f %% when every beam's "
+                      "elements are doubled (limit 1 %%; %s/run.log)\n", m->test.modes, refine->value, r->rd.dir);
     const int compare_failed = r->cmp && r->cmp->failed;
     if (compare_failed)
       fprintf(stderr, "ctbarig: %d checks outside the tolerance of the reference: %s/compare/\n", r->cmp->failed,
