@@ -19,6 +19,7 @@
 #include <stdlib.h>
 #include <sys/file.h>
 #include <sys/mount.h>
+#include <sys/statvfs.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -205,10 +206,17 @@ static void test_interrupt(void) {
   free(s), free(l);
 }
 
+/* Free space of the filesystem holding PATH, kB. */
+static long free_kb(const char *path) {
+  struct statvfs v;
+  return statvfs(path, &v) == 0 ? (long)(v.f_bavail * v.f_frsize / 1024) : -1;
+}
+
 /* A nearly full filesystem: at every fill level the run either completes (exit 0, every file)
  * or fails with the file and the reason, leaving the previous run whole. Needs root (mount).
- * The tmpfs holds two runs (about 2.5 MB each with report.html: the previous one is kept until the new one is
- * complete) and the fill levels cross the point where the second no longer fits. */
+ * The tmpfs holds two runs (the previous one is kept until the new one is complete); the fill
+ * levels are set from what the first run took, so that they cross the point where the second
+ * no longer fits whatever a run's size. */
 static void test_full_disk(void) {
   char dir[1300], a[3000];
   snprintf(dir, sizeof dir, "%s/small", tmp);
@@ -222,13 +230,18 @@ static void test_full_disk(void) {
   snprintf(filler, sizeof filler, "%s/filler", dir);
   snprintf(summary, sizeof summary, "%s/summary.json", run);
   snprintf(a, sizeof a, "run %s --quiet --out %s", CTBA, run);
+  const long before = free_kb(dir);
   CHECK(ctbarig(a, NULL, NULL) == 0);
+  const long after = free_kb(dir), need = before - after; /* what one run takes */
+  /* 14 fill levels 100 kB apart around the fill at which a second run no longer fits */
+  const long edge = after - need, first = edge > 700 ? edge - 700 : 0;
+  printf("full disk: a run takes %ld kB, %ld kB free after the first\n", need, after);
   char *good = read_file(summary);
   int failed = 0, passed = 0;
-  for (int kb = 0; kb <= 1300; kb += 100) {
+  for (long kb = first; kb <= first + 1300; kb += 100) {
     FILE *f = fopen(filler, "wb");
     static char zeros[1024];
-    for (int i = 0; f && i < kb; i++) fwrite(zeros, 1, sizeof zeros, f);
+    for (long i = 0; f && i < kb; i++) fwrite(zeros, 1, sizeof zeros, f);
     if (f) fclose(f);
     char *out = NULL, *err = NULL;
     const int rc = ctbarig(a, &out, &err);
@@ -242,7 +255,7 @@ static void test_full_disk(void) {
       failed++;
       const int says = err && (strstr(err, "write failed: No space left on device") || strstr(err, "not written whole") ||
                                strstr(err, "No space left"));
-      if (!says || rc != 3) fprintf(stderr, "full disk at %d kB: exit %d: %s\n", kb, rc, err ? err : "");
+      if (!says || rc != 3) fprintf(stderr, "full disk at %ld kB: exit %d: %s\n", kb, rc, err ? err : "");
       CHECK(rc == 3 && says);
       CHECK(out && !strstr(out, "pass")); /* nothing that looks like a good run */
       CHECK(now && good && strcmp(now, good) == 0); /* the previous run, untouched */
