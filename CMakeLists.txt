@@ -62,7 +62,7 @@ find_library(LIBCSV_LIBRARY NAMES csv REQUIRED)
 # Everything but main.c is one library, so the tests link the same code the CLI runs.
 file(GLOB CTBARIG_C_SOURCES CONFIGURE_DEPENDS
   src/spec/*.c src/model/*.c src/physics/*.c src/elements/*.c
-  src/sim/*.c src/scenario/*.c src/channels/*.c src/output/*.c src/compare/*.c src/render/*.c src/util/*.c src/propfile/*.c
+  src/sim/*.c src/scenario/*.c src/channels/*.c src/output/*.c src/ccx/*.c src/compare/*.c src/render/*.c src/util/*.c src/propfile/*.c
   src/study/*.c src/cli/*.c src/run/*.c src/report/*.c)
 # The renderer (src/render/gl.c) is a module of its own, the one part linked with OSMesa (and
 # through it LLVM): src/render/gl_load.c loads it with dlopen for --frames only, so no other

@@ -8,7 +8,7 @@
 #include <string.h>
 
 #include "check.h"
-#include "output/export_ccx_ctba.h"
+#include "ccx/export_ccx_ctba.h"
 #include "rig_run.h"
 
 /* The deck of model m (mesh size h, m; linear or NLGEOM) written twice into memory: the same

@@ -1,4 +1,4 @@
-/* test_ccx.c: the CalculiX shell cross-check (src/output/ccx.c) against closed forms.
+/* test_ccx.c: the CalculiX shell cross-check (src/ccx/ccx.c) against closed forms.
  * Runs the real `ccx` (calculix-ccx 2.20) on S8R shell models of
  *  - a thin-walled 60 x 40 x 3 mm steel tube, 1 m, clamped at s = 0, with a 1000 N transverse
  *    force and a 200 N m torque on the spider hub at s = L (one run: by the double symmetry the
@@ -18,7 +18,7 @@
 #include <unistd.h>
 
 #include "check.h"
-#include "output/ccx.h"
+#include "ccx/ccx.h"
 
 static const double E = 210e9, NU = 0.3, RHO = 7850.0;
 #define G_MOD (E / (2.0 * (1.0 + NU)))

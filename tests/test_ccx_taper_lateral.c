@@ -23,7 +23,7 @@
 #include <string.h>
 
 #include "check.h"
-#include "output/export_ccx.h"
+#include "ccx/export_ccx.h"
 #include "rig_run.h"
 
 #define RIG CTBARIG_SOURCE_DIR "/rigs/torsion_beam_bending.yaml"

@@ -15,7 +15,7 @@
 
 #include "check.h"
 #include "ctba_ccx_check.h"
-#include "output/export_ccx_ctba.h"
+#include "ccx/export_ccx_ctba.h"
 #include "rig_run.h"
 
 #define RIG CTBARIG_SOURCE_DIR "/rigs/ctba_opposite_wheel_travel.yaml"

@@ -34,7 +34,7 @@
 #include "check.h"
 #include "ctba_ccx_check.h"
 #include "files.h"
-#include "output/export_ccx_ctba.h"
+#include "ccx/export_ccx_ctba.h"
 #include "rig_run.h"
 
 #define RIG CTBARIG_SOURCE_DIR "/rigs/ctba_lateral_load.yaml"

@@ -18,7 +18,7 @@
 
 #include "check.h"
 #include "files.h"
-#include "output/export_ccx_ctba.h"
+#include "ccx/export_ccx_ctba.h"
 #include "rig_run.h"
 
 #define LATERAL CTBARIG_SOURCE_DIR "/rigs/compact_lateral_load.yaml"

@@ -15,7 +15,7 @@
 #include "check.h"
 #include "rig_run.h"
 #include "model/model.h"
-#include "output/export_ccx.h"
+#include "ccx/export_ccx.h"
 #include "scenario/scenario.h"
 #include "sim/sim.h"
 #include "spec/spec.h"

@@ -1,7 +1,7 @@
 /* export_ccx.c (cli): `ctbarig export-ccx RIG.yaml DIR`: the rig as a CalculiX deck (the torsion
  * beam as S8R shells, or the whole CTBA on its wheel-travel or static-load rig), and with --run
- * CalculiX's result beside ctbarig's. The decks and result readers are in output/ccx*.c and
- * output/export_ccx*.c; this file is the command around them. */
+ * CalculiX's result beside ctbarig's. The decks and result readers are in ccx/ccx*.c and
+ * ccx/export_ccx*.c; this file is the command around them. */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -10,8 +10,8 @@
 #include <sys/stat.h>
 
 #include "cli/cli.h"
-#include "output/export_ccx.h"
-#include "output/export_ccx_ctba.h"
+#include "ccx/export_ccx.h"
+#include "ccx/export_ccx_ctba.h"
 #include "output/output.h"
 #include "scenario/scenario.h"
 #include "sim/sim.h"

@@ -13,7 +13,7 @@
  *
  * Everything is printed with %.10g from values computed in a fixed order, so one job always
  * gives the same deck bytes. */
-#include "output/ccx.h"
+#include "ccx/ccx.h"
 
 #include <errno.h>
 #include <fcntl.h>

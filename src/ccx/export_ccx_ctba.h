@@ -11,8 +11,8 @@
 
 #include "channels/channels.h"
 #include "model/model.h"
-#include "output/ccx_ctba.h"
-#include "output/export_ccx.h"
+#include "ccx/ccx_ctba.h"
+#include "ccx/export_ccx.h"
 
 typedef struct {
   CcxCtbaJob job;

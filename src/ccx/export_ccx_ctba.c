@@ -18,7 +18,7 @@
  * to the knuckle at the wheel centre by the tyre's bush) becomes the actuator truss's stiffness:
  * the tyre's vertical rate in series with the rig's actuator (the pad body is free in x, y and
  * the rotations, so no other rate of the tyre carries a load); linear deck only. */
-#include "output/export_ccx_ctba.h"
+#include "ccx/export_ccx_ctba.h"
 
 #include "util/fit.h"
 

@@ -6,7 +6,7 @@
 #include <stddef.h>
 
 #include "model/model.h"
-#include "output/ccx.h"
+#include "ccx/ccx.h"
 
 #define CCX_EXPORT_STATIONS 64 /* stations of one exported beam */
 

@@ -1,6 +1,6 @@
 /* export_ccx.c: Model -> CcxBeamJob. The stations are the regions' own profiles at their
  * positions, so the shell model interpolates exactly what the beam elements sample. */
-#include "output/export_ccx.h"
+#include "ccx/export_ccx.h"
 
 #include <math.h>
 #include <stdio.h>

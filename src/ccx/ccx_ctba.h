@@ -34,7 +34,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
-#include "output/ccx.h"
+#include "ccx/ccx.h"
 
 #define CCX_CTBA_MAX_STEPS 128
 #define CCX_CTBA_ACTUATOR_LENGTH 1.0 /* m, driver below the wheel centre */

@@ -35,7 +35,7 @@
  *
  * Node and element ids continue after the shell beam's, in a fixed order, and every number
  * is printed with %.10g, so one job always gives the same bytes. */
-#include "output/ccx_ctba.h"
+#include "ccx/ccx_ctba.h"
 
 #include "util/vec.h"
 
