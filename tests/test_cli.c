@@ -386,6 +386,15 @@ static void test_help(void) {
   CHECK(ctbarig("run " RIG " --out", NULL, &err) == 1);
   CHECK_STR_CONTAINS(err, "--out needs a value");
   free(err);
+  CHECK(ctbarig("study rigs/studies/ctba_target.yaml --jbos 2", NULL, &err) == 1);
+  CHECK_STR_CONTAINS(err, "ctbarig study: unknown option '--jbos' (did you mean '--jobs'?)");
+  free(err);
+  CHECK(ctbarig("study merge d1 d2 --ot x", NULL, &err) == 1);
+  CHECK_STR_CONTAINS(err, "(did you mean '--out'?)");
+  free(err);
+  CHECK(ctbarig("study rigs/studies/ctba_target.yaml --timeout", NULL, &err) == 1);
+  CHECK_STR_CONTAINS(err, "--timeout needs a value");
+  free(err);
   /* --version: ours, and the libraries' as pkg-config gives them */
   CHECK(ctbarig("--version", &out, NULL) == 0);
   CHECK_STR_CONTAINS(out, "ctbarig 0.");

@@ -22,8 +22,10 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <getopt.h>
 #include <jansson.h>
 
+#include "cli/cli.h"
 #include "output/output.h"
 #include "report/report.h"
 #include "study/study.h"
@@ -127,48 +129,53 @@ static int parse(int argc, char **argv, StudyArgs *a) {
   a->dirs = calloc((size_t)argc, sizeof *a->dirs);
   a->sets = calloc((size_t)argc, sizeof *a->sets);
   if (!a->dirs || !a->sets) return usage_error("out of memory");
-  int i = 2;
-  if (argc > 2 && strcmp(argv[2], "merge") == 0) a->merge = 1, i = 3;
-  for (; i < argc; i++) {
-    const char *arg = argv[i], *value = i + 1 < argc ? argv[i + 1] : NULL;
-    const int takes = !strcmp(arg, "--out") || !strcmp(arg, "--jobs") || !strcmp(arg, "--shard") ||
-                      !strcmp(arg, "--shards") || !strcmp(arg, "--mesh-size") || !strcmp(arg, "--include-root") ||
-                      !strcmp(arg, "--set") || !strcmp(arg, "--timeout");
-    if (!strcmp(arg, "--help") || !strcmp(arg, "-h")) {
+  enum { OUT = CLI_OPT_OWN, JOBS, SHARD, SHARDS, MESH, TIMEOUT, KEEP, VERIFY, NLGEOM, SLURM, SUBMIT };
+  static const struct option options[] = {
+      {"out", required_argument, NULL, OUT},        {"jobs", required_argument, NULL, JOBS},
+      {"shard", required_argument, NULL, SHARD},    {"shards", required_argument, NULL, SHARDS},
+      {"mesh-size", required_argument, NULL, MESH}, {"timeout", required_argument, NULL, TIMEOUT},
+      {"keep-runs", no_argument, NULL, KEEP},       {"verify-fe", no_argument, NULL, VERIFY},
+      {"nlgeom", no_argument, NULL, NLGEOM},        {"slurm", no_argument, NULL, SLURM},
+      {"submit", no_argument, NULL, SUBMIT},        {"set", required_argument, NULL, CLI_OPT_SET},
+      {"include-root", required_argument, NULL, CLI_OPT_INCLUDE_ROOT},
+      {"help", no_argument, NULL, 'h'},             {0}};
+  /* getopt over "study ARGS" or "merge ARGS" (argv[0] the command, as the other commands') */
+  a->merge = argc > 2 && strcmp(argv[2], "merge") == 0;
+  const int skip = a->merge ? 2 : 1;
+  int rc = 0, c;
+  double v = 0.0;
+  optind = 0;
+  while (rc == 0 && (c = cli_getopt(argc - skip, argv + skip, options, &rc)) != -1) {
+    if (c == 'h') {
       fputs(USAGE, stdout);
       exit(0);
-    }
-    if (takes && !value) return usage_error("%s needs a value", arg);
-    if (!strcmp(arg, "--out")) a->out = argv[++i];
-    else if (!strcmp(arg, "--set")) {
-      if (!strchr(argv[++i], '=')) return usage_error("--set needs [TEST:]PATH=VALUE, got '%s'", argv[i]);
-      a->sets[a->nset++] = argv[i];
-    }
-    else if (!strcmp(arg, "--include-root")) a->include_root = argv[++i];
-    else if (!strcmp(arg, "--jobs")) {
-      if (whole(argv[++i], 1, 1024, &a->jobs)) return usage_error("--jobs needs a whole number from 1 to 1024, got '%s'", argv[i]);
-    } else if (!strcmp(arg, "--shards")) {
-      if (whole(argv[++i], 1, 10000, &a->shards)) return usage_error("--shards needs a whole number from 1 to 10000, got '%s'", argv[i]);
-    } else if (!strcmp(arg, "--shard")) {
-      if (parse_shard(argv[++i], a)) return usage_error("--shard needs I/N with 1 <= I <= N, got '%s'", argv[i]);
-    } else if (!strcmp(arg, "--mesh-size")) {
-      double v = 0.0;
-      if (number_parse(argv[++i], &v) || !(v > 0) || v > 1e4) return usage_error("--mesh-size needs a size in mm, got '%s'", argv[i]);
+    } else if (c == OUT) a->out = optarg;
+    else if (c == CLI_OPT_SET) {
+      if (!strchr(optarg, '=')) return usage_error("--set needs [TEST:]PATH=VALUE, got '%s'", optarg);
+      a->sets[a->nset++] = optarg;
+    } else if (c == CLI_OPT_INCLUDE_ROOT) a->include_root = optarg;
+    else if (c == JOBS) {
+      if (whole(optarg, 1, 1024, &a->jobs)) return usage_error("--jobs needs a whole number from 1 to 1024, got '%s'", optarg);
+    } else if (c == SHARDS) {
+      if (whole(optarg, 1, 10000, &a->shards)) return usage_error("--shards needs a whole number from 1 to 10000, got '%s'", optarg);
+    } else if (c == SHARD) {
+      if (parse_shard(optarg, a)) return usage_error("--shard needs I/N with 1 <= I <= N, got '%s'", optarg);
+    } else if (c == MESH) {
+      if (number_parse(optarg, &v) || !(v > 0) || v > 1e4) return usage_error("--mesh-size needs a size in mm, got '%s'", optarg);
       a->mesh_size = v;
-    } else if (!strcmp(arg, "--timeout")) {
-      double v = 0.0;
-      if (number_parse(argv[++i], &v) || !(v >= 0) || v > 1e6) return usage_error("--timeout needs seconds from 0 (no limit) to 1e6, got '%s'", argv[i]);
+    } else if (c == TIMEOUT) {
+      if (number_parse(optarg, &v) || !(v >= 0) || v > 1e6) return usage_error("--timeout needs seconds from 0 (no limit) to 1e6, got '%s'", optarg);
       a->timeout = v;
-    } else if (!strcmp(arg, "--keep-runs")) a->keep_runs = 1;
-    else if (!strcmp(arg, "--verify-fe")) a->verify_fe = 1;
-    else if (!strcmp(arg, "--nlgeom")) a->nlgeom = 1;
-    else if (!strcmp(arg, "--slurm")) a->slurm = 1;
-    else if (!strcmp(arg, "--submit")) a->submit = 1;
-    else if (arg[0] == '-') return usage_error("unknown option '%s'", arg);
-    else if (a->merge) a->dirs[a->ndir++] = arg;
-    else if (!a->file) a->file = arg;
-    else return usage_error("more than one study file ('%s' and '%s')", a->file, arg);
+    } else if (c == KEEP) a->keep_runs = 1;
+    else if (c == VERIFY) a->verify_fe = 1;
+    else if (c == NLGEOM) a->nlgeom = 1;
+    else if (c == SLURM) a->slurm = 1;
+    else if (c == SUBMIT) a->submit = 1;
+    else if (c == 1 && a->merge) a->dirs[a->ndir++] = optarg;
+    else if (c == 1 && !a->file) a->file = optarg;
+    else if (c == 1) return usage_error("more than one study file ('%s' and '%s')", a->file, optarg);
   }
+  if (rc) return rc; /* cli_getopt said what was wrong (did you mean ...) */
   if (a->merge && (a->ndir == 0 || !a->out)) return usage_error("merge needs the shards' directories and --out DIR");
   if (a->merge && a->nset) return usage_error("merge takes the --set of the shards (in their study.json), not its own");
   if (!a->merge && !a->file) return usage_error("study needs a study file");
