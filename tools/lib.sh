@@ -59,8 +59,10 @@ CTBARIG_PACKAGES=(
   libcsv-dev
   chromium
   fonts-dejavu-core
-  # tools/docs: the KPIs of runs in the Markdown files (summary.json).
+  # tools/docs: the KPIs of runs in the Markdown files (summary.json); tools/kc --check,
+  # tools/reference and tools/study_figures read JSON with python3.
   jq
+  python3
   # Add later dependencies here, one per line, and nowhere else.
 )
 
