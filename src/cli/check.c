@@ -28,18 +28,14 @@ int cli_check(int argc, char **argv) {
   CliRig r = {0};
   int no_compare = 0, rc = 0, c;
   optind = 0;
-  while (rc == 0 && (c = cli_getopt(argc, argv, options, &rc)) != -1) {
-    const int taken = cli_rig_option(&r, c, optarg, argc);
-    if (taken < 0) rc = EXIT_RUN;
-    else if (taken) continue;
-    else if (c == 'h') {
-      fputs(USAGE, stdout);
-      free(r.sets);
-      return 0;
-    } else if (c == OPT_NO_COMPARE) no_compare = 1;
+  while ((c = cli_rig_getopt(&r, argc, argv, options, USAGE, &rc)) != -1) {
+    if (c == OPT_NO_COMPARE) no_compare = 1;
     else if (c == 1) rc = cli_usage_error(argv[0], "one rig file, got '%s' and '%s'", r.rig, optarg);
   }
-  if (rc == 0 && !r.rig) rc = cli_usage_error(argv[0], "needs a rig file");
+  if (r.help) {
+    free(r.sets);
+    return 0;
+  }
   Model *m = rc ? NULL : cli_load_model(&r);
   if (rc == 0 && !m) rc = EXIT_INPUT;
   else if (m && m->compare.enabled && !no_compare && !cli_compare_files_ok(m))

@@ -108,7 +108,9 @@ int cli_getopt(int argc, char **argv, const struct option *longopts, int *rc) {
   return c;
 }
 
-int cli_rig_option(CliRig *r, int c, char *value, int argc) {
+/* Takes getopt's c (and its value) if it is a rig option or the first positional argument
+ * (the rig file): 1, 0 when it is not one, -1 out of memory. argc bounds the --set list. */
+static int rig_option(CliRig *r, int c, char *value, int argc) {
   switch (c) {
     case CLI_OPT_SET:
       if (!r->sets && !(r->sets = calloc((size_t)argc, sizeof *r->sets))) return -1;
@@ -122,6 +124,25 @@ int cli_rig_option(CliRig *r, int c, char *value, int argc) {
       return 1;
     default: return 0;
   }
+}
+
+int cli_rig_getopt(CliRig *r, int argc, char **argv, const struct option *longopts, const char *usage, int *rc) {
+  while (*rc == 0) {
+    const int c = cli_getopt(argc, argv, longopts, rc);
+    if (c == -1) {
+      if (*rc == 0 && !r->rig) *rc = cli_usage_error(argv[0], "needs a rig file");
+      return -1;
+    }
+    if (c == 'h') {
+      fputs(usage, stdout);
+      r->help = 1;
+      return -1;
+    }
+    const int taken = rig_option(r, c, optarg, argc);
+    if (taken < 0) *rc = EXIT_RUN;
+    else if (!taken) return c;
+  }
+  return -1;
 }
 
 Model *cli_load_model(const CliRig *r) {

@@ -43,11 +43,16 @@ typedef struct {
   const char **sets;        /* --set PATH=VALUE, in order */
   int nset;
   int quiet;
+  int help; /* --help was given: its usage is printed, the command exits 0 */
 } CliRig;
 
-/* Takes getopt's c (and its value) if it is a rig option or the first positional argument
- * (the rig file): 1, 0 when it is not one, -1 out of memory. argc bounds the --set list. */
-int cli_rig_option(CliRig *r, int c, char *value, int argc);
+/* cli_getopt for a command that reads a rig file: takes the rig options (--set,
+ * --include-root, --quiet) and the first positional argument (the rig file) into r and returns
+ * only the command's own options and positionals; -1 at the end (*rc EXIT_USAGE when there is
+ * no rig file), after --help (usage printed, r->help set, *rc 0) or with *rc set by an error
+ * (out of memory: EXIT_RUN). Returns -1 at once while *rc is not 0, so a command sets *rc to
+ * end the loop. Call with optind = 0 before the first call. */
+int cli_rig_getopt(CliRig *r, int argc, char **argv, const struct option *longopts, const char *usage, int *rc);
 
 /* The rig file with the rig's own set: list and the --set overrides, compiled; NULL after
  * printing the one-line error (exit EXIT_INPUT). Warnings go to stderr unless quiet. */

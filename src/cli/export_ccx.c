@@ -383,21 +383,17 @@ int cli_export_ccx(int argc, char **argv) {
   Args a = {NULL, 10.0, 0, 0, 0};
   int rc = 0, c;
   optind = 0;
-  while (rc == 0 && (c = cli_getopt(argc, argv, options, &rc)) != -1) {
-    const int taken = cli_rig_option(&r, c, optarg, argc);
-    if (taken < 0) rc = EXIT_RUN;
-    else if (taken) continue;
-    else if (c == 'h') {
-      fputs(USAGE, stdout);
-      free(r.sets);
-      return 0;
-    } else if (c == OPT_MESH_SIZE || c == OPT_MODES) rc = number_option(argv[0], c == OPT_MODES, optarg, &a);
+  while ((c = cli_rig_getopt(&r, argc, argv, options, USAGE, &rc)) != -1) {
+    if (c == OPT_MESH_SIZE || c == OPT_MODES) rc = number_option(argv[0], c == OPT_MODES, optarg, &a);
     else if (c == OPT_NLGEOM) a.nlgeom = 1;
     else if (c == OPT_RUN) a.run_ccx = 1;
     else if (c == 1 && !a.dir) a.dir = optarg;
     else if (c == 1) rc = cli_usage_error(argv[0], "a rig file and a directory, got also '%s'", optarg);
   }
-  if (rc == 0 && !r.rig) rc = cli_usage_error(argv[0], "needs a rig file");
+  if (r.help) {
+    free(r.sets);
+    return 0;
+  }
   if (rc == 0 && !a.dir) rc = cli_usage_error(argv[0], "needs an output directory");
   Model *m = rc ? NULL : cli_load_model(&r);
   if (rc == 0) rc = m ? command_export_ccx(&a, m) : EXIT_INPUT;

@@ -64,21 +64,17 @@ int run_main(int argc, char **argv) {
   RunOptions o = {0};
   int rc = 0, c;
   optind = 0;
-  while (rc == 0 && (c = cli_getopt(argc, argv, options, &rc)) != -1) {
-    const int taken = cli_rig_option(&r, c, optarg, argc);
-    if (taken < 0) rc = EXIT_RUN;
-    else if (taken) continue;
-    else if (c == 'h') {
-      fputs(USAGE, stdout);
-      free(r.sets);
-      return 0;
-    } else if (c == OPT_OUT) o.out = optarg;
+  while ((c = cli_rig_getopt(&r, argc, argv, options, USAGE, &rc)) != -1) {
+    if (c == OPT_OUT) o.out = optarg;
     else if (c == OPT_NO_COMPARE) o.no_compare = 1;
     else if (c == OPT_FRAMES) o.frames = 1;
     else if (c == OPT_VIDEO) o.frames = o.video = 1;
     else if (c == 1) rc = cli_usage_error(argv[0], "more than one rig file ('%s' and '%s')", r.rig, optarg);
   }
-  if (rc == 0 && !r.rig) rc = cli_usage_error(argv[0], "needs a rig file");
+  if (r.help) {
+    free(r.sets);
+    return 0;
+  }
   o.quiet = r.quiet;
   o.sets = r.sets, o.nset = r.nset;
   Model *m = rc ? NULL : cli_load_model(&r);
