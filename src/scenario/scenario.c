@@ -7,8 +7,8 @@ void scenario_log_point(FILE *log, int index, const char *input, const char *uni
   else snprintf(what, sizeof what, "point %d", index);
   fprintf(log, "  %s: %s = %.6g %s, ", what, input, p->input * scale, unit);
   if (p->method == SIM_POINT_STATIC)
-    fprintf(log, "static, %d Newton iterations, equilibrium residual %.3g, correction %.3g\n", p->iterations,
-            p->force_residual, p->correction);
+    fprintf(log, "static, %d Newton iterations (%d tangents), equilibrium residual %.3g, correction %.3g\n",
+            p->iterations, p->tangents, p->force_residual, p->correction);
   else if (p->fallback)
     fprintf(log, "the static solver did not converge (%d Newton iterations, last correction %.3g): settled "
             "dynamically instead, held %ld steps, equilibrium residual %.3g%s\n", p->iterations, p->correction,

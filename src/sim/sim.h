@@ -36,6 +36,7 @@ typedef struct {
   int settled;         /* 1: the point passed its equilibrium test */
   long steps;          /* dynamic: steps held at the point */
   int iterations;      /* static: Newton iterations */
+  int tangents;        /* static: tangents assembled and factorised (the others reused one kept) */
   double force_residual; /* the equilibrium residual at the point (SimResidual.force) */
   double correction;   /* static: the Newton correction at the point (relative, sim/statics.c) */
   int fallback;        /* 1: the static solver did not converge here (iterations, correction: its

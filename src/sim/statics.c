@@ -31,7 +31,18 @@
  * correction measured: when it and the residual pass, the point is converged without a tangent
  * of its own (one assembly and factorisation a point fewer); else the next step's correction,
  * with a fresh tangent, is tested as before it. A point that does not converge is put back
- * where it started, for the caller to settle dynamically. */
+ * where it started, for the caller to settle dynamically.
+ *
+ * Tangents are kept (modified Newton; the convergence test above unchanged): assembling and
+ * factorising one costs about two residuals, and between nearby states it barely changes. A
+ * point's first correction uses the factor kept from the point before (the tangent there
+ * times the increment of the targets or loads: a tangent predictor), and after a full step
+ * whose simplified correction contracted by theta = |bar| / |dq| < 1 with
+ * correction(bar) theta^KEEP_STEPS below test.settle.correction, that correction is the next
+ * step's with the same factor; else the next step makes a fresh tangent, as does a step with a
+ * kept tangent that fails the monotonicity test (from its base, before any halving). Halving
+ * is done only with a tangent of the state it starts from. SimPoint.tangents counts the
+ * tangents a point made. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -40,6 +51,9 @@
 
 #define MAX_ITERATIONS 50
 #define MAX_HALVINGS 20
+#ifndef KEEP_STEPS
+#define KEEP_STEPS 2 /* a tangent is kept while its contraction reaches the tolerance within this many steps */
+#endif
 
 /* d->pose and d->vel from the world (after a displacement or a restore). */
 static void sense(const Model *m, SimData *d) {
@@ -129,6 +143,15 @@ static void step_to(const Model *m, SimData *d, const double *from, double alpha
   sense(m, d);
 }
 
+/* A fresh tangent at the state now (its residual just evaluated): the full one, or its material
+ * part where the full one is not positive definite. 0, or -1 when neither is. */
+static int fresh_tangent(SimData *d, int nload, SimPoint *p) {
+  int held = 0;
+  p->tangents++;
+  if (!phys_static_correction(d->world, d->rest_rows, d->loads, nload, 1, d->length, d->res_r, d->dq, &held)) return 0;
+  return phys_static_correction(d->world, d->rest_rows, d->loads, nload, 0, d->length, d->res_r, d->dq, &held);
+}
+
 int sim_static_solve(const Model *m, SimData *d, const SimLoads *L, SimPoint *p, char *err, size_t errlen) {
   if (sim_statics_prepare(m, d, err, errlen)) return -1;
   const double tol_f = m->test.settle_force, tol_x = m->test.settle_correction;
@@ -139,12 +162,21 @@ int sim_static_solve(const Model *m, SimData *d, const SimLoads *L, SimPoint *p,
   int nload;
   p->method = SIM_POINT_STATIC;
   if (evaluate(m, d, L, &nload, &res, err, errlen)) return -1;
+  /* own: dq is from a tangent made at this state; next: dq is already K^-1 r here (the last
+   * step's simplified correction with the kept tangent); renew: the next correction needs a
+   * fresh tangent. The first correction of a point reuses the tangent kept from the point
+   * before (phys_static_resolve fails when there is none, or a dynamic step has used the band). */
+  int own = 0, next = 0, renew = 0;
   for (int it = 0;; it++) {
-    int held = 0;
     p->force_residual = res.force;
-    if (phys_static_correction(d->world, d->rest_rows, d->loads, nload, 1, d->length, d->res_r, d->dq, &held) &&
-        phys_static_correction(d->world, d->rest_rows, d->loads, nload, 0, d->length, d->res_r, d->dq, &held))
-      break; /* not even the material tangent is positive definite */
+    if (!next) {
+      own = renew || phys_static_resolve(d->world, d->res_r, d->dq);
+      if (own && fresh_tangent(d, nload, p)) break; /* not even the material tangent is positive definite */
+      renew = 0;
+    } else {
+      own = 0;
+    }
+    next = 0;
     p->correction = correction(d, d->dq, 1.0);
     if (res.force < tol_f && p->correction < tol_x) {
       finish(m, d);
@@ -154,7 +186,7 @@ int sim_static_solve(const Model *m, SimData *d, const SimLoads *L, SimPoint *p,
     if (it == MAX_ITERATIONS) break;
     phys_save_state(d->world, base);
     const double n0 = norm(d, d->dq);
-    double alpha = 1.0;
+    double alpha = 1.0, ratio = 1.0, taken = 0.0;
     int accepted = 0;
     for (int h = 0; h <= MAX_HALVINGS && !accepted; h++, alpha *= 0.5) {
       step_to(m, d, base, alpha);
@@ -162,8 +194,9 @@ int sim_static_solve(const Model *m, SimData *d, const SimLoads *L, SimPoint *p,
       if (evaluate(m, d, L, &nload, &trial, err, errlen)) return -1;
       if (phys_static_resolve(d->world, d->res_r, bar)) break;
       const int converged = trial.force < tol_f && correction(d, bar, 1.0) < tol_x;
-      accepted = norm(d, bar) <= (1.0 - 0.5 * alpha) * n0 || converged;
-      if (accepted) res = trial;
+      ratio = norm(d, bar) / n0;
+      accepted = ratio <= 1.0 - 0.5 * alpha || converged;
+      if (accepted) res = trial, taken = alpha;
       if (converged) { /* measured by the simplified correction: no tangent needed here */
         p->iterations = it + 1;
         p->force_residual = res.force;
@@ -172,9 +205,26 @@ int sim_static_solve(const Model *m, SimData *d, const SimLoads *L, SimPoint *p,
         p->settled = 1;
         return 1;
       }
+      if (!accepted && !own) break; /* a kept tangent: not halved, but made afresh at the base */
+    }
+    if (!accepted && !own) { /* back to the base for a fresh tangent there */
+      phys_restore_state(d->world, base);
+      sense(m, d);
+      if (evaluate(m, d, L, &nload, &res, err, errlen)) return -1;
+      renew = 1;
+      it--;
+      continue;
     }
     if (!accepted) break; /* no step along dq reduces the residual */
     p->iterations = it + 1;
+    /* a full step that contracted well: the simplified correction is the next one (modified
+     * Newton, the tangent kept); else a fresh tangent at the new state */
+    if (taken == 1.0 && ratio < 1.0 && correction(d, bar, 1.0) * pow(ratio, KEEP_STEPS) < tol_x) {
+      memcpy(d->dq, bar, (size_t)d->ncoord * sizeof *d->dq);
+      next = 1;
+    } else {
+      renew = 1;
+    }
   }
   phys_restore_state(d->world, start); /* not converged: back to the start for the caller */
   sense(m, d);
