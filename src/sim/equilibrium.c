@@ -64,7 +64,7 @@ int sim_statics_prepare(const Model *m, SimData *d, char *err, size_t errlen) {
   d->res_k = calloc((size_t)n + 1, sizeof *d->res_k);
   d->loads = calloc((size_t)m->nbody + m->nload + 1, sizeof *d->loads);
   d->load_ext = calloc((size_t)m->nbody + 1, sizeof *d->load_ext);
-  d->dq = calloc(2 * (size_t)n + 1, sizeof *d->dq);
+  d->dq = calloc(4 * (size_t)n + 1, sizeof *d->dq);
   d->nstate = phys_state_size(d->world);
   d->state = calloc(2 * (size_t)d->nstate + 1, sizeof *d->state);
   d->rest_rows = calloc((size_t)d->row0[d->ngroup] + 1, sizeof *d->rest_rows);

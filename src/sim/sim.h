@@ -82,8 +82,13 @@ typedef struct {
   /* scratch of the static solver (statics.c), made with the residual's */
   PhysLoad *loads;     /* nbody + nload + 1 */
   double (*load_ext)[6]; /* nbody: the loads as forces and torques at the origins */
-  double *dq, *state;  /* 2 ncoord (the correction and a trial's); 2 nstate (two saved states) */
+  double *dq, *state;  /* 4 ncoord (the correction, a trial's, the move of this solve and of the
+                        * last point's); 2 nstate (two saved states) */
   int nstate;          /* phys_state_size */
+  int pred_count;      /* static solver's predictor: consecutive points solved (0..2; 0 none) */
+  int pred_point;      /* the last of them (its index in point) */
+  double pred_input[2]; /* their inputs: the last, the one before */
+  int pred_fresh;      /* 1: a predicted state needs a fresh tangent (the kept one failed there) */
 } SimData;
 
 /* The dead loads of a static solve at the poses now: the scenario's weights and loads.

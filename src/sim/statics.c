@@ -42,7 +42,16 @@
  * step's with the same factor; else the next step makes a fresh tangent, as does a step with a
  * kept tangent that fails the monotonicity test (from its base, before any halving). Halving
  * is done only with a tangent of the state it starts from. SimPoint.tangents counts the
- * tangents a point made. */
+ * tangents a point made.
+ *
+ * A secant predictor (continuation) starts a point where the last two points' path leads: the
+ * last point's whole move times the ratio of the input increments (the travel, or the load
+ * factor; at most MAX_PREDICTION), when the two points before were solved here one after the
+ * other (SimData.pred_*; the secant trials of one roll point count as one move). Its first
+ * correction tries the kept tangent; when that fails there the run's later predicted points
+ * make a fresh one at once (SimData.pred_fresh: a beam's chord stretch makes the residual of
+ * an extrapolated state one that only a tangent of its own undoes). A predicted point that
+ * does not converge is solved again from the point before without it. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -51,6 +60,7 @@
 
 #define MAX_ITERATIONS 50
 #define MAX_HALVINGS 20
+#define MAX_PREDICTION 2.0 /* the predictor's largest input increment against the last one's */
 #ifndef KEEP_STEPS
 #define KEEP_STEPS 2 /* a tangent is kept while its contraction reaches the tolerance within this many steps */
 #endif
@@ -152,12 +162,22 @@ static int fresh_tangent(SimData *d, int nload, SimPoint *p) {
   return phys_static_correction(d->world, d->rest_rows, d->loads, nload, 0, d->length, d->res_r, d->dq, &held);
 }
 
-int sim_static_solve(const Model *m, SimData *d, const SimLoads *L, SimPoint *p, char *err, size_t errlen) {
-  if (sim_statics_prepare(m, d, err, errlen)) return -1;
+/* Newton's method from the state now, moved first by `move` (the predictor) when `predict`;
+ * move becomes the whole displacement to the equilibrium. 1 converged, 0 not (back at the
+ * state before the predictor), -1 error. */
+static int newton(const Model *m, SimData *d, const SimLoads *L, SimPoint *p, int predict, double *move, char *err,
+                  size_t errlen) {
   const double tol_f = m->test.settle_force, tol_x = m->test.settle_correction;
   double *start = d->state, *base = d->state + d->nstate; /* before the solve; before the step */
   double *bar = d->dq + d->ncoord;                         /* the simplified correction at a trial */
+  const int it0 = p->iterations; /* of an attempt before this one */
   phys_save_state(d->world, start);
+  if (predict) {
+    phys_displace(d->world, move);
+    sense(m, d);
+  } else {
+    memset(move, 0, (size_t)d->ncoord * sizeof *move);
+  }
   SimResidual res;
   int nload;
   p->method = SIM_POINT_STATIC;
@@ -166,7 +186,7 @@ int sim_static_solve(const Model *m, SimData *d, const SimLoads *L, SimPoint *p,
    * step's simplified correction with the kept tangent); renew: the next correction needs a
    * fresh tangent. The first correction of a point reuses the tangent kept from the point
    * before (phys_static_resolve fails when there is none, or a dynamic step has used the band). */
-  int own = 0, next = 0, renew = 0;
+  int own = 0, next = 0, renew = predict && d->pred_fresh;
   for (int it = 0;; it++) {
     p->force_residual = res.force;
     if (!next) {
@@ -196,9 +216,12 @@ int sim_static_solve(const Model *m, SimData *d, const SimLoads *L, SimPoint *p,
       const int converged = trial.force < tol_f && correction(d, bar, 1.0) < tol_x;
       ratio = norm(d, bar) / n0;
       accepted = ratio <= 1.0 - 0.5 * alpha || converged;
-      if (accepted) res = trial, taken = alpha;
+      if (accepted) {
+        res = trial, taken = alpha;
+        for (int j = 0; j < d->ncoord; j++) move[j] += alpha * d->dq[j];
+      }
       if (converged) { /* measured by the simplified correction: no tangent needed here */
-        p->iterations = it + 1;
+        p->iterations = it0 + it + 1;
         p->force_residual = res.force;
         p->correction = correction(d, bar, 1.0);
         finish(m, d);
@@ -212,11 +235,12 @@ int sim_static_solve(const Model *m, SimData *d, const SimLoads *L, SimPoint *p,
       sense(m, d);
       if (evaluate(m, d, L, &nload, &res, err, errlen)) return -1;
       renew = 1;
+      if (predict && it == 0) d->pred_fresh = 1; /* and at the next points */
       it--;
       continue;
     }
     if (!accepted) break; /* no step along dq reduces the residual */
-    p->iterations = it + 1;
+    p->iterations = it0 + it + 1;
     /* a full step that contracted well: the simplified correction is the next one (modified
      * Newton, the tangent kept); else a fresh tangent at the new state */
     if (taken == 1.0 && ratio < 1.0 && correction(d, bar, 1.0) * pow(ratio, KEEP_STEPS) < tol_x) {
@@ -230,4 +254,35 @@ int sim_static_solve(const Model *m, SimData *d, const SimLoads *L, SimPoint *p,
   sense(m, d);
   p->settled = 0;
   return 0;
+}
+
+int sim_static_solve(const Model *m, SimData *d, const SimLoads *L, SimPoint *p, char *err, size_t errlen) {
+  if (sim_statics_prepare(m, d, err, errlen)) return -1;
+  const int n = d->ncoord, k = p >= d->point && p < d->point + d->npoint ? (int)(p - d->point) : -1;
+  double *move = d->dq + 2 * (size_t)n, *last = d->dq + 3 * (size_t)n;
+  double ratio = 0.0;
+  if (k >= 0 && d->pred_count == 2 && k == d->pred_point + 1 && d->pred_input[0] != d->pred_input[1])
+    ratio = (p->input - d->pred_input[0]) / (d->pred_input[0] - d->pred_input[1]);
+  const int predict = isfinite(ratio) && ratio != 0.0 && fabs(ratio) <= MAX_PREDICTION;
+  if (predict)
+    for (int j = 0; j < n; j++) move[j] = ratio * last[j];
+  int rc = newton(m, d, L, p, predict, move, err, errlen);
+  if (rc == 0 && predict) rc = newton(m, d, L, p, 0, move, err, errlen); /* again from the point before */
+  if (rc <= 0) {
+    d->pred_count = 0; /* the caller settles it dynamically */
+    return rc;
+  }
+  if (k < 0) {
+    d->pred_count = 0;
+  } else if (d->pred_count > 0 && k == d->pred_point) { /* the same point again (roll's secant): one move */
+    for (int j = 0; j < n; j++) last[j] += move[j];
+    d->pred_input[0] = p->input;
+  } else {
+    d->pred_count = d->pred_count > 0 && k == d->pred_point + 1 ? 2 : 1;
+    d->pred_input[1] = d->pred_input[0];
+    d->pred_input[0] = p->input;
+    memcpy(last, move, (size_t)n * sizeof *last);
+  }
+  d->pred_point = k;
+  return rc;
 }
