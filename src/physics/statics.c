@@ -241,6 +241,53 @@ static void row_geometric(const PhysRow *r, double f, const Pose *pa, const Pose
   }
 }
 
+/* The rows r0..r1 of a group as few: where every row with a force has directions that stay
+ * fixed or turn with body a (PHYS_ROW_FIXED or PHYS_ROW_FRAME_A, the angular ones all of one
+ * theta in one frame), row_geometric and the wrench are linear in (f lin, f ang, f mix), and
+ * the point enters only through f lin: the group's geometric stiffness is that of one row per
+ * distinct point, force 1, with lin = the sum of f lin at that point, and the angular parts
+ * (ang = sum f ang, mix = sum f mix) on the first (a beam element's six rows on its centroid
+ * and shear-centre lines: two rows' work). The count (at most RESULTANTS) with sum[] set, 0
+ * when no row has a force, -1 when the rows must be taken one by one. */
+#define RESULTANTS 6
+static int group_resultants(const PhysRow *rows, int r0, int r1, PhysRow sum[RESULTANTS]) {
+  const PhysRow *turn = NULL;
+  int n = 0, follows = -1;
+  for (int row = r0; row < r1; row++) {
+    const PhysRow *pr = &rows[row];
+    const double f = pr->bias - pr->k * pr->C;
+    if (f == 0.0) continue;
+    if ((pr->follows != PHYS_ROW_FIXED && pr->follows != PHYS_ROW_FRAME_A) || (follows >= 0 && pr->follows != follows))
+      return -1;
+    follows = pr->follows;
+    const int turns = pr->follows == PHYS_ROW_FRAME_A && v3_dot(pr->mix, pr->mix) > 0.0;
+    if (turns && !turn) turn = pr;
+    else if (turns && (memcmp(pr->theta, turn->theta, sizeof pr->theta) || memcmp(pr->frame_q, turn->frame_q, sizeof pr->frame_q)))
+      return -1;
+    int slot = 0;
+    if (v3_dot(pr->lin, pr->lin) > 0.0 || n == 0) { /* its linear part at its point */
+      while (slot < n && memcmp(sum[slot].point, pr->point, sizeof pr->point)) slot++;
+      if (slot == RESULTANTS) return -1;
+      if (slot == n) {
+        memset(&sum[n], 0, sizeof sum[n]);
+        v3_copy(sum[n].point, pr->point);
+        n++;
+      }
+    }
+    for (int k = 0; k < 3; k++) {
+      sum[slot].lin[k] += f * pr->lin[k];
+      sum[0].ang[k] += f * pr->ang[k];
+      if (turns) sum[0].mix[k] += f * pr->mix[k];
+    }
+  }
+  for (int i = 0; i < n; i++) sum[i].follows = follows;
+  if (turn) {
+    memcpy(sum[0].theta, turn->theta, sizeof sum[0].theta);
+    memcpy(sum[0].frame_q, turn->frame_q, sizeof sum[0].frame_q);
+  }
+  return n;
+}
+
 /* Adds v at (x, y) (solve order) to the symmetric part: half to each of (x, y) and (y, x). */
 static void add_sym(RowSolve *s, int x, int y, double v) {
   if (x == y) s->band[rs_band_index(s, x, x)] += v;
@@ -420,7 +467,15 @@ static void assemble_tangent(RowSolve *s, const Pose *pose, const PhysRow *rows,
       int any = 0;
       memset(G, 0, sizeof G);
       tc.set = 0;
-      for (int row = r0; row < r1; row++) {
+      PhysRow sum[RESULTANTS];
+      const int merged = group_resultants(rows, r0, r1, sum);
+      for (int i = 0; i < merged; i++) { /* rows carrying the group's resultants, their force 1 */
+        add_wrench(pose, b, 1.0, sum[i].point, sum[i].lin, sum[i].ang, W);
+        add_wrench(pose, a, -1.0, sum[i].point, sum[i].lin, sum[i].ang, W);
+        row_geometric(&sum[i], 1.0, &pose[a], &pose[b], &tc, G);
+        any = 1;
+      }
+      for (int row = r0; merged < 0 && row < r1; row++) {
         const PhysRow *pr = &rows[row];
         const double f = pr->bias - pr->k * pr->C;
         if (f == 0.0) continue;
