@@ -47,7 +47,8 @@ static double median(double *v, int n) {
 }
 
 /* The whole test: wall and CPU time (s), simulated time (s), steps, Newton iterations. */
-static int run_test(const Model *m, double *wall, double *cpu_s, double *sim, long *steps, long *iterations) {
+static int run_test(const Model *m, double *wall, double *cpu_s, double *sim, long *steps, long *iterations,
+                    long *tangents, int *npoints) {
   char err[512] = "";
   Channels ch;
   KpiSet kpi = {0};
@@ -60,8 +61,9 @@ static int run_test(const Model *m, double *wall, double *cpu_s, double *sim, lo
   *cpu_s = cpu() - c0;
   *sim = d ? d->t : 0.0;
   *steps = d ? d->steps : 0;
-  *iterations = 0;
-  for (int k = 0; d && k < d->npoint; k++) *iterations += d->point[k].iterations;
+  *iterations = *tangents = 0;
+  for (int k = 0; d && k < d->npoint; k++) *iterations += d->point[k].iterations, *tangents += d->point[k].tangents;
+  *npoints = d ? d->npoint : 0;
   if (rc) fprintf(stderr, "bench_step: %s\n", err);
   channels_free(&ch);
   sim_free(d);
@@ -174,14 +176,15 @@ int main(int argc, char **argv) {
   Model *ms = solvers ? compile(rig, sets, nset, "static") : NULL, *md = solvers ? compile(rig, sets, nset, "dynamic") : NULL;
   if (solvers && (!ms || !md)) return 2;
   double walls[64], cpus[64], swalls[64], scpus[64], fw[64], fc[64], bw[64], bc[64], ratio[64], sim = 0.0, ssim = 0.0;
-  long steps = 0, iterations = 0, ssteps = 0, siterations = 0;
+  long steps = 0, iterations = 0, ssteps = 0, siterations = 0, tangents = 0, stangents = 0;
+  int npoints = 0, snpoints = 0;
   int coordinates = 0, bandwidth = 0;
   const int n = repeat < 1 ? 1 : repeat > 64 ? 64 : repeat;
   double cw = 0, cc = 0, sw = 0, sc = 0, ow = 0, oc = 0;
   if (!steps_only && create_cost(m, n < 15 ? 15 : n, &cw, &cc, &sw, &sc, &ow, &oc)) return 3;
   for (int i = 0; i < n; i++) {
-    if (solvers && run_test(ms, &swalls[i], &scpus[i], &ssim, &ssteps, &siterations)) return 3;
-    if (!steps_only && run_test(solvers ? md : m, &walls[i], &cpus[i], &sim, &steps, &iterations)) return 3;
+    if (solvers && run_test(ms, &swalls[i], &scpus[i], &ssim, &ssteps, &siterations, &stangents, &snpoints)) return 3;
+    if (!steps_only && run_test(solvers ? md : m, &walls[i], &cpus[i], &sim, &steps, &iterations, &tangents, &npoints)) return 3;
     if (full_step(m, &fw[i], &fc[i], &coordinates, &bandwidth) || bare_step(m, &bw[i], &bc[i])) return 3;
     ratio[i] = fc[i] / bc[i];
   }
@@ -193,8 +196,9 @@ int main(int argc, char **argv) {
     printf("%s: %d bodies, %d rows, a %d-coordinate system of half bandwidth %d; medians over %d runs\n", m->rig,
            m->nbody, rows, coordinates, bandwidth, n);
     if (solvers)
-      printf("  whole test, static:  %.4f s wall, %.4f s CPU, %ld Newton iterations over %d points\n", median(swalls, n),
-             median(scpus, n), siterations, m->test.type == TEST_WHEEL_TRAVEL ? m->test.points + 1 : 0);
+      printf("  whole test, static:  %.4f s wall, %.4f s CPU, %ld Newton iterations (%ld tangents) over %d points, "
+             "%.2f (%.2f) per point\n", median(swalls, n), median(scpus, n), siterations, stangents, snpoints,
+             snpoints ? (double)siterations / snpoints : 0.0, snpoints ? (double)stangents / snpoints : 0.0);
     printf("  whole test%s: %.4f s wall, %.4f s CPU for %ld steps (%.4g s simulated), real-time factor %.1f\n",
            solvers ? ", dynamic" : "", median(walls, n), median(cpus, n), steps, sim, sim / median(walls, n));
     if (solvers)
