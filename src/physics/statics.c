@@ -25,8 +25,9 @@ void rs_coordinate_kinds(const RowSolve *s, unsigned char *rotation) {
 /* r += v and ref = max(ref, |v|), coordinate by coordinate, for one contribution v. */
 static void contribute(const double *v, int n, double *r, double *ref) {
   for (int j = 0; j < n; j++) {
+    const double a = fabs(v[j]);
     r[j] += v[j];
-    ref[j] = fmax(ref[j], fabs(v[j]));
+    if (a > ref[j]) ref[j] = a; /* fmax without its call (a NaN leaves ref as fmax does) */
   }
 }
 
