@@ -4,7 +4,7 @@
  *   kinematics   S_i: body i's angular and origin velocity from its tree's coordinates (6 x n)
  *   mass         M = sum S_i^T diag(I_i, m_i) S_i per tree
  *   assemble     K = M + h J^T diag(h k + c) J and r = M u + h Q + h J^T (bias - k C), in
- *                LAPACK's upper band storage, the trees' coordinates in the solve order
+ *                LAPACK's lower band storage, the trees' coordinates in the solve order
  *   factorise    dpbsv: u+ = K^-1 r
  *   forces       f = bias - k C - (h k + c) J u+, and the rows' loads onto the bodies
  * The structure (which trees each row couples, the order, the band) is fixed when the solver
@@ -147,10 +147,9 @@ RowSolve *rs_create(int nbody, const RsBody *body, int ntree, const RsTree *tree
   s->local = calloc(4 * (size_t)(s->maxdof * s->maxdof) + 1, sizeof *s->local);
   s->jc = calloc(2 * (size_t)s->maxdof + 1, sizeof *s->jc);
   s->idx = calloc(2 * (size_t)s->maxdof + 1, sizeof *s->idx);
-  s->nz = calloc(2 * (size_t)s->maxdof + 1, sizeof *s->nz);
   s->wrench = calloc((size_t)nbody + 1, sizeof *s->wrench);
   s->held = calloc((size_t)s->ncoord + 1, 1);
-  if (!s->local || !s->jc || !s->idx || !s->nz || !s->wrench || !s->held || !s->row_body || !s->S || !s->M || !s->slot_tree || !s->jac || !s->rhs || order_trees(s, ngroup, group_body)) goto fail;
+  if (!s->local || !s->jc || !s->idx || !s->wrench || !s->held || !s->row_body || !s->S || !s->M || !s->slot_tree || !s->jac || !s->rhs || order_trees(s, ngroup, group_body)) goto fail;
   layout_rows(s, ngroup, row0, group_body);
   s->band = calloc((size_t)(s->kd + 1) * ((size_t)s->ncoord + 1), sizeof *s->band);
   if (!s->band) goto fail;
@@ -163,7 +162,7 @@ fail:
 void rs_free(RowSolve *s) {
   if (!s) return;
   free(s->body), free(s->tree), free(s->topo), free(s->u0), free(s->x0), free(s->s0), free(s->unit), free(s->m0);
-  free(s->S), free(s->M), free(s->slot_tree), free(s->jac), free(s->band), free(s->rhs), free(s->row0), free(s->local), free(s->jc), free(s->idx), free(s->nz), free(s->row_body), free(s->wrench), free(s->held);
+  free(s->S), free(s->M), free(s->slot_tree), free(s->jac), free(s->band), free(s->rhs), free(s->row0), free(s->local), free(s->jc), free(s->idx), free(s->row_body), free(s->wrench), free(s->held);
   free(s);
 }
 
@@ -317,6 +316,11 @@ size_t rs_band_index(const RowSolve *s, int i, int j) {
   return (size_t)(s->kd + i - j) + (size_t)j * (size_t)(s->kd + 1);
 }
 
+/* The step's matrix is in LAPACK's lower band storage (the static tangent, statics.c, in the
+ * upper): K(i, j), i <= j, at band[j - i + i (kd + 1)] = band[j + i kd], so that K's row i
+ * right of the diagonal (column i of the lower triangle) is contiguous. */
+static double *step_row(const RowSolve *s, int i) { return s->band + (size_t)i * (size_t)s->kd; }
+
 /* K = M, r = M u + h Q (Q: the generalised external loads). */
 static void assemble_mass(RowSolve *s, double h, const double *u, const double (*ext)[6]) {
   memset(s->band, 0, (size_t)(s->kd + 1) * (size_t)s->ncoord * sizeof *s->band);
@@ -331,7 +335,7 @@ static void assemble_mass(RowSolve *s, double h, const double *u, const double (
     const double *M = s->M + s->m0[t], *ut = u + s->u0[t];
     for (int i = 0; i < n; i++)
       for (int j = 0; j <= i; j++) {
-        s->band[rs_band_index(s, x + j, x + i)] += M[i * n + j];
+        step_row(s, x + j)[x + i] += M[i * n + j];
         s->rhs[x + i] += M[i * n + j] * ut[j];
         if (j < i) s->rhs[x + j] += M[i * n + j] * ut[i];
       }
@@ -348,37 +352,37 @@ static double implicit_gain(double h, const PhysRow *row) {
 
 /* Group g into K and r: K += h (h k + c) J^T J and r += h J^T (bias - k C) for each of its
  * rows. All rows of a group couple the same trees (slot 0's coordinates, then slot 1's:
- * ascending, so each product lands in the upper band). A row's Jacobian is sparse (a moment
- * row has no translational part, a force row on a free base none on the other coordinates of
- * its tree): only its non-zero entries are multiplied, straight into the band. */
+ * ascending, each slot's contiguous), so K's row of a coordinate right of the diagonal is two
+ * contiguous runs: each non-zero entry of a row's Jacobian adds that multiple of the rest of
+ * the Jacobian to it. */
 static int assemble_group(RowSolve *s, double h, const PhysRow *rows, int g) {
   const int r0 = s->row0[g], r1 = s->row0[g + 1];
   if (r0 == r1) return 0;
   const int t0 = s->slot_tree[2 * r0], t1 = s->slot_tree[2 * r0 + 1];
   if (t0 < 0) return 0; /* neither end moves */
-  const int n0 = s->tree[t0].ndof, n1 = t1 >= 0 ? s->tree[t1].ndof : 0, m = n0 + n1;
-  const size_t kd = (size_t)s->kd; /* K(i, j), i <= j, at band[kd + i - j + j (kd + 1)] = band[kd + i + j kd] */
-  double *Jc = s->jc;
-  int *idx = s->idx, *nz = s->nz, stiff_rows = 0;
-  for (int i = 0; i < n0; i++) idx[i] = s->x0[t0] + i;
-  for (int j = 0; j < n1; j++) idx[n0 + j] = s->x0[t1] + j;
+  const int n0 = s->tree[t0].ndof, n1 = t1 >= 0 ? s->tree[t1].ndof : 0, x0 = s->x0[t0], x1 = t1 >= 0 ? s->x0[t1] : 0;
+  int stiff_rows = 0;
   for (int r = r0; r < r1; r++) {
     const PhysRow *row = &rows[r];
     const double drive = h * (row->bias - row->k * row->C), stiff = h * implicit_gain(h, row);
-    const double *J0 = s->jac + (size_t)(2 * r) * s->maxdof, *J1 = J0 + s->maxdof;
-    int n = 0;
-    for (int i = 0; i < m; i++) {
-      const double v = i < n0 ? J0[i] : J1[i - n0];
-      if (v == 0.0) continue;
-      s->rhs[idx[i]] += drive * v;
-      Jc[n] = v, nz[n] = idx[i], n++;
-    }
+    const double *restrict J0 = s->jac + (size_t)(2 * r) * s->maxdof, *restrict J1 = J0 + s->maxdof;
+    double *restrict b0 = s->rhs + x0, *restrict b1 = s->rhs + x1;
+    for (int i = 0; i < n0; i++) b0[i] += drive * J0[i];
+    for (int j = 0; j < n1; j++) b1[j] += drive * J1[j];
     if (!(stiff > 0.0)) continue;
     stiff_rows++;
-    for (int b = 0; b < n; b++) { /* column nz[b]: its rows nz[a] <= nz[b] lie together in the band */
-      const double v = stiff * Jc[b];
-      double *Kj = s->band + kd + (size_t)nz[b] * kd; /* K(i, nz[b]) at Kj[i] */
-      for (int a = 0; a <= b; a++) Kj[nz[a]] += v * Jc[a];
+    for (int i = 0; i < n0; i++) {
+      if (J0[i] == 0.0) continue;
+      const double v = stiff * J0[i];
+      double *restrict K = step_row(s, x0 + i); /* K(x0 + i, c) at K[c] */
+      for (int j = i; j < n0; j++) K[x0 + j] += v * J0[j];
+      for (int j = 0; j < n1; j++) K[x1 + j] += v * J1[j];
+    }
+    for (int i = 0; i < n1; i++) {
+      if (J1[i] == 0.0) continue;
+      const double v = stiff * J1[i];
+      double *restrict K = step_row(s, x1 + i);
+      for (int j = i; j < n1; j++) K[x1 + j] += v * J1[j];
     }
   }
   return stiff_rows;
@@ -399,7 +403,7 @@ int rs_solve(RowSolve *s, double h, int explicit_forces, const Pose *pose, const
     assemble_mass(s, h, u, ext);
     for (int g = 0; g < s->ngroup; g++) s->last_rows += assemble_group(s, h, rows, g);
     if (s->ncoord > 0 &&
-        LAPACKE_dpbsv_work(LAPACK_COL_MAJOR, 'U', s->ncoord, s->kd, 1, s->band, s->kd + 1, s->rhs, s->ncoord))
+        LAPACKE_dpbsv_work(LAPACK_COL_MAJOR, 'L', s->ncoord, s->kd, 1, s->band, s->kd + 1, s->rhs, s->ncoord))
       return -1;
     for (int r = 0; r < s->nrow; r++) {
       const PhysRow *row = &rows[r];

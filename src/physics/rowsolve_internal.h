@@ -28,7 +28,6 @@ struct RowSolve {
   double *local;  /* (2 maxdof)^2: one group's K block */
   double *jc;     /* 2 maxdof: one row's Jacobian on the group's coordinates */
   int *idx;       /* 2 maxdof: those coordinates in the solve order */
-  int *nz;        /* 2 maxdof: where that Jacobian is not zero */
   double (*wrench)[6]; /* nbody: the static solve's loads per body (statics.c) */
   unsigned char *held; /* ncoord: the coordinates the last static tangent held (solve order) */
   int factored;   /* 1: band holds the last static tangent's Cholesky factor (until the next solve) */
