@@ -105,6 +105,27 @@ static int topo_order(RowSolve *s) {
   return n == s->nbody ? 0 : -1;
 }
 
+/* Which bodies are rigid (on a free base, welds only in between: their S is the base's twist
+ * carried to their origin) and which groups are whole (each end rigid or still, the ends on
+ * two trees): such a group is assembled from its rows' wrenches at b, without Jacobians. */
+static void classify(RowSolve *s, int ngroup, const int (*gb)[2]) {
+  for (int k = 0; k < s->nbody; k++) {
+    const int i = s->topo[k];
+    const RsBody *b = &s->body[i];
+    if (b->parent < 0) {
+      s->root[b->tree] = i;
+      s->rigid[i] = s->tree[b->tree].free_base && s->tree[b->tree].ndof > 0;
+    } else {
+      s->rigid[i] = b->dof < 0 && s->rigid[b->parent];
+    }
+  }
+  for (int g = 0; g < ngroup; g++) {
+    const int a = gb[g][0], b = gb[g][1], ma = rs_moves(s, a), mb = rs_moves(s, b);
+    s->whole[g] = s->row0[g] < s->row0[g + 1] && (ma || mb) && (!ma || s->rigid[a]) && (!mb || s->rigid[b]) &&
+                  !(ma && mb && s->body[a].tree == s->body[b].tree);
+  }
+}
+
 RowSolve *rs_create(int nbody, const RsBody *body, int ntree, const RsTree *tree, int ngroup, const int *row0,
                     const int (*group_body)[2]) {
   RowSolve *s = calloc(1, sizeof *s);
@@ -149,8 +170,12 @@ RowSolve *rs_create(int nbody, const RsBody *body, int ntree, const RsTree *tree
   s->idx = calloc(2 * (size_t)s->maxdof + 1, sizeof *s->idx);
   s->wrench = calloc((size_t)nbody + 1, sizeof *s->wrench);
   s->held = calloc((size_t)s->ncoord + 1, 1);
-  if (!s->local || !s->jc || !s->idx || !s->wrench || !s->held || !s->row_body || !s->S || !s->M || !s->slot_tree || !s->jac || !s->rhs || order_trees(s, ngroup, group_body)) goto fail;
+  s->root = calloc((size_t)ntree + 1, sizeof *s->root);
+  s->rigid = calloc((size_t)nbody + 1, 1);
+  s->whole = calloc((size_t)ngroup + 1, 1);
+  if (!s->root || !s->rigid || !s->whole || !s->local || !s->jc || !s->idx || !s->wrench || !s->held || !s->row_body || !s->S || !s->M || !s->slot_tree || !s->jac || !s->rhs || order_trees(s, ngroup, group_body)) goto fail;
   layout_rows(s, ngroup, row0, group_body);
+  classify(s, ngroup, group_body);
   s->band = calloc((size_t)(s->kd + 1) * ((size_t)s->ncoord + 1), sizeof *s->band);
   if (!s->band) goto fail;
   return s;
@@ -163,6 +188,7 @@ void rs_free(RowSolve *s) {
   if (!s) return;
   free(s->body), free(s->tree), free(s->topo), free(s->u0), free(s->x0), free(s->s0), free(s->unit), free(s->m0);
   free(s->S), free(s->M), free(s->slot_tree), free(s->jac), free(s->band), free(s->rhs), free(s->row0), free(s->local), free(s->jc), free(s->idx), free(s->row_body), free(s->wrench), free(s->held);
+  free(s->root), free(s->rigid), free(s->whole);
   free(s);
 }
 
@@ -388,6 +414,132 @@ static int assemble_group(RowSolve *s, double h, const PhysRow *rows, int g) {
   return stiff_rows;
 }
 
+/* --- whole groups: the rows' wrenches at b, carried to each end's base --------------------------- */
+
+/* T(d) x: the wrench x = (torque; force) about a point, taken about the point -d from it
+ * (x_t + d x x_f; x_f). A rigid body's S^T is T(p - p_root), and a row's wrench at a is T(p_b -
+ * p_a) times its wrench at b; T(d)^T u = (omega; v + omega x d) carries a twist the other way. */
+static void shift(double out[6], const double d[3], const double x[6]) {
+  out[0] = x[0] + d[1] * x[5] - d[2] * x[4];
+  out[1] = x[1] + d[2] * x[3] - d[0] * x[5];
+  out[2] = x[2] + d[0] * x[4] - d[1] * x[3];
+  out[3] = x[3], out[4] = x[4], out[5] = x[5];
+}
+
+/* The moving ends of a whole group: first coordinate, sign (a -, b +) and p_b - p_root of each,
+ * in slot order. */
+typedef struct {
+  int n, x[2], at_root[2]; /* at_root: b is its tree's base (d = 0: T is the identity) */
+  double sgn[2], d[2][3];
+} Ends;
+
+static void whole_ends(const RowSolve *s, const Pose *pose, int g, Ends *e) {
+  const int r0 = s->row0[g], b = s->row_body[2 * r0 + 1];
+  e->n = 0;
+  for (int k = 0; k < 2; k++) {
+    const int t = s->slot_tree[2 * r0 + k];
+    if (t < 0) continue;
+    e->x[e->n] = s->x0[t];
+    e->sgn[e->n] = s->body[b].tree == t ? 1.0 : -1.0;
+    e->at_root[e->n] = s->root[t] == b;
+    v3_sub(e->d[e->n], pose[b].p, pose[s->root[t]].p);
+    e->n++;
+  }
+}
+
+/* out = T(d) x, or x itself when d is zero. */
+static void shift_or_copy(double out[6], int identity, const double d[3], const double x[6]) {
+  if (identity) memcpy(out, x, 6 * sizeof *out);
+  else shift(out, d, x);
+}
+
+/* Whole group g into K and r, as assemble_group does from the Jacobians: with w the rows'
+ * wrenches at b (kept in the rows' first Jacobian slot for the forces) and C = sum h (h k + c)
+ * w w^T, end k's rows of J are sgn_k T(d_k) w^T, so K's block (k, l) is sgn_k sgn_l T(d_k) C
+ * T(d_l)^T and r's part sgn_k T(d_k) sum h (bias - k C) w. */
+static int assemble_whole(RowSolve *s, double h, const Pose *pose, const PhysRow *rows, int g) {
+  const int r0 = s->row0[g], r1 = s->row0[g + 1], b = s->row_body[2 * r0 + 1];
+  Ends e;
+  whole_ends(s, pose, g, &e);
+  double C[6][6] = {{0}}, F[6] = {0}, X[2][6][6], t[6], arm[3];
+  int stiff_rows = 0;
+  for (int r = r0; r < r1; r++) {
+    const PhysRow *row = &rows[r];
+    double *w = s->jac + (size_t)(2 * r) * s->maxdof;
+    v3_sub(arm, row->point, pose[b].p);
+    v3_cross(w, arm, row->lin);
+    v3_add(w, w, row->ang);
+    v3_copy(w + 3, row->lin);
+    const double drive = h * (row->bias - row->k * row->C), stiff = h * implicit_gain(h, row);
+    for (int i = 0; i < 6; i++) F[i] += drive * w[i];
+    if (!(stiff > 0.0)) continue;
+    stiff_rows++;
+    for (int i = 0; i < 6; i++) {
+      const double v = stiff * w[i];
+      for (int j = i; j < 6; j++) C[i][j] += v * w[j];
+    }
+  }
+  for (int i = 0; i < 6; i++)
+    for (int j = 0; j < i; j++) C[i][j] = C[j][i];
+  for (int k = 0; k < e.n; k++) {
+    shift_or_copy(t, e.at_root[k], e.d[k], F);
+    for (int i = 0; i < 6; i++) s->rhs[e.x[k] + i] += e.sgn[k] * t[i];
+    if (!stiff_rows) continue;
+    for (int c = 0; c < 6; c++) { /* X_k = T(d_k) C, column by column (C is symmetric: its rows) */
+      shift_or_copy(t, e.at_root[k], e.d[k], C[c]);
+      for (int i = 0; i < 6; i++) X[k][i][c] = t[i];
+    }
+  }
+  for (int k = 0; stiff_rows && k < e.n; k++)
+    for (int l = k; l < e.n; l++)
+      for (int i = 0; i < 6; i++) { /* row i of X_k T(d_l)^T is T(d_l) applied to row i of X_k */
+        double *K = step_row(s, e.x[k] + i) + e.x[l];
+        shift_or_copy(t, e.at_root[l], e.d[l], X[k][i]);
+        if (e.sgn[k] == e.sgn[l])
+          for (int j = k == l ? i : 0; j < 6; j++) K[j] += t[j];
+        else
+          for (int j = k == l ? i : 0; j < 6; j++) K[j] -= t[j];
+      }
+  return stiff_rows;
+}
+
+/* The forces of whole group g's rows from u+ (solve order): the rate of a row is its wrench at b
+ * dotted with the ends' relative twist at b, sum sgn_k T(d_k)^T u+_k. */
+static void whole_forces(const RowSolve *s, double h, const Pose *pose, const PhysRow *rows, int g, double *f) {
+  Ends e;
+  whole_ends(s, pose, g, &e);
+  double V[6] = {0};
+  for (int k = 0; k < e.n; k++) {
+    const double *u = s->rhs + e.x[k];
+    double wxd[3];
+    v3_cross(wxd, u, e.d[k]);
+    for (int i = 0; i < 3; i++) V[i] += e.sgn[k] * u[i], V[3 + i] += e.sgn[k] * (u[3 + i] + wxd[i]);
+  }
+  for (int r = s->row0[g]; r < s->row0[g + 1]; r++) {
+    const double *w = s->jac + (size_t)(2 * r) * s->maxdof;
+    double rate = 0.0;
+    for (int i = 0; i < 6; i++) rate += w[i] * V[i];
+    f[r] = rows[r].bias - rows[r].k * rows[r].C - implicit_gain(h, &rows[r]) * rate;
+  }
+}
+
+/* The loads of whole group g's rows: their wrench at b, sum f w (the wrenches kept by
+ * assemble_whole), on b, and the opposite of it carried to a's origin, T(p_b - p_a), on a. */
+static void whole_loads(const RowSolve *s, const Pose *pose, int g, const double *f, double (*load)[6]) {
+  const int a = s->row_body[2 * s->row0[g]], b = s->row_body[2 * s->row0[g] + 1];
+  double W[6] = {0}, Wa[6], d[3];
+  for (int r = s->row0[g]; r < s->row0[g + 1]; r++) {
+    const double *w = s->jac + (size_t)(2 * r) * s->maxdof;
+    for (int i = 0; i < 6; i++) W[i] += f[r] * w[i];
+  }
+  v3_sub(d, pose[b].p, pose[a].p);
+  shift(Wa, d, W);
+  for (int i = 0; i < 3; i++) {
+    load[b][i] += W[3 + i], load[b][3 + i] += W[i];
+    load[a][i] -= Wa[3 + i], load[a][3 + i] -= Wa[i];
+  }
+}
+
 int rs_solve(RowSolve *s, double h, int explicit_forces, const Pose *pose, const double *u, const double (*ext)[6],
              const PhysRow *rows, double *f, double (*load)[6]) {
   memcpy(load, ext, (size_t)s->nbody * sizeof *load);
@@ -395,25 +547,43 @@ int rs_solve(RowSolve *s, double h, int explicit_forces, const Pose *pose, const
   s->last_rows = 0;
   if (s->nrow == 0) return 0;
   rs_kinematics(s, pose);
-  for (int r = 0; r < s->nrow; r++) rs_row_jacobian(s, pose, &rows[r], r);
   if (explicit_forces) {
+    for (int r = 0; r < s->nrow; r++) rs_row_jacobian(s, pose, &rows[r], r);
     for (int r = 0; r < s->nrow; r++) f[r] = rows[r].bias - rows[r].k * rows[r].C - rows[r].c * row_rate(s, r, u, s->u0);
   } else {
     mass(s, pose);
     assemble_mass(s, h, u, ext);
-    for (int g = 0; g < s->ngroup; g++) s->last_rows += assemble_group(s, h, rows, g);
+    for (int g = 0; g < s->ngroup; g++) {
+      if (s->whole[g]) {
+        s->last_rows += assemble_whole(s, h, pose, rows, g);
+        continue;
+      }
+      for (int r = s->row0[g]; r < s->row0[g + 1]; r++) rs_row_jacobian(s, pose, &rows[r], r);
+      s->last_rows += assemble_group(s, h, rows, g);
+    }
     if (s->ncoord > 0 &&
         LAPACKE_dpbsv_work(LAPACK_COL_MAJOR, 'L', s->ncoord, s->kd, 1, s->band, s->kd + 1, s->rhs, s->ncoord))
       return -1;
-    for (int r = 0; r < s->nrow; r++) {
-      const PhysRow *row = &rows[r];
-      f[r] = row->bias - row->k * row->C - implicit_gain(h, row) * row_rate(s, r, s->rhs, s->x0);
-      if (!isfinite(f[r])) return -1;
+    for (int g = 0; g < s->ngroup; g++) {
+      if (s->whole[g]) {
+        whole_forces(s, h, pose, rows, g, f);
+        continue;
+      }
+      for (int r = s->row0[g]; r < s->row0[g + 1]; r++)
+        f[r] = rows[r].bias - rows[r].k * rows[r].C - implicit_gain(h, &rows[r]) * row_rate(s, r, s->rhs, s->x0);
     }
+    for (int r = 0; r < s->nrow; r++)
+      if (!isfinite(f[r])) return -1;
   }
-  for (int r = 0; r < s->nrow; r++) {
-    add_row_load(pose, s->row_body[2 * r], -1.0, &rows[r], f[r], load);
-    add_row_load(pose, s->row_body[2 * r + 1], 1.0, &rows[r], f[r], load);
+  for (int g = 0; g < s->ngroup; g++) {
+    if (s->whole[g] && !explicit_forces) {
+      whole_loads(s, pose, g, f, load);
+      continue;
+    }
+    for (int r = s->row0[g]; r < s->row0[g + 1]; r++) {
+      add_row_load(pose, s->row_body[2 * r], -1.0, &rows[r], f[r], load);
+      add_row_load(pose, s->row_body[2 * r + 1], 1.0, &rows[r], f[r], load);
+    }
   }
   return 0;
 }

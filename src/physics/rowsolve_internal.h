@@ -31,6 +31,9 @@ struct RowSolve {
   double (*wrench)[6]; /* nbody: the static solve's loads per body (statics.c) */
   unsigned char *held; /* ncoord: the coordinates the last static tangent held (solve order) */
   int factored;   /* 1: band holds the last static tangent's Cholesky factor (until the next solve) */
+  int *root;      /* ntree: each tree's base body */
+  unsigned char *rigid; /* nbody: on a free base with welds only between: S = T(p - p_root)^T (rowsolve.c) */
+  unsigned char *whole; /* ngroup: every end of the group rigid or still, on two trees (rowsolve.c) */
 };
 
 /* 1 when body's tree has coordinates (it can move). */
