@@ -233,6 +233,16 @@ void rs_kinematics(RowSolve *s, const Pose *pose) {
   }
 }
 
+/* T(d) x: the wrench x = (torque; force) about a point, taken about the point -d from it
+ * (x_t + d x x_f; x_f). A rigid body's S^T is T(p - p_root), and a row's wrench at a is T(p_b -
+ * p_a) times its wrench at b; T(d)^T u = (omega; v + omega x d) carries a twist the other way. */
+static void shift(double out[6], const double d[3], const double x[6]) {
+  out[0] = x[0] + d[1] * x[5] - d[2] * x[4];
+  out[1] = x[1] + d[2] * x[3] - d[0] * x[5];
+  out[2] = x[2] + d[0] * x[4] - d[1] * x[3];
+  out[3] = x[3], out[4] = x[4], out[5] = x[5];
+}
+
 /* M per moving tree: the sum of every body's S^T diag(I_world, m) S (lower triangle). */
 static void mass(RowSolve *s, const Pose *pose) {
   for (int t = 0; t < s->ntree; t++) {
@@ -259,6 +269,23 @@ static void mass(RowSolve *s, const Pose *pose) {
       for (int r = 0; r < 3; r++) {
         for (int c = 0; c <= r; c++) M[r * n + c] += Iw[r][c];
         M[(r + 3) * n + r + 3] += b->mass;
+      }
+      continue;
+    }
+    if (s->rigid[i]) { /* S = T(e)^T on the base's coordinates (e = p - p_root): M += T(e) diag(I, m) T(e)^T */
+      double D[6][6] = {{0}}, X[6][6], t[6], e[3];
+      v3_sub(e, pose[i].p, pose[s->root[b->tree]].p);
+      for (int r = 0; r < 3; r++) {
+        for (int c = 0; c < 3; c++) D[r][c] = Iw[r][c];
+        D[r + 3][r + 3] = b->mass;
+      }
+      for (int c = 0; c < 6; c++) { /* X = T(e) D, column by column (D is symmetric: its rows) */
+        shift(t, e, D[c]);
+        for (int r = 0; r < 6; r++) X[r][c] = t[r];
+      }
+      for (int r = 0; r < 6; r++) { /* row r of X T(e)^T */
+        shift(t, e, X[r]);
+        for (int c = 0; c <= r; c++) M[r * n + c] += t[c];
       }
       continue;
     }
@@ -415,16 +442,6 @@ static int assemble_group(RowSolve *s, double h, const PhysRow *rows, int g) {
 }
 
 /* --- whole groups: the rows' wrenches at b, carried to each end's base --------------------------- */
-
-/* T(d) x: the wrench x = (torque; force) about a point, taken about the point -d from it
- * (x_t + d x x_f; x_f). A rigid body's S^T is T(p - p_root), and a row's wrench at a is T(p_b -
- * p_a) times its wrench at b; T(d)^T u = (omega; v + omega x d) carries a twist the other way. */
-static void shift(double out[6], const double d[3], const double x[6]) {
-  out[0] = x[0] + d[1] * x[5] - d[2] * x[4];
-  out[1] = x[1] + d[2] * x[3] - d[0] * x[5];
-  out[2] = x[2] + d[0] * x[4] - d[1] * x[3];
-  out[3] = x[3], out[4] = x[4], out[5] = x[5];
-}
 
 /* The moving ends of a whole group: first coordinate, sign (a -, b +) and p_b - p_root of each,
  * in slot order. */
