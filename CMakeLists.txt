@@ -80,6 +80,9 @@ target_include_directories(ctbacore PRIVATE ${ASSIMP_INCLUDE_DIRS})
 # Bullet's headers are only seen by the one C++ bridge file (clang has no -Wclass-memaccess).
 set_source_files_properties(src/physics/bullet.cc PROPERTIES
   COMPILE_OPTIONS "-Wno-unused-parameter;-Wno-deprecated-copy;$<$<CXX_COMPILER_ID:GNU>:-Wno-class-memaccess>")
+# The row solve is the step's arithmetic: -O3 vectorises its fixed-size loops (no -ffast-math:
+# the same operations in the same order, the same numbers; tools/bench --steps measures it).
+set_source_files_properties(src/physics/rowsolve.c PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Release,RelWithDebInfo>:-O3>")
 set_source_files_properties(src/render/gl_load.c PROPERTIES
   COMPILE_DEFINITIONS "CTBARIG_GL_MODULE=\"$<TARGET_FILE:ctbarig_gl>\"")
 # `ctbarig --version` (src/cli/version.c): the version above, the git revision at configure
