@@ -123,6 +123,13 @@ static void classify(RowSolve *s, int ngroup, const int (*gb)[2]) {
     const int a = gb[g][0], b = gb[g][1], ma = rs_moves(s, a), mb = rs_moves(s, b);
     s->whole[g] = s->row0[g] < s->row0[g + 1] && (ma || mb) && (!ma || s->rigid[a]) && (!mb || s->rigid[b]) &&
                   !(ma && mb && s->body[a].tree == s->body[b].tree);
+    if (!s->whole[g]) s->need_s[a] = s->need_s[b] = 1; /* their Jacobians */
+  }
+  for (int i = 0; i < s->nbody; i++) /* the mass of a body that is not rigid */
+    if (rs_moves(s, i) && !s->rigid[i]) s->need_s[i] = 1;
+  for (int k = s->nbody - 1; k >= 0; k--) { /* children before parents: S_i is made from its parent's */
+    const int i = s->topo[k];
+    if (s->need_s[i] && s->body[i].parent >= 0) s->need_s[s->body[i].parent] = 1;
   }
 }
 
@@ -173,7 +180,8 @@ RowSolve *rs_create(int nbody, const RsBody *body, int ntree, const RsTree *tree
   s->root = calloc((size_t)ntree + 1, sizeof *s->root);
   s->rigid = calloc((size_t)nbody + 1, 1);
   s->whole = calloc((size_t)ngroup + 1, 1);
-  if (!s->root || !s->rigid || !s->whole || !s->local || !s->jc || !s->idx || !s->wrench || !s->held || !s->row_body || !s->S || !s->M || !s->slot_tree || !s->jac || !s->rhs || order_trees(s, ngroup, group_body)) goto fail;
+  s->need_s = calloc((size_t)nbody + 1, 1);
+  if (!s->root || !s->rigid || !s->whole || !s->need_s || !s->local || !s->jc || !s->idx || !s->wrench || !s->held || !s->row_body || !s->S || !s->M || !s->slot_tree || !s->jac || !s->rhs || order_trees(s, ngroup, group_body)) goto fail;
   layout_rows(s, ngroup, row0, group_body);
   classify(s, ngroup, group_body);
   s->band = calloc((size_t)(s->kd + 1) * ((size_t)s->ncoord + 1), sizeof *s->band);
@@ -188,7 +196,7 @@ void rs_free(RowSolve *s) {
   if (!s) return;
   free(s->body), free(s->tree), free(s->topo), free(s->u0), free(s->x0), free(s->s0), free(s->unit), free(s->m0);
   free(s->S), free(s->M), free(s->slot_tree), free(s->jac), free(s->band), free(s->rhs), free(s->row0), free(s->local), free(s->jc), free(s->idx), free(s->row_body), free(s->wrench), free(s->held);
-  free(s->root), free(s->rigid), free(s->whole);
+  free(s->root), free(s->rigid), free(s->whole), free(s->need_s);
   free(s);
 }
 
@@ -198,15 +206,15 @@ int rs_coordinates(const RowSolve *s) { return s->ncoord; }
 
 /* --- one step ------------------------------------------------------------------------------------ */
 
-/* S_i for every body, parents first: a welded body moves with its parent's frame, a revolute
- * one adds its own column (axis, axis x (origin - pivot)). */
-void rs_kinematics(RowSolve *s, const Pose *pose) {
+/* S_i for every body (or the bodies `only` marks), parents first: a welded body moves with its
+ * parent's frame, a revolute one adds its own column (axis, axis x (origin - pivot)). */
+static void kinematics(RowSolve *s, const Pose *pose, const unsigned char *only) {
   for (int k = 0; k < s->nbody; k++) {
     const int i = s->topo[k];
     const RsBody *b = &s->body[i];
     const int n = s->tree[b->tree].ndof;
     double *S = s->S + s->s0[i];
-    if (n == 0) continue;
+    if (n == 0 || (only && !only[i])) continue;
     if (b->parent < 0) {
       memset(S, 0, (size_t)(6 * n) * sizeof *S);
       if (s->tree[b->tree].free_base)
@@ -232,6 +240,8 @@ void rs_kinematics(RowSolve *s, const Pose *pose) {
     }
   }
 }
+
+void rs_kinematics(RowSolve *s, const Pose *pose) { kinematics(s, pose, NULL); }
 
 /* T(d) x: the wrench x = (torque; force) about a point, taken about the point -d from it
  * (x_t + d x x_f; x_f). A rigid body's S^T is T(p - p_root), and a row's wrench at a is T(p_b -
@@ -375,13 +385,21 @@ size_t rs_band_index(const RowSolve *s, int i, int j) {
 static double *step_row(const RowSolve *s, int i) { return s->band + (size_t)i * (size_t)s->kd; }
 
 /* K = M, r = M u + h Q (Q: the generalised external loads). */
-static void assemble_mass(RowSolve *s, double h, const double *u, const double (*ext)[6]) {
+static void assemble_mass(RowSolve *s, double h, const Pose *pose, const double *u, const double (*ext)[6]) {
   memset(s->band, 0, (size_t)(s->kd + 1) * (size_t)s->ncoord * sizeof *s->band);
   memset(s->rhs, 0, (size_t)s->ncoord * sizeof *s->rhs);
   for (int i = 0; i < s->nbody; i++) {
     const int t = s->body[i].tree, n = s->tree[t].ndof;
     const double w[6] = {h * ext[i][3], h * ext[i][4], h * ext[i][5], h * ext[i][0], h * ext[i][1], h * ext[i][2]};
-    if (n) rs_add_transposed(s->S + s->s0[i], n, s->unit[i], w, s->rhs + s->x0[t]);
+    if (!n) continue;
+    if (s->rigid[i] && !s->unit[i]) { /* S^T = T(p - p_root) on the base's coordinates */
+      double e[3], tw[6];
+      v3_sub(e, pose[i].p, pose[s->root[t]].p);
+      shift(tw, e, w);
+      for (int j = 0; j < 6; j++) s->rhs[s->x0[t] + j] += tw[j];
+    } else {
+      rs_add_transposed(s->S + s->s0[i], n, s->unit[i], w, s->rhs + s->x0[t]);
+    }
   }
   for (int t = 0; t < s->ntree; t++) {
     const int n = s->tree[t].ndof, x = s->x0[t];
@@ -563,13 +581,13 @@ int rs_solve(RowSolve *s, double h, int explicit_forces, const Pose *pose, const
   s->factored = 0; /* the band is this step's */
   s->last_rows = 0;
   if (s->nrow == 0) return 0;
-  rs_kinematics(s, pose);
+  kinematics(s, pose, explicit_forces ? NULL : s->need_s); /* the implicit step: only the S it reads */
   if (explicit_forces) {
     for (int r = 0; r < s->nrow; r++) rs_row_jacobian(s, pose, &rows[r], r);
     for (int r = 0; r < s->nrow; r++) f[r] = rows[r].bias - rows[r].k * rows[r].C - rows[r].c * row_rate(s, r, u, s->u0);
   } else {
     mass(s, pose);
-    assemble_mass(s, h, u, ext);
+    assemble_mass(s, h, pose, u, ext);
     for (int g = 0; g < s->ngroup; g++) {
       if (s->whole[g]) {
         s->last_rows += assemble_whole(s, h, pose, rows, g);

@@ -34,6 +34,7 @@ struct RowSolve {
   int *root;      /* ntree: each tree's base body */
   unsigned char *rigid; /* nbody: on a free base with welds only between: S = T(p - p_root)^T (rowsolve.c) */
   unsigned char *whole; /* ngroup: every end of the group rigid or still, on two trees (rowsolve.c) */
+  unsigned char *need_s; /* nbody: the implicit step reads S_i (or a child's S does) */
 };
 
 /* 1 when body's tree has coordinates (it can move). */
