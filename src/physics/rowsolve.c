@@ -8,7 +8,17 @@
  *   factorise    dpbsv: u+ = K^-1 r
  *   forces       f = bias - k C - (h k + c) J u+, and the rows' loads onto the bodies
  * The structure (which trees each row couples, the order, the band) is fixed when the solver
- * is made; only the numbers change from step to step. */
+ * is made; only the numbers change from step to step.
+ *
+ * A rigid body (on a free base, welds only in between) moves with its base: S_i = T(p_i -
+ * p_root)^T on the base's six coordinates, zero on the joints'. A whole group (each end rigid
+ * or still, on two trees: on the CTBA every beam element, bush, spring, damper and actuator) is
+ * assembled without Jacobians: its rows' wrenches w at b (arm x lin + ang; lin) give C = sum
+ * h (h k + c) w w^T once, and K's blocks are sgn_k sgn_l T(d_k) C T(d_l)^T (d_k = p_b -
+ * p_root of end k's tree); its forces come from the ends' relative twist at b and its loads
+ * are one wrench per end. The same equations as row by row through J, to round-off. LAPACK's
+ * reference dpbsv (lower band) measured faster here than OpenBLAS's or BLIS's (serial) at
+ * n = 74, kd = 12: 4.1, 6.4 and 7.1 us. */
 #include "physics/rowsolve.h"
 #include "physics/rowsolve_internal.h"
 
