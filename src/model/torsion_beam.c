@@ -242,9 +242,10 @@ static int taper_terms(const ModelBeam *b, double s, const Profile *p, const Pro
       w->mg[j] += v[0][n] * v[5][n] * basis;
       w->mf[j] += v[0][n] * v[6][n] * basis;
     }
-  /* A section without sectorial warping (a V, an angle: omega = 0 but for rounding) has no g
-   * (every term of it is omega's): its rounding would load a warping amplitude nothing holds. */
-  if (pp->Cw <= 1e-9 * (pp->Iyy + pp->Izz) * pp->A) w->mg[0] = w->mg[1] = w->mg[2] = 0.0;
+  /* A section without sectorial warping (a V, an angle: omega = 0 but for rounding; the
+   * section calculator's Cw_t_in, its Cw is the thickness warping alone) has no g (every term
+   * of it is omega's): its rounding would load a warping amplitude nothing holds. */
+  if (pp->Cw_t_in) w->mg[0] = w->mg[1] = w->mg[2] = 0.0;
   taper_offsets(pp, w->mg, -1.0, w->off_psi); /* the strain -psi g + phi f */
   taper_offsets(pp, w->mf, 1.0, w->off_phi);
   /* Gram-Schmidt: 1, y, z orthonormal (a straight section drops one), then omega, g, f
