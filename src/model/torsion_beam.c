@@ -867,6 +867,7 @@ int compile_torsion_beam(Compiler *c, const SpecNode *item, const double *ends, 
   b->shear_centre_offset = 1;
   b->warping_shear = 1;
   b->warping_taper = 1;
+  b->free_edge_J = 1; /* by measurement against the shells: src/README.md */
   if (compile_beam_common(c, item, ends, b, &beta) || compile_warping(c, item, b) ||
       spec_bool(c->spec, item, "warping_shear", 0, &b->warping_shear, c->err) < 0 ||
       spec_bool(c->spec, item, "warping_taper", 0, &b->warping_taper, c->err) < 0 ||
