@@ -14,7 +14,7 @@ test:
       moment: [0, -200000, 0]   # N mm, about the beam axis (-y)
 
 # Checked against CalculiX at every run: the twist within the paper's own error, 4.4 %
-# (ctbarig is -3.81 %), and along the load ramp within 6 % of the peak.
+# (ctbarig is -2.11 %), and along the load ramp within 6 % of the peak.
 compare:
   reference: ../tests/reference/torsion_beam_torsion.csv
   summary: ../tests/reference/torsion_beam_torsion.json

@@ -75,7 +75,8 @@ static void test_offset_twist(void) {
   /* Uniform channel, web h = 60 mm vertical, flanges b = 40 mm, t = 4 mm, 1000 mm long,
    * warping free, the centroid on the beam axis; 200 N down at the tip, on the axis. */
   const double h = 0.060, b = 0.040, t = 0.004, L = 1.0, F = 200.0, G = 210e9 / 2.6;
-  const double yc = b * b / (h + 2 * b), ys = 3 * b * b / (h + 6 * b), J = (h + 2 * b) * t * t * t / 3;
+  /* J with the free-edge correction (the default): Roark's 0.105 t^4 off each flange tip */
+  const double yc = b * b / (h + 2 * b), ys = 3 * b * b / (h + 6 * b), J = (h + 2 * b) * t * t * t / 3 - 0.21 * pow(t, 4);
   char offset[128];
   snprintf(offset, sizeof offset, "model.profiles=[{name: c, shape: channel, web: 60, flange: 40, thickness: 4, "
                                   "rotate: 90, offset: [%.9g, 0]}]", yc * 1e3);
@@ -109,12 +110,12 @@ static void test_offset_twist(void) {
  *   tip free:        theta(x) = T/(G J) [x - (sinh(lambda L) - sinh(lambda (L - x))) / (lambda cosh(lambda L))]
  *   tip restrained:  theta(L) = T/(G J) [L - 2 tanh(lambda L / 2) / lambda],
  *                    theta(L/2) = theta(L) / 2 (symmetry),
- * with J = (h + 2 b) t^3 / 3 and Cw = t b^3 h^2 (3 b + 2 h) / (12 (6 b + h)) (Timoshenko &
+ * with J = (h + 2 b) t^3 / 3 - 2 x 0.105 t^4 (the free-edge correction, the default) and Cw = t b^3 h^2 (3 b + 2 h) / (12 (6 b + h)) (Timoshenko &
  * Gere) by hand. The whole beam's stiffness, the twist at mid-span from the elements'
  * equivalent GJ in series, and the time-domain run's tip twist, each within 0.5 %. */
 static void test_warping_per_end(void) {
   const double h = 0.060, b = 0.040, t = 0.004, L = 1.0, T = 200.0, E = 210e9, G = E / 2.6;
-  const double J = (h + 2 * b) * t * t * t / 3, Cw = t * b * b * b * h * h * (3 * b + 2 * h) / (12 * (6 * b + h));
+  const double J = (h + 2 * b) * t * t * t / 3 - 0.21 * pow(t, 4), Cw = t * b * b * b * h * h * (3 * b + 2 * h) / (12 * (6 * b + h));
   const double lam = sqrt(G * J / (E * Cw));
   const double free_L = T / (G * J) * (L - tanh(lam * L) / lam);
   const double free_half = T / (G * J) * (L / 2 - (sinh(lam * L) - sinh(lam * L / 2)) / (lam * cosh(lam * L)));
@@ -242,19 +243,25 @@ static void test_bad_profiles(void) {
   }
 }
 
-/* ctbarig's KPI and CalculiX's for one rig; returns CalculiX's in KPI units. */
-static double ccx_kpi(const Model *m, double mesh, const char *dir, const char *job, int *ok) {
+/* CalculiX's KPI for one rig, in KPI units; hold: the shells' sections held rigid in their
+ * planes (CcxBeamJob.hold_section_plane: no distortion). */
+static double ccx_kpi_held(const Model *m, double mesh, const char *dir, const char *job, int hold, int *ok) {
   CcxExport x;
   CcxMeshInfo info;
   char err[1024], dat[600];
   double fe = NAN;
-  *ok = export_ccx_job(m, 0, mesh, &x, err, sizeof err) == 0 &&
-        ccx_write_beam_file(dir, job, &x.job, &info, err, sizeof err) == 0 &&
+  *ok = export_ccx_job(m, 0, mesh, &x, err, sizeof err) == 0;
+  x.job.hold_section_plane = hold;
+  *ok = *ok && ccx_write_beam_file(dir, job, &x.job, &info, err, sizeof err) == 0 &&
         ccx_run(dir, job, err, sizeof err) == 0;
   snprintf(dat, sizeof dat, "%s/%s.dat", dir, job);
   if (*ok) *ok = export_ccx_result(&x, &info, dat, &fe, err, sizeof err) == 0;
   if (!*ok) fprintf(stderr, "ccx: %s\n", err);
   return fe * (x.load_is_moment ? 180.0 / M_PI : 1e3);
+}
+
+static double ccx_kpi(const Model *m, double mesh, const char *dir, const char *job, int *ok) {
+  return ccx_kpi_held(m, mesh, dir, job, 0, ok);
 }
 
 static void test_against_calculix(void) {
@@ -289,16 +296,35 @@ static void test_against_calculix(void) {
   model_free(m);
 
   /* Torsion of the reference beam (250 mm transitions): the taper terms of the warping
-   * strain; without them -15.5 %. */
+   * strain; without them -15.5 %. With J less 0.105 t^4 per free edge (the default) -2.1 %,
+   * with sum b t^3 / 3 -3.8 %: the measurement the default rests on (src/README.md). */
   m = compile(RIGS "torsion_beam_torsion.yaml", NULL, 0);
   CHECK(m != NULL);
   if (!m) return;
   const double twist_ref = run_kpi(m, "twist_angle_deg");
   const double fe_ref = ccx_kpi(m, 0.010, dir, "torsion_ref", &ok);
   CHECK(ok);
-  printf("torsion of the reference beam, 200 N m: ctbarig %.5f deg, CalculiX %.5f deg, %+.2f %%\n", twist_ref,
-         fe_ref, 100 * (twist_ref / fe_ref - 1));
-  CHECK_REL(twist_ref, fe_ref, 0.044); /* the paper's own error */
+  model_free(m);
+  const char *plain_J[] = {"model.torsion_beams.tb.free_edge_correction=false"};
+  m = compile(RIGS "torsion_beam_torsion.yaml", plain_J, 1);
+  CHECK(m != NULL);
+  if (!m) return;
+  const double twist_plain = run_kpi(m, "twist_angle_deg");
+  printf("torsion of the reference beam, 200 N m: ctbarig %.5f deg, CalculiX %.5f deg, %+.2f %% (J without the "
+         "free-edge correction %.5f deg, %+.2f %%)\n",
+         twist_ref, fe_ref, 100 * (twist_ref / fe_ref - 1), twist_plain, 100 * (twist_plain / fe_ref - 1));
+  CHECK_REL(twist_ref, fe_ref, 0.025); /* issue 15 aims at 2 % */
+  CHECK(fabs(twist_ref / fe_ref - 1) < fabs(twist_plain / fe_ref - 1));
+  /* What the rest is: the same shells with every section held rigid in its plane (no
+   * distortion, free warping) are 1.7 % stiffer, and the beam, which has no distortional
+   * coordinate, agrees with them within 1 % (-0.4 %). */
+  const double fe_held = ccx_kpi_held(m, 0.010, dir, "torsion_held", 1, &ok);
+  CHECK(ok);
+  printf("torsion of the reference beam, sections held in their planes: CalculiX %.5f deg (%+.2f %% against the "
+         "free shells), ctbarig %+.2f %%\n",
+         fe_held, 100 * (fe_held / fe_ref - 1), 100 * (twist_ref / fe_held - 1));
+  CHECK_REL(twist_ref, fe_held, 0.01);
+  CHECK(fe_held < 0.99 * fe_ref); /* distortion: more than 1 % of the shells' twist */
   model_free(m);
   /* The same end torque moves the free end's axis sideways (along x, the profiles' y) by the
    * shear-centre offset and, in the transitions, by the lateral bending of the taper strain
@@ -315,7 +341,7 @@ static void test_against_calculix(void) {
   printf("reference beam, 200 N m: the free end's axis %.4f mm sideways per degree of twist (CalculiX 0.773)\n",
          fabs(dx / tw));
   CHECK_REL(fabs(dx / tw), 0.773, 0.01);
-  CHECK_REL(tw, 7.555, 0.001);
+  CHECK_REL(tw, 7.6887, 0.001);
   channels_free(&ch);
   model_free(m);
   m = compile(RIGS "torsion_beam_torsion.yaml", sets, 1);
@@ -362,7 +388,7 @@ static int modes_both(const Model *m, const char *dir, Modes *r) {
  *  - the reference beam: its two vertical bending modes within 3 %, and, with the taper terms
  *    of the warping strain in the modal model (their parts in 1, y, z on the axial and bending
  *    rows: they couple the lateral bending to the torsion), modes 1 to 4 and 6 in order within
- *    3 % (mode 5, lateral bending, is -4.6 %; modes 3 and 4, lateral bending + torsion about
+ *    3 % (mode 5, lateral bending, is -5.0 %; modes 3 and 4, lateral bending + torsion about
  *    evenly, are named differently by the energy shares and by CalculiX's free end, so only
  *    their frequencies are compared). */
 static void test_modes_against_calculix(void) {

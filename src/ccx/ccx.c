@@ -9,7 +9,9 @@
  * load goes on the hub as *CLOAD. src/README.md ("CalculiX facts") says why not *RIGID BODY or
  * *COUPLING. A free end (job->free_end: free to warp, as a cantilever's tip is) has no spider:
  * its load is written as consistent nodal forces on the end row (end_loads). The .dat is read
- * back: displacements of node sets, eigenfrequencies.
+ * back: displacements of node sets, eigenfrequencies. A diagnostic variant
+ * (job->hold_section_plane) holds every interior corner row rigid in its own plane by *EQUATION,
+ * the section's distortion prevented and its warping left free (write_plane_holds).
  *
  * Everything is printed with %.10g from values computed in a fixed order, so one job always
  * gives the same deck bytes. */
@@ -534,6 +536,61 @@ static int end_loads(FILE *f, const CcxBeamJob *job, const CcxMeshInfo *info, ch
   return 0;
 }
 
+/* One *EQUATION: n terms (node, dof 1-3, coefficient), four to a line (ccx reads at most 12
+ * entries a line); zero coefficients are left out, and the first (dependent) term is the one of
+ * node `dep` with the largest coefficient. */
+static void write_equation(FILE *f, const int node[3], const double coef[3][3], int dep) {
+  int n = 0, k0 = 0, w = 1;
+  for (int k = 1; k < 3; k++)
+    if (fabs(coef[dep][k]) > fabs(coef[dep][k0])) k0 = k;
+  for (int i = 0; i < 3; i++)
+    for (int k = 0; k < 3; k++) n += coef[i][k] != 0.0;
+  fprintf(f, "%d\n%d, %d, %.12g", n, node[dep], k0 + 1, coef[dep][k0]);
+  for (int i = 0; i < 3; i++)
+    for (int k = 0; k < 3; k++)
+      if (coef[i][k] != 0.0 && !(i == dep && k == k0))
+        fprintf(f, "%s%d, %d, %.12g", w++ % 4 ? ", " : "\n", node[i], k + 1, nz(coef[i][k]));
+  fprintf(f, "\n");
+}
+
+/* job->hold_section_plane: every interior corner row (the ends are clamped or spidered) moves
+ * rigidly in its own plane, u_n = u_A + theta (dz_n, -dy_n) in the profile's (y, z), A and B
+ * two anchors of the row (the profile's ends; a closed one's first and middle column), theta
+ * from B's motion relative to A and A-B not stretched. The axial (warping) displacement is
+ * left free. */
+static void write_plane_holds(FILE *f, const Mesh *m) {
+  const double *P = m->job->ey, *Q = m->job->ez;
+  fprintf(f, "** the section held rigid in its plane at every interior corner row\n*EQUATION\n");
+  const int cb = m->closed ? m->nc / 2 : m->nc - 1;
+  for (int r = 2; r < m->nr - 1; r += 2) {
+    double xa[3], xb[3], x[3], d[3];
+    point_at(m, r, 0, xa);
+    point_at(m, r, cb, xb);
+    for (int k = 0; k < 3; k++) d[k] = xb[k] - xa[k];
+    const double yb = dot3(d, P), zb = dot3(d, Q), d2 = yb * yb + zb * zb;
+    double R[3];
+    for (int k = 0; k < 3; k++) R[k] = (zb * P[k] - yb * Q[k]) / d2;
+    const int nodes[3] = {0, node_at(m, r, 0), node_at(m, r, cb)};
+    for (int c = 1; c < m->nc; c++) {
+      if (c == cb) continue;
+      int nn[3] = {node_at(m, r, c), nodes[1], nodes[2]};
+      point_at(m, r, c, x);
+      for (int k = 0; k < 3; k++) d[k] = x[k] - xa[k];
+      const double yn = dot3(d, P), zn = dot3(d, Q);
+      double a[3][3], b[3][3];
+      for (int k = 0; k < 3; k++) {
+        a[0][k] = P[k], a[1][k] = -P[k] + zn * R[k], a[2][k] = -zn * R[k];
+        b[0][k] = Q[k], b[1][k] = -Q[k] - yn * R[k], b[2][k] = yn * R[k];
+      }
+      write_equation(f, nn, a, 0);
+      write_equation(f, nn, b, 0);
+    }
+    double sAB[3][3] = {{0}};
+    for (int k = 0; k < 3; k++) sAB[2][k] = yb * P[k] + zb * Q[k], sAB[1][k] = -sAB[2][k];
+    write_equation(f, nodes, sAB, 2);
+  }
+}
+
 /* The deck of a beam whose s = L end is free (job->free_end): no hub, no spider. */
 static int write_free_end_beam(FILE *f, const CcxBeamJob *job, const Mesh *m, CcxMeshInfo *info, char *err,
                                size_t errlen) {
@@ -552,6 +609,7 @@ static int write_free_end_beam(FILE *f, const CcxBeamJob *job, const Mesh *m, Cc
   fprintf(f, "*NSET, NSET=NOUT\nNSHELL\n*NSET, NSET=NPROBE\nNEND\n");
   write_materials(f, job);
   if (write_shell_sections(f, m, err, errlen)) return -1;
+  if (job->hold_section_plane) write_plane_holds(f, m);
   fprintf(f, "*BOUNDARY\nNCLAMP, 1, 6\n*STEP\n");
   if (job->nmodes > 0) {
     fprintf(f, "*FREQUENCY\n%d\n*NODE PRINT, NSET=NPROBE\nU\n", job->nmodes);
@@ -613,6 +671,7 @@ int ccx_write_beam(FILE *f, const CcxBeamJob *job, CcxMeshInfo *info, char *err,
     rc = write_shell_sections(f, &m, err, errlen);
   }
   if (!rc) {
+    if (job->hold_section_plane) write_plane_holds(f, &m);
     fprintf(f, "*BOUNDARY\nNCLAMP, 1, 6\n");
     write_step(f, job, hub);
   }

@@ -44,6 +44,9 @@ typedef struct {
                                     spider, no hub node; the load at the hub goes on the end row as
                                     consistent nodal forces (see ccx_write_beam), and the end's
                                     motion is the section's rigid-body fit (ccx_read_beam_block) */
+  int hold_section_plane;        /* ccx_write_beam: 1 holds every interior corner row of the mesh
+                                    rigid in its own plane (*EQUATION): the section cannot distort,
+                                    it warps freely; a diagnostic (what distortion costs) */
   int bare_ends;                 /* ccx_write_shell_beam only: 1 writes neither hubs nor spiders and
                                     lists the end rows' nodes in CcxShellParts.end_node, for the
                                     caller to tie (the NLGEOM whole-axle deck, ccx_ctba.c) */
