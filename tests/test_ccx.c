@@ -359,8 +359,12 @@ static void test_free_end_torsion(void) {
     const double Gamma = t * b * b * b * h * h * (3.0 * b + 2.0 * h) / (12.0 * (6.0 * b + h));
     const double lam = sqrt(G_MOD * J / (E * Gamma));
     const double th = T / (G_MOD * J) * (L - tanh(lam * L) / lam);
-    printf("  channel, tip free: twist %.6e rad, Vlasov root-restrained tip-free %.6e (%+.3f %%), free warping %.6e\n",
-           tw, th, 100.0 * (tw / th - 1.0), T * L / (G_MOD * J));
+    const double Je = J - 2.0 * 0.105 * pow(t, 4), lame = sqrt(G_MOD * Je / (E * Gamma));
+    const double the = T / (G_MOD * Je) * (L - tanh(lame * L) / lame);
+    printf("  channel, tip free: twist %.6e rad, Vlasov root-restrained tip-free %.6e (%+.3f %%), with J_edge %.6e "
+           "(%+.3f %%), free warping %.6e\n",
+           tw, th, 100.0 * (tw / th - 1.0), the, 100.0 * (tw / the - 1.0), T * L / (G_MOD * J));
+    CHECK(fabs(tw / the - 1.0) < fabs(tw / th - 1.0)); /* the shells nearer the free-edge correction */
     CHECK_REL(tw, th, 0.05); /* the spider deck against both-restrained Vlasov: +3.1 % (test_channel) */
     CHECK(tw > 0.03284 && tw < T * L / (G_MOD * J)); /* between both restrained and free warping */
   }
@@ -429,8 +433,30 @@ static void test_writer(void) {
   CHECK_STR_CONTAINS(b1, ", 4, -50\n");
   CHECK_STR_CONTAINS(b1, "*NODE PRINT, NSET=NOUT\nU\n");
   CHECK(b1 && !strstr(b1, "-0,") && !strstr(b1, "-0\n"));
+  CHECK(b1 && !strstr(b1, "*EQUATION"));
   free(b1);
   free(b2);
+  /* the held-section variant: one *EQUATION block, two equations per node of each interior
+   * corner row but the two anchors and one for the anchors, at most 12 entries a line */
+  CcxBeamJob held = job;
+  held.hold_section_plane = 1;
+  char *bh = write_mem(&held, &n1, err, sizeof err, &rc1);
+  CHECK(bh && rc1 == 0);
+  if (bh) {
+    const char *eq = strstr(bh, "*EQUATION\n");
+    CHECK(eq != NULL && strstr(eq + 1, "*EQUATION") == NULL);
+    int equations = 0, widest = 0;
+    for (const char *l = eq ? strchr(eq, '\n') + 1 : bh; eq && *l && *l != '*'; l = strchr(l, '\n') + 1) {
+      int commas = 0;
+      for (const char *c = l; *c != '\n'; c++) commas += *c == ',';
+      if (commas == 0) equations++;
+      if (commas + 1 > widest) widest = commas + 1;
+    }
+    /* 20 axial divisions: 19 interior corner rows of 12 half-grid columns (a closed profile) */
+    CHECK(equations == 19 * (2 * (12 - 2) + 1));
+    CHECK(widest <= 12);
+    free(bh);
+  }
 
   CcxMeshInfo info;
   FILE *f = fopen("/dev/null", "w");

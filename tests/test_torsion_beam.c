@@ -437,6 +437,9 @@ static void test_modes_against_calculix(void) {
              100 * (r.hz[k] / r.fe[k] - 1));
       CHECK_REL(r.hz[k], r.fe[k], 0.03);
     }
+    printf("reference beam mode 5 (%s): ctbarig %.4f Hz, CalculiX %.4f Hz (%s), %+.2f %% (issue 15 aims at 3 %%)\n",
+           export_mode_kind_name(r.ours[4]), r.hz[4], r.fe[4], export_mode_kind_name(r.theirs[4]),
+           100 * (r.hz[4] / r.fe[4] - 1));
   }
   model_free(m);
   char cmd[300];
