@@ -15,6 +15,7 @@
 #include "check.h"
 #include "rig_run.h"
 #include "model/model.h"
+#include "model/warping_memo.h"
 #include "ccx/export_ccx.h"
 #include "scenario/scenario.h"
 #include "sim/sim.h"
@@ -494,7 +495,46 @@ static void test_free_tip_modes(void) {
   if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);
 }
 
+/* The warping memo (src/model/warping_memo.c): a study compiles one axle once per test; the
+ * second test's beam comes from the memo with exactly the bytes a solve gives, and a design that
+ * changes the beam is solved again. */
+static int same_beams(const Model *a, const Model *b) {
+  if (a->nelem != b->nelem || a->nbeam != b->nbeam) return 0;
+  for (int i = 0; i < a->nbeam; i++)
+    if (a->beam[i].torsion_Nm_rad != b->beam[i].torsion_Nm_rad ||
+        a->beam[i].torsion_free_Nm_rad != b->beam[i].torsion_free_Nm_rad)
+      return 0;
+  return memcmp(a->elem, b->elem, (size_t)a->nelem * sizeof *a->elem) == 0;
+}
+
+static void test_warping_memo(void) {
+  const char *const thin[] = {"model.profiles.centre.thickness=5.5", "model.profiles.end.thickness=5.5"};
+  warping_memo_enable(0);
+  Model *parallel0 = compile(RIGS "ctba_parallel_wheel_travel.yaml", NULL, 0);
+  Model *thin0 = compile(RIGS "ctba_parallel_wheel_travel.yaml", thin, 2);
+  warping_memo_enable(1);
+  const unsigned long h0 = warping_memo_hits();
+  Model *opposite = compile(RIGS "ctba_opposite_wheel_travel.yaml", NULL, 0); /* solved, remembered */
+  const unsigned long h1 = warping_memo_hits();
+  Model *parallel = compile(RIGS "ctba_parallel_wheel_travel.yaml", NULL, 0); /* the same beam */
+  const unsigned long h2 = warping_memo_hits();
+  Model *thin1 = compile(RIGS "ctba_parallel_wheel_travel.yaml", thin, 2); /* another beam */
+  const unsigned long h3 = warping_memo_hits();
+  CHECK(parallel0 && thin0 && opposite && parallel && thin1);
+  if (parallel0 && thin0 && opposite && parallel && thin1) {
+    CHECK(h1 == h0 && h2 == h1 + 1 && h3 == h2);
+    CHECK(same_beams(parallel, parallel0));
+    CHECK(same_beams(thin1, thin0));
+    CHECK(!same_beams(thin1, parallel0));
+    printf("warping memo: hits %lu (opposite) %lu (parallel, same axle) %lu (thinner wall); elements identical "
+           "with and without: %d, %d\n",
+           h1 - h0, h2 - h1, h3 - h2, same_beams(parallel, parallel0), same_beams(thin1, thin0));
+  }
+  model_free(parallel0), model_free(thin0), model_free(opposite), model_free(parallel), model_free(thin1);
+}
+
 int main(void) {
+  test_warping_memo();
   test_template();
   test_offset_twist();
   test_warping_per_end();

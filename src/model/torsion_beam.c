@@ -30,6 +30,7 @@
 #include <string.h>
 
 #include "model/compile.h"
+#include "model/warping_memo.h"
 
 #define GRID_STEP 1e-3 /* m, for the warping problem */
 
@@ -724,8 +725,9 @@ static int beam_warping(Compiler *c, ModelBeam *b, char *msg, size_t len) {
   double *s = calloc((size_t)n + 1, sizeof *s);
   double *phi = calloc((size_t)ngrid + 1, sizeof *phi), *psi = calloc((size_t)ngrid + 1, sizeof *psi);
   double *phi_free = calloc((size_t)ngrid + 1, sizeof *phi_free);
-  unsigned char *fixed = calloc((size_t)ngrid + 1, 1);
-  int rc = s && phi && psi && phi_free && fixed ? 0 : -1;
+  unsigned char *fixed = calloc((size_t)ngrid + 1, 1), *restrained = calloc((size_t)n + 1, 1);
+  BeamElement *elem = &m->elem[b->first_elem], *before = malloc((size_t)n * sizeof *before + 1);
+  int rc = s && phi && psi && phi_free && fixed && restrained && before ? 0 : -1;
   if (rc) snprintf(msg, len, "out of memory");
   if (rc == 0) {
     node_positions(b, s);
@@ -734,9 +736,14 @@ static int beam_warping(Compiler *c, ModelBeam *b, char *msg, size_t len) {
       const int r = node_restrained(m, b, i);
       m->body[b->first_body + i].warping_free = !r;
       b->warping_welds += r && i > 0 && i < n;
+      restrained[i] = (unsigned char)r;
       if (r) fixed[(int)floor(s[i] / h + 0.5)] = 1; /* the nearest grid node, within h/2 */
     }
   }
+  /* solved before in this process for the same bytes (a study's other tests): the same result */
+  const int remembered = rc == 0 && warping_memo_get(b, elem, restrained);
+  if (rc == 0 && !remembered) memcpy(before, elem, (size_t)n * sizeof *before);
+  if (remembered) rc = 1; /* skip the solve; 0 again below */
   /* the twist under an end torque, and with the taper the warping and twist under axial forces
    * and bending moments (taper_coupling) */
   const int coupled = b->warping_taper;
@@ -798,12 +805,16 @@ static int beam_warping(Compiler *c, ModelBeam *b, char *msg, size_t len) {
       el->twist_coupling[j] = el->warping_rows_psi[j] * psi_per_twist + el->warping_rows_phi[j] / L;
     if (coupled) taper_coupling(&relief, el, ct, st, s[e], s[e + 1]);
   }
+  if (remembered) rc = 0;
+  else if (rc == 0) warping_memo_put(b, before, elem, restrained);
   relief_free(&relief);
   free(s);
   free(phi);
   free(psi);
   free(phi_free);
   free(fixed);
+  free(restrained);
+  free(before);
   return rc;
 }
 
