@@ -35,13 +35,27 @@
 
 #define SAMPLES 4
 
+/* A vertex buffer that keeps its storage: it is only reallocated when a scene outgrows it. */
+typedef struct {
+  GLuint vao, vbo;
+  size_t cap; /* bytes */
+} Stream;
+
 struct GlContext {
   OSMesaContext ctx;
   int width, height;
   unsigned char *buffer;  /* the OSMesa colour buffer, RGBA */
   GLuint fbo, colour, depth;   /* multisample renderbuffers */
-  GLuint program, vao, vbo;
+  GLuint program;
   GLint u_mvp, u_eye, u_light, u_lit;
+  Stream tris, lines;
+  /* The lines alone on the background (the floor grid: the same in every frame), resolved:
+   * what every pixel outside the triangles' rectangle is. Valid while the lines, the camera
+   * and the background are those it was drawn with. */
+  unsigned char *ground;  /* width x height RGBA, bottom-up, or NULL */
+  SceneVertex *ground_line; /* the lines it was drawn with */
+  int ground_nline, ground_cap;
+  float ground_mvp[16], ground_bg[3];
 };
 
 static const char *const VERTEX_SHADER =
@@ -139,10 +153,39 @@ static int framebuffer(GlContext *g, char *err, size_t errlen) {
   return 0;
 }
 
+static void stream_create(Stream *st) {
+  glGenVertexArrays(1, &st->vao);
+  glBindVertexArray(st->vao);
+  glGenBuffers(1, &st->vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, st->vbo);
+  for (GLuint a = 0; a < 3; a++) {
+    glEnableVertexAttribArray(a);
+    glVertexAttribPointer(a, 3, GL_FLOAT, GL_FALSE, sizeof(SceneVertex), (const void *)(a * 3 * sizeof(float)));
+  }
+}
+
+static void stream_free(Stream *st) {
+  if (st->vbo) glDeleteBuffers(1, &st->vbo);
+  if (st->vao) glDeleteVertexArrays(1, &st->vao);
+}
+
+/* Binds st with v's n vertices in it. Its storage is reused while they fit (a new buffer per
+ * frame costs llvmpipe an allocation, its zeroing and the page faults of fresh memory). */
+static void stream_upload(Stream *st, const SceneVertex *v, int n) {
+  const size_t bytes = (size_t)n * sizeof *v;
+  glBindVertexArray(st->vao);
+  glBindBuffer(GL_ARRAY_BUFFER, st->vbo);
+  if (bytes > st->cap) {
+    st->cap = bytes + bytes / 4;
+    glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)st->cap, NULL, GL_DYNAMIC_DRAW);
+  }
+  if (bytes > 0) glBufferSubData(GL_ARRAY_BUFFER, 0, (GLsizeiptr)bytes, v);
+}
+
 static void context_free(GlContext *g);
 
 static GlContext *context_create(int width, int height, char *err, size_t errlen) {
-  static const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 0,
+  static const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
                                 OSMESA_PROFILE, OSMESA_CORE_PROFILE, OSMESA_CONTEXT_MAJOR_VERSION, 3,
                                 OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
   GlContext *g = calloc(1, sizeof *g);
@@ -167,22 +210,16 @@ static GlContext *context_create(int width, int height, char *err, size_t errlen
     context_free(g);
     return NULL;
   }
-  glGenVertexArrays(1, &g->vao);
-  glBindVertexArray(g->vao);
-  glGenBuffers(1, &g->vbo);
-  glBindBuffer(GL_ARRAY_BUFFER, g->vbo);
-  for (GLuint a = 0; a < 3; a++) {
-    glEnableVertexAttribArray(a);
-    glVertexAttribPointer(a, 3, GL_FLOAT, GL_FALSE, sizeof(SceneVertex), (const void *)(a * 3 * sizeof(float)));
-  }
+  stream_create(&g->tris);
+  stream_create(&g->lines);
   return g;
 }
 
 static void context_free(GlContext *g) {
   if (!g) return;
   if (g->ctx) {
-    if (g->vbo) glDeleteBuffers(1, &g->vbo);
-    if (g->vao) glDeleteVertexArrays(1, &g->vao);
+    stream_free(&g->tris);
+    stream_free(&g->lines);
     if (g->colour) glDeleteRenderbuffers(1, &g->colour);
     if (g->depth) glDeleteRenderbuffers(1, &g->depth);
     if (g->fbo) glDeleteFramebuffers(1, &g->fbo);
@@ -191,6 +228,8 @@ static void context_free(GlContext *g) {
     OSMesaDestroyContext(g->ctx);
   }
   free(g->buffer);
+  free(g->ground);
+  free(g->ground_line);
   free(g);
 }
 
@@ -206,9 +245,11 @@ static void key_light(const SceneCamera *cam, float light[3]) {
   for (int k = 0; k < 3; k++) light[k] = (float)(l[k] * n);
 }
 
-/* What a frame's primitives can cover, from their vertices projected on the CPU. */
+/* What a frame's triangles can cover, from the vertices projected on the CPU. */
 typedef struct {
-  int x0, y0, x1, y1; /* px, GL window coordinates (y up): the rectangle to resolve */
+  int x0, y0, x1, y1; /* px, GL window coordinates (y up): the rectangle drawn and resolved;
+                       * empty when there are no triangles, the whole frame when a projection
+                       * is not defined */
   int cull;           /* back faces of closed surfaces may be skipped: the eye is outside the
                        * triangles' bounding box and the near plane clips no vertex */
 } Coverage;
@@ -233,22 +274,24 @@ static int cover_vertices(const SceneVertex *v, int n, const double M[16], int w
   return 0;
 }
 
-/* The window rectangle the scene can touch (its vertices' projections, 2 px wider for lines and
- * multisampling, clipped to the frame; the whole frame when a projection is not defined), and
- * whether back faces may be culled: closed surfaces seen from outside them, none cut open by
- * the near plane, show only their front faces (a back face is always behind one). */
+/* The window rectangle the triangles can touch (their vertices' projections, 2 px wider for
+ * multisampling, clipped to the frame; the whole frame when a projection of a triangle's or a
+ * line's vertex is not defined), and whether back faces may be culled: closed surfaces seen
+ * from outside them, none cut open by the near plane, show only their front faces (a back face
+ * is always behind one). Outside the rectangle a frame is its lines alone (the ground image). */
 static void coverage(const GlContext *g, const Scene *s, const double M[16], const double eye[3], Coverage *cv) {
   double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+  double llo[2] = {INFINITY, INFINITY}, lhi[2] = {-INFINITY, -INFINITY};
   double wlo[3] = {INFINITY, INFINITY, INFINITY}, whi[3] = {-INFINITY, -INFINITY, -INFINITY};
   int clipped = 0;
   *cv = (Coverage){0, 0, g->width, g->height, 0};
   if (cover_vertices(s->tri, s->ntri, M, 1, lo, hi, wlo, whi, &clipped) ||
-      cover_vertices(s->line, s->nline, M, 0, lo, hi, wlo, whi, &clipped))
+      cover_vertices(s->line, s->nline, M, 0, llo, lhi, wlo, whi, &clipped))
     return;
   int outside = 0;
   for (int k = 0; k < 3; k++) outside |= eye[k] < wlo[k] || eye[k] > whi[k];
   cv->cull = outside && !clipped;
-  if (!(lo[0] <= hi[0])) { /* nothing to draw */
+  if (!(lo[0] <= hi[0])) { /* no triangles */
     cv->x1 = cv->y1 = 0;
     return;
   }
@@ -256,33 +299,101 @@ static void coverage(const GlContext *g, const Scene *s, const double M[16], con
   const double py[2] = {0.5 * (lo[1] + 1.0) * g->height - 2.0, 0.5 * (hi[1] + 1.0) * g->height + 2.0};
   cv->x0 = (int)fmax(0.0, floor(px[0])), cv->x1 = (int)fmin(g->width, ceil(px[1]));
   cv->y0 = (int)fmax(0.0, floor(py[0])), cv->y1 = (int)fmin(g->height, ceil(py[1]));
+  if (cv->x1 <= cv->x0 || cv->y1 <= cv->y0) cv->x1 = cv->y1 = cv->x0 = cv->y0 = 0;
 }
 
 static void draw_range(GLint first, GLsizei n, GLenum mode) {
   if (n > 0) glDrawArrays(mode, first, n);
 }
 
-static void upload(const SceneVertex *v, int n) {
-  glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)((size_t)n * sizeof *v), v, GL_STREAM_DRAW);
+/* The state every pass draws with: the multisampled framebuffer, the program and its matrices. */
+static void begin_pass(const GlContext *g, const float mvp[16], const float eye[3], const float light[3],
+                       const float bg[3]) {
+  glBindFramebuffer(GL_FRAMEBUFFER, g->fbo);
+  glViewport(0, 0, g->width, g->height);
+  glEnable(GL_DEPTH_TEST);
+  glEnable(GL_MULTISAMPLE);
+  glFrontFace(GL_CCW);
+  glCullFace(GL_BACK);
+  glClearColor(bg[0], bg[1], bg[2], 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glUseProgram(g->program);
+  glUniformMatrix4fv(g->u_mvp, 1, GL_FALSE, mvp);
+  glUniform3fv(g->u_eye, 1, eye);
+  glUniform3fv(g->u_light, 1, light);
 }
 
-/* The resolve of the multisampled frame into OSMesa's buffer. Only the covered rectangle holds
- * anything but the background: the rest is cleared to it instead (the same bytes: four samples
- * of the clear colour resolve to the clear colour), which saves its share of the resolve, the
- * costliest step after the drawing (~9 ms CPU for a whole 1280 x 720 frame on llvmpipe). */
-static void resolve(const GlContext *g, const Coverage *cv) {
+/* The lines (unlit), from the lines' resident buffer. */
+static void draw_lines(const GlContext *g, const Scene *s) {
+  glUniform1i(g->u_lit, 0);
+  glBindVertexArray(g->lines.vao);
+  draw_range(0, s->nline, GL_LINES);
+}
+
+/* The multisampled rectangle x0..x1, y0..y1 resolved into OSMesa's buffer (a blit). */
+static void resolve(const GlContext *g, int x0, int y0, int x1, int y1) {
   glBindFramebuffer(GL_READ_FRAMEBUFFER, g->fbo);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-  const int whole = cv->x0 == 0 && cv->y0 == 0 && cv->x1 == g->width && cv->y1 == g->height;
-  if (!whole) glClear(GL_COLOR_BUFFER_BIT);
-  if (cv->x1 > cv->x0 && cv->y1 > cv->y0)
-    glBlitFramebuffer(cv->x0, cv->y0, cv->x1, cv->y1, cv->x0, cv->y0, cv->x1, cv->y1, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  glBlitFramebuffer(x0, y0, x1, y1, x0, y0, x1, y1, GL_COLOR_BUFFER_BIT, GL_NEAREST);
 }
 
+/* Whether the ground image shows these lines under this camera on this background. */
+static int ground_current(const GlContext *g, const Scene *s, const float mvp[16], const float bg[3]) {
+  return g->ground && g->ground_nline == s->nline && !memcmp(g->ground_mvp, mvp, sizeof g->ground_mvp) &&
+         !memcmp(g->ground_bg, bg, sizeof g->ground_bg) &&
+         (s->nline == 0 || !memcmp(g->ground_line, s->line, (size_t)s->nline * sizeof *s->line));
+}
+
+/* The ground image: the frame with the lines alone (the floor grid), drawn, resolved and kept;
+ * the lines stay in their buffer for the frames. 0, or -1 when out of memory. */
+static int draw_ground(GlContext *g, const Scene *s, const float mvp[16], const float eye[3], const float light[3],
+                       const float bg[3]) {
+  const size_t bytes = (size_t)g->width * (size_t)g->height * 4;
+  if (!g->ground && !(g->ground = malloc(bytes))) return -1;
+  if (s->nline > g->ground_cap) {
+    SceneVertex *l = realloc(g->ground_line, (size_t)s->nline * sizeof *l);
+    if (!l) return -1;
+    g->ground_line = l, g->ground_cap = s->nline;
+  }
+  g->ground_nline = -1; /* not current until it is drawn */
+  stream_upload(&g->lines, s->line, s->nline);
+  begin_pass(g, mvp, eye, light, bg);
+  draw_lines(g, s);
+  resolve(g, 0, 0, g->width, g->height);
+  glFinish();
+  memcpy(g->ground, g->buffer, bytes);
+  if (s->nline > 0) memcpy(g->ground_line, s->line, (size_t)s->nline * sizeof *s->line);
+  memcpy(g->ground_mvp, mvp, sizeof g->ground_mvp);
+  memcpy(g->ground_bg, bg, sizeof g->ground_bg);
+  g->ground_nline = s->nline;
+  return 0;
+}
+
+/* The ground image outside the rectangle cv into OSMesa's buffer (inside it is the frame's). */
+static void paste_ground(const GlContext *g, const Coverage *cv) {
+  const size_t row = (size_t)g->width * 4;
+  for (int y = 0; y < g->height; y++) {
+    unsigned char *d = g->buffer + (size_t)y * row;
+    const unsigned char *o = g->ground + (size_t)y * row;
+    if (y < cv->y0 || y >= cv->y1) {
+      memcpy(d, o, row);
+    } else {
+      memcpy(d, o, (size_t)cv->x0 * 4);
+      memcpy(d + (size_t)cv->x1 * 4, o + (size_t)cv->x1 * 4, (size_t)(g->width - cv->x1) * 4);
+    }
+  }
+}
+
+/* A frame: the lines and triangles drawn into the multisampled buffer, cleared, drawn and
+ * resolved only inside the triangles' rectangle (a scissor: the clears, the lines' fragments
+ * and the resolve cost per pixel; the default rig's triangles cover about a third of the
+ * frame); outside it the frame is the ground image, the same samples resolved once for the
+ * run. A pixel outside the rectangle has no triangle sample, so its resolved value is the
+ * ground's: the bytes are those of drawing and resolving the whole frame. */
 static int context_draw(GlContext *g, const Scene *s, const SceneCamera *cam, const double background[3],
                         unsigned char **rgba, char *err, size_t errlen) {
   double M[16];
-  float mvp[16], eye[3], light[3];
+  float mvp[16], eye[3], light[3], bg[3];
   for (int c = 0; c < 4; c++)
     for (int r = 0; r < 4; r++) {
       double x = 0.0;
@@ -290,39 +401,37 @@ static int context_draw(GlContext *g, const Scene *s, const SceneCamera *cam, co
       M[c * 4 + r] = x;
       mvp[c * 4 + r] = (float)x;
     }
-  for (int k = 0; k < 3; k++) eye[k] = (float)cam->eye[k];
+  for (int k = 0; k < 3; k++) eye[k] = (float)cam->eye[k], bg[k] = (float)background[k];
   key_light(cam, light);
   Coverage cv;
   coverage(g, s, M, cam->eye, &cv);
-
-  glBindFramebuffer(GL_FRAMEBUFFER, g->fbo);
-  glViewport(0, 0, g->width, g->height);
-  glEnable(GL_DEPTH_TEST);
-  glEnable(GL_MULTISAMPLE);
-  glFrontFace(GL_CCW);
-  glCullFace(GL_BACK);
-  glClearColor((float)background[0], (float)background[1], (float)background[2], 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glUseProgram(g->program);
-  glUniformMatrix4fv(g->u_mvp, 1, GL_FALSE, mvp);
-  glUniform3fv(g->u_eye, 1, eye);
-  glUniform3fv(g->u_light, 1, light);
-  glBindVertexArray(g->vao);
-  glBindBuffer(GL_ARRAY_BUFFER, g->vbo);
-  glUniform1i(g->u_lit, 0);
-  if (s->nline > 0) upload(s->line, s->nline), draw_range(0, s->nline, GL_LINES);
-  glUniform1i(g->u_lit, 1);
-  if (s->ntri > 0) {
-    upload(s->tri, s->ntri);
-    if (cv.cull) glEnable(GL_CULL_FACE); /* the parts' closed surfaces: a back face is always hidden */
-    draw_range(0, s->mesh_lo, GL_TRIANGLES);
-    draw_range(s->mesh_hi, s->ntri - s->mesh_hi, GL_TRIANGLES);
-    glDisable(GL_CULL_FACE); /* the meshes: both sides */
-    draw_range(s->mesh_lo, s->mesh_hi - s->mesh_lo, GL_TRIANGLES);
+  const int whole = cv.x0 == 0 && cv.y0 == 0 && cv.x1 == g->width && cv.y1 == g->height;
+  if (whole) {
+    if (!ground_current(g, s, mvp, bg)) g->ground_nline = -1; /* the lines are uploaded below */
+  } else if (!ground_current(g, s, mvp, bg) && draw_ground(g, s, mvp, eye, light, bg)) {
+    snprintf(err, errlen, "out of memory for a %d x %d frame", g->width, g->height);
+    return -1;
   }
-
-  resolve(g, &cv);
-  glFinish();
+  if (cv.x1 > cv.x0) {
+    if (whole && g->ground_nline != s->nline) stream_upload(&g->lines, s->line, s->nline);
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(cv.x0, cv.y0, cv.x1 - cv.x0, cv.y1 - cv.y0);
+    begin_pass(g, mvp, eye, light, bg);
+    draw_lines(g, s);
+    glUniform1i(g->u_lit, 1);
+    if (s->ntri > 0) {
+      stream_upload(&g->tris, s->tri, s->ntri);
+      if (cv.cull) glEnable(GL_CULL_FACE); /* the parts' closed surfaces: a back face is always hidden */
+      draw_range(0, s->mesh_lo, GL_TRIANGLES);
+      draw_range(s->mesh_hi, s->ntri - s->mesh_hi, GL_TRIANGLES);
+      glDisable(GL_CULL_FACE); /* the meshes: both sides */
+      draw_range(s->mesh_lo, s->mesh_hi - s->mesh_lo, GL_TRIANGLES);
+    }
+    resolve(g, cv.x0, cv.y0, cv.x1, cv.y1);
+    glDisable(GL_SCISSOR_TEST);
+    glFinish();
+  }
+  if (!whole) paste_ground(g, &cv);
   const GLenum e = glGetError();
   if (e != GL_NO_ERROR) {
     snprintf(err, errlen, "GL error 0x%04x while drawing a frame", (unsigned)e);
