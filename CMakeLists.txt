@@ -42,6 +42,8 @@ pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 # Frames (src/render/): PNG files written with libpng (the tests read them back with it too),
 # OpenGL 3.3 core in an off-screen OSMesa context (libosmesa6, llvmpipe: no GPU, no display).
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+# Their image data compressed by libdeflate (libdeflate-dev: faster and smaller than zlib there).
+pkg_check_modules(DEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 # The frames' text (src/render/font.c): FreeType (libfreetype-dev) with DejaVu Sans (fonts-dejavu-core).
 pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
@@ -94,7 +96,7 @@ set_source_files_properties(src/cli/version.c PROPERTIES COMPILE_DEFINITIONS
 set_source_files_properties(src/model/mesh.c PROPERTIES
   COMPILE_DEFINITIONS "CTBARIG_ASSIMP_SONAME=\"libassimp.so.${ASSIMP_SOVERSION}\"")
 target_link_libraries(ctbacore PUBLIC PkgConfig::BULLET PkgConfig::YAML PkgConfig::JANSSON PkgConfig::LAPACKE
-  PkgConfig::PLPLOT PkgConfig::PNG PkgConfig::FREETYPE PkgConfig::NLOPT PkgConfig::LIBXML2 PkgConfig::GLIB ${LIBCSV_LIBRARY} Threads::Threads ${CMAKE_DL_LIBS} m)
+  PkgConfig::PLPLOT PkgConfig::PNG PkgConfig::DEFLATE PkgConfig::FREETYPE PkgConfig::NLOPT PkgConfig::LIBXML2 PkgConfig::GLIB ${LIBCSV_LIBRARY} Threads::Threads ${CMAKE_DL_LIBS} m)
 
 if(CTBARIG_FUZZ)
   add_subdirectory(tests/fuzz)

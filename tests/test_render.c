@@ -541,12 +541,13 @@ static void test_writer(void) {
   free(a), free(b);
 }
 
-/* Frames onto a full disk: the writer thread's ENOSPC fails the run, naming the frame. */
+/* Frames onto a full disk: the writer thread's ENOSPC fails the run, naming the frame (250 kB:
+ * the run's small files and two of its 1280 x 720 frames, about 95 kB each, fit; not four). */
 static void test_frames_full_disk(void) {
   char dir[400], path[500];
   snprintf(dir, sizeof dir, "%s/small", tmpdir);
   CHECK(mkdir(dir, 0777) == 0);
-  if (geteuid() != 0 || mount("tmpfs", dir, "tmpfs", 0, "size=400k") != 0) {
+  if (geteuid() != 0 || mount("tmpfs", dir, "tmpfs", 0, "size=250k") != 0) {
     printf("frames on a full disk: skipped (needs root to mount a small tmpfs: %s)\n", strerror(errno));
     return;
   }

@@ -33,6 +33,7 @@ CTBARIG_PACKAGES=(
   libjansson-dev
   liblapacke-dev
   libpng-dev
+  libdeflate-dev
   calculix-ccx
   libplplot-dev
   plplot-driver-cairo

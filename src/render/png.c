@@ -1,12 +1,16 @@
 /* png.c: PNG writing and reading with libpng, and the writer thread (see png.h).
  *
- * Speed: the rows are handed to libpng in place (bottom-up frames by reversed row pointers, the
- * alpha byte stripped by libpng), with no row filter and a low zlib level. Measured on 1280 x
- * 720 frames and plots: filter None is the cheapest and, on their flat backgrounds, as small
- * as Sub (a frame 124 kB at level 2, 8 ms; a plot 60 kB, 6 ms; libpng's default of trying
- * every filter at level 6, which cairo uses, 25-37 ms). The bytes written go through our own
- * write callback, so a failed fwrite or fclose reports the file and errno. */
+ * Speed: libpng writes the file's signature, header and chunk framing (with their CRCs); the
+ * image data (IDAT) is one zlib stream made by libdeflate from the rows packed as RGB with
+ * filter None. Measured on a 1280 x 720 frame of the default rig (one core): zlib level 2
+ * through libpng 7.1 ms and 120 kB, libdeflate level 2 4.8 ms and 96 kB (its level 1, another
+ * match finder, is slower on these flat backgrounds: 8.1 ms); filter None is as small as Sub
+ * and Up there and the cheapest; Z_RLE is no faster and twice as large; libpng's default
+ * (every filter, level 6, which cairo uses) 25-37 ms. libdeflate's output depends only on its
+ * input, its level and its version: the same bytes run to run. The bytes written go through
+ * our own write callback, so a failed fwrite or fclose reports the file and errno. */
 #include <errno.h>
+#include <libdeflate.h>
 #include <png.h>
 #include <pthread.h>
 #include <setjmp.h>
@@ -57,51 +61,102 @@ static void on_flush(png_structp png) {
   }
 }
 
+/* Buffers of one writer kept from image to image (fresh memory per frame costs page faults):
+ * the rows packed for IDAT, the compressed stream and the compressor of `level`. */
+typedef struct {
+  unsigned char *raw, *z;
+  size_t rawcap, zcap;
+  struct libdeflate_compressor *c;
+  int level;
+} PngScratch;
+
+static void scratch_free(PngScratch *sc) {
+  free(sc->raw), free(sc->z);
+  if (sc->c) libdeflate_free_compressor(sc->c);
+  memset(sc, 0, sizeof *sc);
+}
+
+/* Grows *buf to n bytes. 0, or -1 when out of memory. */
+static int reserve(unsigned char **buf, size_t *cap, size_t n) {
+  if (n <= *cap) return 0;
+  unsigned char *b = realloc(*buf, n);
+  if (!b) return -1;
+  *buf = b, *cap = n;
+  return 0;
+}
+
+/* The image's IDAT data: each row top-down, its filter byte (0, None) and its RGB bytes (an
+ * alpha byte dropped), compressed into one zlib stream at `level`. Its length, or 0 when out
+ * of memory. */
+static size_t compress_rows(PngScratch *sc, const PngPixels *img, int level) {
+  const size_t w = (size_t)img->width, stride = w * (size_t)img->channels, row = 1 + 3 * w;
+  const size_t n = row * (size_t)img->height;
+  if (!sc->c || sc->level != level) {
+    if (sc->c) libdeflate_free_compressor(sc->c);
+    sc->level = level;
+    if (!(sc->c = libdeflate_alloc_compressor(level))) return 0;
+  }
+  if (reserve(&sc->raw, &sc->rawcap, n) || reserve(&sc->z, &sc->zcap, libdeflate_zlib_compress_bound(sc->c, n)))
+    return 0;
+  for (int y = 0; y < img->height; y++) {
+    const unsigned char *src = img->px + (size_t)(img->bottom_up ? img->height - 1 - y : y) * stride;
+    unsigned char *d = sc->raw + (size_t)y * row;
+    *d++ = 0;
+    if (img->channels == 3) {
+      memcpy(d, src, 3 * w);
+    } else {
+      for (size_t x = 0; x < w; x++, d += 3, src += img->channels) d[0] = src[0], d[1] = src[1], d[2] = src[2];
+    }
+  }
+  return libdeflate_zlib_compress(sc->c, sc->raw, n, sc->z, sc->zcap);
+}
+
 /* Compresses the image into o->f. 0, or -1 with o->err. */
-static int encode(PngOut *o, const PngPixels *img, png_bytep *rows, int level) {
+static int encode(PngOut *o, const PngPixels *img, int level, PngScratch *sc) {
+  const size_t nz = compress_rows(sc, img, level);
+  if (nz == 0) {
+    snprintf(o->err, o->errlen, "out of memory for %.900s", o->path);
+    return -1;
+  }
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, o, on_error, on_warning);
   png_infop info = png ? png_create_info_struct(png) : NULL;
   volatile int rc = -1;
   if (!png || !info) {
     snprintf(o->err, o->errlen, "libpng: out of memory for %.900s", o->path);
   } else if (setjmp(png_jmpbuf(png)) == 0) {
-    const size_t stride = (size_t)img->width * (size_t)img->channels;
-    for (int y = 0; y < img->height; y++)
-      rows[y] = (png_bytep)(img->px + (size_t)(img->bottom_up ? img->height - 1 - y : y) * stride);
     png_set_write_fn(png, o, on_write, on_flush);
-    png_set_compression_level(png, level);
-    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
     png_set_IHDR(png, info, (png_uint_32)img->width, (png_uint_32)img->height, 8, PNG_COLOR_TYPE_RGB,
                  PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_write_info(png, info);
-    if (img->channels == 4) png_set_filler(png, 0, PNG_FILLER_AFTER); /* the alpha byte is dropped */
-    png_write_image(png, rows);
-    png_write_end(png, NULL);
+    /* the data in one IDAT chunk (it is under 2^31 bytes), then IEND */
+    png_write_chunk(png, (png_const_bytep) "IDAT", sc->z, nz);
+    png_write_chunk(png, (png_const_bytep) "IEND", NULL, 0);
     rc = 0;
   }
   png_destroy_write_struct(png ? &png : NULL, info ? &info : NULL);
   return rc;
 }
 
-int render_png_write_pixels(const char *path, const PngPixels *img, int level, char *err, size_t errlen) {
+/* render_png_write_pixels with the writer's buffers. */
+static int write_pixels(const char *path, const PngPixels *img, int level, PngScratch *sc, char *err, size_t errlen) {
   PngOut o = {NULL, path, err, errlen, 0};
-  png_bytep *rows = malloc((size_t)img->height * sizeof *rows);
-  if (!rows) {
-    snprintf(err, errlen, "out of memory for %.900s", path);
-    return -1;
-  }
   if (!(o.f = fopen(path, "wb"))) {
     io_failure(&o, errno);
-    free(rows);
     return -1;
   }
-  int rc = encode(&o, img, rows, level);
+  int rc = encode(&o, img, level, sc);
   if (fclose(o.f) != 0 && rc == 0) {
     io_failure(&o, errno);
     rc = -1;
   }
   if (rc) remove(path);
-  free(rows);
+  return rc;
+}
+
+int render_png_write_pixels(const char *path, const PngPixels *img, int level, char *err, size_t errlen) {
+  PngScratch sc = {0};
+  const int rc = write_pixels(path, img, level, &sc, err, errlen);
+  scratch_free(&sc);
   return rc;
 }
 
@@ -154,6 +209,7 @@ struct PngWriter {
   int quit;
   int failed;             /* an image could not be written: err says why */
   PngJob next, work;
+  PngScratch scratch;     /* the thread's */
   char err[1024];
 };
 
@@ -170,7 +226,7 @@ static void *writer_main(void *arg) {
     pthread_cond_broadcast(&w->changed);
     pthread_mutex_unlock(&w->mu);
     char err[1024];
-    const int rc = skip ? 0 : render_png_write_pixels(w->work.path, &w->work.img, w->work.level, err, sizeof err);
+    const int rc = skip ? 0 : write_pixels(w->work.path, &w->work.img, w->work.level, &w->scratch, err, sizeof err);
     pthread_mutex_lock(&w->mu);
     if (rc && !w->failed) {
       w->failed = 1;
@@ -260,5 +316,6 @@ void render_png_writer_free(PngWriter *w) {
   pthread_mutex_destroy(&w->mu);
   free(w->next.path), free(w->next.buf);
   free(w->work.path), free(w->work.buf);
+  scratch_free(&w->scratch);
   free(w);
 }
