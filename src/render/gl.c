@@ -21,6 +21,7 @@
  *
  * llvmpipe rasterises in tiles on LP_NUM_THREADS threads; a pixel's value does not depend on
  * the thread that drew it (checked by tests/test_render.c with the default thread count). */
+#include <malloc.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -188,6 +189,11 @@ static GlContext *context_create(int width, int height, char *err, size_t errlen
   static const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
                                 OSMESA_PROFILE, OSMESA_CORE_PROFILE, OSMESA_CONTEXT_MAJOR_VERSION, 3,
                                 OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+  /* llvmpipe allocates and frees its per-draw buffers (the vertex stage's outputs, the bins)
+   * every frame; above glibc's mmap threshold each is fresh memory, and a page fault costs
+   * several microseconds (on this VM ~10): keep freed memory in the heap instead. */
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   GlContext *g = calloc(1, sizeof *g);
   if (!g || !(g->buffer = malloc((size_t)width * (size_t)height * 4))) {
     free(g);
