@@ -4,11 +4,21 @@
  *   kinematics   S_i: body i's angular and origin velocity from its tree's coordinates (6 x n)
  *   mass         M = sum S_i^T diag(I_i, m_i) S_i per tree
  *   assemble     K = M + h J^T diag(h k + c) J and r = M u + h Q + h J^T (bias - k C), in
- *                LAPACK's upper band storage, the trees' coordinates in the solve order
+ *                LAPACK's lower band storage, the trees' coordinates in the solve order
  *   factorise    dpbsv: u+ = K^-1 r
  *   forces       f = bias - k C - (h k + c) J u+, and the rows' loads onto the bodies
  * The structure (which trees each row couples, the order, the band) is fixed when the solver
- * is made; only the numbers change from step to step. */
+ * is made; only the numbers change from step to step.
+ *
+ * A rigid body (on a free base, welds only in between) moves with its base: S_i = T(p_i -
+ * p_root)^T on the base's six coordinates, zero on the joints'. A whole group (each end rigid
+ * or still, on two trees: on the CTBA every beam element, bush, spring, damper and actuator) is
+ * assembled without Jacobians: its rows' wrenches w at b (arm x lin + ang; lin) give C = sum
+ * h (h k + c) w w^T once, and K's blocks are sgn_k sgn_l T(d_k) C T(d_l)^T (d_k = p_b -
+ * p_root of end k's tree); its forces come from the ends' relative twist at b and its loads
+ * are one wrench per end. The same equations as row by row through J, to round-off. LAPACK's
+ * reference dpbsv (lower band) measured faster here than OpenBLAS's or BLIS's (serial) at
+ * n = 74, kd = 12: 4.1, 6.4 and 7.1 us. */
 #include "physics/rowsolve.h"
 #include "physics/rowsolve_internal.h"
 
@@ -105,6 +115,34 @@ static int topo_order(RowSolve *s) {
   return n == s->nbody ? 0 : -1;
 }
 
+/* Which bodies are rigid (on a free base, welds only in between: their S is the base's twist
+ * carried to their origin) and which groups are whole (each end rigid or still, the ends on
+ * two trees): such a group is assembled from its rows' wrenches at b, without Jacobians. */
+static void classify(RowSolve *s, int ngroup, const int (*gb)[2]) {
+  for (int k = 0; k < s->nbody; k++) {
+    const int i = s->topo[k];
+    const RsBody *b = &s->body[i];
+    if (b->parent < 0) {
+      s->root[b->tree] = i;
+      s->rigid[i] = s->tree[b->tree].free_base && s->tree[b->tree].ndof > 0;
+    } else {
+      s->rigid[i] = b->dof < 0 && s->rigid[b->parent];
+    }
+  }
+  for (int g = 0; g < ngroup; g++) {
+    const int a = gb[g][0], b = gb[g][1], ma = rs_moves(s, a), mb = rs_moves(s, b);
+    s->whole[g] = s->row0[g] < s->row0[g + 1] && (ma || mb) && (!ma || s->rigid[a]) && (!mb || s->rigid[b]) &&
+                  !(ma && mb && s->body[a].tree == s->body[b].tree);
+    if (!s->whole[g]) s->need_s[a] = s->need_s[b] = 1; /* their Jacobians */
+  }
+  for (int i = 0; i < s->nbody; i++) /* the mass of a body that is not rigid */
+    if (rs_moves(s, i) && !s->rigid[i]) s->need_s[i] = 1;
+  for (int k = s->nbody - 1; k >= 0; k--) { /* children before parents: S_i is made from its parent's */
+    const int i = s->topo[k];
+    if (s->need_s[i] && s->body[i].parent >= 0) s->need_s[s->body[i].parent] = 1;
+  }
+}
+
 RowSolve *rs_create(int nbody, const RsBody *body, int ntree, const RsTree *tree, int ngroup, const int *row0,
                     const int (*group_body)[2]) {
   RowSolve *s = calloc(1, sizeof *s);
@@ -147,11 +185,15 @@ RowSolve *rs_create(int nbody, const RsBody *body, int ntree, const RsTree *tree
   s->local = calloc(4 * (size_t)(s->maxdof * s->maxdof) + 1, sizeof *s->local);
   s->jc = calloc(2 * (size_t)s->maxdof + 1, sizeof *s->jc);
   s->idx = calloc(2 * (size_t)s->maxdof + 1, sizeof *s->idx);
-  s->nz = calloc(2 * (size_t)s->maxdof + 1, sizeof *s->nz);
   s->wrench = calloc((size_t)nbody + 1, sizeof *s->wrench);
   s->held = calloc((size_t)s->ncoord + 1, 1);
-  if (!s->local || !s->jc || !s->idx || !s->nz || !s->wrench || !s->held || !s->row_body || !s->S || !s->M || !s->slot_tree || !s->jac || !s->rhs || order_trees(s, ngroup, group_body)) goto fail;
+  s->root = calloc((size_t)ntree + 1, sizeof *s->root);
+  s->rigid = calloc((size_t)nbody + 1, 1);
+  s->whole = calloc((size_t)ngroup + 1, 1);
+  s->need_s = calloc((size_t)nbody + 1, 1);
+  if (!s->root || !s->rigid || !s->whole || !s->need_s || !s->local || !s->jc || !s->idx || !s->wrench || !s->held || !s->row_body || !s->S || !s->M || !s->slot_tree || !s->jac || !s->rhs || order_trees(s, ngroup, group_body)) goto fail;
   layout_rows(s, ngroup, row0, group_body);
+  classify(s, ngroup, group_body);
   s->band = calloc((size_t)(s->kd + 1) * ((size_t)s->ncoord + 1), sizeof *s->band);
   if (!s->band) goto fail;
   return s;
@@ -163,7 +205,8 @@ fail:
 void rs_free(RowSolve *s) {
   if (!s) return;
   free(s->body), free(s->tree), free(s->topo), free(s->u0), free(s->x0), free(s->s0), free(s->unit), free(s->m0);
-  free(s->S), free(s->M), free(s->slot_tree), free(s->jac), free(s->band), free(s->rhs), free(s->row0), free(s->local), free(s->jc), free(s->idx), free(s->nz), free(s->row_body), free(s->wrench), free(s->held);
+  free(s->S), free(s->M), free(s->slot_tree), free(s->jac), free(s->band), free(s->rhs), free(s->row0), free(s->local), free(s->jc), free(s->idx), free(s->row_body), free(s->wrench), free(s->held);
+  free(s->root), free(s->rigid), free(s->whole), free(s->need_s);
   free(s);
 }
 
@@ -173,15 +216,15 @@ int rs_coordinates(const RowSolve *s) { return s->ncoord; }
 
 /* --- one step ------------------------------------------------------------------------------------ */
 
-/* S_i for every body, parents first: a welded body moves with its parent's frame, a revolute
- * one adds its own column (axis, axis x (origin - pivot)). */
-void rs_kinematics(RowSolve *s, const Pose *pose) {
+/* S_i for every body (or the bodies `only` marks), parents first: a welded body moves with its
+ * parent's frame, a revolute one adds its own column (axis, axis x (origin - pivot)). */
+static void kinematics(RowSolve *s, const Pose *pose, const unsigned char *only) {
   for (int k = 0; k < s->nbody; k++) {
     const int i = s->topo[k];
     const RsBody *b = &s->body[i];
     const int n = s->tree[b->tree].ndof;
     double *S = s->S + s->s0[i];
-    if (n == 0) continue;
+    if (n == 0 || (only && !only[i])) continue;
     if (b->parent < 0) {
       memset(S, 0, (size_t)(6 * n) * sizeof *S);
       if (s->tree[b->tree].free_base)
@@ -206,6 +249,18 @@ void rs_kinematics(RowSolve *s, const Pose *pose) {
       for (int r = 0; r < 3; r++) S[r * n + b->dof] += a[r], S[(r + 3) * n + b->dof] += axa[r];
     }
   }
+}
+
+void rs_kinematics(RowSolve *s, const Pose *pose) { kinematics(s, pose, NULL); }
+
+/* T(d) x: the wrench x = (torque; force) about a point, taken about the point -d from it
+ * (x_t + d x x_f; x_f). A rigid body's S^T is T(p - p_root), and a row's wrench at a is T(p_b -
+ * p_a) times its wrench at b; T(d)^T u = (omega; v + omega x d) carries a twist the other way. */
+static void shift(double out[6], const double d[3], const double x[6]) {
+  out[0] = x[0] + d[1] * x[5] - d[2] * x[4];
+  out[1] = x[1] + d[2] * x[3] - d[0] * x[5];
+  out[2] = x[2] + d[0] * x[4] - d[1] * x[3];
+  out[3] = x[3], out[4] = x[4], out[5] = x[5];
 }
 
 /* M per moving tree: the sum of every body's S^T diag(I_world, m) S (lower triangle). */
@@ -234,6 +289,23 @@ static void mass(RowSolve *s, const Pose *pose) {
       for (int r = 0; r < 3; r++) {
         for (int c = 0; c <= r; c++) M[r * n + c] += Iw[r][c];
         M[(r + 3) * n + r + 3] += b->mass;
+      }
+      continue;
+    }
+    if (s->rigid[i]) { /* S = T(e)^T on the base's coordinates (e = p - p_root): M += T(e) diag(I, m) T(e)^T */
+      double D[6][6] = {{0}}, X[6][6], t[6], e[3];
+      v3_sub(e, pose[i].p, pose[s->root[b->tree]].p);
+      for (int r = 0; r < 3; r++) {
+        for (int c = 0; c < 3; c++) D[r][c] = Iw[r][c];
+        D[r + 3][r + 3] = b->mass;
+      }
+      for (int c = 0; c < 6; c++) { /* X = T(e) D, column by column (D is symmetric: its rows) */
+        shift(t, e, D[c]);
+        for (int r = 0; r < 6; r++) X[r][c] = t[r];
+      }
+      for (int r = 0; r < 6; r++) { /* row r of X T(e)^T */
+        shift(t, e, X[r]);
+        for (int c = 0; c <= r; c++) M[r * n + c] += t[c];
       }
       continue;
     }
@@ -317,21 +389,34 @@ size_t rs_band_index(const RowSolve *s, int i, int j) {
   return (size_t)(s->kd + i - j) + (size_t)j * (size_t)(s->kd + 1);
 }
 
+/* The step's matrix is in LAPACK's lower band storage (the static tangent, statics.c, in the
+ * upper): K(i, j), i <= j, at band[j - i + i (kd + 1)] = band[j + i kd], so that K's row i
+ * right of the diagonal (column i of the lower triangle) is contiguous. */
+static double *step_row(const RowSolve *s, int i) { return s->band + (size_t)i * (size_t)s->kd; }
+
 /* K = M, r = M u + h Q (Q: the generalised external loads). */
-static void assemble_mass(RowSolve *s, double h, const double *u, const double (*ext)[6]) {
+static void assemble_mass(RowSolve *s, double h, const Pose *pose, const double *u, const double (*ext)[6]) {
   memset(s->band, 0, (size_t)(s->kd + 1) * (size_t)s->ncoord * sizeof *s->band);
   memset(s->rhs, 0, (size_t)s->ncoord * sizeof *s->rhs);
   for (int i = 0; i < s->nbody; i++) {
     const int t = s->body[i].tree, n = s->tree[t].ndof;
     const double w[6] = {h * ext[i][3], h * ext[i][4], h * ext[i][5], h * ext[i][0], h * ext[i][1], h * ext[i][2]};
-    if (n) rs_add_transposed(s->S + s->s0[i], n, s->unit[i], w, s->rhs + s->x0[t]);
+    if (!n) continue;
+    if (s->rigid[i] && !s->unit[i]) { /* S^T = T(p - p_root) on the base's coordinates */
+      double e[3], tw[6];
+      v3_sub(e, pose[i].p, pose[s->root[t]].p);
+      shift(tw, e, w);
+      for (int j = 0; j < 6; j++) s->rhs[s->x0[t] + j] += tw[j];
+    } else {
+      rs_add_transposed(s->S + s->s0[i], n, s->unit[i], w, s->rhs + s->x0[t]);
+    }
   }
   for (int t = 0; t < s->ntree; t++) {
     const int n = s->tree[t].ndof, x = s->x0[t];
     const double *M = s->M + s->m0[t], *ut = u + s->u0[t];
     for (int i = 0; i < n; i++)
       for (int j = 0; j <= i; j++) {
-        s->band[rs_band_index(s, x + j, x + i)] += M[i * n + j];
+        step_row(s, x + j)[x + i] += M[i * n + j];
         s->rhs[x + i] += M[i * n + j] * ut[j];
         if (j < i) s->rhs[x + j] += M[i * n + j] * ut[i];
       }
@@ -348,40 +433,156 @@ static double implicit_gain(double h, const PhysRow *row) {
 
 /* Group g into K and r: K += h (h k + c) J^T J and r += h J^T (bias - k C) for each of its
  * rows. All rows of a group couple the same trees (slot 0's coordinates, then slot 1's:
- * ascending, so each product lands in the upper band). A row's Jacobian is sparse (a moment
- * row has no translational part, a force row on a free base none on the other coordinates of
- * its tree): only its non-zero entries are multiplied, straight into the band. */
+ * ascending, each slot's contiguous), so K's row of a coordinate right of the diagonal is two
+ * contiguous runs: each non-zero entry of a row's Jacobian adds that multiple of the rest of
+ * the Jacobian to it. */
 static int assemble_group(RowSolve *s, double h, const PhysRow *rows, int g) {
   const int r0 = s->row0[g], r1 = s->row0[g + 1];
   if (r0 == r1) return 0;
   const int t0 = s->slot_tree[2 * r0], t1 = s->slot_tree[2 * r0 + 1];
   if (t0 < 0) return 0; /* neither end moves */
-  const int n0 = s->tree[t0].ndof, n1 = t1 >= 0 ? s->tree[t1].ndof : 0, m = n0 + n1;
-  const size_t kd = (size_t)s->kd; /* K(i, j), i <= j, at band[kd + i - j + j (kd + 1)] = band[kd + i + j kd] */
-  double *Jc = s->jc;
-  int *idx = s->idx, *nz = s->nz, stiff_rows = 0;
-  for (int i = 0; i < n0; i++) idx[i] = s->x0[t0] + i;
-  for (int j = 0; j < n1; j++) idx[n0 + j] = s->x0[t1] + j;
+  const int n0 = s->tree[t0].ndof, n1 = t1 >= 0 ? s->tree[t1].ndof : 0, x0 = s->x0[t0], x1 = t1 >= 0 ? s->x0[t1] : 0;
+  int stiff_rows = 0;
   for (int r = r0; r < r1; r++) {
     const PhysRow *row = &rows[r];
     const double drive = h * (row->bias - row->k * row->C), stiff = h * implicit_gain(h, row);
-    const double *J0 = s->jac + (size_t)(2 * r) * s->maxdof, *J1 = J0 + s->maxdof;
-    int n = 0;
-    for (int i = 0; i < m; i++) {
-      const double v = i < n0 ? J0[i] : J1[i - n0];
-      if (v == 0.0) continue;
-      s->rhs[idx[i]] += drive * v;
-      Jc[n] = v, nz[n] = idx[i], n++;
-    }
+    const double *restrict J0 = s->jac + (size_t)(2 * r) * s->maxdof, *restrict J1 = J0 + s->maxdof;
+    double *restrict b0 = s->rhs + x0, *restrict b1 = s->rhs + x1;
+    for (int i = 0; i < n0; i++) b0[i] += drive * J0[i];
+    for (int j = 0; j < n1; j++) b1[j] += drive * J1[j];
     if (!(stiff > 0.0)) continue;
     stiff_rows++;
-    for (int b = 0; b < n; b++) { /* column nz[b]: its rows nz[a] <= nz[b] lie together in the band */
-      const double v = stiff * Jc[b];
-      double *Kj = s->band + kd + (size_t)nz[b] * kd; /* K(i, nz[b]) at Kj[i] */
-      for (int a = 0; a <= b; a++) Kj[nz[a]] += v * Jc[a];
+    for (int i = 0; i < n0; i++) {
+      if (J0[i] == 0.0) continue;
+      const double v = stiff * J0[i];
+      double *restrict K = step_row(s, x0 + i); /* K(x0 + i, c) at K[c] */
+      for (int j = i; j < n0; j++) K[x0 + j] += v * J0[j];
+      for (int j = 0; j < n1; j++) K[x1 + j] += v * J1[j];
+    }
+    for (int i = 0; i < n1; i++) {
+      if (J1[i] == 0.0) continue;
+      const double v = stiff * J1[i];
+      double *restrict K = step_row(s, x1 + i);
+      for (int j = i; j < n1; j++) K[x1 + j] += v * J1[j];
     }
   }
   return stiff_rows;
+}
+
+/* --- whole groups: the rows' wrenches at b, carried to each end's base --------------------------- */
+
+/* The moving ends of a whole group: first coordinate, sign (a -, b +) and p_b - p_root of each,
+ * in slot order. */
+typedef struct {
+  int n, x[2], at_root[2]; /* at_root: b is its tree's base (d = 0: T is the identity) */
+  double sgn[2], d[2][3];
+} Ends;
+
+static void whole_ends(const RowSolve *s, const Pose *pose, int g, Ends *e) {
+  const int r0 = s->row0[g], b = s->row_body[2 * r0 + 1];
+  e->n = 0;
+  for (int k = 0; k < 2; k++) {
+    const int t = s->slot_tree[2 * r0 + k];
+    if (t < 0) continue;
+    e->x[e->n] = s->x0[t];
+    e->sgn[e->n] = s->body[b].tree == t ? 1.0 : -1.0;
+    e->at_root[e->n] = s->root[t] == b;
+    v3_sub(e->d[e->n], pose[b].p, pose[s->root[t]].p);
+    e->n++;
+  }
+}
+
+/* out = T(d) x, or x itself when d is zero. */
+static void shift_or_copy(double out[6], int identity, const double d[3], const double x[6]) {
+  if (identity) memcpy(out, x, 6 * sizeof *out);
+  else shift(out, d, x);
+}
+
+/* Whole group g into K and r, as assemble_group does from the Jacobians: with w the rows'
+ * wrenches at b (kept in the rows' first Jacobian slot for the forces) and C = sum h (h k + c)
+ * w w^T, end k's rows of J are sgn_k T(d_k) w^T, so K's block (k, l) is sgn_k sgn_l T(d_k) C
+ * T(d_l)^T and r's part sgn_k T(d_k) sum h (bias - k C) w. */
+static int assemble_whole(RowSolve *s, double h, const Pose *pose, const PhysRow *rows, int g) {
+  const int r0 = s->row0[g], r1 = s->row0[g + 1], b = s->row_body[2 * r0 + 1];
+  Ends e;
+  whole_ends(s, pose, g, &e);
+  double C[6][6] = {{0}}, F[6] = {0}, X[2][6][6], t[6], arm[3];
+  int stiff_rows = 0;
+  for (int r = r0; r < r1; r++) {
+    const PhysRow *row = &rows[r];
+    double *w = s->jac + (size_t)(2 * r) * s->maxdof;
+    v3_sub(arm, row->point, pose[b].p);
+    v3_cross(w, arm, row->lin);
+    v3_add(w, w, row->ang);
+    v3_copy(w + 3, row->lin);
+    const double drive = h * (row->bias - row->k * row->C), stiff = h * implicit_gain(h, row);
+    for (int i = 0; i < 6; i++) F[i] += drive * w[i];
+    if (!(stiff > 0.0)) continue;
+    stiff_rows++;
+    for (int i = 0; i < 6; i++) {
+      const double v = stiff * w[i];
+      for (int j = i; j < 6; j++) C[i][j] += v * w[j];
+    }
+  }
+  for (int i = 0; i < 6; i++)
+    for (int j = 0; j < i; j++) C[i][j] = C[j][i];
+  for (int k = 0; k < e.n; k++) {
+    shift_or_copy(t, e.at_root[k], e.d[k], F);
+    for (int i = 0; i < 6; i++) s->rhs[e.x[k] + i] += e.sgn[k] * t[i];
+    if (!stiff_rows) continue;
+    for (int c = 0; c < 6; c++) { /* X_k = T(d_k) C, column by column (C is symmetric: its rows) */
+      shift_or_copy(t, e.at_root[k], e.d[k], C[c]);
+      for (int i = 0; i < 6; i++) X[k][i][c] = t[i];
+    }
+  }
+  for (int k = 0; stiff_rows && k < e.n; k++)
+    for (int l = k; l < e.n; l++)
+      for (int i = 0; i < 6; i++) { /* row i of X_k T(d_l)^T is T(d_l) applied to row i of X_k */
+        double *K = step_row(s, e.x[k] + i) + e.x[l];
+        shift_or_copy(t, e.at_root[l], e.d[l], X[k][i]);
+        if (e.sgn[k] == e.sgn[l])
+          for (int j = k == l ? i : 0; j < 6; j++) K[j] += t[j];
+        else
+          for (int j = k == l ? i : 0; j < 6; j++) K[j] -= t[j];
+      }
+  return stiff_rows;
+}
+
+/* The forces of whole group g's rows from u+ (solve order): the rate of a row is its wrench at b
+ * dotted with the ends' relative twist at b, sum sgn_k T(d_k)^T u+_k. */
+static void whole_forces(const RowSolve *s, double h, const Pose *pose, const PhysRow *rows, int g, double *f) {
+  Ends e;
+  whole_ends(s, pose, g, &e);
+  double V[6] = {0};
+  for (int k = 0; k < e.n; k++) {
+    const double *u = s->rhs + e.x[k];
+    double wxd[3];
+    v3_cross(wxd, u, e.d[k]);
+    for (int i = 0; i < 3; i++) V[i] += e.sgn[k] * u[i], V[3 + i] += e.sgn[k] * (u[3 + i] + wxd[i]);
+  }
+  for (int r = s->row0[g]; r < s->row0[g + 1]; r++) {
+    const double *w = s->jac + (size_t)(2 * r) * s->maxdof;
+    double rate = 0.0;
+    for (int i = 0; i < 6; i++) rate += w[i] * V[i];
+    f[r] = rows[r].bias - rows[r].k * rows[r].C - implicit_gain(h, &rows[r]) * rate;
+  }
+}
+
+/* The loads of whole group g's rows: their wrench at b, sum f w (the wrenches kept by
+ * assemble_whole), on b, and the opposite of it carried to a's origin, T(p_b - p_a), on a. */
+static void whole_loads(const RowSolve *s, const Pose *pose, int g, const double *f, double (*load)[6]) {
+  const int a = s->row_body[2 * s->row0[g]], b = s->row_body[2 * s->row0[g] + 1];
+  double W[6] = {0}, Wa[6], d[3];
+  for (int r = s->row0[g]; r < s->row0[g + 1]; r++) {
+    const double *w = s->jac + (size_t)(2 * r) * s->maxdof;
+    for (int i = 0; i < 6; i++) W[i] += f[r] * w[i];
+  }
+  v3_sub(d, pose[b].p, pose[a].p);
+  shift(Wa, d, W);
+  for (int i = 0; i < 3; i++) {
+    load[b][i] += W[3 + i], load[b][3 + i] += W[i];
+    load[a][i] -= Wa[3 + i], load[a][3 + i] -= Wa[i];
+  }
 }
 
 int rs_solve(RowSolve *s, double h, int explicit_forces, const Pose *pose, const double *u, const double (*ext)[6],
@@ -390,26 +591,44 @@ int rs_solve(RowSolve *s, double h, int explicit_forces, const Pose *pose, const
   s->factored = 0; /* the band is this step's */
   s->last_rows = 0;
   if (s->nrow == 0) return 0;
-  rs_kinematics(s, pose);
-  for (int r = 0; r < s->nrow; r++) rs_row_jacobian(s, pose, &rows[r], r);
+  kinematics(s, pose, explicit_forces ? NULL : s->need_s); /* the implicit step: only the S it reads */
   if (explicit_forces) {
+    for (int r = 0; r < s->nrow; r++) rs_row_jacobian(s, pose, &rows[r], r);
     for (int r = 0; r < s->nrow; r++) f[r] = rows[r].bias - rows[r].k * rows[r].C - rows[r].c * row_rate(s, r, u, s->u0);
   } else {
     mass(s, pose);
-    assemble_mass(s, h, u, ext);
-    for (int g = 0; g < s->ngroup; g++) s->last_rows += assemble_group(s, h, rows, g);
-    if (s->ncoord > 0 &&
-        LAPACKE_dpbsv_work(LAPACK_COL_MAJOR, 'U', s->ncoord, s->kd, 1, s->band, s->kd + 1, s->rhs, s->ncoord))
-      return -1;
-    for (int r = 0; r < s->nrow; r++) {
-      const PhysRow *row = &rows[r];
-      f[r] = row->bias - row->k * row->C - implicit_gain(h, row) * row_rate(s, r, s->rhs, s->x0);
-      if (!isfinite(f[r])) return -1;
+    assemble_mass(s, h, pose, u, ext);
+    for (int g = 0; g < s->ngroup; g++) {
+      if (s->whole[g]) {
+        s->last_rows += assemble_whole(s, h, pose, rows, g);
+        continue;
+      }
+      for (int r = s->row0[g]; r < s->row0[g + 1]; r++) rs_row_jacobian(s, pose, &rows[r], r);
+      s->last_rows += assemble_group(s, h, rows, g);
     }
+    if (s->ncoord > 0 &&
+        LAPACKE_dpbsv_work(LAPACK_COL_MAJOR, 'L', s->ncoord, s->kd, 1, s->band, s->kd + 1, s->rhs, s->ncoord))
+      return -1;
+    for (int g = 0; g < s->ngroup; g++) {
+      if (s->whole[g]) {
+        whole_forces(s, h, pose, rows, g, f);
+        continue;
+      }
+      for (int r = s->row0[g]; r < s->row0[g + 1]; r++)
+        f[r] = rows[r].bias - rows[r].k * rows[r].C - implicit_gain(h, &rows[r]) * row_rate(s, r, s->rhs, s->x0);
+    }
+    for (int r = 0; r < s->nrow; r++)
+      if (!isfinite(f[r])) return -1;
   }
-  for (int r = 0; r < s->nrow; r++) {
-    add_row_load(pose, s->row_body[2 * r], -1.0, &rows[r], f[r], load);
-    add_row_load(pose, s->row_body[2 * r + 1], 1.0, &rows[r], f[r], load);
+  for (int g = 0; g < s->ngroup; g++) {
+    if (s->whole[g] && !explicit_forces) {
+      whole_loads(s, pose, g, f, load);
+      continue;
+    }
+    for (int r = s->row0[g]; r < s->row0[g + 1]; r++) {
+      add_row_load(pose, s->row_body[2 * r], -1.0, &rows[r], f[r], load);
+      add_row_load(pose, s->row_body[2 * r + 1], 1.0, &rows[r], f[r], load);
+    }
   }
   return 0;
 }
