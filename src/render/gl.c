@@ -8,9 +8,12 @@
  * no glReadPixels copy; glBlitFramebuffer does the resolve. (Measured on llvmpipe at
  * 1280 x 720: the resolve costs 7-9 ms whether it is a blit, a texelFetch shader pass or a
  * 2x supersampled render downsampled by a linear fetch; the blit is the least code.) Its cost
- * is per pixel, so only the rectangle the scene's vertices project into is resolved and the
- * rest of the frame is cleared to the background, which is what the resolve would give there
- * (resolve() below; the default rig: about 70 % of the frame). Back faces of the model's own
+ * is per pixel, so only the rectangle the triangles project into is resolved (the default rig:
+ * about a third of the frame); the rest of the frame is the ground image, the lines (the floor
+ * grid) on the background drawn and resolved once for the run and pasted on the CPU, which is
+ * what the resolve gives there (context_draw below). Measured with a glFinish after each step
+ * (CPU ms per frame, llvmpipe's threads and ours, the default rig): the resolve 7-9 -> 3.7,
+ * the lines 2.4-3.1 -> 1.4, the paste 0.15. Back faces of the model's own
  * parts, closed surfaces (scene.h), are culled when the eye is outside them: they are always
  * hidden, and skipping them halves llvmpipe's cost per triangle, the largest of a frame; only
  * samples on silhouette edges, where a back face tied a front one in depth, change (with the
