@@ -10,7 +10,7 @@
  *                                  #   {eye: [x, y, z], target: [x, y, z], fov: 35} (mm, deg)
  *     deformation_scale: 1         # displacements from the design pose drawn this many times
  *     background: [255, 255, 255]  # RGB, 0..255
- *     png_level: 2                 # zlib level of the frames, 1 (fast) .. 9 (small) */
+ *     png_level: 2                 # compression level of the frames (libdeflate), 1 (fast) .. 9 (small) */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -127,6 +127,6 @@ int compile_render(Compiler *c, const SpecNode *root) {
                            "frames are 64..4096 x 64..4096 px");
   if (!(r->deformation_scale >= 0.0 && r->deformation_scale <= 1e4))
     return compile_fail_at(c, block, "deformation_scale", "deformation_scale must be 0..10000");
-  if (r->png_level < 1 || r->png_level > 9) return compile_fail_at(c, block, "png_level", "png_level is 1..9 (zlib)");
+  if (r->png_level < 1 || r->png_level > 9) return compile_fail_at(c, block, "png_level", "png_level is 1..9 (the PNG compression level)");
   return 0;
 }
