@@ -126,8 +126,9 @@ static void test_warping_per_end(void) {
     const char *sets[] = {"model.profiles=[{name: c, shape: channel, web: 60, flange: 40, thickness: 4}]",
                           "model.torsion_beams.tb.to=[0, -450, 0]",
                           "model.torsion_beams.tb.regions=[{type: constant, length: 1000, elements: 10, stations: [c]}]",
-                          "model.torsion_beams.tb.warping_shear=false", ends[c]};
-    Model *m = compile(RIGS "torsion_beam_torsion.yaml", sets, 5);
+                          "model.torsion_beams.tb.warping_shear=false", ends[c],
+                          "model.torsion_beams.tb.large_twist=false"}; /* the linear theory, at 26-37 deg */
+    Model *m = compile(RIGS "torsion_beam_torsion.yaml", sets, 6);
     CHECK(m != NULL);
     if (!m) continue;
     const ModelBeam *beam = &m->beam[0];

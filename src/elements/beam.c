@@ -70,6 +70,7 @@ void beam_init(BeamElement *e, const BeamProps *p, double L) {
   e->twist_coupling[0] = e->twist_coupling[1] = e->twist_coupling[2] = 0.0;
   memset(e->shear_coupling, 0, sizeof e->shear_coupling);
   memset(e->coupled_k, 0, sizeof e->coupled_k);
+  e->wagner_r0sq = e->wagner_beta[0] = e->wagner_beta[1] = e->wagner_EIn = 0.0;
 }
 
 /* Mid-points of the line at section offset (y, z), carried by a (at +L/2) and by b (at -L/2). */
@@ -78,6 +79,37 @@ static void mid_points(const BeamElement *e, const Pose *A, const Pose *B, const
   const double ha[3] = {0.5 * e->L, off[0], off[1]}, hb[3] = {-0.5 * e->L, off[0], off[1]};
   pose_apply(Pa, A, ha);
   pose_apply(Pb, B, hb);
+}
+
+/* The large-twist terms (beam.h): the lengthening of the twisted fibres on the axial and the
+ * bending rows (row 0, 4 and 5: C + 1/2 w theta_x^2 / L, Jacobian + w theta_x / L J_twist), the
+ * remainder's quartic energy on the twist row (row 3), and the offsets' curvature in theta_x on
+ * the twist row as stiffness with its bias raised alike (its force at rest is unchanged). The
+ * damping stays the linear row's. */
+static void wagner_rows(const BeamElement *e, double tx, const double jtw[3], PhysRow rows[6]) {
+  if (e->wagner_r0sq == 0.0 && e->wagner_beta[0] == 0.0 && e->wagner_beta[1] == 0.0 && e->wagner_EIn == 0.0) return;
+  const double L = e->L;
+  const int row[3] = {0, 4, 5};
+  const double w[3] = {e->wagner_r0sq, e->wagner_beta[1], -e->wagner_beta[0]};
+  double kg = 0.0; /* d^2 U / d theta_x^2 from the offsets, the rows' forces held */
+  for (int j = 0; j < 3; j++) {
+    if (w[j] == 0.0) continue;
+    PhysRow *r = &rows[row[j]];
+    r->C += 0.5 * w[j] * tx * tx / L;
+    const double g = w[j] * tx / L;
+    for (int c = 0; c < 3; c++) r->ang[c] += g * jtw[c];
+    r->mix[0] += g;
+    const double f = r->bias - r->k * r->C; /* the row's force at rest: - dU / dC */
+    kg -= f * w[j] / L;
+  }
+  PhysRow *t = &rows[3];
+  const double c3 = e->wagner_EIn / (L * L * L);
+  /* f = -k3 tx - 1/2 c3 tx^3 with tangent k3 + 3/2 c3 tx^2 + kg: bias = f + k tx */
+  double k = t->k + 1.5 * c3 * tx * tx + kg;
+  const double f = -t->k * tx - 0.5 * c3 * tx * tx * tx;
+  if (k < 0.01 * t->k) k = 0.01 * t->k; /* past torsional buckling: keep the row positive */
+  t->bias = f + k * t->C;
+  t->k = k;
 }
 
 void beam_rows(const BeamElement *e, const Pose *Ta, const Pose *Tb, PhysRow rows[6]) {
@@ -147,4 +179,5 @@ void beam_rows(const BeamElement *e, const Pose *Ta, const Pose *Tb, PhysRow row
       rows[i].k = e->coupled_k[i];
       rows[i].c = e->beta * rows[i].k;
     }
+  wagner_rows(e, th[0], jtw, rows);
 }

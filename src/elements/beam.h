@@ -72,6 +72,22 @@ typedef struct {
   double twist_coupling[3];
   double shear_coupling[2][2];
   double coupled_k[6];
+  /* Large twist of a thin-walled element (Wagner's and the trapeze effect; zero: the linear
+   * law). Twisted by theta_x over L, the fibre at distance r from the shear centre (the twist
+   * axis) lengthens by 1/2 r^2 (theta_x / L)^2 L. Split into its parts in 1, y, z (element axes,
+   * about the centroid) and a remainder, that lengthening offsets the axial and bending rows,
+   *   C_0 += 1/2 r0^2 theta_x^2 / L,  C_4 += 1/2 beta_z theta_x^2 / L,  C_5 -= 1/2 beta_y theta_x^2 / L
+   * (their Jacobians likewise), and the remainder's energy 1/8 E I_n theta_x^4 / L^3 stiffens the
+   * twist row (its force -k3 theta_x - 1/2 E I_n theta_x^3 / L^3). r0^2 = int r^2 dA / A,
+   * beta_y = int r^2 y dA / Izz, beta_z = int r^2 z dA / Iyy (m), I_n = int (r^2 - r0^2 - beta_y y
+   * - beta_z z)^2 dA (m^6): src/model/section_wagner.c. The offsets' curvature in theta_x (the
+   * rows' forces times d^2 C / d theta_x^2: N r0^2 + M_y beta_z - M_z beta_y over L, the
+   * trapeze and Wagner torsion stiffness) is carried by the twist row as added stiffness with
+   * its bias raised alike, so its force is unchanged and the rows' tangent, in the time domain
+   * and in the static solver, is the exact Hessian of the element's energy. */
+  double wagner_r0sq;    /* m^2 */
+  double wagner_beta[2]; /* m: beta_y (the rows about z), beta_z (about y) */
+  double wagner_EIn;     /* N m^4 */
 } BeamElement;
 
 /* Shear factors P_y = 12 EIzz / (kGAy L^2), P_z = 12 EIyy / (kGAz L^2); zero for EB. */

@@ -30,6 +30,7 @@
 #include <string.h>
 
 #include "model/compile.h"
+#include "model/section_wagner.h"
 
 #define GRID_STEP 1e-3 /* m, for the warping problem */
 
@@ -694,6 +695,7 @@ static int expand(Compiler *c, const SpecNode *item, ModelBeam *b, double beta) 
     el->shear_centre[0] = ct * ys + st * zs;
     el->shear_centre[1] = -st * ys + ct * zs;
     compile_lump(c, el, b->density, pp.A, pp.Iyy, pp.Izz, pp.yc, pp.zc);
+    if (b->large_twist) section_wagner_element(el, b, 0.5 * (s[e] + s[e + 1]), &pp, ys, zs, turn);
   }
   if (rc == 0) centre_nodes(c, b);
   free(s);
@@ -857,20 +859,22 @@ static int compile_warping(Compiler *c, const SpecNode *item, ModelBeam *b) {
 int compile_torsion_beam(Compiler *c, const SpecNode *item, const double *ends, ModelBeam *b) {
   static const char *const keys[] = {"name", "from", "to", "z_axis", "material", "theory", "damping",
                                      "warping", "warping_shear", "warping_taper", "shear_centre_offset",
-                                     "free_edge_correction", "regions", NULL};
+                                     "free_edge_correction", "large_twist", "regions", NULL};
   static const char *const placed_keys[] = {"z_axis", "material", "theory", "damping", "warping",
                                             "warping_shear", "warping_taper", "shear_centre_offset",
-                                            "free_edge_correction", "regions", NULL};
+                                            "free_edge_correction", "large_twist", "regions", NULL};
   if (spec_check_keys(c->spec, item, "torsion beam", ends ? placed_keys : keys, c->err)) return -1;
   double beta;
   b->shear_centre_offset = 1;
   b->warping_shear = 1;
   b->warping_taper = 1;
+  b->large_twist = 1;
   if (compile_beam_common(c, item, ends, b, &beta) || compile_warping(c, item, b) ||
       spec_bool(c->spec, item, "warping_shear", 0, &b->warping_shear, c->err) < 0 ||
       spec_bool(c->spec, item, "warping_taper", 0, &b->warping_taper, c->err) < 0 ||
       spec_bool(c->spec, item, "shear_centre_offset", 0, &b->shear_centre_offset, c->err) < 0 ||
       spec_bool(c->spec, item, "free_edge_correction", 0, &b->free_edge_J, c->err) < 0 ||
+      spec_bool(c->spec, item, "large_twist", 0, &b->large_twist, c->err) < 0 ||
       compile_regions(c, item, b))
     return -1;
   b->thin_walled = 1;

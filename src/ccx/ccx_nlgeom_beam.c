@@ -1,0 +1,249 @@
+/* ccx_nlgeom_beam.c: the NLGEOM CalculiX deck of a straight thin-walled cantilever at large
+ * twist (ccx_nlgeom_beam.h). The mesh, the clamp and the end row's consistent nodal loads are
+ * ccx_write_beam's (free_end); this file rewrites that deck: the shells beyond s = L into a
+ * stiff material (the rigid end piece), the step geometrically nonlinear with *TIME POINTS, the
+ * end row printed at each. The end's motion is the least-squares rigid motion of the end row
+ * (Kabsch, by LAPACK's SVD: finite rotations), carried to the tip point. */
+#define _GNU_SOURCE
+#include "ccx/ccx_nlgeom_beam.h"
+
+#include <lapacke.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "util/vec.h"
+
+#define MAX_NODE 200000
+
+typedef struct {
+  double (*x)[3]; /* node coordinates by id */
+  unsigned char *stiff; /* element id -> beyond L */
+} Mesh;
+
+static double s_of(const CcxNlBeamJob *nj, const double x[3]) {
+  const double d[3] = {x[0] - nj->job.origin[0], x[1] - nj->job.origin[1], x[2] - nj->job.origin[2]};
+  return v3_dot(d, nj->job.ex);
+}
+
+/* Node and element lines of the deck text: coordinates and which elements are stiff. */
+static void scan_mesh(const char *deck, const CcxNlBeamJob *nj, Mesh *m, int *nstiff) {
+  int mode = 0; /* 1 nodes, 2 shells */
+  *nstiff = 0;
+  for (const char *p = deck; *p;) {
+    const char *e = strchr(p, '\n');
+    const size_t len = e ? (size_t)(e - p) : strlen(p);
+    if (*p == '*') mode = strncmp(p, "*NODE, NSET=NSHELL", 18) == 0 ? 1 : strncmp(p, "*ELEMENT, TYPE=S8R", 18) == 0 ? 2 : 0;
+    else if (mode == 1) {
+      long id;
+      double a, b, c;
+      if (sscanf(p, "%ld , %lf , %lf , %lf", &id, &a, &b, &c) == 4 && id > 0 && id < MAX_NODE)
+        m->x[id][0] = a, m->x[id][1] = b, m->x[id][2] = c;
+    } else if (mode == 2) {
+      long id, n[8];
+      if (sscanf(p, "%ld , %ld , %ld , %ld , %ld , %ld , %ld , %ld , %ld", &id, &n[0], &n[1], &n[2], &n[3], &n[4], &n[5],
+                 &n[6], &n[7]) == 9 && id > 0 && id < MAX_NODE) {
+        double s = 0.0;
+        for (int k = 0; k < 4; k++) s += 0.25 * s_of(nj, m->x[n[k] > 0 && n[k] < MAX_NODE ? n[k] : 0]);
+        m->stiff[id] = s > nj->L;
+        *nstiff += m->stiff[id];
+      }
+    }
+    p += len + (e ? 1 : 0);
+  }
+}
+
+/* An *ELSET block's ids split into the flexible set (written as is) and the stiff one (NAMES). */
+static void write_split_set(FILE *f, const char *name, const int *ids, int n, const Mesh *m) {
+  for (int pass = 0; pass < 2; pass++) {
+    fprintf(f, "*ELSET, ELSET=%s%s\n", name, pass ? "S" : "");
+    int k = 0;
+    for (int i = 0; i < n; i++)
+      if (m->stiff[ids[i]] == pass) fprintf(f, "%d%s", ids[i], (++k % 10 == 0) ? "\n" : ", ");
+    if (k % 10) fprintf(f, "\n");
+  }
+}
+
+/* The rewritten deck (see the top of the file) into f. */
+static int rewrite(FILE *f, const char *deck, const CcxNlBeamJob *nj, const Mesh *m, char *err, size_t errlen) {
+  int *ids = malloc(MAX_NODE * sizeof *ids), nid = 0;
+  char set[64] = "";
+  if (!ids) return snprintf(err, errlen, "ccx_nlgeom_beam: out of memory"), -1;
+  const double fac = nj->end_factor > 0.0 ? nj->end_factor : 1e3;
+  for (const char *p = deck; *p;) {
+    const char *e = strchr(p, '\n');
+    const int len = (int)(e ? (size_t)(e - p) : strlen(p));
+    if (set[0] && *p == '*') { /* the end of an *ELSET ET block */
+      write_split_set(f, set, ids, nid, m);
+      set[0] = '\0';
+    }
+    if (strncmp(p, "*ELSET, ELSET=ET", 16) == 0) {
+      snprintf(set, sizeof set, "%.*s", len - 14, p + 14);
+      nid = 0;
+    } else if (set[0]) {
+      for (const char *q = p; q < p + len;) {
+        char *end;
+        const long v = strtol(q, &end, 10);
+        if (end == q) { q++; continue; }
+        if (v > 0 && v < MAX_NODE && nid < MAX_NODE) ids[nid++] = (int)v;
+        q = end;
+      }
+    } else if (strncmp(p, "*SHELL SECTION, ELSET=ET", 24) == 0) {
+      char name[64];
+      double t;
+      const char *tl = e ? e + 1 : p + len;
+      if (sscanf(p + 22, "%63[^,]", name) != 1 || sscanf(tl, "%lf", &t) != 1) {
+        free(ids);
+        return snprintf(err, errlen, "ccx_nlgeom_beam: cannot read '%.*s'", len, p), -1;
+      }
+      fprintf(f, "%.*s\n%.10g\n*SHELL SECTION, ELSET=%sS, MATERIAL=STIFF\n%.10g\n", len, p, t, name, t);
+      const char *te = strchr(tl, '\n');
+      p = te ? te + 1 : tl + strlen(tl);
+      continue;
+    } else if (strncmp(p, "*MATERIAL, NAME=SHEET", 21) == 0) {
+      fprintf(f, "** the rigid end piece beyond s = %.10g: modulus %.10g x E\n*MATERIAL, NAME=STIFF\n*ELASTIC\n%.10g, %.10g\n",
+              nj->L, fac, fac * nj->job.E, nj->job.nu);
+      fprintf(f, "%.*s\n", len, p);
+    } else if (strncmp(p, "*STEP", 5) == 0 && len == 5) {
+      fprintf(f, "*TIME POINTS, NAME=TP\n");
+      for (int k = 0; k < nj->ntime; k++) fprintf(f, "%.10g%s", nj->time[k], k + 1 < nj->ntime ? ", " : "\n");
+      fprintf(f, "*STEP, NLGEOM, INC=1000\n");
+    } else if (strncmp(p, "*STATIC", 7) == 0 && len == 7) {
+      fprintf(f, "*STATIC\n%.10g, 1., 1e-05, %.10g\n", nj->time[0], nj->time[0]);
+    } else if (strncmp(p, "*NODE PRINT, NSET=NOUT", 22) == 0) {
+      fprintf(f, "*NODE PRINT, NSET=NEND, TIME POINTS=TP\n");
+    } else {
+      fprintf(f, "%.*s\n", len, p);
+    }
+    p += len + (e ? 1 : 0);
+  }
+  free(ids);
+  return 0;
+}
+
+/* The end row's nodal loads from the deck's *CLOAD block. */
+static void scan_loads(const char *deck, CcxNlBeamInfo *info) {
+  memset(info->load, 0, sizeof info->load);
+  const char *c = strstr(deck, "*CLOAD\n");
+  if (!c) return;
+  for (const char *p = strchr(c, '\n') + 1; *p && (*p != '*' || p[1] == '*');) {
+    int id, dof;
+    double v;
+    if (sscanf(p, "%d , %d , %lf", &id, &dof, &v) == 3 && dof >= 1 && dof <= 3)
+      for (int i = 0; i < info->mesh.nend; i++)
+        if (info->mesh.end_node[i] == id) info->load[i][dof - 1] += v;
+    const char *e = strchr(p, '\n');
+    if (!e) break;
+    p = e + 1;
+  }
+}
+
+int ccx_nlgeom_beam_write(const char *dir, const char *job, const CcxNlBeamJob *nj, CcxNlBeamInfo *info, char *err,
+                          size_t errlen) {
+  if (nj->ntime < 1 || nj->ntime > CCX_NL_MAX_TIMES || !(nj->L > 0.0) || !(nj->end_length > 0.0)) {
+    snprintf(err, errlen, "ccx_nlgeom_beam: need 1..%d time points, L > 0 and an end piece", CCX_NL_MAX_TIMES);
+    return -1;
+  }
+  CcxBeamJob bj = nj->job;
+  bj.free_end = 1;
+  bj.nmodes = 0;
+  char *deck = NULL;
+  size_t size = 0;
+  FILE *mem = open_memstream(&deck, &size);
+  if (!mem) return snprintf(err, errlen, "ccx_nlgeom_beam: out of memory"), -1;
+  int rc = ccx_write_beam(mem, &bj, &info->mesh, err, errlen);
+  if (fclose(mem) != 0 && rc == 0) rc = -1, snprintf(err, errlen, "ccx_nlgeom_beam: out of memory");
+  Mesh m = {calloc(MAX_NODE, sizeof *m.x), calloc(MAX_NODE, 1)};
+  if (rc == 0 && (!m.x || !m.stiff)) rc = -1, snprintf(err, errlen, "ccx_nlgeom_beam: out of memory");
+  if (rc == 0) {
+    scan_mesh(deck, nj, &m, &info->stiff_elements);
+    scan_loads(deck, info);
+    char path[600];
+    FILE *f = ccx_deck_open(dir, job, path, sizeof path, err, errlen);
+    if (!f) rc = -1;
+    else rc = ccx_deck_close(f, path, rewrite(f, deck, nj, &m, err, errlen), err, errlen);
+  }
+  free(m.x), free(m.stiff), free(deck);
+  return rc;
+}
+
+/* The rotation R (row-major) that best carries the points a_i - ca onto b_i - cb (Kabsch). */
+static int kabsch(int n, const double (*a)[3], const double (*b)[3], const double ca[3], const double cb[3], double R[3][3]) {
+  double H[9] = {0}, S[3], U[9], Vt[9], sup[2];
+  for (int i = 0; i < n; i++)
+    for (int r = 0; r < 3; r++)
+      for (int c = 0; c < 3; c++) H[3 * r + c] += (a[i][r] - ca[r]) * (b[i][c] - cb[c]);
+  if (LAPACKE_dgesvd(LAPACK_ROW_MAJOR, 'A', 'A', 3, 3, H, 3, S, U, 3, Vt, 3, sup)) return -1;
+  /* H = U S Vt; R = V diag(1, 1, d) U^T */
+  double V[3][3], Ut[3][3];
+  for (int r = 0; r < 3; r++)
+    for (int c = 0; c < 3; c++) V[r][c] = Vt[3 * c + r], Ut[r][c] = U[3 * c + r];
+  const double det = V[0][0] * (V[1][1] * V[2][2] - V[1][2] * V[2][1]) - V[0][1] * (V[1][0] * V[2][2] - V[1][2] * V[2][0]) +
+                     V[0][2] * (V[1][0] * V[2][1] - V[1][1] * V[2][0]);
+  const double detu = Ut[0][0] * (Ut[1][1] * Ut[2][2] - Ut[1][2] * Ut[2][1]) -
+                      Ut[0][1] * (Ut[1][0] * Ut[2][2] - Ut[1][2] * Ut[2][0]) +
+                      Ut[0][2] * (Ut[1][0] * Ut[2][1] - Ut[1][1] * Ut[2][0]);
+  const double d[3] = {1.0, 1.0, det * detu < 0.0 ? -1.0 : 1.0};
+  for (int r = 0; r < 3; r++)
+    for (int c = 0; c < 3; c++) R[r][c] = V[r][0] * d[0] * Ut[0][c] + V[r][1] * d[1] * Ut[1][c] + V[r][2] * d[2] * Ut[2][c];
+  return 0;
+}
+
+/* Rotation vector of the rotation matrix R (via its quaternion, Shepperd's branch). */
+static void rotvec_of(const double R[3][3], double v[3]) {
+  double q[4]; /* x y z w */
+  const double tr = R[0][0] + R[1][1] + R[2][2];
+  if (tr > 0.0) {
+    const double s = 2.0 * sqrt(1.0 + tr);
+    q[3] = 0.25 * s, q[0] = (R[2][1] - R[1][2]) / s, q[1] = (R[0][2] - R[2][0]) / s, q[2] = (R[1][0] - R[0][1]) / s;
+  } else if (R[0][0] > R[1][1] && R[0][0] > R[2][2]) {
+    const double s = 2.0 * sqrt(1.0 + R[0][0] - R[1][1] - R[2][2]);
+    q[3] = (R[2][1] - R[1][2]) / s, q[0] = 0.25 * s, q[1] = (R[0][1] + R[1][0]) / s, q[2] = (R[0][2] + R[2][0]) / s;
+  } else if (R[1][1] > R[2][2]) {
+    const double s = 2.0 * sqrt(1.0 + R[1][1] - R[0][0] - R[2][2]);
+    q[3] = (R[0][2] - R[2][0]) / s, q[0] = (R[0][1] + R[1][0]) / s, q[1] = 0.25 * s, q[2] = (R[1][2] + R[2][1]) / s;
+  } else {
+    const double s = 2.0 * sqrt(1.0 + R[2][2] - R[0][0] - R[1][1]);
+    q[3] = (R[1][0] - R[0][1]) / s, q[0] = (R[0][2] + R[2][0]) / s, q[1] = (R[1][2] + R[2][1]) / s, q[2] = 0.25 * s;
+  }
+  q_to_rotvec(v, q);
+}
+
+int ccx_nlgeom_beam_read(const char *dir, const char *job, const CcxNlBeamJob *nj, const CcxNlBeamInfo *info, int k,
+                         CcxNlBeamResult *r, char *err, size_t errlen) {
+  const int n = info->mesh.nend;
+  if (k < 0 || k >= nj->ntime || n < 3) return snprintf(err, errlen, "ccx_nlgeom_beam: no time point %d", k), -1;
+  char dat[600];
+  snprintf(dat, sizeof dat, "%s/%s.dat", dir, job);
+  double (*u)[3] = malloc((size_t)n * sizeof *u), (*y)[3] = malloc((size_t)n * sizeof *y);
+  int rc = !u || !y ? -1 : ccx_read_set_block(dat, "displacements", "NEND", nj->time[k], n, info->mesh.end_node, u, err, errlen);
+  if (rc == 0) {
+    double ca[3] = {0, 0, 0}, cb[3] = {0, 0, 0}, R[3][3];
+    for (int i = 0; i < n; i++)
+      for (int c = 0; c < 3; c++) {
+        y[i][c] = info->mesh.end_xyz[i][c] + u[i][c];
+        ca[c] += info->mesh.end_xyz[i][c] / n, cb[c] += y[i][c] / n;
+      }
+    rc = kabsch(n, (const double (*)[3])info->mesh.end_xyz, (const double (*)[3])y, ca, cb, R);
+    if (rc) snprintf(err, errlen, "ccx_nlgeom_beam: the end's rotation: SVD failed");
+    else {
+      double P[3];
+      for (int c = 0; c < 3; c++)
+        P[c] = cb[c] + R[c][0] * (nj->tip[0] - ca[0]) + R[c][1] * (nj->tip[1] - ca[1]) + R[c][2] * (nj->tip[2] - ca[2]);
+      for (int c = 0; c < 3; c++) r->u[c] = P[c] - nj->tip[c];
+      rotvec_of(R, r->rotvec);
+      memset(r->force, 0, sizeof r->force);
+      memset(r->moment, 0, sizeof r->moment);
+      for (int i = 0; i < n; i++) {
+        double f[3], arm[3], m[3];
+        v3_scale(f, info->load[i], nj->time[k]);
+        v3_sub(arm, y[i], P);
+        v3_cross(m, arm, f);
+        v3_add(r->force, r->force, f);
+        v3_add(r->moment, r->moment, m);
+      }
+    }
+  }
+  free(u), free(y);
+  return rc;
+}

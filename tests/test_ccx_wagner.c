@@ -1,0 +1,210 @@
+/* test_ccx_wagner.c: large twist of thin-walled beams (Wagner's and the trapeze effect,
+ * BeamElement wagner_*, src/model/section_wagner.c) against closed forms and CalculiX NLGEOM.
+ *
+ * Closed forms (uniform strip b x t, warping free, so every section is the same and the twist
+ * rate is uniform): the cubic torque-twist T = G J theta' + 1/2 E I_n theta'^3, I_n = t b^5 / 180
+ * by hand, at 30 deg; and the trapeze stiffening, the torsion stiffness G J + N r0^2 under an axial
+ * tension N, r0^2 = b^2 / 12.
+ *
+ * CalculiX NLGEOM (src/ccx/ccx_nlgeom_beam.c): a uniform channel and a V cantilever, root clamped,
+ * the tip section rigid (a short stiff end piece: no warping, no distortion, as a spider), loaded
+ * by dead nodal forces on the end piece: a torque alone, and the torque with a vertical force;
+ * the load ramped over the step and read at four time points. Dead forces on a turning end do not
+ * keep their moment, so ctbarig (static solver, same beam, warping restrained at both ends) is
+ * loaded at each time point with the resultant CalculiX's end carries then, about its deformed
+ * tip. Asserted at the largest load: twist and both transverse tip deflections within 2 %, and
+ * the departure from linearity (the response at the full load over four times the response at a
+ * quarter load, less one) of the twist within 2 points of CalculiX's and of the same sign.
+ * Printed: the linear law (large_twist: false) beside it. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "ccx/ccx_nlgeom_beam.h"
+#include "ccx/export_ccx.h"
+#include "rig_run.h"
+
+#define RIG CTBARIG_SOURCE_DIR "/rigs/torsion_beam_torsion.yaml"
+#define DEG (180.0 / M_PI)
+#define NT 4
+
+static const double E = 210e9, G = 210e9 / 2.6;
+
+/* The beam's tip motion (m, rad) under force F (N) and moment M (N m) at tb.end, world. */
+typedef struct {
+  double u[3], r[3];
+  int ok;
+} Tip;
+
+static Tip run_tip(const char *profile, double L, int elements, const char *warping, int large, const double F[3],
+                   const double M[3]) {
+  char p[400], to[100], reg[200], w[200], lt[100], load[300];
+  snprintf(p, sizeof p, "model.profiles=[%s]", profile);
+  snprintf(to, sizeof to, "model.torsion_beams.tb.to=[0, %.10g, 0]", 550.0 - 1e3 * L);
+  snprintf(reg, sizeof reg, "model.torsion_beams.tb.regions=[{type: constant, length: %.10g, elements: %d, stations: [p]}]",
+           1e3 * L, elements);
+  snprintf(w, sizeof w, "model.torsion_beams.tb.warping=%s", warping);
+  snprintf(lt, sizeof lt, "model.torsion_beams.tb.large_twist=%s", large ? "true" : "false");
+  snprintf(load, sizeof load, "test.loads=[{node: tb.end, force: [%.10g, %.10g, %.10g], moment: [%.10g, %.10g, %.10g]}]",
+           F[0], F[1], F[2], 1e3 * M[0], 1e3 * M[1], 1e3 * M[2]);
+  const char *sets[] = {p, to, reg, w, lt, load};
+  Tip t;
+  memset(&t, 0, sizeof t);
+  RigRun r = rig_run_with(RIG, sets, 6);
+  t.ok = r.ok;
+  if (r.ok) {
+    static const char *const names[6] = {"tip_dx", "tip_dy", "tip_dz", "tip_rx", "tip_ry", "tip_rz"};
+    for (int k = 0; k < 3; k++) {
+      t.u[k] = rig_channel(&r.ch, r.ch.rows - 1, names[k]);
+      t.r[k] = rig_channel(&r.ch, r.ch.rows - 1, names[3 + k]);
+    }
+  }
+  channels_free(&r.ch);
+  return t;
+}
+
+/* --- closed forms: a strip ---------------------------------------------------------------- */
+
+#define STRIP "{name: p, shape: polyline, points: [[-30, 0], [30, 0]], thickness: 2}"
+
+static void test_strip_cubic(void) {
+  const double b = 0.060, t = 0.002, L = 0.5, J = b * t * t * t / 3, In = t * pow(b, 5) / 180.0;
+  /* the torque that twists it by 30 deg by the closed form */
+  const double th = 30.0 / DEG, k = th / L, T = G * J * k + 0.5 * E * In * k * k * k;
+  const double zero[3] = {0, 0, 0}, M[3] = {0, -T, 0}; /* about the beam axis (-y) */
+  const Tip a = run_tip(STRIP, L, 4, "free", 1, zero, M), l = run_tip(STRIP, L, 4, "free", 0, zero, M);
+  CHECK(a.ok && l.ok);
+  const double got = -a.r[1], lin = -l.r[1];
+  printf("strip 60 x 2 mm, 500 mm, warping free, T = %.6g N m (G J theta' + 1/2 E I_n theta'^3 at 30 deg, of which "
+         "the cubic %.1f %%): twist %.6f deg (closed form 30, %+.3f %%), linear law %.6f deg (T L / G J %.6f)\n",
+         T, 100 * (1 - G * J * k / T), got * DEG, 100 * (got / th - 1), lin * DEG, T * L / (G * J) * DEG);
+  CHECK_REL(got, th, 0.003);
+  CHECK_REL(lin, T * L / (G * J), 0.003);
+}
+
+static void test_strip_trapeze(void) {
+  const double b = 0.060, t = 0.002, L = 0.5, J = b * t * t * t / 3, N = 30e3, T = 0.5;
+  const double F[3] = {0, -N, 0}, M[3] = {0, -T, 0}, zero[3] = {0, 0, 0};
+  const Tip a = run_tip(STRIP, L, 4, "free", 1, F, M), z = run_tip(STRIP, L, 4, "free", 1, zero, M);
+  CHECK(a.ok && z.ok);
+  const double want = T * L / (G * J + N * b * b / 12), got = -a.r[1];
+  printf("strip under %.0f kN tension, %.2f N m: twist %.6f deg (T L / (G J + N r0^2) %.6f deg, %+.3f %%; "
+         "without the tension %.6f deg, T L / G J %.6f)\n",
+         N * 1e-3, T, got * DEG, want * DEG, 100 * (got / want - 1), -z.r[1] * DEG, T * L / (G * J) * DEG);
+  CHECK_REL(got, want, 0.003);
+  CHECK_REL(-z.r[1], T * L / (G * J), 0.003);
+}
+
+/* --- CalculiX NLGEOM ---------------------------------------------------------------------- */
+
+typedef struct {
+  const char *file, *tag, *profile;
+  double L;        /* m */
+  int elements;
+  double torque;   /* N m about the beam axis at the full load */
+  double fz;       /* N, the vertical force of the combined case */
+} Case;
+
+static double pct(double a, double b) { return 100.0 * (a / b - 1.0); }
+
+/* One deck: ccx at NT time points, ctbarig (large twist on and off) with each point's load. */
+static void nl_case(const char *root, const Case *c, int with_force) {
+  const char *sets[] = {NULL, NULL, NULL, "model.torsion_beams.tb.warping=restrained",
+                        "test.loads=[{node: tb.end, moment: [0, -1000, 0]}]"};
+  char p[400], to[100], reg[200];
+  snprintf(p, sizeof p, "model.profiles=[%s]", c->profile);
+  snprintf(to, sizeof to, "model.torsion_beams.tb.to=[0, %.10g, 0]", 550.0 - 1e3 * c->L);
+  snprintf(reg, sizeof reg, "model.torsion_beams.tb.regions=[{type: constant, length: %.10g, elements: %d, stations: [p]}]",
+           1e3 * c->L, c->elements);
+  sets[0] = p, sets[1] = to, sets[2] = reg;
+  Model *m = rig_compile(RIG, sets, 5);
+  CHECK(m != NULL);
+  if (!m) return;
+  static CcxExport x;
+  char err[1024] = "", tag[64];
+  snprintf(tag, sizeof tag, "%s%s", c->file, with_force ? "_force" : "");
+  int ok = export_ccx_job(m, 0, 0.010, &x, err, sizeof err) == 0;
+  model_free(m);
+  static CcxNlBeamJob nj;
+  static CcxNlBeamInfo info;
+  memset(&nj, 0, sizeof nj);
+  if (ok) {
+    nj.job = x.job;
+    nj.L = c->L;
+    memcpy(nj.tip, x.job.hub, sizeof nj.tip);
+    nj.end_length = 0.02;
+    nj.job.station = x.station;
+    x.station[x.job.nstation - 1].s += nj.end_length;
+    for (int k = 0; k < 3; k++) {
+      nj.job.hub[k] += nj.end_length * x.job.ex[k];
+      nj.job.moment[k] = c->torque * x.job.ex[k];
+      nj.job.force[k] = with_force ? c->fz * x.job.ez[k] : 0.0;
+    }
+    nj.ntime = NT;
+    for (int k = 0; k < NT; k++) nj.time[k] = (k + 1.0) / NT;
+    ok = ccx_nlgeom_beam_write(root, tag, &nj, &info, err, sizeof err) == 0 && ccx_run(root, tag, err, sizeof err) == 0;
+  }
+  if (!ok) fprintf(stderr, "%s: %s\n", tag, err);
+  CHECK(ok);
+  if (!ok) return;
+  const double *ex = x.job.ex, *ey = x.job.ey, *ez = x.job.ez;
+  double tw[2][NT], twl[NT]; /* twist: CalculiX, ctbarig; ctbarig linear law */
+  printf("%s%s, CalculiX NLGEOM (10 mm S8R, rigid end) / ctbarig (%d elements) / ctbarig linear law:\n", c->tag,
+         with_force ? ", torque and vertical force" : ", torque alone", c->elements);
+  for (int k = 0; k < NT; k++) {
+    CcxNlBeamResult r;
+    if (ccx_nlgeom_beam_read(root, tag, &nj, &info, k, &r, err, sizeof err)) {
+      fprintf(stderr, "%s: %s\n", tag, err);
+      CHECK(0);
+      return;
+    }
+    const Tip a = run_tip(c->profile, c->L, c->elements, "restrained", 1, r.force, r.moment);
+    const Tip l = run_tip(c->profile, c->L, c->elements, "restrained", 0, r.force, r.moment);
+    CHECK(a.ok && l.ok);
+    tw[0][k] = v3_dot(r.rotvec, ex), tw[1][k] = v3_dot(a.r, ex), twl[k] = v3_dot(l.r, ex);
+    const double uy[3] = {v3_dot(r.u, ey), v3_dot(a.u, ey), v3_dot(l.u, ey)};
+    const double uz[3] = {v3_dot(r.u, ez), v3_dot(a.u, ez), v3_dot(l.u, ez)};
+    printf("  load %.2f (torque %.5g N m, force y %.5g z %.5g N): twist %.4f / %.4f / %.4f deg (%+.2f %%, linear %+.2f %%), "
+           "tip y %.4f / %.4f / %.4f mm (%+.2f %%, %+.2f %%), tip z %.4f / %.4f / %.4f mm (%+.2f %%, %+.2f %%)\n",
+           nj.time[k], v3_dot(r.moment, ex), v3_dot(r.force, ey), v3_dot(r.force, ez), tw[0][k] * DEG,
+           tw[1][k] * DEG, twl[k] * DEG, pct(tw[1][k], tw[0][k]), pct(twl[k], tw[0][k]), 1e3 * uy[0], 1e3 * uy[1],
+           1e3 * uy[2], pct(uy[1], uy[0]), pct(uy[2], uy[0]), 1e3 * uz[0], 1e3 * uz[1], 1e3 * uz[2], pct(uz[1], uz[0]),
+           pct(uz[2], uz[0]));
+    if (k == NT - 1) {
+      CHECK_REL(tw[1][k], tw[0][k], 0.02);
+      CHECK_REL(uy[1], uy[0], 0.02);
+      CHECK_REL(uz[1], uz[0], 0.02);
+    }
+  }
+  const double d[3] = {tw[0][NT - 1] / (NT * tw[0][0]) - 1, tw[1][NT - 1] / (NT * tw[1][0]) - 1,
+                       twl[NT - 1] / (NT * twl[0]) - 1};
+  printf("  departure from linearity of the twist (full load / (4 x quarter load) - 1): CalculiX %+.2f %%, ctbarig "
+         "%+.2f %%, linear law %+.2f %%\n", 100 * d[0], 100 * d[1], 100 * d[2]);
+  CHECK(d[0] * d[1] > 0.0);
+  CHECK_NEAR(d[1], d[0], 0.02);
+}
+
+int main(void) {
+  test_strip_cubic();
+  test_strip_trapeze();
+  char tmpl[] = "/tmp/ctbarig_ccx_wagner_XXXXXX";
+  const char *root = mkdtemp(tmpl);
+  CHECK(root != NULL);
+  if (!root) return check_report("test_ccx_wagner");
+  static const Case cases[] = {
+      {"channel", "channel 80 x 40 x 3 mm, 600 mm", "{name: p, shape: channel, web: 80, flange: 40, thickness: 3}", 0.6, 12, 150.0,
+       300.0},
+      {"vee", "vee 2 x 60 mm at 60 deg, 3 mm, 600 mm", "{name: p, shape: v, leg: 60, angle: 60, thickness: 3}", 0.6, 12, 60.0,
+       300.0},
+  };
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    nl_case(root, &cases[i], 0);
+    nl_case(root, &cases[i], 1);
+  }
+  char cmd[300];
+  snprintf(cmd, sizeof cmd, "rm -rf %s", root);
+  if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", root);
+  return check_report("test_ccx_wagner");
+}
