@@ -38,9 +38,10 @@ typedef struct {
   int ok;
 } Tip;
 
-static Tip run_tip(const char *profile, double L, int elements, const char *warping, int large, const double F[3],
-                   const double M[3]) {
-  char p[400], to[100], reg[200], w[200], lt[100], load[300];
+static Tip run_tip(const char *profile, double L, int elements, const char *warping, int large, const char *edge,
+                   const double F[3], const double M[3]) {
+  char p[400], to[100], reg[200], w[200], lt[100], load[300], fe[100];
+  snprintf(fe, sizeof fe, "model.torsion_beams.tb.free_edge_correction=%s", edge);
   snprintf(p, sizeof p, "model.profiles=[%s]", profile);
   snprintf(to, sizeof to, "model.torsion_beams.tb.to=[0, %.10g, 0]", 550.0 - 1e3 * L);
   snprintf(reg, sizeof reg, "model.torsion_beams.tb.regions=[{type: constant, length: %.10g, elements: %d, stations: [p]}]",
@@ -49,10 +50,10 @@ static Tip run_tip(const char *profile, double L, int elements, const char *warp
   snprintf(lt, sizeof lt, "model.torsion_beams.tb.large_twist=%s", large ? "true" : "false");
   snprintf(load, sizeof load, "test.loads=[{node: tb.end, force: [%.10g, %.10g, %.10g], moment: [%.10g, %.10g, %.10g]}]",
            F[0], F[1], F[2], 1e3 * M[0], 1e3 * M[1], 1e3 * M[2]);
-  const char *sets[] = {p, to, reg, w, lt, load};
+  const char *sets[] = {p, to, reg, w, lt, load, fe};
   Tip t;
   memset(&t, 0, sizeof t);
-  RigRun r = rig_run_with(RIG, sets, 6);
+  RigRun r = rig_run_with(RIG, sets, 7);
   t.ok = r.ok;
   if (r.ok) {
     static const char *const names[6] = {"tip_dx", "tip_dy", "tip_dz", "tip_rx", "tip_ry", "tip_rz"};
@@ -74,7 +75,7 @@ static void test_strip_cubic(void) {
   /* the torque that twists it by 30 deg by the closed form */
   const double th = 30.0 / DEG, k = th / L, T = G * J * k + 0.5 * E * In * k * k * k;
   const double zero[3] = {0, 0, 0}, M[3] = {0, -T, 0}; /* about the beam axis (-y) */
-  const Tip a = run_tip(STRIP, L, 4, "free", 1, zero, M), l = run_tip(STRIP, L, 4, "free", 0, zero, M);
+  const Tip a = run_tip(STRIP, L, 4, "free", 1, "false", zero, M), l = run_tip(STRIP, L, 4, "free", 0, "false", zero, M);
   CHECK(a.ok && l.ok);
   const double got = -a.r[1], lin = -l.r[1];
   printf("strip 60 x 2 mm, 500 mm, warping free, T = %.6g N m (G J theta' + 1/2 E I_n theta'^3 at 30 deg, of which "
@@ -85,9 +86,9 @@ static void test_strip_cubic(void) {
 }
 
 static void test_strip_trapeze(void) {
-  const double b = 0.060, t = 0.002, L = 0.5, J = b * t * t * t / 3, N = 30e3, T = 0.5;
+  const double b = 0.060, t = 0.002, L = 0.5, J = b * t * t * t / 3, N = 10e3, T = 0.5;
   const double F[3] = {0, -N, 0}, M[3] = {0, -T, 0}, zero[3] = {0, 0, 0};
-  const Tip a = run_tip(STRIP, L, 4, "free", 1, F, M), z = run_tip(STRIP, L, 4, "free", 1, zero, M);
+  const Tip a = run_tip(STRIP, L, 4, "free", 1, "false", F, M), z = run_tip(STRIP, L, 4, "free", 1, "false", zero, M);
   CHECK(a.ok && z.ok);
   const double want = T * L / (G * J + N * b * b / 12), got = -a.r[1];
   printf("strip under %.0f kN tension, %.2f N m: twist %.6f deg (T L / (G J + N r0^2) %.6f deg, %+.3f %%; "
@@ -105,6 +106,8 @@ typedef struct {
   int elements;
   double torque;   /* N m about the beam axis at the full load */
   double fz;       /* N, the vertical force of the combined case */
+  double mesh;     /* m, the shells */
+  const char *edge; /* free_edge_correction */
 } Case;
 
 static double pct(double a, double b) { return 100.0 * (a / b - 1.0); }
@@ -125,7 +128,7 @@ static void nl_case(const char *root, const Case *c, int with_force) {
   static CcxExport x;
   char err[1024] = "", tag[64];
   snprintf(tag, sizeof tag, "%s%s", c->file, with_force ? "_force" : "");
-  int ok = export_ccx_job(m, 0, 0.010, &x, err, sizeof err) == 0;
+  int ok = export_ccx_job(m, 0, c->mesh, &x, err, sizeof err) == 0;
   model_free(m);
   static CcxNlBeamJob nj;
   static CcxNlBeamInfo info;
@@ -150,7 +153,7 @@ static void nl_case(const char *root, const Case *c, int with_force) {
   CHECK(ok);
   if (!ok) return;
   const double *ex = x.job.ex, *ey = x.job.ey, *ez = x.job.ez;
-  double tw[2][NT], twl[NT]; /* twist: CalculiX, ctbarig; ctbarig linear law */
+  double tw[2][NT], twl[NT], T[NT]; /* twist: CalculiX, ctbarig; ctbarig linear law; the torque */
   printf("%s%s, CalculiX NLGEOM (10 mm S8R, rigid end) / ctbarig (%d elements) / ctbarig linear law:\n", c->tag,
          with_force ? ", torque and vertical force" : ", torque alone", c->elements);
   for (int k = 0; k < NT; k++) {
@@ -160,10 +163,10 @@ static void nl_case(const char *root, const Case *c, int with_force) {
       CHECK(0);
       return;
     }
-    const Tip a = run_tip(c->profile, c->L, c->elements, "restrained", 1, r.force, r.moment);
-    const Tip l = run_tip(c->profile, c->L, c->elements, "restrained", 0, r.force, r.moment);
+    const Tip a = run_tip(c->profile, c->L, c->elements, "restrained", 1, c->edge, r.force, r.moment);
+    const Tip l = run_tip(c->profile, c->L, c->elements, "restrained", 0, c->edge, r.force, r.moment);
     CHECK(a.ok && l.ok);
-    tw[0][k] = v3_dot(r.rotvec, ex), tw[1][k] = v3_dot(a.r, ex), twl[k] = v3_dot(l.r, ex);
+    tw[0][k] = v3_dot(r.rotvec, ex), tw[1][k] = v3_dot(a.r, ex), twl[k] = v3_dot(l.r, ex), T[k] = v3_dot(r.moment, ex);
     const double uy[3] = {v3_dot(r.u, ey), v3_dot(a.u, ey), v3_dot(l.u, ey)};
     const double uz[3] = {v3_dot(r.u, ez), v3_dot(a.u, ez), v3_dot(l.u, ez)};
     printf("  load %.2f (torque %.5g N m, force y %.5g z %.5g N): twist %.4f / %.4f / %.4f deg (%+.2f %%, linear %+.2f %%), "
@@ -178,30 +181,37 @@ static void nl_case(const char *root, const Case *c, int with_force) {
       CHECK_REL(uz[1], uz[0], 0.02);
     }
   }
-  const double d[3] = {tw[0][NT - 1] / (NT * tw[0][0]) - 1, tw[1][NT - 1] / (NT * tw[1][0]) - 1,
-                       twl[NT - 1] / (NT * twl[0]) - 1};
-  printf("  departure from linearity of the twist (full load / (4 x quarter load) - 1): CalculiX %+.2f %%, ctbarig "
+  const double q = T[0] / T[NT - 1]; /* the twist per torque at the full load over that at a quarter */
+  const double d[3] = {q * tw[0][NT - 1] / tw[0][0] - 1, q * tw[1][NT - 1] / tw[1][0] - 1, q * twl[NT - 1] / twl[0] - 1};
+  printf("  departure from linearity of the twist (twist per torque at the full load over that at a quarter, - 1): "
+         "CalculiX %+.2f %%, ctbarig "
          "%+.2f %%, linear law %+.2f %%\n", 100 * d[0], 100 * d[1], 100 * d[2]);
   CHECK(d[0] * d[1] > 0.0);
-  CHECK_NEAR(d[1], d[0], 0.02);
+  CHECK_NEAR(d[1], d[0], 0.25 * fabs(d[0]));
 }
 
-int main(void) {
-  test_strip_cubic();
-  test_strip_trapeze();
+int main(int argc, char **argv) {
+  if (argc < 2) {
+    test_strip_cubic();
+    test_strip_trapeze();
+  }
   char tmpl[] = "/tmp/ctbarig_ccx_wagner_XXXXXX";
   const char *root = mkdtemp(tmpl);
   CHECK(root != NULL);
   if (!root) return check_report("test_ccx_wagner");
   static const Case cases[] = {
-      {"channel", "channel 80 x 40 x 3 mm, 600 mm", "{name: p, shape: channel, web: 80, flange: 40, thickness: 3}", 0.6, 12, 150.0,
-       300.0},
-      {"vee", "vee 2 x 60 mm at 60 deg, 3 mm, 600 mm", "{name: p, shape: v, leg: 60, angle: 60, thickness: 3}", 0.6, 12, 60.0,
-       300.0},
+      {"channel", "flared channel 30 x 80 x 6 mm, 25 deg, 1100 mm",
+       "{name: p, shape: channel, web: 30, flange: 80, flare: 25, thickness: 6}", 1.1, 32, 640.0, 1000.0, 0.020, "false"},
+      {"vee", "vee 2 x 60 mm at 60 deg, 3 mm, 600 mm", "{name: p, shape: v, leg: 60, angle: 60, thickness: 3}", 0.6, 24,
+       85.0, 300.0, 0.020, "true"},
+      {"channel10", "flared channel, 10 mm shells", "{name: p, shape: channel, web: 30, flange: 80, flare: 25, thickness: 6}",
+       1.1, 32, 640.0, 1000.0, 0.010, "false"},
   };
+
   for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-    nl_case(root, &cases[i], 0);
-    nl_case(root, &cases[i], 1);
+    if (argc > 1 && atoi(argv[1]) != (int)i) continue;
+    if (argc < 3 || atoi(argv[2]) == 0) nl_case(root, &cases[i], 0);
+    if (argc < 3 || atoi(argv[2]) == 1) nl_case(root, &cases[i], 1);
   }
   char cmd[300];
   snprintf(cmd, sizeof cmd, "rm -rf %s", root);

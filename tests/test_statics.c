@@ -503,6 +503,12 @@ int main(void) {
   model_case(RIGS "cantilever_table1.yaml", bent, 3, 0.0, -1, 1.0,
              "cantilever, 4 elements, a 30 mm round bar, 3 kN down, 1 kN sideways and 200 N m twist at the tip, near "
              "its equilibrium", 1e-6, 1e-3);
+  const char *twisted[] = {"model.profiles=[{name: p, shape: channel, web: 30, flange: 80, flare: 25, thickness: 6}]",
+                           "model.torsion_beams.tb.regions=[{type: constant, length: 1100, elements: 8, stations: [p]}]",
+                           "test.loads=[{node: tb.end, force: [0, 0, 1000], moment: [0, -640000, 0]}]"};
+  model_case(RIGS "torsion_beam_torsion.yaml", twisted, 3, 0.0, -1, 1.0,
+             "uniform flared channel, 8 elements, 640 N m and 1 kN at the tip (about 30 deg of twist: the large-twist "
+             "terms), near its equilibrium", 1e-6, 1e-3);
   model_case(RIGS "compact_opposite_wheel_travel.yaml", opposite, 0, 0.03, 300, 0.0,
              "compact axle with tyres, 30 mm opposite travel, not settled", 1e-6, 1e-4);
   hinge_case();

@@ -56,6 +56,16 @@ static int print_sections(const Model *m) {
              el->k[2] * 1e-3, el->centroid[0] * 1e3,
              el->centroid[1] * 1e3, el->shear_centre[0] * 1e3, el->shear_centre[1] * 1e3);
     }
+    if (beam->thin_walled && beam->large_twist) {
+      printf("  large twist (src/model/section_wagner.c): r0^2 = int r^2 dA / A about the shear centre, beta_y, "
+             "beta_z, I_n\n  %4s %12s %12s %12s %14s\n", "elem", "r0^2 [mm2]", "beta_y [mm]", "beta_z [mm]",
+             "I_n [mm6]");
+      for (int e = beam->first_elem; e < beam->first_elem + beam->elements; e++) {
+        const BeamElement *el = &m->elem[e];
+        printf("  %4d %12.6g %12.6g %12.6g %14.6g\n", e - beam->first_elem, el->wagner_r0sq * 1e6,
+               el->wagner_beta[0] * 1e3, el->wagner_beta[1] * 1e3, el->wagner_EIn / beam->E * 1e18);
+      }
+    }
   }
   return 0;
 }
