@@ -396,8 +396,11 @@ typedef struct {
 } Response;
 
 static Response static_response(const char *rig, double toe0, double camber0) {
-  static const char *const sets[] = {"test.gravity=[0,0,0]", "model.ctba.spring.preload=0"};
-  RigRun run = rig_run_with(rig, sets, 2);
+  /* the linear beam law: with the large-twist terms (Wagner's M beta) 1 kN is not in the linear
+   * range of the unloaded linearisation (camber -1.3 %, opposite toe -1.7 %; at 100 N a tenth) */
+  static const char *const sets[] = {"test.gravity=[0,0,0]", "model.ctba.spring.preload=0",
+                                     "model.ctba.torsion_beam.large_twist=false"};
+  RigRun run = rig_run_with(rig, sets, 3);
   Response r = {NAN, NAN, NAN, NAN, NAN};
   CHECK(run.ok);
   if (run.ok) {
