@@ -53,28 +53,52 @@ static void scan_mesh(const char *deck, const CcxNlBeamJob *nj, Mesh *m, int *ns
   }
 }
 
-/* An *ELSET block's ids split into the flexible set (written as is) and the stiff one (NAMES). */
-static void write_split_set(FILE *f, const char *name, const int *ids, int n, const Mesh *m) {
+/* The thickness groups' sets as split: which halves have elements (a set ccx is given must). */
+#define MAX_SETS 64
+typedef struct {
+  int n;
+  char name[MAX_SETS][64];
+  int count[MAX_SETS][2]; /* flexible, stiff */
+} Sets;
+
+/* An *ELSET block's ids split into the flexible set (NAME) and the stiff one (NAMES); an empty
+ * half is not written. */
+static void write_split_set(FILE *f, const char *name, const int *ids, int n, const Mesh *m, Sets *sets) {
+  int *count = sets->n < MAX_SETS ? sets->count[sets->n] : NULL;
+  if (count) snprintf(sets->name[sets->n++], sizeof sets->name[0], "%s", name);
   for (int pass = 0; pass < 2; pass++) {
-    fprintf(f, "*ELSET, ELSET=%s%s\n", name, pass ? "S" : "");
     int k = 0;
+    for (int i = 0; i < n; i++) k += m->stiff[ids[i]] == pass;
+    if (count) count[pass] = k;
+    if (k == 0) continue;
+    fprintf(f, "*ELSET, ELSET=%s%s\n", name, pass ? "S" : "");
+    k = 0;
     for (int i = 0; i < n; i++)
       if (m->stiff[ids[i]] == pass) fprintf(f, "%d%s", ids[i], (++k % 10 == 0) ? "\n" : ", ");
     if (k % 10) fprintf(f, "\n");
   }
 }
 
+/* The split counts of set `name` (flexible, stiff), or NULL. */
+static const int *set_counts(const Sets *sets, const char *name) {
+  for (int i = 0; i < sets->n; i++)
+    if (strcmp(sets->name[i], name) == 0) return sets->count[i];
+  return NULL;
+}
+
 /* The rewritten deck (see the top of the file) into f. */
 static int rewrite(FILE *f, const char *deck, const CcxNlBeamJob *nj, const Mesh *m, char *err, size_t errlen) {
   int *ids = malloc(MAX_NODE * sizeof *ids), nid = 0;
   char set[64] = "";
+  static Sets sets;
+  sets.n = 0;
   if (!ids) return snprintf(err, errlen, "ccx_nlgeom_beam: out of memory"), -1;
   const double fac = nj->end_factor > 0.0 ? nj->end_factor : 1e3;
   for (const char *p = deck; *p;) {
     const char *e = strchr(p, '\n');
     const int len = (int)(e ? (size_t)(e - p) : strlen(p));
     if (set[0] && *p == '*') { /* the end of an *ELSET ET block */
-      write_split_set(f, set, ids, nid, m);
+      write_split_set(f, set, ids, nid, m, &sets);
       set[0] = '\0';
     }
     if (strncmp(p, "*ELSET, ELSET=ET", 16) == 0) {
@@ -96,7 +120,9 @@ static int rewrite(FILE *f, const char *deck, const CcxNlBeamJob *nj, const Mesh
         free(ids);
         return snprintf(err, errlen, "ccx_nlgeom_beam: cannot read '%.*s'", len, p), -1;
       }
-      fprintf(f, "%.*s\n%.10g\n*SHELL SECTION, ELSET=%sS, MATERIAL=STIFF\n%.10g\n", len, p, t, name, t);
+      const int *cnt = set_counts(&sets, name);
+      if (!cnt || cnt[0] > 0) fprintf(f, "%.*s\n%.10g\n", len, p, t);
+      if (cnt && cnt[1] > 0) fprintf(f, "*SHELL SECTION, ELSET=%sS, MATERIAL=STIFF\n%.10g\n", name, t);
       const char *te = strchr(tl, '\n');
       p = te ? te + 1 : tl + strlen(tl);
       continue;

@@ -13,7 +13,7 @@ static const char *const USAGE =
     "Prints the properties of every profile of the rig (area, centroid, second moments, St-Venant\n"
     "and warping constants, shear centre) and, per element of every torsion beam, its length,\n"
     "EA, equivalent GJ, EIyy, EIzz, vertical stiffness, centroid and shear centre, in mm, N and\n"
-    "N m^2. Nothing is written.\n"
+    "N m^2, and its large-twist constants (r0^2, beta_y, beta_z, I_n). Nothing is written.\n"
     "\n"
     "options:\n"
     "  --set PATH=VALUE   override a value of the rig file; repeatable (see 'ctbarig run --help')\n"
