@@ -335,6 +335,75 @@ static void test_twist_coupling(void) {
   }
 }
 
+/* The large-twist terms (beam.h wagner_*): at a pose twisted by 0.5 rad and bent, the rows'
+ * Jacobians are the derivatives of their values, and the rows' forces at rest are minus the
+ * gradient of the element's energy U = sum 1/2 k_i C_i^2 (the offset rows) + 1/2 k3 theta_x^2 +
+ * 1/8 E I_n theta_x^4 / L^3 (so the twist row's added stiffness leaves its force alone). */
+static double wagner_energy(const BeamElement *e, const Pose *Ta, const Pose *Tb) {
+  PhysRow r[6];
+  beam_rows(e, Ta, Tb, r);
+  double U = 0.0;
+  for (int i = 0; i < 6; i++)
+    if (i != 3) U += 0.5 * r[i].k * r[i].C * r[i].C;
+  const double t = r[3].C, L = e->L;
+  return U + 0.5 * e->k[3] * t * t + 0.125 * e->wagner_EIn * t * t * t * t / (L * L * L);
+}
+
+static void test_wagner(void) {
+  const BeamProps p = bar(0);
+  const double L = 0.3;
+  BeamElement e = {0};
+  beam_init(&e, &p, L);
+  pose_identity(&e.frame_a);
+  pose_identity(&e.frame_b);
+  e.centroid[1] = -0.005;
+  e.shear_centre[1] = 0.03;
+  e.wagner_r0sq = 3e-3;
+  e.wagner_beta[0] = 0.02;
+  e.wagner_beta[1] = -0.15;
+  e.wagner_EIn = 210e9 * 3e-10;
+  Pose Ta, Tb;
+  pose_identity(&Ta);
+  pose_identity(&Tb);
+  const double rv[3] = {0.5, -0.02, 0.03};
+  q_from_rotvec(Tb.q, rv);
+  v3_set(Tb.p, L - 0.001, 0.002, -0.001);
+  PhysRow rows[6];
+  beam_rows(&e, &Ta, &Tb, rows);
+  CHECK(rows[3].k > e.k[3]);
+  const double tx = rows[3].C, c3 = e.wagner_EIn / (L * L * L);
+  CHECK_REL(rows[3].bias - rows[3].k * rows[3].C, -e.k[3] * tx - 0.5 * c3 * tx * tx * tx, 1e-12);
+  const double h = 1e-7;
+  for (int k = 0; k < 6; k++) {
+    double dq[6] = {0};
+    dq[k] = h;
+    const Pose b1 = perturb(&Tb, dq);
+    dq[k] = -h;
+    const Pose b2 = perturb(&Tb, dq);
+    PhysRow plus[6], minus[6];
+    beam_rows(&e, &Ta, &b1, plus);
+    beam_rows(&e, &Ta, &b2, minus);
+    double work = 0.0, scale = 0.0; /* - sum f_i dC_i/dq_k */
+    for (int i = 0; i < 6; i++) {
+      double r[3], x[3], dC;
+      v3_sub(r, rows[i].point, Tb.p);
+      if (k < 3) dC = rows[i].lin[k];
+      else {
+        double ek[3] = {0, 0, 0};
+        ek[k - 3] = 1.0;
+        v3_cross(x, ek, r);
+        dC = v3_dot(rows[i].lin, x) + rows[i].ang[k - 3];
+      }
+      CHECK_NEAR((plus[i].C - minus[i].C) / (2 * h), dC, 1e-6);
+      const double f = rows[i].bias - rows[i].k * rows[i].C;
+      work -= f * dC;
+      scale = fmax(scale, fabs(f * dC));
+    }
+    const double dU = (wagner_energy(&e, &Ta, &b1) - wagner_energy(&e, &Ta, &b2)) / (2 * h);
+    CHECK_NEAR(dU, work, 1e-6 * scale + 1e-9);
+  }
+}
+
 int main(void) {
   test_tip_stiffness_closed_form();
   test_rows_equal_closed_form_12();
@@ -342,5 +411,6 @@ int main(void) {
   test_rigid_motion_no_force();
   test_offsets();
   test_twist_coupling();
+  test_wagner();
   return check_report("test_beam");
 }
