@@ -13,7 +13,7 @@ static const char *const USAGE =
     "Prints the properties of every profile of the rig (area, centroid, second moments, St-Venant\n"
     "and warping constants, shear centre) and, per element of every torsion beam, its length,\n"
     "EA, equivalent GJ, EIyy, EIzz, vertical stiffness, centroid and shear centre, in mm, N and\n"
-    "N m^2. Nothing is written.\n"
+    "N m^2, and its large-twist constants (r0^2, beta_y, beta_z, I_n). Nothing is written.\n"
     "\n"
     "options:\n"
     "  --set PATH=VALUE   override a value of the rig file; repeatable (see 'ctbarig run --help')\n"
@@ -55,6 +55,16 @@ static int print_sections(const Model *m) {
              e - beam->first_elem, L * 1e3, el->k[0] * L, el->k[3] * L, el->k[4] * L, el->k[5] * L,
              el->k[2] * 1e-3, el->centroid[0] * 1e3,
              el->centroid[1] * 1e3, el->shear_centre[0] * 1e3, el->shear_centre[1] * 1e3);
+    }
+    if (beam->thin_walled && beam->large_twist) {
+      printf("  large twist (src/model/section_wagner.c): r0^2 = int r^2 dA / A about the shear centre, beta_y, "
+             "beta_z, I_n\n  %4s %12s %12s %12s %14s\n", "elem", "r0^2 [mm2]", "beta_y [mm]", "beta_z [mm]",
+             "I_n [mm6]");
+      for (int e = beam->first_elem; e < beam->first_elem + beam->elements; e++) {
+        const BeamElement *el = &m->elem[e];
+        printf("  %4d %12.6g %12.6g %12.6g %14.6g\n", e - beam->first_elem, el->wagner_r0sq * 1e6,
+               el->wagner_beta[0] * 1e3, el->wagner_beta[1] * 1e3, el->wagner_EIn / beam->E * 1e18);
+      }
     }
   }
   return 0;
