@@ -7,7 +7,9 @@
  *  - DIR.lock: a second run into a locked DIR fails at once; two runs started together give
  *    one complete run and one clear refusal;
  *  - a crash between the commit's two renames is recovered by the next run;
- *  - SIGINT writes status interrupted into DIR.partial/summary.json;
+ *  - SIGINT/SIGTERM stop the run at its next point: DIR.partial has what it recorded, its
+ *    summary.json and report.html say interrupted (where, by which signal), never ok; a second
+ *    signal ends it at once;
  *  - a full filesystem (a small tmpfs, when the test runs as root) never gives a committed
  *    incomplete run nor exit 0 with files missing, and the previous run stays whole;
  *  - non-finite KPIs make the run failed with the KPI's name;
@@ -171,39 +173,120 @@ static void test_recover_commit(void) {
   CHECK(exists(in_tmp("crash/summary.json")) && !exists(old));
 }
 
-/* SIGINT during a run: DIR.partial/summary.json says interrupted, run.log says why. */
-static void test_interrupt(void) {
+/* Starts `ctbarig run RIG --quiet --no-compare --out tmp/NAME [SET...]` (NULL-terminated
+ * --set texts) with its output discarded, and waits until its run.log has text and then
+ * `settle_us` more: the child's pid. */
+static pid_t start_run(const char *rig, const char *name, int settle_us, const char *const *sets) {
   const pid_t pid = fork();
   if (pid == 0) {
     const int null = open("/dev/null", O_WRONLY);
     dup2(null, 1), dup2(null, 2);
-    /* a dynamic hold that cannot settle: the run goes on until it is interrupted (the static
-     * solver, the default, would find the equilibria in milliseconds and end first) */
-    execl(CTBARIG_BINARY, "ctbarig", "run", CTBA, "--quiet", "--no-compare", "--out", in_tmp("int"), "--set",
-          "test.solver=dynamic", "--set", "test.settle.velocity=1e-30", "--set", "test.settle.max_time=1000",
-          (char *)NULL);
+    const char *argv[32] = {"ctbarig", "run", rig, "--quiet", "--no-compare", "--out", in_tmp(name)};
+    int n = 7;
+    for (int i = 0; sets && sets[i] && n < 29; i++) argv[n++] = "--set", argv[n++] = sets[i];
+    argv[n] = NULL;
+    execv(CTBARIG_BINARY, (char *const *)argv);
     _exit(127);
   }
   CHECK(pid > 0);
   char log[1300];
-  snprintf(log, sizeof log, "%s.partial/run.log", in_tmp("int"));
+  snprintf(log, sizeof log, "%s.partial/run.log", in_tmp(name));
   for (int i = 0; i < 200; i++) { /* until the run has started writing (at most 10 s) */
     struct stat st;
     if (stat(log, &st) == 0 && st.st_size > 0) break;
     usleep(50000);
   }
-  usleep(200000);
-  kill(pid, SIGINT);
+  usleep((useconds_t)settle_us);
+  return pid;
+}
+
+/* tmp/NAME.partial/FILE, read (malloc'd, NULL if missing). */
+static char *partial_file(const char *name, const char *file) {
+  char path[1400];
+  snprintf(path, sizeof path, "%s.partial/%s", in_tmp(name), file);
+  return read_file(path);
+}
+
+/* The interrupted run NAME: it died of `sig`, DIR was not committed and its lock is gone,
+ * summary.json says interrupted by SIGNAME and never ok, run.log says it. */
+static void check_interrupted(pid_t pid, int sig, const char *name, const char *signame) {
   int st = 0;
   waitpid(pid, &st, 0);
-  CHECK(WIFSIGNALED(st) && WTERMSIG(st) == SIGINT);
-  char summary[1300];
-  snprintf(summary, sizeof summary, "%s.partial/summary.json", in_tmp("int"));
-  char *s = read_file(summary), *l = read_file(log);
-  CHECK(s && strstr(s, "\"status\": \"interrupted\"") && strstr(s, "interrupted by SIGINT"));
-  CHECK(l && strstr(l, "rig ctba_opposite_wheel_travel") && strstr(l, "INTERRUPTED by SIGINT"));
-  CHECK(!exists(in_tmp("int")) && !exists(in_tmp("int.lock")));
+  CHECK(WIFSIGNALED(st) && WTERMSIG(st) == sig);
+  char *s = partial_file(name, "summary.json"), *l = partial_file(name, "run.log"), want[64], lock[1300];
+  snprintf(want, sizeof want, "interrupted by %s", signame);
+  CHECK(s && strstr(s, "\"status\": \"interrupted\"") && strstr(s, want) && !strstr(s, "\"status\": \"ok\""));
+  CHECK(l && strstr(l, "rig ctba_opposite_wheel_travel") && strstr(l, "INTERRUPTED"));
+  snprintf(lock, sizeof lock, "%s.lock", in_tmp(name));
+  CHECK(!exists(in_tmp(name)) && !exists(lock));
   free(s), free(l);
+}
+
+/* The report of an interrupted run: its status is interrupted, it says by which signal and
+ * where (`where`), and nothing in it claims the run ended (no status ok, pass or fail, no
+ * "settled" verdict). */
+static void check_interrupted_report(const char *name, const char *signame, const char *where) {
+  char *h = partial_file(name, "report.html"), want[160];
+  CHECK(h != NULL);
+  if (!h) return;
+  snprintf(want, sizeof want, "Interrupted: interrupted by %s at %s", signame, where);
+  CHECK(strstr(h, want) != NULL);
+  CHECK(strstr(h, "What it recorded is incomplete.") && strstr(h, "(interrupted)</title>"));
+  CHECK(!strstr(h, ">ok<") && !strstr(h, ">pass<") && !strstr(h, "The run settled"));
+  free(h);
+}
+
+/* SIGINT during a dynamic hold that cannot settle (the static solver, the default, would find
+ * the equilibria in milliseconds and end first): the run stops between two steps, at the
+ * design position, before any row; summary.json, run.log and report.html say so. */
+static void test_interrupt(void) {
+  static const char *const sets[] = {"test.solver=dynamic", "test.settle.velocity=1e-30", "test.settle.max_time=1000",
+                                     NULL};
+  const pid_t pid = start_run(CTBA, "int", 200000, sets);
+  kill(pid, SIGINT);
+  check_interrupted(pid, SIGINT, "int", "SIGINT");
+  check_interrupted_report("int", "SIGINT", "design position, travel +0 mm, settling; 0 rows of channels recorded");
+  char *s = partial_file("int", "summary.json");
+  CHECK(s && strstr(s, "\"settled\": false"));
+  free(s);
+}
+
+/* SIGTERM during a long dynamic cycle (the default rig's travel at 0.01 Hz, in real time: a
+ * 100 s cycle): the run stops after its next recorded row; channels.csv has every row the
+ * message counts, the plots of what was recorded are drawn and in report.html. */
+static void test_interrupt_rows(void) {
+  char rig[2400];
+  snprintf(rig, sizeof rig,
+           "rig: ctba_opposite_wheel_travel\nmodel: !include %s/rigs/ctba_reference.yaml\n"
+           "test: {type: wheel_travel, travel: opposite, amplitude: 50, input: sine, frequency: 0.01, step: 0.002,\n"
+           "       gravity: [0, 0, -9810], settle: {velocity: 0.01, angular_velocity: 0.01, steps: 5, max_time: 2}}\n",
+           CTBARIG_SOURCE_DIR);
+  write_file(in_tmp("slow.yaml"), rig);
+  const pid_t pid = start_run(in_tmp("slow.yaml"), "rows", 300000, NULL);
+  kill(pid, SIGTERM);
+  check_interrupted(pid, SIGTERM, "rows", "SIGTERM");
+  check_interrupted_report("rows", "SIGTERM", "row ");
+  char *s = partial_file("rows", "summary.json"), *c = partial_file("rows", "channels.csv");
+  const char *m = s ? strstr(s, "interrupted by SIGTERM at row ") : NULL;
+  long row = m ? strtol(m + strlen("interrupted by SIGTERM at row "), NULL, 10) : 0, lines = 0;
+  for (const char *p = c; p && *p; p++) lines += *p == '\n';
+  CHECK(row >= 2 && lines == row + 1); /* the header and every row recorded */
+  free(s), free(c);
+  char *svg = partial_file("rows", "plots/roll_torque.svg"), *h = partial_file("rows", "report.html");
+  CHECK(svg && strstr(svg, "</svg>") && h && strstr(h, "plots/roll_torque.svg"));
+  free(svg), free(h);
+}
+
+/* A second signal ends the run at once, whatever the first had started: the process dies of
+ * it, summary.json says interrupted by it. */
+static void test_interrupt_twice(void) {
+  static const char *const sets[] = {"test.solver=dynamic", "test.settle.velocity=1e-30", "test.settle.max_time=1000",
+                                     NULL};
+  const pid_t pid = start_run(CTBA, "twice", 200000, sets);
+  kill(pid, SIGINT);
+  usleep(1000);
+  kill(pid, SIGTERM);
+  check_interrupted(pid, SIGTERM, "twice", "SIGTERM");
 }
 
 /* Free space of the filesystem holding PATH, kB. */
@@ -304,6 +387,8 @@ int main(void) {
   test_concurrent();
   test_recover_commit();
   test_interrupt();
+  test_interrupt_rows();
+  test_interrupt_twice();
   test_full_disk();
   test_nonfinite_kpis();
   test_check_parity();

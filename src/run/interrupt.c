@@ -1,7 +1,11 @@
-/* interrupt.c (run): SIGINT and SIGTERM during a run: the handler writes
+/* interrupt.c (run): SIGINT and SIGTERM during a run. The first signal writes
  * DIR.partial/summary.json with status "interrupted" (text made before the run, written with
- * write(2): async-signal-safe), adds a line to run.log (line-buffered, so everything before is
- * on disk), removes DIR.lock and dies of the signal. */
+ * write(2): async-signal-safe; the record says so whatever happens next) and sets a flag: the
+ * run stops at its next point (run.c: the hooks and the jobs check run_interrupted), writes
+ * what it recorded, summary.json and report.html with status interrupted, and dies of the
+ * signal (run_interrupt_exit). A second signal does what the first did before: adds a line to
+ * run.log (line-buffered, so everything before is on disk), removes DIR.lock and dies of the
+ * signal at once. */
 #include <fcntl.h>
 #include <signal.h>
 #include <stdlib.h>
@@ -19,6 +23,8 @@ static struct {
   int log_fd;             /* run.log, -1 before it is open */
 } interrupt_state = {NULL, NULL, {NULL, NULL}, -1};
 
+static volatile sig_atomic_t interrupted_by; /* the first signal, 0: none yet */
+
 static void write_all(int fd, const char *text) {
   size_t n = strlen(text);
   while (n > 0) {
@@ -28,12 +34,22 @@ static void write_all(int fd, const char *text) {
   }
 }
 
-static void on_interrupt(int sig) {
-  const int term = sig == SIGTERM;
+static void write_summary(int term) {
   const int fd = open(interrupt_state.summary_path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
   if (fd >= 0) {
     write_all(fd, interrupt_state.text[term]);
     close(fd);
+  }
+}
+
+static void on_interrupt(int sig) {
+  const int term = sig == SIGTERM;
+  write_summary(term);
+  if (!interrupted_by) { /* the first: the run stops at its next point and writes what it has */
+    interrupted_by = sig;
+    write_all(STDERR_FILENO, term ? "\nctbarig: interrupted (SIGTERM): stopping at the next point (a second signal stops at once)\n"
+                                  : "\nctbarig: interrupted (SIGINT): stopping at the next point (a second signal stops at once)\n");
+    return;
   }
   if (interrupt_state.lock_path) unlink(interrupt_state.lock_path);
   if (interrupt_state.log_fd >= 0) write_all(interrupt_state.log_fd, term ? "INTERRUPTED by SIGTERM\n" : "INTERRUPTED by SIGINT\n");
@@ -91,3 +107,16 @@ void run_interrupt_disarm(void) {
 }
 
 void run_interrupt_log(int fd) { interrupt_state.log_fd = fd; }
+
+int run_interrupted(void) { return interrupted_by; }
+
+const char *run_interrupt_name(void) { return interrupted_by == SIGTERM ? "SIGTERM" : "SIGINT"; }
+
+_Noreturn void run_interrupt_exit(void) {
+  const int sig = interrupted_by ? interrupted_by : SIGINT;
+  run_interrupt_disarm();
+  run_interrupt_block(0);
+  signal(sig, SIG_DFL);
+  raise(sig);
+  _exit(128 + sig); /* not reached: the signal's default action ends the process */
+}

@@ -29,8 +29,15 @@ typedef struct {
   CmpReport *cmp;
   int failed;     /* the run failed (err) */
   int wrote;      /* every output so far written (else werr) */
+  int outputs;    /* channels.csv and the plots were written (write_outputs ran) */
+  RunProgress prog;
+  Renderer *frames;
   char err[1024], werr[1024], unsettled[512];
+  char where[256]; /* where the run is: the last progress text, or the last recorded row */
 } Run;
+
+static void write_outputs(Run *r);
+static int write_reports(Run *r);
 
 /* The run failed with msg (after what was already written): status failed. */
 static void fail(Run *r, const char *msg) {
@@ -76,20 +83,85 @@ static int open_run(Run *r) {
   return 0;
 }
 
+/* An interrupted run (the first SIGINT/SIGTERM, see interrupt.c) ends here, in the ordinary
+ * flow of the program (a hook between two steps, or a job's end): run.log says where it was,
+ * channels.csv and the plots of what it recorded (a plot it cannot draw is a line in
+ * run.log), summary.json and report.html with status interrupted in DIR.partial, which is not
+ * committed (DIR stays as it was); DIR.lock removed; the process dies of the signal. */
+static _Noreturn void finish_interrupted(Run *r) {
+  run_progress_clear(&r->prog);
+  if (r->frames) { /* the frames so far on disk; no contact sheet or video */
+    char ferr[1024];
+    run_finish_frames(r->o, r->m, r->frames, r->rd.partial, 1, r->log, ferr, sizeof ferr);
+    r->frames = NULL;
+  }
+  snprintf(r->err, sizeof r->err, "interrupted by %s %s%s; %zu row%s of channels recorded, the test did not end",
+           run_interrupt_name(), r->where[0] ? "at " : "before the test's first point", r->where, r->ch.rows,
+           r->ch.rows == 1 ? "" : "s");
+  r->failed = 1;
+  fprintf(r->log, "INTERRUPTED: %s\n", r->err);
+  ScenarioResult result = r->result; /* the test did not end: not settled, whatever its points were */
+  result.settled = 0;
+  r->info.status = "interrupted", r->info.message = r->err, r->info.result = &result, r->info.compare = NULL;
+  if (!r->outputs) write_outputs(r);
+  run_interrupt_log(-1);
+  char lerr[1024];
+  if (output_fclose(r->log, r->log_path, lerr, sizeof lerr) != 0 && r->wrote) write_failed(r, lerr);
+  r->log = NULL;
+  char *summary_path = output_join(r->rd.partial, "summary.json");
+  const int summarised = summary_path && output_summary(summary_path, r->m, &r->ch, &r->kpi, &r->info, r->werr,
+                                                        sizeof r->werr) == 0;
+  free(summary_path);
+  if (summarised) write_reports(r); /* report.html: status interrupted, what was recorded */
+  if (r->werr[0]) fprintf(stderr, "ctbarig: while writing the interrupted run: %s\n", r->werr);
+  fprintf(stderr, "ctbarig: %s\nctbarig: what it recorded is in %s (report.html); %s is unchanged\n", r->err,
+          r->rd.partial, r->rd.dir);
+  output_close(&r->rd); /* DIR.lock removed */
+  run_interrupt_exit();
+}
+
+/* The scenario's progress hook: where the run is, the progress line (unless --quiet) and,
+ * once a signal came, the end of the run (between two steps: a settling that goes on for
+ * long stops too). */
+static void on_progress(void *user, const ScenarioProgressInfo *p) {
+  Run *r = user;
+  run_progress_text(p, r->where, sizeof r->where);
+  if (run_interrupted()) finish_interrupted(r);
+  if (!r->o->quiet) run_progress(&r->prog, p);
+}
+
+/* The scenario's hook after each recorded row: the frame (--frames); once a signal came, the
+ * run stops here (the scenario returns, see simulate). */
+static int on_row(void *user, const SimData *d, const Channels *ch, char *err, size_t errlen) {
+  Run *r = user;
+  if (ch->rows > 0 && ch->nchan > 1) { /* the row's time and the test's input (channels.csv's first columns) */
+    const double *row = ch->data + (ch->rows - 1) * (size_t)ch->nchan;
+    snprintf(r->where, sizeof r->where, "row %zu (%s = %.6g %s, %s = %.6g %s)", ch->rows, ch->def[0].name,
+             row[0] * ch->def[0].scale, ch->def[0].unit, ch->def[1].name, row[1] * ch->def[1].scale, ch->def[1].unit);
+  }
+  if (run_interrupted()) {
+    snprintf(err, errlen, "interrupted");
+    return -1;
+  }
+  return r->frames ? render_frame(r->frames, d, ch, err, errlen) : 0;
+}
+
 /* The rig's test, with its progress line and frames; the status it earned. */
 static void simulate(Run *r) {
   const RunOptions *o = r->o;
   const Model *m = r->m;
-  RunProgress prog = {isatty(STDERR_FILENO) && !o->quiet, 0, 0};
-  Renderer *frames = NULL;
+  r->prog = (RunProgress){isatty(STDERR_FILENO) && !o->quiet, 0, 0};
   char *frames_dir = o->frames ? output_join(r->rd.partial, "frames") : NULL;
   if (o->frames) /* the GL context exists only for a run with --frames */
-    frames = frames_dir ? render_create(m, frames_dir, r->err, sizeof r->err) : NULL;
+    r->frames = frames_dir ? render_create(m, frames_dir, r->err, sizeof r->err) : NULL;
   free(frames_dir);
-  ScenarioHooks hooks = {o->quiet ? NULL : run_progress, &prog, r->log, frames ? render_frame : NULL, frames};
-  r->d = o->frames && !frames ? NULL : sim_create(m, r->err, sizeof r->err);
+  ScenarioHooks hooks = {on_progress, r, r->log, on_row, r};
+  r->d = o->frames && !r->frames ? NULL : sim_create(m, r->err, sizeof r->err);
   r->failed = !r->d || scenario_run(m, r->d, &hooks, &r->ch, &r->kpi, &r->result, r->err, sizeof r->err);
-  run_progress_clear(&prog);
+  if (run_interrupted()) finish_interrupted(r);
+  run_progress_clear(&r->prog);
+  Renderer *frames = r->frames;
+  r->frames = NULL;
   const char *bad_kpi = r->failed || !r->result.settled ? NULL : run_nonfinite_kpi(&r->kpi);
   if (bad_kpi) { /* a number the run did not compute is not a result */
     snprintf(r->err, sizeof r->err, "KPI %s is not a finite number", bad_kpi);
@@ -113,14 +185,17 @@ static void simulate(Run *r) {
 /* channels.csv and the plots. A run that did not settle keeps its status: a plot it cannot
  * draw (too few rows) is a line in run.log, not a failure. */
 static void write_outputs(Run *r) {
+  r->outputs = 1;
   char *csv_path = output_join(r->rd.partial, "channels.csv");
   r->wrote = csv_path && output_csv(csv_path, &r->ch, r->werr, sizeof r->werr) == 0;
   if (!csv_path) snprintf(r->werr, sizeof r->werr, "out of memory");
   free(csv_path);
-  if (!r->wrote || r->failed) return;
+  const int interrupted = run_interrupted() != 0; /* the plots of what was recorded */
+  if (!r->wrote || (r->failed && !interrupted)) return;
   char perr[1024];
   const int plotted = output_plots(r->rd.partial, r->m, &r->ch, &r->kpi, perr, sizeof perr);
   if (plotted == PLOT_WRITE_FAILED) write_failed(r, perr);
+  else if (plotted && interrupted) fprintf(r->log, "plots: not drawn: %s\n", perr);
   else if (plotted && r->result.settled) fail(r, perr); /* a plot the rig asked for cannot be drawn */
   else if (plotted) fprintf(r->log, "plots: not drawn: %s\n", perr);
 }
@@ -164,6 +239,7 @@ static int commit(Run *r) {
     r->info.status = "failed";
     r->info.message = r->werr;
   }
+  if (run_interrupted()) finish_interrupted(r); /* a signal during the outputs or the comparison */
   run_interrupt_block(1); /* from here the run is complete: summary.json, then the commit */
   char *summary_path = output_join(r->rd.partial, "summary.json");
   const int summarised = summary_path && output_summary(summary_path, r->m, &r->ch, &r->kpi, &r->info,
@@ -193,6 +269,7 @@ int run_rig(const RunOptions *o, const Model *m) {
   channels_init(&r->ch);
   simulate(r);
   write_outputs(r);
+  if (run_interrupted()) finish_interrupted(r);
   compare_outputs(r);
   const int committed = commit(r);
   sim_free(r->d);

@@ -33,12 +33,17 @@ int run_rig(const RunOptions *o, const Model *m);
 
 /* ---- the jobs (internal to src/run/) ---- */
 
-/* interrupt.c: SIGINT/SIGTERM write DIR.partial/summary.json "interrupted", a line to run.log,
- * remove DIR.lock, and end the process by the signal. */
+/* interrupt.c: the first SIGINT/SIGTERM writes DIR.partial/summary.json "interrupted" and sets
+ * the flag run_interrupted() returns (the signal, 0: none): the run stops at its next point,
+ * writes what it recorded and ends by run_interrupt_exit (the process dies of the signal). A
+ * second signal adds a line to run.log, removes DIR.lock and ends the process at once. */
 int run_interrupt_arm(const Model *m, const RunDir *rd); /* 0, or -1 */
 void run_interrupt_log(int fd);                          /* run.log's descriptor, -1: none */
 void run_interrupt_block(int block);                     /* the commit is not cut short */
 void run_interrupt_disarm(void);
+int run_interrupted(void);
+const char *run_interrupt_name(void);                    /* "SIGINT" or "SIGTERM" */
+_Noreturn void run_interrupt_exit(void);                 /* dies of the signal */
 
 /* progress.c: the progress line (a live line on a terminal, a line every 5 s otherwise). */
 typedef struct {
