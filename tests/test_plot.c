@@ -6,7 +6,8 @@
  *    pixels of the text and axes; no tIME chunk; the same spec gives the same bytes;
  *  - the SVG: XML/SVG header, the requested size, the title text; same bytes twice;
  *  - repeated calls in one process keep the caller's PLplot stream current;
- *  - a batch (PNGs compressed on a thread) writes the same bytes as plot_write;
+ *  - a batch (drawn by two processes) writes the same bytes as plot_write, from a copy of
+ *    each spec, and names the first file it could not write;
  *  - an error panel of values about 5e-4 is labelled "error [10^-4 deg]" (no PLplot "(x10^n)"),
  *    and only the two axis labels are rotated (the y tick labels are horizontal);
  *  - the default plots of the opposite wheel travel rig each have their own KPI as subtitle
@@ -520,6 +521,48 @@ static void copy_file(const char *from, const char *dir, const char *name) {
   free(s);
 }
 
+/* A batch: the same files as plot_write, whichever of its two processes drew each; the spec
+ * is copied when it is queued (the caller's arrays may change before the batch is drawn); a
+ * file that cannot be written is reported by name, in the order of the calls, and the others
+ * are still written whole. */
+static void test_batch(const PlotSpec *sp, const char *a_png, const char *a_svg) {
+  char err[1024], png[512], svg[512], png2[512], bad[512], bad2[512];
+  path_in(png, sizeof png, "batch.png");
+  path_in(svg, sizeof svg, "batch.svg");
+  path_in(png2, sizeof png2, "batch2.png");
+  path_in(bad, sizeof bad, "no_such_dir/first.png");
+  path_in(bad2, sizeof bad2, "no_such_dir/second.svg");
+  static double x[NP], y[NP];
+  memcpy(x, sp->series[0].x, sizeof x), memcpy(y, sp->series[0].y, sizeof y);
+  PlotSeries own[2] = {sp->series[0], sp->series[1]};
+  own[0].x = x, own[0].y = y;
+  PlotSpec mine = *sp;
+  mine.series = own;
+  PlotBatch *batch = plot_batch_create();
+  CHECK(batch != NULL);
+  CHECK(plot_batch_write(batch, png, &mine, err, sizeof err) == 0);
+  CHECK(plot_batch_write(batch, svg, sp, err, sizeof err) == 0);
+  CHECK(plot_batch_write(batch, png2, sp, err, sizeof err) == 0);
+  for (int i = 0; i < NP; i++) x[i] = -x[i], y[i] = 2.0 * y[i] + 1.0; /* after the queueing */
+  own[0].label = "changed";
+  CHECK(plot_batch_finish(batch, err, sizeof err) == 0);
+  CHECK(same_bytes(a_png, png) && same_bytes(a_png, png2) && same_bytes(a_svg, svg));
+  CHECK(plot_batch_finish(NULL, err, sizeof err) == 0);
+  remove(png), remove(svg), remove(png2);
+
+  batch = plot_batch_create();
+  CHECK(plot_batch_write(batch, png, sp, err, sizeof err) == 0);
+  CHECK(plot_batch_write(batch, bad, sp, err, sizeof err) == 0);
+  CHECK(plot_batch_write(batch, bad2, sp, err, sizeof err) == 0);
+  CHECK(plot_batch_write(batch, svg, sp, err, sizeof err) == 0);
+  CHECK(plot_batch_write(batch, "x.pdf", sp, err, sizeof err) == -1 && strstr(err, "unknown extension"));
+  err[0] = '\0';
+  CHECK(plot_batch_finish(batch, err, sizeof err) == PLOT_WRITE_FAILED);
+  CHECK(strstr(err, "no_such_dir/first.png") && strstr(err, "cannot write"));
+  CHECK(same_bytes(a_png, png) && same_bytes(a_svg, svg));
+  remove(png), remove(svg);
+}
+
 static void rm_tmpdir(void) {
   static const char *names[] = {"a.png", "b.png", "a.svg", "b.svg", "constant.png",
                                 "zero.svg", "zero.PNG", "keep.png", "err.png", "loop.png"};
@@ -593,20 +636,7 @@ int main(int argc, char **argv) {
     CHECK(plot_write(loop, &sp, err, sizeof err) == 0);
   CHECK(same_bytes(loop, a_png));
 
-  /* A batch: the same files; the SVG between two PNGs is written at once. */
-  char batch_png[512], batch_svg[512], batch_png2[512];
-  path_in(batch_png, sizeof batch_png, "batch.png");
-  path_in(batch_svg, sizeof batch_svg, "batch.svg");
-  path_in(batch_png2, sizeof batch_png2, "batch2.png");
-  PlotBatch *batch = plot_batch_create();
-  CHECK(batch != NULL);
-  CHECK(plot_batch_write(batch, batch_png, &sp, err, sizeof err) == 0);
-  CHECK(plot_batch_write(batch, batch_svg, &sp, err, sizeof err) == 0);
-  CHECK(plot_batch_write(batch, batch_png2, &sp, err, sizeof err) == 0);
-  CHECK(plot_batch_finish(batch, err, sizeof err) == 0);
-  CHECK(same_bytes(a_png, batch_png) && same_bytes(a_png, batch_png2) && same_bytes(a_svg, batch_svg));
-  CHECK(plot_batch_finish(NULL, err, sizeof err) == 0);
-  remove(batch_png), remove(batch_svg), remove(batch_png2);
+  test_batch(&sp, a_png, a_svg);
 
   test_constant_and_plain();
   test_memcairo_is_pngcairo();

@@ -6,6 +6,11 @@
  * cairo at zlib's default level with every row filter tried, 20 of its 26 ms per 1280 x 720
  * plot; now 6 ms. Every write is checked by the writer.
  *
+ * A batch (plot_batch_*) is drawn by this process and one forked child at once, taking the
+ * files from a counter in shared memory (results there too): one fork per batch, not per
+ * file, so each process keeps reusing its warm heap, driver and font caches; the parent
+ * draws a small plot first (warm_up) so the child does not load the driver and fonts again.
+ *
  * PLplot pitfalls handled here:
  *  - it keeps global state: every call creates its own stream (plmkstrm), ends it with plend1
  *    (which frees the stream) and makes the caller's stream current again. plend() is never
@@ -26,6 +31,11 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <signal.h>
+#include <stdatomic.h>
+#include <sys/mman.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <plplot.h>
 
@@ -415,53 +425,20 @@ static int check_svg_written(const char *path, char *err, size_t errlen) {
   return -1;
 }
 
-struct PlotBatch {
-  PngWriter *writer;
-};
-
-PlotBatch *plot_batch_create(void) {
-  char msg[256];
-  PlotBatch *b = malloc(sizeof *b);
-  if (b && !(b->writer = render_png_writer_create(msg, sizeof msg))) {
-    free(b);
-    b = NULL;
-  }
-  return b;
-}
-
-int plot_batch_finish(PlotBatch *b, char *err, size_t errlen) {
-  char msg[1024];
-  int rc = 0;
-  if (!b)
-    return 0;
-  if (render_png_writer_wait(b->writer, msg, sizeof msg)) {
-    seterr(err, errlen, "plot: %s", msg);
-    rc = PLOT_WRITE_FAILED;
-  }
-  render_png_writer_free(b->writer);
-  free(b);
-  return rc;
-}
-
-/* The PNG of the memcairo buffer (rows top-down, RGB): written now, or queued on the batch's
- * thread (which copies the buffer). */
-static int write_png(PlotBatch *b, const char *path, const unsigned char *rgb, int width, int height, char *err,
-                     size_t errlen) {
+/* The PNG of the memcairo buffer (rows top-down, RGB), checked. */
+static int write_png(const char *path, const unsigned char *rgb, int width, int height, char *err, size_t errlen) {
   char msg[1024];
   const PngPixels img = {rgb, width, height, 3, 0};
-  const int rc = b ? render_png_writer_put(b->writer, path, &img, PLOT_PNG_LEVEL, msg, sizeof msg)
-                   : render_png_write_pixels(path, &img, PLOT_PNG_LEVEL, msg, sizeof msg);
-  if (rc == 0)
+  if (render_png_write_pixels(path, &img, PLOT_PNG_LEVEL, msg, sizeof msg) == 0)
     return 0;
   seterr(err, errlen, "plot: %s", msg);
   return -1;
 }
 
-int plot_write(const char *path, const PlotSpec *sp, char *err, size_t errlen) {
-  return plot_batch_write(NULL, path, sp, err, errlen);
-}
+static int draw_file(const char *path, const char *dev, const PlotSpec *sp, char *err, size_t errlen);
 
-int plot_batch_write(PlotBatch *b, const char *path, const PlotSpec *sp, char *err, size_t errlen) {
+/* Checks path and spec before anything is drawn; the device of the extension. 0, or -1. */
+static int validate(const char *path, const PlotSpec *sp, const char **dev, char *err, size_t errlen) {
   if (err && errlen)
     err[0] = '\0';
   if (!path || !*path) {
@@ -473,11 +450,10 @@ int plot_batch_write(PlotBatch *b, const char *path, const PlotSpec *sp, char *e
     return -1;
   }
   const char *ext = strrchr(path, '.');
-  const char *dev;
   if (ext && strcasecmp(ext, ".png") == 0)
-    dev = "memcairo";
+    *dev = "memcairo";
   else if (ext && strcasecmp(ext, ".svg") == 0)
-    dev = "svg";
+    *dev = "svg";
   else {
     seterr(err, errlen, "plot: %s: unknown extension (use .png or .svg)", path);
     return -1;
@@ -486,9 +462,232 @@ int plot_batch_write(PlotBatch *b, const char *path, const PlotSpec *sp, char *e
     seterr(err, errlen, "plot: %s: \"%%n\" in a file name is not supported", path);
     return -1;
   }
-  if (check_spec(sp, err, errlen))
-    return -1;
+  return check_spec(sp, err, errlen);
+}
 
+int plot_write(const char *path, const PlotSpec *sp, char *err, size_t errlen) {
+  const char *dev = NULL;
+  return validate(path, sp, &dev, err, errlen) ? -1 : draw_file(path, dev, sp, err, errlen);
+}
+
+/* ---------------------------------------------------------------- the batch */
+
+/* One file of a batch: its path and a deep copy of its spec (the caller's data may be gone by
+ * the time it is drawn). Every pointer points into blocks owned by the job. */
+typedef struct {
+  char *path;
+  const char *dev;
+  PlotSpec spec;
+  PlotSeries *series, lower;
+  char *strings[16];   /* the copied texts */
+  double *numbers[16]; /* the copied arrays */
+  int nstrings, nnumbers;
+  double lower_limit;
+  int failed_copy;     /* out of memory while copying */
+} Job;
+
+struct PlotBatch {
+  Job *job;
+  int n, cap;
+};
+
+/* What each file's drawing left, in memory shared by the two processes drawing the batch. */
+typedef struct {
+  int done;       /* drawn (by either process) */
+  int rc;
+  char err[1024];
+} JobResult;
+
+typedef struct {
+  atomic_int next;  /* the next job to take */
+  JobResult res[];
+} Shared;
+
+PlotBatch *plot_batch_create(void) { return calloc(1, sizeof(PlotBatch)); }
+
+static const char *job_string(Job *j, const char *s) {
+  if (!s)
+    return NULL;
+  char *c = j->nstrings < 16 ? strdup(s) : NULL;
+  if (!c) {
+    j->failed_copy = 1;
+    return NULL;
+  }
+  return j->strings[j->nstrings++] = c;
+}
+
+static const double *job_numbers(Job *j, const double *v, int n) {
+  if (!v)
+    return NULL;
+  double *c = j->nnumbers < 16 ? malloc((size_t)n * sizeof *c) : NULL;
+  if (!c) {
+    j->failed_copy = 1;
+    return NULL;
+  }
+  memcpy(c, v, (size_t)n * sizeof *c);
+  return j->numbers[j->nnumbers++] = c;
+}
+
+/* One series' arrays: x and y copied into one block (x shared when both are the same). */
+static void job_series(Job *j, PlotSeries *dst, const PlotSeries *src) {
+  *dst = *src;
+  dst->label = job_string(j, src->label);
+  dst->x = job_numbers(j, src->x, src->n);
+  dst->y = src->y == src->x ? dst->x : job_numbers(j, src->y, src->n);
+}
+
+static void job_free(Job *j) {
+  for (int i = 0; i < j->nstrings; i++)
+    free(j->strings[i]);
+  for (int i = 0; i < j->nnumbers; i++)
+    free(j->numbers[i]);
+  free(j->series);
+  free(j->path);
+}
+
+/* The job's copy of path and spec: 0, or -1 (out of memory). */
+static int job_copy(Job *j, const char *path, const char *dev, const PlotSpec *sp) {
+  memset(j, 0, sizeof *j);
+  j->dev = dev;
+  j->spec = *sp;
+  j->path = strdup(path);
+  j->series = malloc((size_t)sp->nseries * sizeof *j->series);
+  if (!j->path || !j->series)
+    return -1;
+  for (int i = 0; i < sp->nseries; i++)
+    job_series(j, &j->series[i], &sp->series[i]);
+  j->spec.series = j->series;
+  j->spec.title = job_string(j, sp->title), j->spec.subtitle = job_string(j, sp->subtitle);
+  j->spec.xlabel = job_string(j, sp->xlabel), j->spec.ylabel = job_string(j, sp->ylabel);
+  j->spec.band_x = job_numbers(j, sp->band_x, sp->nband);
+  j->spec.band_lo = job_numbers(j, sp->band_lo, sp->nband);
+  j->spec.band_hi = job_numbers(j, sp->band_hi, sp->nband);
+  j->spec.band_label = job_string(j, sp->band_label);
+  if (sp->lower) {
+    job_series(j, &j->lower, sp->lower);
+    j->spec.lower = &j->lower;
+  }
+  j->spec.lower_ylabel = job_string(j, sp->lower_ylabel);
+  if (sp->lower_limit) {
+    j->lower_limit = *sp->lower_limit;
+    j->spec.lower_limit = &j->lower_limit;
+  }
+  return j->failed_copy ? -1 : 0;
+}
+
+int plot_batch_write(PlotBatch *b, const char *path, const PlotSpec *sp, char *err, size_t errlen) {
+  const char *dev = NULL;
+  if (validate(path, sp, &dev, err, errlen))
+    return -1;
+  if (!b)
+    return draw_file(path, dev, sp, err, errlen);
+  if (b->n == b->cap) {
+    const int cap = b->cap ? 2 * b->cap : 16;
+    Job *grown = realloc(b->job, (size_t)cap * sizeof *grown);
+    if (!grown) {
+      seterr(err, errlen, "plot: %s: out of memory", path);
+      return -1;
+    }
+    b->job = grown, b->cap = cap;
+  }
+  if (job_copy(&b->job[b->n], path, dev, sp)) {
+    job_free(&b->job[b->n]);
+    seterr(err, errlen, "plot: %s: out of memory", path);
+    return -1;
+  }
+  b->n++;
+  return 0;
+}
+
+/* Once per process, before the first fork: a small PNG plot with the fonts and glyphs the
+ * plots use, drawn into memory, so the child starts with PLplot's cairo driver loaded and
+ * fontconfig and Pango set up (it would otherwise pay for that again). */
+static void warm_up(void) {
+  static int warm;
+  if (warm)
+    return;
+  warm = 1;
+  const double x[2] = {0.0, 1.0}, y[2] = {0.0, 1.0};
+  const PlotSeries s = {"a [mm]", x, y, 2, 0, 1};
+  const PlotSpec sp = {.title = "ctbarig", .subtitle = "x = 1 mm", .xlabel = "x [mm]", .ylabel = "y [mm]",
+                       .width = PLOT_MIN_SIZE, .height = PLOT_MIN_SIZE, .nseries = 1, .series = &s};
+  char err[256];
+  draw_file(NULL, "memcairo", &sp, err, sizeof err); /* a failure shows in the plots themselves */
+}
+
+/* Takes the batch's jobs one by one (the shared counter) until none is left. */
+static void draw_jobs(PlotBatch *b, Shared *sh) {
+  for (int i; (i = atomic_fetch_add(&sh->next, 1)) < b->n;) {
+    JobResult *r = &sh->res[i];
+    r->rc = draw_file(b->job[i].path, b->job[i].dev, &b->job[i].spec, r->err, sizeof r->err);
+    r->done = 1;
+  }
+}
+
+/* Draws every job: this process and, when there are two or more jobs and more than one CPU,
+ * one child (forked here, so it has the jobs) take them in turn from a shared counter; the
+ * files and their bytes do not depend on which process drew which. 0, or the first failure in
+ * the order of the calls, with its message. */
+static int draw_batch(PlotBatch *b, char *err, size_t errlen) {
+  const size_t size = sizeof(Shared) + (size_t)b->n * sizeof(JobResult);
+  Shared *sh = mmap(NULL, size, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+  if (sh == MAP_FAILED) { /* drawn here, one after the other */
+    for (int i = 0; i < b->n; i++) {
+      const int rc = draw_file(b->job[i].path, b->job[i].dev, &b->job[i].spec, err, errlen);
+      if (rc)
+        return rc;
+    }
+    return 0;
+  }
+  atomic_init(&sh->next, 0);
+  pid_t pid = -1;
+  if (b->n >= 2 && sysconf(_SC_NPROCESSORS_ONLN) > 1) {
+    warm_up(); /* the child starts with what the parent loaded */
+    fflush(NULL); /* nothing buffered is written twice */
+    pid = fork();
+    if (pid == 0) { /* the child: its share of the files; the signals are the caller's */
+      signal(SIGINT, SIG_IGN);
+      signal(SIGTERM, SIG_IGN);
+      draw_jobs(b, sh);
+      _exit(0);
+    }
+  }
+  draw_jobs(b, sh);
+  int st = 0;
+  if (pid > 0)
+    while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {
+    }
+  int rc = 0;
+  for (int i = 0; i < b->n && rc == 0; i++) {
+    const JobResult *r = &sh->res[i];
+    if (!r->done) { /* taken by the child, which died drawing it */
+      rc = PLOT_WRITE_FAILED;
+      seterr(err, errlen, "plot: %s: its drawing process died (%s %d)", b->job[i].path,
+             WIFSIGNALED(st) ? "signal" : "exit status", WIFSIGNALED(st) ? WTERMSIG(st) : WEXITSTATUS(st));
+      remove(b->job[i].path);
+    } else if (r->rc) {
+      rc = r->rc;
+      seterr(err, errlen, "%.*s", (int)sizeof r->err, r->err);
+    }
+  }
+  munmap(sh, size);
+  return rc;
+}
+
+int plot_batch_finish(PlotBatch *b, char *err, size_t errlen) {
+  if (!b)
+    return 0;
+  const int rc = b->n > 0 ? draw_batch(b, err, errlen) : 0;
+  for (int i = 0; i < b->n; i++)
+    job_free(&b->job[i]);
+  free(b->job);
+  free(b);
+  return rc;
+}
+
+/* Draws path (validated) with PLplot's device dev. 0, -1 or PLOT_WRITE_FAILED with err. A NULL
+ * path (memcairo only): drawn into memory and dropped (warm_up). */
+static int draw_file(const char *path, const char *dev, const PlotSpec *sp, char *err, size_t errlen) {
   /* Ranges: x over everything, y of the main panel over its series and the band, y of the
    * lower panel over its series and the limit lines. */
   Range xr = {INFINITY, -INFINITY}, yr = {INFINITY, -INFINITY}, lr = {INFINITY, -INFINITY};
@@ -565,8 +764,8 @@ int plot_batch_write(PlotBatch *b, const char *path, const PlotSpec *sp, char *e
     goto out_free;
   }
   /* Open the file once ourselves: PLplot exits the process when it cannot. */
-  FILE *probe = fopen(path, "wb");
-  if (!probe || fclose(probe) != 0) {
+  FILE *probe = path ? fopen(path, "wb") : NULL;
+  if (path && (!probe || fclose(probe) != 0)) {
     seterr(err, errlen, "plot: cannot write %s: %s", path, strerror(errno));
     rc = PLOT_WRITE_FAILED;
     goto out_free;
@@ -576,7 +775,8 @@ int plot_batch_write(PlotBatch *b, const char *path, const PlotSpec *sp, char *e
   if (strm < 0) {
     seterr(err, errlen, "plot: no free PLplot stream");
     plsstrm(prev_strm);
-    remove(path);
+    if (path)
+      remove(path);
     goto out_free;
   }
   PLINT plerr = 0;
@@ -711,10 +911,10 @@ out_end:
     rc = -1;
   }
   plsstrm(prev_strm);
-  if (rc == 0 && (png ? write_png(b, path, rgb, sp->width, sp->height, err, errlen)
-                      : check_svg_written(path, err, errlen)))
+  if (path && rc == 0 && (png ? write_png(path, rgb, sp->width, sp->height, err, errlen)
+                              : check_svg_written(path, err, errlen)))
     rc = PLOT_WRITE_FAILED;
-  if (rc != 0)
+  if (path && rc != 0)
     remove(path);
 out_free:
   free(title);

@@ -65,18 +65,24 @@ typedef struct {
 #define PLOT_WRITE_FAILED (-2)
 int plot_write(const char *path, const PlotSpec *spec, char *err, size_t errlen);
 
-/* A batch of plots whose PNGs are compressed and written on a thread of their own while the
- * caller draws the next plot (the same bytes). NULL when the thread cannot be started: the
- * functions below then write at once, like plot_write. */
+/* A batch of plots drawn on two processes at once: plot_batch_write checks the path and the
+ * spec (as plot_write does) and queues a copy of them; plot_batch_finish draws them all, this
+ * process and one child forked there (when the machine has more than one CPU) taking the
+ * files one by one, and waits for both. The same bytes as plot_write, whichever process drew
+ * each; the child ignores SIGINT and SIGTERM (they are the caller's, who acts on them after
+ * the batch). NULL when out of memory: the functions below then write at once, like
+ * plot_write. */
 typedef struct PlotBatch PlotBatch;
 PlotBatch *plot_batch_create(void);
 
-/* plot_write, the PNG queued on the batch: PLOT_WRITE_FAILED is also the answer when an
- * earlier PNG of the batch could not be written (err names it). */
+/* Checks path and spec and queues them: 0, or -1 with err (bad spec or path, out of memory;
+ * nothing queued). b NULL: plot_write. */
 int plot_batch_write(PlotBatch *b, const char *path, const PlotSpec *spec, char *err, size_t errlen);
 
-/* Waits for the batch's PNGs and frees it: 0, or PLOT_WRITE_FAILED with the first file that
- * could not be written. Call it before using the files, also after an error. NULL: 0. */
+/* Draws the queued files and frees the batch: 0, or the first failure in the order of the
+ * calls (-1 or PLOT_WRITE_FAILED, as plot_write; a drawing process that died is
+ * PLOT_WRITE_FAILED) with its file's name in err. Call it before using the files, also after
+ * an error. NULL: 0. */
 int plot_batch_finish(PlotBatch *b, char *err, size_t errlen);
 
 #endif

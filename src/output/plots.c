@@ -97,7 +97,7 @@ int output_plots(const char *run_dir, const Model *m, const Channels *ch, const 
     snprintf(err, errlen, "%s: cannot create: %s", dir, strerror(errno));
     return PLOT_WRITE_FAILED;
   }
-  PlotBatch *batch = plot_batch_create(); /* each PNG compressed while the next plot is drawn */
+  PlotBatch *batch = plot_batch_create(); /* drawn on two processes at once */
   int rc = 0;
   for (int i = 0; i < m->nplot && rc == 0; i++) rc = one_plot(batch, dir, m, &m->plot[i], ch, kpi, err, errlen);
   char werr[1024];
