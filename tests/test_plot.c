@@ -6,21 +6,24 @@
  *    pixels of the text and axes; no tIME chunk; the same spec gives the same bytes;
  *  - the SVG: XML/SVG header, the requested size, the title text; same bytes twice;
  *  - repeated calls in one process keep the caller's PLplot stream current;
- *  - a batch (drawn by two processes) writes the same bytes as plot_write, from a copy of
- *    each spec, and names the first file it could not write;
+ *  - a batch (PNGs compressed on a thread) writes the same bytes as plot_write, and names a
+ *    PNG it cannot write;
+ *  - plot_prepare (the first plot's loading on a thread) before the first plot;
  *  - an error panel of values about 5e-4 is labelled "error [10^-4 deg]" (no PLplot "(x10^n)"),
  *    and only the two axis labels are rotated (the y tick labels are horizontal);
  *  - the default plots of the opposite wheel travel rig each have their own KPI as subtitle
  *    (toe: roll steer, camber: roll camber, roll torque: roll stiffness);
  *  - constant data (zero y range) plots; text with PLplot's escape character '#';
- *  - the premise of plot.c's PNGs: PLplot's memcairo device drawing over a white buffer gives
- *    exactly the pixels of its pngcairo device (a page with lines, a fill and text);
+ *  - the premise of plot.c's PNGs: PLplot's extcairo device on a white RGB24 surface and its
+ *    memcairo device drawing over a white buffer give exactly the pixels of its pngcairo
+ *    device (a page with lines, a fill and text);
  *  - errors: n = 1, NaN, width 0, unknown extension, band lo > hi, unwritable path; a spec
  *    that fails validation leaves an existing file untouched.
  * Files go into a mkdtemp() directory under /tmp that is removed at the end. With
  * CTBARIG_PLOT_EXAMPLE=DIR set, the example PNG and SVG are also copied to DIR.
  * Under AddressSanitizer the test re-executes itself with tests/lsan.supp (fontconfig leaks
  * inside Pango, under PLplot's cairo driver; see that file). */
+#include <cairo.h>
 #include <png.h>
 #include <plplot.h>
 #include <stdint.h>
@@ -454,15 +457,17 @@ static void draw_page(void) {
   plmtex("l", 3.6, 0.5, 0.5, "roll moment [N m]");
 }
 
-/* Draws the page with `dev` into the file `path` (pngcairo) or the RGB buffer `rgb`
- * (memcairo, pre-filled white), in a stream of its own. */
-static void page_with(const char *dev, const char *path, unsigned char *rgb, int w, int h) {
+/* Draws the page with `dev` into the file `path` (pngcairo), the RGB buffer `rgb` (memcairo,
+ * pre-filled white) or the context `cr` (extcairo, on a surface painted white), in a stream of
+ * its own. */
+static void page_with(const char *dev, const char *path, unsigned char *rgb, cairo_t *cr, int w, int h) {
   PLINT prev, strm;
   plgstrm(&prev);
   plmkstrm(&strm);
   plsdev(dev);
   plspage(0.0, 0.0, w, h, 0, 0);
-  if (rgb) {
+  if (cr) {
+  } else if (rgb) {
     memset(rgb, 255, (size_t)w * (size_t)h * 3);
     plsmem(w, h, rgb);
   } else {
@@ -474,6 +479,8 @@ static void page_with(const char *dev, const char *path, unsigned char *rgb, int
   plscol0(2, 0, 114, 178);
   plscol0(3, 204, 224, 242);
   plinit();
+  if (cr)
+    pl_cmd(PLESC_DEVINIT, cr);
   draw_page();
   plend1();
   plsstrm(prev);
@@ -484,8 +491,27 @@ static void test_memcairo_is_pngcairo(void) {
   char path[512];
   path_in(path, sizeof path, "pngcairo.png");
   static unsigned char mem[PW * PH * 3];
-  page_with("pngcairo", path, NULL, PW, PH);
-  page_with("memcairo", NULL, mem, PW, PH);
+  page_with("pngcairo", path, NULL, NULL, PW, PH);
+  page_with("memcairo", NULL, mem, NULL, PW, PH);
+  /* extcairo (what plot.c draws its PNGs with) on an RGB24 surface painted white */
+  cairo_surface_t *surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, PW, PH);
+  cairo_t *cr = cairo_create(surface);
+  cairo_set_source_rgb(cr, 1.0, 1.0, 1.0);
+  cairo_paint(cr);
+  page_with("extcairo", NULL, NULL, cr, PW, PH);
+  cairo_surface_flush(surface);
+  const unsigned char *ext = cairo_image_surface_get_data(surface);
+  const int stride = cairo_image_surface_get_stride(surface);
+  long ext_differ = 0;
+  for (int y = 0; y < PH; y++)
+    for (int x = 0; x < PW; x++) {
+      uint32_t p;
+      memcpy(&p, ext + (size_t)y * (size_t)stride + 4 * (size_t)x, 4);
+      const unsigned char *m = mem + 3 * ((size_t)y * PW + (size_t)x);
+      ext_differ += m[0] != (unsigned char)(p >> 16) || m[1] != (unsigned char)(p >> 8) || m[2] != (unsigned char)p;
+    }
+  cairo_destroy(cr);
+  cairo_surface_destroy(surface);
   png_image img;
   memset(&img, 0, sizeof img);
   img.version = PNG_IMAGE_VERSION;
@@ -500,9 +526,10 @@ static void test_memcairo_is_pngcairo(void) {
     differ += memcmp(px + 4 * i, mem + 3 * i, 3) != 0 || px[4 * i + 3] != 255;
     ink += mem[3 * i] < 128;
   }
-  printf("memcairo vs pngcairo: %ld of %d pixels differ, %ld dark\n", differ, PW * PH, ink);
+  printf("memcairo vs pngcairo: %ld of %d pixels differ, %ld dark; extcairo vs memcairo: %ld differ\n", differ,
+         PW * PH, ink, ext_differ);
   CHECK(ink > 1000); /* the page was drawn */
-  CHECK(differ == 0);
+  CHECK(differ == 0 && ext_differ == 0);
   free(px);
   remove(path);
 }
@@ -521,46 +548,29 @@ static void copy_file(const char *from, const char *dir, const char *name) {
   free(s);
 }
 
-/* A batch: the same files as plot_write, whichever of its two processes drew each; the spec
- * is copied when it is queued (the caller's arrays may change before the batch is drawn); a
- * file that cannot be written is reported by name, in the order of the calls, and the others
- * are still written whole. */
+/* A batch: the same files as plot_write (each PNG compressed on the batch's thread while the
+ * next is drawn, the SVG between two PNGs written at once); a PNG that cannot be written is
+ * named. */
 static void test_batch(const PlotSpec *sp, const char *a_png, const char *a_svg) {
-  char err[1024], png[512], svg[512], png2[512], bad[512], bad2[512];
+  char err[1024], png[512], svg[512], png2[512], bad[512];
   path_in(png, sizeof png, "batch.png");
   path_in(svg, sizeof svg, "batch.svg");
   path_in(png2, sizeof png2, "batch2.png");
   path_in(bad, sizeof bad, "no_such_dir/first.png");
-  path_in(bad2, sizeof bad2, "no_such_dir/second.svg");
-  static double x[NP], y[NP];
-  memcpy(x, sp->series[0].x, sizeof x), memcpy(y, sp->series[0].y, sizeof y);
-  PlotSeries own[2] = {sp->series[0], sp->series[1]};
-  own[0].x = x, own[0].y = y;
-  PlotSpec mine = *sp;
-  mine.series = own;
   PlotBatch *batch = plot_batch_create();
   CHECK(batch != NULL);
-  CHECK(plot_batch_write(batch, png, &mine, err, sizeof err) == 0);
+  CHECK(plot_batch_write(batch, png, sp, err, sizeof err) == 0);
   CHECK(plot_batch_write(batch, svg, sp, err, sizeof err) == 0);
   CHECK(plot_batch_write(batch, png2, sp, err, sizeof err) == 0);
-  for (int i = 0; i < NP; i++) x[i] = -x[i], y[i] = 2.0 * y[i] + 1.0; /* after the queueing */
-  own[0].label = "changed";
   CHECK(plot_batch_finish(batch, err, sizeof err) == 0);
   CHECK(same_bytes(a_png, png) && same_bytes(a_png, png2) && same_bytes(a_svg, svg));
   CHECK(plot_batch_finish(NULL, err, sizeof err) == 0);
   remove(png), remove(svg), remove(png2);
 
   batch = plot_batch_create();
-  CHECK(plot_batch_write(batch, png, sp, err, sizeof err) == 0);
-  CHECK(plot_batch_write(batch, bad, sp, err, sizeof err) == 0);
-  CHECK(plot_batch_write(batch, bad2, sp, err, sizeof err) == 0);
-  CHECK(plot_batch_write(batch, svg, sp, err, sizeof err) == 0);
+  CHECK(plot_batch_write(batch, bad, sp, err, sizeof err) == PLOT_WRITE_FAILED && strstr(err, "no_such_dir/first.png"));
   CHECK(plot_batch_write(batch, "x.pdf", sp, err, sizeof err) == -1 && strstr(err, "unknown extension"));
-  err[0] = '\0';
-  CHECK(plot_batch_finish(batch, err, sizeof err) == PLOT_WRITE_FAILED);
-  CHECK(strstr(err, "no_such_dir/first.png") && strstr(err, "cannot write"));
-  CHECK(same_bytes(a_png, png) && same_bytes(a_svg, svg));
-  remove(png), remove(svg);
+  CHECK(plot_batch_finish(batch, err, sizeof err) == 0);
 }
 
 static void rm_tmpdir(void) {
@@ -612,6 +622,7 @@ int main(int argc, char **argv) {
 
   PLINT strm_before = -1, strm_after = -2;
   plgstrm(&strm_before);
+  plot_prepare(sp.width, sp.height); /* the first plot waits for it */
   int rc = plot_write(a_png, &sp, err, sizeof err);
   CHECK(rc == 0);
   if (rc)

@@ -36,6 +36,7 @@ CTBARIG_PACKAGES=(
   calculix-ccx
   libplplot-dev
   plplot-driver-cairo
+  libcairo2-dev
   # Frames (ctbarig run --frames): OpenGL 3.3 core off-screen (llvmpipe), meshes in assets/.
   libosmesa6-dev
   libassimp-dev

@@ -1,15 +1,15 @@
-/* plot.c: engineering line plots with PLplot (memcairo for .png, svg for .svg). See plot.h.
+/* plot.c: engineering line plots with PLplot (extcairo for .png, svg for .svg). See plot.h.
  *
- * PNG: PLplot's memcairo device draws with cairo into our own RGB buffer (pre-filled with the
- * white background, which is what pngcairo paints first: the same pixels), and render/png.c
+ * PNG: PLplot's extcairo device draws with cairo into our own page (an image surface painted
+ * white, which is what pngcairo paints first: the same pixels as memcairo and pngcairo, see
+ * tests/test_plot.c), and render/png.c
  * writes it with libpng at a fast zlib level (PLOT_PNG_LEVEL): pngcairo writes through
  * cairo at zlib's default level with every row filter tried, 20 of its 26 ms per 1280 x 720
  * plot; now 6 ms. Every write is checked by the writer.
  *
- * A batch (plot_batch_*) is drawn by this process and one forked child at once, taking the
- * files from a counter in shared memory (results there too): one fork per batch, not per
- * file, so each process keeps reusing its warm heap, driver and font caches; the parent
- * draws a small plot first (warm_up) so the child does not load the driver and fonts again.
+ * The first plot's fixed cost (PLplot's cairo driver, Pango, fontconfig, the page) is paid on
+ * a thread while the caller does something else (plot_prepare); a batch compresses each PNG
+ * on a thread while the next plot is drawn.
  *
  * PLplot pitfalls handled here:
  *  - it keeps global state: every call creates its own stream (plmkstrm), ends it with plend1
@@ -32,11 +32,11 @@
 #include <string.h>
 #include <strings.h>
 #include <signal.h>
-#include <stdatomic.h>
+#include <pthread.h>
+#include <stdint.h>
 #include <sys/mman.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
+#include <cairo.h>
 #include <plplot.h>
 
 #include "render/png.h"
@@ -425,17 +425,92 @@ static int check_svg_written(const char *path, char *err, size_t errlen) {
   return -1;
 }
 
-/* The PNG of the memcairo buffer (rows top-down, RGB), checked. */
-static int write_png(const char *path, const unsigned char *rgb, int width, int height, char *err, size_t errlen) {
+/* The PNG's page: one cairo image surface per process, reused by every plot of its size, its
+ * pixels in a mapping populated when it is made (MAP_POPULATE: one call, not a page fault per
+ * 4 kB, which a virtual machine makes dear) and turned into libpng's RGBX rows in place. This
+ * replaces memcairo, which copies its RGB buffer into a fresh surface and back for every plot.
+ * Kept for the process's life, like PLplot's driver modules. */
+static struct {
+  cairo_surface_t *surface;
+  unsigned char *data;
+  size_t size;
+  int w, h;
+} page;
+
+static void page_forget(void) {
+  if (page.surface)
+    cairo_surface_destroy(page.surface);
+  if (page.data)
+    munmap(page.data, page.size);
+  memset(&page, 0, sizeof page);
+}
+
+/* A context on the page of w x h pixels painted white (COL_BG, what pngcairo paints first), or
+ * NULL when out of memory. */
+static cairo_t *page_begin(int w, int h) {
+  if (!page.surface || page.w != w || page.h != h) {
+    page_forget();
+    const int stride = cairo_format_stride_for_width(CAIRO_FORMAT_RGB24, w);
+    if (stride != 4 * w) /* libpng reads the rows packed: always so for 32-bit pixels */
+      return NULL;
+    page.size = (size_t)stride * (size_t)h;
+    page.data = mmap(NULL, page.size, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_POPULATE, -1, 0);
+    if (page.data == MAP_FAILED) {
+      memset(&page, 0, sizeof page);
+      return NULL;
+    }
+    page.surface = cairo_image_surface_create_for_data(page.data, CAIRO_FORMAT_RGB24, w, h, stride);
+    page.w = w, page.h = h;
+    if (cairo_surface_status(page.surface) != CAIRO_STATUS_SUCCESS) {
+      page_forget();
+      return NULL;
+    }
+  }
+  memset(page.data, 0xff, page.size); /* white (a memset; cairo_paint is a slow generic fill here) */
+  cairo_surface_mark_dirty(page.surface);
+  cairo_t *cr = cairo_create(page.surface);
+  if (cairo_status(cr) != CAIRO_STATUS_SUCCESS) {
+    cairo_destroy(cr);
+    return NULL;
+  }
+  return cr;
+}
+
+/* The page's pixels as RGBX bytes, top row first, made in place (cairo's RGB24 pixel is a
+ * native 32-bit 0x00RRGGBB; the next plot paints the page anew). */
+static const unsigned char *page_rgbx(void) {
+  cairo_surface_flush(page.surface);
+  unsigned char *px = page.data;
+  for (size_t i = 0, n = (size_t)page.w * (size_t)page.h; i < n; i++, px += 4) {
+    uint32_t p;
+    memcpy(&p, px, 4);
+    px[0] = (unsigned char)(p >> 16), px[1] = (unsigned char)(p >> 8), px[2] = (unsigned char)p, px[3] = 255;
+  }
+  cairo_surface_mark_dirty(page.surface);
+  return page.data;
+}
+
+struct PlotBatch {
+  PngWriter *writer;
+};
+
+/* The PNG of the page (rows top-down, RGBX): written now, or queued on the batch's thread
+ * (which copies the pixels). */
+static int write_png(PlotBatch *b, const char *path, const unsigned char *rgbx, int width, int height, char *err,
+                     size_t errlen) {
   char msg[1024];
-  const PngPixels img = {rgb, width, height, 3, 0};
-  if (render_png_write_pixels(path, &img, PLOT_PNG_LEVEL, msg, sizeof msg) == 0)
+  const PngPixels img = {rgbx, width, height, 4, 0};
+  const int rc = b ? render_png_writer_put(b->writer, path, &img, PLOT_PNG_LEVEL, msg, sizeof msg)
+                   : render_png_write_pixels(path, &img, PLOT_PNG_LEVEL, msg, sizeof msg);
+  if (rc == 0)
     return 0;
   seterr(err, errlen, "plot: %s", msg);
   return -1;
 }
 
-static int draw_file(const char *path, const char *dev, const PlotSpec *sp, char *err, size_t errlen);
+
+static int draw_file(PlotBatch *b, const char *path, const char *dev, const PlotSpec *sp, char *err, size_t errlen);
+static void prepared(void);
 
 /* Checks path and spec before anything is drawn; the device of the extension. 0, or -1. */
 static int validate(const char *path, const PlotSpec *sp, const char **dev, char *err, size_t errlen) {
@@ -451,7 +526,7 @@ static int validate(const char *path, const PlotSpec *sp, const char **dev, char
   }
   const char *ext = strrchr(path, '.');
   if (ext && strcasecmp(ext, ".png") == 0)
-    *dev = "memcairo";
+    *dev = "extcairo";
   else if (ext && strcasecmp(ext, ".svg") == 0)
     *dev = "svg";
   else {
@@ -467,227 +542,91 @@ static int validate(const char *path, const PlotSpec *sp, const char **dev, char
 
 int plot_write(const char *path, const PlotSpec *sp, char *err, size_t errlen) {
   const char *dev = NULL;
-  return validate(path, sp, &dev, err, errlen) ? -1 : draw_file(path, dev, sp, err, errlen);
+  return validate(path, sp, &dev, err, errlen) ? -1 : draw_file(NULL, path, dev, sp, err, errlen);
 }
 
 /* ---------------------------------------------------------------- the batch */
 
-/* One file of a batch: its path and a deep copy of its spec (the caller's data may be gone by
- * the time it is drawn). Every pointer points into blocks owned by the job. */
-typedef struct {
-  char *path;
-  const char *dev;
-  PlotSpec spec;
-  PlotSeries *series, lower;
-  char *strings[16];   /* the copied texts */
-  double *numbers[16]; /* the copied arrays */
-  int nstrings, nnumbers;
-  double lower_limit;
-  int failed_copy;     /* out of memory while copying */
-} Job;
-
-struct PlotBatch {
-  Job *job;
-  int n, cap;
-};
-
-/* What each file's drawing left, in memory shared by the two processes drawing the batch. */
-typedef struct {
-  int done;       /* drawn (by either process) */
-  int rc;
-  char err[1024];
-} JobResult;
-
-typedef struct {
-  atomic_int next;  /* the next job to take */
-  JobResult res[];
-} Shared;
-
-PlotBatch *plot_batch_create(void) { return calloc(1, sizeof(PlotBatch)); }
-
-static const char *job_string(Job *j, const char *s) {
-  if (!s)
-    return NULL;
-  char *c = j->nstrings < 16 ? strdup(s) : NULL;
-  if (!c) {
-    j->failed_copy = 1;
-    return NULL;
+PlotBatch *plot_batch_create(void) {
+  char msg[256];
+  PlotBatch *b = malloc(sizeof *b);
+  if (b && !(b->writer = render_png_writer_create(msg, sizeof msg))) {
+    free(b);
+    b = NULL;
   }
-  return j->strings[j->nstrings++] = c;
-}
-
-static const double *job_numbers(Job *j, const double *v, int n) {
-  if (!v)
-    return NULL;
-  double *c = j->nnumbers < 16 ? malloc((size_t)n * sizeof *c) : NULL;
-  if (!c) {
-    j->failed_copy = 1;
-    return NULL;
-  }
-  memcpy(c, v, (size_t)n * sizeof *c);
-  return j->numbers[j->nnumbers++] = c;
-}
-
-/* One series' arrays: x and y copied into one block (x shared when both are the same). */
-static void job_series(Job *j, PlotSeries *dst, const PlotSeries *src) {
-  *dst = *src;
-  dst->label = job_string(j, src->label);
-  dst->x = job_numbers(j, src->x, src->n);
-  dst->y = src->y == src->x ? dst->x : job_numbers(j, src->y, src->n);
-}
-
-static void job_free(Job *j) {
-  for (int i = 0; i < j->nstrings; i++)
-    free(j->strings[i]);
-  for (int i = 0; i < j->nnumbers; i++)
-    free(j->numbers[i]);
-  free(j->series);
-  free(j->path);
-}
-
-/* The job's copy of path and spec: 0, or -1 (out of memory). */
-static int job_copy(Job *j, const char *path, const char *dev, const PlotSpec *sp) {
-  memset(j, 0, sizeof *j);
-  j->dev = dev;
-  j->spec = *sp;
-  j->path = strdup(path);
-  j->series = malloc((size_t)sp->nseries * sizeof *j->series);
-  if (!j->path || !j->series)
-    return -1;
-  for (int i = 0; i < sp->nseries; i++)
-    job_series(j, &j->series[i], &sp->series[i]);
-  j->spec.series = j->series;
-  j->spec.title = job_string(j, sp->title), j->spec.subtitle = job_string(j, sp->subtitle);
-  j->spec.xlabel = job_string(j, sp->xlabel), j->spec.ylabel = job_string(j, sp->ylabel);
-  j->spec.band_x = job_numbers(j, sp->band_x, sp->nband);
-  j->spec.band_lo = job_numbers(j, sp->band_lo, sp->nband);
-  j->spec.band_hi = job_numbers(j, sp->band_hi, sp->nband);
-  j->spec.band_label = job_string(j, sp->band_label);
-  if (sp->lower) {
-    job_series(j, &j->lower, sp->lower);
-    j->spec.lower = &j->lower;
-  }
-  j->spec.lower_ylabel = job_string(j, sp->lower_ylabel);
-  if (sp->lower_limit) {
-    j->lower_limit = *sp->lower_limit;
-    j->spec.lower_limit = &j->lower_limit;
-  }
-  return j->failed_copy ? -1 : 0;
-}
-
-int plot_batch_write(PlotBatch *b, const char *path, const PlotSpec *sp, char *err, size_t errlen) {
-  const char *dev = NULL;
-  if (validate(path, sp, &dev, err, errlen))
-    return -1;
-  if (!b)
-    return draw_file(path, dev, sp, err, errlen);
-  if (b->n == b->cap) {
-    const int cap = b->cap ? 2 * b->cap : 16;
-    Job *grown = realloc(b->job, (size_t)cap * sizeof *grown);
-    if (!grown) {
-      seterr(err, errlen, "plot: %s: out of memory", path);
-      return -1;
-    }
-    b->job = grown, b->cap = cap;
-  }
-  if (job_copy(&b->job[b->n], path, dev, sp)) {
-    job_free(&b->job[b->n]);
-    seterr(err, errlen, "plot: %s: out of memory", path);
-    return -1;
-  }
-  b->n++;
-  return 0;
-}
-
-/* Once per process, before the first fork: a small PNG plot with the fonts and glyphs the
- * plots use, drawn into memory, so the child starts with PLplot's cairo driver loaded and
- * fontconfig and Pango set up (it would otherwise pay for that again). */
-static void warm_up(void) {
-  static int warm;
-  if (warm)
-    return;
-  warm = 1;
-  const double x[2] = {0.0, 1.0}, y[2] = {0.0, 1.0};
-  const PlotSeries s = {"a [mm]", x, y, 2, 0, 1};
-  const PlotSpec sp = {.title = "ctbarig", .subtitle = "x = 1 mm", .xlabel = "x [mm]", .ylabel = "y [mm]",
-                       .width = PLOT_MIN_SIZE, .height = PLOT_MIN_SIZE, .nseries = 1, .series = &s};
-  char err[256];
-  draw_file(NULL, "memcairo", &sp, err, sizeof err); /* a failure shows in the plots themselves */
-}
-
-/* Takes the batch's jobs one by one (the shared counter) until none is left. */
-static void draw_jobs(PlotBatch *b, Shared *sh) {
-  for (int i; (i = atomic_fetch_add(&sh->next, 1)) < b->n;) {
-    JobResult *r = &sh->res[i];
-    r->rc = draw_file(b->job[i].path, b->job[i].dev, &b->job[i].spec, r->err, sizeof r->err);
-    r->done = 1;
-  }
-}
-
-/* Draws every job: this process and, when there are two or more jobs and more than one CPU,
- * one child (forked here, so it has the jobs) take them in turn from a shared counter; the
- * files and their bytes do not depend on which process drew which. 0, or the first failure in
- * the order of the calls, with its message. */
-static int draw_batch(PlotBatch *b, char *err, size_t errlen) {
-  const size_t size = sizeof(Shared) + (size_t)b->n * sizeof(JobResult);
-  Shared *sh = mmap(NULL, size, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
-  if (sh == MAP_FAILED) { /* drawn here, one after the other */
-    for (int i = 0; i < b->n; i++) {
-      const int rc = draw_file(b->job[i].path, b->job[i].dev, &b->job[i].spec, err, errlen);
-      if (rc)
-        return rc;
-    }
-    return 0;
-  }
-  atomic_init(&sh->next, 0);
-  pid_t pid = -1;
-  if (b->n >= 2 && sysconf(_SC_NPROCESSORS_ONLN) > 1) {
-    warm_up(); /* the child starts with what the parent loaded */
-    fflush(NULL); /* nothing buffered is written twice */
-    pid = fork();
-    if (pid == 0) { /* the child: its share of the files; the signals are the caller's */
-      signal(SIGINT, SIG_IGN);
-      signal(SIGTERM, SIG_IGN);
-      draw_jobs(b, sh);
-      _exit(0);
-    }
-  }
-  draw_jobs(b, sh);
-  int st = 0;
-  if (pid > 0)
-    while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {
-    }
-  int rc = 0;
-  for (int i = 0; i < b->n && rc == 0; i++) {
-    const JobResult *r = &sh->res[i];
-    if (!r->done) { /* taken by the child, which died drawing it */
-      rc = PLOT_WRITE_FAILED;
-      seterr(err, errlen, "plot: %s: its drawing process died (%s %d)", b->job[i].path,
-             WIFSIGNALED(st) ? "signal" : "exit status", WIFSIGNALED(st) ? WTERMSIG(st) : WEXITSTATUS(st));
-      remove(b->job[i].path);
-    } else if (r->rc) {
-      rc = r->rc;
-      seterr(err, errlen, "%.*s", (int)sizeof r->err, r->err);
-    }
-  }
-  munmap(sh, size);
-  return rc;
+  return b;
 }
 
 int plot_batch_finish(PlotBatch *b, char *err, size_t errlen) {
+  char msg[1024];
+  int rc = 0;
   if (!b)
     return 0;
-  const int rc = b->n > 0 ? draw_batch(b, err, errlen) : 0;
-  for (int i = 0; i < b->n; i++)
-    job_free(&b->job[i]);
-  free(b->job);
+  if (render_png_writer_wait(b->writer, msg, sizeof msg)) {
+    seterr(err, errlen, "plot: %s", msg);
+    rc = PLOT_WRITE_FAILED;
+  }
+  render_png_writer_free(b->writer);
   free(b);
   return rc;
 }
 
-/* Draws path (validated) with PLplot's device dev. 0, -1 or PLOT_WRITE_FAILED with err. A NULL
- * path (memcairo only): drawn into memory and dropped (warm_up). */
-static int draw_file(const char *path, const char *dev, const PlotSpec *sp, char *err, size_t errlen) {
+int plot_batch_write(PlotBatch *b, const char *path, const PlotSpec *sp, char *err, size_t errlen) {
+  const char *dev = NULL;
+  return validate(path, sp, &dev, err, errlen) ? -1 : draw_file(b, path, dev, sp, err, errlen);
+}
+
+/* ---------------------------------------------------------------- the warm-up */
+
+/* The first plot of a process pays for loading PLplot's cairo driver with Pango, HarfBuzz and
+ * fontconfig (its configuration and font cache) and for the page: about 30 ms. plot_prepare
+ * does that on a thread of its own while the caller does something else (a run: its
+ * simulation); every plot waits for it first. */
+static struct {
+  pthread_t thread;
+  int started;
+  int w, h;
+} warm;
+
+/* Waits for plot_prepare's thread (once). */
+static void prepared(void) {
+  if (warm.started == 1) {
+    pthread_join(warm.thread, NULL);
+    warm.started = 2;
+  }
+}
+
+static void *warm_main(void *arg) {
+  (void)arg;
+  const double x[2] = {0.0, 1.0}, y[2] = {0.0, 1.0};
+  const PlotSeries s = {"a [mm]", x, y, 2, 0, 1};
+  const PlotSpec sp = {.title = "ctbarig", .subtitle = "x = 1 mm", .xlabel = "x [mm]", .ylabel = "y [mm]",
+                       .width = warm.w, .height = warm.h, .nseries = 1, .series = &s};
+  char err[256];
+  draw_file(NULL, NULL, "extcairo", &sp, err, sizeof err); /* a failure shows in the plots themselves */
+  return NULL;
+}
+
+void plot_prepare(int width, int height) {
+  if (warm.started)
+    return;
+  warm.w = width >= PLOT_MIN_SIZE && width <= PLOT_MAX_SIZE ? width : 1280;
+  warm.h = height >= PLOT_MIN_SIZE && height <= PLOT_MAX_SIZE ? height : 720;
+  sigset_t all, old;
+  sigfillset(&all);
+  pthread_sigmask(SIG_SETMASK, &all, &old); /* the thread blocks every signal: they stay with the caller */
+  warm.started = pthread_create(&warm.thread, NULL, warm_main, NULL) == 0;
+  pthread_sigmask(SIG_SETMASK, &old, NULL);
+  if (warm.started)
+    atexit(prepared); /* a process that ends without plotting does not end under the thread */
+}
+
+/* Draws path (validated) with PLplot's device dev, its PNG compressed on b's thread (b NULL:
+ * here). 0, -1 or PLOT_WRITE_FAILED with err. A NULL path (extcairo only): drawn into memory
+ * and dropped (the warm-up). */
+static int draw_file(PlotBatch *b, const char *path, const char *dev, const PlotSpec *sp, char *err, size_t errlen) {
+  if (path)
+    prepared();
   /* Ranges: x over everything, y of the main panel over its series and the band, y of the
    * lower panel over its series and the limit lines. */
   Range xr = {INFINITY, -INFINITY}, yr = {INFINITY, -INFINITY}, lr = {INFINITY, -INFINITY};
@@ -744,11 +683,10 @@ static int draw_file(const char *path, const char *dev, const PlotSpec *sp, char
     px = malloc(2 * (size_t)sp->nband * sizeof *px);
     py = malloc(2 * (size_t)sp->nband * sizeof *py);
   }
-  const int png = strcmp(dev, "memcairo") == 0;
-  const size_t npx = png ? (size_t)sp->width * (size_t)sp->height * 3 : 0;
-  unsigned char *rgb = png ? malloc(npx) : NULL; /* memcairo's page: RGB, top row first */
+  const int png = strcmp(dev, "extcairo") == 0;
+  cairo_t *cr = png ? page_begin(sp->width, sp->height) : NULL; /* the PNG's page, painted white */
   int rc = -1;
-  if (!title || !subtitle || !xlabel || !ylabel || !lylabel || (sp->band_x && (!px || !py)) || (png && !rgb) ||
+  if (!title || !subtitle || !xlabel || !ylabel || !lylabel || (sp->band_x && (!px || !py)) || (png && !cr) ||
       (lexp && !ly)) {
     seterr(err, errlen, "plot: out of memory");
     goto out_free;
@@ -759,7 +697,7 @@ static int draw_file(const char *path, const char *dev, const PlotSpec *sp, char
   /* plgDevs works on the current stream's library state only (no plinit). */
   if (!device_available(dev)) {
     seterr(err, errlen, "plot: PLplot device %s is not installed (%s)", dev,
-           strcmp(dev, "memcairo") == 0 ? "Debian package plplot-driver-cairo"
+           png ? "Debian package plplot-driver-cairo"
                                         : "Debian package libplplot17");
     goto out_free;
   }
@@ -793,12 +731,8 @@ static int draw_file(const char *path, const char *dev, const PlotSpec *sp, char
 
   plsdev(dev);
   plspage(0.0, 0.0, sp->width, sp->height, 0, 0);
-  if (png) {
-    memset(rgb, 255, npx); /* the background (COL_BG): memcairo draws over what the buffer holds */
-    plsmem(sp->width, sp->height, rgb);
-  } else {
+  if (!png)
     plsfnam(path);
-  }
   plscmap0n(COL_SERIES + NPALETTE);
   plscol0(COL_BG, 255, 255, 255);
   plscol0(COL_FG, 0, 0, 0);
@@ -810,9 +744,11 @@ static int draw_file(const char *path, const char *dev, const PlotSpec *sp, char
   plinit();
   chomp(plmsg);
   if (plerr) {
-    seterr(err, errlen, "plot: PLplot plinit failed for %s: %s", path, plmsg);
+    seterr(err, errlen, "plot: PLplot plinit failed for %s: %s", path ? path : "a plot", plmsg);
     goto out_end;
   }
+  if (png)
+    pl_cmd(PLESC_DEVINIT, cr); /* extcairo draws into our context (before the page begins) */
   pladv(0);
   /* Character height: PLplot's mm are 72 dpi points on both devices. */
   plschr(font_px * 25.4 / 72.0, 1.0);
@@ -904,14 +840,14 @@ static int draw_file(const char *path, const char *dev, const PlotSpec *sp, char
   rc = 0;
 
 out_end:
-  plend1(); /* ends the page (svg: writes the file; memcairo: fills rgb), frees the stream */
+  plend1(); /* ends the page (svg: writes the file), frees the stream */
   chomp(plmsg);
   if (rc == 0 && plerr) {
     seterr(err, errlen, "plot: PLplot failed writing %s: %s", path, plmsg);
     rc = -1;
   }
   plsstrm(prev_strm);
-  if (path && rc == 0 && (png ? write_png(path, rgb, sp->width, sp->height, err, errlen)
+  if (path && rc == 0 && (png ? write_png(b, path, page_rgbx(), sp->width, sp->height, err, errlen)
                               : check_svg_written(path, err, errlen)))
     rc = PLOT_WRITE_FAILED;
   if (path && rc != 0)
@@ -924,7 +860,8 @@ out_free:
   free(lylabel);
   free(px);
   free(py);
-  free(rgb);
+  if (cr)
+    cairo_destroy(cr);
   free(ly);
   return rc;
 }

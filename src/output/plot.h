@@ -56,7 +56,7 @@ typedef struct {
 #define PLOT_MAX_SIZE 8192
 
 /* Writes path; the device from the extension (case-insensitive): .png (drawn by PLplot's
- * memcairo into memory, written with libpng at zlib level 2) or .svg (PLplot's svg). 0, or -1
+ * extcairo into memory, written with libpng at zlib level 2) or .svg (PLplot's svg). 0, or -1
  * with a message in err (bad size, no points, non-finite data, unknown extension, device not
  * installed, PLplot failure), or PLOT_WRITE_FAILED when the file could not be written whole
  * (a PNG: every write checked; an SVG: checked after PLplot closed it, it must end with
@@ -65,24 +65,24 @@ typedef struct {
 #define PLOT_WRITE_FAILED (-2)
 int plot_write(const char *path, const PlotSpec *spec, char *err, size_t errlen);
 
-/* A batch of plots drawn on two processes at once: plot_batch_write checks the path and the
- * spec (as plot_write does) and queues a copy of them; plot_batch_finish draws them all, this
- * process and one child forked there (when the machine has more than one CPU) taking the
- * files one by one, and waits for both. The same bytes as plot_write, whichever process drew
- * each; the child ignores SIGINT and SIGTERM (they are the caller's, who acts on them after
- * the batch). NULL when out of memory: the functions below then write at once, like
- * plot_write. */
+/* Starts loading what the first plot of the process needs (PLplot's cairo driver, Pango,
+ * fontconfig, a page of width x height) on a thread of its own, to be done while the caller
+ * does something else; the first plot waits for it. Once per process; call it from the thread
+ * that plots, before it plots. */
+void plot_prepare(int width, int height);
+
+/* A batch of plots whose PNGs are compressed and written on a thread of their own while the
+ * caller draws the next plot (the same bytes). NULL when the thread cannot be started: the
+ * functions below then write at once, like plot_write. */
 typedef struct PlotBatch PlotBatch;
 PlotBatch *plot_batch_create(void);
 
-/* Checks path and spec and queues them: 0, or -1 with err (bad spec or path, out of memory;
- * nothing queued). b NULL: plot_write. */
+/* plot_write, the PNG queued on the batch: PLOT_WRITE_FAILED is also the answer when an
+ * earlier PNG of the batch could not be written (err names it). */
 int plot_batch_write(PlotBatch *b, const char *path, const PlotSpec *spec, char *err, size_t errlen);
 
-/* Draws the queued files and frees the batch: 0, or the first failure in the order of the
- * calls (-1 or PLOT_WRITE_FAILED, as plot_write; a drawing process that died is
- * PLOT_WRITE_FAILED) with its file's name in err. Call it before using the files, also after
- * an error. NULL: 0. */
+/* Waits for the batch's PNGs and frees it: 0, or PLOT_WRITE_FAILED with the first file that
+ * could not be written. Call it before using the files, also after an error. NULL: 0. */
 int plot_batch_finish(PlotBatch *b, char *err, size_t errlen);
 
 #endif

@@ -267,6 +267,8 @@ int run_rig(const RunOptions *o, const Model *m) {
     return rc;
   }
   channels_init(&r->ch);
+  if (m->nplot > 0 || (m->compare.enabled && !o->no_compare)) /* the plots' fixed cost during the simulation */
+    plot_prepare(m->plot_width, m->plot_height);
   simulate(r);
   write_outputs(r);
   if (run_interrupted()) finish_interrupted(r);
