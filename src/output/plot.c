@@ -317,18 +317,48 @@ done:
 
 /* ---------------------------------------------------------------- drawing */
 
-static void draw_series(const PlotSeries *s, int colour, double lw) {
+/* The point markers of s. On a PNG (cr: its page) filled circles of the marker glyph's size
+ * (about half the text height across), drawn by cairo in one path: the glyph costs a Pango text
+ * layout per point (40 ms of the default run's 12 PNGs), a PLplot polygon per point about as
+ * much. On an SVG the glyph (a text element there, cheap). page_w, page_h: pixels. */
+static void draw_markers(const PlotSeries *s, int colour, cairo_t *cr, double font_px, double page_w,
+                         double page_h) {
+  if (!cr) {
+    plwidth(1.0);
+    plschr(0.0, 0.5);
+    plstring(s->n, s->x, s->y, MARKER);
+    plschr(0.0, 1.0);
+    return;
+  }
+  PLFLT vx0, vx1, vy0, vy1, wx0, wx1, wy0, wy1;
+  plgvpd(&vx0, &vx1, &vy0, &vy1); /* the viewport, page fractions */
+  plgvpw(&wx0, &wx1, &wy0, &wy1); /* its world window */
+  const double x0 = vx0 * page_w, sx = (vx1 - vx0) * page_w / (wx1 - wx0);
+  const double y0 = (1.0 - vy0) * page_h, sy = (vy1 - vy0) * page_h / (wy1 - wy0); /* pixel rows go down */
+  const int *rgb = palette[colour % NPALETTE];
+  cairo_save(cr);
+  cairo_identity_matrix(cr); /* pixels */
+  cairo_rectangle(cr, vx0 * page_w, (1.0 - vy1) * page_h, (vx1 - vx0) * page_w, (vy1 - vy0) * page_h);
+  cairo_clip(cr);
+  cairo_new_path(cr);
+  for (int i = 0; i < s->n; i++) {
+    cairo_new_sub_path(cr);
+    cairo_arc(cr, x0 + (s->x[i] - wx0) * sx, y0 - (s->y[i] - wy0) * sy, 0.27 * font_px, 0.0, 2.0 * M_PI); /* 8 px */
+  }
+  cairo_set_source_rgb(cr, rgb[0] / 255.0, rgb[1] / 255.0, rgb[2] / 255.0);
+  cairo_fill(cr);
+  cairo_restore(cr);
+}
+
+static void draw_series(const PlotSeries *s, int colour, double lw, cairo_t *cr, double font_px, double page_w,
+                        double page_h) {
   plcol0(COL_SERIES + colour % NPALETTE);
   plwidth(lw);
   pllsty(s->dashed ? LINE_STYLE_DASHED : LINE_STYLE_SOLID);
   plline(s->n, s->x, s->y);
   pllsty(LINE_STYLE_SOLID);
-  if (s->markers) {
-    plwidth(1.0);
-    plschr(0.0, 0.5);
-    plstring(s->n, s->x, s->y, MARKER);
-    plschr(0.0, 1.0);
-  }
+  if (s->markers)
+    draw_markers(s, colour, cr, font_px, page_w, page_h);
 }
 
 /* Grid first (behind the curves); the axes box is drawn last, over the curves. */
@@ -787,7 +817,7 @@ static int draw_file(PlotBatch *b, const char *path, const char *dev, const Plot
     draw_band(sp, px, py);
   draw_grid();
   for (int i = 0; i < sp->nseries; i++)
-    draw_series(&sp->series[i], i, lw);
+    draw_series(&sp->series[i], i, lw, cr, font_px, W, H);
   draw_axes(sp->lower ? "bcst" : "bcnst", "bcnstv", ystep);
   plcol0(COL_FG);
   plmtex("l", ydisp, 0.5, 0.5, ylabel);
@@ -825,7 +855,7 @@ static int draw_file(PlotBatch *b, const char *path, const char *dev, const Plot
       plline(2, lx, ly);
       pllsty(LINE_STYLE_SOLID);
     }
-    draw_series(&lower, sp->nseries, lw);
+    draw_series(&lower, sp->nseries, lw, cr, font_px, W, H);
     draw_axes("bcnst", "bcnstv", lstep);
     plcol0(COL_FG);
     plmtex("l", ydisp, 0.5, 0.5, lylabel);
