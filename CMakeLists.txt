@@ -39,7 +39,7 @@ pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 # Plots (src/output/plot.c); the memcairo device (PNG) is in plplot-driver-cairo.
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
-pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo) # the PNG plots' page (PLplot's extcairo)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo) # the PNG plots' page (extcairo): headers, dlopen
 # Frames (src/render/): PNG files written with libpng (the tests read them back with it too),
 # OpenGL 3.3 core in an off-screen OSMesa context (libosmesa6, llvmpipe: no GPU, no display).
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
@@ -98,7 +98,8 @@ set_source_files_properties(src/cli/version.c PROPERTIES COMPILE_DEFINITIONS
 set_source_files_properties(src/model/mesh.c PROPERTIES
   COMPILE_DEFINITIONS "CTBARIG_ASSIMP_SONAME=\"libassimp.so.${ASSIMP_SOVERSION}\"")
 target_link_libraries(ctbacore PUBLIC PkgConfig::BULLET PkgConfig::YAML PkgConfig::JANSSON PkgConfig::LAPACKE
-  PkgConfig::PLPLOT PkgConfig::CAIRO PkgConfig::PNG PkgConfig::FREETYPE PkgConfig::NLOPT PkgConfig::LIBXML2 PkgConfig::GLIB ${LIBCSV_LIBRARY} Threads::Threads ${CMAKE_DL_LIBS} m)
+  PkgConfig::PLPLOT PkgConfig::PNG PkgConfig::FREETYPE PkgConfig::NLOPT PkgConfig::LIBXML2 PkgConfig::GLIB ${LIBCSV_LIBRARY} Threads::Threads ${CMAKE_DL_LIBS} m)
+target_include_directories(ctbacore PRIVATE ${CAIRO_INCLUDE_DIRS}) # cairo itself is loaded with dlopen (plot.c)
 
 if(CTBARIG_FUZZ)
   add_subdirectory(tests/fuzz)

@@ -5,6 +5,9 @@ foreach(src ${CTBARIG_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE ctbacore)
+  if(name STREQUAL "test_plot")
+    target_link_libraries(${name} PRIVATE PkgConfig::CAIRO) # it draws with extcairo itself
+  endif()
   set_target_properties(${name} PROPERTIES LINKER_LANGUAGE CXX)
   target_compile_definitions(${name} PRIVATE
     CTBARIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

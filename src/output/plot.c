@@ -32,6 +32,7 @@
 #include <string.h>
 #include <strings.h>
 #include <signal.h>
+#include <dlfcn.h>
 #include <pthread.h>
 #include <stdint.h>
 #include <sys/mman.h>
@@ -315,6 +316,35 @@ done:
   free(sym);
 }
 
+/* cairo, for the PNG's page: loaded with dlopen when the first PNG is drawn (PLplot's cairo
+ * driver loads it then too), so that a command or a run without plots does not pay for
+ * mapping cairo and its libraries at start-up. */
+#define CAIRO_FUNCTIONS(X)                                                                                    \
+  X(cairo_arc) X(cairo_clip) X(cairo_create) X(cairo_destroy) X(cairo_fill) X(cairo_format_stride_for_width)     \
+  X(cairo_identity_matrix) X(cairo_image_surface_create_for_data) X(cairo_new_path) X(cairo_new_sub_path)       \
+  X(cairo_rectangle) X(cairo_restore) X(cairo_save) X(cairo_set_source_rgb) X(cairo_status)                     \
+  X(cairo_surface_destroy) X(cairo_surface_flush) X(cairo_surface_mark_dirty) X(cairo_surface_status)
+static struct {
+  int tried, ok;
+#define CAIRO_POINTER(name) __typeof__(name) *name;
+  CAIRO_FUNCTIONS(CAIRO_POINTER)
+#undef CAIRO_POINTER
+} cairo;
+
+/* 1 when cairo's functions are loaded (once), else 0. */
+static int cairo_loaded(void) {
+  if (!cairo.tried) {
+    cairo.tried = 1;
+    void *h = dlopen("libcairo.so.2", RTLD_NOW | RTLD_LOCAL);
+    cairo.ok = h != NULL;
+#define CAIRO_LOAD(name) \
+  if (h && !(*(void **)&cairo.name = dlsym(h, #name))) cairo.ok = 0;
+    CAIRO_FUNCTIONS(CAIRO_LOAD)
+#undef CAIRO_LOAD
+  }
+  return cairo.ok;
+}
+
 /* ---------------------------------------------------------------- drawing */
 
 /* The point markers of s. On a PNG (cr: its page) filled circles of the marker glyph's size
@@ -336,18 +366,18 @@ static void draw_markers(const PlotSeries *s, int colour, cairo_t *cr, double fo
   const double x0 = vx0 * page_w, sx = (vx1 - vx0) * page_w / (wx1 - wx0);
   const double y0 = (1.0 - vy0) * page_h, sy = (vy1 - vy0) * page_h / (wy1 - wy0); /* pixel rows go down */
   const int *rgb = palette[colour % NPALETTE];
-  cairo_save(cr);
-  cairo_identity_matrix(cr); /* pixels */
-  cairo_rectangle(cr, vx0 * page_w, (1.0 - vy1) * page_h, (vx1 - vx0) * page_w, (vy1 - vy0) * page_h);
-  cairo_clip(cr);
-  cairo_new_path(cr);
+  cairo.cairo_save(cr);
+  cairo.cairo_identity_matrix(cr); /* pixels */
+  cairo.cairo_rectangle(cr, vx0 * page_w, (1.0 - vy1) * page_h, (vx1 - vx0) * page_w, (vy1 - vy0) * page_h);
+  cairo.cairo_clip(cr);
+  cairo.cairo_new_path(cr);
   for (int i = 0; i < s->n; i++) {
-    cairo_new_sub_path(cr);
-    cairo_arc(cr, x0 + (s->x[i] - wx0) * sx, y0 - (s->y[i] - wy0) * sy, 0.27 * font_px, 0.0, 2.0 * M_PI); /* 8 px */
+    cairo.cairo_new_sub_path(cr);
+    cairo.cairo_arc(cr, x0 + (s->x[i] - wx0) * sx, y0 - (s->y[i] - wy0) * sy, 0.27 * font_px, 0.0, 2.0 * M_PI); /* 8 px */
   }
-  cairo_set_source_rgb(cr, rgb[0] / 255.0, rgb[1] / 255.0, rgb[2] / 255.0);
-  cairo_fill(cr);
-  cairo_restore(cr);
+  cairo.cairo_set_source_rgb(cr, rgb[0] / 255.0, rgb[1] / 255.0, rgb[2] / 255.0);
+  cairo.cairo_fill(cr);
+  cairo.cairo_restore(cr);
 }
 
 static void draw_series(const PlotSeries *s, int colour, double lw, cairo_t *cr, double font_px, double page_w,
@@ -469,7 +499,7 @@ static struct {
 
 static void page_forget(void) {
   if (page.surface)
-    cairo_surface_destroy(page.surface);
+    cairo.cairo_surface_destroy(page.surface);
   if (page.data)
     munmap(page.data, page.size);
   memset(&page, 0, sizeof page);
@@ -478,9 +508,11 @@ static void page_forget(void) {
 /* A context on the page of w x h pixels painted white (COL_BG, what pngcairo paints first), or
  * NULL when out of memory. */
 static cairo_t *page_begin(int w, int h) {
+  if (!cairo_loaded())
+    return NULL;
   if (!page.surface || page.w != w || page.h != h) {
     page_forget();
-    const int stride = cairo_format_stride_for_width(CAIRO_FORMAT_RGB24, w);
+    const int stride = cairo.cairo_format_stride_for_width(CAIRO_FORMAT_RGB24, w);
     if (stride != 4 * w) /* libpng reads the rows packed: always so for 32-bit pixels */
       return NULL;
     page.size = (size_t)stride * (size_t)h;
@@ -489,18 +521,18 @@ static cairo_t *page_begin(int w, int h) {
       memset(&page, 0, sizeof page);
       return NULL;
     }
-    page.surface = cairo_image_surface_create_for_data(page.data, CAIRO_FORMAT_RGB24, w, h, stride);
+    page.surface = cairo.cairo_image_surface_create_for_data(page.data, CAIRO_FORMAT_RGB24, w, h, stride);
     page.w = w, page.h = h;
-    if (cairo_surface_status(page.surface) != CAIRO_STATUS_SUCCESS) {
+    if (cairo.cairo_surface_status(page.surface) != CAIRO_STATUS_SUCCESS) {
       page_forget();
       return NULL;
     }
   }
   memset(page.data, 0xff, page.size); /* white (a memset; cairo_paint is a slow generic fill here) */
-  cairo_surface_mark_dirty(page.surface);
-  cairo_t *cr = cairo_create(page.surface);
-  if (cairo_status(cr) != CAIRO_STATUS_SUCCESS) {
-    cairo_destroy(cr);
+  cairo.cairo_surface_mark_dirty(page.surface);
+  cairo_t *cr = cairo.cairo_create(page.surface);
+  if (cairo.cairo_status(cr) != CAIRO_STATUS_SUCCESS) {
+    cairo.cairo_destroy(cr);
     return NULL;
   }
   return cr;
@@ -509,14 +541,14 @@ static cairo_t *page_begin(int w, int h) {
 /* The page's pixels as RGBX bytes, top row first, made in place (cairo's RGB24 pixel is a
  * native 32-bit 0x00RRGGBB; the next plot paints the page anew). */
 static const unsigned char *page_rgbx(void) {
-  cairo_surface_flush(page.surface);
+  cairo.cairo_surface_flush(page.surface);
   unsigned char *px = page.data;
   for (size_t i = 0, n = (size_t)page.w * (size_t)page.h; i < n; i++, px += 4) {
     uint32_t p;
     memcpy(&p, px, 4);
     px[0] = (unsigned char)(p >> 16), px[1] = (unsigned char)(p >> 8), px[2] = (unsigned char)p, px[3] = 255;
   }
-  cairo_surface_mark_dirty(page.surface);
+  cairo.cairo_surface_mark_dirty(page.surface);
   return page.data;
 }
 
@@ -891,7 +923,7 @@ out_free:
   free(px);
   free(py);
   if (cr)
-    cairo_destroy(cr);
+    cairo.cairo_destroy(cr);
   free(ly);
   return rc;
 }
