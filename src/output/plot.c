@@ -1,10 +1,15 @@
-/* plot.c: engineering line plots with PLplot (memcairo for .png, svg for .svg). See plot.h.
+/* plot.c: engineering line plots with PLplot (extcairo for .png, svg for .svg). See plot.h.
  *
- * PNG: PLplot's memcairo device draws with cairo into our own RGB buffer (pre-filled with the
- * white background, which is what pngcairo paints first: the same pixels), and render/png.c
+ * PNG: PLplot's extcairo device draws with cairo into our own page (an image surface painted
+ * white, which is what pngcairo paints first: the same pixels as memcairo and pngcairo, see
+ * tests/test_plot.c), and render/png.c
  * writes it with libpng at a fast zlib level (PLOT_PNG_LEVEL): pngcairo writes through
  * cairo at zlib's default level with every row filter tried, 20 of its 26 ms per 1280 x 720
  * plot; now 6 ms. Every write is checked by the writer.
+ *
+ * The first plot's fixed cost (PLplot's cairo driver, Pango, fontconfig, the page) is paid on
+ * a thread while the caller does something else (plot_prepare); a batch compresses each PNG
+ * on a thread while the next plot is drawn.
  *
  * PLplot pitfalls handled here:
  *  - it keeps global state: every call creates its own stream (plmkstrm), ends it with plend1
@@ -26,7 +31,13 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <signal.h>
+#include <dlfcn.h>
+#include <pthread.h>
+#include <stdint.h>
+#include <sys/mman.h>
 
+#include <cairo.h>
 #include <plplot.h>
 
 #include "render/png.h"
@@ -305,20 +316,79 @@ done:
   free(sym);
 }
 
+/* cairo, for the PNG's page: loaded with dlopen when the first PNG is drawn (PLplot's cairo
+ * driver loads it then too), so that a command or a run without plots does not pay for
+ * mapping cairo and its libraries at start-up. */
+#define CAIRO_FUNCTIONS(X)                                                                                    \
+  X(cairo_arc) X(cairo_clip) X(cairo_create) X(cairo_destroy) X(cairo_fill) X(cairo_format_stride_for_width)     \
+  X(cairo_identity_matrix) X(cairo_image_surface_create_for_data) X(cairo_new_path) X(cairo_new_sub_path)       \
+  X(cairo_rectangle) X(cairo_restore) X(cairo_save) X(cairo_set_source_rgb) X(cairo_status)                     \
+  X(cairo_surface_destroy) X(cairo_surface_flush) X(cairo_surface_mark_dirty) X(cairo_surface_status)
+static struct {
+  int tried, ok;
+#define CAIRO_POINTER(name) __typeof__(name) *name;
+  CAIRO_FUNCTIONS(CAIRO_POINTER)
+#undef CAIRO_POINTER
+} cairo;
+
+/* 1 when cairo's functions are loaded (once), else 0. */
+static int cairo_loaded(void) {
+  if (!cairo.tried) {
+    cairo.tried = 1;
+    void *h = dlopen("libcairo.so.2", RTLD_NOW | RTLD_LOCAL);
+    cairo.ok = h != NULL;
+#define CAIRO_LOAD(name) \
+  if (h && !(*(void **)&cairo.name = dlsym(h, #name))) cairo.ok = 0;
+    CAIRO_FUNCTIONS(CAIRO_LOAD)
+#undef CAIRO_LOAD
+  }
+  return cairo.ok;
+}
+
 /* ---------------------------------------------------------------- drawing */
 
-static void draw_series(const PlotSeries *s, int colour, double lw) {
+/* The point markers of s. On a PNG (cr: its page) filled circles of the marker glyph's size
+ * (about half the text height across), drawn by cairo in one path: the glyph costs a Pango text
+ * layout per point (40 ms of the default run's 12 PNGs), a PLplot polygon per point about as
+ * much. On an SVG the glyph (a text element there, cheap). page_w, page_h: pixels. */
+static void draw_markers(const PlotSeries *s, int colour, cairo_t *cr, double font_px, double page_w,
+                         double page_h) {
+  if (!cr) {
+    plwidth(1.0);
+    plschr(0.0, 0.5);
+    plstring(s->n, s->x, s->y, MARKER);
+    plschr(0.0, 1.0);
+    return;
+  }
+  PLFLT vx0, vx1, vy0, vy1, wx0, wx1, wy0, wy1;
+  plgvpd(&vx0, &vx1, &vy0, &vy1); /* the viewport, page fractions */
+  plgvpw(&wx0, &wx1, &wy0, &wy1); /* its world window */
+  const double x0 = vx0 * page_w, sx = (vx1 - vx0) * page_w / (wx1 - wx0);
+  const double y0 = (1.0 - vy0) * page_h, sy = (vy1 - vy0) * page_h / (wy1 - wy0); /* pixel rows go down */
+  const int *rgb = palette[colour % NPALETTE];
+  cairo.cairo_save(cr);
+  cairo.cairo_identity_matrix(cr); /* pixels */
+  cairo.cairo_rectangle(cr, vx0 * page_w, (1.0 - vy1) * page_h, (vx1 - vx0) * page_w, (vy1 - vy0) * page_h);
+  cairo.cairo_clip(cr);
+  cairo.cairo_new_path(cr);
+  for (int i = 0; i < s->n; i++) {
+    cairo.cairo_new_sub_path(cr);
+    cairo.cairo_arc(cr, x0 + (s->x[i] - wx0) * sx, y0 - (s->y[i] - wy0) * sy, 0.27 * font_px, 0.0, 2.0 * M_PI); /* 8 px */
+  }
+  cairo.cairo_set_source_rgb(cr, rgb[0] / 255.0, rgb[1] / 255.0, rgb[2] / 255.0);
+  cairo.cairo_fill(cr);
+  cairo.cairo_restore(cr);
+}
+
+static void draw_series(const PlotSeries *s, int colour, double lw, cairo_t *cr, double font_px, double page_w,
+                        double page_h) {
   plcol0(COL_SERIES + colour % NPALETTE);
   plwidth(lw);
   pllsty(s->dashed ? LINE_STYLE_DASHED : LINE_STYLE_SOLID);
   plline(s->n, s->x, s->y);
   pllsty(LINE_STYLE_SOLID);
-  if (s->markers) {
-    plwidth(1.0);
-    plschr(0.0, 0.5);
-    plstring(s->n, s->x, s->y, MARKER);
-    plschr(0.0, 1.0);
-  }
+  if (s->markers)
+    draw_markers(s, colour, cr, font_px, page_w, page_h);
 }
 
 /* Grid first (behind the curves); the axes box is drawn last, over the curves. */
@@ -415,9 +485,129 @@ static int check_svg_written(const char *path, char *err, size_t errlen) {
   return -1;
 }
 
+/* The PNG's page: one cairo image surface per process, reused by every plot of its size, its
+ * pixels in a mapping populated when it is made (MAP_POPULATE: one call, not a page fault per
+ * 4 kB, which a virtual machine makes dear) and turned into libpng's RGBX rows in place. This
+ * replaces memcairo, which copies its RGB buffer into a fresh surface and back for every plot.
+ * Kept for the process's life, like PLplot's driver modules. */
+static struct {
+  cairo_surface_t *surface;
+  unsigned char *data;
+  size_t size;
+  int w, h;
+} page;
+
+static void page_forget(void) {
+  if (page.surface)
+    cairo.cairo_surface_destroy(page.surface);
+  if (page.data)
+    munmap(page.data, page.size);
+  memset(&page, 0, sizeof page);
+}
+
+/* A context on the page of w x h pixels painted white (COL_BG, what pngcairo paints first), or
+ * NULL when out of memory. */
+static cairo_t *page_begin(int w, int h) {
+  if (!cairo_loaded())
+    return NULL;
+  if (!page.surface || page.w != w || page.h != h) {
+    page_forget();
+    const int stride = cairo.cairo_format_stride_for_width(CAIRO_FORMAT_RGB24, w);
+    if (stride != 4 * w) /* libpng reads the rows packed: always so for 32-bit pixels */
+      return NULL;
+    page.size = (size_t)stride * (size_t)h;
+    page.data = mmap(NULL, page.size, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_POPULATE, -1, 0);
+    if (page.data == MAP_FAILED) {
+      memset(&page, 0, sizeof page);
+      return NULL;
+    }
+    page.surface = cairo.cairo_image_surface_create_for_data(page.data, CAIRO_FORMAT_RGB24, w, h, stride);
+    page.w = w, page.h = h;
+    if (cairo.cairo_surface_status(page.surface) != CAIRO_STATUS_SUCCESS) {
+      page_forget();
+      return NULL;
+    }
+  }
+  memset(page.data, 0xff, page.size); /* white (a memset; cairo_paint is a slow generic fill here) */
+  cairo.cairo_surface_mark_dirty(page.surface);
+  cairo_t *cr = cairo.cairo_create(page.surface);
+  if (cairo.cairo_status(cr) != CAIRO_STATUS_SUCCESS) {
+    cairo.cairo_destroy(cr);
+    return NULL;
+  }
+  return cr;
+}
+
+/* The page's pixels as RGBX bytes, top row first, made in place (cairo's RGB24 pixel is a
+ * native 32-bit 0x00RRGGBB; the next plot paints the page anew). */
+static const unsigned char *page_rgbx(void) {
+  cairo.cairo_surface_flush(page.surface);
+  unsigned char *px = page.data;
+  for (size_t i = 0, n = (size_t)page.w * (size_t)page.h; i < n; i++, px += 4) {
+    uint32_t p;
+    memcpy(&p, px, 4);
+    px[0] = (unsigned char)(p >> 16), px[1] = (unsigned char)(p >> 8), px[2] = (unsigned char)p, px[3] = 255;
+  }
+  cairo.cairo_surface_mark_dirty(page.surface);
+  return page.data;
+}
+
 struct PlotBatch {
   PngWriter *writer;
 };
+
+/* The PNG of the page (rows top-down, RGBX): written now, or queued on the batch's thread
+ * (which copies the pixels). */
+static int write_png(PlotBatch *b, const char *path, const unsigned char *rgbx, int width, int height, char *err,
+                     size_t errlen) {
+  char msg[1024];
+  const PngPixels img = {rgbx, width, height, 4, 0};
+  const int rc = b ? render_png_writer_put(b->writer, path, &img, PLOT_PNG_LEVEL, msg, sizeof msg)
+                   : render_png_write_pixels(path, &img, PLOT_PNG_LEVEL, msg, sizeof msg);
+  if (rc == 0)
+    return 0;
+  seterr(err, errlen, "plot: %s", msg);
+  return -1;
+}
+
+
+static int draw_file(PlotBatch *b, const char *path, const char *dev, const PlotSpec *sp, char *err, size_t errlen);
+static void prepared(void);
+
+/* Checks path and spec before anything is drawn; the device of the extension. 0, or -1. */
+static int validate(const char *path, const PlotSpec *sp, const char **dev, char *err, size_t errlen) {
+  if (err && errlen)
+    err[0] = '\0';
+  if (!path || !*path) {
+    seterr(err, errlen, "plot: no output path");
+    return -1;
+  }
+  if (!sp) {
+    seterr(err, errlen, "plot: no spec");
+    return -1;
+  }
+  const char *ext = strrchr(path, '.');
+  if (ext && strcasecmp(ext, ".png") == 0)
+    *dev = "extcairo";
+  else if (ext && strcasecmp(ext, ".svg") == 0)
+    *dev = "svg";
+  else {
+    seterr(err, errlen, "plot: %s: unknown extension (use .png or .svg)", path);
+    return -1;
+  }
+  if (strstr(path, "%n")) { /* PLplot's family-file template: it would rewrite the name */
+    seterr(err, errlen, "plot: %s: \"%%n\" in a file name is not supported", path);
+    return -1;
+  }
+  return check_spec(sp, err, errlen);
+}
+
+int plot_write(const char *path, const PlotSpec *sp, char *err, size_t errlen) {
+  const char *dev = NULL;
+  return validate(path, sp, &dev, err, errlen) ? -1 : draw_file(NULL, path, dev, sp, err, errlen);
+}
+
+/* ---------------------------------------------------------------- the batch */
 
 PlotBatch *plot_batch_create(void) {
   char msg[256];
@@ -443,52 +633,62 @@ int plot_batch_finish(PlotBatch *b, char *err, size_t errlen) {
   return rc;
 }
 
-/* The PNG of the memcairo buffer (rows top-down, RGB): written now, or queued on the batch's
- * thread (which copies the buffer). */
-static int write_png(PlotBatch *b, const char *path, const unsigned char *rgb, int width, int height, char *err,
-                     size_t errlen) {
-  char msg[1024];
-  const PngPixels img = {rgb, width, height, 3, 0};
-  const int rc = b ? render_png_writer_put(b->writer, path, &img, PLOT_PNG_LEVEL, msg, sizeof msg)
-                   : render_png_write_pixels(path, &img, PLOT_PNG_LEVEL, msg, sizeof msg);
-  if (rc == 0)
-    return 0;
-  seterr(err, errlen, "plot: %s", msg);
-  return -1;
-}
-
-int plot_write(const char *path, const PlotSpec *sp, char *err, size_t errlen) {
-  return plot_batch_write(NULL, path, sp, err, errlen);
-}
-
 int plot_batch_write(PlotBatch *b, const char *path, const PlotSpec *sp, char *err, size_t errlen) {
-  if (err && errlen)
-    err[0] = '\0';
-  if (!path || !*path) {
-    seterr(err, errlen, "plot: no output path");
-    return -1;
-  }
-  if (!sp) {
-    seterr(err, errlen, "plot: no spec");
-    return -1;
-  }
-  const char *ext = strrchr(path, '.');
-  const char *dev;
-  if (ext && strcasecmp(ext, ".png") == 0)
-    dev = "memcairo";
-  else if (ext && strcasecmp(ext, ".svg") == 0)
-    dev = "svg";
-  else {
-    seterr(err, errlen, "plot: %s: unknown extension (use .png or .svg)", path);
-    return -1;
-  }
-  if (strstr(path, "%n")) { /* PLplot's family-file template: it would rewrite the name */
-    seterr(err, errlen, "plot: %s: \"%%n\" in a file name is not supported", path);
-    return -1;
-  }
-  if (check_spec(sp, err, errlen))
-    return -1;
+  const char *dev = NULL;
+  return validate(path, sp, &dev, err, errlen) ? -1 : draw_file(b, path, dev, sp, err, errlen);
+}
 
+/* ---------------------------------------------------------------- the warm-up */
+
+/* The first plot of a process pays for loading PLplot's cairo driver with Pango, HarfBuzz and
+ * fontconfig (its configuration and font cache) and for the page: about 30 ms. plot_prepare
+ * does that on a thread of its own while the caller does something else (a run: its
+ * simulation); every plot waits for it first. */
+static struct {
+  pthread_t thread;
+  int started;
+  int w, h;
+} warm;
+
+/* Waits for plot_prepare's thread (once). */
+static void prepared(void) {
+  if (warm.started == 1) {
+    pthread_join(warm.thread, NULL);
+    warm.started = 2;
+  }
+}
+
+static void *warm_main(void *arg) {
+  (void)arg;
+  const double x[2] = {0.0, 1.0}, y[2] = {0.0, 1.0};
+  const PlotSeries s = {"a [mm]", x, y, 2, 0, 1};
+  const PlotSpec sp = {.title = "ctbarig", .subtitle = "x = 1 mm", .xlabel = "x [mm]", .ylabel = "y [mm]",
+                       .width = warm.w, .height = warm.h, .nseries = 1, .series = &s};
+  char err[256];
+  draw_file(NULL, NULL, "extcairo", &sp, err, sizeof err); /* a failure shows in the plots themselves */
+  return NULL;
+}
+
+void plot_prepare(int width, int height) {
+  if (warm.started)
+    return;
+  warm.w = width >= PLOT_MIN_SIZE && width <= PLOT_MAX_SIZE ? width : 1280;
+  warm.h = height >= PLOT_MIN_SIZE && height <= PLOT_MAX_SIZE ? height : 720;
+  sigset_t all, old;
+  sigfillset(&all);
+  pthread_sigmask(SIG_SETMASK, &all, &old); /* the thread blocks every signal: they stay with the caller */
+  warm.started = pthread_create(&warm.thread, NULL, warm_main, NULL) == 0;
+  pthread_sigmask(SIG_SETMASK, &old, NULL);
+  if (warm.started)
+    atexit(prepared); /* a process that ends without plotting does not end under the thread */
+}
+
+/* Draws path (validated) with PLplot's device dev, its PNG compressed on b's thread (b NULL:
+ * here). 0, -1 or PLOT_WRITE_FAILED with err. A NULL path (extcairo only): drawn into memory
+ * and dropped (the warm-up). */
+static int draw_file(PlotBatch *b, const char *path, const char *dev, const PlotSpec *sp, char *err, size_t errlen) {
+  if (path)
+    prepared();
   /* Ranges: x over everything, y of the main panel over its series and the band, y of the
    * lower panel over its series and the limit lines. */
   Range xr = {INFINITY, -INFINITY}, yr = {INFINITY, -INFINITY}, lr = {INFINITY, -INFINITY};
@@ -545,11 +745,10 @@ int plot_batch_write(PlotBatch *b, const char *path, const PlotSpec *sp, char *e
     px = malloc(2 * (size_t)sp->nband * sizeof *px);
     py = malloc(2 * (size_t)sp->nband * sizeof *py);
   }
-  const int png = strcmp(dev, "memcairo") == 0;
-  const size_t npx = png ? (size_t)sp->width * (size_t)sp->height * 3 : 0;
-  unsigned char *rgb = png ? malloc(npx) : NULL; /* memcairo's page: RGB, top row first */
+  const int png = strcmp(dev, "extcairo") == 0;
+  cairo_t *cr = png ? page_begin(sp->width, sp->height) : NULL; /* the PNG's page, painted white */
   int rc = -1;
-  if (!title || !subtitle || !xlabel || !ylabel || !lylabel || (sp->band_x && (!px || !py)) || (png && !rgb) ||
+  if (!title || !subtitle || !xlabel || !ylabel || !lylabel || (sp->band_x && (!px || !py)) || (png && !cr) ||
       (lexp && !ly)) {
     seterr(err, errlen, "plot: out of memory");
     goto out_free;
@@ -560,13 +759,13 @@ int plot_batch_write(PlotBatch *b, const char *path, const PlotSpec *sp, char *e
   /* plgDevs works on the current stream's library state only (no plinit). */
   if (!device_available(dev)) {
     seterr(err, errlen, "plot: PLplot device %s is not installed (%s)", dev,
-           strcmp(dev, "memcairo") == 0 ? "Debian package plplot-driver-cairo"
+           png ? "Debian package plplot-driver-cairo"
                                         : "Debian package libplplot17");
     goto out_free;
   }
   /* Open the file once ourselves: PLplot exits the process when it cannot. */
-  FILE *probe = fopen(path, "wb");
-  if (!probe || fclose(probe) != 0) {
+  FILE *probe = path ? fopen(path, "wb") : NULL;
+  if (path && (!probe || fclose(probe) != 0)) {
     seterr(err, errlen, "plot: cannot write %s: %s", path, strerror(errno));
     rc = PLOT_WRITE_FAILED;
     goto out_free;
@@ -576,7 +775,8 @@ int plot_batch_write(PlotBatch *b, const char *path, const PlotSpec *sp, char *e
   if (strm < 0) {
     seterr(err, errlen, "plot: no free PLplot stream");
     plsstrm(prev_strm);
-    remove(path);
+    if (path)
+      remove(path);
     goto out_free;
   }
   PLINT plerr = 0;
@@ -593,12 +793,8 @@ int plot_batch_write(PlotBatch *b, const char *path, const PlotSpec *sp, char *e
 
   plsdev(dev);
   plspage(0.0, 0.0, sp->width, sp->height, 0, 0);
-  if (png) {
-    memset(rgb, 255, npx); /* the background (COL_BG): memcairo draws over what the buffer holds */
-    plsmem(sp->width, sp->height, rgb);
-  } else {
+  if (!png)
     plsfnam(path);
-  }
   plscmap0n(COL_SERIES + NPALETTE);
   plscol0(COL_BG, 255, 255, 255);
   plscol0(COL_FG, 0, 0, 0);
@@ -610,9 +806,11 @@ int plot_batch_write(PlotBatch *b, const char *path, const PlotSpec *sp, char *e
   plinit();
   chomp(plmsg);
   if (plerr) {
-    seterr(err, errlen, "plot: PLplot plinit failed for %s: %s", path, plmsg);
+    seterr(err, errlen, "plot: PLplot plinit failed for %s: %s", path ? path : "a plot", plmsg);
     goto out_end;
   }
+  if (png)
+    pl_cmd(PLESC_DEVINIT, cr); /* extcairo draws into our context (before the page begins) */
   pladv(0);
   /* Character height: PLplot's mm are 72 dpi points on both devices. */
   plschr(font_px * 25.4 / 72.0, 1.0);
@@ -651,7 +849,7 @@ int plot_batch_write(PlotBatch *b, const char *path, const PlotSpec *sp, char *e
     draw_band(sp, px, py);
   draw_grid();
   for (int i = 0; i < sp->nseries; i++)
-    draw_series(&sp->series[i], i, lw);
+    draw_series(&sp->series[i], i, lw, cr, font_px, W, H);
   draw_axes(sp->lower ? "bcst" : "bcnst", "bcnstv", ystep);
   plcol0(COL_FG);
   plmtex("l", ydisp, 0.5, 0.5, ylabel);
@@ -689,7 +887,7 @@ int plot_batch_write(PlotBatch *b, const char *path, const PlotSpec *sp, char *e
       plline(2, lx, ly);
       pllsty(LINE_STYLE_SOLID);
     }
-    draw_series(&lower, sp->nseries, lw);
+    draw_series(&lower, sp->nseries, lw, cr, font_px, W, H);
     draw_axes("bcnst", "bcnstv", lstep);
     plcol0(COL_FG);
     plmtex("l", ydisp, 0.5, 0.5, lylabel);
@@ -704,17 +902,17 @@ int plot_batch_write(PlotBatch *b, const char *path, const PlotSpec *sp, char *e
   rc = 0;
 
 out_end:
-  plend1(); /* ends the page (svg: writes the file; memcairo: fills rgb), frees the stream */
+  plend1(); /* ends the page (svg: writes the file), frees the stream */
   chomp(plmsg);
   if (rc == 0 && plerr) {
     seterr(err, errlen, "plot: PLplot failed writing %s: %s", path, plmsg);
     rc = -1;
   }
   plsstrm(prev_strm);
-  if (rc == 0 && (png ? write_png(b, path, rgb, sp->width, sp->height, err, errlen)
-                      : check_svg_written(path, err, errlen)))
+  if (path && rc == 0 && (png ? write_png(b, path, page_rgbx(), sp->width, sp->height, err, errlen)
+                              : check_svg_written(path, err, errlen)))
     rc = PLOT_WRITE_FAILED;
-  if (rc != 0)
+  if (path && rc != 0)
     remove(path);
 out_free:
   free(title);
@@ -724,7 +922,8 @@ out_free:
   free(lylabel);
   free(px);
   free(py);
-  free(rgb);
+  if (cr)
+    cairo.cairo_destroy(cr);
   free(ly);
   return rc;
 }

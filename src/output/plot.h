@@ -56,7 +56,7 @@ typedef struct {
 #define PLOT_MAX_SIZE 8192
 
 /* Writes path; the device from the extension (case-insensitive): .png (drawn by PLplot's
- * memcairo into memory, written with libpng at zlib level 2) or .svg (PLplot's svg). 0, or -1
+ * extcairo into memory, written with libpng at zlib level 2) or .svg (PLplot's svg). 0, or -1
  * with a message in err (bad size, no points, non-finite data, unknown extension, device not
  * installed, PLplot failure), or PLOT_WRITE_FAILED when the file could not be written whole
  * (a PNG: every write checked; an SVG: checked after PLplot closed it, it must end with
@@ -64,6 +64,12 @@ typedef struct {
  * opened removes it. */
 #define PLOT_WRITE_FAILED (-2)
 int plot_write(const char *path, const PlotSpec *spec, char *err, size_t errlen);
+
+/* Starts loading what the first plot of the process needs (PLplot's cairo driver, Pango,
+ * fontconfig, a page of width x height) on a thread of its own, to be done while the caller
+ * does something else; the first plot waits for it. Once per process; call it from the thread
+ * that plots, before it plots. */
+void plot_prepare(int width, int height);
 
 /* A batch of plots whose PNGs are compressed and written on a thread of their own while the
  * caller draws the next plot (the same bytes). NULL when the thread cannot be started: the
