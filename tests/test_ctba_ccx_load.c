@@ -43,7 +43,12 @@
 #define RAD2DEG (180.0 / M_PI)
 #define MAX_SETS 8
 
-static const char *const LINEAR[] = {"test.gravity=[0,0,0]", "model.ctba.spring.preload=0"};
+/* The linear deck's case: no gravity, no preload, and the beam's linear law (large_twist off:
+ * the deck has no geometric stiffness; with the large-twist terms ctbarig's small camber under
+ * 1 kN moves by -6.7 % left and +4.9 % right against the linear deck; the NLGEOM case below
+ * compares the nonlinear law with NLGEOM shells). */
+static const char *const LINEAR[] = {"test.gravity=[0,0,0]", "model.ctba.spring.preload=0",
+                                     "model.ctba.torsion_beam.large_twist=false"};
 static const char *const UNIFORM[] = {"model.ctba.torsion_beam.regions.0.stations=[centre,centre]",
                                       "model.ctba.torsion_beam.regions.2.stations=[centre,centre]"};
 
@@ -53,7 +58,7 @@ static CcxCtbaExport x; /* large */
 static Model *compile_case(const char *const *extra, int n) {
   const char *sets[MAX_SETS];
   int k = 0;
-  for (int i = 0; i < 2; i++) sets[k++] = LINEAR[i];
+  for (int i = 0; i < 3; i++) sets[k++] = LINEAR[i];
   for (int i = 0; i < n && k < MAX_SETS; i++) sets[k++] = extra[i];
   return rig_compile(RIG, sets, k);
 }
