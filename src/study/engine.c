@@ -14,8 +14,9 @@
  * One job is one test of one design: "R t id x1 ... xp" (R run, C check only; id names the
  * run directory of --keep-runs; the values %.17g, exact) on the worker's request pipe; the
  * answer is one line on its result pipe: 'K' (a check whose compiled model the worker kept, or
- * a run of a kept model) or '-', then the result as JSON (study_test_json). The main process hands out jobs in design
- * order and polls the result pipes; it alone writes files and draws plots.
+ * a run of a kept model) or '-', then the result as JSON (study_test_json). The main process hands out the checks
+ * in blocks of designs (a design's tests to one worker, one after another) and the runs to the
+ * workers that kept their models, polls the result pipes; it alone writes files and draws plots.
  *
  * A design is compiled once: the worker that checked a test of a design keeps its model (up
  * to its share of STUDY_CACHE_BYTES) and the run of that test goes to the same worker, which
@@ -268,9 +269,13 @@ static long key_of(const Engine *e, const Batch *b, int job) {
   return id >= 1 && id <= e->st->ndesign ? (long)(id - 1) * b->ntest + job % b->ntest : -1;
 }
 
-/* Which queue job goes to: its model's holder if that worker is still the one that kept it. */
+/* Which queue job goes to. Checks: worker i takes the i-th block of designs, each design's
+ * tests one after another, so its tests' compiles of the same axle solve the torsion beam's
+ * warping once (src/model/warping_memo.c); idle workers still take from the others' tails.
+ * Runs: its model's holder if that worker is still the one that kept it. */
 static int queue_of(const Engine *e, const Batch *b, int job) {
-  const long key = b->run ? key_of(e, b, job) : -1;
+  if (!b->run) return (int)((long)(job / b->ntest) * e->n / (b->n > 0 ? b->n : 1));
+  const long key = key_of(e, b, job);
   if (key >= 0 && e->holder[key] > 0)
     for (int i = 0; i < e->n; i++)
       if (e->w[i].pid == e->holder[key]) return i;
