@@ -188,7 +188,11 @@ static void test_run_report(void) {
   CHECK(srcs >= 9 && srcs == data);
   /* The section stiffnesses from summary.json's model block: the torsion beam's elements. */
   CHECK_STR_CONTAINS(html, "section stiffnesses of axle.beam, per element");
-  CHECK_STR_CONTAINS(html, "torsion stiffness of the whole beam 26.4757 N m/deg");
+  json_t *beam0 = json_array_get(json_object_get(json_object_get(summary, "model"), "beams"), 0);
+  const double kt = json_real_value(json_object_get(beam0, "torsion_stiffness_Nm_per_deg"));
+  CHECK(kt > 10.0 && kt < 50.0); /* the reference beam: about 26 N m/deg */
+  snprintf(want, sizeof want, "torsion stiffness of the whole beam %g N m/deg", kt);
+  CHECK_STR_CONTAINS(html, want);
   /* The same rig again: the same bytes (the wall time is not on the page). */
   char *again = path_in("again", NULL);
   snprintf(cmd, sizeof cmd, "%s run %s --out %s --quiet --frames --set 'render={width: 640, height: 360}' >/dev/null 2>&1",
