@@ -364,6 +364,8 @@ static void test_free_end_torsion(void) {
     printf("  channel, tip free: twist %.6e rad, Vlasov root-restrained tip-free %.6e (%+.3f %%), with J_edge %.6e "
            "(%+.3f %%), free warping %.6e\n",
            tw, th, 100.0 * (tw / th - 1.0), the, 100.0 * (tw / the - 1.0), T * L / (G_MOD * J));
+    printf("  channel, tip free, the closed forms' twist against the shells': with J %+.2f %%, with J_edge %+.2f %%\n",
+           100.0 * (th / tw - 1.0), 100.0 * (the / tw - 1.0)); /* as the vee's line (src/README.md's table) */
     CHECK(fabs(tw / the - 1.0) < fabs(tw / th - 1.0)); /* the shells nearer the free-edge correction */
     CHECK_REL(tw, th, 0.05); /* the spider deck against both-restrained Vlasov: +3.1 % (test_channel) */
     CHECK(tw > 0.03284 && tw < T * L / (G_MOD * J)); /* between both restrained and free warping */

@@ -296,6 +296,14 @@ static void test_against_calculix(void) {
          twist, fe, 100 * (twist / fe - 1));
   CHECK_REL(twist, fe, 0.044);    /* the paper's own error */
   model_free(m);
+  /* The same with J = sum b t^3 / 3 (printed only: src/README.md's table of the free-edge correction). */
+  const char *sets_plain[] = {sets[0], "model.torsion_beams.tb.free_edge_correction=false"};
+  m = compile(RIGS "torsion_beam_torsion.yaml", sets_plain, 2);
+  CHECK(m != NULL);
+  if (!m) return;
+  printf("torsion of the uniform centre profile, J without the free-edge correction: %+.2f %%\n",
+         100 * (run_kpi(m, "twist_angle_deg") / fe - 1));
+  model_free(m);
 
   /* Torsion of the reference beam (250 mm transitions): the taper terms of the warping
    * strain; without them -15.5 %. With J less 0.105 t^4 per free edge (the default) -2.1 %,
