@@ -3,12 +3,11 @@
  *   bending  f = lambda^2 / (2 pi) sqrt(EI / (rho A L^4)), lambda = 1.8751, 4.6941, 7.8548
  *   torsion  f = 1 / (4 L) sqrt(G J / (rho Ip))  (J: Roark's series for the rectangle). */
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "check.h"
-#include "model/model.h"
-#include "scenario/scenario.h"
-#include "spec/spec.h"
+#include "rig_run.h"
 
 /* The modes of a rig (its own `set:` and then `set`) with its log in buf: the KPI
  * refinement_change_pct (NAN if absent), 1 when ok. */
@@ -91,6 +90,54 @@ static void test_labels(void) {
   CHECK(strcmp(scenario_mode_kind(torsion), "torsion (about x)") == 0);
 }
 
+/* The modal stiffness against the static model: the reference beam (the modes rig's 10 + 24 + 10
+ * elements) under a lateral force, a moment about z and a torque at its free end, through the
+ * modal K (warping coordinates, the taper's strain on the rows) and through the time-domain
+ * static solver (the coupled rows of the taper's compliance). Measured: tip x +0.06 %, end
+ * rotation about z -0.68 %, twist under the torque +0.10 %. */
+static void test_modal_static(void) {
+  static const char *const loads[3] = {"test.loads=[{node: tb.end, force: [200, 0, 0]}]",
+                                       "test.loads=[{node: tb.end, moment: [0, 0, 100000]}]",
+                                       "test.loads=[{node: tb.end, moment: [0, 200000, 0]}]"};
+  static const double load[3][6] = {{200, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 100}, {0, 0, 0, 0, 200, 0}};
+  static const int dof[3] = {0, 5, 4}; /* tip_dx, tip_rz, tip_ry (the twist: the axis is along y) */
+  static const char *const channel[3] = {"tip_dx", "tip_rz", "tip_ry"};
+  for (int c = 0; c < 3; c++) {
+    const char *sets[] = {"model.torsion_beams.tb.regions.0.elements=10", "model.torsion_beams.tb.regions.1.elements=24",
+                          "model.torsion_beams.tb.regions.2.elements=10", loads[c]};
+    Model *m = rig_compile(CTBARIG_SOURCE_DIR "/rigs/torsion_beam_bending.yaml", sets, 4);
+    CHECK(m != NULL);
+    if (!m) continue;
+    Channels ch;
+    KpiSet kpi = {0};
+    ScenarioResult res;
+    const int ok = rig_run(m, &ch, &kpi, &res);
+    CHECK(ok);
+    const double st = ok ? rig_channel(&ch, ch.rows - 1, channel[c]) : NAN;
+    channels_free(&ch);
+    double (*f)[6] = calloc((size_t)m->nbody, sizeof *f), (*u)[6] = calloc((size_t)m->nbody, sizeof *u);
+    const int tip = model_find_body(m, "tb.end");
+    char e[256];
+    CHECK(tip >= 0 && f && u);
+    if (tip >= 0 && f && u) {
+      memcpy(f[tip], load[c], sizeof load[c]);
+      CHECK(scenario_modal_static(m, (const double (*)[6])f, u, e, sizeof e) == 0);
+      printf("reference beam, %s: modal K %.6e, static solver %.6e (%+.2f %%)\n", loads[c] + 11, u[tip][dof[c]], st,
+             100.0 * (u[tip][dof[c]] / st - 1.0));
+      CHECK_REL(u[tip][dof[c]], st, 0.01);
+      /* the Rayleigh quotient of the model's own mode 5 is its frequency */
+      double hz[5], (*shape)[6] = calloc((size_t)m->nbody, sizeof *shape), r = NAN;
+      CHECK(scenario_linear_modes(m, 5, hz, NULL, e, sizeof e) == 0);
+      CHECK(shape && scenario_modal_shape(m, 4, shape, e, sizeof e) == 0 &&
+            scenario_modal_rayleigh(m, (const double (*)[6])shape, &r, NULL, e, sizeof e) == 0);
+      if (c == 0) CHECK_REL(r, hz[4], 1e-6);
+      free(shape);
+    }
+    free(f), free(u);
+    model_free(m);
+  }
+}
+
 int main(void) {
   SpecError err;
   Spec *spec = spec_load(CTBARIG_SOURCE_DIR "/rigs/cantilever_table1.yaml", &err);
@@ -133,5 +180,6 @@ int main(void) {
   spec_free(spec);
   test_refinement();
   test_labels();
+  test_modal_static();
   return check_report("test_modes");
 }

@@ -25,7 +25,16 @@
  * The run names each mode by its kinetic-energy shares ("lateral-torsional" when torsion and a
  * transverse direction both carry 20 % or more) and checks the discretisation: the same rig
  * with every beam's elements doubled (Model refined, compiled by model_compile) must move the
- * highest requested frequency by less than 1 %, else the log warns (KPI refinement_change_pct). */
+ * highest requested frequency by less than 1 %, else the log warns (KPI refinement_change_pct).
+ *
+ * The same K and M answer three checks of the modal model against others: its static answer to
+ * loads (scenario_modal_static: the tip loads of the reference beam agree with the time-domain
+ * static solver within 0.7 %, tests/test_modes.c), a mode's shape (scenario_modal_shape) and the
+ * Rayleigh quotient of any motion, a CalculiX mode's section motions say
+ * (scenario_modal_rayleigh). On the reference beam's CalculiX modes (spider tip) the kinetic
+ * energy u^T M u of the shells' section motions is 1.0003 of the shells' modal mass for mode 5,
+ * and u^T K u 5.0 % below the shells' eigenvalue (mode 7: -7.8 %; modes 1, 3: +3.1, +2.7 %):
+ * mode 5 is low because the beam is too soft in its shape, not too heavy. */
 #include <lapacke.h>
 #include <math.h>
 #include <stdio.h>
@@ -66,25 +75,31 @@ static int *warping_dofs(const Model *m, int *n) {
   return w;
 }
 
-int scenario_linear_modes(const Model *m, int count, double *hz, double (*share)[6], char *err,
-                          size_t errlen) {
+/* The modal system: body coordinates (dof0, -1 for a fixed body) and warping coordinates
+ * (wdof) numbered, and K and M (n x n, row major) assembled. 0, or -1 with err. */
+typedef struct {
+  int n, *dof0, *wdof;
+  double *K, *M;
+} ModalSystem;
+
+static void modal_free(ModalSystem *s) {
+  free(s->dof0), free(s->wdof), free(s->K), free(s->M);
+  memset(s, 0, sizeof *s);
+}
+
+static int modal_assemble(const Model *m, ModalSystem *s, char *err, size_t errlen) {
+  memset(s, 0, sizeof *s);
   int *dof0 = malloc((size_t)m->nbody * sizeof *dof0), n = 0;
   for (int i = 0; i < m->nbody; i++) {
     dof0[i] = m->body[i].fixed ? -1 : n;
     if (!m->body[i].fixed) n += 6;
   }
   int *wdof = warping_dofs(m, &n); /* after the body coordinates */
-  if (count > n) {
-    snprintf(err, errlen, "%d modes asked for, but the model has only %d degrees of freedom", count, n);
-    free(dof0);
-    free(wdof);
-    return -1;
-  }
   double *K = calloc((size_t)n * n, sizeof *K), *M = calloc((size_t)n * n, sizeof *M);
-  double *w = calloc((size_t)n, sizeof *w);
-  if (!K || !M || !w) {
+  s->n = n, s->dof0 = dof0, s->wdof = wdof, s->K = K, s->M = M;
+  if (!K || !M) {
     snprintf(err, errlen, "out of memory for the %d x %d modal matrices", n, n);
-    free(dof0), free(wdof), free(K), free(M), free(w);
+    modal_free(s);
     return -1;
   }
   /* Each element couples only its two bodies: assemble its 12 (+2 warping) columns of J. */
@@ -179,6 +194,139 @@ int scenario_linear_modes(const Model *m, int count, double *hz, double (*share)
         if (r != q) M[(o + 3 + r) * n + o + 3 + q] = -mc * c[r] * c[q];
       }
   }
+  return 0;
+}
+
+int scenario_modal_static(const Model *m, const double (*load)[6], double (*u)[6], char *err, size_t errlen) {
+  ModalSystem sys;
+  if (modal_assemble(m, &sys, err, errlen)) return -1;
+  const int n = sys.n;
+  double *f = calloc((size_t)n, sizeof *f);
+  if (!f) {
+    snprintf(err, errlen, "out of memory");
+    modal_free(&sys);
+    return -1;
+  }
+  for (int i = 0; i < m->nbody; i++) { /* each load at the anchor: in body axes, about the origin */
+    const ModelBody *b = &m->body[i];
+    const int o = sys.dof0[i];
+    if (o < 0) continue;
+    double qc[4], fb[3], mb[3], arm[3];
+    q_conj(qc, b->pose0.q);
+    q_rotate(fb, qc, load[i]);
+    q_rotate(mb, qc, load[i] + 3);
+    v3_cross(arm, b->anchor, fb);
+    v3_add(mb, mb, arm);
+    for (int k = 0; k < 3; k++) f[o + k] = fb[k], f[o + 3 + k] = mb[k];
+  }
+  const lapack_int info = LAPACKE_dposv(LAPACK_ROW_MAJOR, 'U', n, 1, sys.K, n, f, 1);
+  int rc = 0;
+  if (info != 0) {
+    snprintf(err, errlen, "the modal stiffness is not positive definite (LAPACK dposv info = %d)", (int)info);
+    rc = -1;
+  }
+  for (int i = 0; rc == 0 && i < m->nbody; i++) { /* the anchor's motion, world */
+    memset(u[i], 0, sizeof u[i]);
+    const int o = sys.dof0[i];
+    if (o < 0) continue;
+    double t[3];
+    v3_cross(t, f + o + 3, m->body[i].anchor);
+    v3_add(t, t, f + o);
+    q_rotate(u[i], m->body[i].pose0.q, t);
+    q_rotate(u[i] + 3, m->body[i].pose0.q, f + o + 3);
+  }
+  free(f);
+  modal_free(&sys);
+  return rc;
+}
+
+int scenario_modal_shape(const Model *m, int mode, double (*u)[6], char *err, size_t errlen) {
+  ModalSystem sys;
+  if (modal_assemble(m, &sys, err, errlen)) return -1;
+  const int n = sys.n;
+  double *w = calloc((size_t)n, sizeof *w);
+  const lapack_int info = w && mode >= 0 && mode < n ? LAPACKE_dsygv(LAPACK_ROW_MAJOR, 1, 'V', 'U', n, sys.K, n, sys.M, n, w) : -1;
+  int rc = 0;
+  if (info != 0) {
+    snprintf(err, errlen, "the eigen solver (LAPACK dsygv) failed with info = %d", (int)info);
+    rc = -1;
+  }
+  for (int i = 0; rc == 0 && i < m->nbody; i++) { /* the anchor's motion, world */
+    memset(u[i], 0, sizeof u[i]);
+    const int o = sys.dof0[i];
+    if (o < 0) continue;
+    double q[6], t[3];
+    for (int d = 0; d < 6; d++) q[d] = sys.K[(size_t)(o + d) * n + mode];
+    v3_cross(t, q + 3, m->body[i].anchor);
+    v3_add(t, t, q);
+    q_rotate(u[i], m->body[i].pose0.q, t);
+    q_rotate(u[i] + 3, m->body[i].pose0.q, q + 3);
+  }
+  free(w);
+  modal_free(&sys);
+  return rc;
+}
+
+int scenario_modal_rayleigh(const Model *m, const double (*u)[6], double *hz, double energy[2], char *err,
+                            size_t errlen) {
+  ModalSystem sys;
+  if (modal_assemble(m, &sys, err, errlen)) return -1;
+  const int n = sys.n;
+  double *q = calloc((size_t)n, sizeof *q);
+  int nb = 0;
+  for (int i = 0; i < m->nbody; i++) {
+    const int o = sys.dof0[i];
+    if (o < 0) continue;
+    nb = o + 6 > nb ? o + 6 : nb;
+    double qc[4], t[3], r[3], arm[3];
+    q_conj(qc, m->body[i].pose0.q);
+    q_rotate(r, qc, u[i] + 3);
+    q_rotate(t, qc, u[i]);
+    v3_cross(arm, r, m->body[i].anchor); /* the origin's motion: t - r x anchor */
+    v3_sub(t, t, arm);
+    for (int k = 0; k < 3; k++) q[o + k] = t[k], q[o + 3 + k] = r[k];
+  }
+  /* the warping coordinates condensed: K_ww q_w = -K_wb q_b */
+  const int nw = n - nb;
+  int rc = 0;
+  if (nw > 0) {
+    double *Kww = calloc((size_t)nw * nw, sizeof *Kww), *rhs = calloc((size_t)nw, sizeof *rhs);
+    for (int a = 0; a < nw; a++) {
+      for (int b = 0; b < nw; b++) Kww[a * nw + b] = sys.K[(size_t)(nb + a) * n + nb + b];
+      for (int b = 0; b < nb; b++) rhs[a] -= sys.K[(size_t)(nb + a) * n + b] * q[b];
+    }
+    if (LAPACKE_dposv(LAPACK_ROW_MAJOR, 'U', nw, 1, Kww, nw, rhs, 1) != 0) rc = -1;
+    for (int a = 0; a < nw; a++) q[nb + a] = rhs[a];
+    free(Kww), free(rhs);
+  }
+  double U = 0, T = 0;
+  for (int a = 0; a < n; a++)
+    for (int b = 0; b < n; b++) U += q[a] * sys.K[(size_t)a * n + b] * q[b], T += q[a] * sys.M[(size_t)a * n + b] * q[b];
+  *hz = sqrt(U / T) / (2 * M_PI);
+  if (energy) energy[0] = U, energy[1] = T;
+  free(q);
+  modal_free(&sys);
+  if (rc) snprintf(err, errlen, "condensing the warping failed");
+  return rc;
+}
+
+int scenario_linear_modes(const Model *m, int count, double *hz, double (*share)[6], char *err,
+                          size_t errlen) {
+  ModalSystem sys;
+  if (modal_assemble(m, &sys, err, errlen)) return -1;
+  const int n = sys.n, *dof0 = sys.dof0;
+  double *K = sys.K, *M = sys.M;
+  if (count > n) {
+    snprintf(err, errlen, "%d modes asked for, but the model has only %d degrees of freedom", count, n);
+    modal_free(&sys);
+    return -1;
+  }
+  double *w = calloc((size_t)n, sizeof *w);
+  if (!w) {
+    snprintf(err, errlen, "out of memory for the %d x %d modal matrices", n, n);
+    modal_free(&sys);
+    return -1;
+  }
   const lapack_int info = LAPACKE_dsygv(LAPACK_ROW_MAJOR, 1, share ? 'V' : 'N', 'U', n, K, n, M, n, w);
   int rc = 0;
   if (info != 0) {
@@ -203,10 +351,7 @@ int scenario_linear_modes(const Model *m, int count, double *hz, double (*share)
     const double total = sum[0] + sum[1] + sum[2] + sum[3] + sum[4] + sum[5];
     for (int d = 0; d < 6; d++) share[k][d] = total > 0 ? sum[d] / total : 0.0;
   }
-  free(dof0);
-  free(wdof);
-  free(K);
-  free(M);
+  modal_free(&sys);
   free(w);
   return rc;
 }

@@ -102,5 +102,18 @@ int scenario_wheel_compliance_tangent(const Model *m, SimData *d, const double w
 const char *scenario_mode_kind(const double share[6]);
 int scenario_linear_modes(const Model *m, int count, double *hz, double (*share)[6], char *err,
                           size_t errlen);
+/* Mode `mode` (from 0) of the modal model (modes.c), M-normalised: every body's anchor motion,
+ * world (translation, rotation; zero for a fixed body). */
+int scenario_modal_shape(const Model *m, int mode, double (*u)[6], char *err, size_t errlen);
+/* The Rayleigh quotient of a motion of the modal model (modes.c): every body's anchor motion,
+ * world (translation m, rotation rad; a CalculiX mode's section motions, say), the warping
+ * coordinates condensed (the least strain energy for that motion); *hz = sqrt(U / T) / 2 pi,
+ * and energy[0] = u^T K u, energy[1] = u^T M u when energy is not NULL. */
+int scenario_modal_rayleigh(const Model *m, const double (*u)[6], double *hz, double energy[2], char *err,
+                            size_t errlen);
+/* The modal model's static answer (modes.c): K u = f for per-body world loads (force N, moment
+ * N m) at each body's anchor (the loads' point); u: every anchor's world displacement (m) and
+ * rotation (rad), zero for a fixed body. */
+int scenario_modal_static(const Model *m, const double (*load)[6], double (*u)[6], char *err, size_t errlen);
 
 #endif
