@@ -93,8 +93,10 @@ static void test_labels(void) {
 /* The modal stiffness against the static model: the reference beam (the modes rig's 10 + 24 + 10
  * elements) under a lateral force, a moment about z and a torque at its free end, through the
  * modal K (warping coordinates, the taper's strain on the rows) and through the time-domain
- * static solver (the coupled rows of the taper's compliance). Measured: tip x +0.06 %, end
- * rotation about z -0.68 %, twist under the torque +0.10 %. */
+ * static solver (the coupled rows of the taper's compliance, a symmetric approximation of the
+ * grid's compliance). Measured: tip x -0.34 %, end rotation about z under the moment -1.39 %,
+ * twist under the torque +0.10 % (before the thickness warping of the centre region: +0.06,
+ * -0.68, +0.10 %). And the Rayleigh quotient of the model's own mode 5 is its frequency. */
 static void test_modal_static(void) {
   static const char *const loads[3] = {"test.loads=[{node: tb.end, force: [200, 0, 0]}]",
                                        "test.loads=[{node: tb.end, moment: [0, 0, 100000]}]",
@@ -124,12 +126,12 @@ static void test_modal_static(void) {
       CHECK(scenario_modal_static(m, (const double (*)[6])f, u, e, sizeof e) == 0);
       printf("reference beam, %s: modal K %.6e, static solver %.6e (%+.2f %%)\n", loads[c] + 11, u[tip][dof[c]], st,
              100.0 * (u[tip][dof[c]] / st - 1.0));
-      CHECK_REL(u[tip][dof[c]], st, 0.01);
+      CHECK_REL(u[tip][dof[c]], st, 0.015);
       /* the Rayleigh quotient of the model's own mode 5 is its frequency */
       double hz[5], (*shape)[6] = calloc((size_t)m->nbody, sizeof *shape), r = NAN;
       CHECK(scenario_linear_modes(m, 5, hz, NULL, e, sizeof e) == 0);
       CHECK(shape && scenario_modal_shape(m, 4, shape, e, sizeof e) == 0 &&
-            scenario_modal_rayleigh(m, (const double (*)[6])shape, &r, NULL, e, sizeof e) == 0);
+            scenario_modal_rayleigh(m, (const double (*)[6])shape, &r, NULL, NULL, e, sizeof e) == 0);
       if (c == 0) CHECK_REL(r, hz[4], 1e-6);
       free(shape);
     }

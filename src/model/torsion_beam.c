@@ -276,6 +276,21 @@ static int taper_terms(const ModelBeam *b, double s, const Profile *p, const Pro
   return 0;
 }
 
+/* 1 where the thickness warping (ProfileProps Cw_t: the walls' own bending along the beam under
+ * a varying twist rate) stiffens a section with sectorial warping: along a constant region,
+ * where the section keeps its shape. In a transition the taper couples the twist into the
+ * section's distortion, which relieves it (and there it is left out: with it the beam's static
+ * torsion would be 3.0 % stiffer, away from the shells). Measured on the reference beam's
+ * CalculiX modes (src/scenario/modes.c, tests/test_modes.c): in mode 5 the shells' sections
+ * distort by 0.2-1 % of their rigid motion along the centre region and 3-26 % in the
+ * transitions, and without Cw_t the beam's strain energy of the shells' mode shape is 25-40 %
+ * short of the shells' where the twist has its antinodes in the centre region. */
+static int thickness_warping_holds(const ModelBeam *b, double s) {
+  for (int r = 0; r < b->nregion; r++)
+    if (s >= b->region[r].s0 && s < b->region[r].s1) return !b->region[r].transition;
+  return 0;
+}
+
 static int warping_at(const ModelBeam *b, double s, Warping *w, char *msg, size_t len) {
   Profile p;
   ProfileProps pp;
@@ -283,7 +298,7 @@ static int warping_at(const ModelBeam *b, double s, Warping *w, char *msg, size_
   model_profile_at(b, s, &p);
   if (props_at(b, s, &pp, msg, len)) return -1;
   w->gj = b->G * pp.J;
-  w->ecw = b->E * pp.Cw;
+  w->ecw = b->E * (pp.Cw + (thickness_warping_holds(b, s) && !pp.Cw_t_in ? pp.Cw_t : 0.0));
   w->gkw = warping_shear_stiffness(b, &pp);
   return b->warping_taper && !p.closed ? taper_terms(b, s, &p, &pp, w, msg, len) : 0;
 }

@@ -87,7 +87,9 @@ static void modal_free(ModalSystem *s) {
   memset(s, 0, sizeof *s);
 }
 
-static int modal_assemble(const Model *m, ModalSystem *s, char *err, size_t errlen) {
+/* only_elem, only_part >= 0: K of that element alone, or of that part alone (the rows 0-5,
+ * or 6 the warping block); M whole. */
+static int modal_assemble_part(const Model *m, ModalSystem *s, int only_elem, int only_part, char *err, size_t errlen) {
   memset(s, 0, sizeof *s);
   int *dof0 = malloc((size_t)m->nbody * sizeof *dof0), n = 0;
   for (int i = 0; i < m->nbody; i++) {
@@ -105,7 +107,7 @@ static int modal_assemble(const Model *m, ModalSystem *s, char *err, size_t errl
   /* Each element couples only its two bodies: assemble its 12 (+2 warping) columns of J. */
   for (int e = 0; e < m->nelem; e++) {
     const BeamElement *el = &m->elem[e];
-    const int ends[2] = {el->body_a, el->body_b};
+    const int ends[2] = {el->body_a, el->body_b}, skip = only_elem >= 0 && e != only_elem;
     int col[14];
     double J[6][14] = {{0}}, k[6];
     for (int s = 0; s < 2; s++) {
@@ -140,11 +142,11 @@ static int modal_assemble(const Model *m, ModalSystem *s, char *err, size_t errl
     }
     for (int r = 0; r < 6; r++)
       for (int a = 0; a < 14; a++) {
-        if (col[a] < 0 || J[r][a] == 0.0) continue;
+        if (col[a] < 0 || J[r][a] == 0.0 || skip || (only_part >= 0 && only_part != r)) continue;
         for (int b = 0; b < 14; b++)
           if (col[b] >= 0) K[(size_t)col[a] * n + col[b]] += J[r][a] * k[r] * J[r][b];
       }
-    if (warping) {
+    if (warping && !skip && (only_part < 0 || only_part == 6)) {
       /* the element's warping at its middle, its warping rate and its twist rate:
        * q = (psi_m, psi', phi) = ((psi_a + psi_b)/2, (psi_b - psi_a)/L, dtheta/L) */
       double B[3][14] = {{0}};
@@ -195,6 +197,10 @@ static int modal_assemble(const Model *m, ModalSystem *s, char *err, size_t errl
       }
   }
   return 0;
+}
+
+static int modal_assemble(const Model *m, ModalSystem *s, char *err, size_t errlen) {
+  return modal_assemble_part(m, s, -1, -1, err, errlen);
 }
 
 int scenario_modal_static(const Model *m, const double (*load)[6], double (*u)[6], char *err, size_t errlen) {
@@ -267,8 +273,8 @@ int scenario_modal_shape(const Model *m, int mode, double (*u)[6], char *err, si
   return rc;
 }
 
-int scenario_modal_rayleigh(const Model *m, const double (*u)[6], double *hz, double energy[2], char *err,
-                            size_t errlen) {
+int scenario_modal_rayleigh(const Model *m, const double (*u)[6], double *hz, double energy[2],
+                            double (*part_energy)[7], char *err, size_t errlen) {
   ModalSystem sys;
   if (modal_assemble(m, &sys, err, errlen)) return -1;
   const int n = sys.n;
@@ -304,6 +310,18 @@ int scenario_modal_rayleigh(const Model *m, const double (*u)[6], double *hz, do
     for (int b = 0; b < n; b++) U += q[a] * sys.K[(size_t)a * n + b] * q[b], T += q[a] * sys.M[(size_t)a * n + b] * q[b];
   *hz = sqrt(U / T) / (2 * M_PI);
   if (energy) energy[0] = U, energy[1] = T;
+  for (int e = 0; part_energy && rc == 0 && e < m->nelem; e++)
+    for (int p = 0; p < 7; p++) {
+      ModalSystem one;
+      part_energy[e][p] = 0.0;
+      if (modal_assemble_part(m, &one, e, p, err, errlen)) {
+        rc = -1;
+        break;
+      }
+      for (int a = 0; a < n; a++)
+        for (int b = 0; b < n; b++) part_energy[e][p] += q[a] * one.K[(size_t)a * n + b] * q[b];
+      modal_free(&one);
+    }
   free(q);
   modal_free(&sys);
   if (rc) snprintf(err, errlen, "condensing the warping failed");

@@ -108,9 +108,11 @@ int scenario_modal_shape(const Model *m, int mode, double (*u)[6], char *err, si
 /* The Rayleigh quotient of a motion of the modal model (modes.c): every body's anchor motion,
  * world (translation m, rotation rad; a CalculiX mode's section motions, say), the warping
  * coordinates condensed (the least strain energy for that motion); *hz = sqrt(U / T) / 2 pi,
- * and energy[0] = u^T K u, energy[1] = u^T M u when energy is not NULL. */
-int scenario_modal_rayleigh(const Model *m, const double (*u)[6], double *hz, double energy[2], char *err,
-                            size_t errlen);
+ * and energy[0] = u^T K u, energy[1] = u^T M u when energy is not NULL; part_energy (when not
+ * NULL, nelem rows): u^T K u of each element's rows 0-5 (axial, shear y, z, torsion, bending y, z)
+ * and [6] its warping block (St-Venant, warping, warping shear, taper terms). */
+int scenario_modal_rayleigh(const Model *m, const double (*u)[6], double *hz, double energy[2],
+                            double (*part_energy)[7], char *err, size_t errlen);
 /* The modal model's static answer (modes.c): K u = f for per-body world loads (force N, moment
  * N m) at each body's anchor (the loads' point); u: every anchor's world displacement (m) and
  * rotation (rad), zero for a fixed body. */
