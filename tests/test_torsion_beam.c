@@ -15,6 +15,7 @@
 #include "check.h"
 #include "rig_run.h"
 #include "model/model.h"
+#include "model/warping_memo.h"
 #include "ccx/export_ccx.h"
 #include "scenario/scenario.h"
 #include "sim/sim.h"
@@ -127,8 +128,9 @@ static void test_warping_per_end(void) {
     const char *sets[] = {"model.profiles=[{name: c, shape: channel, web: 60, flange: 40, thickness: 4}]",
                           "model.torsion_beams.tb.to=[0, -450, 0]",
                           "model.torsion_beams.tb.regions=[{type: constant, length: 1000, elements: 10, stations: [c]}]",
-                          "model.torsion_beams.tb.warping_shear=false", ends[c]};
-    Model *m = compile(RIGS "torsion_beam_torsion.yaml", sets, 5);
+                          "model.torsion_beams.tb.warping_shear=false", ends[c],
+                          "model.torsion_beams.tb.large_twist=false"}; /* the linear theory, at 26-37 deg */
+    Model *m = compile(RIGS "torsion_beam_torsion.yaml", sets, 6);
     CHECK(m != NULL);
     if (!m) continue;
     const ModelBeam *beam = &m->beam[0];
@@ -494,7 +496,46 @@ static void test_free_tip_modes(void) {
   if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);
 }
 
+/* The warping memo (src/model/warping_memo.c): a study compiles one axle once per test; the
+ * second test's beam comes from the memo with exactly the bytes a solve gives, and a design that
+ * changes the beam is solved again. */
+static int same_beams(const Model *a, const Model *b) {
+  if (a->nelem != b->nelem || a->nbeam != b->nbeam) return 0;
+  for (int i = 0; i < a->nbeam; i++)
+    if (a->beam[i].torsion_Nm_rad != b->beam[i].torsion_Nm_rad ||
+        a->beam[i].torsion_free_Nm_rad != b->beam[i].torsion_free_Nm_rad)
+      return 0;
+  return memcmp(a->elem, b->elem, (size_t)a->nelem * sizeof *a->elem) == 0;
+}
+
+static void test_warping_memo(void) {
+  const char *const thin[] = {"model.profiles.centre.thickness=5.5", "model.profiles.end.thickness=5.5"};
+  warping_memo_enable(0);
+  Model *parallel0 = compile(RIGS "ctba_parallel_wheel_travel.yaml", NULL, 0);
+  Model *thin0 = compile(RIGS "ctba_parallel_wheel_travel.yaml", thin, 2);
+  warping_memo_enable(1);
+  const unsigned long h0 = warping_memo_hits();
+  Model *opposite = compile(RIGS "ctba_opposite_wheel_travel.yaml", NULL, 0); /* solved, remembered */
+  const unsigned long h1 = warping_memo_hits();
+  Model *parallel = compile(RIGS "ctba_parallel_wheel_travel.yaml", NULL, 0); /* the same beam */
+  const unsigned long h2 = warping_memo_hits();
+  Model *thin1 = compile(RIGS "ctba_parallel_wheel_travel.yaml", thin, 2); /* another beam */
+  const unsigned long h3 = warping_memo_hits();
+  CHECK(parallel0 && thin0 && opposite && parallel && thin1);
+  if (parallel0 && thin0 && opposite && parallel && thin1) {
+    CHECK(h1 == h0 && h2 == h1 + 1 && h3 == h2);
+    CHECK(same_beams(parallel, parallel0));
+    CHECK(same_beams(thin1, thin0));
+    CHECK(!same_beams(thin1, parallel0));
+    printf("warping memo: hits %lu (opposite) %lu (parallel, same axle) %lu (thinner wall); elements identical "
+           "with and without: %d, %d\n",
+           h1 - h0, h2 - h1, h3 - h2, same_beams(parallel, parallel0), same_beams(thin1, thin0));
+  }
+  model_free(parallel0), model_free(thin0), model_free(opposite), model_free(parallel), model_free(thin1);
+}
+
 int main(void) {
+  test_warping_memo();
   test_template();
   test_offset_twist();
   test_warping_per_end();

@@ -33,9 +33,11 @@ CTBARIG_PACKAGES=(
   libjansson-dev
   liblapacke-dev
   libpng-dev
+  libdeflate-dev
   calculix-ccx
   libplplot-dev
   plplot-driver-cairo
+  libcairo2-dev
   # Frames (ctbarig run --frames): OpenGL 3.3 core off-screen (llvmpipe), meshes in assets/.
   libosmesa6-dev
   libassimp-dev

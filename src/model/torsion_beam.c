@@ -30,6 +30,8 @@
 #include <string.h>
 
 #include "model/compile.h"
+#include "model/section_wagner.h"
+#include "model/warping_memo.h"
 
 #define GRID_STEP 1e-3 /* m, for the warping problem */
 
@@ -710,6 +712,7 @@ static int expand(Compiler *c, const SpecNode *item, ModelBeam *b, double beta) 
     el->shear_centre[0] = ct * ys + st * zs;
     el->shear_centre[1] = -st * ys + ct * zs;
     compile_lump(c, el, b->density, pp.A, pp.Iyy, pp.Izz, pp.yc, pp.zc);
+    if (b->large_twist) section_wagner_element(el, b, 0.5 * (s[e] + s[e + 1]), &pp, ys, zs, turn);
   }
   if (rc == 0) centre_nodes(c, b);
   free(s);
@@ -739,8 +742,9 @@ static int beam_warping(Compiler *c, ModelBeam *b, char *msg, size_t len) {
   double *s = calloc((size_t)n + 1, sizeof *s);
   double *phi = calloc((size_t)ngrid + 1, sizeof *phi), *psi = calloc((size_t)ngrid + 1, sizeof *psi);
   double *phi_free = calloc((size_t)ngrid + 1, sizeof *phi_free);
-  unsigned char *fixed = calloc((size_t)ngrid + 1, 1);
-  int rc = s && phi && psi && phi_free && fixed ? 0 : -1;
+  unsigned char *fixed = calloc((size_t)ngrid + 1, 1), *restrained = calloc((size_t)n + 1, 1);
+  BeamElement *elem = &m->elem[b->first_elem], *before = malloc((size_t)n * sizeof *before + 1);
+  int rc = s && phi && psi && phi_free && fixed && restrained && before ? 0 : -1;
   if (rc) snprintf(msg, len, "out of memory");
   if (rc == 0) {
     node_positions(b, s);
@@ -749,9 +753,14 @@ static int beam_warping(Compiler *c, ModelBeam *b, char *msg, size_t len) {
       const int r = node_restrained(m, b, i);
       m->body[b->first_body + i].warping_free = !r;
       b->warping_welds += r && i > 0 && i < n;
+      restrained[i] = (unsigned char)r;
       if (r) fixed[(int)floor(s[i] / h + 0.5)] = 1; /* the nearest grid node, within h/2 */
     }
   }
+  /* solved before in this process for the same bytes (a study's other tests): the same result */
+  const int remembered = rc == 0 && warping_memo_get(b, elem, restrained);
+  if (rc == 0 && !remembered) memcpy(before, elem, (size_t)n * sizeof *before);
+  if (remembered) rc = 1; /* skip the solve; 0 again below */
   /* the twist under an end torque, and with the taper the warping and twist under axial forces
    * and bending moments (taper_coupling) */
   const int coupled = b->warping_taper;
@@ -813,12 +822,16 @@ static int beam_warping(Compiler *c, ModelBeam *b, char *msg, size_t len) {
       el->twist_coupling[j] = el->warping_rows_psi[j] * psi_per_twist + el->warping_rows_phi[j] / L;
     if (coupled) taper_coupling(&relief, el, ct, st, s[e], s[e + 1]);
   }
+  if (remembered) rc = 0;
+  else if (rc == 0) warping_memo_put(b, before, elem, restrained);
   relief_free(&relief);
   free(s);
   free(phi);
   free(psi);
   free(phi_free);
   free(fixed);
+  free(restrained);
+  free(before);
   return rc;
 }
 
@@ -873,21 +886,23 @@ static int compile_warping(Compiler *c, const SpecNode *item, ModelBeam *b) {
 int compile_torsion_beam(Compiler *c, const SpecNode *item, const double *ends, ModelBeam *b) {
   static const char *const keys[] = {"name", "from", "to", "z_axis", "material", "theory", "damping",
                                      "warping", "warping_shear", "warping_taper", "shear_centre_offset",
-                                     "free_edge_correction", "regions", NULL};
+                                     "free_edge_correction", "large_twist", "regions", NULL};
   static const char *const placed_keys[] = {"z_axis", "material", "theory", "damping", "warping",
                                             "warping_shear", "warping_taper", "shear_centre_offset",
-                                            "free_edge_correction", "regions", NULL};
+                                            "free_edge_correction", "large_twist", "regions", NULL};
   if (spec_check_keys(c->spec, item, "torsion beam", ends ? placed_keys : keys, c->err)) return -1;
   double beta;
   b->shear_centre_offset = 1;
   b->warping_shear = 1;
   b->warping_taper = 1;
+  b->large_twist = 1;
   b->free_edge_J = 1; /* by measurement against the shells: src/README.md */
   if (compile_beam_common(c, item, ends, b, &beta) || compile_warping(c, item, b) ||
       spec_bool(c->spec, item, "warping_shear", 0, &b->warping_shear, c->err) < 0 ||
       spec_bool(c->spec, item, "warping_taper", 0, &b->warping_taper, c->err) < 0 ||
       spec_bool(c->spec, item, "shear_centre_offset", 0, &b->shear_centre_offset, c->err) < 0 ||
       spec_bool(c->spec, item, "free_edge_correction", 0, &b->free_edge_J, c->err) < 0 ||
+      spec_bool(c->spec, item, "large_twist", 0, &b->large_twist, c->err) < 0 ||
       compile_regions(c, item, b))
     return -1;
   b->thin_walled = 1;
