@@ -13,12 +13,13 @@ test:
   type: modes
   count: 6
 
-# Checked against CalculiX *FREQUENCY at every run: modes 1-4 and 6 within 3 %, mode 5 (lateral
-# bending, -5.05 % since J takes the free-edge correction, -4.55 % without: the known gap of the
-# higher lateral modes, issue 15) within 5 %.
+# Checked against CalculiX *FREQUENCY at every run: every mode within 3 % (measured: +0.37,
+# +0.87, -0.06, -1.16, -1.18, +2.87 %). Mode 5 (lateral-torsional: a twist about the shear centre
+# with its antinodes in the centre region) was -5.05 % until the thickness warping Cw_t of the
+# constant region was taken (src/model/torsion_beam.c, thickness_warping_holds; issue 15).
 compare:
   reference: ../tests/reference/torsion_beam_modes.csv
   summary: ../tests/reference/torsion_beam_modes.json
   x: mode
-  tolerances: {frequency: 5%, frequency_1_Hz: 3%, frequency_2_Hz: 3%, frequency_3_Hz: 3%, frequency_4_Hz: 3%,
-               frequency_5_Hz: 5%, frequency_6_Hz: 3%}
+  tolerances: {frequency: 3%, frequency_1_Hz: 3%, frequency_2_Hz: 3%, frequency_3_Hz: 3%, frequency_4_Hz: 3%,
+               frequency_5_Hz: 3%, frequency_6_Hz: 3%}
