@@ -431,7 +431,7 @@ static void test_modes_against_calculix(void) {
   }
   CHECK(vertical == 2); /* the first six hold two vertical bending modes */
   if (m && vertical == 2) {
-    static const int agree[] = {0, 1, 2, 3, 5};
+    static const int agree[] = {0, 1, 2, 3, 4, 5}; /* mode 5 since the centre's thickness warping (mode5) */
     for (size_t i = 0; i < sizeof agree / sizeof agree[0]; i++) {
       const int k = agree[i];
       printf("reference beam mode %d (%s): ctbarig %.4f Hz, CalculiX %.4f Hz (%s), %+.2f %%\n", k + 1,
@@ -439,9 +439,6 @@ static void test_modes_against_calculix(void) {
              100 * (r.hz[k] / r.fe[k] - 1));
       CHECK_REL(r.hz[k], r.fe[k], 0.03);
     }
-    printf("reference beam mode 5 (%s): ctbarig %.4f Hz, CalculiX %.4f Hz (%s), %+.2f %% (issue 15 aims at 3 %%)\n",
-           export_mode_kind_name(r.ours[4]), r.hz[4], r.fe[4], export_mode_kind_name(r.theirs[4]),
-           100 * (r.hz[4] / r.fe[4] - 1));
   }
   model_free(m);
   char cmd[300];
