@@ -289,7 +289,7 @@ static int taper_terms(const ModelBeam *b, double s, const Profile *p, const Pro
  * short of the shells' where the twist has its antinodes in the centre region. */
 static int thickness_warping_holds(const ModelBeam *b, double s) {
   for (int r = 0; r < b->nregion; r++)
-    if (s >= b->region[r].s0 && s < b->region[r].s1) return !b->region[r].transition;
+    if (s > b->region[r].s0 && s < b->region[r].s1) return !b->region[r].transition; /* ends excluded alike */
   return 0;
 }
 
