@@ -29,12 +29,13 @@
  *
  * The same K and M answer three checks of the modal model against others: its static answer to
  * loads (scenario_modal_static: the tip loads of the reference beam agree with the time-domain
- * static solver within 0.7 %, tests/test_modes.c), a mode's shape (scenario_modal_shape) and the
- * Rayleigh quotient of any motion, a CalculiX mode's section motions say
- * (scenario_modal_rayleigh). On the reference beam's CalculiX modes (spider tip) the kinetic
- * energy u^T M u of the shells' section motions is 1.0003 of the shells' modal mass for mode 5,
- * and u^T K u 5.0 % below the shells' eigenvalue (mode 7: -7.8 %; modes 1, 3: +3.1, +2.7 %):
- * mode 5 is low because the beam is too soft in its shape, not too heavy. */
+ * static solver within 1.4 %, tests/test_modes.c), a mode's shape (scenario_modal_shape) and the
+ * Rayleigh quotient of any motion with each element's energy by rows (scenario_modal_rayleigh),
+ * a CalculiX mode's section motions say. On the reference beam's CalculiX mode 5 (spider tip)
+ * the shells' section motions carried 1.0003 of the shells' modal mass on M but 5.0 % less
+ * strain energy on K than the shells' eigenvalue, 25-40 % less in the centre region's 50 mm
+ * bands at the twist's antinodes (ccx *EL PRINT ELSE): the beam was too soft there, not too
+ * heavy; the thickness warping of the constant regions (torsion_beam.c) was what it missed. */
 #include <lapacke.h>
 #include <math.h>
 #include <stdio.h>
