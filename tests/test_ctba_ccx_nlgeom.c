@@ -6,7 +6,8 @@
  * peak within 3 % (the issue's requirement), roll camber within 1 %, CalculiX's left and right
  * trailing-arm p2p within 1 % of each other (the axle is symmetric), the spring force at the
  * design position within 0.5 % of the rig's (the preload out of the free-length geometry),
- * and the deck's bytes the same twice. Printed, not asserted: roll steer (about +10 % off). */
+ * and the deck's bytes the same twice. Printed, not asserted: roll steer (outside 3 %;
+ * tests/README.md, "The whole CTBA against CalculiX", says by how much and why). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
