@@ -351,7 +351,7 @@ static void test_against_calculix(void) {
   printf("reference beam, 200 N m: the free end's axis %.4f mm sideways per degree of twist (CalculiX 0.773)\n",
          fabs(dx / tw));
   CHECK_REL(fabs(dx / tw), 0.773, 0.01);
-  CHECK_REL(tw, 7.6887, 0.001);
+  CHECK_REL(tw, 7.6776, 0.001); /* 7.6887 before the centre region took the thickness warping (mode5) */
   channels_free(&ch);
   model_free(m);
   m = compile(RIGS "torsion_beam_torsion.yaml", sets, 1);
@@ -439,7 +439,7 @@ static void test_modes_against_calculix(void) {
   }
   CHECK(vertical == 2); /* the first six hold two vertical bending modes */
   if (m && vertical == 2) {
-    static const int agree[] = {0, 1, 2, 3, 5};
+    static const int agree[] = {0, 1, 2, 3, 4, 5}; /* mode 5 since the centre's thickness warping (mode5) */
     for (size_t i = 0; i < sizeof agree / sizeof agree[0]; i++) {
       const int k = agree[i];
       printf("reference beam mode %d (%s): ctbarig %.4f Hz, CalculiX %.4f Hz (%s), %+.2f %%\n", k + 1,
@@ -447,9 +447,6 @@ static void test_modes_against_calculix(void) {
              100 * (r.hz[k] / r.fe[k] - 1));
       CHECK_REL(r.hz[k], r.fe[k], 0.03);
     }
-    printf("reference beam mode 5 (%s): ctbarig %.4f Hz, CalculiX %.4f Hz (%s), %+.2f %% (issue 15 aims at 3 %%)\n",
-           export_mode_kind_name(r.ours[4]), r.hz[4], r.fe[4], export_mode_kind_name(r.theirs[4]),
-           100 * (r.hz[4] / r.fe[4] - 1));
   }
   model_free(m);
   char cmd[300];
