@@ -288,6 +288,15 @@ static int taper_terms(const ModelBeam *b, double s, const Profile *p, const Pro
  * transitions, and without Cw_t the beam's strain energy of the shells' mode shape is 25-40 %
  * short of the shells' where the twist has its antinodes in the centre region. */
 static int thickness_warping_holds(const ModelBeam *b, double s) {
+  /* Only in a beam with transitions (a torsion beam's constant regions between them): in a
+   * uniform beam the shells do not show it (a flared channel 30 x 80 x 6, both ends
+   * restrained, -0.37 % against CalculiX NLGEOM without Cw_t, -3.5 % with it; the reference
+   * beam's centre profile as a uniform beam +1.06 % / -2.12 %, tests/test_ccx_wagner.c,
+   * tests/test_torsion_beam.c). An empirical rule from those measurements, not a theory: the
+   * uniform beams' ends suggest Cw_t holds there too while J is too high (src/README.md). */
+  int tapered = 0;
+  for (int r = 0; r < b->nregion; r++) tapered |= b->region[r].transition;
+  if (!tapered) return 0;
   for (int r = 0; r < b->nregion; r++)
     if (s > b->region[r].s0 && s < b->region[r].s1) return !b->region[r].transition; /* ends excluded alike */
   return 0;
