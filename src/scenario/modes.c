@@ -204,6 +204,18 @@ static int modal_assemble(const Model *m, ModalSystem *s, char *err, size_t errl
   return modal_assemble_part(m, s, -1, -1, err, errlen);
 }
 
+/* A body's coordinates q (its origin's motion and rotation, body axes; NULL: a fixed body) as
+ * the motion of its anchor in world axes. */
+static void anchor_motion(const ModelBody *body, const double *q, double u[6]) {
+  memset(u, 0, 6 * sizeof *u);
+  if (!q) return;
+  double t[3];
+  v3_cross(t, q + 3, body->anchor);
+  v3_add(t, t, q);
+  q_rotate(u, body->pose0.q, t);
+  q_rotate(u + 3, body->pose0.q, q + 3);
+}
+
 int scenario_modal_static(const Model *m, const double (*load)[6], double (*u)[6], char *err, size_t errlen) {
   ModalSystem sys;
   if (modal_assemble(m, &sys, err, errlen)) return -1;
@@ -232,16 +244,7 @@ int scenario_modal_static(const Model *m, const double (*load)[6], double (*u)[6
     snprintf(err, errlen, "the modal stiffness is not positive definite (LAPACK dposv info = %d)", (int)info);
     rc = -1;
   }
-  for (int i = 0; rc == 0 && i < m->nbody; i++) { /* the anchor's motion, world */
-    memset(u[i], 0, sizeof u[i]);
-    const int o = sys.dof0[i];
-    if (o < 0) continue;
-    double t[3];
-    v3_cross(t, f + o + 3, m->body[i].anchor);
-    v3_add(t, t, f + o);
-    q_rotate(u[i], m->body[i].pose0.q, t);
-    q_rotate(u[i] + 3, m->body[i].pose0.q, f + o + 3);
-  }
+  for (int i = 0; rc == 0 && i < m->nbody; i++) anchor_motion(&m->body[i], sys.dof0[i] < 0 ? NULL : f + sys.dof0[i], u[i]);
   free(f);
   modal_free(&sys);
   return rc;
@@ -258,16 +261,11 @@ int scenario_modal_shape(const Model *m, int mode, double (*u)[6], char *err, si
     snprintf(err, errlen, "the eigen solver (LAPACK dsygv) failed with info = %d", (int)info);
     rc = -1;
   }
-  for (int i = 0; rc == 0 && i < m->nbody; i++) { /* the anchor's motion, world */
-    memset(u[i], 0, sizeof u[i]);
+  for (int i = 0; rc == 0 && i < m->nbody; i++) {
     const int o = sys.dof0[i];
-    if (o < 0) continue;
-    double q[6], t[3];
-    for (int d = 0; d < 6; d++) q[d] = sys.K[(size_t)(o + d) * n + mode];
-    v3_cross(t, q + 3, m->body[i].anchor);
-    v3_add(t, t, q);
-    q_rotate(u[i], m->body[i].pose0.q, t);
-    q_rotate(u[i] + 3, m->body[i].pose0.q, q + 3);
+    double q[6];
+    for (int d = 0; o >= 0 && d < 6; d++) q[d] = sys.K[(size_t)(o + d) * n + mode];
+    anchor_motion(&m->body[i], o < 0 ? NULL : q, u[i]);
   }
   free(w);
   modal_free(&sys);
