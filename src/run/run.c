@@ -95,9 +95,14 @@ static _Noreturn void finish_interrupted(Run *r) {
     run_finish_frames(r->o, r->m, r->frames, r->rd.partial, 1, r->log, ferr, sizeof ferr);
     r->frames = NULL;
   }
-  snprintf(r->err, sizeof r->err, "interrupted by %s %s%s; %zu row%s of channels recorded, the test did not end",
-           run_interrupt_name(), r->where[0] ? "at " : "before the test's first point", r->where, r->ch.rows,
-           r->ch.rows == 1 ? "" : "s");
+  if (r->outputs) /* the test had ended: the signal came while its outputs or comparison were written */
+    snprintf(r->err, sizeof r->err, "interrupted by %s after the test, while its outputs and comparison were written; "
+             "%zu row%s of channels recorded, the comparison not finished", run_interrupt_name(), r->ch.rows,
+             r->ch.rows == 1 ? "" : "s");
+  else
+    snprintf(r->err, sizeof r->err, "interrupted by %s %s%s; %zu row%s of channels recorded, the test did not end",
+             run_interrupt_name(), r->where[0] ? "at " : "before the test's first point", r->where, r->ch.rows,
+             r->ch.rows == 1 ? "" : "s");
   r->failed = 1;
   fprintf(r->log, "INTERRUPTED: %s\n", r->err);
   ScenarioResult result = r->result; /* the test did not end: not settled, whatever its points were */
@@ -231,16 +236,24 @@ static int write_reports(Run *r) {
 
 /* run.log closed, summary.json written, the reports, DIR.partial renamed to DIR: 1, or 0. */
 static int commit(Run *r) {
+  /* From here a signal waits until the run is committed (and acts then); one that came during
+   * the outputs or the comparison ends the run as interrupted, before run.log is closed (it
+   * writes to it), with the signals unblocked again (a second one still ends it at once). */
+  run_interrupt_block(1);
+  if (run_interrupted()) {
+    run_interrupt_block(0);
+    finish_interrupted(r);
+  }
   run_interrupt_log(-1);
   char lerr[1024];
   if (output_fclose(r->log, r->log_path, lerr, sizeof lerr) != 0 && r->wrote) write_failed(r, lerr);
+  r->log = NULL;
   free(r->log_path);
+  r->log_path = NULL;
   if (!r->wrote) { /* summary.json (if it can be written) says why the run was not committed */
     r->info.status = "failed";
     r->info.message = r->werr;
   }
-  if (run_interrupted()) finish_interrupted(r); /* a signal during the outputs or the comparison */
-  run_interrupt_block(1); /* from here the run is complete: summary.json, then the commit */
   char *summary_path = output_join(r->rd.partial, "summary.json");
   const int summarised = summary_path && output_summary(summary_path, r->m, &r->ch, &r->kpi, &r->info,
                                                         r->wrote ? r->werr : lerr, sizeof r->werr) == 0;
