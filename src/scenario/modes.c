@@ -277,7 +277,12 @@ int scenario_modal_rayleigh(const Model *m, const double (*u)[6], double *hz, do
   ModalSystem sys;
   if (modal_assemble(m, &sys, err, errlen)) return -1;
   const int n = sys.n;
-  double *q = calloc((size_t)n, sizeof *q);
+  double *q = calloc((size_t)n + 1, sizeof *q);
+  if (!q) {
+    snprintf(err, errlen, "out of memory for the Rayleigh quotient of %d coordinates", n);
+    modal_free(&sys);
+    return -1;
+  }
   int nb = 0;
   for (int i = 0; i < m->nbody; i++) {
     const int o = sys.dof0[i];
@@ -296,13 +301,25 @@ int scenario_modal_rayleigh(const Model *m, const double (*u)[6], double *hz, do
   int rc = 0;
   if (nw > 0) {
     double *Kww = calloc((size_t)nw * nw, sizeof *Kww), *rhs = calloc((size_t)nw, sizeof *rhs);
-    for (int a = 0; a < nw; a++) {
+    if (!Kww || !rhs) {
+      snprintf(err, errlen, "out of memory condensing %d warping coordinates", nw);
+      rc = -1;
+    }
+    for (int a = 0; rc == 0 && a < nw; a++) {
       for (int b = 0; b < nw; b++) Kww[a * nw + b] = sys.K[(size_t)(nb + a) * n + nb + b];
       for (int b = 0; b < nb; b++) rhs[a] -= sys.K[(size_t)(nb + a) * n + b] * q[b];
     }
-    if (LAPACKE_dposv(LAPACK_ROW_MAJOR, 'U', nw, 1, Kww, nw, rhs, 1) != 0) rc = -1;
-    for (int a = 0; a < nw; a++) q[nb + a] = rhs[a];
+    if (rc == 0 && LAPACKE_dposv(LAPACK_ROW_MAJOR, 'U', nw, 1, Kww, nw, rhs, 1) != 0) {
+      snprintf(err, errlen, "condensing the warping failed (its stiffness is not positive definite)");
+      rc = -1;
+    }
+    for (int a = 0; rc == 0 && a < nw; a++) q[nb + a] = rhs[a];
     free(Kww), free(rhs);
+  }
+  if (rc) { /* nothing filled in */
+    free(q);
+    modal_free(&sys);
+    return rc;
   }
   double U = 0, T = 0;
   for (int a = 0; a < n; a++)
@@ -323,8 +340,7 @@ int scenario_modal_rayleigh(const Model *m, const double (*u)[6], double *hz, do
     }
   free(q);
   modal_free(&sys);
-  if (rc) snprintf(err, errlen, "condensing the warping failed");
-  return rc;
+  return rc; /* an element's energy that failed: modal_assemble_part's message in err */
 }
 
 int scenario_linear_modes(const Model *m, int count, double *hz, double (*share)[6], char *err,
