@@ -240,21 +240,33 @@ static void test_hub_offset(void) {
   CHECK_REL(tw, th, 0.005);
 }
 
-/* Open channel (web 80 mm along z, flanges 40 mm along +y, 4 mm): both ends restrained against
- * warping (clamp, rigid spider), so the twist is below the free-warping T L/(G sum b t^3/3). */
-static void test_channel(void) {
-  const double L = 1.0, h = 0.08, b = 0.04, t = 0.004, T = 20.0;
-  CcxStation st[2];
+/* A uniform channel of length L (web h along z, flanges b along +y, wall t), its hub on the
+ * shear centre and the torque T about x on it (st: its two stations, kept by the caller). */
+static CcxBeamJob channel_job(CcxStation st[2], double L, double h, double b, double t, double T) {
   const double y[4] = {b, 0.0, 0.0, b}, z[4] = {h / 2, h / 2, -h / 2, -h / 2};
   for (int k = 0; k < 2; k++) open_station(&st[k], k * L, 4, y, z, t);
   CcxBeamJob job = base_job(st, 2, L, 0.02);
   job.hub[1] = -3.0 * b * b / (h + 6.0 * b); /* the shear centre */
   job.moment[0] = T;
+  return job;
+}
+
+/* The channel's warping constant (sectorial, about its shear centre). */
+static double channel_Cw(double h, double b, double t) {
+  return t * b * b * b * h * h * (3.0 * b + 2.0 * h) / (12.0 * (6.0 * b + h));
+}
+
+/* Open channel (web 80 mm along z, flanges 40 mm along +y, 4 mm): both ends restrained against
+ * warping (clamp, rigid spider), so the twist is below the free-warping T L/(G sum b t^3/3). */
+static void test_channel(void) {
+  const double L = 1.0, h = 0.08, b = 0.04, t = 0.004, T = 20.0;
+  CcxStation st[2];
+  CcxBeamJob job = channel_job(st, L, h, b, t, T);
   double u[3], tw;
   if (run_static("channel", &job, u, &tw)) return;
   const double J = (h + 2.0 * b) * t * t * t / 3.0, th_free = T * L / (G_MOD * J);
   /* Vlasov, both ends warping-restrained: theta = T/(G J) (L - 2 tanh(lambda L / 2) / lambda). */
-  const double Gamma = t * b * b * b * h * h * (3.0 * b + 2.0 * h) / (12.0 * (6.0 * b + h));
+  const double Gamma = channel_Cw(h, b, t);
   const double lam = sqrt(G_MOD * J / (E * Gamma));
   const double th_vlasov = T / (G_MOD * J) * (L - 2.0 * tanh(lam * L / 2.0) / lam);
   printf("  channel: twist %.6e rad; free warping TL/GJ = %.6e (ratio %.3f); Vlasov restrained %.6e (ratio %.3f)\n", tw,
@@ -347,16 +359,12 @@ static void test_free_end_torsion(void) {
   {
     const double L = 1.0, h = 0.08, b = 0.04, t = 0.004, T = 20.0;
     CcxStation st[2];
-    const double y[4] = {b, 0.0, 0.0, b}, z[4] = {h / 2, h / 2, -h / 2, -h / 2};
-    for (int k = 0; k < 2; k++) open_station(&st[k], k * L, 4, y, z, t);
-    CcxBeamJob job = base_job(st, 2, L, 0.02);
+    CcxBeamJob job = channel_job(st, L, h, b, t, T);
     job.free_end = 1;
-    job.hub[1] = -3.0 * b * b / (h + 6.0 * b);
-    job.moment[0] = T;
     double u[3], tw;
     if (run_static("channel_free", &job, u, &tw)) return;
     const double J = (h + 2.0 * b) * t * t * t / 3.0;
-    const double Gamma = t * b * b * b * h * h * (3.0 * b + 2.0 * h) / (12.0 * (6.0 * b + h));
+    const double Gamma = channel_Cw(h, b, t);
     const double lam = sqrt(G_MOD * J / (E * Gamma));
     const double th = T / (G_MOD * J) * (L - tanh(lam * L) / lam);
     const double Je = J - 2.0 * 0.105 * pow(t, 4), lame = sqrt(G_MOD * Je / (E * Gamma));
