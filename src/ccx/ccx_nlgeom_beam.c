@@ -215,23 +215,12 @@ static int kabsch(int n, const double (*a)[3], const double (*b)[3], const doubl
   return 0;
 }
 
-/* Rotation vector of the rotation matrix R (via its quaternion, Shepperd's branch). */
+/* Rotation vector of the rotation matrix R (row-major; its columns are the turned axes). */
 static void rotvec_of(const double R[3][3], double v[3]) {
-  double q[4]; /* x y z w */
-  const double tr = R[0][0] + R[1][1] + R[2][2];
-  if (tr > 0.0) {
-    const double s = 2.0 * sqrt(1.0 + tr);
-    q[3] = 0.25 * s, q[0] = (R[2][1] - R[1][2]) / s, q[1] = (R[0][2] - R[2][0]) / s, q[2] = (R[1][0] - R[0][1]) / s;
-  } else if (R[0][0] > R[1][1] && R[0][0] > R[2][2]) {
-    const double s = 2.0 * sqrt(1.0 + R[0][0] - R[1][1] - R[2][2]);
-    q[3] = (R[2][1] - R[1][2]) / s, q[0] = 0.25 * s, q[1] = (R[0][1] + R[1][0]) / s, q[2] = (R[0][2] + R[2][0]) / s;
-  } else if (R[1][1] > R[2][2]) {
-    const double s = 2.0 * sqrt(1.0 + R[1][1] - R[0][0] - R[2][2]);
-    q[3] = (R[0][2] - R[2][0]) / s, q[0] = (R[0][1] + R[1][0]) / s, q[1] = 0.25 * s, q[2] = (R[1][2] + R[2][1]) / s;
-  } else {
-    const double s = 2.0 * sqrt(1.0 + R[2][2] - R[0][0] - R[1][1]);
-    q[3] = (R[1][0] - R[0][1]) / s, q[0] = (R[0][2] + R[2][0]) / s, q[1] = (R[1][2] + R[2][1]) / s, q[2] = 0.25 * s;
-  }
+  const double ex[3] = {R[0][0], R[1][0], R[2][0]}, ey[3] = {R[0][1], R[1][1], R[2][1]};
+  const double ez[3] = {R[0][2], R[1][2], R[2][2]};
+  double q[4];
+  q_from_axes(q, ex, ey, ez);
   q_to_rotvec(v, q);
 }
 
