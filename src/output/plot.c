@@ -42,7 +42,7 @@
 
 #include "render/png.h"
 
-#define PLOT_PNG_LEVEL 2 /* zlib level of the PNGs: 1..3 cost about the same, 60 kB a plot */
+#define PLOT_PNG_LEVEL 2 /* the PNGs' compression level (libdeflate, render/png.c) */
 
 /* Colour map 0 of the plot stream. */
 enum {
