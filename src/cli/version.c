@@ -5,12 +5,13 @@
  * (aiGetVersion*: the library meshes are read with, found under the same name). */
 #include <dlfcn.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <unistd.h>
 
 #include <plplot.h>
 
 #include "cli/cli.h"
+#include "render/gl.h"
+#include "util/dl.h"
 
 #ifndef CTBARIG_VERSION
 #define CTBARIG_VERSION "unknown"
@@ -24,35 +25,32 @@
 #ifndef CTBARIG_OSMESA_VERSION
 #define CTBARIG_OSMESA_VERSION "unknown"
 #endif
-#ifndef CTBARIG_GL_MODULE
-#define CTBARIG_GL_MODULE "ctbarig_gl.so"
-#endif
 #ifndef CTBARIG_ASSIMP_SONAME
 #define CTBARIG_ASSIMP_SONAME "libassimp.so"
 #endif
 
-/* assimp's version by loading it (and unloading it): "5.2.4", or why not. */
+/* assimp's version by loading it (and unloading it): "5.2.4", or why not (dlerror's text). */
 static void assimp_version(char *buf, size_t len) {
-  void *lib = dlopen(CTBARIG_ASSIMP_SONAME, RTLD_LAZY | RTLD_LOCAL);
+  char why[512];
+  void *lib = dl_open(CTBARIG_ASSIMP_SONAME, RTLD_LAZY | RTLD_LOCAL, why, sizeof why);
   if (!lib) {
-    snprintf(buf, len, "not found (%s): rigs with meshes cannot run", CTBARIG_ASSIMP_SONAME);
+    snprintf(buf, len, "not found (%s): rigs with meshes cannot run", why);
     return;
   }
   unsigned (*major)(void), (*minor)(void), (*patch)(void);
-  *(void **)&major = dlsym(lib, "aiGetVersionMajor");
-  *(void **)&minor = dlsym(lib, "aiGetVersionMinor");
-  *(void **)&patch = dlsym(lib, "aiGetVersionPatch");
-  if (major && minor && patch) snprintf(buf, len, "%u.%u.%u (%s)", major(), minor(), patch(), CTBARIG_ASSIMP_SONAME);
-  else snprintf(buf, len, "%s has no aiGetVersion*", CTBARIG_ASSIMP_SONAME);
+  const DlSymbol sym[] = {{"aiGetVersionMajor", &major}, {"aiGetVersionMinor", &minor}, {"aiGetVersionPatch", &patch}};
+  if (dl_symbols(lib, sym, 3, why, sizeof why) == 0)
+    snprintf(buf, len, "%u.%u.%u (%s)", major(), minor(), patch(), CTBARIG_ASSIMP_SONAME);
+  else
+    snprintf(buf, len, "%s has no aiGetVersion* (%s)", CTBARIG_ASSIMP_SONAME, why);
   dlclose(lib);
 }
 
 int cli_version(void) {
-  char plplot[80] = "", assimp[200];
+  char plplot[80] = "", assimp[800];
   plgver(plplot);
   assimp_version(assimp, sizeof assimp);
-  const char *module = getenv("CTBARIG_GL_MODULE");
-  if (!module || !*module) module = CTBARIG_GL_MODULE;
+  const char *module = gl_module_path();
   printf("ctbarig %s (git %s)\n", CTBARIG_VERSION, CTBARIG_GIT_REVISION);
   printf("Bullet %s (double precision, built against)\n", CTBARIG_BULLET_VERSION);
   printf("PLplot %s\n", plplot);

@@ -10,9 +10,8 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <string.h>
-#include <unistd.h>
 
+#include "util/dl.h"
 #include "util/file.h"
 
 #define MESH_MAX_TRIANGLES 2000000
@@ -27,27 +26,17 @@ typedef struct {
   __typeof__(&aiGetErrorString) error_string;
 } Assimp;
 
-/* *fn = the function `name` of the library h (NULL if h is): POSIX makes dlsym's object
- * pointer a function pointer, copied here as bytes. */
-static void symbol(void *h, const char *name, void *fn) {
-  _Static_assert(sizeof(void *) == sizeof(&aiImportFile), "function pointers are data pointers (POSIX)");
-  void *p = h ? dlsym(h, name) : NULL;
-  memcpy(fn, &p, sizeof p);
-}
-
 /* assimp's functions, loaded once (the library stays loaded). NULL with err. */
 static const Assimp *assimp(const char *path, char *err, size_t errlen) {
   static Assimp a;
   if (a.import_file) return &a;
-  void *h = dlopen(CTBARIG_ASSIMP_SONAME, RTLD_NOW | RTLD_LOCAL);
   Assimp got;
-  symbol(h, "aiImportFile", &got.import_file);
-  symbol(h, "aiReleaseImport", &got.release_import);
-  symbol(h, "aiGetErrorString", &got.error_string);
-  if (!got.import_file || !got.release_import || !got.error_string) {
-    const char *why = dlerror();
-    snprintf(err, errlen, "cannot read mesh '%s': assimp cannot be loaded (%s)", path, why ? why : CTBARIG_ASSIMP_SONAME);
-    if (h) dlclose(h);
+  const DlSymbol sym[] = {{"aiImportFile", &got.import_file},
+                          {"aiReleaseImport", &got.release_import},
+                          {"aiGetErrorString", &got.error_string}};
+  char why[512];
+  if (!dl_load(CTBARIG_ASSIMP_SONAME, RTLD_NOW | RTLD_LOCAL, sym, 3, why, sizeof why)) {
+    snprintf(err, errlen, "cannot read mesh '%s': assimp cannot be loaded (%s)", path, why);
     return NULL;
   }
   a = got;

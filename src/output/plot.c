@@ -41,6 +41,7 @@
 #include <plplot.h>
 
 #include "render/png.h"
+#include "util/dl.h"
 
 #define PLOT_PNG_LEVEL 2 /* the PNGs' compression level (libdeflate, render/png.c) */
 
@@ -326,21 +327,21 @@ done:
   X(cairo_surface_destroy) X(cairo_surface_flush) X(cairo_surface_mark_dirty) X(cairo_surface_status)
 static struct {
   int tried, ok;
+  char why[512]; /* why not, when tried and not ok */
 #define CAIRO_POINTER(name) __typeof__(name) *name;
   CAIRO_FUNCTIONS(CAIRO_POINTER)
 #undef CAIRO_POINTER
 } cairo;
 
-/* 1 when cairo's functions are loaded (once), else 0. */
+/* 1 when cairo's functions are loaded (once), else 0 with cairo.why. */
 static int cairo_loaded(void) {
   if (!cairo.tried) {
     cairo.tried = 1;
-    void *h = dlopen("libcairo.so.2", RTLD_NOW | RTLD_LOCAL);
-    cairo.ok = h != NULL;
-#define CAIRO_LOAD(name) \
-  if (h && !(*(void **)&cairo.name = dlsym(h, #name))) cairo.ok = 0;
-    CAIRO_FUNCTIONS(CAIRO_LOAD)
-#undef CAIRO_LOAD
+#define CAIRO_SYMBOL(name) {#name, &cairo.name},
+    const DlSymbol sym[] = {CAIRO_FUNCTIONS(CAIRO_SYMBOL)};
+#undef CAIRO_SYMBOL
+    cairo.ok = dl_load("libcairo.so.2", RTLD_NOW | RTLD_LOCAL, sym, (int)(sizeof sym / sizeof sym[0]), cairo.why,
+                       sizeof cairo.why) != NULL;
   }
   return cairo.ok;
 }
@@ -746,8 +747,12 @@ static int draw_file(PlotBatch *b, const char *path, const char *dev, const Plot
     py = malloc(2 * (size_t)sp->nband * sizeof *py);
   }
   const int png = strcmp(dev, "extcairo") == 0;
-  cairo_t *cr = png ? page_begin(sp->width, sp->height) : NULL; /* the PNG's page, painted white */
+  cairo_t *cr = png && cairo_loaded() ? page_begin(sp->width, sp->height) : NULL; /* the PNG's page, painted white */
   int rc = -1;
+  if (png && !cairo.ok) {
+    seterr(err, errlen, "plot: %s cannot be drawn: cairo cannot be loaded (%s)", path ? path : "a PNG", cairo.why);
+    goto out_free;
+  }
   if (!title || !subtitle || !xlabel || !ylabel || !lylabel || (sp->band_x && (!px || !py)) || (png && !cr) ||
       (lexp && !ly)) {
     seterr(err, errlen, "plot: out of memory");

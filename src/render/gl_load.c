@@ -7,6 +7,7 @@
 #include <stdlib.h>
 
 #include "render/gl.h"
+#include "util/dl.h"
 
 #ifndef CTBARIG_GL_MODULE
 #error "CTBARIG_GL_MODULE (the path of the built renderer module) is set by CMakeLists.txt"
@@ -23,17 +24,18 @@ const char *gl_module_path(void) {
 static const GlModule *load(char *err, size_t errlen) {
   if (module) return module;
   const char *path = gl_module_path();
-  void *h = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+  char why[1024];
+  void *h = dl_open(path, RTLD_NOW | RTLD_LOCAL, why, sizeof why);
   if (!h) {
-    const char *why = dlerror();
-    snprintf(err, errlen, "--frames needs the renderer module, which cannot be loaded: %.900s", why ? why : path);
+    snprintf(err, errlen, "--frames needs the renderer module, which cannot be loaded: %.900s", why);
     return NULL;
   }
-  const GlModule *m = dlsym(h, GL_MODULE_SYMBOL);
-  if (!m || m->abi != GL_MODULE_ABI || m->scene_size != sizeof(Scene) || m->camera_size != sizeof(SceneCamera) ||
-      m->vertex_size != sizeof(SceneVertex)) {
-    snprintf(err, errlen, "%.900s is not this build's renderer module (%s): rebuild ctbarig", path,
-             m ? "another version" : "no " GL_MODULE_SYMBOL);
+  const GlModule *m = NULL;
+  const DlSymbol sym = {GL_MODULE_SYMBOL, &m};
+  if (dl_symbols(h, &sym, 1, why, sizeof why) || m->abi != GL_MODULE_ABI || m->scene_size != sizeof(Scene) ||
+      m->camera_size != sizeof(SceneCamera) || m->vertex_size != sizeof(SceneVertex)) {
+    snprintf(err, errlen, "%.900s is not this build's renderer module (%.900s): rebuild ctbarig", path,
+             m ? "another version" : why);
     dlclose(h);
     return NULL;
   }
