@@ -339,6 +339,57 @@ static void test_review_fixes(void) {
   free(out);
 }
 
+/* The lines of text (a last line without its newline counts). */
+static int lines(const char *text) {
+  int n = 0;
+  for (const char *p = text; p && *p; p++) n += *p == '\n' || !p[1];
+  return n;
+}
+
+/* export-ccx that cannot write: one line "ctbarig: PATH: what: strerror" and exit 3, for the
+ * output directory (its parent missing, or a plain file), and for --run's reference files
+ * DIR/RIG_ccx.csv and .json (CalculiX run through a script that then puts a directory, or
+ * /dev/full, where the file goes). */
+static void test_export_write_errors(void) {
+  char args[1400], dir[400], want[600], *err = NULL;
+  static const char *const rig = CTBARIG_SOURCE_DIR "/rigs/compact_parallel_wheel_travel.yaml";
+  snprintf(dir, sizeof dir, "%s/no/deck", tmpdir);
+  snprintf(args, sizeof args, "export-ccx %s %s --mesh-size 40", rig, dir);
+  CHECK(ctbarig(args, NULL, &err) == 3);
+  snprintf(want, sizeof want, "ctbarig: %s: cannot create: No such file or directory\n", dir);
+  CHECK(err && strcmp(err, want) == 0);
+  free(err);
+  snprintf(dir, sizeof dir, "%s/plain", tmpdir);
+  write_file(dir, "a file, not a directory\n");
+  snprintf(args, sizeof args, "export-ccx %s %s --mesh-size 40", rig, dir);
+  CHECK(ctbarig(args, NULL, &err) == 3);
+  snprintf(want, sizeof want, "%s/compact_parallel_wheel_travel.inp: cannot write: Not a directory", dir);
+  CHECK_STR_CONTAINS(err, want);
+  CHECK(lines(err) == 1);
+  free(err);
+  static const struct {
+    const char *then, *file, *why;
+  } cases[] = {{"mkdir compact_parallel_wheel_travel_ccx.csv", "_ccx.csv", "cannot write: Is a directory"},
+               {"ln -s /dev/full compact_parallel_wheel_travel_ccx.csv", "_ccx.csv", "write failed: No space left on device"},
+               {"ln -s /dev/full compact_parallel_wheel_travel_ccx.json", "_ccx.json", "write failed: No space left on device"}};
+  for (int c = 0; c < 3; c++) {
+    char script[400], text[600];
+    snprintf(script, sizeof script, "%s/ccx%d.sh", tmpdir, c);
+    snprintf(text, sizeof text, "#!/bin/sh\nccx \"$@\" && %s\n", cases[c].then);
+    write_file(script, text);
+    CHECK(chmod(script, 0755) == 0);
+    snprintf(dir, sizeof dir, "%s/ref%d", tmpdir, c);
+    snprintf(args, sizeof args, "export-ccx %s %s --mesh-size 40 --set test.points=3 --run", rig, dir);
+    setenv("CTBARIG_CCX", script, 1);
+    CHECK(ctbarig(args, NULL, &err) == 3);
+    unsetenv("CTBARIG_CCX");
+    snprintf(want, sizeof want, "ctbarig: %s/compact_parallel_wheel_travel%s: %s\n", dir, cases[c].file, cases[c].why);
+    CHECK(err && strcmp(err, want) == 0);
+    if (err && strcmp(err, want) != 0) fprintf(stderr, "got: %swant: %s", err, want);
+    free(err);
+  }
+}
+
 static void test_help(void) {
   char *out = NULL;
   CHECK(ctbarig("--help", &out, NULL) == 0);
@@ -424,6 +475,7 @@ int main(void) {
   test_not_settled();
   test_help();
   test_review_fixes();
+  test_export_write_errors();
   char cmd[400];
   snprintf(cmd, sizeof cmd, "rm -rf %s", tmpdir);
   if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", tmpdir);

@@ -74,6 +74,14 @@ static int run_quietly(const Model *m, KpiSet *kpi, char *err, size_t errlen) {
   return run_in_memory(m, kpi, NULL, err, errlen);
 }
 
+/* fopen(path, "w"): the file, or NULL with err "PATH: cannot write: strerror". Its writes are
+ * checked when it is closed (output_fclose: "PATH: write failed: strerror"). */
+static FILE *open_output(const char *path, char *err, size_t errlen) {
+  FILE *f = fopen(path, "w");
+  if (!f) snprintf(err, errlen, "%.900s: cannot write: %s", path, strerror(errno));
+  return f;
+}
+
 /* DIR/RIG_ccx.csv (the rig's channels at every point, file units, from CalculiX) and
  * DIR/RIG_ccx.json (its KPIs): a reference a rig's compare block can use. */
 static int write_ctba_points(const char *dir, const Model *m, const CcxCtbaPoint *p, const CcxCtbaKpis *k, char *err,
@@ -81,11 +89,8 @@ static int write_ctba_points(const char *dir, const Model *m, const CcxCtbaPoint
   char path[1200];
   const double R = 180.0 / M_PI;
   snprintf(path, sizeof path, "%s/%s_ccx.csv", dir, m->rig);
-  FILE *f = fopen(path, "w");
-  if (!f) {
-    snprintf(err, errlen, "cannot write %.900s", path);
-    return -1;
-  }
+  FILE *f = open_output(path, err, errlen);
+  if (!f) return -1;
   fprintf(f, "travel_input [mm],wheel_centre_z_L [mm],wheel_centre_z_R [mm],roll_angle [deg],actuator_force_L [N],"
              "actuator_force_R [N],roll_torque [N m],trailing_arm_axial_force_L [N],trailing_arm_axial_force_R [N],"
              "toe_L [deg],toe_R [deg],camber_L [deg],camber_R [deg]\n");
@@ -96,22 +101,19 @@ static int write_ctba_points(const char *dir, const Model *m, const CcxCtbaPoint
             R * p[i].camber[1]);
   if (output_fclose(f, path, err, errlen)) return -1;
   snprintf(path, sizeof path, "%s/%s_ccx.json", dir, m->rig);
-  f = fopen(path, "w");
-  if (f) {
-    const int opp = m->test.travel == TRAVEL_OPPOSITE;
-    fprintf(f, "{\n  \"source\": \"CalculiX, ctbarig export-ccx --run\",\n  \"kpi\": {\n");
-    if (opp)
-      fprintf(f, "    \"roll_stiffness_Nm_per_deg\": %.10g,\n    \"roll_steer_deg_per_deg\": %.10g,\n"
-                 "    \"roll_camber_deg_per_deg\": %.10g,\n", k->roll_stiffness, k->roll_steer, k->roll_camber);
-    else
-      fprintf(f, "    \"wheel_rate_N_per_mm\": %.10g,\n    \"ride_steer_deg_per_mm\": %.10g,\n"
-                 "    \"ride_camber_deg_per_mm\": %.10g,\n", k->wheel_rate, k->ride_steer, k->ride_camber);
-    fprintf(f, "    \"trailing_arm_axial_force_p2p_N\": %.10g,\n    \"trailing_arm_axial_force_p2p_R_N\": %.10g\n  }\n}\n",
-            k->axial_force_p2p[0], k->axial_force_p2p[1]);
-    return output_fclose(f, path, err, errlen);
-  }
-  snprintf(err, errlen, "%.900s: cannot write: %s", path, strerror(errno));
-  return -1;
+  f = open_output(path, err, errlen);
+  if (!f) return -1;
+  const int opp = m->test.travel == TRAVEL_OPPOSITE;
+  fprintf(f, "{\n  \"source\": \"CalculiX, ctbarig export-ccx --run\",\n  \"kpi\": {\n");
+  if (opp)
+    fprintf(f, "    \"roll_stiffness_Nm_per_deg\": %.10g,\n    \"roll_steer_deg_per_deg\": %.10g,\n"
+               "    \"roll_camber_deg_per_deg\": %.10g,\n", k->roll_stiffness, k->roll_steer, k->roll_camber);
+  else
+    fprintf(f, "    \"wheel_rate_N_per_mm\": %.10g,\n    \"ride_steer_deg_per_mm\": %.10g,\n"
+               "    \"ride_camber_deg_per_mm\": %.10g,\n", k->wheel_rate, k->ride_steer, k->ride_camber);
+  fprintf(f, "    \"trailing_arm_axial_force_p2p_N\": %.10g,\n    \"trailing_arm_axial_force_p2p_R_N\": %.10g\n  }\n}\n",
+          k->axial_force_p2p[0], k->axial_force_p2p[1]);
+  return output_fclose(f, path, err, errlen);
 }
 
 /* DIR/RIG_ccx.json for a static-load job: CalculiX's state against the design position, in
@@ -121,11 +123,8 @@ static int write_static_json(const char *dir, const Model *m, int nlgeom, const 
   char path[1200];
   const double R = 180.0 / M_PI;
   snprintf(path, sizeof path, "%s/%s_ccx.json", dir, m->rig);
-  FILE *f = fopen(path, "w");
-  if (!f) {
-    snprintf(err, errlen, "%.900s: cannot write: %s", path, strerror(errno));
-    return -1;
-  }
+  FILE *f = open_output(path, err, errlen);
+  if (!f) return -1;
   const int rot = m->test.probe_is_rotation;
   fprintf(f, "{\n  \"source\": \"CalculiX, whole axle, %s (ctbarig export-ccx --run)\",\n  \"kpi\": {\"%s\": %.10g},\n",
           nlgeom ? "NLGEOM" : "linear", rot ? "twist_angle_deg" : "tip_displacement_mm", c->probe_along * (rot ? R : 1e3));
