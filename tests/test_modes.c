@@ -1,12 +1,15 @@
 /* test_modes.c: natural frequencies of the linearised model against closed forms for the
  * Table 1 bar (steel 6 x 110 mm, L = 1 m, clamped-free), 32 Euler-Bernoulli elements:
  *   bending  f = lambda^2 / (2 pi) sqrt(EI / (rho A L^4)), lambda = 1.8751, 4.6941, 7.8548
- *   torsion  f = 1 / (4 L) sqrt(G J / (rho Ip))  (J: Roark's series for the rectangle). */
+ *   torsion  f = 1 / (4 L) sqrt(G J / (rho Ip))  (J: Roark's series for the rectangle);
+ * the refinement check, the mode labels, and the modal stiffness's static answer on the
+ * reference torsion beam against CalculiX (ccx) and the static solver (test_modal_static). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "check.h"
+#include "ccx/export_ccx.h"
 #include "rig_run.h"
 
 /* The modes of a rig (its own `set:` and then `set`) with its log in buf: the KPI
@@ -90,20 +93,55 @@ static void test_labels(void) {
   CHECK(strcmp(scenario_mode_kind(torsion), "torsion (about x)") == 0);
 }
 
-/* The modal stiffness against the static model: the reference beam (the modes rig's 10 + 24 + 10
- * elements) under a lateral force, a moment about z and a torque at its free end, through the
- * modal K (warping coordinates, the taper's strain on the rows) and through the time-domain
- * static solver (the coupled rows of the taper's compliance, a symmetric approximation of the
- * grid's compliance). Measured: tip x -0.34 %, end rotation about z under the moment -1.39 %,
- * twist under the torque +0.10 % (before the thickness warping of the centre region: +0.06,
- * -0.68, +0.10 %). And the Rayleigh quotient of the model's own mode 5 is its frequency. */
+/* CalculiX's displacement of the loaded end (world, m) on the rig's own S8R shell deck
+ * (export_ccx_job: its stations do not depend on the beam's elements), the end rigid (a spider
+ * to the hub node, whose motion is read). 1 on success. */
+#define CCX_MESH 0.010 /* m: 20 mm shells move the moment case's tip by 0.10 %, the force's by 0.003 % */
+static int ccx_tip(const Model *m, const char *root, const char *tag, double u[3]) {
+  CcxExport x;
+  CcxMeshInfo info;
+  char err[1024] = "", dat[600];
+  double twist;
+  snprintf(dat, sizeof dat, "%s/%s.dat", root, tag);
+  const int ok = export_ccx_job(m, 0, CCX_MESH, &x, err, sizeof err) == 0 &&
+                 ccx_write_beam_file(root, tag, &x.job, &info, err, sizeof err) == 0 &&
+                 ccx_run(root, tag, err, sizeof err) == 0 &&
+                 ccx_read_beam_result(dat, &x.job, &info, u, &twist, err, sizeof err) == 0;
+  if (!ok) fprintf(stderr, "%s: %s\n", tag, err);
+  return ok;
+}
+
+/* The modal stiffness's static answer (scenario_modal_static) on the reference beam (the modes
+ * rig's 10 + 24 + 10 elements) under a lateral force, a moment about z and a torque at its free
+ * end, against independent values:
+ *  - the lateral cases: the tip's x against CalculiX's shells, within 0.2 % (measured +0.07 %
+ *    and +0.07 %; doubling the elements moves the force's to +0.13 %, the shells' 20 -> 10 mm
+ *    moves the moment's by 0.10 %). The modal K is the static warping model's own energy (the
+ *    1 mm grid of torsion_beam.c): under the moment its end rotation, 5.4627e-4 rad, is that
+ *    grid's continuum answer, the sum of the elements' bending compliances from the grid, 5.4631e-4
+ *    (measured once by printing them in taper_coupling), and the shells' 5.4565e-4
+ *    (tests/test_ccx_taper_lateral.c's rigid fit, 10 mm): +0.11 %.
+ *  - the torque against the time-domain static solver, whose rows are exact for end torques,
+ *    within 0.25 %: measured +0.17 %, of which 0.07 % is the static solve's large twist
+ *    (Wagner's stiffening at 7.7 deg: +0.10 % with large_twist: false) and 0.08 % the modal
+ *    elements' (+0.03 % at twice as many).
+ * Printed, not asserted: the time-domain static solver in the lateral cases, whose rows are
+ * softer (modal -0.34 % and -1.39 % against it) by taper_coupling's MIN_RESIDUAL alone: it
+ * raises the bending compliance of the two transition elements next to the centre region on
+ * each side (+1.9 % and +12.3 %; there the rows' symmetric cross term, the torque's, is too
+ * large to leave them positive definite). Against the shells the static solver is +0.41 % (force,
+ * tip x) and +1.5 % (moment, rotation; test_ccx_taper_lateral asserts 2 %). And the Rayleigh
+ * quotient of the model's own mode 5 is its frequency. */
 static void test_modal_static(void) {
   static const char *const loads[3] = {"test.loads=[{node: tb.end, force: [200, 0, 0]}]",
                                        "test.loads=[{node: tb.end, moment: [0, 0, 100000]}]",
                                        "test.loads=[{node: tb.end, moment: [0, 200000, 0]}]"};
+  static const char *const tag[3] = {"force", "moment", "torque"};
   static const double load[3][6] = {{200, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 100}, {0, 0, 0, 0, 200, 0}};
   static const int dof[3] = {0, 5, 4}; /* tip_dx, tip_rz, tip_ry (the twist: the axis is along y) */
   static const char *const channel[3] = {"tip_dx", "tip_rz", "tip_ry"};
+  char root[] = "/tmp/ctbarig_test_modes_XXXXXX";
+  CHECK(mkdtemp(root) != NULL);
   for (int c = 0; c < 3; c++) {
     const char *sets[] = {"model.torsion_beams.tb.regions.0.elements=10", "model.torsion_beams.tb.regions.1.elements=24",
                           "model.torsion_beams.tb.regions.2.elements=10", loads[c]};
@@ -124,9 +162,18 @@ static void test_modal_static(void) {
     if (tip >= 0 && f && u) {
       memcpy(f[tip], load[c], sizeof load[c]);
       CHECK(scenario_modal_static(m, (const double (*)[6])f, u, e, sizeof e) == 0);
-      printf("reference beam, %s: modal K %.6e, static solver %.6e (%+.2f %%)\n", loads[c] + 11, u[tip][dof[c]], st,
-             100.0 * (u[tip][dof[c]] / st - 1.0));
-      CHECK_REL(u[tip][dof[c]], st, 0.015);
+      const double *q = u[tip];
+      printf("reference beam, %s: modal K %.6e, static solver %.6e (%+.2f %%)\n", loads[c] + 11, q[dof[c]], st,
+             100.0 * (q[dof[c]] / st - 1.0));
+      double fe[3] = {NAN, NAN, NAN};
+      if (c == 2) {
+        CHECK_REL(q[dof[c]], st, 0.0025);
+      } else {
+        CHECK(ccx_tip(m, root, tag[c], fe));
+        printf("reference beam, %s: modal K tip x %.6e m, CalculiX (%g mm S8R) %.6e m (%+.2f %%)\n", tag[c], q[0],
+               1e3 * CCX_MESH, fe[0], 100.0 * (q[0] / fe[0] - 1.0));
+        CHECK_REL(q[0], fe[0], 0.002);
+      }
       /* the Rayleigh quotient of the model's own mode 5 is its frequency */
       double hz[5], (*shape)[6] = calloc((size_t)m->nbody, sizeof *shape), r = NAN;
       CHECK(scenario_linear_modes(m, 5, hz, NULL, e, sizeof e) == 0);
@@ -138,6 +185,9 @@ static void test_modal_static(void) {
     free(f), free(u);
     model_free(m);
   }
+  char cmd[100];
+  snprintf(cmd, sizeof cmd, "rm -rf %s", root);
+  if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", root);
 }
 
 int main(void) {

@@ -28,8 +28,10 @@
  * highest requested frequency by less than 1 %, else the log warns (KPI refinement_change_pct).
  *
  * The same K and M answer three checks of the modal model against others: its static answer to
- * loads (scenario_modal_static: the tip loads of the reference beam agree with the time-domain
- * static solver within 1.4 %, tests/test_modes.c), a mode's shape (scenario_modal_shape) and the
+ * loads (scenario_modal_static: the reference beam's tip under a lateral force or moment is
+ * CalculiX's within 0.1 %, its twist under a torque the time-domain static solver's within
+ * 0.2 %; the static solver is up to 1.4 % softer in lateral bending, by taper_coupling's
+ * MIN_RESIDUAL in torsion_beam.c: tests/test_modes.c), a mode's shape (scenario_modal_shape) and the
  * Rayleigh quotient of any motion with each element's energy by rows (scenario_modal_rayleigh),
  * a CalculiX mode's section motions say. On the reference beam's CalculiX mode 5 (spider tip)
  * the shells' section motions carried 1.0003 of the shells' modal mass on M but 5.0 % less
