@@ -74,11 +74,13 @@ static int run_quietly(const Model *m, KpiSet *kpi, char *err, size_t errlen) {
   return run_in_memory(m, kpi, NULL, err, errlen);
 }
 
-/* fopen(path, "w"): the file, or NULL with err "PATH: cannot write: strerror". Its writes are
- * checked when it is closed (output_fclose: "PATH: write failed: strerror"). */
-static FILE *open_output(const char *path, char *err, size_t errlen) {
+/* DIR/RIG_ccx.EXT (its name into path) opened for writing: the file, or NULL with err "PATH:
+ * cannot write: strerror". Its writes are checked when it is closed (output_fclose: "PATH:
+ * write failed: strerror"). */
+static FILE *open_output(const char *dir, const Model *m, const char *ext, char path[1200], char *err, size_t errlen) {
+  snprintf(path, 1200, "%.900s/%s_ccx.%s", dir, m->rig, ext);
   FILE *f = fopen(path, "w");
-  if (!f) snprintf(err, errlen, "%.900s: cannot write: %s", path, strerror(errno));
+  if (!f) snprintf(err, errlen, "%s: cannot write: %s", path, strerror(errno));
   return f;
 }
 
@@ -88,8 +90,7 @@ static int write_ctba_points(const char *dir, const Model *m, const CcxCtbaPoint
                              size_t errlen) {
   char path[1200];
   const double R = 180.0 / M_PI;
-  snprintf(path, sizeof path, "%s/%s_ccx.csv", dir, m->rig);
-  FILE *f = open_output(path, err, errlen);
+  FILE *f = open_output(dir, m, "csv", path, err, errlen);
   if (!f) return -1;
   fprintf(f, "travel_input [mm],wheel_centre_z_L [mm],wheel_centre_z_R [mm],roll_angle [deg],actuator_force_L [N],"
              "actuator_force_R [N],roll_torque [N m],trailing_arm_axial_force_L [N],trailing_arm_axial_force_R [N],"
@@ -100,8 +101,7 @@ static int write_ctba_points(const char *dir, const Model *m, const CcxCtbaPoint
             p[i].axial_force[0], p[i].axial_force[1], R * p[i].toe[0], R * p[i].toe[1], R * p[i].camber[0],
             R * p[i].camber[1]);
   if (output_fclose(f, path, err, errlen)) return -1;
-  snprintf(path, sizeof path, "%s/%s_ccx.json", dir, m->rig);
-  f = open_output(path, err, errlen);
+  f = open_output(dir, m, "json", path, err, errlen);
   if (!f) return -1;
   const int opp = m->test.travel == TRAVEL_OPPOSITE;
   fprintf(f, "{\n  \"source\": \"CalculiX, ctbarig export-ccx --run\",\n  \"kpi\": {\n");
@@ -122,8 +122,7 @@ static int write_static_json(const char *dir, const Model *m, int nlgeom, const 
                              size_t errlen) {
   char path[1200];
   const double R = 180.0 / M_PI;
-  snprintf(path, sizeof path, "%s/%s_ccx.json", dir, m->rig);
-  FILE *f = open_output(path, err, errlen);
+  FILE *f = open_output(dir, m, "json", path, err, errlen);
   if (!f) return -1;
   const int rot = m->test.probe_is_rotation;
   fprintf(f, "{\n  \"source\": \"CalculiX, whole axle, %s (ctbarig export-ccx --run)\",\n  \"kpi\": {\"%s\": %.10g},\n",
