@@ -15,7 +15,10 @@
  *    against the differences of their poses, step by step;
  *  - in motion, a mass on a spring-damper row follows the implicit step's own recurrence,
  *    v+ (1 + h (h k + c) / m) = v - h (k x - F) / m, x+ = x + h v+, step for step (a body
- *    turned out of the world axes). */
+ *    turned out of the world axes);
+ *  - the row solve with a past step's factor, refined (rowsolve.c), gives the direct solve's
+ *    forces and loads (a fresh factorisation every step) on a chain of free bodies with a
+ *    hinged link, step after step as the poses drift, and factorises again when they jump. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -23,6 +26,7 @@
 #include "check.h"
 #include "elements/beam.h"
 #include "physics/physics.h"
+#include "physics/rowsolve.h"
 #include "util/so3.h"
 
 static void test_single_stiff_row(void) {
@@ -453,7 +457,93 @@ static void test_implicit_recurrence(void) {
   phys_destroy(w);
 }
 
+/* The chain for test_refined_solve at step `it` (jump: everything turned 0.2 rad more): a fixed
+ * ground, four free bodies along x, a link hinged to the last about z; rows between neighbours
+ * (and the link back to the first body: a group across trees, through Jacobians). */
+#define RC_BODIES 6
+#define RC_GROUPS 6
+static void refined_chain_state(int it, double drift, int jump, Pose *pose, double *u, double (*ext)[6], PhysRow *rows,
+                                const int (*gb)[2]) {
+  for (int i = 0; i < RC_BODIES; i++) {
+    const double turn[3] = {0.01 * i + drift * it * 1e-2 * sin(i + 1.0), (jump ? 0.2 : 0.0) + drift * it * 1e-2 * cos(i),
+                            0.02 * i + drift * it * 2e-2};
+    q_from_rotvec(pose[i].q, turn);
+    v3_set(pose[i].p, 0.1 * i + drift * it * 1e-4 * cos(3.0 * i), drift * it * 2e-4 * sin(i), drift * it * 1e-4);
+    if (i == 0) pose_identity(&pose[i]);
+    for (int k = 0; k < 6; k++) ext[i][k] = k == 2 ? -9.81 * (0.2 + 0.1 * i) : 0.0;
+  }
+  for (int j = 0; j < 4 * 6 + 1; j++) u[j] = 1e-3 * sin(0.7 * j + 0.1 * it);
+  for (int g = 0; g < RC_GROUPS; g++)
+    for (int r = 0; r < 6; r++) {
+      PhysRow *x = &rows[6 * g + r];
+      memset(x, 0, sizeof *x);
+      x->body_a = gb[g][0], x->body_b = gb[g][1];
+      for (int k = 0; k < 3; k++) x->point[k] = 0.5 * (pose[gb[g][0]].p[k] + pose[gb[g][1]].p[k]) + 0.01 * (k == r % 3);
+      if (r < 3) x->lin[r] = 1.0, x->k = 1e8 * (1.0 + g);
+      else x->ang[r - 3] = 1.0, x->k = 1e5 * (1.0 + r);
+      x->c = 1e-3 * x->k;
+      x->C = 1e-5 * sin(g + 2.0 * r + 0.05 * it);
+    }
+}
+
+static void test_refined_solve(void) {
+  const double h = 1e-3;
+  RsBody body[RC_BODIES];
+  RsTree tree[5];
+  memset(body, 0, sizeof body);
+  for (int i = 0; i < RC_BODIES; i++) {
+    body[i].tree = i < 5 ? i : 4, body[i].parent = i < 5 ? -1 : 4, body[i].dof = i < 5 ? -1 : 6;
+    body[i].mass = 0.2 + 0.1 * i;
+    v3_set(body[i].inertia, 1e-3 * (1 + i), 2e-3, 3e-3);
+  }
+  v3_set(body[5].axis, 0, 0, 1);
+  v3_set(body[5].pivot, -0.05, 0, 0);
+  for (int t = 0; t < 5; t++) tree[t].ndof = t == 0 ? 0 : t == 4 ? 7 : 6, tree[t].free_base = t > 0;
+  const int gb[RC_GROUPS][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 4}, {4, 5}, {5, 1}};
+  int row0[RC_GROUPS + 1];
+  for (int g = 0; g <= RC_GROUPS; g++) row0[g] = 6 * g;
+  RowSolve *A = rs_create(RC_BODIES, body, 5, tree, RC_GROUPS, row0, gb);
+  RowSolve *B = rs_create(RC_BODIES, body, 5, tree, RC_GROUPS, row0, gb);
+  CHECK(A && B);
+  if (!A || !B) return;
+  rs_set_factor_reuse(B, 0);
+  Pose pose[RC_BODIES];
+  double u[25], ext[RC_BODIES][6], fa[6 * RC_GROUPS], fb[6 * RC_GROUPS], la[RC_BODIES][6], lb[RC_BODIES][6];
+  PhysRow rows[6 * RC_GROUPS];
+  double worst_f = 0.0, worst_l = 0.0;
+  long steps, fact, corr, fact_drift = 0, corr_drift = 0, fact_jump = 0, fact_b = 0;
+  int ok = 1;
+  for (int it = 0; it < 60 && ok; it++) {
+    const int jump = it >= 50; /* from step 50 on, everything turned 0.2 rad more */
+    refined_chain_state(it, 1e-6, jump, pose, u, ext, rows, gb);
+    ok = rs_solve(A, h, 0, pose, u, (const double(*)[6])ext, rows, fa, la) == 0 &&
+         rs_solve(B, h, 0, pose, u, (const double(*)[6])ext, rows, fb, lb) == 0;
+    double top_f = 0.0, top_l = 0.0, df = 0.0, dl = 0.0;
+    for (int r = 0; r < 6 * RC_GROUPS; r++) top_f = fmax(top_f, fabs(fb[r])), df = fmax(df, fabs(fa[r] - fb[r]));
+    for (int i = 0; i < RC_BODIES; i++)
+      for (int k = 0; k < 6; k++) top_l = fmax(top_l, fabs(lb[i][k])), dl = fmax(dl, fabs(la[i][k] - lb[i][k]));
+    worst_f = fmax(worst_f, df / top_f), worst_l = fmax(worst_l, dl / top_l);
+    rs_step_counts(A, &steps, &fact, &corr);
+    if (it == 49) fact_drift = fact, corr_drift = corr;
+    if (it == 50) fact_jump = fact;
+  }
+  CHECK(ok);
+  rs_step_counts(B, &steps, &fact_b, &corr);
+  printf("refined row solve: %d coordinates, kd %d; 50 drifting steps: %ld factorisations, %ld corrections; the jump "
+         "factorised again: %s; worst |f - f_direct| %.2e, loads %.2e (of the largest); direct: %ld of %ld steps factorised\n",
+         rs_coordinates(A), rs_bandwidth(A), fact_drift, corr_drift, fact_jump > fact_drift ? "yes" : "no", worst_f, worst_l,
+         fact_b, steps);
+  CHECK(fact_drift < 10 && corr_drift > 0); /* the past factor was used, and corrected */
+  CHECK(fact_jump == fact_drift + 1);        /* 0.2 rad: too far for the old factor */
+  CHECK(fact_b == steps && steps == 60);
+  CHECK_NEAR(worst_f, 0.0, 1e-12);
+  CHECK_NEAR(worst_l, 0.0, 1e-12);
+  rs_free(A);
+  rs_free(B);
+}
+
 int main(void) {
+  test_refined_solve();
   test_single_stiff_row();
   test_implicit_recurrence();
   test_stiff_chain();

@@ -3,9 +3,13 @@
  * A step, top to bottom (rs_solve):
  *   kinematics   S_i: body i's angular and origin velocity from its tree's coordinates (6 x n)
  *   mass         M = sum S_i^T diag(I_i, m_i) S_i per tree
- *   assemble     K = M + h J^T diag(h k + c) J and r = M u + h Q + h J^T (bias - k C), in
- *                LAPACK's lower band storage, the trees' coordinates in the solve order
- *   factorise    dpbsv: u+ = K^-1 r
+ *   assemble     r = M u + h Q + h J^T (bias - k C), the trees' coordinates in the solve
+ *                order; K = M + h J^T diag(h k + c) J in LAPACK's lower band storage when it
+ *                is factorised
+ *   solve        u+ = K^-1 r: with the band Cholesky factor of a past step, by iterative
+ *                refinement (r - K x matrix-free: M x and the rows' wrenches) to a backward
+ *                error of 1e-14 (see refine), or, when that contracts too slowly, K assembled
+ *                in the band and factorised anew (dpbsv; the factor kept for the next steps)
  *   forces       f = bias - k C - (h k + c) J u+, and the rows' loads onto the bodies
  * The structure (which trees each row couples, the order, the band) is fixed when the solver
  * is made; only the numbers change from step to step.
@@ -195,7 +199,14 @@ RowSolve *rs_create(int nbody, const RsBody *body, int ntree, const RsTree *tree
   layout_rows(s, ngroup, row0, group_body);
   classify(s, ngroup, group_body);
   s->band = calloc((size_t)(s->kd + 1) * ((size_t)s->ncoord + 1), sizeof *s->band);
-  if (!s->band) goto fail;
+  s->step_band = calloc((size_t)(s->kd + 1) * ((size_t)s->ncoord + 1), sizeof *s->step_band);
+  s->stiff = calloc(nr, sizeof *s->stiff);
+  s->rate = calloc(nr, sizeof *s->rate);
+  s->r0 = calloc((size_t)s->ncoord + 1, sizeof *s->r0);
+  s->res = calloc((size_t)s->ncoord + 1, sizeof *s->res);
+  s->ends = calloc((size_t)ngroup + 1, sizeof *s->ends);
+  s->reuse = 1;
+  if (!s->band || !s->step_band || !s->stiff || !s->rate || !s->r0 || !s->res || !s->ends) goto fail;
   return s;
 fail:
   rs_free(s);
@@ -207,10 +218,18 @@ void rs_free(RowSolve *s) {
   free(s->body), free(s->tree), free(s->topo), free(s->u0), free(s->x0), free(s->s0), free(s->unit), free(s->m0);
   free(s->S), free(s->M), free(s->slot_tree), free(s->jac), free(s->band), free(s->rhs), free(s->row0), free(s->local), free(s->jc), free(s->idx), free(s->row_body), free(s->wrench), free(s->held);
   free(s->root), free(s->rigid), free(s->whole), free(s->need_s);
+  free(s->step_band), free(s->stiff), free(s->rate), free(s->r0), free(s->res), free(s->ends);
   free(s);
 }
 
 int rs_rows(const RowSolve *s) { return s->last_rows; }
+void rs_step_counts(const RowSolve *s, long *steps, long *factorisations, long *corrections) {
+  *steps = s->nstep, *factorisations = s->nfactor, *corrections = s->nrefine;
+}
+void rs_set_factor_reuse(RowSolve *s, int reuse) {
+  s->reuse = reuse != 0;
+  s->step_factor = 0;
+}
 int rs_bandwidth(const RowSolve *s) { return s->kd; }
 int rs_coordinates(const RowSolve *s) { return s->ncoord; }
 
@@ -390,13 +409,19 @@ size_t rs_band_index(const RowSolve *s, int i, int j) {
 }
 
 /* The step's matrix is in LAPACK's lower band storage (the static tangent, statics.c, in the
- * upper): K(i, j), i <= j, at band[j - i + i (kd + 1)] = band[j + i kd], so that K's row i
- * right of the diagonal (column i of the lower triangle) is contiguous. */
-static double *step_row(const RowSolve *s, int i) { return s->band + (size_t)i * (size_t)s->kd; }
+ * upper): K(i, j), i <= j, at step_band[j - i + i (kd + 1)] = step_band[j + i kd], so that K's
+ * row i right of the diagonal (column i of the lower triangle) is contiguous. */
+static double *step_row(const RowSolve *s, int i) { return s->step_band + (size_t)i * (size_t)s->kd; }
 
-/* K = M, r = M u + h Q (Q: the generalised external loads). */
-static void assemble_mass(RowSolve *s, double h, const Pose *pose, const double *u, const double (*ext)[6]) {
-  memset(s->band, 0, (size_t)(s->kd + 1) * (size_t)s->ncoord * sizeof *s->band);
+/* The larger of m and |x| (fmax is a call to libm without -ffinite-math-only). */
+static inline double max_abs(double m, double x) {
+  x = fabs(x);
+  return x > m ? x : m;
+}
+
+/* r = M u + h Q (Q: the generalised external loads). */
+static void rhs_mass(RowSolve *s, double h, const Pose *pose, const double *u, const double (*ext)[6]) {
+  double top = 0.0; /* the largest contribution */
   memset(s->rhs, 0, (size_t)s->ncoord * sizeof *s->rhs);
   for (int i = 0; i < s->nbody; i++) {
     const int t = s->body[i].tree, n = s->tree[t].ndof;
@@ -406,9 +431,10 @@ static void assemble_mass(RowSolve *s, double h, const Pose *pose, const double 
       double e[3], tw[6];
       v3_sub(e, pose[i].p, pose[s->root[t]].p);
       shift(tw, e, w);
-      for (int j = 0; j < 6; j++) s->rhs[s->x0[t] + j] += tw[j];
+      for (int j = 0; j < 6; j++) s->rhs[s->x0[t] + j] += tw[j], top = max_abs(top, tw[j]);
     } else {
       rs_add_transposed(s->S + s->s0[i], n, s->unit[i], w, s->rhs + s->x0[t]);
+      for (int j = 0; j < 6; j++) top = max_abs(top, w[j]);
     }
   }
   for (int t = 0; t < s->ntree; t++) {
@@ -416,10 +442,37 @@ static void assemble_mass(RowSolve *s, double h, const Pose *pose, const double 
     const double *M = s->M + s->m0[t], *ut = u + s->u0[t];
     for (int i = 0; i < n; i++)
       for (int j = 0; j <= i; j++) {
-        step_row(s, x + j)[x + i] += M[i * n + j];
         s->rhs[x + i] += M[i * n + j] * ut[j];
         if (j < i) s->rhs[x + j] += M[i * n + j] * ut[i];
+        top = max_abs(max_abs(top, M[i * n + j] * ut[j]), M[i * n + j] * ut[i]);
       }
+  }
+  s->rscale = top;
+}
+
+/* K = M. */
+static void matrix_mass(RowSolve *s) {
+  memset(s->step_band, 0, (size_t)(s->kd + 1) * (size_t)s->ncoord * sizeof *s->step_band);
+  for (int t = 0; t < s->ntree; t++) {
+    const int n = s->tree[t].ndof, x = s->x0[t];
+    const double *M = s->M + s->m0[t];
+    for (int i = 0; i < n; i++)
+      for (int j = 0; j <= i; j++) step_row(s, x + j)[x + i] += M[i * n + j];
+  }
+}
+
+/* y = M x, tree by tree (solve order). */
+static void mass_times(const RowSolve *s, const double *x, double *y) {
+  memset(y, 0, (size_t)s->ncoord * sizeof *y);
+  for (int t = 0; t < s->ntree; t++) {
+    const int n = s->tree[t].ndof, o = s->x0[t];
+    const double *M = s->M + s->m0[t], *xt = x + o;
+    double *yt = y + o;
+    for (int i = 0; i < n; i++) {
+      double v = 0.0;
+      for (int j = 0; j < i; j++) v += M[i * n + j] * xt[j], yt[j] += M[i * n + j] * xt[i];
+      yt[i] += v + M[i * n + i] * xt[i];
+    }
   }
 }
 
@@ -431,27 +484,46 @@ static double implicit_gain(double h, const PhysRow *row) {
   return g > 0.0 && isfinite(g) ? g : 0.0;
 }
 
-/* Group g into K and r: K += h (h k + c) J^T J and r += h J^T (bias - k C) for each of its
- * rows. All rows of a group couple the same trees (slot 0's coordinates, then slot 1's:
- * ascending, each slot's contiguous), so K's row of a coordinate right of the diagonal is two
- * contiguous runs: each non-zero entry of a row's Jacobian adds that multiple of the rest of
- * the Jacobian to it. */
-static int assemble_group(RowSolve *s, double h, const PhysRow *rows, int g) {
+/* Group g's rows into r, r += h J^T (bias - k C), their Jacobians and their h (h k + c) kept
+ * for K; the rows with a stiffness or damping. */
+static int rhs_group(RowSolve *s, double h, const Pose *pose, const PhysRow *rows, int g) {
   const int r0 = s->row0[g], r1 = s->row0[g + 1];
   if (r0 == r1) return 0;
   const int t0 = s->slot_tree[2 * r0], t1 = s->slot_tree[2 * r0 + 1];
+  for (int r = r0; r < r1; r++) s->stiff[r] = 0.0;
   if (t0 < 0) return 0; /* neither end moves */
   const int n0 = s->tree[t0].ndof, n1 = t1 >= 0 ? s->tree[t1].ndof : 0, x0 = s->x0[t0], x1 = t1 >= 0 ? s->x0[t1] : 0;
   int stiff_rows = 0;
+  double top = s->rscale;
   for (int r = r0; r < r1; r++) {
     const PhysRow *row = &rows[r];
+    rs_row_jacobian(s, pose, row, r);
     const double drive = h * (row->bias - row->k * row->C), stiff = h * implicit_gain(h, row);
     const double *restrict J0 = s->jac + (size_t)(2 * r) * s->maxdof, *restrict J1 = J0 + s->maxdof;
     double *restrict b0 = s->rhs + x0, *restrict b1 = s->rhs + x1;
-    for (int i = 0; i < n0; i++) b0[i] += drive * J0[i];
-    for (int j = 0; j < n1; j++) b1[j] += drive * J1[j];
+    for (int i = 0; i < n0; i++) b0[i] += drive * J0[i], top = max_abs(top, drive * J0[i]);
+    for (int j = 0; j < n1; j++) b1[j] += drive * J1[j], top = max_abs(top, drive * J1[j]);
+    s->stiff[r] = stiff > 0.0 ? stiff : 0.0;
+    stiff_rows += stiff > 0.0;
+  }
+  s->rscale = top;
+  return stiff_rows;
+}
+
+/* Group g into K: K += h (h k + c) J^T J for each of its rows. All rows of a group couple the
+ * same trees (slot 0's coordinates, then slot 1's: ascending, each slot's contiguous), so K's
+ * row of a coordinate right of the diagonal is two contiguous runs: each non-zero entry of a
+ * row's Jacobian adds that multiple of the rest of the Jacobian to it. */
+static void matrix_group(RowSolve *s, int g) {
+  const int r0 = s->row0[g], r1 = s->row0[g + 1];
+  if (r0 == r1) return;
+  const int t0 = s->slot_tree[2 * r0], t1 = s->slot_tree[2 * r0 + 1];
+  if (t0 < 0) return;
+  const int n0 = s->tree[t0].ndof, n1 = t1 >= 0 ? s->tree[t1].ndof : 0, x0 = s->x0[t0], x1 = t1 >= 0 ? s->x0[t1] : 0;
+  for (int r = r0; r < r1; r++) {
+    const double stiff = s->stiff[r];
+    const double *restrict J0 = s->jac + (size_t)(2 * r) * s->maxdof, *restrict J1 = J0 + s->maxdof;
     if (!(stiff > 0.0)) continue;
-    stiff_rows++;
     for (int i = 0; i < n0; i++) {
       if (J0[i] == 0.0) continue;
       const double v = stiff * J0[i];
@@ -466,19 +538,27 @@ static int assemble_group(RowSolve *s, double h, const PhysRow *rows, int g) {
       for (int j = i; j < n1; j++) K[x1 + j] += v * J1[j];
     }
   }
-  return stiff_rows;
+}
+
+/* y += h J^T diag(h k + c) J x for group g's rows, their rates J x into s->rate. */
+static void group_times(RowSolve *s, int g, const double *x, double *y) {
+  const int r0 = s->row0[g], r1 = s->row0[g + 1];
+  for (int r = r0; r < r1; r++) {
+    s->rate[r] = row_rate(s, r, x, s->x0);
+    const double v = s->stiff[r] * s->rate[r];
+    if (v == 0.0) continue;
+    for (int k = 0; k < 2; k++) {
+      const int t = s->slot_tree[2 * r + k];
+      if (t < 0) continue;
+      const double *J = s->jac + (size_t)(2 * r + k) * s->maxdof;
+      for (int j = 0; j < s->tree[t].ndof; j++) y[s->x0[t] + j] += v * J[j];
+    }
+  }
 }
 
 /* --- whole groups: the rows' wrenches at b, carried to each end's base --------------------------- */
 
-/* The moving ends of a whole group: first coordinate, sign (a -, b +) and p_b - p_root of each,
- * in slot order. */
-typedef struct {
-  int n, x[2], at_root[2]; /* at_root: b is its tree's base (d = 0: T is the identity) */
-  double sgn[2], d[2][3];
-} Ends;
-
-static void whole_ends(const RowSolve *s, const Pose *pose, int g, Ends *e) {
+static void whole_ends(const RowSolve *s, const Pose *pose, int g, RsEnds *e) {
   const int r0 = s->row0[g], b = s->row_body[2 * r0 + 1];
   e->n = 0;
   for (int k = 0; k < 2; k++) {
@@ -498,15 +578,14 @@ static void shift_or_copy(double out[6], int identity, const double d[3], const 
   else shift(out, d, x);
 }
 
-/* Whole group g into K and r, as assemble_group does from the Jacobians: with w the rows'
- * wrenches at b (kept in the rows' first Jacobian slot for the forces) and C = sum h (h k + c)
- * w w^T, end k's rows of J are sgn_k T(d_k) w^T, so K's block (k, l) is sgn_k sgn_l T(d_k) C
- * T(d_l)^T and r's part sgn_k T(d_k) sum h (bias - k C) w. */
-static int assemble_whole(RowSolve *s, double h, const Pose *pose, const PhysRow *rows, int g) {
+/* Whole group g into r, as rhs_group does from the Jacobians: w, the rows' wrenches at b (kept
+ * in the rows' first Jacobian slot for K, the forces and the loads), end k's rows of J are
+ * sgn_k T(d_k) w^T, so r's part is sgn_k T(d_k) sum h (bias - k C) w. */
+static int rhs_whole(RowSolve *s, double h, const Pose *pose, const PhysRow *rows, int g) {
   const int r0 = s->row0[g], r1 = s->row0[g + 1], b = s->row_body[2 * r0 + 1];
-  Ends e;
-  whole_ends(s, pose, g, &e);
-  double C[6][6] = {{0}}, F[6] = {0}, X[2][6][6], t[6], arm[3];
+  RsEnds *e = &s->ends[g];
+  whole_ends(s, pose, g, e);
+  double F[6] = {0}, t[6], arm[3];
   int stiff_rows = 0;
   for (int r = r0; r < r1; r++) {
     const PhysRow *row = &rows[r];
@@ -517,6 +596,27 @@ static int assemble_whole(RowSolve *s, double h, const Pose *pose, const PhysRow
     v3_copy(w + 3, row->lin);
     const double drive = h * (row->bias - row->k * row->C), stiff = h * implicit_gain(h, row);
     for (int i = 0; i < 6; i++) F[i] += drive * w[i];
+    s->stiff[r] = stiff > 0.0 ? stiff : 0.0;
+    stiff_rows += stiff > 0.0;
+  }
+  double top = s->rscale;
+  for (int k = 0; k < e->n; k++) {
+    shift_or_copy(t, e->at_root[k], e->d[k], F);
+    for (int i = 0; i < 6; i++) s->rhs[e->x[k] + i] += e->sgn[k] * t[i], top = max_abs(top, t[i]);
+  }
+  s->rscale = top;
+  return stiff_rows;
+}
+
+/* Whole group g into K: with C = sum h (h k + c) w w^T, K's block (k, l) is sgn_k sgn_l T(d_k)
+ * C T(d_l)^T. */
+static void matrix_whole(RowSolve *s, int g) {
+  const int r0 = s->row0[g], r1 = s->row0[g + 1];
+  const RsEnds *e = &s->ends[g];
+  double C[6][6] = {{0}}, X[2][6][6], t[6];
+  int stiff_rows = 0;
+  for (int r = r0; r < r1; r++) {
+    const double *w = s->jac + (size_t)(2 * r) * s->maxdof, stiff = s->stiff[r];
     if (!(stiff > 0.0)) continue;
     stiff_rows++;
     for (int i = 0; i < 6; i++) {
@@ -524,52 +624,55 @@ static int assemble_whole(RowSolve *s, double h, const Pose *pose, const PhysRow
       for (int j = i; j < 6; j++) C[i][j] += v * w[j];
     }
   }
+  if (!stiff_rows) return;
   for (int i = 0; i < 6; i++)
     for (int j = 0; j < i; j++) C[i][j] = C[j][i];
-  for (int k = 0; k < e.n; k++) {
-    shift_or_copy(t, e.at_root[k], e.d[k], F);
-    for (int i = 0; i < 6; i++) s->rhs[e.x[k] + i] += e.sgn[k] * t[i];
-    if (!stiff_rows) continue;
+  for (int k = 0; k < e->n; k++)
     for (int c = 0; c < 6; c++) { /* X_k = T(d_k) C, column by column (C is symmetric: its rows) */
-      shift_or_copy(t, e.at_root[k], e.d[k], C[c]);
+      shift_or_copy(t, e->at_root[k], e->d[k], C[c]);
       for (int i = 0; i < 6; i++) X[k][i][c] = t[i];
     }
-  }
-  for (int k = 0; stiff_rows && k < e.n; k++)
-    for (int l = k; l < e.n; l++)
+  for (int k = 0; k < e->n; k++)
+    for (int l = k; l < e->n; l++)
       for (int i = 0; i < 6; i++) { /* row i of X_k T(d_l)^T is T(d_l) applied to row i of X_k */
-        double *K = step_row(s, e.x[k] + i) + e.x[l];
-        shift_or_copy(t, e.at_root[l], e.d[l], X[k][i]);
-        if (e.sgn[k] == e.sgn[l])
+        double *K = step_row(s, e->x[k] + i) + e->x[l];
+        shift_or_copy(t, e->at_root[l], e->d[l], X[k][i]);
+        if (e->sgn[k] == e->sgn[l])
           for (int j = k == l ? i : 0; j < 6; j++) K[j] += t[j];
         else
           for (int j = k == l ? i : 0; j < 6; j++) K[j] -= t[j];
       }
-  return stiff_rows;
 }
 
-/* The forces of whole group g's rows from u+ (solve order): the rate of a row is its wrench at b
- * dotted with the ends' relative twist at b, sum sgn_k T(d_k)^T u+_k. */
-static void whole_forces(const RowSolve *s, double h, const Pose *pose, const PhysRow *rows, int g, double *f) {
-  Ends e;
-  whole_ends(s, pose, g, &e);
-  double V[6] = {0};
-  for (int k = 0; k < e.n; k++) {
-    const double *u = s->rhs + e.x[k];
+/* The rates of whole group g's rows from x (solve order) into s->rate: a row's wrench at b
+ * dotted with the ends' relative twist at b, sum sgn_k T(d_k)^T x_k; with y, y += h J^T diag(h
+ * k + c) J x: the rows' wrench sum h (h k + c) rate w, carried to each end. */
+static void whole_times(RowSolve *s, int g, const double *x, double *y) {
+  const RsEnds *e = &s->ends[g];
+  double V[6] = {0}, W[6] = {0}, t[6];
+  for (int k = 0; k < e->n; k++) {
+    const double *u = x + e->x[k];
     double wxd[3];
-    v3_cross(wxd, u, e.d[k]);
-    for (int i = 0; i < 3; i++) V[i] += e.sgn[k] * u[i], V[3 + i] += e.sgn[k] * (u[3 + i] + wxd[i]);
+    v3_cross(wxd, u, e->d[k]);
+    for (int i = 0; i < 3; i++) V[i] += e->sgn[k] * u[i], V[3 + i] += e->sgn[k] * (u[3 + i] + wxd[i]);
   }
   for (int r = s->row0[g]; r < s->row0[g + 1]; r++) {
     const double *w = s->jac + (size_t)(2 * r) * s->maxdof;
     double rate = 0.0;
     for (int i = 0; i < 6; i++) rate += w[i] * V[i];
-    f[r] = rows[r].bias - rows[r].k * rows[r].C - implicit_gain(h, &rows[r]) * rate;
+    s->rate[r] = rate;
+    const double v = s->stiff[r] * rate;
+    for (int i = 0; i < 6; i++) W[i] += v * w[i];
+  }
+  if (!y) return;
+  for (int k = 0; k < e->n; k++) {
+    shift_or_copy(t, e->at_root[k], e->d[k], W);
+    for (int i = 0; i < 6; i++) y[e->x[k] + i] += e->sgn[k] * t[i];
   }
 }
 
 /* The loads of whole group g's rows: their wrench at b, sum f w (the wrenches kept by
- * assemble_whole), on b, and the opposite of it carried to a's origin, T(p_b - p_a), on a. */
+ * rhs_whole), on b, and the opposite of it carried to a's origin, T(p_b - p_a), on a. */
 static void whole_loads(const RowSolve *s, const Pose *pose, int g, const double *f, double (*load)[6]) {
   const int a = s->row_body[2 * s->row0[g]], b = s->row_body[2 * s->row0[g] + 1];
   double W[6] = {0}, Wa[6], d[3];
@@ -585,10 +688,104 @@ static void whole_loads(const RowSolve *s, const Pose *pose, int g, const double
   }
 }
 
+/* --- the solve: a past factor refined, or K assembled and factorised ----------------------------- */
+
+/* The refinement's bounds. It stops at a normwise backward error of TOL: ||r - K x|| <= TOL
+ * (max K_ii ||x|| + the largest single contribution to r) in the infinity norm (r is known to
+ * round-off of its largest term, and |K| |x| <= (2 kd + 1) max K_ii ||x||). It gives up for a
+ * fresh factor when a correction shrinks the residual by less than QMAX, or MAXC corrections
+ * would not reach TOL at the rate of the last: a correction (a band solve and a product) costs
+ * about a sixth of assembling and factorising K (tools/bench --steps). A step that needed MAXC
+ * drops the factor: the next, with K moved further, would not make it. */
+#define REFINE_TOL 1e-14
+#define REFINE_QMAX 0.5
+#define REFINE_MAXC 2
+
+static double norm_inf(const double *x, int n) {
+  double m = 0.0;
+  for (int i = 0; i < n; i++) m = max_abs(m, x[i]);
+  return m;
+}
+
+/* The largest diagonal entry of the assembled K, before it is factorised: K is positive
+ * definite, so no entry is larger, and |K| |x| <= (2 kd + 1) this ||x||_inf. */
+static double largest_diagonal(const RowSolve *s) {
+  double m = 0.0;
+  for (int i = 0; i < s->ncoord; i++) m = max_abs(m, step_row(s, i)[i]);
+  return m;
+}
+
+/* y = K x without K: M x plus every group's rows; the rows' rates J x into s->rate. */
+static void k_times(RowSolve *s, const double *x, double *y) {
+  mass_times(s, x, y);
+  for (int g = 0; g < s->ngroup; g++) {
+    if (s->row0[g] == s->row0[g + 1] || s->slot_tree[2 * s->row0[g]] < 0) continue;
+    if (s->whole[g]) whole_times(s, g, x, y);
+    else group_times(s, g, x, y);
+  }
+}
+
+/* s->rhs (r) into u+ with the factor of a past step: x = L^-T L^-1 r, corrected by the
+ * residual r - K x (K this step's, matrix-free: k_times) until the backward error is TOL;
+ * s->rate then holds J u+. 0, or -1 (s->rhs unchanged) when it contracts too slowly for the
+ * factor to pay. */
+static int refine(RowSolve *s) {
+  const int n = s->ncoord, kd = s->kd;
+  memcpy(s->r0, s->rhs, (size_t)n * sizeof *s->r0);
+  if (LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'L', n, kd, 1, s->step_band, kd + 1, s->rhs, n)) goto fail;
+  double last = norm_inf(s->r0, n); /* the residual of x = 0 */
+  for (int c = 0;; c++) {
+    k_times(s, s->rhs, s->res);
+    for (int i = 0; i < n; i++) s->res[i] = s->r0[i] - s->res[i];
+    const double e = norm_inf(s->res, n), goal = REFINE_TOL * (s->knorm * norm_inf(s->rhs, n) + s->rscale);
+    if (!isfinite(e)) goto fail;
+    if (e <= goal) {
+      if (c == REFINE_MAXC) s->step_factor = 0; /* the next step would not make it */
+      return 0;
+    }
+    /* each correction shrinks the residual about as much as this one did */
+    const double q = e / last;
+    if (c == REFINE_MAXC || !(q <= REFINE_QMAX) || e * pow(q, REFINE_MAXC - c) > goal) goto fail;
+    last = e;
+    if (LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'L', n, kd, 1, s->step_band, kd + 1, s->res, n)) goto fail;
+    for (int i = 0; i < n; i++) s->rhs[i] += s->res[i];
+    s->nrefine++;
+  }
+fail:
+  memcpy(s->rhs, s->r0, (size_t)n * sizeof *s->rhs);
+  return -1;
+}
+
+/* K assembled (M, then the groups in order) and u+ = K^-1 r by LAPACK's band Cholesky, its
+ * factor kept for the next steps; s->rate then holds J u+. 0, or -1 when K is not positive
+ * definite. */
+static int factorise(RowSolve *s, double h) {
+  const int n = s->ncoord, kd = s->kd;
+  matrix_mass(s);
+  for (int g = 0; g < s->ngroup; g++) {
+    if (s->whole[g]) matrix_whole(s, g);
+    else matrix_group(s, g);
+  }
+  s->knorm = largest_diagonal(s);
+  s->step_factor = 0;
+  if (LAPACKE_dpbsv_work(LAPACK_COL_MAJOR, 'L', n, kd, 1, s->step_band, kd + 1, s->rhs, n)) return -1;
+  s->step_factor = s->reuse, s->step_h = h;
+  s->nfactor++;
+  for (int g = 0; g < s->ngroup; g++) {
+    if (s->row0[g] == s->row0[g + 1] || s->slot_tree[2 * s->row0[g]] < 0) continue;
+    if (s->whole[g]) {
+      whole_times(s, g, s->rhs, NULL);
+      continue;
+    }
+    for (int r = s->row0[g]; r < s->row0[g + 1]; r++) s->rate[r] = row_rate(s, r, s->rhs, s->x0);
+  }
+  return 0;
+}
+
 int rs_solve(RowSolve *s, double h, int explicit_forces, const Pose *pose, const double *u, const double (*ext)[6],
              const PhysRow *rows, double *f, double (*load)[6]) {
   memcpy(load, ext, (size_t)s->nbody * sizeof *load);
-  s->factored = 0; /* the band is this step's */
+  s->factored = 0; /* the static tangent's factor is gone with the step (statics.c) */
   s->last_rows = 0;
   if (s->nrow == 0) return 0;
   kinematics(s, pose, explicit_forces ? NULL : s->need_s); /* the implicit step: only the S it reads */
@@ -597,28 +794,16 @@ int rs_solve(RowSolve *s, double h, int explicit_forces, const Pose *pose, const
     for (int r = 0; r < s->nrow; r++) f[r] = rows[r].bias - rows[r].k * rows[r].C - rows[r].c * row_rate(s, r, u, s->u0);
   } else {
     mass(s, pose);
-    assemble_mass(s, h, pose, u, ext);
-    for (int g = 0; g < s->ngroup; g++) {
-      if (s->whole[g]) {
-        s->last_rows += assemble_whole(s, h, pose, rows, g);
-        continue;
-      }
-      for (int r = s->row0[g]; r < s->row0[g + 1]; r++) rs_row_jacobian(s, pose, &rows[r], r);
-      s->last_rows += assemble_group(s, h, rows, g);
-    }
-    if (s->ncoord > 0 &&
-        LAPACKE_dpbsv_work(LAPACK_COL_MAJOR, 'L', s->ncoord, s->kd, 1, s->band, s->kd + 1, s->rhs, s->ncoord))
-      return -1;
-    for (int g = 0; g < s->ngroup; g++) {
-      if (s->whole[g]) {
-        whole_forces(s, h, pose, rows, g, f);
-        continue;
-      }
-      for (int r = s->row0[g]; r < s->row0[g + 1]; r++)
-        f[r] = rows[r].bias - rows[r].k * rows[r].C - implicit_gain(h, &rows[r]) * row_rate(s, r, s->rhs, s->x0);
-    }
-    for (int r = 0; r < s->nrow; r++)
+    rhs_mass(s, h, pose, u, ext);
+    for (int g = 0; g < s->ngroup; g++)
+      s->last_rows += s->whole[g] ? rhs_whole(s, h, pose, rows, g) : rhs_group(s, h, pose, rows, g);
+    for (int r = 0; r < s->nrow; r++) s->rate[r] = 0.0; /* a row on no moving tree has none */
+    s->nstep++;
+    if (s->ncoord > 0 && !(s->step_factor && s->step_h == h && refine(s) == 0) && factorise(s, h)) return -1;
+    for (int r = 0; r < s->nrow; r++) {
+      f[r] = rows[r].bias - rows[r].k * rows[r].C - implicit_gain(h, &rows[r]) * s->rate[r];
       if (!isfinite(f[r])) return -1;
+    }
   }
   for (int g = 0; g < s->ngroup; g++) {
     if (s->whole[g] && !explicit_forces) {

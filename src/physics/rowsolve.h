@@ -11,7 +11,8 @@
  *     (M + h J^T diag(h k + c) J) u+ = M u + h Q + h J^T (bias - k C),
  * symmetric positive definite and banded when the trees are ordered along the structure, which
  * rs_create does (reverse Cuthill-McKee on the trees the rows couple); LAPACK's band Cholesky
- * solves it, and f follows row by row. The forces go to Bullet as loads, and Bullet integrates
+ * solves it (a past step's factor refined to this step's K while that converges fast, see
+ * rowsolve.c), and f follows row by row. The forces go to Bullet as loads, and Bullet integrates
  * with the same mass matrix, so u+ is what the rows assumed, up to the velocity-product terms
  * (gyroscopic, Coriolis and centripetal: quadratic in the rates), which this system leaves out
  * and Bullet keeps. At rest the row
@@ -62,6 +63,13 @@ int rs_solve(RowSolve *s, double h, int explicit_forces, const Pose *pose, const
 /* Rows with a stiffness or damping in the last solve, and the half bandwidth of its matrix
  * (for logs and benchmarks). */
 int rs_rows(const RowSolve *s);
+/* The implicit steps so far, the band factorisations among them, and the corrections of the
+ * steps that refined a past factor instead (see rs_solve in rowsolve.c). */
+void rs_step_counts(const RowSolve *s, long *steps, long *factorisations, long *corrections);
+/* 1 (the default): a step solves with a past step's factor by iterative refinement until the
+ * residual is at round-off, and factorises only when that contracts too slowly; 0: every step
+ * factorises (the direct solve, for checks). */
+void rs_set_factor_reuse(RowSolve *s, int reuse);
 int rs_bandwidth(const RowSolve *s);
 int rs_coordinates(const RowSolve *s);
 

@@ -8,6 +8,13 @@
 
 #include "physics/rowsolve.h"
 
+/* The moving ends of a whole group (rowsolve.c): first coordinate, sign (a -, b +) and p_b -
+ * p_root of each, in slot order; at_root: b is that tree's base (d = 0: T is the identity). */
+typedef struct {
+  int n, x[2], at_root[2];
+  double sgn[2], d[2][3];
+} RsEnds;
+
 struct RowSolve {
   int nbody, ntree, nrow, maxdof, ncoord, kd, last_rows;
   RsBody *body;
@@ -35,6 +42,17 @@ struct RowSolve {
   unsigned char *rigid; /* nbody: on a free base with welds only between: S = T(p - p_root)^T (rowsolve.c) */
   unsigned char *whole; /* ngroup: every end of the group rigid or still, on two trees (rowsolve.c) */
   unsigned char *need_s; /* nbody: the implicit step reads S_i (or a child's S does) */
+  /* the implicit step's solve (rowsolve.c): a past step's factor, refined to this step's K */
+  double *step_band;  /* (kd + 1) x ncoord, lower band: the step's K, then its Cholesky factor */
+  int step_factor;    /* 1: step_band holds the factor of the K of step length step_h */
+  double step_h, knorm; /* that step length, and that K's largest diagonal entry */
+  double rscale;      /* the largest single contribution to r this step: what r is known to */
+  double *stiff;      /* nrow: h (h k + c) of each row this step (0: a plain force) */
+  double *rate;       /* nrow: J u+ of each row (the refinement's last product) */
+  double *r0, *res;   /* ncoord: r, and the residual r - K u+ (then its correction) */
+  RsEnds *ends;       /* ngroup: the whole groups' ends this step */
+  int reuse;          /* 1: refine with the past factor (rs_set_factor_reuse) */
+  long nstep, nfactor, nrefine; /* implicit steps, factorisations, corrections (rs_step_counts) */
 };
 
 /* 1 when body's tree has coordinates (it can move). */
