@@ -312,20 +312,17 @@ static void mass(RowSolve *s, const Pose *pose) {
       continue;
     }
     if (s->rigid[i]) { /* S = T(e)^T on the base's coordinates (e = p - p_root): M += T(e) diag(I, m) T(e)^T */
-      double D[6][6] = {{0}}, X[6][6], t[6], e[3];
+      /* with E x = e x x: (Iw + m E E^T, m E; m E^T, m), E E^T = |e|^2 - e e^T (lower triangle) */
+      double e[3];
       v3_sub(e, pose[i].p, pose[s->root[b->tree]].p);
-      for (int r = 0; r < 3; r++) {
-        for (int c = 0; c < 3; c++) D[r][c] = Iw[r][c];
-        D[r + 3][r + 3] = b->mass;
-      }
-      for (int c = 0; c < 6; c++) { /* X = T(e) D, column by column (D is symmetric: its rows) */
-        shift(t, e, D[c]);
-        for (int r = 0; r < 6; r++) X[r][c] = t[r];
-      }
-      for (int r = 0; r < 6; r++) { /* row r of X T(e)^T */
-        shift(t, e, X[r]);
-        for (int c = 0; c <= r; c++) M[r * n + c] += t[c];
-      }
+      const double m = b->mass, ee = v3_dot(e, e);
+      for (int r = 0; r < 3; r++)
+        for (int c = 0; c <= r; c++) M[r * n + c] += Iw[r][c] + m * ((r == c ? ee : 0.0) - e[r] * e[c]);
+      /* rows 3..5, columns 0..2: m E^T, E^T(c, k) = E(k, c) */
+      M[3 * n + 1] += m * e[2], M[3 * n + 2] -= m * e[1];
+      M[4 * n + 0] -= m * e[2], M[4 * n + 2] += m * e[0];
+      M[5 * n + 0] += m * e[1], M[5 * n + 1] -= m * e[0];
+      for (int r = 3; r < 6; r++) M[r * n + r] += m;
       continue;
     }
     for (int j = 0; j < n; j++) {
@@ -438,14 +435,20 @@ static void rhs_mass(RowSolve *s, double h, const Pose *pose, const double *u, c
     }
   }
   for (int t = 0; t < s->ntree; t++) {
-    const int n = s->tree[t].ndof, x = s->x0[t];
-    const double *M = s->M + s->m0[t], *ut = u + s->u0[t];
-    for (int i = 0; i < n; i++)
-      for (int j = 0; j <= i; j++) {
-        s->rhs[x + i] += M[i * n + j] * ut[j];
-        if (j < i) s->rhs[x + j] += M[i * n + j] * ut[i];
-        top = max_abs(max_abs(top, M[i * n + j] * ut[j]), M[i * n + j] * ut[i]);
+    const int n = s->tree[t].ndof;
+    const double *restrict M = s->M + s->m0[t], *restrict ut = u + s->u0[t];
+    double *restrict y = s->rhs + s->x0[t];
+    for (int i = 0; i < n; i++) {
+      double v = y[i];
+      for (int j = 0; j < i; j++) {
+        const double a = M[i * n + j] * ut[j], b = M[i * n + j] * ut[i];
+        v += a, y[j] += b;
+        top = max_abs(max_abs(top, a), b);
       }
+      const double a = M[i * n + i] * ut[i];
+      y[i] = v + a;
+      top = max_abs(top, a);
+    }
   }
   s->rscale = top;
 }
@@ -466,8 +469,8 @@ static void mass_times(const RowSolve *s, const double *x, double *y) {
   memset(y, 0, (size_t)s->ncoord * sizeof *y);
   for (int t = 0; t < s->ntree; t++) {
     const int n = s->tree[t].ndof, o = s->x0[t];
-    const double *M = s->M + s->m0[t], *xt = x + o;
-    double *yt = y + o;
+    const double *restrict M = s->M + s->m0[t], *restrict xt = x + o;
+    double *restrict yt = y + o;
     for (int i = 0; i < n; i++) {
       double v = 0.0;
       for (int j = 0; j < i; j++) v += M[i * n + j] * xt[j], yt[j] += M[i * n + j] * xt[i];
