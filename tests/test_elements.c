@@ -1,6 +1,7 @@
 /* test_elements.c: the force elements (tables, laws, spring, damper, bump stop, bush), each
  * against hand-computed values, and a spring and a bush in the physics world settling to
- * their static answers. */
+ * their static answers; and a beam element past torsional buckling (its twist row's exact
+ * tangent against the closed form, and a run that rests there is not settled). */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -11,7 +12,9 @@
 #include "elements/damper.h"
 #include "elements/spring.h"
 #include "elements/table.h"
+#include "elements/beam.h"
 #include "physics/physics.h"
+#include "rig_run.h"
 
 static Table table3(double x0, double y0, double x1, double y1, double x2, double y2) {
   Table t;
@@ -243,7 +246,91 @@ static void test_in_world(int spring) {
   phys_destroy(w);
 }
 
+/* Torsional buckling of one element (beam.h beam_twist_tangent): compressed by d along its axis,
+ * untwisted, the twist row's tangent is k3 - N r0^2 / L with N = k0 d (the trapeze term); past
+ * N = k3 L / r0^2 it is negative while the row itself stays at 1 % of k3. */
+static void test_twist_buckling_element(void) {
+  const BeamProps p = {210e9 * 360e-6, 80.77e9 * 1080e-12, 1.7e4, 2.3e4, 5e7, 5e7, 0};
+  const double L = 0.025, r0sq = 1.2e-3;
+  BeamElement e;
+  memset(&e, 0, sizeof e);
+  beam_init(&e, &p, L);
+  pose_identity(&e.frame_a);
+  pose_identity(&e.frame_b);
+  e.wagner_r0sq = r0sq;
+  const double dcr = e.k[3] * L / (e.k[0] * r0sq); /* the shortening at N = GJ / r0^2 */
+  for (int i = 0; i < 2; i++) {
+    const double d = (i == 0 ? 0.5 : 2.0) * dcr;
+    Pose Ta, Tb;
+    pose_identity(&Ta);
+    pose_identity(&Tb);
+    Tb.p[0] = L - d;
+    const double want = e.k[3] - e.k[0] * d * r0sq / L, got = beam_twist_tangent(&e, &Ta, &Tb);
+    PhysRow rows[6];
+    beam_rows(&e, &Ta, &Tb, rows);
+    printf("element compressed to %.1f x GJ / r0^2: twist tangent %.6g N m/rad (closed form %.6g), the row's %.6g\n",
+           i == 0 ? 0.5 : 2.0, got, want, rows[3].k);
+    CHECK_REL(got, want, 1e-9);
+    CHECK(i == 0 ? got > 0.0 : got < 0.0);
+    CHECK_REL(rows[3].k, i == 0 ? want : 0.01 * e.k[3], 1e-9);
+  }
+}
+
+/* A short V beam (60 mm legs at 60 deg, 3 mm, 100 mm, both ends restrained) compressed along its
+ * centroid line (the force at the node, the moment that takes it to the centroid): untwisted, by
+ * symmetry, it is an equilibrium at any load, stable below GJ_e / r0^2 of its middle elements
+ * (137.2 N m^2 / 1200 mm^2 = 114 kN, `ctbarig section`) and unstable above. Both solvers: at half
+ * that load the run settles with no element buckled; at 1.5 x the static solver finds the
+ * untwisted state and the run is not settled, the point saying why (its two middle elements past
+ * torsional buckling); in time the beam leaves it and settles twisted (0.02 rad), stable there. */
+static void test_twist_buckling_run(void) {
+  for (int solver = 0; solver < 2; solver++)
+    for (int i = 0; i < 2; i++) {
+      const double N = (i == 0 ? 0.5 : 1.5) * 137.187 / 1.2e-3, zc = 25.98; /* N, mm */
+      char load[200], sol[64];
+      snprintf(load, sizeof load, "test.loads=[{node: tb.end, force: [0, %.10g, 0], moment: [%.10g, 0, 0]}]", N, -zc * N);
+      snprintf(sol, sizeof sol, "test.solver=%s", solver == 0 ? "static" : "dynamic");
+      const char *sets[] = {"model.profiles=[{name: p, shape: v, leg: 60, angle: 60, thickness: 3}]",
+                            "model.torsion_beams.tb.to=[0, 450, 0]",
+                            "model.torsion_beams.tb.regions=[{type: constant, length: 100, elements: 4, stations: [p]}]",
+                            "model.torsion_beams.tb.warping=restrained", load, sol};
+      Model *m = rig_compile(CTBARIG_SOURCE_DIR "/rigs/torsion_beam_torsion.yaml", sets, 6);
+      CHECK(m != NULL);
+      if (!m) continue;
+      char err[512] = "";
+      Channels ch;
+      KpiSet kpi;
+      ScenarioResult res;
+      channels_init(&ch);
+      memset(&kpi, 0, sizeof kpi);
+      SimData *d = sim_create(m, err, sizeof err);
+      const int rc = d ? scenario_run(m, d, NULL, &ch, &kpi, &res, err, sizeof err) : -1;
+      CHECK(rc == 0);
+      if (rc == 0 && res.npoint > 0) {
+        const SimPoint *p = &res.point[res.npoint - 1];
+        const double twist = rig_channel(&ch, ch.rows - 1, "tip_rotation");
+        printf("V compressed to %.1f x its middle's GJ / r0^2, %s solver: %s, %d elements past torsional buckling "
+               "(the first %d), tip rotation %.3g rad\n", i == 0 ? 0.5 : 1.5, solver == 0 ? "static" : "dynamic",
+               res.settled ? "settled" : "NOT settled", p->twist_buckled, p->twist_buckled ? p->buckled_element : -1, twist);
+        CHECK(res.settled == (p->twist_buckled == 0));
+        if (solver == 0 || i == 0) {
+          CHECK(res.settled == (i == 0));
+          CHECK(p->twist_buckled == (i == 0 ? 0 : 2));
+          CHECK(i == 0 || p->buckled_element == m->beam[0].first_elem + 1);
+          CHECK(fabs(twist) < 1e-6);
+        } else { /* in time it leaves the unstable state for the twisted one, where it is stable */
+          CHECK(fabs(twist) > 1e-3);
+        }
+      }
+      sim_free(d);
+      model_free(m);
+      channels_free(&ch);
+    }
+}
+
 int main(void) {
+  test_twist_buckling_element();
+  test_twist_buckling_run();
   test_table();
   test_spring();
   test_damper();

@@ -85,9 +85,10 @@ static void mid_points(const BeamElement *e, const Pose *A, const Pose *B, const
  * bending rows (row 0, 4 and 5: C + 1/2 w theta_x^2 / L, Jacobian + w theta_x / L J_twist), the
  * remainder's quartic energy on the twist row (row 3), and the offsets' curvature in theta_x on
  * the twist row as stiffness with its bias raised alike (its force at rest is unchanged). The
- * damping stays the linear row's. */
-static void wagner_rows(const BeamElement *e, double tx, const double jtw[3], PhysRow rows[6]) {
-  if (e->wagner_r0sq == 0.0 && e->wagner_beta[0] == 0.0 && e->wagner_beta[1] == 0.0 && e->wagner_EIn == 0.0) return;
+ * damping stays the linear row's. Returns the twist row's exact tangent (beam_twist_tangent). */
+static double wagner_rows(const BeamElement *e, double tx, const double jtw[3], PhysRow rows[6]) {
+  if (e->wagner_r0sq == 0.0 && e->wagner_beta[0] == 0.0 && e->wagner_beta[1] == 0.0 && e->wagner_EIn == 0.0)
+    return rows[3].k;
   const double L = e->L;
   const int row[3] = {0, 4, 5};
   const double w[3] = {e->wagner_r0sq, e->wagner_beta[1], -e->wagner_beta[0]};
@@ -105,14 +106,19 @@ static void wagner_rows(const BeamElement *e, double tx, const double jtw[3], Ph
   PhysRow *t = &rows[3];
   const double c3 = e->wagner_EIn / (L * L * L);
   /* f = -k3 tx - 1/2 c3 tx^3 with tangent k3 + 3/2 c3 tx^2 + kg: bias = f + k tx */
-  double k = t->k + 1.5 * c3 * tx * tx + kg;
+  const double exact = t->k + 1.5 * c3 * tx * tx + kg;
   const double f = -t->k * tx - 0.5 * c3 * tx * tx * tx;
-  if (k < 0.01 * t->k) k = 0.01 * t->k; /* past torsional buckling: keep the row positive */
+  /* past torsional buckling the row is kept positive for the solvers; beam_twist_tangent
+   * tells the callers (an equilibrium there is unstable) */
+  const double k = exact < 0.01 * t->k ? 0.01 * t->k : exact;
   t->bias = f + k * t->C;
   t->k = k;
+  return exact;
 }
 
-void beam_rows(const BeamElement *e, const Pose *Ta, const Pose *Tb, PhysRow rows[6]) {
+/* The rows without the large-twist terms; their twist and its Jacobian row (world) in tx, jtw. */
+static void linear_rows(const BeamElement *e, const Pose *Ta, const Pose *Tb, PhysRow rows[6], double *tx,
+                        double jtw[3]) {
   Pose A, B;
   pose_mul(&A, Ta, &e->frame_a);
   pose_mul(&B, Tb, &e->frame_b);
@@ -127,8 +133,8 @@ void beam_rows(const BeamElement *e, const Pose *Ta, const Pose *Tb, PhysRow row
   so3_left_jacobian_inv(th, Jinv);
 
   /* the twist's Jacobian row, in world axes, for the coupled rows */
-  double jtw[3];
   q_rotate(jtw, A.q, Jinv[0]);
+  *tx = th[0];
   for (int i = 0; i < 6; i++) {
     PhysRow *r = &rows[i];
     memset(r, 0, sizeof *r);
@@ -179,5 +185,17 @@ void beam_rows(const BeamElement *e, const Pose *Ta, const Pose *Tb, PhysRow row
       rows[i].k = e->coupled_k[i];
       rows[i].c = e->beta * rows[i].k;
     }
-  wagner_rows(e, th[0], jtw, rows);
+}
+
+void beam_rows(const BeamElement *e, const Pose *Ta, const Pose *Tb, PhysRow rows[6]) {
+  double tx, jtw[3];
+  linear_rows(e, Ta, Tb, rows, &tx, jtw);
+  wagner_rows(e, tx, jtw, rows);
+}
+
+double beam_twist_tangent(const BeamElement *e, const Pose *Ta, const Pose *Tb) {
+  PhysRow rows[6];
+  double tx, jtw[3];
+  linear_rows(e, Ta, Tb, rows, &tx, jtw);
+  return wagner_rows(e, tx, jtw, rows);
 }

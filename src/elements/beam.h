@@ -108,4 +108,12 @@ void beam_init(BeamElement *e, const BeamProps *p, double L);
 /* The six rows of the element for world poses Ta, Tb of bodies a and b. */
 void beam_rows(const BeamElement *e, const Pose *Ta, const Pose *Tb, PhysRow rows[6]);
 
+/* The exact tangent of the element's twist row at Ta, Tb (N m/rad): k[3] (or coupled_k[3]) and,
+ * with the large-twist terms, + 3/2 E I_n theta_x^2 / L^3 + (N r0^2 + M_y beta_z - M_z beta_y) / L,
+ * the element's twist stiffness with its extension and bending free. Not above zero the element
+ * is past torsional buckling (a compression N > GJ / r0^2, or a bending moment through Wagner's
+ * term) and an equilibrium with it is unstable; beam_rows then keeps the row at 1 % of k[3] for
+ * the solvers, so a solver that converges there must ask (sim_static_solve does). */
+double beam_twist_tangent(const BeamElement *e, const Pose *Ta, const Pose *Tb);
+
 #endif

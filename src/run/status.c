@@ -1,6 +1,6 @@
 /* status.c (run): what a run that did not settle says in summary.json and on stderr: which
- * point (and its input) failed and by which criterion, not only that one did; and the KPI a
- * run could not compute. */
+ * point (and its input) failed and by which criterion (or that it is an unstable equilibrium,
+ * a beam past torsional buckling), not only that one did; and the KPI a run could not compute. */
 #include <math.h>
 #include <stdio.h>
 
@@ -25,6 +25,12 @@ void run_unsettled_message(const Model *m, const ScenarioResult *r, char *msg, s
   else if (wheel) snprintf(where, sizeof where, "point %d of %d (travel %+.4g mm)", k, t->points, 1e3 * r->point[k].input);
   else snprintf(where, sizeof where, "the static load (load factor %.4g)", r->point[k].input);
   if (k >= 0) residual = r->point[k].force_residual;
+  if (k >= 0 && r->point[k].twist_buckled > 0) {
+    snprintf(msg, len, "%s is an unstable equilibrium: %d beam element%s past torsional buckling (the first: element "
+             "%d), equilibrium residual %.3g", where, r->point[k].twist_buckled, r->point[k].twist_buckled == 1 ? "" : "s",
+             r->point[k].buckled_element, residual);
+    return;
+  }
   if (residual >= t->settle_force)
     snprintf(why, sizeof why, "equilibrium residual %.3g (settle.force %.3g)", residual, t->settle_force);
   else if (r->velocity_residual >= t->settle_velocity)

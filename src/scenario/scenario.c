@@ -6,7 +6,12 @@ void scenario_log_point(FILE *log, int index, const char *input, const char *uni
   if (index < 0) snprintf(what, sizeof what, "design");
   else snprintf(what, sizeof what, "point %d", index);
   fprintf(log, "  %s: %s = %.6g %s, ", what, input, p->input * scale, unit);
-  if (p->method == SIM_POINT_STATIC)
+  if (p->twist_buckled > 0)
+    fprintf(log, "%s, NOT settled: an unstable equilibrium, %d beam element%s past torsional buckling (the "
+            "first: element %d; the twist row's tangent, compression and Wagner's term included, not positive), "
+            "equilibrium residual %.3g\n", p->method == SIM_POINT_STATIC ? "static" : "dynamic", p->twist_buckled,
+            p->twist_buckled == 1 ? "" : "s", p->buckled_element, p->force_residual);
+  else if (p->method == SIM_POINT_STATIC)
     fprintf(log, "static, %d Newton iterations (%d tangents), equilibrium residual %.3g, correction %.3g\n",
             p->iterations, p->tangents, p->force_residual, p->correction);
   else if (p->fallback)

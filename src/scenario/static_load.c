@@ -242,6 +242,7 @@ static int solve_static(Rig *g, ScenarioResult *result, char *err, size_t errlen
     record(m, d, g->wc, g->ch, s, 0.0, g->res, p->force_residual, g->reaction);
     g->ch->data[(g->ch->rows - 1) * (size_t)g->ch->nchan + C_TIME] = (double)k * dt; /* on the ramp: no time passes */
     if (scenario_frame(g->hooks, d, g->ch, err, errlen)) return -1;
+    if (!p->settled) return 0; /* an unstable equilibrium (a beam past torsional buckling) */
   }
   return 1;
 }
@@ -304,7 +305,9 @@ int scenario_static_load(const Model *m, SimData *d, const ScenarioHooks *hooks,
     }
     p->input = load_factor(t, d->t);
     p->method = SIM_POINT_DYNAMIC;
-    p->settled = ok;
+    p->twist_buckled = sim_twist_buckled(m, d->pose, &p->buckled_element);
+    p->settled = ok && p->twist_buckled == 0;
+    result->settled = p->settled;
     p->steps = d->steps;
     p->force_residual = g.eq.force;
   }

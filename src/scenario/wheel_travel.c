@@ -308,6 +308,8 @@ static int hold(Run *r, double u, SimPoint *p, double *held, char *err, size_t e
   }
   if (!settled && sim_residual(r->m, r->d, (const double(*)[6])r->d->ext, &r->res, err, errlen)) return -1;
   *held = (double)k * t->step;
+  p->twist_buckled = sim_twist_buckled(r->m, r->d->pose, &p->buckled_element);
+  settled = settled && p->twist_buckled == 0; /* at rest on an unstable equilibrium: not settled */
   p->settled = settled;
   p->steps = k;
   p->force_residual = r->res.force;
@@ -358,7 +360,7 @@ static int solve_at(Run *r, SimPoint *p, double u_prev, double u, long move_step
     const SimLoads loads = {weights, r};
     set_targets(r, u);
     const int rc = sim_static_solve(r->m, r->d, &loads, p, err, errlen);
-    if (rc) return rc;
+    if (rc) return rc < 0 ? -1 : p->settled; /* not settled: past torsional buckling */
     p->fallback = 1; /* not converged: the state is back at u_prev */
   }
   if (u != u_prev)

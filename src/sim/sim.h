@@ -41,6 +41,9 @@ typedef struct {
   double correction;   /* static: the Newton correction at the point (relative, sim/statics.c) */
   int fallback;        /* 1: the static solver did not converge here (iterations, correction: its
                         * last), and the point was settled dynamically instead */
+  int twist_buckled;   /* beam elements past torsional buckling at the point (beam_twist_tangent not
+                        * positive: the equilibrium is unstable); such a point is not settled */
+  int buckled_element; /* the first of them, a model element index (when twist_buckled > 0) */
 } SimPoint;
 
 /* The equilibrium residual of a state (equilibrium.c): how far the bodies are from static
@@ -147,6 +150,11 @@ int sim_residual(const Model *m, SimData *d, const double (*ext)[6], SimResidual
  * equilibrium: poses, rows and row forces at rest, velocities zero), 0 not converged (the
  * state is back where it started), -1 error. The iterations, residual and correction go to p. */
 int sim_static_solve(const Model *m, SimData *d, const SimLoads *loads, SimPoint *p, char *err, size_t errlen);
+
+/* The beam elements past torsional buckling at `pose` (beam_twist_tangent not positive), the
+ * first in *first (-1: none): sim_static_solve's converged points ask, and a scenario that
+ * settles a point in time should too. */
+int sim_twist_buckled(const Model *m, const Pose *pose, int *first);
 
 /* The scratch of the residual and the static solver, once: 0, or -1 with err. */
 int sim_statics_prepare(const Model *m, SimData *d, char *err, size_t errlen);
