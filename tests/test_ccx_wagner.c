@@ -16,15 +16,32 @@
  * Asserted at the largest load (about 28 deg of twist): the twist within 2 %; under the torque and
  * the force both transverse tip deflections within 2 %; the departure from linearity of the twist
  * (its twist per torque at the full load over that at a quarter load, less one; the dead load's
- * own turn taken out) of the same sign and within a quarter of CalculiX's (or 0.2 points). What
- * twist alone bends is not yet within 2 % and is held at what it measures: the channel's
- * vertical deflection under the torque alone (measured -2.55 %; 10 mm shells -3.19 %, 16
- * elements -3.06 %) and the V's sideways one, a tenth of its vertical one (+8.0 %, +6.8 %).
- * Measured (20 mm shells; the linear law, large_twist: false, in brackets): channel, torque
- * alone: twist -0.37 % (+0.27 %), y +0.03 % (-14.2 %), z -2.55 % (-136 %); torque and 1 kN:
- * twist -0.45 % (-5.70 %), y -0.03 % (-19.4 %), z -1.31 % (-85.4 %), departure +2.80 % against
- * +2.67 % (-1.13 %); V, torque alone: twist +0.47 % (+2.58 %), z +0.60 % (-100 %); torque and
- * 300 N: twist +0.48 % (-4.47 %), z +0.69 % (-75.8 %), departure +3.43 % against +3.34 %.
+ * own turn taken out) of the same sign and within a quarter of CalculiX's (or 0.2 points). And,
+ * under the torque alone, the large-twist law taken along the shells' own twist field (each node
+ * row's rigid fit, ccx_nlgeom_beam_read_rows: the curvature 1/2 beta theta'^2 in the row's
+ * turned axes, integrated, and the tip point's turn about the shear centre) against the shells'
+ * tip deflection, within 2 %: z for both, y for the channel. What twist alone bends in ctbarig is
+ * not yet within 2 % and is held at what it measures: the channel's vertical deflection under the
+ * torque alone (-2.55 %; converged shells, 5 mm, -3.23 %; 128 elements -2.43 %) and the V's
+ * sideways one, a sixth of its vertical one (+4.53 %, +3.29 %). Neither is in the large-twist
+ * terms. The channel's is the linear restrained torsion's spread of the twist along the beam:
+ * its tip twist agrees, but at mid-span the shells twist 4.8 % faster than the beam (their GJ is
+ * below G J_edge, src/README.md) and next to the restrained ends slower (they hold warping more
+ * than C_w alone), and the curvature goes with the rate squared, weighted towards the root; on
+ * the shells' own twist field the law gives +1.19 % (y +1.11 %). The V's is the shells' centre of
+ * twist about 0.1 mm from the midline's fold, a linear effect (at a quarter of the load the shells'
+ * sideways deflection is -0.0032 mm, ctbarig's -0.0154 mm): on the shells' twist field the law
+ * gives y +7.3 % too (z +0.44 %). The bimoment's share of the Wagner term, int sigma_omega r^2 dA,
+ * is zero here at any warping stress (omega odd about the axis of symmetry, r^2 even).
+ * Shells: the channel at 20 mm is within 0.5 % of 5 mm (twist 28.468 / 28.559 / 28.571 deg at 20
+ * / 10 / 5 mm, z 6.0915 / 6.1213 / 6.1225 mm); the V at 20 mm was not (twist 26.828 / 27.065 /
+ * 27.094 deg, z 3.8859 / 3.9476 / 3.9521 mm), so it is meshed at 10 mm.
+ * Measured (the linear law, large_twist: false, in brackets): channel (20 mm), torque alone:
+ * twist -0.37 % (+0.27 %), y +0.03 % (-14.2 %), z -2.55 % (-136 %); torque and 1 kN: twist
+ * -0.45 % (-5.70 %), y -0.03 % (-19.4 %), z -1.31 % (-85.4 %), departure +2.80 % against +2.67 %
+ * (-1.13 %); V (10 mm), torque alone: twist -0.61 % (+1.47 %), y +4.53 %, z -1.37 % (-100 %);
+ * torque and 300 N: twist -0.66 % (-5.56 %), y +3.29 %, z -0.93 % (-76.1 %), departure +3.44 %
+ * against +3.32 %.
  * A thin straight channel, 80 x 40 x 3 mm, 600 mm, both ends restrained, is 7.2 % stiffer in
  * twist than the shells with either law (a linear gap: the section distorts under the warping
  * restraint; its departure from linearity matches, -0.86 % against -0.80 %), so it is not one
@@ -122,9 +139,55 @@ typedef struct {
   double mesh;     /* m, the shells */
   const char *edge; /* free_edge_correction */
   double y_tol, z_tol; /* the sideways deflection's tolerance; the vertical one's under torque alone */
+  int field_y;      /* the large-twist law on the shells' twist field: y asserted too */
 } Case;
 
 static double pct(double a, double b) { return 100.0 * (a / b - 1.0); }
+
+/* The large-twist law on the shells' own twist (torque alone, the last time point): the tip
+ * point's motion that the Wagner curvature 1/2 theta'^2 (beta_y y' + beta_z z') of model m's
+ * first element gives along the shells' twist field (theta' from the rows' rotations, the
+ * curvature in each row's turned axes, integrated over the flexible length), plus the rigid turn
+ * of the tip point about the shear centre; against the shells' tip point u (m, world). It takes
+ * the linear torsion (how the twist is spread along the beam: ctbarig's restrained torsion)
+ * out of the comparison. Printed, and asserted within 2 % for z (the channel's y too). */
+static void wagner_on_shells(const Model *m, const CcxNlBeamJob *nj, const CcxNlBeamInfo *info, const char *root,
+                             const char *tag, const double u[3], int assert_y) {
+  static double rv[CCX_NL_MAX_ROWS][3], d[CCX_NL_MAX_ROWS][3];
+  char err[512] = "";
+  const int ok = ccx_nlgeom_beam_read_rows(root, tag, nj, info, nj->ntime - 1, rv, d, err, sizeof err) == 0;
+  if (!ok) fprintf(stderr, "%s: %s\n", tag, err);
+  CHECK(ok && info->nrow > 10);
+  const BeamElement *el = &m->elem[m->beam[0].first_elem];
+  CHECK(fabs(el->frame_a.q[3] - 1.0) < 1e-12); /* the section's principal axes are the beam's */
+  if (!ok || info->nrow <= 10) return;
+  const double *ex = nj->job.ex, *ey = nj->job.ey, *ez = nj->job.ez, L = nj->L;
+  double w[3] = {0, 0, 0};
+  for (int r = 0; r + 1 < info->nrow; r++) {
+    const double h = info->row_s[r + 1] - info->row_s[r], sm = 0.5 * (info->row_s[r] + info->row_s[r + 1]);
+    const double phi = (v3_dot(rv[r + 1], ex) - v3_dot(rv[r], ex)) / h;
+    double mid[3], q[4], y1[3], z1[3];
+    for (int c = 0; c < 3; c++) mid[c] = 0.5 * (rv[r][c] + rv[r + 1][c]);
+    q_from_rotvec(q, mid);
+    q_rotate(y1, q, ey);
+    q_rotate(z1, q, ez);
+    for (int c = 0; c < 3; c++) w[c] += 0.5 * phi * phi * (el->wagner_beta[0] * y1[c] + el->wagner_beta[1] * z1[c]) * (L - sm) * h;
+  }
+  /* the tip point, at the profile's origin, turns about the shear centre */
+  double q[4], off[3], turned[3];
+  for (int c = 0; c < 3; c++) off[c] = -(el->shear_centre[0] * ey[c] + el->shear_centre[1] * ez[c]);
+  q_from_rotvec(q, rv[info->nrow - 1]);
+  q_rotate(turned, q, off);
+  for (int c = 0; c < 3; c++) w[c] += turned[c] - off[c];
+  const double wy = v3_dot(w, ey), wz = v3_dot(w, ez), sy = v3_dot(u, ey), sz = v3_dot(u, ez);
+  const double mid_rate = (v3_dot(rv[info->nrow / 2 + 2], ex) - v3_dot(rv[info->nrow / 2 - 2], ex)) /
+                          (info->row_s[info->nrow / 2 + 2] - info->row_s[info->nrow / 2 - 2]);
+  printf("  the large-twist law on the shells' own twist field (%d rows; mid-span twist rate %.6g rad/m): tip y %.4f mm "
+         "(shells %.4f, %+.2f %%), tip z %.4f mm (shells %.4f, %+.2f %%)\n", info->nrow, mid_rate, 1e3 * wy, 1e3 * sy,
+         pct(wy, sy), 1e3 * wz, 1e3 * sz, pct(wz, sz));
+  CHECK_REL(wz, sz, 0.02);
+  if (assert_y) CHECK_REL(wy, sy, 0.02);
+}
 
 /* One deck: ccx at NT time points, ctbarig (large twist on and off) with each point's load. */
 static void nl_case(const char *root, const Case *c, int with_force) {
@@ -143,7 +206,6 @@ static void nl_case(const char *root, const Case *c, int with_force) {
   char err[1024] = "", tag[64];
   snprintf(tag, sizeof tag, "%s%s", c->file, with_force ? "_force" : "");
   int ok = export_ccx_job(m, 0, c->mesh, &x, err, sizeof err) == 0;
-  model_free(m);
   static CcxNlBeamJob nj;
   static CcxNlBeamInfo info;
   memset(&nj, 0, sizeof nj);
@@ -161,11 +223,15 @@ static void nl_case(const char *root, const Case *c, int with_force) {
     }
     nj.ntime = NT;
     for (int k = 0; k < NT; k++) nj.time[k] = (k + 1.0) / NT;
+    nj.rows_field = !with_force;
     ok = ccx_nlgeom_beam_write(root, tag, &nj, &info, err, sizeof err) == 0 && ccx_run(root, tag, err, sizeof err) == 0;
   }
   if (!ok) fprintf(stderr, "%s: %s\n", tag, err);
   CHECK(ok);
-  if (!ok) return;
+  if (!ok) {
+    model_free(m);
+    return;
+  }
   const double *ex = x.job.ex, *ey = x.job.ey, *ez = x.job.ez;
   double tw[2][NT], twl[NT], T[NT]; /* twist: CalculiX, ctbarig; ctbarig linear law; the torque */
   printf("%s%s, CalculiX NLGEOM (%.0f mm S8R, rigid end) / ctbarig (%d elements) / ctbarig linear law:\n", c->tag,
@@ -175,6 +241,7 @@ static void nl_case(const char *root, const Case *c, int with_force) {
     if (ccx_nlgeom_beam_read(root, tag, &nj, &info, k, &r, err, sizeof err)) {
       fprintf(stderr, "%s: %s\n", tag, err);
       CHECK(0);
+      model_free(m);
       return;
     }
     const Tip a = run_tip(c->profile, c->L, c->elements, "restrained", 1, c->edge, r.force, r.moment);
@@ -191,13 +258,15 @@ static void nl_case(const char *root, const Case *c, int with_force) {
            pct(uz[2], uz[0]));
     if (k == NT - 1) {
       CHECK_REL(tw[1][k], tw[0][k], 0.02);
-      /* the deflection that twist alone brings through the large-twist terms: the V's sideways
-       * one is a small cross term (a tenth of its vertical one) and neither is within 2 % yet
-       * (see the top of the file); held at what they measure */
+      /* the deflection that twist alone brings through the large-twist terms: the channel's
+       * vertical one and the V's sideways one (a sixth of its vertical one) are not within 2 % yet,
+       * for reasons outside these terms (see the top of the file); held at what they measure */
       CHECK_REL(uy[1], uy[0], c->y_tol);
       CHECK_REL(uz[1], uz[0], with_force ? 0.02 : c->z_tol);
+      if (!with_force) wagner_on_shells(m, &nj, &info, root, tag, r.u, c->field_y);
     }
   }
+  model_free(m);
   const double q = T[0] / T[NT - 1]; /* the twist per torque at the full load over that at a quarter */
   const double d[3] = {q * tw[0][NT - 1] / tw[0][0] - 1, q * tw[1][NT - 1] / tw[1][0] - 1, q * twl[NT - 1] / twl[0] - 1};
   printf("  departure from linearity of the twist (twist per torque at the full load over that at a quarter, - 1): "
@@ -220,9 +289,9 @@ int main(int argc, char **argv) {
   if (!root) return check_report("test_ccx_wagner");
   static const Case cases[] = {
       {"channel", "flared channel 30 x 80 x 6 mm, 25 deg, 1100 mm",
-       "{name: p, shape: channel, web: 30, flange: 80, flare: 25, thickness: 6}", 1.1, 32, 640.0, 1000.0, 0.020, "false", 0.02, 0.04},
+       "{name: p, shape: channel, web: 30, flange: 80, flare: 25, thickness: 6}", 1.1, 32, 640.0, 1000.0, 0.020, "false", 0.02, 0.04, 1},
       {"vee", "vee 2 x 60 mm at 60 deg, 3 mm, 600 mm", "{name: p, shape: v, leg: 60, angle: 60, thickness: 3}", 0.6, 24,
-       85.0, 300.0, 0.020, "true", 0.16, 0.02},
+       85.0, 300.0, 0.010, "true", 0.05, 0.02, 0},
   };
 
   for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {

@@ -3,7 +3,8 @@
  * ccx_write_beam's (free_end); this file rewrites that deck: the shells beyond s = L into a
  * stiff material (the rigid end piece), the step geometrically nonlinear with *TIME POINTS, the
  * end row printed at each. The end's motion is the least-squares rigid motion of the end row
- * (Kabsch, by LAPACK's SVD: finite rotations), carried to the tip point. */
+ * (Kabsch, by LAPACK's SVD: finite rotations), carried to the tip point; with rows_field every
+ * node row of the flexible length is printed and fitted alike (the field along the beam). */
 #define _GNU_SOURCE
 #include "ccx/ccx_nlgeom_beam.h"
 
@@ -19,6 +20,7 @@
 typedef struct {
   double (*x)[3]; /* node coordinates by id */
   unsigned char *stiff; /* element id -> beyond L */
+  unsigned char *node;  /* node id -> a shell node */
 } Mesh;
 
 static double s_of(const CcxNlBeamJob *nj, const double x[3]) {
@@ -38,7 +40,7 @@ static void scan_mesh(const char *deck, const CcxNlBeamJob *nj, Mesh *m, int *ns
       long id;
       double a, b, c;
       if (sscanf(p, "%ld , %lf , %lf , %lf", &id, &a, &b, &c) == 4 && id > 0 && id < MAX_NODE)
-        m->x[id][0] = a, m->x[id][1] = b, m->x[id][2] = c;
+        m->x[id][0] = a, m->x[id][1] = b, m->x[id][2] = c, m->node[id] = 1;
     } else if (mode == 2) {
       long id, n[8];
       if (sscanf(p, "%ld , %ld , %ld , %ld , %ld , %ld , %ld , %ld , %ld", &id, &n[0], &n[1], &n[2], &n[3], &n[4], &n[5],
@@ -51,6 +53,50 @@ static void scan_mesh(const char *deck, const CcxNlBeamJob *nj, Mesh *m, int *ns
     }
     p += len + (e ? 1 : 0);
   }
+}
+
+/* The node rows of the flexible length (0 <= s <= L) into info, by s ascending. 0, or -1 with a
+ * message when there are more rows or nodes in a row than info holds. */
+static int collect_rows(const CcxNlBeamJob *nj, const Mesh *m, CcxNlBeamInfo *info, char *err, size_t errlen) {
+  const double tol = 1e-7 * nj->L;
+  info->nrow = 0;
+  for (int id = 1; id < MAX_NODE; id++) {
+    if (!m->node[id]) continue;
+    const double s = s_of(nj, m->x[id]);
+    if (s < -tol || s > nj->L + tol) continue;
+    int r = 0;
+    while (r < info->nrow && fabs(info->row_s[r] - s) > tol) r++;
+    if (r == info->nrow) {
+      if (r == CCX_NL_MAX_ROWS) return snprintf(err, errlen, "ccx_nlgeom_beam: more than %d node rows", CCX_NL_MAX_ROWS), -1;
+      info->row_s[r] = s, info->row_n[r] = 0, info->nrow++;
+    }
+    if (info->row_n[r] == CCX_NL_ROW_NODES)
+      return snprintf(err, errlen, "ccx_nlgeom_beam: more than %d nodes in a row", CCX_NL_ROW_NODES), -1;
+    info->row_node[r][info->row_n[r]] = id;
+    memcpy(info->row_xyz[r][info->row_n[r]++], m->x[id], sizeof m->x[id]);
+  }
+  for (int i = 1; i < info->nrow; i++) /* by s: insertion, a few hundred rows */
+    for (int j = i; j > 0 && info->row_s[j] < info->row_s[j - 1]; j--) {
+      const double ts = info->row_s[j];
+      info->row_s[j] = info->row_s[j - 1], info->row_s[j - 1] = ts;
+      const int tn = info->row_n[j];
+      info->row_n[j] = info->row_n[j - 1], info->row_n[j - 1] = tn;
+      int tid[CCX_NL_ROW_NODES];
+      double txyz[CCX_NL_ROW_NODES][3];
+      memcpy(tid, info->row_node[j], sizeof tid), memcpy(txyz, info->row_xyz[j], sizeof txyz);
+      memcpy(info->row_node[j], info->row_node[j - 1], sizeof tid), memcpy(info->row_xyz[j], info->row_xyz[j - 1], sizeof txyz);
+      memcpy(info->row_node[j - 1], tid, sizeof tid), memcpy(info->row_xyz[j - 1], txyz, sizeof txyz);
+    }
+  return 0;
+}
+
+/* The node set NFIELD of every row (rows_field). */
+static void write_field_set(FILE *f, const CcxNlBeamInfo *info) {
+  fprintf(f, "*NSET, NSET=NFIELD\n");
+  int k = 0;
+  for (int r = 0; r < info->nrow; r++)
+    for (int i = 0; i < info->row_n[r]; i++) fprintf(f, "%d%s", info->row_node[r][i], (++k % 10 == 0) ? "\n" : ", ");
+  if (k % 10) fprintf(f, "\n");
 }
 
 /* The thickness groups' sets as split: which halves have elements (a set ccx is given must). */
@@ -87,7 +133,8 @@ static const int *set_counts(const Sets *sets, const char *name) {
 }
 
 /* The rewritten deck (see the top of the file) into f. */
-static int rewrite(FILE *f, const char *deck, const CcxNlBeamJob *nj, const Mesh *m, char *err, size_t errlen) {
+static int rewrite(FILE *f, const char *deck, const CcxNlBeamJob *nj, const CcxNlBeamInfo *info, const Mesh *m, char *err,
+                   size_t errlen) {
   int *ids = malloc(MAX_NODE * sizeof *ids), nid = 0;
   char set[64] = "";
   static Sets sets;
@@ -131,6 +178,7 @@ static int rewrite(FILE *f, const char *deck, const CcxNlBeamJob *nj, const Mesh
               nj->L, fac, fac * nj->job.E, nj->job.nu);
       fprintf(f, "%.*s\n", len, p);
     } else if (strncmp(p, "*STEP", 5) == 0 && len == 5) {
+      if (nj->rows_field) write_field_set(f, info);
       fprintf(f, "*TIME POINTS, NAME=TP\n");
       for (int k = 0; k < nj->ntime; k++) fprintf(f, "%.10g%s", nj->time[k], k + 1 < nj->ntime ? ", " : "\n");
       fprintf(f, "*STEP, NLGEOM, INC=1000\n");
@@ -138,6 +186,7 @@ static int rewrite(FILE *f, const char *deck, const CcxNlBeamJob *nj, const Mesh
       fprintf(f, "*STATIC\n%.10g, 1., 1e-05, %.10g\n", nj->time[0], nj->time[0]);
     } else if (strncmp(p, "*NODE PRINT, NSET=NOUT", 22) == 0) {
       fprintf(f, "*NODE PRINT, NSET=NEND, TIME POINTS=TP\n");
+      if (nj->rows_field) fprintf(f, "U\n*NODE PRINT, NSET=NFIELD, TIME POINTS=TP\n"); /* U: the line that follows */
     } else {
       fprintf(f, "%.*s\n", len, p);
     }
@@ -179,17 +228,21 @@ int ccx_nlgeom_beam_write(const char *dir, const char *job, const CcxNlBeamJob *
   if (!mem) return snprintf(err, errlen, "ccx_nlgeom_beam: out of memory"), -1;
   int rc = ccx_write_beam(mem, &bj, &info->mesh, err, errlen);
   if (fclose(mem) != 0 && rc == 0) rc = -1, snprintf(err, errlen, "ccx_nlgeom_beam: out of memory");
-  Mesh m = {calloc(MAX_NODE, sizeof *m.x), calloc(MAX_NODE, 1)};
-  if (rc == 0 && (!m.x || !m.stiff)) rc = -1, snprintf(err, errlen, "ccx_nlgeom_beam: out of memory");
+  Mesh m = {calloc(MAX_NODE, sizeof *m.x), calloc(MAX_NODE, 1), calloc(MAX_NODE, 1)};
+  if (rc == 0 && (!m.x || !m.stiff || !m.node)) rc = -1, snprintf(err, errlen, "ccx_nlgeom_beam: out of memory");
   if (rc == 0) {
     scan_mesh(deck, nj, &m, &info->stiff_elements);
     scan_loads(deck, info);
+    info->nrow = 0;
+    if (nj->rows_field) rc = collect_rows(nj, &m, info, err, errlen);
+  }
+  if (rc == 0) {
     char path[600];
     FILE *f = ccx_deck_open(dir, job, path, sizeof path, err, errlen);
     if (!f) rc = -1;
-    else rc = ccx_deck_close(f, path, rewrite(f, deck, nj, &m, err, errlen), err, errlen);
+    else rc = ccx_deck_close(f, path, rewrite(f, deck, nj, info, &m, err, errlen), err, errlen);
   }
-  free(m.x), free(m.stiff), free(deck);
+  free(m.x), free(m.stiff), free(m.node), free(deck);
   return rc;
 }
 
@@ -224,6 +277,18 @@ static void rotvec_of(const double R[3][3], double v[3]) {
   q_to_rotvec(v, q);
 }
 
+/* The rigid motion of the points x_i that moved to y_i (n of them): the point P that `at` moved
+ * to and the rotation vector. 0, or -1 when the SVD fails. */
+static int fit_motion(int n, const double (*x)[3], const double (*y)[3], const double at[3], double P[3], double rv[3]) {
+  double ca[3] = {0, 0, 0}, cb[3] = {0, 0, 0}, R[3][3];
+  for (int i = 0; i < n; i++)
+    for (int c = 0; c < 3; c++) ca[c] += x[i][c] / n, cb[c] += y[i][c] / n;
+  if (kabsch(n, x, y, ca, cb, R)) return -1;
+  for (int c = 0; c < 3; c++) P[c] = cb[c] + R[c][0] * (at[0] - ca[0]) + R[c][1] * (at[1] - ca[1]) + R[c][2] * (at[2] - ca[2]);
+  rotvec_of(R, rv);
+  return 0;
+}
+
 int ccx_nlgeom_beam_read(const char *dir, const char *job, const CcxNlBeamJob *nj, const CcxNlBeamInfo *info, int k,
                          CcxNlBeamResult *r, char *err, size_t errlen) {
   const int n = info->mesh.nend;
@@ -233,20 +298,13 @@ int ccx_nlgeom_beam_read(const char *dir, const char *job, const CcxNlBeamJob *n
   double (*u)[3] = malloc((size_t)n * sizeof *u), (*y)[3] = malloc((size_t)n * sizeof *y);
   int rc = !u || !y ? -1 : ccx_read_set_block(dat, "displacements", "NEND", nj->time[k], n, info->mesh.end_node, u, err, errlen);
   if (rc == 0) {
-    double ca[3] = {0, 0, 0}, cb[3] = {0, 0, 0}, R[3][3];
     for (int i = 0; i < n; i++)
-      for (int c = 0; c < 3; c++) {
-        y[i][c] = info->mesh.end_xyz[i][c] + u[i][c];
-        ca[c] += info->mesh.end_xyz[i][c] / n, cb[c] += y[i][c] / n;
-      }
-    rc = kabsch(n, (const double (*)[3])info->mesh.end_xyz, (const double (*)[3])y, ca, cb, R);
+      for (int c = 0; c < 3; c++) y[i][c] = info->mesh.end_xyz[i][c] + u[i][c];
+    double P[3];
+    rc = fit_motion(n, (const double (*)[3])info->mesh.end_xyz, (const double (*)[3])y, nj->tip, P, r->rotvec);
     if (rc) snprintf(err, errlen, "ccx_nlgeom_beam: the end's rotation: SVD failed");
     else {
-      double P[3];
-      for (int c = 0; c < 3; c++)
-        P[c] = cb[c] + R[c][0] * (nj->tip[0] - ca[0]) + R[c][1] * (nj->tip[1] - ca[1]) + R[c][2] * (nj->tip[2] - ca[2]);
       for (int c = 0; c < 3; c++) r->u[c] = P[c] - nj->tip[c];
-      rotvec_of(R, r->rotvec);
       memset(r->force, 0, sizeof r->force);
       memset(r->moment, 0, sizeof r->moment);
       for (int i = 0; i < n; i++) {
@@ -260,5 +318,41 @@ int ccx_nlgeom_beam_read(const char *dir, const char *job, const CcxNlBeamJob *n
     }
   }
   free(u), free(y);
+  return rc;
+}
+
+int ccx_nlgeom_beam_read_rows(const char *dir, const char *job, const CcxNlBeamJob *nj, const CcxNlBeamInfo *info,
+                              int k, double (*rotvec)[3], double (*disp)[3], char *err, size_t errlen) {
+  if (k < 0 || k >= nj->ntime || info->nrow < 1)
+    return snprintf(err, errlen, "ccx_nlgeom_beam: no time point %d or no rows (rows_field)", k), -1;
+  int n = 0;
+  for (int r = 0; r < info->nrow; r++) n += info->row_n[r];
+  int *ids = malloc((size_t)n * sizeof *ids);
+  double (*u)[3] = malloc((size_t)n * sizeof *u), (*y)[3] = malloc(CCX_NL_ROW_NODES * sizeof *y);
+  int rc = ids && u && y ? 0 : -1;
+  if (rc) snprintf(err, errlen, "ccx_nlgeom_beam: out of memory");
+  for (int r = 0, j = 0; rc == 0 && r < info->nrow; r++)
+    for (int i = 0; i < info->row_n[r]; i++) ids[j++] = info->row_node[r][i];
+  char dat[600];
+  snprintf(dat, sizeof dat, "%s/%s.dat", dir, job);
+  if (rc == 0) rc = ccx_read_set_block(dat, "displacements", "NFIELD", nj->time[k], n, ids, u, err, errlen);
+  for (int r = 0, j = 0; rc == 0 && r < info->nrow; j += info->row_n[r++]) {
+    if (info->row_n[r] < 3) {
+      snprintf(err, errlen, "ccx_nlgeom_beam: row %d has %d nodes", r, info->row_n[r]);
+      rc = -1;
+      break;
+    }
+    for (int i = 0; i < info->row_n[r]; i++)
+      for (int c = 0; c < 3; c++) y[i][c] = info->row_xyz[r][i][c] + u[j + i][c];
+    double at[3], P[3];
+    for (int c = 0; c < 3; c++) at[c] = nj->tip[c] - (nj->L - info->row_s[r]) * nj->job.ex[c];
+    if (fit_motion(info->row_n[r], (const double (*)[3])info->row_xyz[r], (const double (*)[3])y, at, P, rotvec[r])) {
+      snprintf(err, errlen, "ccx_nlgeom_beam: row %d's rotation: SVD failed", r);
+      rc = -1;
+      break;
+    }
+    for (int c = 0; c < 3; c++) disp[r][c] = P[c] - at[c];
+  }
+  free(ids), free(u), free(y);
   return rc;
 }

@@ -13,6 +13,8 @@
 #include "ccx/ccx.h"
 
 #define CCX_NL_MAX_TIMES 16
+#define CCX_NL_MAX_ROWS 256     /* node rows of the shells' field (rows_field) */
+#define CCX_NL_ROW_NODES 64     /* nodes per row */
 
 typedef struct {
   CcxBeamJob job;     /* the beam from s = 0 to s = L + end_length (its stations span that),
@@ -24,12 +26,20 @@ typedef struct {
   double end_factor;  /* its modulus, x E (1e3 if 0) */
   int ntime;          /* time points (the load is ramped linearly over the step: time t = load t) */
   double time[CCX_NL_MAX_TIMES];
+  int rows_field;     /* 1: every node row of the flexible length (0 <= s <= L) is printed too, for
+                       * ccx_nlgeom_beam_read_rows (the twist and deflection along the beam) */
 } CcxNlBeamJob;
 
 typedef struct {
   CcxMeshInfo mesh;   /* the end row at s = L + end_length: mesh.nend nodes */
   double load[CCX_MAX_END_NODES][3]; /* N, the full nodal loads on the end row, world */
   int stiff_elements;
+  /* rows_field: the node rows by s (m from the root, ascending), their nodes and positions */
+  int nrow;
+  double row_s[CCX_NL_MAX_ROWS];
+  int row_n[CCX_NL_MAX_ROWS];
+  int row_node[CCX_NL_MAX_ROWS][CCX_NL_ROW_NODES];
+  double row_xyz[CCX_NL_MAX_ROWS][CCX_NL_ROW_NODES][3];
 } CcxNlBeamInfo;
 
 typedef struct {
@@ -46,5 +56,13 @@ int ccx_nlgeom_beam_write(const char *dir, const char *job, const CcxNlBeamJob *
 /* The result at time point k (0-based) from dir/job.dat. 0, or -1 with a message. */
 int ccx_nlgeom_beam_read(const char *dir, const char *job, const CcxNlBeamJob *nj, const CcxNlBeamInfo *info, int k,
                          CcxNlBeamResult *r, char *err, size_t errlen);
+
+/* The section's motion along the beam at time point k (a deck written with rows_field): for each
+ * of info->nrow node rows, the least-squares rigid motion of the row (Kabsch) as the rotation
+ * vector (rad, world) in rotvec[i] and the displacement (m, world) in u[i] of the point
+ * tip - (L - s) ex, the tip point's station on that row (the beam's axis of the other model).
+ * 0, or -1 with a message. */
+int ccx_nlgeom_beam_read_rows(const char *dir, const char *job, const CcxNlBeamJob *nj, const CcxNlBeamInfo *info,
+                              int k, double (*rotvec)[3], double (*u)[3], char *err, size_t errlen);
 
 #endif
