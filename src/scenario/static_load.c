@@ -231,10 +231,11 @@ static int solve_static(Rig *g, ScenarioResult *result, char *err, size_t errlen
       const int ok = settle_dynamic(g, result, err, errlen);
       if (ok < 0) return -1;
       p->method = SIM_POINT_DYNAMIC;
-      p->settled = ok;
+      p->twist_buckled = sim_twist_buckled(m, d->pose, &p->buckled_element);
+      p->settled = ok && p->twist_buckled == 0; /* at rest on an unstable equilibrium: not settled */
       p->steps = d->steps;
       p->force_residual = g->eq.force;
-      return ok;
+      return p->settled;
     }
     g->speed = g->turning = 0.0;
     g->res = residual(m, d, g->reaction);
