@@ -48,7 +48,7 @@ static double median(double *v, int n) {
 
 /* The whole test: wall and CPU time (s), simulated time (s), steps, Newton iterations. */
 static int run_test(const Model *m, double *wall, double *cpu_s, double *sim, long *steps, long *iterations,
-                    long *tangents, int *npoints) {
+                    long *tangents, int *npoints, long *factorisations, long *corrections) {
   char err[512] = "";
   Channels ch;
   KpiSet kpi = {0};
@@ -64,6 +64,9 @@ static int run_test(const Model *m, double *wall, double *cpu_s, double *sim, lo
   *iterations = *tangents = 0;
   for (int k = 0; d && k < d->npoint; k++) *iterations += d->point[k].iterations, *tangents += d->point[k].tangents;
   *npoints = d ? d->npoint : 0;
+  long implicit = 0;
+  *factorisations = *corrections = 0;
+  if (d) phys_step_counts(d->world, &implicit, factorisations, corrections);
   if (rc) fprintf(stderr, "bench_step: %s\n", err);
   channels_free(&ch);
   sim_free(d);
@@ -177,14 +180,18 @@ int main(int argc, char **argv) {
   if (solvers && (!ms || !md)) return 2;
   double walls[64], cpus[64], swalls[64], scpus[64], fw[64], fc[64], bw[64], bc[64], ratio[64], sim = 0.0, ssim = 0.0;
   long steps = 0, iterations = 0, ssteps = 0, siterations = 0, tangents = 0, stangents = 0;
+  long factorisations = 0, corrections = 0, sfactorisations = 0, scorrections = 0;
   int npoints = 0, snpoints = 0;
   int coordinates = 0, bandwidth = 0;
   const int n = repeat < 1 ? 1 : repeat > 64 ? 64 : repeat;
   double cw = 0, cc = 0, sw = 0, sc = 0, ow = 0, oc = 0;
   if (!steps_only && create_cost(m, n < 15 ? 15 : n, &cw, &cc, &sw, &sc, &ow, &oc)) return 3;
   for (int i = 0; i < n; i++) {
-    if (solvers && run_test(ms, &swalls[i], &scpus[i], &ssim, &ssteps, &siterations, &stangents, &snpoints)) return 3;
-    if (!steps_only && run_test(solvers ? md : m, &walls[i], &cpus[i], &sim, &steps, &iterations, &tangents, &npoints)) return 3;
+    if (solvers && run_test(ms, &swalls[i], &scpus[i], &ssim, &ssteps, &siterations, &stangents, &snpoints,
+                              &sfactorisations, &scorrections)) return 3;
+    if (!steps_only && run_test(solvers ? md : m, &walls[i], &cpus[i], &sim, &steps, &iterations, &tangents, &npoints,
+                                   &factorisations, &corrections))
+      return 3;
     if (full_step(m, &fw[i], &fc[i], &coordinates, &bandwidth) || bare_step(m, &bw[i], &bc[i])) return 3;
     ratio[i] = fc[i] / bc[i];
   }
@@ -201,6 +208,8 @@ int main(int argc, char **argv) {
              snpoints ? (double)siterations / snpoints : 0.0, snpoints ? (double)stangents / snpoints : 0.0);
     printf("  whole test%s: %.4f s wall, %.4f s CPU for %ld steps (%.4g s simulated), real-time factor %.1f\n",
            solvers ? ", dynamic" : "", median(walls, n), median(cpus, n), steps, sim, sim / median(walls, n));
+    printf("    its row solve: %ld factorisations (%.3f per step), %ld corrections (%.3f per step)\n", factorisations,
+           steps ? (double)factorisations / steps : 0.0, corrections, steps ? (double)corrections / steps : 0.0);
     if (solvers)
       printf("  static / dynamic whole test: %.4f (CPU), %.4f (wall)\n", median(scpus, n) / median(cpus, n),
              median(swalls, n) / median(walls, n));

@@ -95,6 +95,7 @@ struct PhysWorld {
   std::vector<int> row0{0};
   std::vector<std::array<int, 2>> group_body;
   std::vector<PhysRow> rows;
+  const PhysRow *shared_rows = nullptr; /* phys_use_rows: the caller's rows, read in place */
   std::vector<double> force; /* N or N m: the rows' forces in the last step */
   RowSolve *rs = nullptr;     /* made at the first step after the last group */
   std::vector<double> u, ext, load; /* coordinates; 6 per body: external and total loads */
@@ -363,8 +364,15 @@ int phys_add_row_group(PhysWorld *w, int body_a, int body_b, int nrows) {
 }
 
 void phys_set_rows(PhysWorld *w, int group, const PhysRow *rows) {
+  w->shared_rows = nullptr;
   std::memcpy(&w->rows[(size_t)w->row0[(size_t)group]], rows,
               (size_t)(w->row0[(size_t)group + 1] - w->row0[(size_t)group]) * sizeof *rows);
+}
+
+int phys_use_rows(PhysWorld *w, const PhysRow *rows, int nrows) {
+  if (rows && nrows != w->row0.back()) return -1;
+  w->shared_rows = rows;
+  return 0;
 }
 
 void phys_set_external(PhysWorld *w, int body, const double force[3], const double torque[3]) {
@@ -512,7 +520,8 @@ int phys_step(PhysWorld *w, char *err, size_t errlen) {
   for (size_t i = 0; i < w->bodies.size(); i++)
     for (int k = 0; k < 3; k++) w->ext[6 * i + k] += w->bodies[i].mass * w->settings.gravity[k];
   const int solved = rs_solve(w->rs, w->settings.step, w->settings.explicit_forces, w->pose.data(), w->u.data(),
-                              reinterpret_cast<const double(*)[6]>(w->ext.data()), w->rows.data(), w->force.data(),
+                              reinterpret_cast<const double(*)[6]>(w->ext.data()),
+                              w->shared_rows ? w->shared_rows : w->rows.data(), w->force.data(),
                               reinterpret_cast<double(*)[6]>(w->load.data()));
   std::fill(w->ext.begin(), w->ext.end(), 0.0); /* the external loads are for this step only */
   if (solved) {
@@ -553,6 +562,11 @@ void phys_row_forces(const PhysWorld *w, int group, double *force) {
 }
 
 int phys_last_row_count(const PhysWorld *w) { return w->rs ? rs_rows(w->rs) : 0; }
+
+void phys_step_counts(const PhysWorld *w, long *steps, long *factorisations, long *corrections) {
+  *steps = *factorisations = *corrections = 0;
+  if (w->rs) rs_step_counts(w->rs, steps, factorisations, corrections);
+}
 
 void phys_solve_shape(const PhysWorld *w, int *coordinates, int *bandwidth) {
   *coordinates = w->rs ? rs_coordinates(w->rs) : 0;

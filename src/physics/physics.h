@@ -91,8 +91,14 @@ int phys_hinge(PhysWorld *w, int body, int to, const double pivot[3], const doub
  * group id. All groups must be declared before the first step. */
 int phys_add_row_group(PhysWorld *w, int body_a, int body_b, int nrows);
 
-/* Sets the rows of a group for the coming step (copies them). */
+/* Sets the rows of a group for the coming step (copies them; ends phys_use_rows). */
 void phys_set_rows(PhysWorld *w, int group, const PhysRow *rows);
+
+/* The steps from now on read every group's rows from the caller's `rows` in place, without a
+ * copy: nrows of them, group after group in the order the groups were declared (each its
+ * nrows), which the caller keeps alive and sets before each step; NULL: the world's own rows
+ * again (phys_set_rows). -1 (nothing changed) when nrows is not the groups' total. */
+int phys_use_rows(PhysWorld *w, const PhysRow *rows, int nrows);
 
 /* External force and torque (world, N and N m) at the body frame origin for the coming step. */
 void phys_set_external(PhysWorld *w, int body, const double force[3], const double torque[3]);
@@ -156,6 +162,9 @@ void phys_restore_state(PhysWorld *w, const double *state);
 
 /* Rows with a stiffness or damping in the last step's solve, for logs and benchmarks. */
 int phys_last_row_count(const PhysWorld *w);
+/* The implicit steps so far, the band factorisations among them, and the corrections of the
+ * steps that refined a past factor instead (rs_step_counts), for logs and benchmarks. */
+void phys_step_counts(const PhysWorld *w, long *steps, long *factorisations, long *corrections);
 /* The size of the step's linear system: coordinates and half bandwidth (0 before a step). */
 void phys_solve_shape(const PhysWorld *w, int *coordinates, int *bandwidth);
 

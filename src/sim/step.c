@@ -93,6 +93,18 @@ SimData *sim_create(const Model *m, char *err, size_t errlen) {
     }
     d->group[g] = phys_add_row_group(d->world, a, b, group_rows(m, g));
   }
+  /* the world reads d->rows in place (sim_actuate): its groups are ours, in our order */
+  for (int g = 0; g < d->ngroup; g++)
+    if (d->group[g] != g) {
+      snprintf(err, errlen, "the physics world numbered row group %d as %d", g, d->group[g]);
+      sim_free(d);
+      return NULL;
+    }
+  if (phys_use_rows(d->world, d->rows, d->row0[d->ngroup])) {
+    snprintf(err, errlen, "the physics world has other rows than the model's %d", d->row0[d->ngroup]);
+    sim_free(d);
+    return NULL;
+  }
   for (int a = 0; a < m->nactuator; a++) d->target[a] = m->point[m->actuator[a].point].world0[2];
   double extent = 0.1;
   for (int i = 0; i < m->nbody; i++)
@@ -193,9 +205,9 @@ static void sim_elements(const Model *m, SimData *d) {
   for (int f = 0; f < m->nforce; f++) d->extrapolated[f] += extrapolated(&m->force[f], &d->fout[f]);
 }
 
-/* Stage 2: rows and external loads into the world. */
+/* Stage 2: the external loads into the world; it reads the rows from d->rows in place
+ * (phys_use_rows, sim_create). */
 static void sim_actuate(const Model *m, SimData *d) {
-  for (int g = 0; g < d->ngroup; g++) phys_set_rows(d->world, d->group[g], &d->rows[d->row0[g]]);
   for (int i = 0; i < m->nbody; i++) phys_set_external(d->world, i, d->ext[i], d->ext[i] + 3);
 }
 
