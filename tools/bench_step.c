@@ -75,18 +75,24 @@ static int run_test(const Model *m, double *wall, double *cpu_s, double *sim, lo
 
 /* Seconds per step (wall and CPU) of the full model held at its start (gravity on), and the
  * shape of its linear system. */
-static int full_step(const Model *m, double *wall, double *cpu_s, int *coordinates, int *bandwidth) {
+static int full_step(const Model *m, double *wall, double *cpu_s, int *coordinates, int *bandwidth, double *fact,
+                     double *corr) {
   char err[512] = "";
   SimData *d = sim_create(m, err, sizeof err);
   if (!d) return -1;
   for (int i = 0; i < m->nbody; i++)
     for (int k = 0; k < 3; k++) d->ext[i][k] = m->body[i].fixed ? 0.0 : m->body[i].mass * m->test.gravity[k];
   for (int s = 0; s < 100; s++) sim_step(m, d, err, sizeof err);
+  long n0, f0, c0n, n1, f1, c1n;
+  phys_step_counts(d->world, &n0, &f0, &c0n);
   const double t0 = now(), c0 = cpu();
   int rc = 0;
   for (int s = 0; s < STEPS && !rc; s++) rc = sim_step(m, d, err, sizeof err);
   *wall = (now() - t0) / STEPS;
   *cpu_s = (cpu() - c0) / STEPS;
+  phys_step_counts(d->world, &n1, &f1, &c1n);
+  *fact = n1 > n0 ? (double)(f1 - f0) / (double)(n1 - n0) : 0.0;
+  *corr = n1 > n0 ? (double)(c1n - c0n) / (double)(n1 - n0) : 0.0;
   phys_solve_shape(d->world, coordinates, bandwidth);
   if (rc) fprintf(stderr, "bench_step: %s\n", err);
   sim_free(d);
@@ -183,6 +189,7 @@ int main(int argc, char **argv) {
   long factorisations = 0, corrections = 0, sfactorisations = 0, scorrections = 0;
   int npoints = 0, snpoints = 0;
   int coordinates = 0, bandwidth = 0;
+  double hfact = 0.0, hcorr = 0.0; /* the held steps' factorisations and corrections per step (the last run's) */
   const int n = repeat < 1 ? 1 : repeat > 64 ? 64 : repeat;
   double cw = 0, cc = 0, sw = 0, sc = 0, ow = 0, oc = 0;
   if (!steps_only && create_cost(m, n < 15 ? 15 : n, &cw, &cc, &sw, &sc, &ow, &oc)) return 3;
@@ -192,7 +199,7 @@ int main(int argc, char **argv) {
     if (!steps_only && run_test(solvers ? md : m, &walls[i], &cpus[i], &sim, &steps, &iterations, &tangents, &npoints,
                                    &factorisations, &corrections))
       return 3;
-    if (full_step(m, &fw[i], &fc[i], &coordinates, &bandwidth) || bare_step(m, &bw[i], &bc[i])) return 3;
+    if (full_step(m, &fw[i], &fc[i], &coordinates, &bandwidth, &hfact, &hcorr) || bare_step(m, &bw[i], &bc[i])) return 3;
     ratio[i] = fc[i] / bc[i];
   }
   int rows = 0;
@@ -221,6 +228,7 @@ int main(int argc, char **argv) {
   }
   printf("  per step:   %.2f us with the elements, %.2f us for the bare bodies (CPU), ratio %.3f; wall %.2f / %.2f us\n",
          1e6 * median(fc, n), 1e6 * median(bc, n), median(ratio, n), 1e6 * median(fw, n), 1e6 * median(bw, n));
+  printf("  per held step: %.4f factorisations, %.4f corrections\n", hfact, hcorr);
   model_free(m);
   model_free(ms);
   model_free(md);
