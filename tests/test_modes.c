@@ -96,7 +96,10 @@ static void test_labels(void) {
  * static solver (the coupled rows of the taper's compliance, a symmetric approximation of the
  * grid's compliance). Measured: tip x -0.34 %, end rotation about z under the moment -1.39 %,
  * twist under the torque +0.10 % (before the thickness warping of the centre region: +0.06,
- * -0.68, +0.10 %). And the Rayleigh quotient of the model's own mode 5 is its frequency. */
+ * -0.68, +0.10 %). Both with rigid sections (`distortion: false`): the modal model has no
+ * distortional coordinate, and the static model's distortion (src/model/torsion_beam.c)
+ * softens its twist under the torque by 1.9 % (modal -1.77 %, the moment's -1.74 %). And the
+ * Rayleigh quotient of the model's own mode 5 is its frequency. */
 static void test_modal_static(void) {
   static const char *const loads[3] = {"test.loads=[{node: tb.end, force: [200, 0, 0]}]",
                                        "test.loads=[{node: tb.end, moment: [0, 0, 100000]}]",
@@ -106,8 +109,9 @@ static void test_modal_static(void) {
   static const char *const channel[3] = {"tip_dx", "tip_rz", "tip_ry"};
   for (int c = 0; c < 3; c++) {
     const char *sets[] = {"model.torsion_beams.tb.regions.0.elements=10", "model.torsion_beams.tb.regions.1.elements=24",
-                          "model.torsion_beams.tb.regions.2.elements=10", loads[c]};
-    Model *m = rig_compile(CTBARIG_SOURCE_DIR "/rigs/torsion_beam_bending.yaml", sets, 4);
+                          "model.torsion_beams.tb.regions.2.elements=10", loads[c],
+                          "model.torsion_beams.tb.distortion=false"};
+    Model *m = rig_compile(CTBARIG_SOURCE_DIR "/rigs/torsion_beam_bending.yaml", sets, 5);
     CHECK(m != NULL);
     if (!m) continue;
     Channels ch;

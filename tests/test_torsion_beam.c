@@ -15,6 +15,7 @@
 #include "check.h"
 #include "rig_run.h"
 #include "model/model.h"
+#include "model/profile.h"
 #include "model/warping_memo.h"
 #include "ccx/export_ccx.h"
 #include "scenario/scenario.h"
@@ -323,18 +324,28 @@ static void test_against_calculix(void) {
   printf("torsion of the reference beam, 200 N m: ctbarig %.5f deg, CalculiX %.5f deg, %+.2f %% (J without the "
          "free-edge correction %.5f deg, %+.2f %%)\n",
          twist_ref, fe_ref, 100 * (twist_ref / fe_ref - 1), twist_plain, 100 * (twist_plain / fe_ref - 1));
-  CHECK_REL(twist_ref, fe_ref, 0.025); /* issue 15 aims at 2 % */
+  CHECK_REL(twist_ref, fe_ref, 0.02); /* issue 15's aim, 2 % (-2.25 % without the distortion) */
   CHECK(fabs(twist_ref / fe_ref - 1) < fabs(twist_plain / fe_ref - 1));
-  /* What the rest is: the same shells with every section held rigid in its plane (no
-   * distortion, free warping) are 1.7 % stiffer, and the beam, which has no distortional
-   * coordinate, agrees with them within 1 % (-0.4 %). */
+  model_free(m);
+  /* The distortion: the same shells with every section held rigid in its plane (no distortion,
+   * free warping) are 1.7 % stiffer, and the beam without its distortional mode
+   * (`distortion: false`) agrees with them within 1 % (-0.5 %); the mode relieves the beam by
+   * about what holding the sections stiffens the shells. */
+  const char *rigid_sections[] = {"model.torsion_beams.tb.distortion=false"};
+  m = compile(RIGS "torsion_beam_torsion.yaml", rigid_sections, 1);
+  CHECK(m != NULL);
+  if (!m) return;
+  const double twist_rigid = run_kpi(m, "twist_angle_deg");
   const double fe_held = ccx_kpi_held(m, 0.010, dir, "torsion_held", 1, &ok);
   CHECK(ok);
   printf("torsion of the reference beam, sections held in their planes: CalculiX %.5f deg (%+.2f %% against the "
-         "free shells), ctbarig %+.2f %%\n",
-         fe_held, 100 * (fe_held / fe_ref - 1), 100 * (twist_ref / fe_held - 1));
-  CHECK_REL(twist_ref, fe_held, 0.01);
-  CHECK(fe_held < 0.99 * fe_ref); /* distortion: more than 1 % of the shells' twist */
+         "free shells), ctbarig without the distortion %.5f deg, %+.2f %% (with it %+.2f %% against the free "
+         "shells, the mode's relief %+.2f %%)\n",
+         fe_held, 100 * (fe_held / fe_ref - 1), twist_rigid, 100 * (twist_rigid / fe_held - 1),
+         100 * (twist_ref / fe_ref - 1), 100 * (twist_ref / twist_rigid - 1));
+  CHECK_REL(twist_rigid, fe_held, 0.01);
+  CHECK(fe_held < 0.99 * fe_ref);     /* distortion: more than 1 % of the shells' twist */
+  CHECK(twist_ref > 1.01 * twist_rigid); /* and of the beam's */
   model_free(m);
   /* The same end torque moves the free end's axis sideways (along x, the profiles' y) by the
    * shear-centre offset and, in the transitions, by the lateral bending of the taper strain
@@ -351,7 +362,8 @@ static void test_against_calculix(void) {
   printf("reference beam, 200 N m: the free end's axis %.4f mm sideways per degree of twist (CalculiX 0.773)\n",
          fabs(dx / tw));
   CHECK_REL(fabs(dx / tw), 0.773, 0.01);
-  CHECK_REL(tw, 7.6776, 0.001); /* 7.6887 before the centre region took the thickness warping (mode5) */
+  CHECK_REL(tw, 7.8307, 0.001); /* 7.6776 before the distortional mode, 7.6887 before the centre region
+                                  * took the thickness warping (mode5) */
   channels_free(&ch);
   model_free(m);
   m = compile(RIGS "torsion_beam_torsion.yaml", sets, 1);
@@ -501,6 +513,49 @@ static void test_free_tip_modes(void) {
   if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);
 }
 
+/* The distortional mode's frame (profile_frame_response) against beam theory: a straight strip
+ * (2a = 100 mm, t = 4 mm) under the self-equilibrated load q = x^2 - a^2/3 across it bends as a
+ * free-free Euler-Bernoulli beam of E t^3 / (12 (1 - nu^2)): M = (x^2 - a^2)^2 / 12, so
+ * q.K^-1.q = int M^2 / EI dx = 256 a^9 / (315 144 EI) (the load's work on the sampled mode over
+ * the mode's stiffness, independent of its scale), within 0.1 % (the frame elements are
+ * cubic); a load with resultants only (uniform, linear) has no distortional part. And the
+ * distortion vanishes where the beam does not taper: a uniform beam's elements are the same
+ * bytes with and without it. */
+static void test_distortion_frame(void) {
+  const double a = 0.05, t = 0.004, E = 210e9, nu = 0.3, EI = E * t * t * t / (12 * (1 - nu * nu));
+  static const double gx[3] = {0.1127016653792583, 0.5, 0.8872983346207417}, gw[3] = {5.0 / 18, 8.0 / 18, 5.0 / 18};
+  const double yz[4] = {-a, 0.01, a, 0.01};
+  Profile p;
+  profile_polyline(&p, 2, yz, t, 0);
+  double q[3], flat[3] = {1, 1, 1}, lin[3];
+  for (int i = 0; i < 3; i++) {
+    const double x = -a + 2 * a * gx[i];
+    q[i] = x * x - a * a / 3, lin[i] = x;
+  }
+  static ProfileFrame fr;
+  char msg[256];
+  CHECK(profile_frame_response(&p, E, nu, q, &fr, msg, sizeof msg) == 0);
+  double work = 0.0;
+  for (int j = 0; j < PROFILE_FRAME_SUB; j++)
+    for (int i = 0; i < 3; i++) {
+      const double x = -a + 2 * a * (j + gx[i]) / PROFILE_FRAME_SUB;
+      work += 2 * a / PROFILE_FRAME_SUB * gw[i] * (x * x - a * a / 3) * fr.dn[3 * j + i];
+    }
+  const double want = 256 * pow(a, 9) / (315.0 * 144 * EI);
+  printf("distortion frame, strip under x^2 - a^2/3: q.K^-1.q %.6e, beam theory %.6e (%+.3f %%)\n", work * work / fr.k,
+         want, 100 * (work * work / fr.k / want - 1));
+  CHECK_REL(work * work / fr.k, want, 1e-3);
+  CHECK(profile_frame_response(&p, E, nu, flat, &fr, msg, sizeof msg) == 1);
+  CHECK(profile_frame_response(&p, E, nu, lin, &fr, msg, sizeof msg) == 1);
+  const char *uniform[] = {"model.torsion_beams.tb.regions=[{type: constant, length: 1100, elements: 11, stations: [centre]}]",
+                           "model.torsion_beams.tb.distortion=false"};
+  Model *with = compile(RIGS "torsion_beam_torsion.yaml", uniform, 1), *without = compile(RIGS "torsion_beam_torsion.yaml", uniform, 2);
+  CHECK(with && without && with->nelem == without->nelem);
+  if (with && without && with->nelem == without->nelem)
+    CHECK(memcmp(with->elem, without->elem, (size_t)with->nelem * sizeof *with->elem) == 0);
+  model_free(with), model_free(without);
+}
+
 /* The warping memo (src/model/warping_memo.c): a study compiles one axle once per test; the
  * second test's beam comes from the memo with exactly the bytes a solve gives, and a design that
  * changes the beam is solved again. */
@@ -542,6 +597,7 @@ static void test_warping_memo(void) {
 int main(void) {
   test_warping_memo();
   test_template();
+  test_distortion_frame();
   test_offset_twist();
   test_warping_per_end();
   test_bad_profiles();

@@ -117,6 +117,7 @@ typedef struct {
   int warping_taper;     /* thin-walled: the taper terms of the warping strain (torsion_beam.c) */
   int free_edge_J;       /* thin-walled: J with the free-edge correction (ProfileProps J_edge) */
   int large_twist;       /* thin-walled: Wagner's and the trapeze terms (model/section_wagner.c) */
+  int distortion;        /* thin-walled: the section's distortion where it tapers (torsion_beam.c) */
   double nu;
   double torsion_free_Nm_rad;   /* thin-walled: T / twist of the whole beam, St-Venant only */
   double torsion_Nm_rad;        /* the same with warping as modelled */

@@ -46,8 +46,11 @@
  */
 #include "model/profile.h"
 
+#include <lapacke.h>
+#undef I /* complex.h's, which lapacke.h brings; I is a second moment here */
 #include <math.h>
 #include <stdarg.h>
+#include <stdlib.h>
 #include <string.h>
 
 /* One straight segment, from point a to point b. */
@@ -567,4 +570,213 @@ void profile_print(FILE *f, const char *name, const Profile *p, const ProfilePro
   fprintf(f, "  kappa_y = %.6g (shear factor, shear along y)\n", pp->kappa_y);
   fprintf(f, "  kappa_z = %.6g (shear factor, shear along z)\n", pp->kappa_z);
   if (p->closed) fprintf(f, "  Am      = %.6g mm^2 (enclosed by the midline)\n", pp->Am * mm2);
+}
+
+/* --- the in-plane frame (profile_frame_response) --------------------------------------------- */
+
+#define FRAME_MAXN (PROFILE_FRAME_SUB * (PROFILE_MAX_POINTS - 1) + 1) /* frame nodes */
+typedef double FrameRigid[3 * FRAME_MAXN]; /* one rigid motion over the frame's dofs */
+
+static const double frame_gx[PROFILE_FRAME_GAUSS] = {0.1127016653792583, 0.5, 0.8872983346207417};
+static const double frame_gw[PROFILE_FRAME_GAUSS] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
+
+/* The quadratic through the samples q[0..2] at frame_gx, at u (Lagrange). */
+static double frame_quadratic(const double *q, double u) {
+  double v = 0.0;
+  for (int i = 0; i < 3; i++) {
+    double l = 1.0;
+    for (int j = 0; j < 3; j++)
+      if (j != i) l *= (u - frame_gx[j]) / (frame_gx[i] - frame_gx[j]);
+    v += l * q[i];
+  }
+  return v;
+}
+
+/* Hermite shape functions across the wall at xi of an element of length l (values, and d/ds). */
+static void frame_hermite(double xi, double l, double N[4], double dN[4]) {
+  N[0] = 1 - 3 * xi * xi + 2 * xi * xi * xi;
+  N[1] = l * (xi - 2 * xi * xi + xi * xi * xi);
+  N[2] = 3 * xi * xi - 2 * xi * xi * xi;
+  N[3] = l * (-xi * xi + xi * xi * xi);
+  dN[0] = (-6 * xi + 6 * xi * xi) / l;
+  dN[1] = 1 - 4 * xi + 3 * xi * xi;
+  dN[2] = (6 * xi - 6 * xi * xi) / l;
+  dN[3] = -2 * xi + 3 * xi * xi;
+}
+
+/* The element's stiffness in the section's axes (dofs Uy, Uz, R at each end) into the band
+ * matrix ab (column-major upper, kd 5), and its consistent load (qs: the segment's samples,
+ * the element from u0 to u1 of the segment) into f. */
+static void frame_element(const Seg *s, double E, double nu, int a, double u0, double u1, const double *qs,
+                          double *ab, double *f) {
+  enum { KD = 5 };
+  const double l = (u1 - u0) * s->L, EA = E * s->t / (1 - nu * nu), EI = E * s->t * s->t * s->t / (12 * (1 - nu * nu));
+  double k[6][6] = {{0}}, T[6][6] = {{0}}, fl[6] = {0};
+  k[0][0] = k[3][3] = EA / l, k[0][3] = k[3][0] = -EA / l;
+  static const int wr[4] = {1, 2, 4, 5};
+  const double kb[4][4] = {{12, 6 * l, -12, 6 * l},
+                           {6 * l, 4 * l * l, -6 * l, 2 * l * l},
+                           {-12, -6 * l, 12, -6 * l},
+                           {6 * l, 2 * l * l, -6 * l, 4 * l * l}};
+  for (int i = 0; i < 4; i++)
+    for (int j = 0; j < 4; j++) k[wr[i]][wr[j]] = EI / (l * l * l) * kb[i][j];
+  for (int g = 0; g < 3; g++) { /* the load across the wall, Gauss on the element */
+    double N[4], dN[4];
+    frame_hermite(frame_gx[g], l, N, dN);
+    const double q = frame_quadratic(qs, u0 + frame_gx[g] * (u1 - u0));
+    for (int i = 0; i < 4; i++) fl[wr[i]] += frame_gw[g] * l * N[i] * q;
+  }
+  for (int e = 0; e < 2; e++) { /* local (u, w, r) = T (Uy, Uz, R) */
+    T[3 * e][3 * e] = s->cy, T[3 * e][3 * e + 1] = s->cz;
+    T[3 * e + 1][3 * e] = -s->cz, T[3 * e + 1][3 * e + 1] = s->cy;
+    T[3 * e + 2][3 * e + 2] = 1.0;
+  }
+  for (int i = 0; i < 6; i++) {
+    for (int m = 0; m < 6; m++) f[3 * a + i] += T[m][i] * fl[m];
+    for (int j = i; j < 6; j++) {
+      double v = 0.0;
+      for (int m = 0; m < 6; m++)
+        for (int n = 0; n < 6; n++) v += T[m][i] * k[m][n] * T[n][j];
+      ab[(KD + (3 * a + i) - (3 * a + j)) + (size_t)(3 * a + j) * (KD + 1)] += v;
+    }
+  }
+}
+
+/* The rigid motions over the frame's dofs: rigid[r][dof] for translation along y, along z and
+ * rotation about the origin (with the translations, every rigid motion of the section). */
+static void frame_rigid(const Profile *p, FrameRigid *rigid) {
+  for (int k = 0; k < seg_count(p); k++) {
+    const Seg s = seg_at(p, k);
+    for (int j = 0; j <= PROFILE_FRAME_SUB; j++) {
+      const int i = k * PROFILE_FRAME_SUB + j;
+      const double u = (double)j / PROFILE_FRAME_SUB, y = s.y0 + u * (s.y1 - s.y0), z = s.z0 + u * (s.z1 - s.z0);
+      for (int r = 0; r < 3; r++) rigid[r][3 * i] = rigid[r][3 * i + 1] = rigid[r][3 * i + 2] = 0.0;
+      rigid[0][3 * i] = 1.0;
+      rigid[1][3 * i + 1] = 1.0;
+      rigid[2][3 * i] = -z, rigid[2][3 * i + 1] = y, rigid[2][3 * i + 2] = 1.0;
+    }
+  }
+}
+
+/* out = M v, M the frame's consistent mass of the wall t ds (linear along each element's wall,
+ * Hermite across it: the fields whose integrals the shape functions give). */
+static void frame_mass_times(const Profile *p, const double *v, double *out, int ndof) {
+  memset(out, 0, (size_t)ndof * sizeof *out);
+  for (int k = 0; k < seg_count(p); k++) {
+    const Seg s = seg_at(p, k);
+    const double l = s.L / PROFILE_FRAME_SUB, m = s.t * l;
+    const double mw[4][4] = {{156, 22 * l, 54, -13 * l},
+                             {22 * l, 4 * l * l, 13 * l, -3 * l * l},
+                             {54, 13 * l, 156, -22 * l},
+                             {-13 * l, -3 * l * l, -22 * l, 4 * l * l}};
+    for (int j = 0; j < PROFILE_FRAME_SUB; j++) {
+      const double *va = v + 3 * (k * PROFILE_FRAME_SUB + j), *vb = va + 3;
+      double *oa = out + 3 * (k * PROFILE_FRAME_SUB + j), *ob = oa + 3;
+      const double u[2] = {s.cy * va[0] + s.cz * va[1], s.cy * vb[0] + s.cz * vb[1]};
+      const double w[4] = {-s.cz * va[0] + s.cy * va[1], va[2], -s.cz * vb[0] + s.cy * vb[1], vb[2]};
+      const double fu[2] = {m * (u[0] / 3 + u[1] / 6), m * (u[0] / 6 + u[1] / 3)};
+      double fw[4] = {0};
+      for (int a = 0; a < 4; a++)
+        for (int b = 0; b < 4; b++) fw[a] += m / 420 * mw[a][b] * w[b];
+      oa[0] += s.cy * fu[0] - s.cz * fw[0], oa[1] += s.cz * fu[0] + s.cy * fw[0], oa[2] += fw[1];
+      ob[0] += s.cy * fu[1] - s.cz * fw[2], ob[1] += s.cz * fu[1] + s.cy * fw[2], ob[2] += fw[3];
+    }
+  }
+}
+
+/* With MR[r] = M rigid[r] and G = rigid M rigid^T: a load's resultants relieved by the section's
+ * inertia (load 1: v -= MR^T G^-1 rigid v) or a displacement's rigid part taken off (load 0:
+ * v -= rigid^T G^-1 MR v). */
+static int frame_unrigid(int ndof, const FrameRigid *rigid, const FrameRigid *MR, double *v, int load) {
+  double G[9] = {0}, c[3] = {0};
+  for (int a = 0; a < 3; a++) {
+    for (int i = 0; i < ndof; i++) c[a] += (load ? rigid : MR)[a][i] * v[i];
+    for (int b = 0; b < 3; b++)
+      for (int i = 0; i < ndof; i++) G[3 * a + b] += rigid[a][i] * MR[b][i];
+  }
+  if (LAPACKE_dposv(LAPACK_COL_MAJOR, 'U', 3, 1, G, 3, c, 3) != 0) return -1;
+  for (int i = 0; i < ndof; i++)
+    for (int a = 0; a < 3; a++) v[i] -= (load ? MR : rigid)[a][i] * c[a];
+  return 0;
+}
+
+int profile_frame_response(const Profile *p, double E, double nu, const double *qn, ProfileFrame *out, char *msg,
+                           size_t len) {
+  enum { KD = 5, MAXN = FRAME_MAXN };
+  memset(out, 0, sizeof *out);
+  if (p->closed || p->n < 2) return snprintf(msg, len, "the frame of a closed profile is not modelled"), -1;
+  const int nseg = seg_count(p), nodes = nseg * PROFILE_FRAME_SUB + 1, ndof = 3 * nodes;
+  FrameRigid rigid[3], MR[3];
+  double Md[3 * MAXN];
+  double *ab = calloc((size_t)ndof * (KD + 1), sizeof *ab), *f = calloc((size_t)ndof, sizeof *f);
+  if (!ab || !f) return free(ab), free(f), snprintf(msg, len, "out of memory"), -1;
+  for (int k = 0; k < nseg; k++) {
+    const Seg s = seg_at(p, k);
+    for (int j = 0; j < PROFILE_FRAME_SUB; j++)
+      frame_element(&s, E, nu, k * PROFILE_FRAME_SUB + j, (double)j / PROFILE_FRAME_SUB,
+                    (double)(j + 1) / PROFILE_FRAME_SUB, qn + PROFILE_FRAME_GAUSS * k, ab, f);
+  }
+  frame_rigid(p, rigid);
+  for (int r = 0; r < 3; r++) frame_mass_times(p, rigid[r], MR[r], ndof);
+  double before = 0.0, after = 0.0;
+  for (int i = 0; i < ndof; i++) before += f[i] * f[i];
+  int rc = frame_unrigid(ndof, rigid, MR, f, 1);
+  for (int i = 0; i < ndof; i++) after += f[i] * f[i];
+  if (rc == 0 && !(after > 1e-18 * before && after > 0.0)) rc = -2;
+  double *pl = rc == 0 ? malloc((size_t)ndof * sizeof *pl) : NULL; /* the load in equilibrium */
+  if (rc == 0 && !pl) rc = -1;
+  if (rc == 0) { /* node 0 held (the load is in equilibrium: no reaction), then solved */
+    memcpy(pl, f, (size_t)ndof * sizeof *pl);
+    for (int i = 0; i < 3; i++) {
+      for (int j = i; j < i + KD + 1 && j < ndof; j++) ab[(KD + i - j) + (size_t)j * (KD + 1)] = 0.0;
+      ab[KD + (size_t)i * (KD + 1)] = 1.0;
+      f[i] = 0.0;
+    }
+    {
+      rc = LAPACKE_dpbsv(LAPACK_COL_MAJOR, 'U', ndof, KD, 1, ab, KD + 1, f, ndof) != 0 ? -1
+           : frame_unrigid(ndof, rigid, MR, f, 0);
+      double k = 0.0, m2 = 0.0, M = 0.0;
+      frame_mass_times(p, f, Md, ndof);
+      for (int i = 0; i < ndof; i++) k += f[i] * pl[i], m2 += f[i] * Md[i], M += rigid[0][i] * MR[0][i];
+      if (rc == 0 && !(m2 > 0.0)) rc = -2;
+      const double scale = rc == 0 ? sqrt(M / m2) : 0.0;
+      out->k = k * scale * scale;
+      for (int i = 0; i < ndof; i++) f[i] *= scale;
+    }
+  }
+  free(pl);
+  if (rc == 0) { /* the samples, and the unsheared warping W along the chain */
+    double Wn = 0.0, sw = 0.0, swW = 0.0;
+    for (int k = 0; k < nseg; k++) {
+      const Seg s = seg_at(p, k);
+      const double l = s.L / PROFILE_FRAME_SUB;
+      double Wk[PROFILE_FRAME_SUB + 1];
+      Wk[0] = Wn;
+      for (int j = 0; j < PROFILE_FRAME_SUB; j++) {
+        const double *ua = f + 3 * (k * PROFILE_FRAME_SUB + j), *ub = ua + 3;
+        Wk[j + 1] = Wk[j] - 0.5 * l * (s.cy * (ua[0] + ub[0]) + s.cz * (ua[1] + ub[1]));
+      }
+      Wn = Wk[PROFILE_FRAME_SUB];
+      for (int j = 0; j < PROFILE_FRAME_SUB; j++)
+        for (int q = 0; q < PROFILE_FRAME_GAUSS; q++) { /* Gauss on each element */
+          const double xi = frame_gx[q], *ua = f + 3 * (k * PROFILE_FRAME_SUB + j), *ub = ua + 3;
+          const double ta = s.cy * ua[0] + s.cz * ua[1], tb = s.cy * ub[0] + s.cz * ub[1];
+          const double wa = -s.cz * ua[0] + s.cy * ua[1], wb = -s.cz * ub[0] + s.cy * ub[1];
+          double N[4], dN[4];
+          frame_hermite(xi, l, N, dN);
+          const int i = PROFILE_FRAME_GAUSS * (k * PROFILE_FRAME_SUB + j) + q;
+          out->dn[i] = N[0] * wa + N[1] * ua[2] + N[2] * wb + N[3] * ub[2];
+          out->rot[i] = dN[0] * wa + dN[1] * ua[2] + dN[2] * wb + dN[3] * ub[2];
+          out->dt[i] = (1 - xi) * ta + xi * tb;
+          out->W[i] = Wk[j] - l * (xi * ta + 0.5 * xi * xi * (tb - ta));
+          sw += frame_gw[q] * s.t * l, swW += frame_gw[q] * s.t * l * out->W[i];
+        }
+    }
+    for (int i = 0; i < PROFILE_FRAME_GAUSS * PROFILE_FRAME_SUB * nseg; i++) out->W[i] -= swW / sw;
+  }
+  free(ab);
+  free(f);
+  if (rc == -2) return memset(out, 0, sizeof *out), 1;
+  if (rc) snprintf(msg, len, "the in-plane frame solve failed");
+  return rc ? -1 : 0;
 }

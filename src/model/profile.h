@@ -140,4 +140,38 @@ int profile_interpolate(const Profile *a, const Profile *b, double s, Profile *o
  * (for `ctbarig section`). */
 void profile_print(FILE *f, const char *name, const Profile *p, const ProfileProps *pp);
 
+/* The in-plane frame of an open midline (profile_frame_response). Each segment is
+ * PROFILE_FRAME_SUB frame elements (cubic across the wall, linear along it). The load: 3 samples
+ * per segment, at its 3-point Gauss-Legendre points (0.1127, 0.5, 0.8873 of its length), sample
+ * 3 k + q on segment k. The response: at the 3-point Gauss points of every element, sample
+ * 3 (k PROFILE_FRAME_SUB + j) + q on element j of segment k (exact integrals of the response's
+ * products, degree 6 within an element, over t ds with the Gauss weights times t L / SUB). */
+#define PROFILE_FRAME_GAUSS 3
+#define PROFILE_FRAME_SUB 6
+#define PROFILE_FRAME_LOADS (PROFILE_FRAME_GAUSS * (PROFILE_MAX_POINTS - 1))
+#define PROFILE_FRAME_SAMPLES (PROFILE_FRAME_GAUSS * PROFILE_FRAME_SUB * (PROFILE_MAX_POINTS - 1))
+typedef struct {
+  double dn[PROFILE_FRAME_SAMPLES];  /* m, displacement across the wall (along n = (-t_z, t_y),
+                                        t the segment's direction point k -> k+1) */
+  double dt[PROFILE_FRAME_SAMPLES];  /* m, displacement along the wall (along t) */
+  double rot[PROFILE_FRAME_SAMPLES]; /* rad, the wall's rotation in the section plane, d dn / ds */
+  double W[PROFILE_FRAME_SAMPLES];   /* m^2, the warping that keeps the walls unsheared as the
+                                        mode grows along the beam: dW/ds = -dt, mean zero (t ds) */
+  double k;                          /* N, the frame's stiffness d.K.d for this mode (per unit
+                                        length of beam) */
+} ProfileFrame;
+
+/* The in-plane response of an open profile's midline as a 2-D frame (each wall an
+ * Euler-Bernoulli beam in the section plane, per unit length of the beam: bending
+ * E t^3 / (12 (1 - nu^2)), membrane E t / (1 - nu^2); the walls rigidly joined at the corners)
+ * to a line load qn across the walls (N/m per m of beam, at the load samples; quadratic along
+ * each segment, which the 3 samples give exactly). The load's resultants (the
+ * two forces and the moment) are taken off by inertia relief over the wall mass t ds, and the
+ * response made orthogonal (t ds) to the section's rigid motions: the distortion the load
+ * causes, without rigid motion. It is scaled to a unit root-mean-square displacement over
+ * t ds (the consistent mass of the frame's elements), and k scaled alike. Returns 0; 1 (out zeroed) when the load has no distortional part
+ * (nothing but resultants, or none); -1 (message) for a closed profile or a failed solve. */
+int profile_frame_response(const Profile *p, double E, double nu, const double *qn, ProfileFrame *out, char *msg,
+                           size_t len);
+
 #endif

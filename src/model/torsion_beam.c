@@ -171,6 +171,10 @@ static int props_at(const ModelBeam *b, double s, ProfileProps *pp, char *msg, s
  * bending to torsion. Every
  * integral is 3-point Gauss on the segments (exact to degree 5; the integrands are
  * quadratic), d/dx by a central difference of the interpolated profile. */
+/* The energy density's variables at a point of the grid: the warping amplitude, its rate, the
+ * twist rate, the distortion's amplitude and rate, its warping amplitude and rate. */
+enum { Z_PSI, Z_DPSI, Z_PHI, Z_CHI, Z_DCHI, Z_ETA, Z_DETA, Z_N };
+
 typedef struct {
   double gj, ecw, gkw;     /* N m^2, N m^4, N m^2 */
   double ehg, ehf;         /* E Hg, E Hf, N m^3 */
@@ -181,9 +185,15 @@ typedef struct {
    * strain a + b (y - yc) + c (z - zc) of the taper giving (a, c, -b); per m, 1, 1 for psi and
    * m^2, m, m for phi (bending_relief) */
   double off_psi[3], off_phi[3];
+  /* the distortion (distortion_terms): 1 where the section has a distortional mode, and its
+   * energy density's part in z = (psi, psi', phi, chi, chi', eta, eta') beyond the first three */
+  int dist, src; /* src: the transition the mode's shape comes from (distortion_station) */
+  double off_chi[3], off_eta[3]; /* the parts of f_d and g_d in 1, y, z, as off_phi: per unit chi', eta */
+  double dq[Z_N][Z_N];
 } Warping;
 
-#define TAPER_SAMPLES (3 * PROFILE_MAX_POINTS)
+#define TAPER_SAMPLES PROFILE_FRAME_SAMPLES /* 3-point Gauss on PROFILE_FRAME_SUB pieces of a segment */
+static const double taper_gx[3] = {0.1127016653792583, 0.5, 0.8872983346207417}; /* Gauss, per segment */
 
 /* The parts m = int e {1, y - yc, z - zc} t ds of a strain sign * e as offsets (a, c, -b) of
  * (extension, curvature about y, curvature about z): the least-squares fit a + b (y - yc)
@@ -203,9 +213,114 @@ static void taper_offsets(const ProfileProps *pp, const double m[3], double sign
   off[2] = -sign * bb;
 }
 
+/* Where the distortional mode's shape at s is taken from (distortion_samples): s itself in a
+ * transition; in a constant region next to one, the nearer junction's transition side (the
+ * profile there is the region's own, the taper's direction the transition's), so that the mode
+ * runs on into the constant region with its stiffness and without coupling (f_d = 0 there), as
+ * the shells' distortion runs on past the junction. *src is that transition region, -1 where
+ * there is none (no mode). */
+static double distortion_station(const ModelBeam *b, double s, int *src) {
+  const double ds = 1e-3 * GRID_STEP; /* taper_terms' */
+  int r = 0;
+  while (r < b->nregion - 1 && s > b->region[r].s1) r++; /* as model_profile_at */
+  const ModelRegion *g = &b->region[r];
+  *src = -1;
+  if (g->transition) return *src = r, s;
+  const int left = r > 0 && b->region[r - 1].transition, right = r < b->nregion - 1 && b->region[r + 1].transition;
+  if (left && (!right || s - g->s0 <= g->s1 - s)) return *src = r - 1, g->s0 - 2 * ds;
+  if (right) return *src = r + 1, g->s1 + 2 * ds;
+  return s;
+}
+
+/* The section's distortion where the beam tapers (open sections with sectorial warping; the
+ * `distortion` key). The warping stress -E psi' omega of a wall inclined to the axis (P_x . n)
+ * loads the section across its walls, by (E t omega P_x . n)' per length: the mode is the
+ * in-plane frame's response to that load pattern, less its resultants (profile_frame_response:
+ * the walls bending in the section plane, rigid corners; a one-term Ritz vector d, unit rms).
+ * Its amplitude chi(x) and the warping eta(x) W that keeps the walls unsheared (W' = -d_t along
+ * the wall) add to the strain energy per length, with the linear membrane strain of an
+ * inclined fibre, P_x . v_x (v the in-plane displacement; the rigid turn's part is f):
+ *   e += chi' f_d + eta' W,  f_d = P_x . d,                    (the samples' v[7], v[8])
+ *   frame   k chi^2,                                            (profile_frame_response)
+ *   shear   G int t d_t^2 ds (chi' - eta)^2,                    (the unsheared-wall warping's
+ *                                                                shear, as G Kw for psi)
+ *   the walls' own twist   G int t^3/3 (phi + chi' d_n,s)^2 ds  (its chi' parts: St-Venant's
+ *                                                                GJ phi^2 is the twist's),
+ *   the walls' bending along the beam   E int t^3/12 d_n^2 ds eta'^2 (chi'' as eta').
+ * The taper is what couples it to the twist: where the profile is constant f_d = 0 and no load
+ * makes a mode (w->dist 0: chi = eta = 0 there). */
+static int distortion_mode(const ModelBeam *b, double s, ProfileFrame *fr, int *src, char *msg, size_t len) {
+  const double ds = 1e-3 * GRID_STEP; /* taper_terms' */
+  const double at = distortion_station(b, s, src);
+  Profile p, pm, pq;
+  ProfileProps pp;
+  double om[PROFILE_MAX_POINTS + 1], qn[PROFILE_FRAME_LOADS];
+  model_profile_at(b, s, &p);
+  if (*src < 0 || p.closed || props_at(b, s, &pp, msg, len)) return *src < 0 || p.closed ? 1 : -1;
+  if (pp.Cw_t_in) return 1;
+  profile_warping_function(&p, &pp, om);
+  model_profile_at(b, at - ds, &pm);
+  model_profile_at(b, at + ds, &pq);
+  for (int k = 0, n = 0; k < p.n - 1; k++) { /* t omega P_x . n, P_x the taper's at `at` */
+    const double L = hypot(p.y[k + 1] - p.y[k], p.z[k + 1] - p.z[k]);
+    const double ty = (p.y[k + 1] - p.y[k]) / L, tz = (p.z[k + 1] - p.z[k]) / L;
+    for (int q = 0; q < 3; q++, n++) {
+      const double u = taper_gx[q];
+      const double py = ((1 - u) * (pq.y[k] - pm.y[k]) + u * (pq.y[k + 1] - pm.y[k + 1])) / (2 * ds);
+      const double pz = ((1 - u) * (pq.z[k] - pm.z[k]) + u * (pq.z[k + 1] - pm.z[k + 1])) / (2 * ds);
+      qn[n] = p.t[k] * (om[k] + u * (om[k + 1] - om[k])) * (-py * tz + pz * ty);
+    }
+  }
+  return profile_frame_response(&p, b->E, b->nu, qn, fr, msg, len);
+}
+
+static int distortion_samples(const ModelBeam *b, double s, const Profile *p, const ProfileProps *pp, int ns,
+                              double (*v)[TAPER_SAMPLES], const double *pn, const double *pt, const double *tw,
+                              Warping *w, char *msg, size_t len) {
+  const double ds = 1e-3 * GRID_STEP; /* taper_terms' */
+  if (!b->distortion || p->closed || pp->Cw_t_in) return 0;
+  ProfileFrame fr, frm, frq;
+  int src, srcm, srcq;
+  int rc = distortion_mode(b, s, &fr, &src, msg, len);
+  if (rc == 0) rc = distortion_mode(b, s - ds, &frm, &srcm, msg, len);
+  if (rc == 0) rc = distortion_mode(b, s + ds, &frq, &srcq, msg, len);
+  if (rc) return rc < 0 ? -1 : 0;
+  w->dist = 1;
+  w->src = src;
+  double twist = 0.0, twist2 = 0.0, shear = 0.0, bend = 0.0;
+  for (int n = 0; n < ns; n++) {
+    const double dsn = v[0][n] / tw[n], t3 = tw[n] * tw[n] * tw[n];
+    v[7][n] = pn[n] * fr.dn[n];
+    v[8][n] = fr.W[n];
+    v[9][n] = (frq.W[n] - frm.W[n]) / (2 * ds) + pt[n] * fr.dt[n];
+    twist += dsn * t3 / 3 * fr.rot[n];
+    twist2 += dsn * t3 / 3 * fr.rot[n] * fr.rot[n];
+    shear += dsn * tw[n] * fr.dt[n] * fr.dt[n];
+    bend += dsn * t3 / 12 * fr.dn[n] * fr.dn[n];
+  }
+  /* f_d's parts in 1, y, z (a strain: a load term under an axial force or a bending moment, as
+   * g's and f's); W's are not: they are displacements, the section's own extension and turn,
+   * which the beam's rows measure already */
+  double mfd[3] = {0, 0, 0}, mgd[3] = {0, 0, 0};
+  for (int n = 0; n < ns; n++)
+    for (int j = 0; j < 3; j++) {
+      mfd[j] += v[0][n] * v[7][n] * (j == 0 ? 1.0 : v[1 + j][n]);
+      mgd[j] += v[0][n] * v[9][n] * (j == 0 ? 1.0 : v[1 + j][n]);
+    }
+  taper_offsets(pp, mfd, 1.0, w->off_chi);
+  taper_offsets(pp, mgd, 1.0, w->off_eta);
+  w->dq[Z_CHI][Z_CHI] += fr.k;
+  w->dq[Z_DCHI][Z_DCHI] += b->G * (shear + twist2);
+  w->dq[Z_ETA][Z_ETA] += b->G * shear;
+  w->dq[Z_DCHI][Z_ETA] -= b->G * shear, w->dq[Z_ETA][Z_DCHI] -= b->G * shear;
+  w->dq[Z_PHI][Z_DCHI] += b->G * twist, w->dq[Z_DCHI][Z_PHI] += b->G * twist;
+  w->dq[Z_DETA][Z_DETA] += b->E * bend;
+  return 0;
+}
+
 static int taper_terms(const ModelBeam *b, double s, const Profile *p, const ProfileProps *pp, Warping *w,
                        char *msg, size_t len) {
-  static const double gx[3] = {0.1127016653792583, 0.5, 0.8872983346207417};
+  const double *gx = taper_gx;
   static const double gw[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
   const double ds = 1e-3 * GRID_STEP;
   Profile pm, pq;
@@ -217,27 +332,31 @@ static int taper_terms(const ModelBeam *b, double s, const Profile *p, const Pro
   profile_warping_function(p, pp, om);
   profile_warping_function(&pm, &ppm, omm);
   profile_warping_function(&pq, &ppq, omq);
-  /* samples: weight, basis 1, y, z (about the centroid), omega, g, f */
-  double v[7][TAPER_SAMPLES];
+  /* samples: weight, basis 1, y, z (about the centroid), omega, g, f, and the distortion's
+   * f_d, W (distortion_samples); P_x . n, P_x . t and the wall's thickness */
+  double v[10][TAPER_SAMPLES], pn[TAPER_SAMPLES], pt[TAPER_SAMPLES], tw[TAPER_SAMPLES];
   int ns = 0;
   for (int k = 0; k < p->n - 1; k++) {
     const double y0 = p->y[k], z0 = p->z[k], y1 = p->y[k + 1], z1 = p->z[k + 1];
     const double L = hypot(y1 - y0, z1 - z0), ty = (y1 - y0) / L, tz = (z1 - z0) / L;
     const double rho = (om[k + 1] - om[k]) / L;
-    for (int q = 0; q < 3; q++, ns++) {
-      const double u = gx[q], y = y0 + u * (y1 - y0), z = z0 + u * (z1 - z0);
+    for (int q = 0; q < 3 * PROFILE_FRAME_SUB; q++, ns++) { /* Gauss on each piece (the frame's elements) */
+      const double u = (q / 3 + gx[q % 3]) / PROFILE_FRAME_SUB, y = y0 + u * (y1 - y0), z = z0 + u * (z1 - z0);
       const double py = ((1 - u) * (pq.y[k] - pm.y[k]) + u * (pq.y[k + 1] - pm.y[k + 1])) / (2 * ds);
       const double pz = ((1 - u) * (pq.z[k] - pm.z[k]) + u * (pq.z[k + 1] - pm.z[k + 1])) / (2 * ds);
       const double ox = ((1 - u) * (omq[k] - omm[k]) + u * (omq[k + 1] - omm[k + 1])) / (2 * ds);
-      v[0][ns] = p->t[k] * L * gw[q];
+      v[0][ns] = p->t[k] * L * gw[q % 3] / PROFILE_FRAME_SUB;
       v[1][ns] = 1.0;
       v[2][ns] = y - pp->yc;
       v[3][ns] = z - pp->zc;
       v[4][ns] = om[k] + u * (om[k + 1] - om[k]);
       v[5][ns] = ox - (py * ty + pz * tz) * rho;
       v[6][ns] = (-py * tz + pz * ty) * ((y - pp->ys) * ty + (z - pp->zs) * tz);
+      pn[ns] = -py * tz + pz * ty, pt[ns] = py * ty + pz * tz, tw[ns] = p->t[k];
+      v[7][ns] = v[8][ns] = v[9][ns] = 0.0;
     }
   }
+  if (distortion_samples(b, s, p, pp, ns, v, pn, pt, tw, w, msg, len)) return -1;
   for (int n = 0; n < ns; n++)
     for (int j = 0; j < 3; j++) {
       const double basis = j == 0 ? 1.0 : v[1 + j][n];
@@ -252,7 +371,8 @@ static int taper_terms(const ModelBeam *b, double s, const Profile *p, const Pro
   taper_offsets(pp, w->mf, 1.0, w->off_phi);
   /* Gram-Schmidt: 1, y, z orthonormal (a straight section drops one), then omega, g, f
    * made orthogonal to them */
-  for (int i = 1; i <= 6; i++) {
+  const int nv = w->dist ? 9 : 6;
+  for (int i = 1; i <= nv; i++) {
     for (int j = 1; j < i && j <= 3; j++) {
       double d = 0.0;
       for (int n = 0; n < ns; n++) d += v[0][n] * v[i][n] * v[j][n];
@@ -266,10 +386,17 @@ static int taper_terms(const ModelBeam *b, double s, const Profile *p, const Pro
       for (int n = 0; n < ns; n++) v[i][n] *= f;
     }
   }
-  double I[3][3] = {{0}};
-  for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++)
+  double I[6][6] = {{0}};
+  for (int i = 0; i < nv - 3; i++)
+    for (int j = 0; j < nv - 3; j++)
       for (int n = 0; n < ns; n++) I[i][j] += v[0][n] * v[4 + i][n] * v[4 + j][n];
+  if (w->dist) { /* e = -psi' omega - psi g + phi f + chi' f_d + eta' W + eta g_d: the pairs with the last three */
+    static const int var[6] = {Z_DPSI, Z_PSI, Z_PHI, Z_DCHI, Z_DETA, Z_ETA};
+    static const double sign[6] = {-1, -1, 1, 1, 1, 1};
+    for (int i = 0; i < 6; i++)
+      for (int j = 0; j < 6; j++)
+        if (i >= 3 || j >= 3) w->dq[var[i]][var[j]] += b->E * I[i][j] * sign[i] * sign[j];
+  }
   w->ehg = b->E * I[0][1];
   w->ehf = b->E * I[0][2];
   w->edgg = b->E * I[1][1];
@@ -319,7 +446,7 @@ static int warping_at(const ModelBeam *b, double s, Warping *w, char *msg, size_
  * region the same numbers, not computed again at every millimetre. warping_at reads nothing
  * else that changes along the beam. */
 typedef struct {
-  int valid;
+  int valid, src;
   Profile p, pm, pq;
   Warping w;
 } WarpingMemo;
@@ -337,18 +464,22 @@ static int warping_memo(const ModelBeam *b, double s, Warping *w, WarpingMemo *m
   model_profile_at(b, s, &p);
   model_profile_at(b, s - ds, &pm);
   model_profile_at(b, s + ds, &pq);
-  if (m->valid && identical_profile(&p, &m->p) && identical_profile(&pm, &m->pm) && identical_profile(&pq, &m->pq)) {
+  int src; /* and the distortional mode from the same transition */
+  distortion_station(b, s, &src);
+  if (m->valid && src == m->src && identical_profile(&p, &m->p) && identical_profile(&pm, &m->pm) &&
+      identical_profile(&pq, &m->pq)) {
     *w = m->w;
     return 0;
   }
   if (warping_at(b, s, w, msg, len)) return -1;
-  m->valid = 1, m->p = p, m->pm = pm, m->pq = pq, m->w = *w;
+  m->valid = 1, m->src = src, m->p = p, m->pm = pm, m->pq = pq, m->w = *w;
   return 0;
 }
 
 /* Banded Cholesky in place: a[i][k] = A(i, i - k), k = 0..BAND; then solves A x = r for nr
  * right-hand sides r, r + n, ... */
-#define BAND 3
+#define NODE_UNKNOWNS 4 /* psi, phi, chi, eta at each grid node */
+#define BAND (2 * NODE_UNKNOWNS - 1)
 static int band_solve(double (*a)[BAND + 1], double *r, int n, int nr) {
   for (int i = 0; i < n; i++) {
     for (int k = BAND; k >= 0; k--) {
@@ -391,9 +522,9 @@ static int band_solve(double (*a)[BAND + 1], double *r, int n, int nr) {
  * int load . (off_psi psi + off_phi phi) ds (element_relief). `off`, unless NULL, gets each
  * interval's off_psi, off_phi (n x 6). wg, unless NULL, holds each interval's Warping (at its
  * middle; warping_grid), which the solve computes otherwise. */
-static int twist_response(const ModelBeam *b, int n, double h, const unsigned char *fixed, const Warping *wg, int nr,
-                          const double *const *load, double *const *phi, double *const *psi, double (*off)[6], char *msg,
-                          size_t len) {
+static int twist_response(const ModelBeam *b, int n, double h, const unsigned char *fixed, const Warping *wg,
+                          int distort, int nr, const double *const *load, double *const *phi, double *const *psi,
+                          double (*const *dv)[3], double (*off)[6], char *msg, size_t len) {
   WarpingMemo memo = {0};
   if (!fixed) {
     for (int i = 0; i <= n; i++) {
@@ -407,9 +538,11 @@ static int twist_response(const ModelBeam *b, int n, double h, const unsigned ch
     if (off) memset(off, 0, (size_t)n * sizeof *off);
     return 0;
   }
-  const int nu = 2 * (n + 1);
+  const int nu = NODE_UNKNOWNS * (n + 1);
   double (*a)[BAND + 1] = calloc((size_t)nu, sizeof *a), *r = calloc((size_t)nu * nr, sizeof *r);
-  int rc = a && r ? 0 : -1;
+  unsigned char *dist = calloc((size_t)n + 2, 1); /* node i: an interval next to it has a mode */
+  double (*offd)[6] = dv ? calloc((size_t)n, sizeof *offd) : NULL; /* each interval's off_chi, off_eta */
+  int rc = a && r && dist && (offd || !dv) ? 0 : -1, src_prev = -1;
   if (rc) snprintf(msg, len, "out of memory");
   for (int e = 0; rc == 0 && e < n; e++) {
     Warping w;
@@ -417,23 +550,39 @@ static int twist_response(const ModelBeam *b, int n, double h, const unsigned ch
       w = wg[e];
     else if ((rc = warping_memo(b, (e + 0.5) * h, &w, &memo, msg, len)))
       break;
-    /* density in (psi, psi', phi) */
-    const double Q[3][3] = {{w.edgg + w.gkw, w.ehg, -w.edgf - w.gkw},
-                            {w.ehg, w.ecw, -w.ehf},
-                            {-w.edgf - w.gkw, -w.ehf, w.gj + w.edff + w.gkw}};
+    if (!distort) w.dist = 0;
+    /* density in z (Z_PSI ..): the warping torsion's, then the distortion's (w.dq) */
+    double Q[Z_N][Z_N];
+    memcpy(Q, w.dq, sizeof Q);
+    const double Q3[3][3] = {{w.edgg + w.gkw, w.ehg, -w.edgf - w.gkw},
+                             {w.ehg, w.ecw, -w.ehf},
+                             {-w.edgf - w.gkw, -w.ehf, w.gj + w.edff + w.gkw}};
+    for (int i = 0; i < 3; i++)
+      for (int j = 0; j < 3; j++) Q[i][j] += Q3[i][j];
+    if (w.dist) { /* a node between two modes (from different transitions) holds chi and eta */
+      if (e > 0 && src_prev >= 0 && src_prev != w.src) dist[e] = 2;
+      else if (dist[e] != 2) dist[e] = 1;
+      dist[e + 1] = 1;
+    }
+    src_prev = w.dist ? w.src : -1;
     static const double gp[2] = {0.2113248654051871, 0.7886751345948129};
-    double k[4][4] = {{0}};
+    enum { NE = 2 * NODE_UNKNOWNS };
+    double k[NE][NE] = {{0}};
+    const int nz = w.dist ? Z_N : 3;
     for (int g = 0; g < 2; g++) {
       const double x = gp[g];
-      /* rows: psi, psi', phi; columns: psi_a, phi_a, psi_b, phi_b */
-      const double B[3][4] = {{1 - x, 0, x, 0}, {-1 / h, 0, 1 / h, 0}, {0, 1 - x, 0, x}};
-      for (int i = 0; i < 4; i++)
-        for (int j = 0; j < 4; j++)
-          for (int p = 0; p < 3; p++)
-            for (int q = 0; q < 3; q++) k[i][j] += 0.5 * h * B[p][i] * Q[p][q] * B[q][j];
+      /* rows: z; columns: psi_a, phi_a, chi_a, eta_a, psi_b, phi_b, chi_b, eta_b */
+      const double B[Z_N][NE] = {{1 - x, 0, 0, 0, x, 0, 0, 0},  {-1 / h, 0, 0, 0, 1 / h, 0, 0, 0},
+                                 {0, 1 - x, 0, 0, 0, x, 0, 0},  {0, 0, 1 - x, 0, 0, 0, x, 0},
+                                 {0, 0, -1 / h, 0, 0, 0, 1 / h, 0}, {0, 0, 0, 1 - x, 0, 0, 0, x},
+                                 {0, 0, 0, -1 / h, 0, 0, 0, 1 / h}};
+      for (int i = 0; i < NE; i++)
+        for (int j = 0; j < NE; j++)
+          for (int p = 0; p < nz; p++)
+            for (int q = 0; q < nz; q++) k[i][j] += 0.5 * h * B[p][i] * Q[p][q] * B[q][j];
     }
-    for (int i = 0; i < 4; i++)
-      for (int j = 0; j <= i; j++) a[2 * e + i][i - j] += k[i][j];
+    for (int i = 0; i < NE; i++)
+      for (int j = 0; j <= i; j++) a[NODE_UNKNOWNS * e + i][i - j] += k[i][j];
     if (off) {
       memcpy(off[e], w.off_psi, sizeof w.off_psi);
       memcpy(off[e] + 3, w.off_phi, sizeof w.off_phi);
@@ -443,23 +592,31 @@ static int twist_response(const ModelBeam *b, int n, double h, const unsigned ch
       if (load[q])
         for (int k = 0; k < 3; k++) at[k] = load[q][k] + (e + 0.5) * h * load[q][3 + k];
       const double fpsi = load[q] ? -v3_dot(at, w.off_psi) : 0.0, fphi = load[q] ? -v3_dot(at, w.off_phi) : 1.0;
-      rq[2 * e] += 0.5 * h * fpsi;
-      rq[2 * e + 1] += 0.5 * h * fphi;
-      rq[2 * e + 2] += 0.5 * h * fpsi;
-      rq[2 * e + 3] += 0.5 * h * fphi;
-    }
-  }
-  if (rc == 0) { /* psi = 0 where restrained */
-    for (int node = 0; node <= n; node++) {
-      if (!fixed[node]) continue;
-      const int i = 2 * node;
-      for (int k = 1; k <= BAND; k++) {
-        if (i - k >= 0) a[i][k] = 0.0;
-        if (i + k < nu) a[i + k][k] = 0.0;
+      rq[NODE_UNKNOWNS * e] += 0.5 * h * fpsi;
+      rq[NODE_UNKNOWNS * e + 1] += 0.5 * h * fphi;
+      rq[NODE_UNKNOWNS * (e + 1)] += 0.5 * h * fpsi;
+      rq[NODE_UNKNOWNS * (e + 1) + 1] += 0.5 * h * fphi;
+      if (load[q] && w.dist) { /* the distortion's parts in 1, y, z: on chi', eta' */
+        const double fchi = -v3_dot(at, w.off_chi), feta = -v3_dot(at, w.off_eta);
+        rq[NODE_UNKNOWNS * e + 2] -= fchi, rq[NODE_UNKNOWNS * (e + 1) + 2] += fchi;
+        rq[NODE_UNKNOWNS * e + 3] += 0.5 * h * feta, rq[NODE_UNKNOWNS * (e + 1) + 3] += 0.5 * h * feta;
       }
-      a[i][0] = 1.0;
-      for (int q = 0; q < nr; q++) r[(size_t)q * nu + i] = 0.0;
     }
+    if (dv && w.dist) memcpy(offd[e], w.off_chi, sizeof w.off_chi), memcpy(offd[e] + 3, w.off_eta, sizeof w.off_eta);
+  }
+  if (rc == 0) { /* psi = 0 where restrained; chi = eta = 0 there and where no mode is */
+    for (int node = 0; node <= n; node++)
+      for (int u = 0; u < NODE_UNKNOWNS; u++) {
+        const int held = u == 0 ? fixed[node] : u >= 2 ? fixed[node] || dist[node] != 1 : 0;
+        if (!held) continue;
+        const int i = NODE_UNKNOWNS * node + u;
+        for (int k = 1; k <= BAND; k++) {
+          if (i - k >= 0) a[i][k] = 0.0;
+          if (i + k < nu) a[i + k][k] = 0.0;
+        }
+        a[i][0] = 1.0;
+        for (int q = 0; q < nr; q++) r[(size_t)q * nu + i] = 0.0;
+      }
     if (band_solve(a, r, nu, nr)) {
       snprintf(msg, len, "the restrained-warping torsion is not positive definite");
       rc = -1;
@@ -467,9 +624,15 @@ static int twist_response(const ModelBeam *b, int n, double h, const unsigned ch
   }
   for (int q = 0; q < nr; q++)
     for (int i = 0; rc == 0 && i <= n; i++) {
-      phi[q][i] = r[(size_t)q * nu + 2 * i + 1];
-      if (psi[q]) psi[q][i] = r[(size_t)q * nu + 2 * i];
+      phi[q][i] = r[(size_t)q * nu + NODE_UNKNOWNS * i + 1];
+      if (psi[q]) psi[q][i] = r[(size_t)q * nu + NODE_UNKNOWNS * i];
+      if (dv && dv[q] && i < n) { /* off_chi chi' + off_eta eta on interval i (eta at its middle) */
+        const double *ra = r + (size_t)q * nu + NODE_UNKNOWNS * i, *rb = ra + NODE_UNKNOWNS;
+        for (int k = 0; k < 3; k++) dv[q][i][k] = offd[i][k] * (rb[2] - ra[2]) / h + offd[i][3 + k] * 0.5 * (ra[3] + rb[3]);
+      }
     }
+  free(dist);
+  free(offd);
   free(a);
   free(r);
   return rc;
@@ -478,7 +641,7 @@ static int twist_response(const ModelBeam *b, int n, double h, const unsigned ch
 static int twist_rate(const ModelBeam *b, int n, double h, const unsigned char *fixed, const Warping *wg, double *phi,
                       double *psi, char *msg, size_t len) {
   const double *load[1] = {NULL};
-  return twist_response(b, n, h, fixed, wg, 1, load, &phi, &psi, NULL, msg, len);
+  return twist_response(b, n, h, fixed, wg, 1, 1, load, &phi, &psi, NULL, NULL, msg, len);
 }
 
 /* The Warping of each of the n intervals at its middle, for the solves that share them; NULL
@@ -517,12 +680,15 @@ typedef struct {
   int n;
   double h;
   double *phi_t, *psi_t;
+  double *phi_d; /* the end torque's twist rate with the distortion (NULL: not solved) */
   double *phi[RELIEF_LOADS], *psi[RELIEF_LOADS];
+  double (*dv[RELIEF_LOADS + 1])[3]; /* per interval, off_chi chi' (the last: the torque's) */
   double (*off)[6];
 } Relief;
 
 static void relief_free(Relief *r) {
   for (int k = 0; k < RELIEF_LOADS; k++) free(r->phi[k]), free(r->psi[k]);
+  for (int k = 0; k <= RELIEF_LOADS; k++) free(r->dv[k]);
   free(r->off);
 }
 
@@ -542,13 +708,28 @@ static int relief_solve(const ModelBeam *b, Relief *r, const unsigned char *fixe
   }
   phi[RELIEF_LOADS] = r->phi_t;
   psi[RELIEF_LOADS] = r->psi_t;
-  return twist_response(b, r->n, r->h, fixed, wg, RELIEF_LOADS + 1, load, phi, psi, r->off, msg, len);
+  for (int k = 0; k <= RELIEF_LOADS; k++)
+    if (!(r->dv[k] = calloc((size_t)r->n, sizeof *r->dv[k]))) return snprintf(msg, len, "out of memory"), -1;
+  /* The distortion enters the end torque's twist (phi_d: the elements' torsion stiffness),
+   * and the couplings of twist with bending and shear per unit twist are those of rigid
+   * sections (taper_coupling scales the torque's column by the twist): with the mode in the
+   * bending loads' and the torque's couplings too, the reference beam's lateral end rotation
+   * under a force or a moment at its end was 16 % softer than the shells' (the torque's
+   * couplings alone: 3 %), which the beam with rigid sections matches within 1.5 %
+   * (tests/test_ccx_taper_lateral.c): a measurement, the one-mode distortion is not trusted
+   * beyond the torque it was built from. */
+  if (twist_response(b, r->n, r->h, fixed, wg, 0, RELIEF_LOADS + 1, load, phi, psi, r->dv, r->off, msg, len))
+    return -1;
+  double *psi_d = NULL;
+  return r->phi_d ? twist_response(b, r->n, r->h, fixed, wg, 1, 1, load + RELIEF_LOADS, &r->phi_d, &psi_d, NULL, NULL,
+                                   msg, len)
+                  : 0;
 }
 
 /* What a load case does to element [s0, s1] through the taper strain: with the grid's warping
  * and twist (psi, phi: the combination c of the unit loads, or the end torque when c is NULL)
  * the element's bending and extension measures along its resultant dir (N, My, Mz, beam frame)
- * get the offset o = dir . (off_psi psi + off_phi phi) per length; m[0] = -sgn int o (s - sm) ds
+ * get the offset o = dir . (off_psi psi + off_phi phi + off_chi chi') per length; m[0] = -sgn int o (s - sm) ds
  * (the shear row's measure: the mid-points' relative displacement, sm the middle; sgn = -1 in
  * the element's x-y plane, +1 in x-z, 0 for the axial row, which has no shear row),
  * m[1] = -int o ds (the bending or axial row's), m[2] = int phi ds (the twist). */
@@ -560,14 +741,15 @@ static void element_relief(const Relief *r, const double *c, const double dir[3]
     const double a = fmax(s0, i * r->h), z = fmin(s1, (i + 1) * r->h);
     if (z <= a) continue;
     const double u = 0.5 * (a + z) / r->h - i; /* where in the interval, 0..1 */
-    double ps = 0.0, ph = 0.0;
+    double ps = 0.0, ph = 0.0, od = 0.0;
     for (int k = 0; k < (c ? RELIEF_LOADS : 1); k++) {
       const double *p = c ? r->phi[k] : r->phi_t, *q = c ? r->psi[k] : r->psi_t, w = c ? c[k] : 1.0;
       if (w == 0.0) continue;
       ph += w * (p[i] * (1 - u) + p[i + 1] * u);
       ps += w * (q[i] * (1 - u) + q[i + 1] * u);
+      od += w * v3_dot(dir, r->dv[c ? k : RELIEF_LOADS][i]);
     }
-    const double o = v3_dot(dir, r->off[i]) * ps + v3_dot(dir, r->off[i] + 3) * ph, ds = z - a;
+    const double o = v3_dot(dir, r->off[i]) * ps + v3_dot(dir, r->off[i] + 3) * ph + od, ds = z - a;
     m[0] -= sgn * o * (0.5 * (a + z) - sm) * ds;
     m[1] -= o * ds;
     m[2] += ph * ds;
@@ -619,6 +801,9 @@ static void taper_coupling(const Relief *r, BeamElement *el, double ct, double s
     const double cv[RELIEF_LOADS] = {0, -sgn * sm * dir[1], -sgn * sm * dir[2], sgn * dir[1], sgn * dir[2]};
     double mt[3], mm[3], mv[3];
     element_relief(r, NULL, dir, sgn, s0, s1, mt);
+    /* the torque's twist is the element's, with the distortion (d33); the shear and bending
+     * per unit twist are those of rigid sections (mt[2] their twist: see relief_solve) */
+    if (mt[2] > 0.0) mt[0] *= d33 / mt[2], mt[1] *= d33 / mt[2];
     element_relief(r, cm, dir, sgn, s0, s1, mm);
     element_relief(r, cv, dir, sgn, s0, s1, mv);
     /* S over (shear, bending, twist); the axial plane (axial, twist) is its lower 2 x 2 */
@@ -750,10 +935,10 @@ static int beam_warping(Compiler *c, ModelBeam *b, char *msg, size_t len) {
   const double h = b->length / ngrid;
   double *s = calloc((size_t)n + 1, sizeof *s);
   double *phi = calloc((size_t)ngrid + 1, sizeof *phi), *psi = calloc((size_t)ngrid + 1, sizeof *psi);
-  double *phi_free = calloc((size_t)ngrid + 1, sizeof *phi_free);
+  double *phi_free = calloc((size_t)ngrid + 1, sizeof *phi_free), *phi_d = calloc((size_t)ngrid + 1, sizeof *phi_d);
   unsigned char *fixed = calloc((size_t)ngrid + 1, 1), *restrained = calloc((size_t)n + 1, 1);
   BeamElement *elem = &m->elem[b->first_elem], *before = malloc((size_t)n * sizeof *before + 1);
-  int rc = s && phi && psi && phi_free && fixed && restrained && before ? 0 : -1;
+  int rc = s && phi && psi && phi_free && phi_d && fixed && restrained && before ? 0 : -1;
   if (rc) snprintf(msg, len, "out of memory");
   if (rc == 0) {
     node_positions(b, s);
@@ -773,14 +958,15 @@ static int beam_warping(Compiler *c, ModelBeam *b, char *msg, size_t len) {
   /* the twist under an end torque, and with the taper the warping and twist under axial forces
    * and bending moments (taper_coupling) */
   const int coupled = b->warping_taper;
-  Relief relief = {.n = ngrid, .h = h, .phi_t = phi, .psi_t = psi};
+  Relief relief = {.n = ngrid, .h = h, .phi_t = phi, .psi_t = psi, .phi_d = coupled && b->distortion ? phi_d : NULL};
   Warping *wg = rc == 0 ? warping_grid(b, ngrid, h, msg, len) : NULL;
   if (rc == 0) rc = !wg ? -1 : coupled ? relief_solve(b, &relief, fixed, wg, msg, len)
                                        : twist_rate(b, ngrid, h, fixed, wg, phi, psi, msg, len);
   free(wg);
   if (rc == 0) rc = twist_rate(b, ngrid, h, NULL, NULL, phi_free, NULL, msg, len);
+  if (rc == 0 && !relief.phi_d) memcpy(phi_d, phi, ((size_t)ngrid + 1) * sizeof *phi_d);
   if (rc == 0) {
-    b->torsion_Nm_rad = 1.0 / integrate(phi, ngrid, h, 0.0, b->length);
+    b->torsion_Nm_rad = 1.0 / integrate(phi_d, ngrid, h, 0.0, b->length);
     b->torsion_free_Nm_rad = 1.0 / integrate(phi_free, ngrid, h, 0.0, b->length);
   }
   for (int e = 0; rc == 0 && e < n; e++) {
@@ -794,7 +980,7 @@ static int beam_warping(Compiler *c, ModelBeam *b, char *msg, size_t len) {
     const double Iy = pp.Iyy * ct * ct + pp.Izz * st * st - pp.Iyz * 2 * st * ct;
     const double Iz = pp.Iyy * st * st + pp.Izz * ct * ct + pp.Iyz * 2 * st * ct;
     const double twist = integrate(phi, ngrid, h, s[e], s[e + 1]); /* rad per N m of end torque */
-    el->k[3] = 1.0 / twist;                                          /* GJ_e / L = L / twist / L */
+    el->k[3] = 1.0 / integrate(phi_d, ngrid, h, s[e], s[e + 1]);     /* GJ_e / L = L / twist / L */
     /* at the mid-station, as the static model's grid */
     Warping w;
     if ((rc = warping_at(b, 0.5 * (s[e] + s[e + 1]), &w, msg, len))) break;
@@ -838,6 +1024,7 @@ static int beam_warping(Compiler *c, ModelBeam *b, char *msg, size_t len) {
   free(phi);
   free(psi);
   free(phi_free);
+  free(phi_d);
   free(fixed);
   free(restrained);
   free(before);
@@ -895,16 +1082,17 @@ static int compile_warping(Compiler *c, const SpecNode *item, ModelBeam *b) {
 int compile_torsion_beam(Compiler *c, const SpecNode *item, const double *ends, ModelBeam *b) {
   static const char *const keys[] = {"name", "from", "to", "z_axis", "material", "theory", "damping",
                                      "warping", "warping_shear", "warping_taper", "shear_centre_offset",
-                                     "free_edge_correction", "large_twist", "regions", NULL};
+                                     "free_edge_correction", "large_twist", "distortion", "regions", NULL};
   static const char *const placed_keys[] = {"z_axis", "material", "theory", "damping", "warping",
                                             "warping_shear", "warping_taper", "shear_centre_offset",
-                                            "free_edge_correction", "large_twist", "regions", NULL};
+                                            "free_edge_correction", "large_twist", "distortion", "regions", NULL};
   if (spec_check_keys(c->spec, item, "torsion beam", ends ? placed_keys : keys, c->err)) return -1;
   double beta;
   b->shear_centre_offset = 1;
   b->warping_shear = 1;
   b->warping_taper = 1;
   b->large_twist = 1;
+  b->distortion = 1;
   b->free_edge_J = 1; /* by measurement against the shells: src/README.md */
   if (compile_beam_common(c, item, ends, b, &beta) || compile_warping(c, item, b) ||
       spec_bool(c->spec, item, "warping_shear", 0, &b->warping_shear, c->err) < 0 ||
@@ -912,6 +1100,7 @@ int compile_torsion_beam(Compiler *c, const SpecNode *item, const double *ends, 
       spec_bool(c->spec, item, "shear_centre_offset", 0, &b->shear_centre_offset, c->err) < 0 ||
       spec_bool(c->spec, item, "free_edge_correction", 0, &b->free_edge_J, c->err) < 0 ||
       spec_bool(c->spec, item, "large_twist", 0, &b->large_twist, c->err) < 0 ||
+      spec_bool(c->spec, item, "distortion", 0, &b->distortion, c->err) < 0 ||
       compile_regions(c, item, b))
     return -1;
   b->thin_walled = 1;
