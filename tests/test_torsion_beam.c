@@ -339,9 +339,9 @@ static void test_against_calculix(void) {
   const double fe_held = ccx_kpi_held(m, 0.010, dir, "torsion_held", 1, &ok);
   CHECK(ok);
   printf("torsion of the reference beam, sections held in their planes: CalculiX %.5f deg (%+.2f %% against the "
-         "free shells), ctbarig without the distortion %.5f deg, %+.2f %% (with it %+.2f %% against the free "
+         "free shells), ctbarig %+.2f %% without the distortion (%.5f deg; with it %+.2f %% against the free "
          "shells, the mode's relief %+.2f %%)\n",
-         fe_held, 100 * (fe_held / fe_ref - 1), twist_rigid, 100 * (twist_rigid / fe_held - 1),
+         fe_held, 100 * (fe_held / fe_ref - 1), 100 * (twist_rigid / fe_held - 1), twist_rigid,
          100 * (twist_ref / fe_ref - 1), 100 * (twist_ref / twist_rigid - 1));
   CHECK_REL(twist_rigid, fe_held, 0.01);
   CHECK(fe_held < 0.99 * fe_ref);     /* distortion: more than 1 % of the shells' twist */

@@ -17,8 +17,10 @@
  *    and clamps are known only after the whole model is compiled, so the torsion stiffness is
  *    set by compile_torsion_beam_warping, after the supports;
  *    plus, where the profile changes along the beam, the taper terms of the warping strain
- *    (taper_terms below: the fibres of the tapered walls), by linear finite elements on a
- *    1 mm grid (G Kw -> infinity is Vlasov's GJ phi - (E Cw phi')' = T);
+ *    (taper_terms below: the fibres of the tapered walls) and the section's distortion
+ *    (distortion_samples: a mode of the profile's in-plane frame, its amplitude and warping
+ *    two more unknowns), by linear finite elements on a 1 mm grid (G Kw -> infinity is
+ *    Vlasov's GJ phi - (E Cw phi')' = T);
  *    element e then gets GJ_e = T L_e / (integral of phi over e), which gives the exact twist
  *    of every element for end torques. A uniform beam free at both ends has phi = T / GJ
  *    (psi = phi), St-Venant's torsion. This is an equivalent stiffness, exact for the static
@@ -185,7 +187,7 @@ typedef struct {
    * strain a + b (y - yc) + c (z - zc) of the taper giving (a, c, -b); per m, 1, 1 for psi and
    * m^2, m, m for phi (bending_relief) */
   double off_psi[3], off_phi[3];
-  /* the distortion (distortion_terms): 1 where the section has a distortional mode, and its
+  /* the distortion (distortion_samples): 1 where the section has a distortional mode, and its
    * energy density's part in z = (psi, psi', phi, chi, chi', eta, eta') beyond the first three */
   int dist, src; /* src: the transition the mode's shape comes from (distortion_station) */
   double off_chi[3], off_eta[3]; /* the parts of f_d and g_d in 1, y, z, as off_phi: per unit chi', eta */
@@ -234,21 +236,24 @@ static double distortion_station(const ModelBeam *b, double s, int *src) {
 
 /* The section's distortion where the beam tapers (open sections with sectorial warping; the
  * `distortion` key). The warping stress -E psi' omega of a wall inclined to the axis (P_x . n)
- * loads the section across its walls, by (E t omega P_x . n)' per length: the mode is the
- * in-plane frame's response to that load pattern, less its resultants (profile_frame_response:
- * the walls bending in the section plane, rigid corners; a one-term Ritz vector d, unit rms).
- * Its amplitude chi(x) and the warping eta(x) W that keeps the walls unsheared (W' = -d_t along
- * the wall) add to the strain energy per length, with the linear membrane strain of an
- * inclined fibre, P_x . v_x (v the in-plane displacement; the rigid turn's part is f):
- *   e += chi' f_d + eta' W,  f_d = P_x . d,                    (the samples' v[7], v[8])
+ * loads the section across its walls, by (E t omega P_x . n)' per length: the mode d(s) is the
+ * in-plane frame's response to that load pattern, less its resultants (distortion_mode,
+ * profile_frame_response: the walls bending in the section plane, rigid corners; a one-term
+ * Ritz vector, unit rms). Its amplitude chi(x) and the warping eta(x) W that keeps the walls
+ * unsheared (W' = -d_t along the wall) add to the strain energy per length, in the same
+ * conventions as psi's g and phi's f (the fibre's stretch across the wall, the slide along it
+ * taken off):
+ *   e += chi' f_d + eta' W + eta g_d,  f_d = (P_x . n) d_n,  g_d = dW/dx|xi + (P_x . t) d_t
+ *                                                               (the samples' v[7], v[8], v[9])
  *   frame   k chi^2,                                            (profile_frame_response)
  *   shear   G int t d_t^2 ds (chi' - eta)^2,                    (the unsheared-wall warping's
  *                                                                shear, as G Kw for psi)
  *   the walls' own twist   G int t^3/3 (phi + chi' d_n,s)^2 ds  (its chi' parts: St-Venant's
  *                                                                GJ phi^2 is the twist's),
  *   the walls' bending along the beam   E int t^3/12 d_n^2 ds eta'^2 (chi'' as eta').
- * The taper is what couples it to the twist: where the profile is constant f_d = 0 and no load
- * makes a mode (w->dist 0: chi = eta = 0 there). */
+ * The taper is what couples it to the twist; in a constant region next to a transition the
+ * mode runs on without coupling (distortion_station), elsewhere there is none (w->dist 0:
+ * chi = eta = 0). */
 static int distortion_mode(const ModelBeam *b, double s, ProfileFrame *fr, int *src, char *msg, size_t len) {
   const double ds = 1e-3 * GRID_STEP; /* taper_terms' */
   const double at = distortion_station(b, s, src);
@@ -292,7 +297,10 @@ static int distortion_samples(const ModelBeam *b, double s, const Profile *p, co
     const double dsn = v[0][n] / tw[n], t3 = tw[n] * tw[n] * tw[n];
     v[7][n] = pn[n] * fr.dn[n];
     v[8][n] = fr.W[n];
-    v[9][n] = (frq.W[n] - frm.W[n]) / (2 * ds) + pt[n] * fr.dt[n];
+    /* dW/dx at a fixed point of the interpolation, from the same transition's mode (where the
+     * constant region's mode changes sides the profile does not change: 0) */
+    const double wx = srcm == src && srcq == src ? (frq.W[n] - frm.W[n]) / (2 * ds) : 0.0;
+    v[9][n] = wx + pt[n] * fr.dt[n];
     twist += dsn * t3 / 3 * fr.rot[n];
     twist2 += dsn * t3 / 3 * fr.rot[n] * fr.rot[n];
     shear += dsn * tw[n] * fr.dt[n] * fr.dt[n];
