@@ -308,11 +308,12 @@ static void test_against_calculix(void) {
 
   /* Torsion of the reference beam (250 mm transitions): the taper terms of the warping
    * strain; without them -15.5 %. With J less 0.105 t^4 per free edge (the default) -2.1 %,
-   * with sum b t^3 / 3 -3.8 %: the measurement the default rests on (src/README.md). */
+   * with sum b t^3 / 3 -3.8 %: the measurement the default rests on (src/README.md). With the
+   * (experimental, not default) distortional mode of the transitions' sections -0.3 %. */
   m = compile(RIGS "torsion_beam_torsion.yaml", NULL, 0);
   CHECK(m != NULL);
   if (!m) return;
-  const double twist_ref = run_kpi(m, "twist_angle_deg");
+  const double twist_default = run_kpi(m, "twist_angle_deg");
   const double fe_ref = ccx_kpi(m, 0.010, dir, "torsion_ref", &ok);
   CHECK(ok);
   model_free(m);
@@ -323,19 +324,27 @@ static void test_against_calculix(void) {
   const double twist_plain = run_kpi(m, "twist_angle_deg");
   printf("torsion of the reference beam, 200 N m: ctbarig %.5f deg, CalculiX %.5f deg, %+.2f %% (J without the "
          "free-edge correction %.5f deg, %+.2f %%)\n",
-         twist_ref, fe_ref, 100 * (twist_ref / fe_ref - 1), twist_plain, 100 * (twist_plain / fe_ref - 1));
-  CHECK_REL(twist_ref, fe_ref, 0.02); /* issue 15's aim, 2 % (-2.25 % without the distortion) */
-  CHECK(fabs(twist_ref / fe_ref - 1) < fabs(twist_plain / fe_ref - 1));
+         twist_default, fe_ref, 100 * (twist_default / fe_ref - 1), twist_plain, 100 * (twist_plain / fe_ref - 1));
+  CHECK_REL(twist_default, fe_ref, 0.025); /* issue 15 aims at 2 %: rigid sections miss it */
+  CHECK(fabs(twist_default / fe_ref - 1) < fabs(twist_plain / fe_ref - 1));
+  model_free(m);
+  const char *distorting[] = {"model.torsion_beams.tb.distortion=true"};
+  m = compile(RIGS "torsion_beam_torsion.yaml", distorting, 1);
+  CHECK(m != NULL);
+  if (!m) return;
+  const double twist_ref = run_kpi(m, "twist_angle_deg");
+  printf("torsion of the reference beam with the distortional mode (distortion: true), 200 N m: ctbarig %.5f deg, "
+         "%+.2f %%\n", twist_ref, 100 * (twist_ref / fe_ref - 1));
+  CHECK_REL(twist_ref, fe_ref, 0.02); /* issue 15's aim, 2 % */
   model_free(m);
   /* The distortion: the same shells with every section held rigid in its plane (no distortion,
    * free warping) are 1.7 % stiffer, and the beam without its distortional mode
    * (`distortion: false`) agrees with them within 1 % (-0.5 %); the mode relieves the beam by
    * about what holding the sections stiffens the shells. */
-  const char *rigid_sections[] = {"model.torsion_beams.tb.distortion=false"};
-  m = compile(RIGS "torsion_beam_torsion.yaml", rigid_sections, 1);
+  m = compile(RIGS "torsion_beam_torsion.yaml", NULL, 0);
   CHECK(m != NULL);
   if (!m) return;
-  const double twist_rigid = run_kpi(m, "twist_angle_deg");
+  const double twist_rigid = twist_default;
   const double fe_held = ccx_kpi_held(m, 0.010, dir, "torsion_held", 1, &ok);
   CHECK(ok);
   printf("torsion of the reference beam, sections held in their planes: CalculiX %.5f deg (%+.2f %% against the "
@@ -362,8 +371,8 @@ static void test_against_calculix(void) {
   printf("reference beam, 200 N m: the free end's axis %.4f mm sideways per degree of twist (CalculiX 0.773)\n",
          fabs(dx / tw));
   CHECK_REL(fabs(dx / tw), 0.773, 0.01);
-  CHECK_REL(tw, 7.8307, 0.001); /* 7.6776 before the distortional mode, 7.6887 before the centre region
-                                  * took the thickness warping (mode5) */
+  CHECK_REL(tw, 7.6776, 0.001); /* rigid sections (the default; 7.8307 with the distortional mode);
+                                  * 7.6887 before the centre region took the thickness warping (mode5) */
   channels_free(&ch);
   model_free(m);
   m = compile(RIGS "torsion_beam_torsion.yaml", sets, 1);

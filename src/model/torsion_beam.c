@@ -1100,7 +1100,7 @@ int compile_torsion_beam(Compiler *c, const SpecNode *item, const double *ends, 
   b->warping_shear = 1;
   b->warping_taper = 1;
   b->large_twist = 1;
-  b->distortion = 1;
+  b->distortion = 0; /* off until the mode's size and its couplings are right: src/README.md */
   b->free_edge_J = 1; /* by measurement against the shells: src/README.md */
   if (compile_beam_common(c, item, ends, b, &beta) || compile_warping(c, item, b) ||
       spec_bool(c->spec, item, "warping_shear", 0, &b->warping_shear, c->err) < 0 ||
