@@ -3,7 +3,7 @@
  * Everything that changes during a run lives in SimData; the Model stays read-only. One
  * step is, top to bottom:
  *   sim_elements   element rows from the current poses   (elements/)
- *   sim_actuate    rows and external loads to the world   (physics/)
+ *   sim_actuate    external loads to the world (it reads the rows in place)   (physics/)
  *   sim_integrate  Bullet step: direct solve + integrate  (physics/)
  *   sim_sense      poses, velocities and row forces back  (physics/)
  * A scenario (src/scenario/) sets SimData.ext and the actuator targets before each step and
