@@ -84,8 +84,12 @@ static void test_single_stiff_row(void) {
 }
 
 /* A straight chain of n beam elements along x, clamped at node 0, tip force along x:
- * the axial stiffnesses add in series. Element k_axial spans 1e8 .. 1e11 N/m. */
-static double chain_tip(int explicit_forces, double h, int steps, double *vlate) {
+ * the axial stiffnesses add in series. Element k_axial spans 1e8 .. 1e11 N/m. rows: how the
+ * rows reach the world (CHAIN_COPY: phys_set_rows per group; CHAIN_IN_PLACE: phys_use_rows;
+ * CHAIN_MIXED: in place, and every third step group 0 by phys_set_rows, which hands the
+ * world back its own rows, the other groups' as the caller's array held them). */
+enum { CHAIN_COPY, CHAIN_IN_PLACE, CHAIN_MIXED };
+static double chain_tip_rows(int explicit_forces, double h, int steps, double *vlate, int rows) {
   enum { N = 6 };
   PhysSettings s = {h, {0, 0, 0}, explicit_forces};
   PhysWorld *w = phys_create(&s);
@@ -115,13 +119,15 @@ static double chain_tip(int explicit_forces, double h, int steps, double *vlate)
   int ok = 1;
   *vlate = 0;
   Pose pose[N + 1];
+  PhysRow all[6 * N];
   for (int it = 0; it < steps && ok; it++) {
     for (int i = 0; i <= N; i++) phys_get_pose(w, body[i], &pose[i]);
     for (int i = 0; i < N; i++) {
-      PhysRow r[6];
-      beam_rows(&e[i], &pose[i], &pose[i + 1], r);
-      phys_set_rows(w, g[i], r);
+      beam_rows(&e[i], &pose[i], &pose[i + 1], &all[6 * i]);
+      if (rows == CHAIN_COPY) phys_set_rows(w, g[i], &all[6 * i]);
     }
+    if (rows != CHAIN_COPY && phys_use_rows(w, all, 6 * N)) ok = 0, snprintf(err, sizeof err, "phys_use_rows refused");
+    if (rows == CHAIN_MIXED && it % 3 == 2) phys_set_rows(w, g[0], &all[0]);
     const double f[3] = {1000.0, 0, 0}, t[3] = {0, 0, 0};
     phys_set_external(w, body[N], f, t);
     ok = phys_step(w, err, sizeof err) == 0;
@@ -136,6 +142,33 @@ static double chain_tip(int explicit_forces, double h, int steps, double *vlate)
   phys_get_pose(w, body[N], &tip);
   phys_destroy(w);
   return ok ? tip.p[0] - N * L : NAN;
+}
+
+static double chain_tip(int explicit_forces, double h, int steps, double *vlate) {
+  return chain_tip_rows(explicit_forces, h, steps, vlate, CHAIN_COPY);
+}
+
+/* The rows read in place (phys_use_rows) give the same bits as copied group by group, and so
+ * does a step whose group 0 came by phys_set_rows in between (the other groups then read the
+ * caller's rows as copied back into the world); a wrong count is refused. */
+static void test_rows_in_place(void) {
+  double v0, v1, v2;
+  const double copy = chain_tip_rows(0, 1e-3, 300, &v0, CHAIN_COPY);
+  const double in_place = chain_tip_rows(0, 1e-3, 300, &v1, CHAIN_IN_PLACE);
+  const double mixed = chain_tip_rows(0, 1e-3, 300, &v2, CHAIN_MIXED);
+  printf("rows in place: tip %.12e m copied, %.12e in place, %.12e mixed\n", copy, in_place, mixed);
+  CHECK(isfinite(copy) && copy == in_place && copy == mixed);
+  PhysSettings s = {1e-3, {0, 0, 0}, 0};
+  PhysWorld *w = phys_create(&s);
+  Pose p;
+  pose_identity(&p);
+  const double I[3] = {1e-3, 1e-3, 1e-3};
+  const int a = phys_add_body(w, 0, I, &p, 1), b = phys_add_body(w, 1.0, I, &p, 0);
+  phys_add_row_group(w, a, b, 2);
+  PhysRow r[3] = {{0}};
+  CHECK(phys_use_rows(w, r, 3) == -1);
+  CHECK(phys_use_rows(w, r, 2) == 0);
+  phys_destroy(w);
 }
 
 static void test_stiff_chain(void) {
@@ -547,6 +580,7 @@ int main(void) {
   test_single_stiff_row();
   test_implicit_recurrence();
   test_stiff_chain();
+  test_rows_in_place();
   test_weld_momentum();
   test_weld_statics(0);
   test_weld_statics(1);

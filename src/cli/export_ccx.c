@@ -80,7 +80,7 @@ static int run_quietly(const Model *m, KpiSet *kpi, char *err, size_t errlen) {
 static FILE *open_output(const char *dir, const Model *m, const char *ext, char path[1200], char *err, size_t errlen) {
   snprintf(path, 1200, "%.900s/%s_ccx.%s", dir, m->rig, ext);
   FILE *f = fopen(path, "w");
-  if (!f) snprintf(err, errlen, "%s: cannot write: %s", path, strerror(errno));
+  if (!f) snprintf(err, errlen, "%.900s: cannot write: %s", path, strerror(errno));
   return f;
 }
 

@@ -810,8 +810,9 @@ static void taper_coupling(const Relief *r, BeamElement *el, double ct, double s
     double mt[3], mm[3], mv[3];
     element_relief(r, NULL, dir, sgn, s0, s1, mt);
     /* the torque's twist is the element's, with the distortion (d33); the shear and bending
-     * per unit twist are those of rigid sections (mt[2] their twist: see relief_solve) */
-    if (mt[2] > 0.0) mt[0] *= d33 / mt[2], mt[1] *= d33 / mt[2];
+     * per unit twist are those of rigid sections (mt[2] their twist: see relief_solve). With
+     * rigid sections d33 is mt[2] but for the two integrations' rules: nothing to rescale. */
+    if (r->phi_d && mt[2] > 0.0) mt[0] *= d33 / mt[2], mt[1] *= d33 / mt[2];
     element_relief(r, cm, dir, sgn, s0, s1, mm);
     element_relief(r, cv, dir, sgn, s0, s1, mv);
     /* S over (shear, bending, twist); the axial plane (axial, twist) is its lower 2 x 2 */

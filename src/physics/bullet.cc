@@ -360,10 +360,13 @@ int phys_add_row_group(PhysWorld *w, int body_a, int body_b, int nrows) {
   w->group_body.push_back({body_a, body_b});
   rs_free(w->rs); /* made again, with this group, at the next step */
   w->rs = nullptr;
+  w->shared_rows = nullptr; /* the caller's rows no longer hold every group's */
   return (int)w->group_body.size() - 1;
 }
 
 void phys_set_rows(PhysWorld *w, int group, const PhysRow *rows) {
+  if (w->shared_rows) /* back to the world's own rows: every group's as the caller's were */
+    std::memcpy(w->rows.data(), w->shared_rows, w->rows.size() * sizeof *w->shared_rows);
   w->shared_rows = nullptr;
   std::memcpy(&w->rows[(size_t)w->row0[(size_t)group]], rows,
               (size_t)(w->row0[(size_t)group + 1] - w->row0[(size_t)group]) * sizeof *rows);

@@ -88,10 +88,12 @@ int phys_weld(PhysWorld *w, int body, int to);
 int phys_hinge(PhysWorld *w, int body, int to, const double pivot[3], const double axis[3]);
 
 /* Declares a group of `nrows` rows between two bodies (a beam element has 6). Returns the
- * group id. All groups must be declared before the first step. */
+ * group id. All groups must be declared before the first step; a group declared after
+ * phys_use_rows ends it (the caller's rows no longer count every group's). */
 int phys_add_row_group(PhysWorld *w, int body_a, int body_b, int nrows);
 
-/* Sets the rows of a group for the coming step (copies them; ends phys_use_rows). */
+/* Sets the rows of a group for the coming step (copies them; ends phys_use_rows, the other
+ * groups keeping the rows the caller's array held). */
 void phys_set_rows(PhysWorld *w, int group, const PhysRow *rows);
 
 /* The steps from now on read every group's rows from the caller's `rows` in place, without a
