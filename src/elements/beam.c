@@ -73,12 +73,15 @@ void beam_init(BeamElement *e, const BeamProps *p, double L) {
   e->wagner_r0sq = e->wagner_beta[0] = e->wagner_beta[1] = e->wagner_EIn = 0.0;
 }
 
-/* Mid-points of the line at section offset (y, z), carried by a (at +L/2) and by b (at -L/2). */
-static void mid_points(const BeamElement *e, const Pose *A, const Pose *B, const double off[2],
-                       double Pa[3], double Pb[3]) {
+/* Mid-points of the line at section offset (y, z), carried by a (at +L/2) and by b (at -L/2);
+ * Ra, Rb the rotation matrices of the poses A, B. */
+static void mid_points(const BeamElement *e, const Pose *A, const double Ra[3][3], const Pose *B,
+                       const double Rb[3][3], const double off[2], double Pa[3], double Pb[3]) {
   const double ha[3] = {0.5 * e->L, off[0], off[1]}, hb[3] = {-0.5 * e->L, off[0], off[1]};
-  pose_apply(Pa, A, ha);
-  pose_apply(Pb, B, hb);
+  m3_apply(Pa, Ra, ha);
+  v3_add(Pa, Pa, A->p);
+  m3_apply(Pb, Rb, hb);
+  v3_add(Pb, Pb, B->p);
 }
 
 /* The large-twist terms (beam.h): the lengthening of the twisted fibres on the axial and the
@@ -116,46 +119,62 @@ static double wagner_rows(const BeamElement *e, double tx, const double jtw[3], 
   return exact;
 }
 
-/* The rows without the large-twist terms; their twist and its Jacobian row (world) in tx, jtw. */
+/* Row i's fields common to all six: bodies, stiffness, damping and the frame theta is measured
+ * in; the rest zero (set by the caller). Every field is written once, without a memset. */
+static void row_init(PhysRow *r, const BeamElement *e, int i, const double q[4], const double th[3]) {
+  r->body_a = e->body_a;
+  r->body_b = e->body_b;
+  r->k = e->k[i];
+  r->c = e->beta * e->k[i];
+  r->bias = 0.0;
+  r->follows = PHYS_ROW_FRAME_A;
+  r->from[0] = r->from[1] = r->from[2] = 0.0;
+  memcpy(r->frame_q, q, sizeof r->frame_q);
+  v3_copy(r->theta, th);
+  r->mix[0] = r->mix[1] = r->mix[2] = 0.0;
+}
+
+/* The rows without the large-twist terms; their twist and its Jacobian row (world) in tx, jtw.
+ * Each end's rotation is built once as a matrix: the axes are its columns and the Jacobian rows
+ * in world axes (R_A Jinv^T's columns) its products with Jinv's rows. */
 static void linear_rows(const BeamElement *e, const Pose *Ta, const Pose *Tb, PhysRow rows[6], double *tx,
                         double jtw[3]) {
   Pose A, B;
   pose_mul(&A, Ta, &e->frame_a);
   pose_mul(&B, Tb, &e->frame_b);
+  double Ra[3][3], Rb[3][3];
+  q_to_matrix(Ra, A.q);
+  q_to_matrix(Rb, B.q);
   double Pca[3], Pcb[3], Psa[3], Psb[3], dc[3], ds[3];
-  mid_points(e, &A, &B, e->centroid, Pca, Pcb);
-  mid_points(e, &A, &B, e->shear_centre, Psa, Psb);
+  mid_points(e, &A, Ra, &B, Rb, e->centroid, Pca, Pcb);
+  mid_points(e, &A, Ra, &B, Rb, e->shear_centre, Psa, Psb);
   v3_sub(dc, Pcb, Pca);
   v3_sub(ds, Psb, Psa);
 
-  double th[3], Jinv[3][3];
-  so3_relative_rotvec(A.q, B.q, th);
-  so3_left_jacobian_inv(th, Jinv);
+  double th[3], Jinv[3][3], jw[3][3]; /* jw[i]: R_A Jinv[i], the rows of theta in world axes */
+  so3_relative_rotvec_jinv(A.q, B.q, th, Jinv);
+  for (int i = 0; i < 3; i++) m3_apply(jw[i], Ra, Jinv[i]);
 
   /* the twist's Jacobian row, in world axes, for the coupled rows */
-  q_rotate(jtw, A.q, Jinv[0]);
+  v3_copy(jtw, jw[0]);
   *tx = th[0];
-  for (int i = 0; i < 6; i++) {
+  for (int i = 0; i < 3; i++) {
+    /* axial on the centroid line, shear on the shear-centre line */
     PhysRow *r = &rows[i];
-    memset(r, 0, sizeof *r);
-    r->body_a = e->body_a;
-    r->body_b = e->body_b;
-    r->k = e->k[i];
-    r->c = e->beta * e->k[i];
-    r->follows = PHYS_ROW_FRAME_A;
-    memcpy(r->frame_q, A.q, sizeof r->frame_q);
-    v3_copy(r->theta, th);
-    if (i < 3) {
-      /* axial on the centroid line, shear on the shear-centre line */
-      q_axis(r->lin, A.q, i);
-      v3_copy(r->point, i == 0 ? Pcb : Psb);
-      r->C = v3_dot(r->lin, i == 0 ? dc : ds);
-    } else {
-      v3_copy(r->point, Psb);
-      q_rotate(r->ang, A.q, Jinv[i - 3]);
-      r->mix[i - 3] = 1.0;
-      r->C = th[i - 3];
-    }
+    row_init(r, e, i, A.q, th);
+    v3_set(r->lin, Ra[0][i], Ra[1][i], Ra[2][i]);
+    v3_copy(r->point, i == 0 ? Pcb : Psb);
+    r->ang[0] = r->ang[1] = r->ang[2] = 0.0;
+    r->C = v3_dot(r->lin, i == 0 ? dc : ds);
+  }
+  for (int i = 3; i < 6; i++) {
+    PhysRow *r = &rows[i];
+    row_init(r, e, i, A.q, th);
+    r->lin[0] = r->lin[1] = r->lin[2] = 0.0;
+    v3_copy(r->point, Psb);
+    v3_copy(r->ang, jw[i - 3]);
+    r->mix[i - 3] = 1.0;
+    r->C = th[i - 3];
   }
   /* twist-extension and twist-bend coupling of a tapered element (beam.h) */
   static const int coupled[3] = {0, 4, 5};
@@ -172,8 +191,7 @@ static void linear_rows(const BeamElement *e, const Pose *Ta, const Pose *Tb, Ph
     const double *sc = e->shear_coupling[p];
     if (sc[0] == 0.0 && sc[1] == 0.0) continue;
     const int bend = p == 0 ? 2 : 1; /* theta_z for the shear along y, theta_y along z */
-    double jb[3];
-    q_rotate(jb, A.q, Jinv[bend]);
+    const double *jb = jw[bend];
     PhysRow *r = &rows[1 + p];
     r->C += sc[0] * th[bend] + sc[1] * th[0];
     for (int c = 0; c < 3; c++) r->ang[c] += sc[0] * jb[c] + sc[1] * jtw[c];

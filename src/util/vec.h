@@ -78,6 +78,23 @@ static inline void q_axis(double r[3], const double q[4], int j) {
   e[j] = 1.0;
   q_rotate(r, q, e);
 }
+/* R = R(q) as a matrix, q a unit quaternion: its columns are the body axes in world
+ * coordinates (q_axis), and R v is q_rotate(q, v) up to round-off, at 9 products a vector. */
+static inline void q_to_matrix(double R[3][3], const double q[4]) {
+  const double x = q[0], y = q[1], z = q[2], w = q[3];
+  const double xx = x * x, yy = y * y, zz = z * z, xy = x * y, xz = x * z, yz = y * z;
+  const double wx = w * x, wy = w * y, wz = w * z;
+  R[0][0] = 1.0 - 2.0 * (yy + zz); R[0][1] = 2.0 * (xy - wz);       R[0][2] = 2.0 * (xz + wy);
+  R[1][0] = 2.0 * (xy + wz);       R[1][1] = 1.0 - 2.0 * (xx + zz); R[1][2] = 2.0 * (yz - wx);
+  R[2][0] = 2.0 * (xz - wy);       R[2][1] = 2.0 * (yz + wx);       R[2][2] = 1.0 - 2.0 * (xx + yy);
+}
+/* r = R v */
+static inline void m3_apply(double r[3], const double R[3][3], const double v[3]) {
+  const double x = R[0][0] * v[0] + R[0][1] * v[1] + R[0][2] * v[2];
+  const double y = R[1][0] * v[0] + R[1][1] * v[1] + R[1][2] * v[2];
+  const double z = R[2][0] * v[0] + R[2][1] * v[1] + R[2][2] * v[2];
+  r[0] = x; r[1] = y; r[2] = z;
+}
 /* Rotation vector (axis * angle, |angle| <= pi) of q; 2 atan2(|v|, w), never acos. */
 static inline void q_to_rotvec(double r[3], const double q[4]) {
   double s = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
