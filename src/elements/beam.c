@@ -73,15 +73,14 @@ void beam_init(BeamElement *e, const BeamProps *p, double L) {
   e->wagner_r0sq = e->wagner_beta[0] = e->wagner_beta[1] = e->wagner_EIn = 0.0;
 }
 
-/* Mid-points of the line at section offset (y, z), carried by a (at +L/2) and by b (at -L/2);
- * Ra, Rb the rotation matrices of the poses A, B. */
-static void mid_points(const BeamElement *e, const Pose *A, const double Ra[3][3], const Pose *B,
-                       const double Rb[3][3], const double off[2], double Pa[3], double Pb[3]) {
+/* Mid-points of the line at section offset (y, z), carried by a (at +L/2) and by b (at -L/2).
+ * By quaternion rotation, not by the ends' matrices: the positions keep their bits, which the
+ * modal analysis's finite differences of the rows (scenario/modes.c, steps of 1e-7) magnify. */
+static void mid_points(const BeamElement *e, const Pose *A, const Pose *B, const double off[2],
+                       double Pa[3], double Pb[3]) {
   const double ha[3] = {0.5 * e->L, off[0], off[1]}, hb[3] = {-0.5 * e->L, off[0], off[1]};
-  m3_apply(Pa, Ra, ha);
-  v3_add(Pa, Pa, A->p);
-  m3_apply(Pb, Rb, hb);
-  v3_add(Pb, Pb, B->p);
+  pose_apply(Pa, A, ha);
+  pose_apply(Pb, B, hb);
 }
 
 /* The large-twist terms (beam.h): the lengthening of the twisted fibres on the axial and the
@@ -135,19 +134,18 @@ static void row_init(PhysRow *r, const BeamElement *e, int i, const double q[4],
 }
 
 /* The rows without the large-twist terms; their twist and its Jacobian row (world) in tx, jtw.
- * Each end's rotation is built once as a matrix: the axes are its columns and the Jacobian rows
- * in world axes (R_A Jinv^T's columns) its products with Jinv's rows. */
+ * End a's rotation is built once as a matrix: the axes are its columns and the Jacobian rows in
+ * world axes (R_A Jinv^T's columns) its products with Jinv's rows. */
 static void linear_rows(const BeamElement *e, const Pose *Ta, const Pose *Tb, PhysRow rows[6], double *tx,
                         double jtw[3]) {
   Pose A, B;
   pose_mul(&A, Ta, &e->frame_a);
   pose_mul(&B, Tb, &e->frame_b);
-  double Ra[3][3], Rb[3][3];
+  double Ra[3][3];
   q_to_matrix(Ra, A.q);
-  q_to_matrix(Rb, B.q);
   double Pca[3], Pcb[3], Psa[3], Psb[3], dc[3], ds[3];
-  mid_points(e, &A, Ra, &B, Rb, e->centroid, Pca, Pcb);
-  mid_points(e, &A, Ra, &B, Rb, e->shear_centre, Psa, Psb);
+  mid_points(e, &A, &B, e->centroid, Pca, Pcb);
+  mid_points(e, &A, &B, e->shear_centre, Psa, Psb);
   v3_sub(dc, Pcb, Pca);
   v3_sub(ds, Psb, Psa);
 
