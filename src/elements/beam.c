@@ -118,6 +118,15 @@ static double wagner_rows(const BeamElement *e, double tx, const double jtw[3], 
   return exact;
 }
 
+/* r = T * F (pose_mul's arithmetic, so the same bits), written straight into r: r is neither T
+ * nor F. */
+static void end_frame(Pose *r, const Pose *T, const Pose *F) {
+  q_rotate(r->p, T->q, F->p);
+  v3_add(r->p, r->p, T->p);
+  q_mul(r->q, T->q, F->q);
+  q_normalize(r->q);
+}
+
 /* Row i's fields common to all six: bodies, stiffness, damping and the frame theta is measured
  * in; the rest zero (set by the caller). Every field is written once, without a memset. */
 static void row_init(PhysRow *r, const BeamElement *e, int i, const double q[4], const double th[3]) {
@@ -139,8 +148,8 @@ static void row_init(PhysRow *r, const BeamElement *e, int i, const double q[4],
 static void linear_rows(const BeamElement *e, const Pose *Ta, const Pose *Tb, PhysRow rows[6], double *tx,
                         double jtw[3]) {
   Pose A, B;
-  pose_mul(&A, Ta, &e->frame_a);
-  pose_mul(&B, Tb, &e->frame_b);
+  end_frame(&A, Ta, &e->frame_a);
+  end_frame(&B, Tb, &e->frame_b);
   double Ra[3][3];
   q_to_matrix(Ra, A.q);
   double Pca[3], Pcb[3], Psa[3], Psb[3], dc[3], ds[3];
