@@ -118,13 +118,22 @@ static double wagner_rows(const BeamElement *e, double tx, const double jtw[3], 
   return exact;
 }
 
-/* r = T * F (pose_mul's arithmetic, so the same bits), written straight into r: r is neither T
- * nor F. */
-static void end_frame(Pose *r, const Pose *T, const Pose *F) {
-  q_rotate(r->p, T->q, F->p);
-  v3_add(r->p, r->p, T->p);
-  q_mul(r->q, T->q, F->q);
-  q_normalize(r->q);
+/* A = Ta * frame_a, B = Tb * frame_b, by pose_mul's arithmetic (so the same bits), written
+ * straight into place and side by side, so that the two normalisations' square roots and
+ * divisions overlap. */
+static void end_frames(const BeamElement *e, const Pose *Ta, const Pose *Tb, Pose *A, Pose *B) {
+  q_rotate(A->p, Ta->q, e->frame_a.p);
+  q_rotate(B->p, Tb->q, e->frame_b.p);
+  v3_add(A->p, A->p, Ta->p);
+  v3_add(B->p, B->p, Tb->p);
+  q_mul(A->q, Ta->q, e->frame_a.q);
+  q_mul(B->q, Tb->q, e->frame_b.q);
+  const double na = sqrt(A->q[0] * A->q[0] + A->q[1] * A->q[1] + A->q[2] * A->q[2] + A->q[3] * A->q[3]);
+  const double nb = sqrt(B->q[0] * B->q[0] + B->q[1] * B->q[1] + B->q[2] * B->q[2] + B->q[3] * B->q[3]);
+  for (int i = 0; i < 4; i++) {
+    A->q[i] /= na;
+    B->q[i] /= nb;
+  }
 }
 
 /* Row i's fields common to all six: bodies, stiffness, damping and the frame theta is measured
@@ -148,8 +157,7 @@ static void row_init(PhysRow *r, const BeamElement *e, int i, const double q[4],
 static void linear_rows(const BeamElement *e, const Pose *Ta, const Pose *Tb, PhysRow rows[6], double *tx,
                         double jtw[3]) {
   Pose A, B;
-  end_frame(&A, Ta, &e->frame_a);
-  end_frame(&B, Tb, &e->frame_b);
+  end_frames(e, Ta, Tb, &A, &B);
   double Ra[3][3];
   q_to_matrix(Ra, A.q);
   double Pca[3], Pcb[3], Psa[3], Psb[3], dc[3], ds[3];
