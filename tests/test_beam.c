@@ -7,9 +7,14 @@
  *  - the twist coupling of a tapered element (twist_coupling): rigid motion still gives zero
  *    row values, the rows' Jacobians are the derivatives of their values (the rows stay the
  *    gradient of 1/2 k C^2), an end torque twists by T L / GJ as without it and extends and
- *    bends the element by -a theta. */
+ *    bends the element by -a theta;
+ *  - the one-pass rotation vector and inverse Jacobian beam_rows uses (so3_relative_rotvec_jinv)
+ *    against the two-pass functions and against the Jacobian's definition (finite differences
+ *    of the rotation vector under a small rotation in a's axes), at angles from 0 to pi and
+ *    across the series branch; the rotation matrix (q_to_matrix, m3_apply) against q_rotate. */
 #include "check.h"
 #include "elements/beam.h"
+#include "util/so3.h"
 
 static BeamProps bar(int euler_bernoulli) {
   /* Solid steel 6 x 110 mm (Table 1): E = 210 GPa, nu = 0.3, kappa = 5/6. */
@@ -404,6 +409,84 @@ static void test_wagner(void) {
   }
 }
 
+/* Relative rotation qb = qa * exp(angle * axis), and both rotation vector paths. */
+static void test_so3_one_pass(void) {
+  const double angles[] = {0.0, 1e-7, 5e-5, 0.99e-4, 1.01e-4, 1e-3, 0.3, 1.7, 3.0, 3.14159};
+  const double axes[3][3] = {{1, 0, 0}, {0.48, -0.6, 0.64}, {-0.36, 0.8, 0.48}};
+  double qa[4] = {0.1, -0.3, 0.2, 0.9};
+  q_normalize(qa);
+  double worst_two = 0.0, worst_fd = 0.0;
+  for (size_t i = 0; i < sizeof angles / sizeof angles[0]; i++)
+    for (int n = 0; n < 3; n++) {
+      double rv[3], dq[4], qb[4];
+      v3_scale(rv, axes[n], angles[i]);
+      q_from_rotvec(dq, rv);
+      q_mul(qb, qa, dq);
+      for (int flip = 0; flip < 2; flip++) { /* -qb is the same rotation (w < 0) */
+        double q2[4];
+        for (int k = 0; k < 4; k++) q2[k] = flip ? -qb[k] : qb[k];
+        double th[3], J[3][3], th2[3], J2[3][3];
+        so3_relative_rotvec_jinv(qa, q2, th, J);
+        so3_relative_rotvec(qa, q2, th2);
+        so3_left_jacobian_inv(th2, J2);
+        for (int r = 0; r < 3; r++) {
+          CHECK_NEAR(th[r], rv[r], 1e-12);
+          CHECK_NEAR(th[r], th2[r], 1e-15);
+          /* near pi the two-pass coefficient (1 + cos a) / (2 a sin a) loses digits (1 + cos a
+           * ~ 4e-12 at 3.14159: 3e-5 of it); the one pass takes cot(a / 2) from the quaternion,
+           * so there it is held to the finite differences only */
+          for (int c = 0; c < 3 && angles[i] <= 3.0; c++) {
+            CHECK_NEAR(J[r][c], J2[r][c], 1e-14);
+            if (fabs(J[r][c] - J2[r][c]) > worst_two) worst_two = fabs(J[r][c] - J2[r][c]);
+          }
+        }
+        /* d theta / dt = Jinv omega for qb turned by omega t in a's axes: qb' = qa exp(w t) qa^-1 qb
+         * (steps of 1e-6 rad: no wrap past pi from 3.14159) */
+        const double h = 1e-6;
+        for (int c = 0; c < 3; c++) {
+          double w[3] = {0, 0, 0}, tp[3], tm[3];
+          for (int sgn = 0; sgn < 2; sgn++) {
+            double rw[4], qw[4], qai[4], t1[4], t2[4], Jx[3][3];
+            w[c] = sgn ? -h : h;
+            q_from_rotvec(rw, w);
+            q_mul(t1, qa, rw);
+            q_conj(qai, qa);
+            q_mul(qw, t1, qai);
+            q_mul(t2, qw, q2);
+            so3_relative_rotvec_jinv(qa, t2, sgn ? tm : tp, Jx);
+          }
+          for (int r = 0; r < 3; r++) {
+            const double fd = (tp[r] - tm[r]) / (2.0 * h);
+            CHECK_NEAR(J[r][c], fd, 1e-8);
+            if (fabs(J[r][c] - fd) > worst_fd) worst_fd = fabs(J[r][c] - fd);
+          }
+        }
+      }
+    }
+  printf("so3 one pass: inverse Jacobian against the two-pass functions within %.2g, against finite "
+         "differences within %.2g\n", worst_two, worst_fd);
+}
+
+static void test_rotation_matrix(void) {
+  double q[4] = {-0.2, 0.5, 0.7, -0.4}, R[3][3];
+  q_normalize(q);
+  q_to_matrix(R, q);
+  const double v[3] = {0.3, -1.2, 2.5};
+  double a[3], b[3];
+  m3_apply(a, R, v);
+  q_rotate(b, q, v);
+  for (int k = 0; k < 3; k++) CHECK_NEAR(a[k], b[k], 1e-15 * 3.0);
+  for (int j = 0; j < 3; j++) {
+    double ax[3];
+    q_axis(ax, q, j);
+    for (int k = 0; k < 3; k++) CHECK_NEAR(R[k][j], ax[k], 1e-15);
+    for (int i = 0; i < 3; i++) {
+      const double d = R[0][i] * R[0][j] + R[1][i] * R[1][j] + R[2][i] * R[2][j];
+      CHECK_NEAR(d, i == j ? 1.0 : 0.0, 1e-15);
+    }
+  }
+}
+
 int main(void) {
   test_tip_stiffness_closed_form();
   test_rows_equal_closed_form_12();
@@ -412,5 +495,7 @@ int main(void) {
   test_offsets();
   test_twist_coupling();
   test_wagner();
+  test_so3_one_pass();
+  test_rotation_matrix();
   return check_report("test_beam");
 }
