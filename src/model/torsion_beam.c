@@ -243,13 +243,19 @@ static double distortion_station(const ModelBeam *b, double s, int *src) {
  * unsheared (W' = -d_t along the wall) add to the strain energy per length, in the same
  * conventions as psi's g and phi's f (the fibre's stretch across the wall, the slide along it
  * taken off):
- *   e += chi' f_d + eta' W + eta g_d,  f_d = (P_x . n) d_n,  g_d = dW/dx|xi + (P_x . t) d_t
- *                                                               (the samples' v[7], v[8], v[9])
+ *   e += chi' f_d + eta' W + eta g_d + chi h_d,  f_d = (P_x . n) d_n,
+ *        g_d = dW/dx|xi + (P_x . t) d_t,  h_d = P_x . d_x    (the samples' v[7], v[8], v[9], v[10];
+ *                                                                d_x: the mode's change along the
+ *                                                                beam at a fixed point of the
+ *                                                                interpolation, the vector d(x))
  *   frame   k chi^2,                                            (profile_frame_response)
- *   shear   G int t d_t^2 ds (chi' - eta)^2,                    (the unsheared-wall warping's
- *                                                                shear, as G Kw for psi)
- *   the walls' own twist   G int t^3/3 (phi + chi' d_n,s)^2 ds  (its chi' parts: St-Venant's
- *                                                                GJ phi^2 is the twist's),
+ *   shear   G int t ((chi' - eta) d_t + chi c)^2 ds,            (the unsheared-wall warping's
+ *        c = (P_x . n) d_n,s + t . d_x                           shear, as G Kw for psi; c the
+ *                                                                tilted wall's a_x . u_s + a_s . u_x
+ *                                                                beyond it, a_x = (1, P_x): in a
+ *                                                                rigid turn the two cancel)
+ *   the walls' own twist   G int t^3/3 (phi + chi' d_n,s + chi d_n,sx)^2 ds  (its chi parts:
+ *                                                                St-Venant's GJ phi^2 is the twist's),
  *   the walls' bending along the beam   E int t^3/12 d_n^2 ds eta'^2 (chi'' as eta').
  * The taper is what couples it to the twist; in a constant region next to a transition the
  * mode runs on without coupling (distortion_station), elsewhere there is none (w->dist 0:
@@ -279,28 +285,58 @@ static int distortion_mode(const ModelBeam *b, double s, ProfileFrame *fr, int *
   return profile_frame_response(&p, b->E, b->nu, qn, fr, msg, len);
 }
 
+static void wall_tangent(const Profile *p, int k, double *ty, double *tz) {
+  const double L = hypot(p->y[k + 1] - p->y[k], p->z[k + 1] - p->z[k]);
+  *ty = (p->y[k + 1] - p->y[k]) / L, *tz = (p->z[k + 1] - p->z[k]) / L;
+}
+
 static int distortion_samples(const ModelBeam *b, double s, const Profile *p, const ProfileProps *pp, int ns,
                               double (*v)[TAPER_SAMPLES], const double *pn, const double *pt, const double *tw,
                               Warping *w, char *msg, size_t len) {
   const double ds = 1e-3 * GRID_STEP; /* taper_terms' */
   if (!b->distortion || p->closed || pp->Cw_t_in) return 0;
   ProfileFrame fr, frm, frq;
+  Profile pm, pq;
   int src, srcm, srcq;
+  model_profile_at(b, s - ds, &pm);
+  model_profile_at(b, s + ds, &pq);
   int rc = distortion_mode(b, s, &fr, &src, msg, len);
   if (rc == 0) rc = distortion_mode(b, s - ds, &frm, &srcm, msg, len);
   if (rc == 0) rc = distortion_mode(b, s + ds, &frq, &srcq, msg, len);
   if (rc) return rc < 0 ? -1 : 0;
   w->dist = 1;
   w->src = src;
-  double twist = 0.0, twist2 = 0.0, shear = 0.0, bend = 0.0;
+  double twist = 0.0, twist2 = 0.0, shear = 0.0, bend = 0.0, sxx = 0.0, sxd = 0.0, txx = 0.0, txd = 0.0, txp = 0.0;
   for (int n = 0; n < ns; n++) {
     const double dsn = v[0][n] / tw[n], t3 = tw[n] * tw[n] * tw[n];
     v[7][n] = pn[n] * fr.dn[n];
     v[8][n] = fr.W[n];
     /* dW/dx at a fixed point of the interpolation, from the same transition's mode (where the
      * constant region's mode changes sides the profile does not change: 0) */
-    const double wx = srcm == src && srcq == src ? (frq.W[n] - frm.W[n]) / (2 * ds) : 0.0;
+    const int same = srcm == src && srcq == src;
+    const double wx = same ? (frq.W[n] - frm.W[n]) / (2 * ds) : 0.0;
     v[9][n] = wx + pt[n] * fr.dt[n];
+    /* the mode's own change along the beam d_x (the in-plane vector d at a fixed point of the
+     * interpolation, from the same transition's mode; 0 along a constant region): the
+     * in-plane motion chi d(x, s) changes along the beam by chi' d + chi d_x */
+    const int k = n / (3 * PROFILE_FRAME_SUB);
+    double Dx[2] = {0.0, 0.0}, ty, tz;
+    wall_tangent(p, k, &ty, &tz);
+    if (same) {
+      double tym, tzm, tyq, tzq;
+      wall_tangent(&pm, k, &tym, &tzm);
+      wall_tangent(&pq, k, &tyq, &tzq);
+      Dx[0] = ((frq.dt[n] * tyq - frq.dn[n] * tzq) - (frm.dt[n] * tym - frm.dn[n] * tzm)) / (2 * ds);
+      Dx[1] = ((frq.dt[n] * tzq + frq.dn[n] * tyq) - (frm.dt[n] * tzm + frm.dn[n] * tym)) / (2 * ds);
+    }
+    const double rotx = same ? (frq.rot[n] - frm.rot[n]) / (2 * ds) : 0.0;
+    const double py = pt[n] * ty - pn[n] * tz, pz = pt[n] * tz + pn[n] * ty;
+    v[10][n] = py * Dx[0] + pz * Dx[1]; /* P_x . d_x */
+    /* the tilted wall's membrane shear of chi d, a_x . u_s + a_s . u_x with a_x = (1, P_x):
+     * chi (P_x . d_s + t . d_x), d_s = rot n (the frame's walls are inextensional) */
+    const double c = pn[n] * fr.rot[n] + ty * Dx[0] + tz * Dx[1];
+    sxx += dsn * tw[n] * c * c, sxd += dsn * tw[n] * c * fr.dt[n];
+    txx += dsn * t3 / 3 * rotx * rotx, txd += dsn * t3 / 3 * rotx * fr.rot[n], txp += dsn * t3 / 3 * rotx;
     twist += dsn * t3 / 3 * fr.rot[n];
     twist2 += dsn * t3 / 3 * fr.rot[n] * fr.rot[n];
     shear += dsn * tw[n] * fr.dt[n] * fr.dt[n];
@@ -323,6 +359,12 @@ static int distortion_samples(const ModelBeam *b, double s, const Profile *p, co
   w->dq[Z_DCHI][Z_ETA] -= b->G * shear, w->dq[Z_ETA][Z_DCHI] -= b->G * shear;
   w->dq[Z_PHI][Z_DCHI] += b->G * twist, w->dq[Z_DCHI][Z_PHI] += b->G * twist;
   w->dq[Z_DETA][Z_DETA] += b->E * bend;
+  /* the shear and the walls' twist of chi: gamma = (chi' - eta) d_t + chi c, kappa = phi
+   * + chi' rot + chi rot_x */
+  w->dq[Z_CHI][Z_CHI] += b->G * (sxx + txx);
+  w->dq[Z_CHI][Z_DCHI] += b->G * (sxd + txd), w->dq[Z_DCHI][Z_CHI] += b->G * (sxd + txd);
+  w->dq[Z_CHI][Z_ETA] -= b->G * sxd, w->dq[Z_ETA][Z_CHI] -= b->G * sxd;
+  w->dq[Z_CHI][Z_PHI] += b->G * txp, w->dq[Z_PHI][Z_CHI] += b->G * txp;
   return 0;
 }
 
@@ -341,8 +383,8 @@ static int taper_terms(const ModelBeam *b, double s, const Profile *p, const Pro
   profile_warping_function(&pm, &ppm, omm);
   profile_warping_function(&pq, &ppq, omq);
   /* samples: weight, basis 1, y, z (about the centroid), omega, g, f, and the distortion's
-   * f_d, W (distortion_samples); P_x . n, P_x . t and the wall's thickness */
-  double v[10][TAPER_SAMPLES], pn[TAPER_SAMPLES], pt[TAPER_SAMPLES], tw[TAPER_SAMPLES];
+   * f_d, W, g_d, h_d (distortion_samples); P_x . n, P_x . t and the wall's thickness */
+  double v[11][TAPER_SAMPLES], pn[TAPER_SAMPLES], pt[TAPER_SAMPLES], tw[TAPER_SAMPLES];
   int ns = 0;
   for (int k = 0; k < p->n - 1; k++) {
     const double y0 = p->y[k], z0 = p->z[k], y1 = p->y[k + 1], z1 = p->z[k + 1];
@@ -361,7 +403,7 @@ static int taper_terms(const ModelBeam *b, double s, const Profile *p, const Pro
       v[5][ns] = ox - (py * ty + pz * tz) * rho;
       v[6][ns] = (-py * tz + pz * ty) * ((y - pp->ys) * ty + (z - pp->zs) * tz);
       pn[ns] = -py * tz + pz * ty, pt[ns] = py * ty + pz * tz, tw[ns] = p->t[k];
-      v[7][ns] = v[8][ns] = v[9][ns] = 0.0;
+      v[7][ns] = v[8][ns] = v[9][ns] = v[10][ns] = 0.0;
     }
   }
   if (distortion_samples(b, s, p, pp, ns, v, pn, pt, tw, w, msg, len)) return -1;
@@ -379,7 +421,7 @@ static int taper_terms(const ModelBeam *b, double s, const Profile *p, const Pro
   taper_offsets(pp, w->mf, 1.0, w->off_phi);
   /* Gram-Schmidt: 1, y, z orthonormal (a straight section drops one), then omega, g, f
    * made orthogonal to them */
-  const int nv = w->dist ? 9 : 6;
+  const int nv = w->dist ? 10 : 6;
   for (int i = 1; i <= nv; i++) {
     for (int j = 1; j < i && j <= 3; j++) {
       double d = 0.0;
@@ -394,15 +436,15 @@ static int taper_terms(const ModelBeam *b, double s, const Profile *p, const Pro
       for (int n = 0; n < ns; n++) v[i][n] *= f;
     }
   }
-  double I[6][6] = {{0}};
+  double I[7][7] = {{0}};
   for (int i = 0; i < nv - 3; i++)
     for (int j = 0; j < nv - 3; j++)
       for (int n = 0; n < ns; n++) I[i][j] += v[0][n] * v[4 + i][n] * v[4 + j][n];
-  if (w->dist) { /* e = -psi' omega - psi g + phi f + chi' f_d + eta' W + eta g_d: the pairs with the last three */
-    static const int var[6] = {Z_DPSI, Z_PSI, Z_PHI, Z_DCHI, Z_DETA, Z_ETA};
-    static const double sign[6] = {-1, -1, 1, 1, 1, 1};
-    for (int i = 0; i < 6; i++)
-      for (int j = 0; j < 6; j++)
+  if (w->dist) { /* e = -psi' omega - psi g + phi f + chi' f_d + eta' W + eta g_d + chi h_d: the pairs with the last four */
+    static const int var[7] = {Z_DPSI, Z_PSI, Z_PHI, Z_DCHI, Z_DETA, Z_ETA, Z_CHI};
+    static const double sign[7] = {-1, -1, 1, 1, 1, 1, 1};
+    for (int i = 0; i < 7; i++)
+      for (int j = 0; j < 7; j++)
         if (i >= 3 || j >= 3) w->dq[var[i]][var[j]] += b->E * I[i][j] * sign[i] * sign[j];
   }
   w->ehg = b->E * I[0][1];
