@@ -16,7 +16,10 @@
  * -3.4 %, as the static warping model itself and the reference beam's torsion gap, README; the
  * moment twists CalculiX's beam by 4e-4 deg, ctbarig's, whose two transitions mirror, not at
  * all). Before the coupling was taken from the static warping model the force case was +8.9 %
- * in displacement and +14.5 % in rotation. */
+ * in displacement and +14.5 % in rotation. Printed, not asserted: the same with the
+ * (experimental) distortional mode in every solve, which misses 2 % (force +1.8 % and +3.7 %,
+ * moment +3.7 % and +3.7 %; +16 % in rotation before the mode's strain had its change along the
+ * beam, the tilted walls' shear and a warping free of the section's own turn). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -101,21 +104,33 @@ static void rigid_fit(int n, const double (*x)[3], const double (*u)[3], const d
   t[2] += th[0] * d[1] - th[1] * d[0];
 }
 
-/* The rig with the load `load` (a --set of test.loads), ctbarig's and CalculiX's end motion:
- * displacement (m) and rotation (rad), world. 1 on success. */
-static int both(const char *root, const char *tag, const char *load, double ours[6], double fe[6]) {
-  const char *sets[] = {load};
-  Model *m = rig_compile(RIG, sets, 1);
+/* ctbarig's end motion (m, rad, world) under the rig with the sets; 1 on success, the model
+ * in *out unless NULL (else freed). */
+static int ours_run(const char *const *sets, int nset, double ours[6], Model **out) {
+  Model *m = rig_compile(RIG, sets, nset);
   if (!m) return 0;
   Channels ch;
   KpiSet kpi = {0};
   ScenarioResult res;
-  int ok = rig_run(m, &ch, &kpi, &res);
+  const int ok = rig_run(m, &ch, &kpi, &res);
   if (ok) {
     static const char *const names[6] = {"tip_dx", "tip_dy", "tip_dz", "tip_rx", "tip_ry", "tip_rz"};
     for (int k = 0; k < 6; k++) ours[k] = rig_channel(&ch, ch.rows - 1, names[k]); /* SI */
   }
   channels_free(&ch);
+  if (out) *out = m;
+  else model_free(m);
+  return ok;
+}
+
+/* The rig with the load `load` (a --set of test.loads), ctbarig's (rigid sections, the default;
+ * and with the distortional mode, `distortion: true`, in dist) and CalculiX's end motion:
+ * displacement (m) and rotation (rad), world. 1 on success. */
+static int both(const char *root, const char *tag, const char *load, double ours[6], double dist[6], double fe[6]) {
+  const char *sets[] = {load, "model.torsion_beams.tb.distortion=true"};
+  Model *m = NULL;
+  int ok = ours_run(sets, 2, dist, NULL) && ours_run(sets, 1, ours, &m);
+  if (!m) return 0;
   CcxExport x;
   CcxMeshInfo info;
   char err[1024] = "", inp[700], dat[700];
@@ -142,8 +157,8 @@ static int both(const char *root, const char *tag, const char *load, double ours
 static double pct(double a, double b) { return 100.0 * (a / b - 1.0); }
 
 static void lateral_case(const char *root, const char *tag, const char *what, const char *load) {
-  double o[6], c[6];
-  const int ok = both(root, tag, load, o, c);
+  double o[6], d[6], c[6];
+  const int ok = both(root, tag, load, o, d, c);
   CHECK(ok);
   if (!ok) return;
   printf("reference beam alone, %s, ctbarig / CalculiX (10 mm shells, rigid end): tip x %.6g / %.6g mm (%+.2f %%), "
@@ -152,6 +167,9 @@ static void lateral_case(const char *root, const char *tag, const char *what, co
          RAD2DEG * o[4], RAD2DEG * c[4]);
   CHECK_REL(o[0], c[0], 0.02);
   CHECK_REL(o[5], c[5], 0.02);
+  /* the distortional mode (experimental, in every solve of the grid): printed, it misses 2 % */
+  printf("  with the distortional mode: tip x %.6g mm (%+.2f %%), end rotation about z %.6g deg (%+.2f %%), twist %.6g "
+         "deg\n", 1e3 * d[0], pct(d[0], c[0]), RAD2DEG * d[5], pct(d[5], c[5]), RAD2DEG * d[4]);
 }
 
 int main(void) {

@@ -309,7 +309,7 @@ static void test_against_calculix(void) {
   /* Torsion of the reference beam (250 mm transitions): the taper terms of the warping
    * strain; without them -15.5 %. With J less 0.105 t^4 per free edge (the default) -2.1 %,
    * with sum b t^3 / 3 -3.8 %: the measurement the default rests on (src/README.md). With the
-   * (experimental, not default) distortional mode of the transitions' sections -0.3 %. */
+   * (experimental, not default) distortional mode of the transitions' sections -0.7 %. */
   m = compile(RIGS "torsion_beam_torsion.yaml", NULL, 0);
   CHECK(m != NULL);
   if (!m) return;
@@ -371,8 +371,22 @@ static void test_against_calculix(void) {
   printf("reference beam, 200 N m: the free end's axis %.4f mm sideways per degree of twist (CalculiX 0.773)\n",
          fabs(dx / tw));
   CHECK_REL(fabs(dx / tw), 0.773, 0.01);
-  CHECK_REL(tw, 7.6776, 0.001); /* rigid sections (the default; 7.8307 with the distortional mode);
+  CHECK_REL(tw, 7.6776, 0.001); /* rigid sections (the default; 7.8015 with the distortional mode);
                                   * 7.6887 before the centre region took the thickness warping (mode5) */
+  channels_free(&ch);
+  model_free(m);
+  /* The same with the distortional mode, which is then in every solve of the grid (the
+   * couplings too): 0.7681 mm/deg when the couplings kept rigid sections' */
+  m = compile(RIGS "torsion_beam_torsion.yaml", distorting, 1);
+  CHECK(m != NULL);
+  if (!m) return;
+  KpiSet kpi_d = {0};
+  CHECK(run(m, &ch, &kpi_d));
+  const double dx_d = 1e3 * ch.data[(ch.rows - 1) * (size_t)ch.nchan + (size_t)channels_find(&ch, "tip_dx")];
+  const double tw_d = kpi_find(&kpi_d, "twist_angle_deg")->value;
+  printf("reference beam with the distortional mode, 200 N m: the free end's axis %.4f mm sideways per degree of "
+         "twist (CalculiX 0.773)\n", fabs(dx_d / tw_d));
+  CHECK_REL(fabs(dx_d / tw_d), 0.773, 0.01);
   channels_free(&ch);
   model_free(m);
   m = compile(RIGS "torsion_beam_torsion.yaml", sets, 1);

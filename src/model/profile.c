@@ -746,7 +746,9 @@ int profile_frame_response(const Profile *p, double E, double nu, const double *
   }
   free(pl);
   if (rc == 0) { /* the samples, and the unsheared warping W along the chain */
-    double Wn = 0.0, sw = 0.0, swW = 0.0;
+    double Wn = 0.0;
+    const int nsam = PROFILE_FRAME_GAUSS * PROFILE_FRAME_SUB * nseg;
+    double A[3 * PROFILE_FRAME_SAMPLES], sq[PROFILE_FRAME_SAMPLES], bW[PROFILE_FRAME_SAMPLES];
     for (int k = 0; k < nseg; k++) {
       const Seg s = seg_at(p, k);
       const double l = s.L / PROFILE_FRAME_SUB;
@@ -769,10 +771,19 @@ int profile_frame_response(const Profile *p, double E, double nu, const double *
           out->rot[i] = dN[0] * wa + dN[1] * ua[2] + dN[2] * wb + dN[3] * ub[2];
           out->dt[i] = (1 - xi) * ta + xi * tb;
           out->W[i] = Wk[j] - l * (xi * ta + 0.5 * xi * xi * (tb - ta));
-          sw += frame_gw[q] * s.t * l, swW += frame_gw[q] * s.t * l * out->W[i];
+          const double u = (j + xi) / PROFILE_FRAME_SUB;
+          sq[i] = sqrt(frame_gw[q] * s.t * l);
+          A[i] = sq[i], A[nsam + i] = sq[i] * (s.y0 + u * (s.y1 - s.y0)), A[2 * nsam + i] = sq[i] * (s.z0 + u * (s.z1 - s.z0));
+          bW[i] = sq[i] * out->W[i];
         }
     }
-    for (int i = 0; i < PROFILE_FRAME_GAUSS * PROFILE_FRAME_SUB * nseg; i++) out->W[i] -= swW / sw;
+    /* W less its least-squares part in 1, y, z (t ds): that part is an extension and a turn
+     * of the section, the beam's own (its rate a shear the beam's rows take) */
+    double Ac[3 * PROFILE_FRAME_SAMPLES], sv[3];
+    int rank;
+    memcpy(Ac, A, sizeof(double) * 3 * (size_t)nsam);
+    if (LAPACKE_dgelsd(LAPACK_COL_MAJOR, nsam, 3, 1, Ac, nsam, bW, nsam, sv, 1e-9, &rank) != 0) rc = -1;
+    for (int i = 0; rc == 0 && i < nsam; i++) out->W[i] -= (A[i] * bW[0] + A[nsam + i] * bW[1] + A[2 * nsam + i] * bW[2]) / sq[i];
   }
   free(ab);
   free(f);

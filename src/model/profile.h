@@ -156,7 +156,8 @@ typedef struct {
   double dt[PROFILE_FRAME_SAMPLES];  /* m, displacement along the wall (along t) */
   double rot[PROFILE_FRAME_SAMPLES]; /* rad, the wall's rotation in the section plane, d dn / ds */
   double W[PROFILE_FRAME_SAMPLES];   /* m^2, the warping that keeps the walls unsheared as the
-                                        mode grows along the beam: dW/ds = -dt, mean zero (t ds) */
+                                        mode grows along the beam: dW/ds = -dt, less its
+                                        least-squares part in 1, y, z (t ds) */
   double k;                          /* N, the frame's stiffness d.K.d for this mode (per unit
                                         length of beam) */
 } ProfileFrame;

@@ -190,7 +190,7 @@ typedef struct {
   /* the distortion (distortion_samples): 1 where the section has a distortional mode, and its
    * energy density's part in z = (psi, psi', phi, chi, chi', eta, eta') beyond the first three */
   int dist, src; /* src: the transition the mode's shape comes from (distortion_station) */
-  double off_chi[3], off_eta[3]; /* the parts of f_d and g_d in 1, y, z, as off_phi: per unit chi', eta */
+  double off_chi[3], off_eta[3], off_chi0[3]; /* the parts of f_d, g_d and h_d in 1, y, z, as off_phi: per unit chi', eta, chi */
   double dq[Z_N][Z_N];
 } Warping;
 
@@ -345,14 +345,16 @@ static int distortion_samples(const ModelBeam *b, double s, const Profile *p, co
   /* f_d's parts in 1, y, z (a strain: a load term under an axial force or a bending moment, as
    * g's and f's); W's are not: they are displacements, the section's own extension and turn,
    * which the beam's rows measure already */
-  double mfd[3] = {0, 0, 0}, mgd[3] = {0, 0, 0};
+  double mfd[3] = {0, 0, 0}, mgd[3] = {0, 0, 0}, mhd[3] = {0, 0, 0};
   for (int n = 0; n < ns; n++)
     for (int j = 0; j < 3; j++) {
       mfd[j] += v[0][n] * v[7][n] * (j == 0 ? 1.0 : v[1 + j][n]);
       mgd[j] += v[0][n] * v[9][n] * (j == 0 ? 1.0 : v[1 + j][n]);
+      mhd[j] += v[0][n] * v[10][n] * (j == 0 ? 1.0 : v[1 + j][n]);
     }
   taper_offsets(pp, mfd, 1.0, w->off_chi);
   taper_offsets(pp, mgd, 1.0, w->off_eta);
+  taper_offsets(pp, mhd, 1.0, w->off_chi0);
   w->dq[Z_CHI][Z_CHI] += fr.k;
   w->dq[Z_DCHI][Z_DCHI] += b->G * (shear + twist2);
   w->dq[Z_ETA][Z_ETA] += b->G * shear;
@@ -591,7 +593,7 @@ static int twist_response(const ModelBeam *b, int n, double h, const unsigned ch
   const int nu = NODE_UNKNOWNS * (n + 1);
   double (*a)[BAND + 1] = calloc((size_t)nu, sizeof *a), *r = calloc((size_t)nu * nr, sizeof *r);
   unsigned char *dist = calloc((size_t)n + 2, 1); /* node i: an interval next to it has a mode */
-  double (*offd)[6] = dv ? calloc((size_t)n, sizeof *offd) : NULL; /* each interval's off_chi, off_eta */
+  double (*offd)[9] = dv ? calloc((size_t)n, sizeof *offd) : NULL; /* each interval's off_chi, off_eta, off_chi0 */
   int rc = a && r && dist && (offd || !dv) ? 0 : -1, src_prev = -1;
   if (rc) snprintf(msg, len, "out of memory");
   for (int e = 0; rc == 0 && e < n; e++) {
@@ -647,12 +649,15 @@ static int twist_response(const ModelBeam *b, int n, double h, const unsigned ch
       rq[NODE_UNKNOWNS * (e + 1)] += 0.5 * h * fpsi;
       rq[NODE_UNKNOWNS * (e + 1) + 1] += 0.5 * h * fphi;
       if (load[q] && w.dist) { /* the distortion's parts in 1, y, z: on chi', eta' */
-        const double fchi = -v3_dot(at, w.off_chi), feta = -v3_dot(at, w.off_eta);
+        const double fchi = -v3_dot(at, w.off_chi), feta = -v3_dot(at, w.off_eta), fc0 = -v3_dot(at, w.off_chi0);
         rq[NODE_UNKNOWNS * e + 2] -= fchi, rq[NODE_UNKNOWNS * (e + 1) + 2] += fchi;
+        rq[NODE_UNKNOWNS * e + 2] += 0.5 * h * fc0, rq[NODE_UNKNOWNS * (e + 1) + 2] += 0.5 * h * fc0;
         rq[NODE_UNKNOWNS * e + 3] += 0.5 * h * feta, rq[NODE_UNKNOWNS * (e + 1) + 3] += 0.5 * h * feta;
       }
     }
-    if (dv && w.dist) memcpy(offd[e], w.off_chi, sizeof w.off_chi), memcpy(offd[e] + 3, w.off_eta, sizeof w.off_eta);
+    if (dv && w.dist)
+      memcpy(offd[e], w.off_chi, sizeof w.off_chi), memcpy(offd[e] + 3, w.off_eta, sizeof w.off_eta),
+          memcpy(offd[e] + 6, w.off_chi0, sizeof w.off_chi0);
   }
   if (rc == 0) { /* psi = 0 where restrained; chi = eta = 0 there and where no mode is */
     for (int node = 0; node <= n; node++)
@@ -676,9 +681,11 @@ static int twist_response(const ModelBeam *b, int n, double h, const unsigned ch
     for (int i = 0; rc == 0 && i <= n; i++) {
       phi[q][i] = r[(size_t)q * nu + NODE_UNKNOWNS * i + 1];
       if (psi[q]) psi[q][i] = r[(size_t)q * nu + NODE_UNKNOWNS * i];
-      if (dv && dv[q] && i < n) { /* off_chi chi' + off_eta eta on interval i (eta at its middle) */
+      if (dv && dv[q] && i < n) { /* off_chi chi' + off_eta eta + off_chi0 chi on interval i (eta, chi at its middle) */
         const double *ra = r + (size_t)q * nu + NODE_UNKNOWNS * i, *rb = ra + NODE_UNKNOWNS;
-        for (int k = 0; k < 3; k++) dv[q][i][k] = offd[i][k] * (rb[2] - ra[2]) / h + offd[i][3 + k] * 0.5 * (ra[3] + rb[3]);
+        for (int k = 0; k < 3; k++)
+          dv[q][i][k] = offd[i][k] * (rb[2] - ra[2]) / h + offd[i][3 + k] * 0.5 * (ra[3] + rb[3]) +
+                        offd[i][6 + k] * 0.5 * (ra[2] + rb[2]);
       }
     }
   free(dist);
@@ -730,7 +737,7 @@ typedef struct {
   int n;
   double h;
   double *phi_t, *psi_t;
-  double *phi_d; /* the end torque's twist rate with the distortion (NULL: not solved) */
+  double *phi_d; /* the end torque's twist rate with the distortion (NULL: none; else phi_t's copy) */
   double *phi[RELIEF_LOADS], *psi[RELIEF_LOADS];
   double (*dv[RELIEF_LOADS + 1])[3]; /* per interval, off_chi chi' (the last: the torque's) */
   double (*off)[6];
@@ -760,20 +767,15 @@ static int relief_solve(const ModelBeam *b, Relief *r, const unsigned char *fixe
   psi[RELIEF_LOADS] = r->psi_t;
   for (int k = 0; k <= RELIEF_LOADS; k++)
     if (!(r->dv[k] = calloc((size_t)r->n, sizeof *r->dv[k]))) return snprintf(msg, len, "out of memory"), -1;
-  /* The distortion enters the end torque's twist (phi_d: the elements' torsion stiffness),
-   * and the couplings of twist with bending and shear per unit twist are those of rigid
-   * sections (taper_coupling scales the torque's column by the twist): with the mode in the
-   * bending loads' and the torque's couplings too, the reference beam's lateral end rotation
-   * under a force or a moment at its end was 16 % softer than the shells' (the torque's
-   * couplings alone: 3 %), which the beam with rigid sections matches within 1.5 %
-   * (tests/test_ccx_taper_lateral.c): a measurement, the one-mode distortion is not trusted
-   * beyond the torque it was built from. */
-  if (twist_response(b, r->n, r->h, fixed, wg, 0, RELIEF_LOADS + 1, load, phi, psi, r->dv, r->off, msg, len))
+  /* With the distortion (phi_d requested) the mode is in every load's solve: the end torque's
+   * twist (phi_d = phi_t: the elements' torsion stiffness) and the couplings of twist with
+   * bending and shear come from the same energy (tests/test_ccx_taper_lateral.c prints the
+   * reference beam's lateral figures with it). */
+  const int distort = r->phi_d != NULL;
+  if (twist_response(b, r->n, r->h, fixed, wg, distort, RELIEF_LOADS + 1, load, phi, psi, r->dv, r->off, msg, len))
     return -1;
-  double *psi_d = NULL;
-  return r->phi_d ? twist_response(b, r->n, r->h, fixed, wg, 1, 1, load + RELIEF_LOADS, &r->phi_d, &psi_d, NULL, NULL,
-                                   msg, len)
-                  : 0;
+  if (distort) memcpy(r->phi_d, r->phi_t, ((size_t)r->n + 1) * sizeof *r->phi_d);
+  return 0;
 }
 
 /* What a load case does to element [s0, s1] through the taper strain: with the grid's warping
@@ -851,8 +853,9 @@ static void taper_coupling(const Relief *r, BeamElement *el, double ct, double s
     const double cv[RELIEF_LOADS] = {0, -sgn * sm * dir[1], -sgn * sm * dir[2], sgn * dir[1], sgn * dir[2]};
     double mt[3], mm[3], mv[3];
     element_relief(r, NULL, dir, sgn, s0, s1, mt);
-    /* the torque's twist is the element's, with the distortion (d33); the shear and bending
-     * per unit twist are those of rigid sections (mt[2] their twist: see relief_solve) */
+    /* the torque's twist is the element's (d33); the shear and bending per unit of it (mt[2]
+     * the same twist by element_relief's quadrature; with the distortion both from the same
+     * solve: relief_solve) */
     if (mt[2] > 0.0) mt[0] *= d33 / mt[2], mt[1] *= d33 / mt[2];
     element_relief(r, cm, dir, sgn, s0, s1, mm);
     element_relief(r, cv, dir, sgn, s0, s1, mv);
