@@ -150,7 +150,7 @@ static void channel_text(const Channels *ch, const char *name, int plus, char *o
   if (c < 0) return;
   char v[96];
   value_text(last_value(ch, c), ch->def[c].unit, plus, v, sizeof v);
-  snprintf(out, len, "%s = %s", name, v);
+  if (snprintf(out, len, "%s = %s", name, v) < 0) out[0] = '\0'; /* a caption too long is cut */
 }
 
 /* The test's input: the channel after "time" (wheel travel: travel_input; static load:
