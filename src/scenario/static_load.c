@@ -231,8 +231,7 @@ static int solve_static(Rig *g, ScenarioResult *result, char *err, size_t errlen
       const int ok = settle_dynamic(g, result, err, errlen);
       if (ok < 0) return -1;
       p->method = SIM_POINT_DYNAMIC;
-      p->twist_buckled = sim_twist_buckled(m, d->pose, &p->buckled_element);
-      p->settled = ok && p->twist_buckled == 0; /* at rest on an unstable equilibrium: not settled */
+      p->settled = sim_point_stable(m, d->pose, p) && ok; /* at rest on an unstable equilibrium: not settled */
       p->steps = d->steps;
       p->force_residual = g->eq.force;
       return p->settled;
@@ -306,8 +305,7 @@ int scenario_static_load(const Model *m, SimData *d, const ScenarioHooks *hooks,
     }
     p->input = load_factor(t, d->t);
     p->method = SIM_POINT_DYNAMIC;
-    p->twist_buckled = sim_twist_buckled(m, d->pose, &p->buckled_element);
-    p->settled = ok && p->twist_buckled == 0;
+    p->settled = sim_point_stable(m, d->pose, p) && ok;
     result->settled = p->settled;
     p->steps = d->steps;
     p->force_residual = g.eq.force;

@@ -308,8 +308,7 @@ static int hold(Run *r, double u, SimPoint *p, double *held, char *err, size_t e
   }
   if (!settled && sim_residual(r->m, r->d, (const double(*)[6])r->d->ext, &r->res, err, errlen)) return -1;
   *held = (double)k * t->step;
-  p->twist_buckled = sim_twist_buckled(r->m, r->d->pose, &p->buckled_element);
-  settled = settled && p->twist_buckled == 0; /* at rest on an unstable equilibrium: not settled */
+  settled = sim_point_stable(r->m, r->d->pose, p) && settled; /* at rest on an unstable equilibrium: not settled */
   p->settled = settled;
   p->steps = k;
   p->force_residual = r->res.force;

@@ -151,10 +151,11 @@ int sim_residual(const Model *m, SimData *d, const double (*ext)[6], SimResidual
  * state is back where it started), -1 error. The iterations, residual and correction go to p. */
 int sim_static_solve(const Model *m, SimData *d, const SimLoads *loads, SimPoint *p, char *err, size_t errlen);
 
-/* The beam elements past torsional buckling at `pose` (beam_twist_tangent not positive), the
- * first in *first (-1: none): sim_static_solve's converged points ask, and a scenario that
- * settles a point in time should too. */
-int sim_twist_buckled(const Model *m, const Pose *pose, int *first);
+/* 1 when no beam element is past torsional buckling at `pose` (beam_twist_tangent not
+ * positive: an unstable equilibrium), else 0; their count and the first go to p->twist_buckled
+ * and p->buckled_element (-1: none). sim_static_solve's converged points ask, and a scenario
+ * that settles a point in time must too (such a point is not settled). */
+int sim_point_stable(const Model *m, const Pose *pose, SimPoint *p);
 
 /* The scratch of the residual and the static solver, once: 0, or -1 with err. */
 int sim_statics_prepare(const Model *m, SimData *d, char *err, size_t errlen);

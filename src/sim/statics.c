@@ -141,20 +141,14 @@ static void finish(const Model *m, SimData *d) {
   memcpy(d->ext, d->load_ext, (size_t)m->nbody * sizeof *d->ext);
 }
 
-int sim_twist_buckled(const Model *m, const Pose *pose, int *first) {
-  int n = 0;
-  *first = -1;
+int sim_point_stable(const Model *m, const Pose *pose, SimPoint *p) {
+  p->twist_buckled = 0;
+  p->buckled_element = -1;
   for (int e = 0; e < m->nelem; e++) {
     const BeamElement *el = &m->elem[e];
     if (beam_twist_tangent(el, &pose[el->body_a], &pose[el->body_b]) > 0.0) continue;
-    if (n++ == 0) *first = e;
+    if (p->twist_buckled++ == 0) p->buckled_element = e;
   }
-  return n;
-}
-
-/* A converged point: settled unless a beam element is past torsional buckling there. */
-static int settled_at(const Model *m, const SimData *d, SimPoint *p) {
-  p->twist_buckled = sim_twist_buckled(m, d->pose, &p->buckled_element);
   return p->twist_buckled == 0;
 }
 
@@ -217,7 +211,7 @@ static int newton(const Model *m, SimData *d, const SimLoads *L, SimPoint *p, in
     p->correction = correction(d, d->dq, 1.0);
     if (res.force < tol_f && p->correction < tol_x) {
       finish(m, d);
-      p->settled = settled_at(m, d, p);
+      p->settled = sim_point_stable(m, d->pose, p);
       return 1;
     }
     if (it == MAX_ITERATIONS) break;
@@ -242,7 +236,7 @@ static int newton(const Model *m, SimData *d, const SimLoads *L, SimPoint *p, in
         p->force_residual = res.force;
         p->correction = correction(d, bar, 1.0);
         finish(m, d);
-        p->settled = settled_at(m, d, p);
+        p->settled = sim_point_stable(m, d->pose, p);
         return 1;
       }
       if (!accepted && !own) break; /* a kept tangent: not halved, but made afresh at the base */
