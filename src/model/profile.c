@@ -577,16 +577,16 @@ void profile_print(FILE *f, const char *name, const Profile *p, const ProfilePro
 #define FRAME_MAXN (PROFILE_FRAME_SUB * (PROFILE_MAX_POINTS - 1) + 1) /* frame nodes */
 typedef double FrameRigid[3 * FRAME_MAXN]; /* one rigid motion over the frame's dofs */
 
-static const double frame_gx[PROFILE_FRAME_GAUSS] = {0.1127016653792583, 0.5, 0.8872983346207417};
-static const double frame_gw[PROFILE_FRAME_GAUSS] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
+const double profile_frame_gx[PROFILE_FRAME_GAUSS] = {0.1127016653792583, 0.5, 0.8872983346207417};
+const double profile_frame_gw[PROFILE_FRAME_GAUSS] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
 
-/* The quadratic through the samples q[0..2] at frame_gx, at u (Lagrange). */
+/* The quadratic through the samples q[0..2] at profile_frame_gx, at u (Lagrange). */
 static double frame_quadratic(const double *q, double u) {
   double v = 0.0;
   for (int i = 0; i < 3; i++) {
     double l = 1.0;
     for (int j = 0; j < 3; j++)
-      if (j != i) l *= (u - frame_gx[j]) / (frame_gx[i] - frame_gx[j]);
+      if (j != i) l *= (u - profile_frame_gx[j]) / (profile_frame_gx[i] - profile_frame_gx[j]);
     v += l * q[i];
   }
   return v;
@@ -622,9 +622,9 @@ static void frame_element(const Seg *s, double E, double nu, int a, double u0, d
     for (int j = 0; j < 4; j++) k[wr[i]][wr[j]] = EI / (l * l * l) * kb[i][j];
   for (int g = 0; g < 3; g++) { /* the load across the wall, Gauss on the element */
     double N[4], dN[4];
-    frame_hermite(frame_gx[g], l, N, dN);
-    const double q = frame_quadratic(qs, u0 + frame_gx[g] * (u1 - u0));
-    for (int i = 0; i < 4; i++) fl[wr[i]] += frame_gw[g] * l * N[i] * q;
+    frame_hermite(profile_frame_gx[g], l, N, dN);
+    const double q = frame_quadratic(qs, u0 + profile_frame_gx[g] * (u1 - u0));
+    for (int i = 0; i < 4; i++) fl[wr[i]] += profile_frame_gw[g] * l * N[i] * q;
   }
   for (int e = 0; e < 2; e++) { /* local (u, w, r) = T (Uy, Uz, R) */
     T[3 * e][3 * e] = s->cy, T[3 * e][3 * e + 1] = s->cz;
@@ -761,7 +761,7 @@ int profile_frame_response(const Profile *p, double E, double nu, const double *
       Wn = Wk[PROFILE_FRAME_SUB];
       for (int j = 0; j < PROFILE_FRAME_SUB; j++)
         for (int q = 0; q < PROFILE_FRAME_GAUSS; q++) { /* Gauss on each element */
-          const double xi = frame_gx[q], *ua = f + 3 * (k * PROFILE_FRAME_SUB + j), *ub = ua + 3;
+          const double xi = profile_frame_gx[q], *ua = f + 3 * (k * PROFILE_FRAME_SUB + j), *ub = ua + 3;
           const double ta = s.cy * ua[0] + s.cz * ua[1], tb = s.cy * ub[0] + s.cz * ub[1];
           const double wa = -s.cz * ua[0] + s.cy * ua[1], wb = -s.cz * ub[0] + s.cy * ub[1];
           double N[4], dN[4];
@@ -772,7 +772,7 @@ int profile_frame_response(const Profile *p, double E, double nu, const double *
           out->dt[i] = (1 - xi) * ta + xi * tb;
           out->W[i] = Wk[j] - l * (xi * ta + 0.5 * xi * xi * (tb - ta));
           const double u = (j + xi) / PROFILE_FRAME_SUB;
-          sq[i] = sqrt(frame_gw[q] * s.t * l);
+          sq[i] = sqrt(profile_frame_gw[q] * s.t * l);
           A[i] = sq[i], A[nsam + i] = sq[i] * (s.y0 + u * (s.y1 - s.y0)), A[2 * nsam + i] = sq[i] * (s.z0 + u * (s.z1 - s.z0));
           bW[i] = sq[i] * out->W[i];
         }

@@ -150,6 +150,9 @@ void profile_print(FILE *f, const char *name, const Profile *p, const ProfilePro
 #define PROFILE_FRAME_SUB 6
 #define PROFILE_FRAME_LOADS (PROFILE_FRAME_GAUSS * (PROFILE_MAX_POINTS - 1))
 #define PROFILE_FRAME_SAMPLES (PROFILE_FRAME_GAUSS * PROFILE_FRAME_SUB * (PROFILE_MAX_POINTS - 1))
+/* The samples' Gauss points on [0, 1] and weights (summing to 1), which a caller sampling the
+ * walls the same way (torsion_beam.c's taper terms) uses too. */
+extern const double profile_frame_gx[PROFILE_FRAME_GAUSS], profile_frame_gw[PROFILE_FRAME_GAUSS];
 typedef struct {
   double dn[PROFILE_FRAME_SAMPLES];  /* m, displacement across the wall (along n = (-t_z, t_y),
                                         t the segment's direction point k -> k+1) */

@@ -195,7 +195,6 @@ typedef struct {
 } Warping;
 
 #define TAPER_SAMPLES PROFILE_FRAME_SAMPLES /* 3-point Gauss on PROFILE_FRAME_SUB pieces of a segment */
-static const double taper_gx[3] = {0.1127016653792583, 0.5, 0.8872983346207417}; /* Gauss, per segment */
 
 /* The parts m = int e {1, y - yc, z - zc} t ds of a strain sign * e as offsets (a, c, -b) of
  * (extension, curvature about y, curvature about z): the least-squares fit a + b (y - yc)
@@ -276,7 +275,7 @@ static int distortion_mode(const ModelBeam *b, double s, ProfileFrame *fr, int *
     const double L = hypot(p.y[k + 1] - p.y[k], p.z[k + 1] - p.z[k]);
     const double ty = (p.y[k + 1] - p.y[k]) / L, tz = (p.z[k + 1] - p.z[k]) / L;
     for (int q = 0; q < 3; q++, n++) {
-      const double u = taper_gx[q];
+      const double u = profile_frame_gx[q];
       const double py = ((1 - u) * (pq.y[k] - pm.y[k]) + u * (pq.y[k + 1] - pm.y[k + 1])) / (2 * ds);
       const double pz = ((1 - u) * (pq.z[k] - pm.z[k]) + u * (pq.z[k + 1] - pm.z[k + 1])) / (2 * ds);
       qn[n] = p.t[k] * (om[k] + u * (om[k + 1] - om[k])) * (-py * tz + pz * ty);
@@ -372,8 +371,8 @@ static int distortion_samples(const ModelBeam *b, double s, const Profile *p, co
 
 static int taper_terms(const ModelBeam *b, double s, const Profile *p, const ProfileProps *pp, Warping *w,
                        char *msg, size_t len) {
-  const double *gx = taper_gx;
-  static const double gw[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
+  const double *gx = profile_frame_gx;
+  const double *gw = profile_frame_gw;
   const double ds = 1e-3 * GRID_STEP;
   Profile pm, pq;
   ProfileProps ppm, ppq;
