@@ -764,14 +764,15 @@ static int relief_solve(const ModelBeam *b, Relief *r, const unsigned char *fixe
   }
   phi[RELIEF_LOADS] = r->phi_t;
   psi[RELIEF_LOADS] = r->psi_t;
-  for (int k = 0; k <= RELIEF_LOADS; k++)
-    if (!(r->dv[k] = calloc((size_t)r->n, sizeof *r->dv[k]))) return snprintf(msg, len, "out of memory"), -1;
   /* With the distortion (phi_d requested) the mode is in every load's solve: the end torque's
    * twist (phi_d = phi_t: the elements' torsion stiffness) and the couplings of twist with
    * bending and shear come from the same energy (tests/test_ccx_taper_lateral.c prints the
-   * reference beam's lateral figures with it). */
+   * reference beam's lateral figures with it); the mode's offsets dv only then. */
   const int distort = r->phi_d != NULL;
-  if (twist_response(b, r->n, r->h, fixed, wg, distort, RELIEF_LOADS + 1, load, phi, psi, r->dv, r->off, msg, len))
+  for (int k = 0; distort && k <= RELIEF_LOADS; k++)
+    if (!(r->dv[k] = calloc((size_t)r->n, sizeof *r->dv[k]))) return snprintf(msg, len, "out of memory"), -1;
+  if (twist_response(b, r->n, r->h, fixed, wg, distort, RELIEF_LOADS + 1, load, phi, psi, distort ? r->dv : NULL,
+                     r->off, msg, len))
     return -1;
   if (distort) memcpy(r->phi_d, r->phi_t, ((size_t)r->n + 1) * sizeof *r->phi_d);
   return 0;
@@ -798,7 +799,7 @@ static void element_relief(const Relief *r, const double *c, const double dir[3]
       if (w == 0.0) continue;
       ph += w * (p[i] * (1 - u) + p[i + 1] * u);
       ps += w * (q[i] * (1 - u) + q[i + 1] * u);
-      od += w * v3_dot(dir, r->dv[c ? k : RELIEF_LOADS][i]);
+      if (r->dv[0]) od += w * v3_dot(dir, r->dv[c ? k : RELIEF_LOADS][i]); /* the distortion's */
     }
     const double o = v3_dot(dir, r->off[i]) * ps + v3_dot(dir, r->off[i] + 3) * ph + od, ds = z - a;
     m[0] -= sgn * o * (0.5 * (a + z) - sm) * ds;
